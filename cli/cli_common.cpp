@@ -1,0 +1,70 @@
+#include "cli/cli_common.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+
+namespace fgc::cli {
+
+std::string DataDir() {
+  if (const char* env = std::getenv("FGC_DATA_DIR")) return env;
+  return FGC_DEFAULT_DATA_DIR;
+}
+
+std::string ScriptsDir() {
+  if (const char* env = std::getenv("FGC_SCRIPTS_DIR")) return env;
+  return FGC_DEFAULT_SCRIPTS_DIR;
+}
+
+std::string DefaultRobotPath() { return DataDir() + "/robots/ef1.yaml"; }
+
+std::vector<double> ParseListFlag(const std::string& flag, const std::string& value,
+                                  std::size_t expected_count) {
+  try {
+    return util::ParseDoubleList(value, flag, expected_count);
+  } catch (const util::Error& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::array<double, 3> ParseVec3Flag(const std::string& flag, const std::string& value) {
+  std::vector<double> v = ParseListFlag(flag, value, 3);
+  return {v[0], v[1], v[2]};
+}
+
+std::vector<std::string> ParseNamesFlag(const std::string& flag, const std::string& value) {
+  try {
+    return util::SplitNames(value);
+  } catch (const util::Error& e) {
+    throw UsageError(flag + ": " + e.what());
+  }
+}
+
+void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
+  util::WriteFileAtomic(path, j.dump(2) + "\n");
+}
+
+bool RunPython(const std::string& script_path, const std::vector<std::string>& args) {
+  // Debian's interpreter has python3-matplotlib; a pyenv/venv python3 first on
+  // PATH may not, so prefer /usr/bin/python3 when it exists.
+  const char* env = std::getenv("FGC_PYTHON");
+  std::string python = env ? env : (::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
+  std::string cmd = python + " '" + script_path + "'";
+  for (const std::string& a : args) cmd += " '" + a + "'";
+  int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::cerr << "warning: figure script failed (" << script_path
+              << "); the CSV/JSON data were written\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace fgc::cli

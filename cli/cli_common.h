@@ -1,0 +1,36 @@
+#pragma once
+// Helpers shared by the subcommands: default data paths, flag-value parsing
+// with errors that name the flag, JSON output.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace fgc::cli {
+
+// Root of the bundled data: $FGC_DATA_DIR, else the source tree's data/.
+std::string DataDir();
+// Plot scripts: $FGC_SCRIPTS_DIR, else the source tree's scripts/ (scripts/plots/*.py).
+std::string ScriptsDir();
+// data/robots/ef1.yaml
+std::string DefaultRobotPath();
+
+// "X,Y,Z" -> 3 numbers; UsageError "--flag: expected X,Y,Z ..." otherwise.
+std::array<double, 3> ParseVec3Flag(const std::string& flag, const std::string& value);
+std::vector<double> ParseListFlag(const std::string& flag, const std::string& value,
+                                  std::size_t expected_count = 0);
+std::vector<std::string> ParseNamesFlag(const std::string& flag, const std::string& value);
+
+// Pretty JSON to stdout (with a trailing newline).
+void PrintJson(const nlohmann::json& j);
+// JSON to a file, atomically.
+void WriteJsonFile(const std::string& path, const nlohmann::json& j);
+
+// Runs python3 on a plotting script (for PNG figures). Returns false (and
+// prints a warning) when python3/matplotlib is unavailable; figures are
+// optional products, the CSV/JSON beside them are the data.
+bool RunPython(const std::string& script_path, const std::vector<std::string>& args);
+
+}  // namespace fgc::cli

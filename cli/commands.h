@@ -1,0 +1,31 @@
+#pragma once
+// Registration of the `fgc` subcommands. Each module's file adds its
+// subcommands to the app and, from the chosen subcommand's callback, stores
+// the work to do in Context::run. main() parses, then calls run().
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace fgc::cli {
+
+struct Context {
+  std::function<int()> run;  // set by the selected subcommand
+};
+
+// Bad flag *values* found after CLI11 parsing (e.g. "--target 1,2"): exit code 2
+// like CLI11's own parse errors. The message must name the flag.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void RegisterModelCommands(CLI::App& app, Context& ctx);     // leg-solve, sag
+void RegisterFgcCommands(CLI::App& app, Context& ctx);       // distribute, compensate, simulate, sweep
+void RegisterVisionCommands(CLI::App& app, Context& ctx);    // track, track-points, calibrate-camera, synth
+void RegisterAnalysisCommands(CLI::App& app, Context& ctx);  // analyse ...
+void RegisterCalibCommands(CLI::App& app, Context& ctx);     // calibrate, plan-experiment
+void RegisterDemoCommands(CLI::App& app, Context& ctx);      // demo, bench
+
+}  // namespace fgc::cli

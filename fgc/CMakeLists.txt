@@ -1,0 +1,7 @@
+# fgc::fgc -- force distribution QP, gait generator, compensation tables,
+# online compensator. Namespace fgc (this folder is the toolkit's root namespace).
+add_library(fgc_fgc placeholder.cpp)
+add_library(fgc::fgc ALIAS fgc_fgc)
+target_link_libraries(fgc_fgc PUBLIC fgc::model PRIVATE fgc_warnings)
+
+add_subdirectory(analysis)

@@ -1,0 +1,2 @@
+// Placeholder until the module lands.
+namespace fgc { int fgc_placeholder_symbol = 0; }

@@ -1,0 +1,35 @@
+#pragma once
+// Rigid inverse kinematics: the closed form of the EF-I legs (facts section 2)
+// and a generic damped-Newton IK for any chain. Unreachable targets are
+// reported as a status, never as NaN.
+
+#include <Eigen/Core>
+
+#include "model/robot_model.h"
+#include "model/util/status.h"
+
+namespace fgc::model {
+
+struct IkOptions {
+  bool prefer_closed_form = true;  // use LegModel::closed_form_ik when valid
+  double tolerance_m = 1e-12;      // numeric IK: stop when |residual| below (m)
+  int max_iterations = 100;        // numeric IK iterations
+};
+
+struct IkSummary {
+  bool converged = false;
+  bool closed_form = false;
+  int iterations = 0;
+  double residual_m = 0.0;
+  std::string BriefReport() const;
+};
+
+// Joint angles q (size m) that put the rigid foot at body_p_foot_m. `q` is
+// also the initial guess of the numeric IK (pass the nominal or the previous
+// solution). Returns kUnreachable (with the distance to the workspace in the
+// message) or kNoConvergence.
+util::Status SolveRigidIk(const LegModel& leg, const Eigen::Vector3d& body_p_foot_m,
+                          const IkOptions& options, Eigen::VectorXd* q,
+                          IkSummary* summary = nullptr);
+
+}  // namespace fgc::model

@@ -1,0 +1,47 @@
+#pragma once
+// Forward kinematics of one compliant leg, templated on the scalar type so
+// Ceres Jets pass through, plus position Jacobians J_omega, J_q, J_qs.
+// q: m active joint angles (rad). omega: 2 * links deflections (m), ordered
+// per link [wx, wz]. Positions are of the foot point in the BODY frame unless
+// the name says shoulder.
+
+#include <Eigen/Core>
+
+#include "model/robot_model.h"
+
+namespace fgc::model {
+
+// Maximum sizes for allocation-free workspaces.
+inline constexpr int kMaxJoints = 8;
+inline constexpr int kMaxLinks = 8;
+inline constexpr int kMaxDeflections = 2 * kMaxLinks;
+
+// Foot position in the shoulder frame. `q` has leg.num_joints() entries,
+// `omega` has leg.num_deflections() entries (nullptr = rigid, all zero).
+template <typename T>
+Eigen::Matrix<T, 3, 1> ShoulderFootPosition(const LegModel& leg, BendingModel bending, const T* q,
+                                            const T* omega);
+
+// Foot position in the body frame.
+template <typename T>
+Eigen::Matrix<T, 3, 1> BodyFootPosition(const LegModel& leg, BendingModel bending, const T* q,
+                                        const T* omega) {
+  Eigen::Matrix<T, 3, 1> s = ShoulderFootPosition(leg, bending, q, omega);
+  return leg.body_R_shoulder.cast<T>() * s + leg.body_p_shoulder_m.cast<T>();
+}
+
+// Position Jacobians of the body-frame foot point (3 x num_deflections, 3 x
+// num_joints, 3 x 3 for the passive ankle, which is identically zero because
+// the ankle rotation cannot move the foot point).
+struct LegJacobians {
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxDeflections> J_omega;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJoints> J_q;
+  Eigen::Matrix3d J_qs;
+};
+// Analytic (or automatic) Jacobians at (q, omega); writes `out` without allocating.
+void ComputeLegJacobians(const LegModel& leg, BendingModel bending, const double* q,
+                         const double* omega, LegJacobians* out);
+
+}  // namespace fgc::model
+
+#include "model/leg_kinematics_impl.h"

@@ -1,0 +1,115 @@
+#pragma once
+// The robot description (Pinocchio's "Model"): const after loading; solvers
+// keep their own workspaces. n legs, each a modified-DH chain (Craig) with m
+// active joints and one compliance pseudo-joint per link (bending in x and z).
+// SI units: m, N, rad. Frames: body (origin at the body centre, x forward,
+// y left, z away from the climbing surface), shoulder (per leg, chain base).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "model/util/status.h"
+
+namespace fgc::model {
+
+// How a link's tip deflection w (m) rotates the tip section.
+enum class BendingModel {
+  kPaperAtan,       // theta = atan(w / L): the paper's formulation (default)
+  kEulerBernoulli,  // theta = 3 w / (2 L): cantilever with a tip load
+};
+const char* ToString(BendingModel m);
+bool FromString(const std::string& s, BendingModel* m);
+
+// One element of a leg chain, shoulder -> foot.
+//  kFixed / kJoint: modified DH  RotX(alpha) TransX(a) RotZ(theta + q) TransZ(d)
+//                   (q = 0 for kFixed, q = joint variable for kJoint).
+//  kLinkDeflection: pseudo-joint of link `link` with length L, deflections (wx, wz):
+//                   RotX(phi(wz)) TransX(wx) RotZ(phi(wx)) TransZ(wz), phi from BendingModel.
+struct ChainElement {
+  enum class Type { kFixed, kJoint, kLinkDeflection };
+  Type type = Type::kFixed;
+  double alpha_rad = 0.0;
+  double a_m = 0.0;
+  double theta_rad = 0.0;
+  double d_m = 0.0;
+  int joint = -1;  // kJoint: index into LegModel::joints
+  int link = -1;   // kLinkDeflection: index into LegModel::links
+};
+
+struct Link {
+  std::string name;
+  double length_m = 0.0;
+  // Tip stiffness per bending direction, K = 3 EI / L^3 (N/m), positive.
+  double k_x_N_per_m = 0.0;
+  double k_z_N_per_m = 0.0;
+  // Flexural rigidity (N m^2), consistent with k: EI = k L^3 / 3.
+  double EI_x_Nm2() const { return k_x_N_per_m * length_m * length_m * length_m / 3.0; }
+  double EI_z_Nm2() const { return k_z_N_per_m * length_m * length_m * length_m / 3.0; }
+};
+
+struct Joint {
+  std::string name;
+  double stiffness_Nm_per_rad = 0.0;  // positive; +inf = rigid
+  double lower_rad = -3.14159265358979323846;
+  double upper_rad = 3.14159265358979323846;
+};
+
+// Sign set of the verified closed-form IK of the EF-I legs (facts section 2):
+// (fx, fy, fz, f1, f2, f0). `valid == false`: no closed form, numeric IK only.
+struct ClosedFormIk {
+  bool valid = false;
+  double fx = 1, fy = 1, fz = 1, f1 = 1, f2 = 1, f0 = 1;
+  // Link lengths used by the closed form: L1, L2, L3 (from links 0..2).
+};
+
+struct LegModel {
+  std::string name;
+  Eigen::Vector3d body_p_shoulder_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d body_R_shoulder = Eigen::Matrix3d::Identity();
+  std::vector<ChainElement> chain;
+  std::vector<Link> links;
+  std::vector<Joint> joints;
+  // Passive ankle (x, y, z) stiffness, N m/rad. It cannot move the foot point.
+  Eigen::Vector3d ankle_stiffness_Nm_per_rad = Eigen::Vector3d::Zero();
+  Eigen::VectorXd q_nominal_rad;  // nominal joint angles (size = joints)
+  ClosedFormIk closed_form_ik;
+
+  int num_joints() const { return static_cast<int>(joints.size()); }
+  int num_links() const { return static_cast<int>(links.size()); }
+  int num_deflections() const { return 2 * num_links(); }  // per link [wx, wz]
+};
+
+struct RobotModel {
+  std::string name;
+  std::string source_path;  // file it was loaded from (for messages)
+  double mass_kg = 0.0;
+  double gravity_mps2 = 9.8;
+  Eigen::Vector3d body_p_com_m = Eigen::Vector3d::Zero();
+  BendingModel bending = BendingModel::kPaperAtan;
+  std::vector<LegModel> legs;
+
+  int num_legs() const { return static_cast<int>(legs.size()); }
+  // Index of a leg by name, or -1.
+  int LegIndex(const std::string& name) const;
+  // Index by name; util::Error "unknown leg 'X' (robot has LF, RF, ...)" otherwise.
+  int RequireLeg(const std::string& name) const;
+  std::string LegNames() const;  // "LF, RF, LH, RH"
+};
+
+// Loads and validates a robot YAML file (format: docs/robot-format.md).
+// Errors name the file and the key path, e.g. "ef1.yaml: legs[2].links[0].length_m:
+// expected a positive number, got -0.06".
+util::Expected<RobotModel> LoadRobot(const std::string& path);
+util::Expected<RobotModel> ParseRobotYaml(const std::string& yaml_text, const std::string& source);
+// Writes a robot file in the same format (atomically).
+util::Status SaveRobot(const RobotModel& robot, const std::string& path);
+std::string RobotToYaml(const RobotModel& robot);
+
+// Gravity acceleration in the body frame for a climbing angle (0 floor, 90 wall
+// with x pointing up the wall, 180 ceiling), body parallel to the surface:
+// g_body = g * (-sin(angle), 0, -cos(angle)).
+Eigen::Vector3d GravityInBody(double climbing_angle_rad, double g_mps2);
+
+}  // namespace fgc::model

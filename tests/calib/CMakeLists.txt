@@ -1,0 +1,1 @@
+# Tests of the calib module are added here.

@@ -1,0 +1,1 @@
+# Tests of the fgc module are added here.

@@ -1,0 +1,1 @@
+# Tests of the vision module are added here.
