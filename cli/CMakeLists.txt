@@ -6,6 +6,7 @@ add_executable(fgc
   cmd_model.cpp
   cmd_fgc.cpp
   cmd_vision.cpp
+  cmd_points.cpp
   cmd_analysis.cpp
   cmd_calib.cpp
   cmd_demo.cpp

@@ -23,7 +23,8 @@ class UsageError : public std::runtime_error {
 
 void RegisterModelCommands(CLI::App& app, Context& ctx);     // leg-solve, sag
 void RegisterFgcCommands(CLI::App& app, Context& ctx);       // distribute, compensate, simulate, sweep
-void RegisterVisionCommands(CLI::App& app, Context& ctx);    // track, track-points, calibrate-camera, synth
+void RegisterVisionCommands(CLI::App& app, Context& ctx);    // track, calibrate-camera, synth, scale
+void RegisterPointsCommands(CLI::App& app, Context& ctx);    // track-points (markerless)
 void RegisterAnalysisCommands(CLI::App& app, Context& ctx);  // analyse ...
 void RegisterCalibCommands(CLI::App& app, Context& ctx);     // calibrate, plan-experiment
 void RegisterDemoCommands(CLI::App& app, Context& ctx);      // demo, bench

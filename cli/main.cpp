@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   fgc::cli::RegisterModelCommands(app, ctx);
   fgc::cli::RegisterFgcCommands(app, ctx);
   fgc::cli::RegisterVisionCommands(app, ctx);
+  fgc::cli::RegisterPointsCommands(app, ctx);
   fgc::cli::RegisterAnalysisCommands(app, ctx);
   fgc::cli::RegisterCalibCommands(app, ctx);
   fgc::cli::RegisterDemoCommands(app, ctx);
