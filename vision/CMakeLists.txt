@@ -1,5 +1,7 @@
 # fgc::vision -- video input, AprilTag and markerless tracking, camera calibration, synthesis.
-add_library(fgc_vision placeholder.cpp)
+add_library(fgc_vision
+  video_source.cpp
+)
 add_library(fgc::vision ALIAS fgc_vision)
 target_link_libraries(fgc_vision PUBLIC fgc::model ${OpenCV_LIBS} apriltag::apriltag PRIVATE fgc_warnings)
 target_include_directories(fgc_vision PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -1,1 +1,2 @@
-# Tests of the vision module are added here.
+# Tests of the vision module (video input, AprilTag tracking, calibration, synthesis).
+fgc_add_test(test_video_source SOURCES test_video_source.cpp LIBS fgc::vision)

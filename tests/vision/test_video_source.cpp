@@ -1,0 +1,166 @@
+// VideoSource: videos and image folders, frame ranges, and the errors for
+// missing, non-video, truncated and unreadable inputs.
+#include "vision/video_source.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace fgc::vision {
+namespace {
+namespace fs = std::filesystem;
+
+std::string TempDir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("fgc_vs_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+// Frame i shows its own index as a grey level, so a test can see which frame it got.
+cv::Mat NumberedFrame(int i) {
+  cv::Mat m(48, 64, CV_8UC3, cv::Scalar::all(10 + 8 * i));
+  return m;
+}
+
+std::string WriteMjpg(const std::string& dir, int n, double fps) {
+  std::string path = dir + "/v.avi";
+  cv::VideoWriter w(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                    cv::Size(64, 48));
+  EXPECT_TRUE(w.isOpened());
+  for (int i = 0; i < n; ++i) w.write(NumberedFrame(i));
+  w.release();
+  return path;
+}
+
+TEST(VideoSource, ReadsVideoWithIndexTimeAndRange) {
+  std::string dir = TempDir("video");
+  std::string path = WriteMjpg(dir, 12, 25.0);
+  VideoSourceOptions opt;
+  opt.first_frame = 3;
+  opt.last_frame = 7;
+  opt.grey = true;
+  auto src = VideoSource::Open(path, opt);
+  ASSERT_TRUE(src.ok()) << src.status().message();
+  EXPECT_DOUBLE_EQ(src->fps(), 25.0);
+  EXPECT_EQ(src->width(), 64);
+  EXPECT_EQ(src->height(), 48);
+  EXPECT_EQ(src->announced_frame_count(), 12);
+  EXPECT_EQ(src->range_frame_count(), 5);
+  Frame f;
+  std::vector<int64_t> got;
+  util::Status s;
+  while ((s = src->Read(&f)).ok()) {
+    got.push_back(f.index);
+    EXPECT_EQ(f.image.type(), CV_8UC1);
+    EXPECT_NEAR(f.time_s, f.index / 25.0, 1e-12);
+    // The grey level identifies the frame (JPEG keeps a flat grey to +-2).
+    EXPECT_NEAR(cv::mean(f.image)[0], 10 + 8 * f.index, 3.0) << "frame " << f.index;
+  }
+  EXPECT_EQ(s.code(), util::StatusCode::kNotFound);
+  EXPECT_EQ(got, (std::vector<int64_t>{3, 4, 5, 6, 7}));
+  fs::remove_all(dir);
+}
+
+TEST(VideoSource, GivenFpsOverridesFile) {
+  std::string dir = TempDir("fps");
+  std::string path = WriteMjpg(dir, 3, 25.0);
+  VideoSourceOptions opt;
+  opt.fps = 100;
+  auto src = VideoSource::Open(path, opt);
+  ASSERT_TRUE(src.ok());
+  Frame f;
+  ASSERT_TRUE(src->Read(&f).ok());
+  ASSERT_TRUE(src->Read(&f).ok());
+  EXPECT_DOUBLE_EQ(f.time_s, 0.01);
+  fs::remove_all(dir);
+}
+
+TEST(VideoSource, MissingFileAndNotAVideo) {
+  auto missing = VideoSource::Open("/nonexistent/clip.mp4");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), util::StatusCode::kNotFound);
+  EXPECT_NE(missing.status().message().find("/nonexistent/clip.mp4"), std::string::npos);
+
+  std::string dir = TempDir("text");
+  std::string path = dir + "/notes.mp4";
+  std::ofstream(path) << "this is not a video\n";
+  auto text = VideoSource::Open(path);
+  ASSERT_FALSE(text.ok());
+  EXPECT_EQ(text.status().code(), util::StatusCode::kInvalidArgument);
+  EXPECT_NE(text.status().message().find("notes.mp4"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(VideoSource, TruncatedVideoNamesFileAndFrame) {
+  std::string dir = TempDir("trunc");
+  std::string path = WriteMjpg(dir, 30, 25.0);
+  // Cut the file in half: the AVI index (at the end) goes, the header still
+  // announces 30 frames, only the first ~half can be decoded.
+  auto size = fs::file_size(path);
+  std::string cut = dir + "/cut.avi";
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes(size / 2, '\0');
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(cut, std::ios::binary) << bytes;
+  }
+  auto src = VideoSource::Open(cut);
+  ASSERT_TRUE(src.ok()) << src.status().message();
+  Frame f;
+  util::Status s;
+  int n = 0;
+  while ((s = src->Read(&f)).ok()) ++n;
+  EXPECT_LT(n, 30);
+  ASSERT_EQ(s.code(), util::StatusCode::kIoError) << s.message() << " after " << n << " frames";
+  EXPECT_NE(s.message().find("cut.avi"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("frame " + std::to_string(n)), std::string::npos) << s.message();
+  fs::remove_all(dir);
+}
+
+TEST(VideoSource, ImageFolderSortedAndUnreadableImage) {
+  std::string dir = TempDir("folder");
+  // Written out of order: the source must sort by name.
+  for (int i : {2, 0, 1, 3}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s/img_%04d.png", dir.c_str(), i);
+    cv::imwrite(name, NumberedFrame(i));
+  }
+  std::ofstream(dir + "/readme.txt") << "ignored";
+  {
+    auto src = VideoSource::Open(dir);
+    ASSERT_TRUE(src.ok()) << src.status().message();
+    EXPECT_TRUE(src->is_image_folder());
+    EXPECT_DOUBLE_EQ(src->fps(), 30.0);  // default for folders
+    Frame f;
+    for (int i = 0; i < 4; ++i) {
+      ASSERT_TRUE(src->Read(&f).ok());
+      EXPECT_EQ(f.index, i);
+      EXPECT_NEAR(cv::mean(f.image)[0], 10 + 8 * i, 0.01);
+    }
+    EXPECT_EQ(src->Read(&f).code(), util::StatusCode::kNotFound);
+  }
+  // A corrupt image in the middle: error names it and its frame index.
+  std::ofstream(dir + "/img_0002.png", std::ios::trunc) << "garbage";
+  auto src = VideoSource::Open(dir);
+  ASSERT_TRUE(src.ok());
+  Frame f;
+  ASSERT_TRUE(src->Read(&f).ok());
+  ASSERT_TRUE(src->Read(&f).ok());
+  util::Status s = src->Read(&f);
+  EXPECT_EQ(s.code(), util::StatusCode::kIoError);
+  EXPECT_NE(s.message().find("img_0002.png: frame 2"), std::string::npos) << s.message();
+
+  std::string empty = TempDir("empty");
+  auto none = VideoSource::Open(empty);
+  EXPECT_EQ(none.status().code(), util::StatusCode::kInvalidArgument);
+  fs::remove_all(dir);
+  fs::remove_all(empty);
+}
+
+}  // namespace
+}  // namespace fgc::vision

@@ -1,0 +1,180 @@
+#include "vision/video_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace fgc::vision {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool IsImageExtension(std::string ext) {
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  static const char* kExt[] = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pgm", ".ppm"};
+  for (const char* e : kExt)
+    if (ext == e) return true;
+  return false;
+}
+
+void ToRequested(const cv::Mat& in, bool grey, cv::Mat* out) {
+  if (grey && in.channels() == 3) {
+    cv::cvtColor(in, *out, cv::COLOR_BGR2GRAY);
+  } else if (grey && in.channels() == 4) {
+    cv::cvtColor(in, *out, cv::COLOR_BGRA2GRAY);
+  } else {
+    *out = in;
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> ListImageFiles(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (!entry.is_regular_file()) continue;
+    if (IsImageExtension(entry.path().extension().string())) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+util::Expected<VideoSource> VideoSource::Open(const std::string& path,
+                                              const VideoSourceOptions& options) {
+  if (options.first_frame < 0)
+    return util::InvalidArgument(path + ": first frame must be >= 0, got " +
+                                 std::to_string(options.first_frame));
+  if (options.last_frame >= 0 && options.last_frame < options.first_frame)
+    return util::InvalidArgument(path + ": last frame " + std::to_string(options.last_frame) +
+                                 " is before first frame " + std::to_string(options.first_frame));
+  if (options.fps < 0 || !std::isfinite(options.fps))
+    return util::InvalidArgument(path + ": frame rate must be > 0");
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return util::NotFound(path + ": no such file or folder");
+
+  VideoSource src;
+  src.path_ = path;
+  src.options_ = options;
+  src.next_index_ = options.first_frame;
+
+  if (fs::is_directory(path, ec)) {
+    src.is_folder_ = true;
+    src.files_ = ListImageFiles(path);
+    if (src.files_.empty())
+      return util::InvalidArgument(path +
+                                   ": folder holds no images (png, jpg, bmp, tif, pgm, ppm)");
+    src.announced_count_ = static_cast<int64_t>(src.files_.size());
+    if (options.first_frame >= src.announced_count_)
+      return util::InvalidArgument(path + ": first frame " + std::to_string(options.first_frame) +
+                                   " is past the last image (" +
+                                   std::to_string(src.announced_count_) + " images)");
+    src.fps_ = options.fps > 0 ? options.fps : options.default_image_fps;
+    if (!(src.fps_ > 0))
+      return util::InvalidArgument(path + ": image folders need a frame rate > 0");
+    const std::string& first = src.files_[static_cast<size_t>(options.first_frame)];
+    cv::Mat img = cv::imread(first, cv::IMREAD_UNCHANGED);
+    if (img.empty())
+      return util::IoError(first + ": frame " + std::to_string(options.first_frame) +
+                           ": cannot read image");
+    src.width_ = img.cols;
+    src.height_ = img.rows;
+    return src;
+  }
+
+  src.cap_ = std::make_unique<cv::VideoCapture>();
+  if (!src.cap_->open(path, cv::CAP_FFMPEG))
+    return util::InvalidArgument(path + ": not a video OpenCV can open");
+  src.fps_ = options.fps > 0 ? options.fps : src.cap_->get(cv::CAP_PROP_FPS);
+  if (!(src.fps_ > 0) || !std::isfinite(src.fps_))
+    return util::InvalidArgument(path + ": the video does not state a frame rate; give one");
+  double n = src.cap_->get(cv::CAP_PROP_FRAME_COUNT);
+  src.announced_count_ = (n > 0 && std::isfinite(n)) ? static_cast<int64_t>(std::llround(n)) : 0;
+  // Skip to the first frame by decoding (seeking by frame number is not exact
+  // for every codec, and a skipped frame that fails to decode is still an error).
+  for (int64_t i = 0; i < options.first_frame; ++i) {
+    if (!src.cap_->grab()) {
+      if (i == 0) return util::InvalidArgument(path + ": not a video (no decodable frame)");
+      return util::IoError(path + ": frame " + std::to_string(i) +
+                           ": cannot decode while seeking to frame " +
+                           std::to_string(options.first_frame) + " (the file announces " +
+                           std::to_string(src.announced_count_) + " frames)");
+    }
+  }
+  if (!src.cap_->read(src.pending_) || src.pending_.empty()) {
+    if (options.first_frame == 0)
+      return util::InvalidArgument(path + ": not a video (no decodable frame)");
+    return util::IoError(path + ": frame " + std::to_string(options.first_frame) +
+                         ": cannot decode (the file announces " +
+                         std::to_string(src.announced_count_) + " frames)");
+  }
+  src.first_frame_pending_ = true;
+  src.width_ = src.pending_.cols;
+  src.height_ = src.pending_.rows;
+  return src;
+}
+
+int64_t VideoSource::range_frame_count() const {
+  int64_t end = announced_count_;  // exclusive
+  if (options_.last_frame >= 0)
+    end = end > 0 ? std::min(end, options_.last_frame + 1) : options_.last_frame + 1;
+  return end > options_.first_frame ? end - options_.first_frame : 0;
+}
+
+util::Status VideoSource::Read(Frame* frame) {
+  const int64_t i = next_index_;
+  if (options_.last_frame >= 0 && i > options_.last_frame) return util::NotFound("end of range");
+  frame->index = i;
+  frame->time_s = static_cast<double>(i) / fps_;
+  if (is_folder_) {
+    if (i >= announced_count_) {
+      if (options_.last_frame >= 0)
+        return util::IoError(path_ + ": frame " + std::to_string(i) + ": requested last frame " +
+                             std::to_string(options_.last_frame) + " but the folder holds only " +
+                             std::to_string(announced_count_) + " images");
+      return util::NotFound("end of images");
+    }
+    const std::string& file = files_[static_cast<size_t>(i)];
+    cv::Mat img = cv::imread(file, cv::IMREAD_UNCHANGED);
+    if (img.empty())
+      return util::IoError(file + ": frame " + std::to_string(i) + ": cannot read image");
+    if (img.cols != width_ || img.rows != height_)
+      return util::InvalidArgument(file + ": frame " + std::to_string(i) + ": image is " +
+                                   std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                                   ", expected " + std::to_string(width_) + "x" +
+                                   std::to_string(height_) + " like the first image");
+    if (img.depth() != CV_8U) img.convertTo(img, CV_8U, 1.0 / 256.0);  // 16-bit images
+    ToRequested(img, options_.grey, &frame->image);
+    ++next_index_;
+    return util::Status::Ok();
+  }
+  cv::Mat img;
+  if (first_frame_pending_) {
+    img = pending_;
+    pending_.release();
+    first_frame_pending_ = false;
+  } else if (!cap_->read(img) || img.empty()) {
+    // A stream that ends before the frames it announced (or before the
+    // requested last frame) is truncated or corrupt, not a clean end.
+    const bool short_of_announced = announced_count_ > 0 && i < announced_count_;
+    const bool short_of_range = options_.last_frame >= 0 && i <= options_.last_frame;
+    if (short_of_announced || short_of_range)
+      return util::IoError(
+          path_ + ": frame " + std::to_string(i) + ": cannot decode (the file announces " +
+          std::to_string(announced_count_) + " frames" +
+          (short_of_range ? ", last frame requested " + std::to_string(options_.last_frame)
+                          : std::string()) +
+          ") -- truncated or corrupt video");
+    return util::NotFound("end of video");
+  }
+  ToRequested(img, options_.grey, &frame->image);
+  ++next_index_;
+  return util::Status::Ok();
+}
+
+}  // namespace fgc::vision

@@ -1,0 +1,102 @@
+#pragma once
+// Frames from a video file (anything OpenCV's FFmpeg backend decodes: mp4/H.264,
+// avi/MJPG, ...) or from a folder of images (sorted by file name).
+//
+//   auto src = vision::VideoSource::Open("clip.mp4");          // Expected<VideoSource>
+//   if (!src.ok()) { ... src.status().message() ... }
+//   vision::Frame f;
+//   while (true) {
+//     util::Status s = src->Read(&f);          // f.index is 0-based, f.time_s = index / fps
+//     if (s.code() == util::StatusCode::kNotFound) break;   // clean end of the range
+//     if (!s.ok()) { error: the message names the file and the frame }
+//     ... use f.image (BGR or grey, as decoded) ...
+//   }
+//
+// Errors are util::Status values whose message names the file and the frame:
+//   missing file / folder        -> kNotFound      "clip.mp4: no such file"
+//   not a video / no images      -> kInvalidArgument
+//   corrupt or truncated video   -> kIoError "clip.mp4: frame 57: cannot decode (the file
+//                                   announces 120 frames) -- truncated or corrupt video"
+//   unreadable image in a folder -> kIoError "dir/img_0003.png: frame 3: cannot read image"
+// The end of the requested range is the only kNotFound that Read() returns.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "model/util/status.h"
+
+namespace fgc::vision {
+
+struct VideoSourceOptions {
+  // Frame rate [frames/s]. 0 = take it from the file; image folders (which have
+  // none) then use default_image_fps. A value > 0 overrides the file's rate.
+  double fps = 0.0;
+  // Rate assumed for image folders when fps == 0 [frames/s].
+  double default_image_fps = 30.0;
+  // Frame range, 0-based and inclusive. last_frame = -1: to the end.
+  int64_t first_frame = 0;
+  int64_t last_frame = -1;
+  // Convert every frame to 8-bit grey (what the trackers want); otherwise frames
+  // come as decoded (usually 8-bit BGR).
+  bool grey = false;
+};
+
+struct Frame {
+  cv::Mat image;       // decoded frame (CV_8UC3 BGR, or CV_8UC1 if options.grey)
+  int64_t index = -1;  // 0-based index in the whole video / folder (not in the range)
+  double time_s = 0;   // index / fps
+};
+
+class VideoSource {
+ public:
+  // Opens a video file or a folder of images (extensions png, jpg, jpeg, bmp,
+  // tif, tiff, pgm, ppm; case-insensitive; sorted by name).
+  static util::Expected<VideoSource> Open(const std::string& path,
+                                          const VideoSourceOptions& options = {});
+
+  // Next frame of the range into *frame. Ok, kNotFound at the clean end of the
+  // range, or an error naming the file and frame (see the header comment).
+  util::Status Read(Frame* frame);
+
+  const std::string& path() const { return path_; }
+  bool is_image_folder() const { return is_folder_; }
+  double fps() const { return fps_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Frames the container announces (video) or images found (folder); may be 0
+  // for streams that do not say.
+  int64_t announced_frame_count() const { return announced_count_; }
+  // Frames in the requested range, as far as the announced count tells (for
+  // progress bars); 0 when unknown.
+  int64_t range_frame_count() const;
+  // Index of the frame the next Read() returns.
+  int64_t next_index() const { return next_index_; }
+  // Image files of a folder source, sorted (empty for videos).
+  const std::vector<std::string>& image_files() const { return files_; }
+
+ private:
+  VideoSource() = default;
+  std::string path_;
+  VideoSourceOptions options_;
+  bool is_folder_ = false;
+  std::vector<std::string> files_;
+  // Held by pointer: cv::VideoCapture's implicit copy would share and then
+  // release the stream when a moved-from copy dies.
+  std::unique_ptr<cv::VideoCapture> cap_;
+  double fps_ = 0;
+  int width_ = 0, height_ = 0;
+  int64_t announced_count_ = 0;
+  int64_t next_index_ = 0;
+  bool first_frame_pending_ = false;  // Open() already decoded the first frame of the range
+  cv::Mat pending_;
+};
+
+// Lists the image files of a folder, sorted by name (helper of Open(); exposed for tests).
+std::vector<std::string> ListImageFiles(const std::string& dir);
+
+}  // namespace fgc::vision
