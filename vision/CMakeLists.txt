@@ -1,6 +1,9 @@
 # fgc::vision -- video input, AprilTag and markerless tracking, camera calibration, synthesis.
 add_library(fgc_vision
   video_source.cpp
+  point_tracker.cpp
+  point_overlay.cpp
+  point_synth.cpp
 )
 add_library(fgc::vision ALIAS fgc_vision)
 target_link_libraries(fgc_vision PUBLIC fgc::model ${OpenCV_LIBS} apriltag::apriltag PRIVATE fgc_warnings)
