@@ -1,6 +1,10 @@
 # fgc::fgc -- force distribution QP, gait generator, compensation tables,
 # online compensator. Namespace fgc (this folder is the toolkit's root namespace).
-add_library(fgc_fgc placeholder.cpp)
+add_library(fgc_fgc
+  box_qp.cpp
+  gait.cpp
+  force_distribution.cpp
+)
 add_library(fgc::fgc ALIAS fgc_fgc)
 target_link_libraries(fgc_fgc PUBLIC fgc::model PRIVATE fgc_warnings)
 

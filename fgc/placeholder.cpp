@@ -1,2 +1,0 @@
-// Placeholder until the module lands.
-namespace fgc { int fgc_placeholder_symbol = 0; }
