@@ -1,6 +1,11 @@
 # fgc::vision -- video input, AprilTag and markerless tracking, camera calibration, synthesis.
 add_library(fgc_vision
   video_source.cpp
+  camera.cpp
+  pose.cpp
+  apriltag_detector.cpp
+  synth.cpp
+  apriltag_tracker.cpp
   point_tracker.cpp
   point_overlay.cpp
   point_synth.cpp

@@ -1,0 +1,272 @@
+#include "vision/apriltag_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+
+extern "C" {
+#include <apriltag/apriltag.h>
+#include <apriltag/tag16h5.h>
+#include <apriltag/tag25h9.h>
+#include <apriltag/tag36h10.h>
+#include <apriltag/tag36h11.h>
+#include <apriltag/tagCircle21h7.h>
+#include <apriltag/tagStandard41h12.h>
+#include <apriltag/tagStandard52h13.h>
+}
+
+#include "model/util/status.h"
+
+namespace fgc::vision {
+namespace {
+
+struct FamilyFns {
+  apriltag_family_t* (*create)();
+  void (*destroy)(apriltag_family_t*);
+};
+
+const std::map<std::string, FamilyFns>& Families() {
+  static const std::map<std::string, FamilyFns> kFamilies = {
+      {"tag36h11", {tag36h11_create, tag36h11_destroy}},
+      {"tag36h10", {tag36h10_create, tag36h10_destroy}},
+      {"tag25h9", {tag25h9_create, tag25h9_destroy}},
+      {"tag16h5", {tag16h5_create, tag16h5_destroy}},
+      {"tagCircle21h7", {tagCircle21h7_create, tagCircle21h7_destroy}},
+      {"tagStandard41h12", {tagStandard41h12_create, tagStandard41h12_destroy}},
+      {"tagStandard52h13", {tagStandard52h13_create, tagStandard52h13_destroy}},
+  };
+  return kFamilies;
+}
+
+cv::Point2d LineIntersection(const cv::Vec3d& a, const cv::Vec3d& b) {
+  cv::Vec3d p = a.cross(b);
+  return {p[0] / p[2], p[1] / p[2]};
+}
+
+// Homogeneous line through two points.
+cv::Vec3d LineThrough(const cv::Point2d& p, const cv::Point2d& q) {
+  return cv::Vec3d(p.x, p.y, 1).cross(cv::Vec3d(q.x, q.y, 1));
+}
+
+double Bilinear(const cv::Mat& img, double x, double y) {
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return -1;
+  const double fx = x - x0, fy = y - y0;
+  const uint8_t* r0 = img.ptr<uint8_t>(y0);
+  const uint8_t* r1 = img.ptr<uint8_t>(y0 + 1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
+         fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+}
+
+// Refines the four edges of a quad: along each edge, at many stations, the
+// grey profile across the edge is sampled and its sub-pixel edge position
+// found as the point where the profile crosses the mid level between the
+// dark and bright plateaus (robust to blur, unbiased for a symmetric PSF);
+// a total-least-squares line is fitted to those points; corners are the
+// intersections of adjacent lines. Returns false (corners unchanged) when an
+// edge has too few usable stations.
+bool SubpixelRefine(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners) {
+  const std::array<cv::Point2d, 4> c = *corners;
+  const cv::Point2d centre = DiagonalIntersection(c);
+  std::array<cv::Vec3d, 4> lines;
+  for (int e = 0; e < 4; ++e) {
+    const cv::Point2d a = c[e], b = c[(e + 1) % 4];
+    const cv::Point2d d = b - a;
+    const double len = std::hypot(d.x, d.y);
+    if (len < 8) return false;
+    const cv::Point2d u = d / len;
+    cv::Point2d n(-u.y, u.x);
+    // Orient the normal outwards (away from the tag centre): inside is black.
+    const cv::Point2d mid = 0.5 * (a + b);
+    if ((mid - centre).dot(n) < 0) n = -n;
+    // Half-width of the profile: a fraction of a bit cell (edge/8 for 36h11)
+    // so the profile stays inside the black border and the white ring.
+    const double cell = len / 8.0;
+    const double half = std::clamp(0.8 * cell, 1.5, 6.0);
+    const double step = 0.25;
+    const int nprof = static_cast<int>(std::round(2 * half / step)) + 1;
+    std::vector<cv::Point2d> pts;
+    const int stations = std::max(4, static_cast<int>(len));
+    std::vector<double> prof(static_cast<size_t>(nprof));
+    for (int s = 0; s < stations; ++s) {
+      // Stay away from the corners, where the neighbouring edge mixes in.
+      const double t = 0.12 + 0.76 * (s + 0.5) / stations;
+      const cv::Point2d p0 = a + t * d;
+      bool ok = true;
+      for (int k = 0; k < nprof && ok; ++k) {
+        const double off = -half + k * step;
+        const double v = Bilinear(grey, p0.x + off * n.x, p0.y + off * n.y);
+        if (v < 0) ok = false;
+        prof[static_cast<size_t>(k)] = v;
+      }
+      if (!ok) continue;
+      // Plateaus from the ends of the profile.
+      const int q = std::max(2, nprof / 6);
+      double lo = 0, hi = 0;
+      for (int k = 0; k < q; ++k) {
+        lo += prof[static_cast<size_t>(k)];
+        hi += prof[static_cast<size_t>(nprof - 1 - k)];
+      }
+      lo /= q;
+      hi /= q;
+      if (hi - lo < 20) continue;  // no clear dark->bright edge here
+      // Edge position = where the integral of the normalised profile says the
+      // step is: for a step from lo to hi at offset x0 sampled on [-h, h],
+      // sum((v - lo)/(hi - lo)) * step = h - x0. Uses the whole profile, so
+      // it averages the noise better than a single crossing.
+      double area = 0;
+      for (int k = 0; k < nprof; ++k) {
+        double w = (k == 0 || k == nprof - 1) ? 0.5 : 1.0;
+        area += w * (prof[static_cast<size_t>(k)] - lo) / (hi - lo);
+      }
+      const double x0 = half - area * step;
+      if (std::abs(x0) > half - 1.0) continue;
+      pts.push_back(p0 + x0 * n);
+    }
+    if (static_cast<int>(pts.size()) < std::max(4, stations / 3)) return false;
+    // Total least squares line.
+    cv::Point2d m(0, 0);
+    for (const auto& p : pts) m += p;
+    m *= 1.0 / static_cast<double>(pts.size());
+    double sxx = 0, sxy = 0, syy = 0;
+    for (const auto& p : pts) {
+      const cv::Point2d r = p - m;
+      sxx += r.x * r.x;
+      sxy += r.x * r.y;
+      syy += r.y * r.y;
+    }
+    const double theta = 0.5 * std::atan2(2 * sxy, sxx - syy);  // direction of the line
+    const cv::Point2d dir(std::cos(theta), std::sin(theta));
+    lines[static_cast<size_t>(e)] = LineThrough(m, m + dir);
+  }
+  std::array<cv::Point2d, 4> out;
+  for (int k = 0; k < 4; ++k)
+    out[static_cast<size_t>(k)] =
+        LineIntersection(lines[static_cast<size_t>((k + 3) % 4)], lines[static_cast<size_t>(k)]);
+  // Reject a refinement that moved a corner implausibly far.
+  for (int k = 0; k < 4; ++k)
+    if (cv::norm(out[static_cast<size_t>(k)] - c[static_cast<size_t>(k)]) > 2.0) return false;
+  *corners = out;
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::string> SupportedTagFamilies() {
+  std::vector<std::string> v;
+  for (const auto& kv : Families()) v.push_back(kv.first);
+  return v;
+}
+
+bool IsSupportedTagFamily(const std::string& name) { return Families().count(name) > 0; }
+
+cv::Point2d DiagonalIntersection(const std::array<cv::Point2d, 4>& c) {
+  return LineIntersection(LineThrough(c[0], c[2]), LineThrough(c[1], c[3]));
+}
+
+AprilTagDetector::AprilTagDetector(const AprilTagDetectorOptions& options) : options_(options) {
+  FGC_CHECK(IsSupportedTagFamily(options.family), "unknown tag family '" + options.family + "'");
+  FGC_CHECK(options.quad_decimate >= 1.0, "quad_decimate must be >= 1");
+  FGC_CHECK(options.threads >= 1, "threads must be >= 1");
+  family_ = Families().at(options.family).create();
+  td_ = apriltag_detector_create();
+  apriltag_detector_add_family_bits(td_, family_, options.max_bits_corrected);
+  td_->quad_decimate = static_cast<float>(options.quad_decimate);
+  td_->quad_sigma = static_cast<float>(options.quad_sigma);
+  td_->nthreads = options.threads;
+  td_->refine_edges = options.refine_edges;
+  td_->decode_sharpening = options.decode_sharpening;
+}
+
+AprilTagDetector::~AprilTagDetector() {
+  if (td_) apriltag_detector_destroy(td_);
+  if (family_) Families().at(options_.family).destroy(family_);
+}
+
+int AprilTagDetector::black_width_cells() const { return family_->width_at_border; }
+int AprilTagDetector::total_width_cells() const { return family_->total_width; }
+int AprilTagDetector::family_size() const { return static_cast<int>(family_->ncodes); }
+
+std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey,
+                                                   const cv::Rect& roi_in) const {
+  FGC_CHECK(grey.type() == CV_8UC1, "AprilTagDetector::Detect needs an 8-bit grey image");
+  cv::Rect roi = roi_in.area() > 0 ? (roi_in & cv::Rect(0, 0, grey.cols, grey.rows))
+                                   : cv::Rect(0, 0, grey.cols, grey.rows);
+  std::vector<TagDetection> out;
+  if (roi.width < 16 || roi.height < 16) return out;
+  cv::Mat sub = grey(roi);
+  // image_u8_t over the Mat's own buffer (stride = row step); the library only
+  // reads it. Built here because image_u8_* helpers are not exported by the
+  // Debian build.
+  image_u8_t im = {sub.cols, sub.rows, static_cast<int32_t>(sub.step[0]), sub.data};
+  zarray_t* dets = apriltag_detector_detect(td_, &im);
+  for (int i = 0; i < zarray_size(dets); ++i) {
+    apriltag_detection_t* det;
+    zarray_get(dets, i, &det);
+    if (det->decision_margin < options_.min_margin) continue;
+    TagDetection t;
+    t.id = det->id;
+    t.margin = det->decision_margin;
+    t.hamming = det->hamming;
+    for (int k = 0; k < 4; ++k)
+      t.corners_px[static_cast<size_t>(k)] = cv::Point2d(
+          det->p[k][0] + kAprilTagPixelOffset + roi.x, det->p[k][1] + kAprilTagPixelOffset + roi.y);
+    if (options_.subpixel_refine) SubpixelRefine(grey, &t.corners_px);
+    t.centre_px = DiagonalIntersection(t.corners_px);
+    out.push_back(t);
+  }
+  apriltag_detections_destroy(dets);
+  std::sort(out.begin(), out.end(),
+            [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
+  return out;
+}
+
+namespace {
+
+cv::Mat FamilyBitmap(apriltag_family_t* family, int id) {
+  FGC_CHECK(id >= 0 && id < static_cast<int>(family->ncodes), "tag id out of the family");
+  // The library's own rendering. Its image_u8_t comes from calloc (image_u8_create),
+  // and image_u8_destroy is not exported by the Debian build, so release it
+  // the way image_u8_destroy does: free(buf), free(struct).
+  image_u8_t* im = apriltag_to_image(family, id);
+  FGC_CHECK(im != nullptr, "apriltag_to_image failed");
+  cv::Mat img =
+      cv::Mat(im->height, im->width, CV_8UC1, im->buf, static_cast<size_t>(im->stride)).clone();
+  std::free(im->buf);
+  std::free(im);
+  return img;
+}
+
+}  // namespace
+
+cv::Mat AprilTagDetector::TagBitmap(int id) const { return FamilyBitmap(family_, id); }
+
+cv::Mat AprilTagBitmap(const std::string& family, int id, int* black_width_cells) {
+  FGC_CHECK(IsSupportedTagFamily(family), "unknown tag family " + family);
+  const FamilyFns& fns = Families().at(family);
+  apriltag_family_t* f = fns.create();
+  if (black_width_cells) *black_width_cells = f->width_at_border;
+  cv::Mat img;
+  try {
+    img = FamilyBitmap(f, id);
+  } catch (...) {
+    fns.destroy(f);
+    throw;
+  }
+  fns.destroy(f);
+  return img;
+}
+
+int TagFamilySize(const std::string& family) {
+  FGC_CHECK(IsSupportedTagFamily(family), "unknown tag family " + family);
+  const FamilyFns& fns = Families().at(family);
+  apriltag_family_t* f = fns.create();
+  const int n = static_cast<int>(f->ncodes);
+  fns.destroy(f);
+  return n;
+}
+
+}  // namespace fgc::vision

@@ -1,0 +1,290 @@
+#include "vision/apriltag_tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+#include "model/util/progress.h"
+#include "vision/pose.h"
+#include "vision/synth.h"
+
+namespace fgc::vision {
+
+double TagTrackerOptions::TagSize(int id) const {
+  auto it = tag_size_by_id_m.find(id);
+  return it != tag_size_by_id_m.end() ? it->second : tag_size_m;
+}
+
+util::Status TagTrackerOptions::Validate() const {
+  if (!IsSupportedTagFamily(detector.family))
+    return util::InvalidArgument("unknown tag family '" + detector.family + "'");
+  if (detector.quad_decimate < 1) return util::InvalidArgument("quad decimate must be >= 1");
+  if (detector.threads < 1) return util::InvalidArgument("threads must be >= 1");
+  if (tag_size_m < 0) return util::InvalidArgument("tag size must be > 0");
+  if (camera) {
+    util::Status s = camera->Validate();
+    if (!s.ok()) return s;
+    if (!(tag_size_m > 0) && tag_size_by_id_m.empty())
+      return util::InvalidArgument("poses need the tag size (> 0 mm)");
+  }
+  if (roi_grow < 0 || roi_min_pad_px < 0) return util::InvalidArgument("ROI growth must be >= 0");
+  return util::Status::Ok();
+}
+
+double EstimateTagPose(const CameraModel& camera, const std::array<cv::Point2d, 4>& corners_px,
+                       double size_m, Eigen::Isometry3d* camera_T_tag) {
+  std::vector<cv::Point3d> obj;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector3d c = TagCorner(k, size_m);  // IPPE_SQUARE's required order
+    obj.emplace_back(c.x(), c.y(), c.z());
+  }
+  std::vector<cv::Point2d> img(corners_px.begin(), corners_px.end());
+  cv::Mat K(camera.K()), D = camera.D();
+  cv::Mat rvec, tvec;
+  cv::solvePnP(obj, img, K, D, rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
+  cv::solvePnPRefineLM(obj, img, K, D, rvec, tvec);
+  std::vector<cv::Point2d> proj;
+  cv::projectPoints(obj, rvec, tvec, K, D, proj);
+  double ss = 0;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d d = proj[static_cast<size_t>(k)] - img[static_cast<size_t>(k)];
+    ss += d.dot(d);
+  }
+  *camera_T_tag =
+      PoseFromRvecTvec(cv::Vec3d(rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2)),
+                       cv::Vec3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+  return std::sqrt(ss / 4);
+}
+
+AprilTagTracker::AprilTagTracker(const TagTrackerOptions& options)
+    : options_(options), detector_(options.detector) {
+  util::ThrowIfError(options.Validate());
+}
+
+std::vector<TagDetection> AprilTagTracker::DetectRois(const cv::Mat& grey) const {
+  const cv::Rect image(0, 0, grey.cols, grey.rows);
+  std::vector<cv::Rect> rois;
+  for (const auto& d : previous_) {
+    double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+    for (const auto& c : d.corners_px) {
+      x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x),
+      y1 = std::max(y1, c.y);
+    }
+    const double pad =
+        std::max<double>(options_.roi_min_pad_px, options_.roi_grow * std::max(x1 - x0, y1 - y0));
+    cv::Rect r(
+        cv::Point(static_cast<int>(std::floor(x0 - pad)), static_cast<int>(std::floor(y0 - pad))),
+        cv::Point(static_cast<int>(std::ceil(x1 + pad)), static_cast<int>(std::ceil(y1 + pad))));
+    rois.push_back(r & image);
+  }
+  // Merge overlapping regions so no tag is cut in two.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t i = 0; i < rois.size() && !merged; ++i)
+      for (size_t j = i + 1; j < rois.size() && !merged; ++j)
+        if ((rois[i] & rois[j]).area() > 0) {
+          rois[i] |= rois[j];
+          rois.erase(rois.begin() + static_cast<long>(j));
+          merged = true;
+        }
+  }
+  std::vector<TagDetection> all;
+  for (const auto& r : rois) {
+    std::vector<TagDetection> d = detector_.Detect(grey, r);
+    all.insert(all.end(), d.begin(), d.end());
+  }
+  return all;
+}
+
+std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey_in, int64_t frame,
+                                                     double time_s) {
+  cv::Mat grey = grey_in;
+  if (grey.channels() == 3) cv::cvtColor(grey_in, grey, cv::COLOR_BGR2GRAY);
+  FGC_CHECK(grey.type() == CV_8UC1, "AprilTagTracker needs 8-bit frames");
+  std::vector<TagDetection> dets;
+  bool full = !options_.roi_redetect || previous_.empty() ||
+              (options_.full_frame_interval > 0 && frame % options_.full_frame_interval == 0);
+  if (!full) {
+    dets = DetectRois(grey);
+    std::set<int> found;
+    for (const auto& d : dets) found.insert(d.id);
+    for (const auto& [id, seen] : last_seen_)
+      if (!found.count(id) && frame - seen <= options_.lost_search_frames)
+        full = true;  // lost: search everywhere
+  }
+  if (full) {
+    dets = detector_.Detect(grey);
+    ++stats_.full_frame_detections;
+  } else {
+    ++stats_.roi_detections;
+  }
+  ++stats_.frames;
+  // One detection per id (the most confident) and only the requested ids.
+  std::sort(dets.begin(), dets.end(), [](const TagDetection& a, const TagDetection& b) {
+    return a.id != b.id ? a.id < b.id : a.margin > b.margin;
+  });
+  std::vector<TagDetection> unique;
+  for (const auto& d : dets) {
+    if (!unique.empty() && unique.back().id == d.id) continue;
+    if (!options_.only_ids.empty() && std::find(options_.only_ids.begin(), options_.only_ids.end(),
+                                                d.id) == options_.only_ids.end())
+      continue;
+    unique.push_back(d);
+  }
+  previous_ = unique;
+  for (const auto& d : unique) last_seen_[d.id] = frame;
+  std::vector<TagObservation> out;
+  out.reserve(unique.size());
+  for (const auto& d : unique) {
+    TagObservation o;
+    o.frame = frame;
+    o.time_s = time_s;
+    o.detection = d;
+    const double size = options_.TagSize(d.id);
+    if (options_.camera && size > 0) {
+      o.reproj_px = EstimateTagPose(*options_.camera, d.corners_px, size, &o.camera_T_tag);
+      o.has_pose = true;
+    }
+    out.push_back(o);
+  }
+  stats_.observations += static_cast<int64_t>(out.size());
+  return out;
+}
+
+std::string TrackSummary::BriefReport() const {
+  std::ostringstream os;
+  os << "track: " << stats.frames << " frames, " << stats.observations << " tag observations, "
+     << frames_without_tags << " frames without tags, " << stats.full_frame_detections
+     << " full-frame + " << stats.roi_detections << " ROI searches, " << fps()
+     << " frames/s; tags:";
+  for (const auto& [id, n] : frames_per_tag) os << " " << id << "(" << n << ")";
+  return os.str();
+}
+
+util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOptions& options,
+                                        std::vector<TagObservation>* rows, bool progress) {
+  util::Status s = options.Validate();
+  if (!s.ok()) return s;
+  if (options.camera &&
+      (options.camera->width != source->width() || options.camera->height != source->height()))
+    return util::InvalidArgument(
+        source->path() + ": frames are " + std::to_string(source->width()) + "x" +
+        std::to_string(source->height()) + " but the camera was calibrated at " +
+        std::to_string(options.camera->width) + "x" + std::to_string(options.camera->height));
+  const auto t0 = std::chrono::steady_clock::now();
+  AprilTagTracker tracker(options);
+  TrackSummary sum;
+  util::Progress bar("track", static_cast<size_t>(source->range_frame_count()));
+  if (!progress) bar.set_enabled(false);
+  Frame f;
+  cv::Mat grey;
+  size_t done = 0;
+  while (true) {
+    s = source->Read(&f);
+    if (s.code() == util::StatusCode::kNotFound) break;
+    if (!s.ok()) return s;
+    if (f.image.channels() == 1)
+      grey = f.image;
+    else
+      cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
+    std::vector<TagObservation> obs = tracker.Process(grey, f.index, f.time_s);
+    if (obs.empty()) ++sum.frames_without_tags;
+    for (const auto& o : obs) ++sum.frames_per_tag[o.detection.id];
+    rows->insert(rows->end(), obs.begin(), obs.end());
+    bar.Update(++done);
+  }
+  bar.Finish();
+  sum.stats = tracker.stats();
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+util::Status WriteTracksCsv(const std::string& path, const std::vector<TagObservation>& rows,
+                            bool with_pose) {
+  using util::FormatDouble;
+  try {
+    util::AtomicFileWriter w(path);
+    std::ostream& os = w.stream();
+    os << "frame,time_s,tag_id,cx_px,cy_px,c0x_px,c0y_px,c1x_px,c1y_px,c2x_px,c2y_px,c3x_px,c3y_px,"
+          "margin";
+    if (with_pose) os << ",tx_mm,ty_mm,tz_mm,rx_rad,ry_rad,rz_rad,reproj_px";
+    os << '\n';
+    for (const auto& o : rows) {
+      const auto& d = o.detection;
+      os << o.frame << ',' << FormatDouble(o.time_s) << ',' << d.id << ','
+         << FormatDouble(d.centre_px.x, 10) << ',' << FormatDouble(d.centre_px.y, 10);
+      for (const auto& c : d.corners_px)
+        os << ',' << FormatDouble(c.x, 10) << ',' << FormatDouble(c.y, 10);
+      os << ',' << FormatDouble(d.margin, 6);
+      if (with_pose) {
+        if (o.has_pose) {
+          cv::Vec3d r, t;
+          PoseToRvecTvec(o.camera_T_tag, &r, &t);
+          os << ',' << FormatDouble(t[0] * 1e3) << ',' << FormatDouble(t[1] * 1e3) << ','
+             << FormatDouble(t[2] * 1e3) << ',' << FormatDouble(r[0]) << ',' << FormatDouble(r[1])
+             << ',' << FormatDouble(r[2]) << ',' << FormatDouble(o.reproj_px, 6);
+        } else {
+          os << ",nan,nan,nan,nan,nan,nan,nan";
+        }
+      }
+      os << '\n';
+    }
+    w.Commit();
+  } catch (const std::exception& e) {
+    return util::IoError(e.what());
+  }
+  return util::Status::Ok();
+}
+
+util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& path) {
+  auto table = util::ReadCsv(path);
+  if (!table.ok()) return table.status();
+  const auto& T = *table;
+  std::vector<TagObservation> rows;
+  try {
+    const char* names[] = {"frame",  "time_s", "tag_id", "cx_px",  "cy_px",  "c0x_px", "c0y_px",
+                           "c1x_px", "c1y_px", "c2x_px", "c2y_px", "c3x_px", "c3y_px", "margin"};
+    std::vector<int> col;
+    for (const char* n : names) col.push_back(T.Require(n));
+    const char* pose_names[] = {"tx_mm",  "ty_mm",  "tz_mm",    "rx_rad",
+                                "ry_rad", "rz_rad", "reproj_px"};
+    std::vector<int> pcol;
+    for (const char* n : pose_names) pcol.push_back(T.Find(n));
+    const bool with_pose = std::all_of(pcol.begin(), pcol.end(), [](int c) { return c >= 0; });
+    for (size_t i = 0; i < T.rows.size(); ++i) {
+      auto num = [&](int k) { return T.Number(i, col[static_cast<size_t>(k)]); };
+      TagObservation o;
+      o.frame = static_cast<int64_t>(num(0));
+      o.time_s = num(1);
+      o.detection.id = static_cast<int>(num(2));
+      o.detection.centre_px = {num(3), num(4)};
+      for (int k = 0; k < 4; ++k)
+        o.detection.corners_px[static_cast<size_t>(k)] = {num(5 + 2 * k), num(6 + 2 * k)};
+      o.detection.margin = num(13);
+      if (with_pose) {
+        double p[7];
+        for (int k = 0; k < 7; ++k)
+          p[k] = T.Number(i, pcol[static_cast<size_t>(k)], /*allow_nan=*/true);
+        if (std::isfinite(p[0])) {
+          o.has_pose = true;
+          o.camera_T_tag =
+              PoseFromRvecTvec({p[3], p[4], p[5]}, {p[0] * 1e-3, p[1] * 1e-3, p[2] * 1e-3});
+          o.reproj_px = p[6];
+        }
+      }
+      rows.push_back(o);
+    }
+  } catch (const util::Error& e) {
+    return util::InvalidArgument(e.what());
+  }
+  return rows;
+}
+
+}  // namespace fgc::vision

@@ -1,0 +1,118 @@
+#pragma once
+// AprilTag tracking through a video: detection (full frame, or in regions of
+// interest around the previous frame's tags), optional pose per tag with a
+// calibrated camera, and the tracks CSV of `fgc track`.
+//
+//   TagTrackerOptions opt;  opt.tag_size_m = 0.03;  opt.camera = camera;
+//   AprilTagTracker tracker(opt);
+//   for each grey frame: std::vector<TagObservation> obs = tracker.Process(grey, index, time_s);
+// or all at once:
+//   auto summary = TrackVideo(&source, opt, &rows);   // rows: one per frame and tag
+//   WriteTracksCsv("tracks.csv", rows, /*with_pose=*/true);
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "model/util/status.h"
+#include "vision/apriltag_detector.h"
+#include "vision/camera.h"
+#include "vision/video_source.h"
+
+namespace fgc::vision {
+
+struct TagTrackerOptions {
+  AprilTagDetectorOptions detector;
+  // Black-square edge of every tag [m] (needed for poses); per-id overrides below.
+  double tag_size_m = 0.0;
+  std::map<int, double> tag_size_by_id_m;
+  // Calibrated camera: poses (camera_T_tag) and reprojection errors. Without
+  // it only pixel coordinates are produced.
+  std::optional<CameraModel> camera;
+  // Re-detect inside regions of interest around the previous frame's tags;
+  // the whole frame is searched when a tag is lost, on the first frame, and
+  // every full_frame_interval frames (to pick up new tags; 0 = never).
+  bool roi_redetect = true;
+  double roi_grow = 0.6;  // ROI = tag bounding box grown by this fraction of its size on each side
+  int roi_min_pad_px = 24;  // ... and by at least this many pixels
+  int full_frame_interval = 0;
+  // A tag seen within this many frames but missing now counts as lost: the
+  // whole frame is searched until it is found again or the time runs out.
+  int lost_search_frames = 30;
+  // Tags to keep (empty = all).
+  std::vector<int> only_ids;
+
+  double TagSize(int id) const;
+  util::Status Validate() const;
+};
+
+// One tag in one frame (a row of tracks.csv).
+struct TagObservation {
+  int64_t frame = 0;
+  double time_s = 0;
+  TagDetection detection;  // id, corners (AprilTag order), centre, margin; OpenCV pixels
+  bool has_pose = false;
+  Eigen::Isometry3d camera_T_tag = Eigen::Isometry3d::Identity();  // [m]
+  double reproj_px = 0;  // RMS reprojection error of the four corners
+};
+
+// Pose of a square tag from its four corners: IPPE (solvePnP IPPE_SQUARE)
+// then Levenberg-Marquardt refinement. Returns the RMS reprojection error [px].
+double EstimateTagPose(const CameraModel& camera, const std::array<cv::Point2d, 4>& corners_px,
+                       double size_m, Eigen::Isometry3d* camera_T_tag);
+
+struct TrackStats {
+  int64_t frames = 0;
+  int64_t full_frame_detections = 0;  // frames searched whole
+  int64_t roi_detections = 0;         // frames searched in ROIs only
+  int64_t observations = 0;
+};
+
+class AprilTagTracker {
+ public:
+  explicit AprilTagTracker(const TagTrackerOptions& options);
+  // Detects (and, with a camera, poses) the tags of one 8-bit grey frame.
+  std::vector<TagObservation> Process(const cv::Mat& grey, int64_t frame, double time_s);
+  // Forget the previous detections (next frame is searched whole).
+  void Reset() {
+    previous_.clear();
+    last_seen_.clear();
+  }
+  const TrackStats& stats() const { return stats_; }
+  const TagTrackerOptions& options() const { return options_; }
+
+ private:
+  std::vector<TagDetection> DetectRois(const cv::Mat& grey) const;
+  TagTrackerOptions options_;
+  AprilTagDetector detector_;
+  std::vector<TagDetection> previous_;
+  std::map<int, int64_t> last_seen_;  // tag id -> last frame it was detected in
+  TrackStats stats_;
+};
+
+struct TrackSummary {
+  TrackStats stats;
+  int64_t frames_without_tags = 0;
+  std::map<int, int64_t> frames_per_tag;  // tag id -> frames it was seen in
+  double seconds = 0;
+  double fps() const { return seconds > 0 ? static_cast<double>(stats.frames) / seconds : 0; }
+  std::string BriefReport() const;
+};
+
+// Tracks every frame of the source (util::Progress on a terminal). Fails with
+// the source's error (naming file and frame) on unreadable frames.
+util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOptions& options,
+                                        std::vector<TagObservation>* rows, bool progress = true);
+
+// tracks.csv: frame, time_s, tag_id, cx_px, cy_px, c0x_px, c0y_px ... c3y_px,
+// margin[, tx_mm, ty_mm, tz_mm, rx_rad, ry_rad, rz_rad, reproj_px]. Atomic.
+util::Status WriteTracksCsv(const std::string& path, const std::vector<TagObservation>& rows,
+                            bool with_pose);
+// Reads it back (pose columns optional).
+util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& path);
+
+}  // namespace fgc::vision

@@ -1,0 +1,615 @@
+#include "vision/synth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+#include "model/util/progress.h"
+#include "vision/apriltag_detector.h"
+#include "vision/pose.h"
+
+namespace fgc::vision {
+namespace fs = std::filesystem;
+
+util::Status SynthRenderOptions::Validate() const {
+  if (supersample < 1 || supersample > 16)
+    return util::InvalidArgument("supersample must be in 1..16");
+  if (noise_sigma < 0) return util::InvalidArgument("noise sigma must be >= 0 grey levels");
+  if (blur_sigma_px < 0) return util::InvalidArgument("blur sigma must be >= 0 px");
+  if (white_border_cells < 1) return util::InvalidArgument("white border must be >= 1 cell");
+  return util::Status::Ok();
+}
+
+Eigen::Vector3d TagCorner(int k, double s) {
+  static const double kSign[4][2] = {{-1, 1}, {1, 1}, {1, -1}, {-1, -1}};
+  return {0.5 * s * kSign[k][0], 0.5 * s * kSign[k][1], 0.0};
+}
+
+TagRenderer::TagRenderer(const CameraModel& camera, const std::string& family,
+                         const SynthRenderOptions& options)
+    : camera_(camera), family_(family), options_(options) {
+  util::ThrowIfError(camera.Validate("synth camera"));
+  util::ThrowIfError(options.Validate());
+  FGC_CHECK(IsSupportedTagFamily(family), "unknown tag family " + family);
+  AprilTagBitmap(family, 0, &black_cells_);
+  if (camera.has_distortion()) {
+    // Normalised coordinates of every pixel centre (plus a 2 px margin);
+    // subsamples interpolate bilinearly (the map is smooth, error ~1e-6 px).
+    const int w = camera.width + 4, h = camera.height + 4;
+    std::vector<cv::Point2d> px;
+    px.reserve(static_cast<size_t>(w) * h);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) px.emplace_back(u - 2, v - 2);
+    std::vector<cv::Point2d> n = camera.Undistort(px);
+    norm_map_.create(h, w, CV_64FC2);
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const cv::Point2d& q = n[static_cast<size_t>(v) * w + u];
+        norm_map_.at<cv::Vec2d>(v, u) = cv::Vec2d(q.x, q.y);
+      }
+  }
+}
+
+void TagRenderer::Draw(const PatternPlacement& p, bool /*is_tag*/, cv::Mat* canvas) const {
+  const cv::Mat& bm = p.bitmap;
+  const double half_w = 0.5 * bm.cols * p.cell_m, half_h = 0.5 * bm.rows * p.cell_m;
+  const Eigen::Isometry3d& T = p.camera_T_pattern;
+  std::vector<Eigen::Vector3d> outer;
+  for (double sx : {-1.0, 1.0})
+    for (double sy : {-1.0, 1.0}) {
+      Eigen::Vector3d q = T * Eigen::Vector3d(sx * half_w, sy * half_h, 0);
+      if (q.z() < 1e-6) return;  // (partly) behind the camera: not drawn
+      outer.push_back(q);
+    }
+  std::vector<cv::Point2d> proj = camera_.Project(outer);
+  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+  for (const auto& q : proj) {
+    x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+  }
+  // Margin for edges bowed by distortion.
+  const double m = 3 + 0.05 * std::max(x1 - x0, y1 - y0);
+  const int u0 = std::max(0, static_cast<int>(std::floor(x0 - m)));
+  const int v0 = std::max(0, static_cast<int>(std::floor(y0 - m)));
+  const int u1 = std::min(camera_.width - 1, static_cast<int>(std::ceil(x1 + m)));
+  const int v1 = std::min(camera_.height - 1, static_cast<int>(std::ceil(y1 + m)));
+  if (u0 > u1 || v0 > v1) return;
+
+  // Normalised image point -> pattern plane: inverse of [r1 r2 t].
+  const Eigen::Matrix3d R = T.rotation();
+  Eigen::Matrix3d M;
+  M.col(0) = R.col(0);
+  M.col(1) = R.col(1);
+  M.col(2) = T.translation();
+  const Eigen::Matrix3d Minv = M.inverse();
+  const int ss = options_.supersample;
+  std::vector<double> off(static_cast<size_t>(ss));
+  for (int a = 0; a < ss; ++a) off[static_cast<size_t>(a)] = (a + 0.5) / ss - 0.5;
+  const double n = ss * ss;
+  const double inv_cell = 1.0 / p.cell_m;
+  const double hc = 0.5 * bm.cols, hr = 0.5 * bm.rows;
+  const bool distorted = !norm_map_.empty();
+  const double black = options_.black_level, white = options_.white_level;
+
+  for (int v = v0; v <= v1; ++v) {
+    float* row = canvas->ptr<float>(v);
+    for (int u = u0; u <= u1; ++u) {
+      double sum = 0;
+      int hits = 0;
+      for (int b = 0; b < ss; ++b) {
+        const double vs = v + off[static_cast<size_t>(b)];
+        for (int a = 0; a < ss; ++a) {
+          const double us = u + off[static_cast<size_t>(a)];
+          double xn, yn;
+          if (distorted) {
+            const double fx = us + 2, fy = vs + 2;
+            const int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
+            const double ax = fx - ix, ay = fy - iy;
+            const cv::Vec2d* r0 = norm_map_.ptr<cv::Vec2d>(iy);
+            const cv::Vec2d* r1 = norm_map_.ptr<cv::Vec2d>(iy + 1);
+            const cv::Vec2d q = (1 - ay) * ((1 - ax) * r0[ix] + ax * r0[ix + 1]) +
+                                ay * ((1 - ax) * r1[ix] + ax * r1[ix + 1]);
+            xn = q[0];
+            yn = q[1];
+          } else {
+            xn = (us - camera_.cx) / camera_.fx;
+            yn = (vs - camera_.cy) / camera_.fy;
+          }
+          const double w = Minv(2, 0) * xn + Minv(2, 1) * yn + Minv(2, 2);
+          if (w <= 0) continue;
+          const double X = (Minv(0, 0) * xn + Minv(0, 1) * yn + Minv(0, 2)) / w;
+          const double Y = (Minv(1, 0) * xn + Minv(1, 1) * yn + Minv(1, 2)) / w;
+          const double cc = X * inv_cell + hc, rr = Y * inv_cell + hr;
+          if (cc < 0 || rr < 0) continue;
+          const int col = static_cast<int>(cc), r = static_cast<int>(rr);
+          if (col >= bm.cols || r >= bm.rows) continue;
+          ++hits;
+          sum += bm.at<uint8_t>(r, col) ? white : black;
+        }
+      }
+      if (hits) row[u] = static_cast<float>((sum + (n - hits) * row[u]) / n);
+    }
+  }
+}
+
+cv::Mat TagRenderer::RenderIdeal(const std::vector<TagPlacement>& tags,
+                                 const std::vector<PatternPlacement>& patterns) const {
+  cv::Mat canvas(camera_.height, camera_.width, CV_32F, cv::Scalar(options_.background_level));
+  // Painter's order: farthest first, so nearer planes cover farther ones.
+  std::vector<PatternPlacement> all = patterns;
+  for (const TagPlacement& t : tags) {
+    cv::Mat bm = AprilTagBitmap(family_, t.id);
+    const int pad = options_.white_border_cells - 1;
+    if (pad > 0)
+      cv::copyMakeBorder(bm, bm, pad, pad, pad, pad, cv::BORDER_CONSTANT, cv::Scalar(255));
+    PatternPlacement p;
+    p.bitmap = bm;
+    p.cell_m = t.size_m / black_cells_;
+    p.camera_T_pattern = t.camera_T_tag;
+    all.push_back(p);
+  }
+  std::sort(all.begin(), all.end(), [](const PatternPlacement& a, const PatternPlacement& b) {
+    return a.camera_T_pattern.translation().z() > b.camera_T_pattern.translation().z();
+  });
+  for (const auto& p : all) Draw(p, true, &canvas);
+  return canvas;
+}
+
+cv::Mat TagRenderer::Render(const std::vector<TagPlacement>& tags, uint64_t frame_index,
+                            const std::vector<PatternPlacement>& patterns) const {
+  cv::Mat canvas = RenderIdeal(tags, patterns);
+  if (options_.blur_sigma_px > 0)
+    cv::GaussianBlur(canvas, canvas, cv::Size(0, 0), options_.blur_sigma_px);
+  if (options_.noise_sigma > 0) {
+    cv::RNG rng(options_.seed * 1000003ULL + frame_index + 1);
+    cv::Mat noise(canvas.size(), CV_32F);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, options_.noise_sigma);
+    canvas += noise;
+  }
+  cv::Mat out;
+  canvas.convertTo(out, CV_8U);  // rounds and saturates
+  return out;
+}
+
+TagTruth ComputeTagTruth(const CameraModel& camera, const TagPlacement& tag) {
+  TagTruth t;
+  t.id = tag.id;
+  t.size_m = tag.size_m;
+  t.camera_T_tag = tag.camera_T_tag;
+  std::vector<Eigen::Vector3d> pts;
+  pts.push_back(tag.camera_T_tag.translation());
+  for (int k = 0; k < 4; ++k) pts.push_back(tag.camera_T_tag * TagCorner(k, tag.size_m));
+  bool in_front = true;
+  for (const auto& p : pts) in_front = in_front && p.z() > 1e-6;
+  if (!in_front) return t;
+  std::vector<cv::Point2d> px = camera.Project(pts);
+  t.centre_px = px[0];
+  for (int k = 0; k < 4; ++k) t.corners_px[static_cast<size_t>(k)] = px[static_cast<size_t>(k) + 1];
+  // In view when the square with a one-cell border is inside the image.
+  std::vector<Eigen::Vector3d> outer;
+  for (int k = 0; k < 4; ++k)
+    outer.push_back(tag.camera_T_tag * TagCorner(k, tag.size_m * 10.0 / 8.0));
+  t.in_view = true;
+  for (const auto& q : camera.Project(outer))
+    t.in_view =
+        t.in_view && q.x >= 0 && q.y >= 0 && q.x <= camera.width - 1 && q.y <= camera.height - 1;
+  return t;
+}
+
+std::string SynthSummary::BriefReport() const {
+  std::ostringstream os;
+  os << "synth: " << frames << " frames, " << tag_rows << " tag rows (" << tags_out_of_view
+     << " out of view), codec " << codec << ", " << seconds << " s -> " << video_path << ", "
+     << ground_truth_path;
+  return os.str();
+}
+
+namespace {
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+void WriteTruthRow(std::ostream& os, const TagTruth& t) {
+  using util::FormatDouble;
+  cv::Vec3d r, tv;
+  PoseToRvecTvec(t.camera_T_tag, &r, &tv);
+  os << t.frame << ',' << FormatDouble(t.time_s) << ',' << t.id << ','
+     << FormatDouble(t.size_m * 1e3) << ',' << FormatDouble(t.centre_px.x) << ','
+     << FormatDouble(t.centre_px.y);
+  for (const auto& c : t.corners_px) os << ',' << FormatDouble(c.x) << ',' << FormatDouble(c.y);
+  os << ',' << FormatDouble(tv[0] * 1e3) << ',' << FormatDouble(tv[1] * 1e3) << ','
+     << FormatDouble(tv[2] * 1e3) << ',' << FormatDouble(r[0]) << ',' << FormatDouble(r[1]) << ','
+     << FormatDouble(r[2]) << ',' << (t.in_view ? 1 : 0) << '\n';
+}
+
+const char* kTruthHeader =
+    "frame,time_s,tag_id,size_mm,cx_px,cy_px,c0x_px,c0y_px,c1x_px,c1y_px,c2x_px,c2y_px,c3x_px,c3y_"
+    "px,"
+    "tx_mm,ty_mm,tz_mm,rx_rad,ry_rad,rz_rad,in_view\n";
+
+}  // namespace
+
+util::Status WriteGroundTruthCsv(const std::string& path, const std::vector<TagTruth>& rows) {
+  try {
+    util::AtomicFileWriter w(path);
+    w.stream() << kTruthHeader;
+    for (const auto& t : rows) WriteTruthRow(w.stream(), t);
+    w.Commit();
+  } catch (const std::exception& e) {
+    return util::IoError(e.what());
+  }
+  return util::Status::Ok();
+}
+
+util::Expected<std::vector<TagTruth>> ReadGroundTruthCsv(const std::string& path) {
+  auto table = util::ReadCsv(path);
+  if (!table.ok()) return table.status();
+  std::vector<TagTruth> rows;
+  try {
+    const auto& T = *table;
+    const char* names[] = {"frame",  "time_s", "tag_id", "size_mm", "cx_px",  "cy_px",  "c0x_px",
+                           "c0y_px", "c1x_px", "c1y_px", "c2x_px",  "c2y_px", "c3x_px", "c3y_px",
+                           "tx_mm",  "ty_mm",  "tz_mm",  "rx_rad",  "ry_rad", "rz_rad", "in_view"};
+    std::vector<int> col;
+    for (const char* n : names) col.push_back(T.Require(n));
+    for (size_t i = 0; i < T.rows.size(); ++i) {
+      auto num = [&](int k) { return T.Number(i, col[static_cast<size_t>(k)]); };
+      TagTruth t;
+      t.frame = static_cast<int64_t>(num(0));
+      t.time_s = num(1);
+      t.id = static_cast<int>(num(2));
+      t.size_m = num(3) * 1e-3;
+      t.centre_px = {num(4), num(5)};
+      for (int k = 0; k < 4; ++k)
+        t.corners_px[static_cast<size_t>(k)] = {num(6 + 2 * k), num(7 + 2 * k)};
+      t.camera_T_tag = PoseFromRvecTvec({num(17), num(18), num(19)},
+                                        {num(14) * 1e-3, num(15) * 1e-3, num(16) * 1e-3});
+      t.in_view = num(20) != 0;
+      rows.push_back(t);
+    }
+  } catch (const util::Error& e) {
+    return util::InvalidArgument(e.what());
+  }
+  return rows;
+}
+
+util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
+                                             const SynthVideoOptions& options,
+                                             const std::string& video_path,
+                                             const std::string& ground_truth_csv) {
+  const auto t0 = std::chrono::steady_clock::now();
+  util::Status s = scene.camera.Validate("synth camera");
+  if (!s.ok()) return s;
+  s = options.render.Validate();
+  if (!s.ok()) return s;
+  if (!(scene.fps > 0)) return util::InvalidArgument("synth: fps must be > 0");
+  if (scene.frames.empty()) return util::InvalidArgument("synth: the scene has no frames");
+  if (!IsSupportedTagFamily(scene.family))
+    return util::InvalidArgument("synth: unknown tag family " + scene.family);
+  const int ncodes = TagFamilySize(scene.family);
+  for (size_t f = 0; f < scene.frames.size(); ++f)
+    for (const auto& t : scene.frames[f])
+      if (t.id < 0 || t.id >= ncodes || !(t.size_m > 0))
+        return util::InvalidArgument("synth: frame " + std::to_string(f) + ": tag " +
+                                     std::to_string(t.id) + " must have an id in 0.." +
+                                     std::to_string(ncodes - 1) + " of " + scene.family +
+                                     " and a size > 0");
+
+  const std::string ext = Lower(fs::path(video_path).extension().string());
+  const bool folder = ext.empty() || video_path.back() == '/';
+  std::string codec = options.codec;
+  if (!folder && codec.empty()) {
+    if (ext == ".mp4" || ext == ".mov")
+      codec = "avc1";
+    else if (ext == ".avi")
+      codec = "MJPG";
+    else if (ext == ".mkv")
+      codec = "FFV1";
+    else
+      return util::InvalidArgument(video_path +
+                                   ": unknown video extension (use .mp4, .avi, .mkv or a folder)");
+  }
+  if (!folder && codec.size() != 4)
+    return util::InvalidArgument("synth: codec must be a 4-letter FourCC, got '" + codec + "'");
+
+  SynthSummary sum;
+  sum.video_path = video_path;
+  sum.ground_truth_path = ground_truth_csv;
+  sum.codec = folder ? "png" : codec;
+  TagRenderer renderer(scene.camera, scene.family, options.render);
+  std::string folder_path = video_path;
+  while (folder && folder_path.size() > 1 && folder_path.back() == '/') folder_path.pop_back();
+  const std::string temp = util::TempPathFor(folder ? folder_path : video_path);
+  cv::VideoWriter writer;
+  std::error_code ec;
+  if (folder) {
+    fs::remove_all(temp, ec);
+    fs::create_directories(temp, ec);
+    if (ec) return util::IoError(temp + ": cannot create folder: " + ec.message());
+  } else {
+    writer.open(temp, cv::CAP_FFMPEG,
+                cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), scene.fps,
+                cv::Size(scene.camera.width, scene.camera.height), true);
+    if (!writer.isOpened())
+      return util::IoError(video_path + ": OpenCV/FFmpeg cannot write codec " + codec +
+                           " to this file");
+  }
+  auto cleanup = [&]() {
+    writer.release();
+    fs::remove_all(temp, ec);
+  };
+  std::vector<TagTruth> truth;
+  util::Progress progress("synth", scene.frames.size());
+  if (!options.progress) progress.set_enabled(false);
+  cv::Mat bgr;
+  for (size_t f = 0; f < scene.frames.size(); ++f) {
+    cv::Mat img = renderer.Render(scene.frames[f], f);
+    for (const auto& t : scene.frames[f]) {
+      TagTruth tt = ComputeTagTruth(scene.camera, t);
+      tt.frame = static_cast<int64_t>(f);
+      tt.time_s = static_cast<double>(f) / scene.fps;
+      truth.push_back(tt);
+      if (!tt.in_view) ++sum.tags_out_of_view;
+    }
+    if (folder) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame_%06zu.png", f);
+      if (!cv::imwrite(temp + name, img)) {
+        cleanup();
+        return util::IoError(folder_path + name + ": cannot write image");
+      }
+    } else {
+      cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
+      writer.write(bgr);
+    }
+    progress.Update(f + 1);
+  }
+  progress.Finish();
+  if (!folder) {
+    writer.release();
+    // Check the file reads back with as many frames as written, so a codec
+    // that silently produces an unreadable file is caught here.
+    cv::VideoCapture cap(temp, cv::CAP_FFMPEG);
+    const double n = cap.isOpened() ? cap.get(cv::CAP_PROP_FRAME_COUNT) : -1;
+    if (std::llround(n) != static_cast<long long>(scene.frames.size())) {
+      cleanup();
+      return util::IoError(video_path + ": the " + codec + " video does not read back (" +
+                           std::to_string(n) + " frames of " + std::to_string(scene.frames.size()) +
+                           ")");
+    }
+  }
+  sum.frames = static_cast<int64_t>(scene.frames.size());
+  sum.tag_rows = static_cast<int64_t>(truth.size());
+  s = WriteGroundTruthCsv(ground_truth_csv, truth);
+  if (!s.ok()) {
+    cleanup();
+    return s;
+  }
+  try {
+    if (folder) {
+      if (fs::exists(folder_path, ec)) {
+        if (!fs::is_directory(folder_path) || !fs::is_empty(folder_path)) {
+          cleanup();
+          return util::IoError(folder_path + ": output folder exists and is not empty");
+        }
+        fs::remove(folder_path, ec);
+      }
+    }
+    util::CommitTempFile(temp, folder ? folder_path : video_path);
+  } catch (const std::exception& e) {
+    cleanup();
+    return util::IoError(e.what());
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+// ---- scene file ----------------------------------------------------------------
+
+namespace {
+
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<double> Vec(const YAML::Node& n, const std::string& where, size_t count) {
+  if (!n || !n.IsSequence() || n.size() != count)
+    throw SceneError(where + ": expected a list of " + std::to_string(count) + " numbers");
+  std::vector<double> v;
+  for (const auto& x : n) {
+    try {
+      v.push_back(x.as<double>());
+    } catch (const YAML::Exception&) {
+      throw SceneError(where + ": expected numbers");
+    }
+  }
+  return v;
+}
+
+double Num(const YAML::Node& n, const std::string& where) {
+  if (!n) throw SceneError(where + ": missing");
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw SceneError(where + ": expected a number");
+  }
+}
+
+Eigen::Isometry3d PoseNode(const YAML::Node& n, const std::string& where) {
+  if (!n || !n.IsMap())
+    throw SceneError(where + ": expected {t_mm: [x, y, z], r_rad: [rx, ry, rz]}");
+  std::vector<double> t = Vec(n["t_mm"], where + ".t_mm", 3);
+  std::vector<double> r =
+      n["r_rad"] ? Vec(n["r_rad"], where + ".r_rad", 3) : std::vector<double>{0, 0, 0};
+  return PoseFromRvecTvec({r[0], r[1], r[2]}, {t[0] * 1e-3, t[1] * 1e-3, t[2] * 1e-3});
+}
+
+}  // namespace
+
+util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
+  if (!fs::exists(path)) return util::NotFound(path + ": no such scene file");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return util::InvalidArgument(path + ": YAML error at line " + std::to_string(e.mark.line + 1) +
+                                 ": " + e.msg);
+  }
+  SynthScene scene;
+  const fs::path dir = fs::path(path).parent_path();
+  try {
+    if (!root.IsMap()) throw SceneError("expected a map with keys camera, fps, frames, tags");
+    if (root["camera_file"]) {
+      fs::path cp = root["camera_file"].as<std::string>();
+      if (cp.is_relative()) cp = dir / cp;
+      auto cam = LoadCamera(cp.string());
+      if (!cam.ok()) return cam.status();
+      scene.camera = *cam;
+    } else if (root["camera"]) {
+      const YAML::Node c = root["camera"];
+      scene.camera.width = static_cast<int>(Num(c["width"], "camera.width"));
+      scene.camera.height = static_cast<int>(Num(c["height"], "camera.height"));
+      if (c["hfov_deg"]) {
+        scene.camera = CameraModel::FromFov(scene.camera.width, scene.camera.height,
+                                            Num(c["hfov_deg"], "camera.hfov_deg"));
+      } else {
+        scene.camera.fx = Num(c["fx"], "camera.fx");
+        scene.camera.fy = Num(c["fy"], "camera.fy");
+        scene.camera.cx = Num(c["cx"], "camera.cx");
+        scene.camera.cy = Num(c["cy"], "camera.cy");
+      }
+      if (c["distortion"]) {
+        if (!c["distortion"].IsSequence())
+          throw SceneError("camera.distortion: expected a list k1, k2, p1, p2[, k3]");
+        scene.camera.distortion = Vec(c["distortion"], "camera.distortion", c["distortion"].size());
+      }
+    } else {
+      throw SceneError("missing key 'camera' (or 'camera_file')");
+    }
+    util::Status cs = scene.camera.Validate(path + ": camera");
+    if (!cs.ok()) return cs;
+    scene.fps = root["fps"] ? Num(root["fps"], "fps") : 30.0;
+    if (!(scene.fps > 0)) throw SceneError("fps: must be > 0");
+    if (root["family"]) scene.family = root["family"].as<std::string>();
+    if (!IsSupportedTagFamily(scene.family))
+      throw SceneError("family: unknown tag family '" + scene.family + "'");
+    const int nframes = static_cast<int>(Num(root["frames"], "frames"));
+    if (nframes < 1) throw SceneError("frames: must be >= 1");
+    scene.frames.assign(static_cast<size_t>(nframes), {});
+
+    std::map<int, double> sizes;
+    const YAML::Node tags = root["tags"];
+    if (!tags || !tags.IsSequence() || tags.size() == 0)
+      throw SceneError("tags: expected a non-empty list");
+    std::map<int, std::vector<Eigen::Isometry3d>> motion;  // id -> per frame pose
+    for (size_t i = 0; i < tags.size(); ++i) {
+      const YAML::Node t = tags[i];
+      const std::string w = "tags[" + std::to_string(i) + "]";
+      const int id = static_cast<int>(Num(t["id"], w + ".id"));
+      const double size_m = Num(t["size_mm"], w + ".size_mm") * 1e-3;
+      if (!(size_m > 0)) throw SceneError(w + ".size_mm: must be > 0");
+      if (sizes.count(id)) throw SceneError(w + ".id: tag " + std::to_string(id) + " listed twice");
+      sizes[id] = size_m;
+      std::vector<Eigen::Isometry3d> poses;
+      if (t["keyframes"]) {
+        const YAML::Node k = t["keyframes"];
+        if (!k.IsSequence() || k.size() == 0)
+          throw SceneError(w + ".keyframes: expected a non-empty list");
+        std::vector<std::pair<int, Eigen::Isometry3d>> keys;
+        for (size_t j = 0; j < k.size(); ++j) {
+          const std::string kw = w + ".keyframes[" + std::to_string(j) + "]";
+          int f = static_cast<int>(Num(k[j]["frame"], kw + ".frame"));
+          if (!keys.empty() && f <= keys.back().first)
+            throw SceneError(kw + ".frame: frames must increase");
+          keys.emplace_back(f, PoseNode(k[j], kw));
+        }
+        for (int f = 0; f < nframes; ++f) {
+          if (f <= keys.front().first) {
+            poses.push_back(keys.front().second);
+          } else if (f >= keys.back().first) {
+            poses.push_back(keys.back().second);
+          } else {
+            size_t j = 1;
+            while (keys[j].first < f) ++j;
+            const double s =
+                double(f - keys[j - 1].first) / double(keys[j].first - keys[j - 1].first);
+            poses.push_back(InterpolatePose(keys[j - 1].second, keys[j].second, s));
+          }
+        }
+      } else if (t["pose"]) {
+        poses.assign(static_cast<size_t>(nframes), PoseNode(t["pose"], w + ".pose"));
+      } else if (!root["poses_csv"]) {
+        throw SceneError(w + ": needs 'pose' or 'keyframes' (or a top-level poses_csv)");
+      }
+      if (t["sine"] && !poses.empty()) {
+        std::vector<double> a = Vec(t["sine"]["amplitude_mm"], w + ".sine.amplitude_mm", 3);
+        const double period = Num(t["sine"]["period_s"], w + ".sine.period_s");
+        if (!(period > 0)) throw SceneError(w + ".sine.period_s: must be > 0");
+        for (int f = 0; f < nframes; ++f) {
+          const double s = std::sin(2 * M_PI * f / scene.fps / period);
+          poses[static_cast<size_t>(f)].translation() +=
+              Eigen::Vector3d(a[0], a[1], a[2]) * 1e-3 * s;
+        }
+      }
+      if (!poses.empty()) motion[id] = poses;
+    }
+    if (root["poses_csv"]) {
+      fs::path pp = root["poses_csv"].as<std::string>();
+      if (pp.is_relative()) pp = dir / pp;
+      auto table = util::ReadCsv(pp.string());
+      if (!table.ok()) return table.status();
+      const auto& T = *table;
+      const int cf = T.Require("frame"), ci = T.Require("tag_id");
+      const int ct[3] = {T.Require("tx_mm"), T.Require("ty_mm"), T.Require("tz_mm")};
+      const int cr[3] = {T.Require("rx_rad"), T.Require("ry_rad"), T.Require("rz_rad")};
+      std::map<int, bool> cleared;
+      for (size_t i = 0; i < T.rows.size(); ++i) {
+        const int f = static_cast<int>(T.Number(i, cf));
+        const int id = static_cast<int>(T.Number(i, ci));
+        const std::string where = pp.string() + ":" + std::to_string(T.line_numbers[i]);
+        if (f < 0 || f >= nframes)
+          throw SceneError(where + ": frame " + std::to_string(f) + " outside 0.." +
+                           std::to_string(nframes - 1));
+        if (!sizes.count(id))
+          throw SceneError(where + ": tag " + std::to_string(id) +
+                           " is not in the scene's tags list (its size is needed)");
+        if (!cleared[id]) {
+          motion.erase(id);  // the CSV replaces any motion given in the YAML for this tag
+          cleared[id] = true;
+        }
+        TagPlacement p;
+        p.id = id;
+        p.size_m = sizes[id];
+        p.camera_T_tag = PoseFromRvecTvec(
+            {T.Number(i, cr[0]), T.Number(i, cr[1]), T.Number(i, cr[2])},
+            {T.Number(i, ct[0]) * 1e-3, T.Number(i, ct[1]) * 1e-3, T.Number(i, ct[2]) * 1e-3});
+        scene.frames[static_cast<size_t>(f)].push_back(p);
+      }
+    }
+    for (const auto& [id, poses] : motion)
+      for (int f = 0; f < nframes; ++f)
+        scene.frames[static_cast<size_t>(f)].push_back(
+            {id, sizes[id], poses[static_cast<size_t>(f)]});
+  } catch (const SceneError& e) {
+    return util::InvalidArgument(path + ": " + e.what());
+  } catch (const util::Error& e) {
+    return util::InvalidArgument(e.what());
+  } catch (const YAML::Exception& e) {
+    return util::InvalidArgument(path + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  return scene;
+}
+
+}  // namespace fgc::vision
