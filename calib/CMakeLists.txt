@@ -1,4 +1,13 @@
-# fgc::calib -- stiffness identification from load tests (Ceres).
-add_library(fgc_calib placeholder.cpp)
+# fgc::calib -- stiffness identification from load tests (Ceres), experiment
+# files, experiment planning, and the end-to-end demo chain.
+add_library(fgc_calib
+  experiment.cpp
+  stiffness_parameters.cpp
+  bench_prediction.cpp
+  identify.cpp
+  report.cpp
+  plan.cpp
+  video_measurement.cpp
+)
 add_library(fgc::calib ALIAS fgc_calib)
 target_link_libraries(fgc_calib PUBLIC fgc::model fgc::fgc fgc::vision Ceres::ceres PRIVATE fgc_warnings)

@@ -1,0 +1,387 @@
+#include "calib/experiment.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model/leg_ik.h"
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+
+namespace fgc::calib {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+// Parse errors carry "file:line: key: message".
+struct ParseError {
+  std::string message;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
+                         const std::string& what) const {
+    std::ostringstream os;
+    os << source_;
+    if (node.Mark().line >= 0) os << ":" << node.Mark().line + 1;
+    os << ": " << key << ": " << what;
+    throw ParseError{os.str()};
+  }
+
+  double Number(const YAML::Node& parent, const YAML::Node& n, const std::string& key) const {
+    if (!n || !n.IsScalar()) Fail(n ? n : parent, key, "expected a number");
+    double v = 0;
+    if (!util::ParseDouble(n.Scalar(), &v) || !std::isfinite(v))
+      Fail(n, key, "expected a finite number, got '" + n.Scalar() + "'");
+    return v;
+  }
+  double Required(const YAML::Node& map, const std::string& name, const std::string& path) const {
+    YAML::Node n = map[name];
+    if (!n) Fail(map, path + name, "missing (required)");
+    return Number(map, n, path + name);
+  }
+  double Optional(const YAML::Node& map, const std::string& name, const std::string& path,
+                  double def) const {
+    YAML::Node n = map[name];
+    if (!n) return def;
+    return Number(map, n, path + name);
+  }
+  std::vector<double> List(const YAML::Node& parent, const YAML::Node& n, const std::string& key,
+                           std::size_t count) const {
+    if (!n || !n.IsSequence()) Fail(n ? n : parent, key, "expected a list of numbers");
+    if (count && n.size() != count)
+      Fail(n, key, "expected " + std::to_string(count) + " numbers, got " +
+                       std::to_string(n.size()));
+    std::vector<double> v;
+    for (std::size_t i = 0; i < n.size(); ++i)
+      v.push_back(Number(n, n[i], key + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+  Eigen::Vector3d Vec3(const YAML::Node& parent, const YAML::Node& n,
+                       const std::string& key) const {
+    std::vector<double> v = List(parent, n, key, 3);
+    return {v[0], v[1], v[2]};
+  }
+  std::string String(const YAML::Node& parent, const YAML::Node& n, const std::string& key) const {
+    if (!n || !n.IsScalar()) Fail(n ? n : parent, key, "expected a string");
+    return n.Scalar();
+  }
+  FrameRange Range(const YAML::Node& parent, const YAML::Node& n, const std::string& key) const {
+    std::vector<double> v = List(parent, n, key, 2);
+    FrameRange r{static_cast<int>(v[0]), static_cast<int>(v[1])};
+    if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || r.first < 0 || r.last < r.first)
+      Fail(n, key, "expected [first, last] frame indices with 0 <= first <= last");
+    return r;
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+std::string Resolve(const std::string& base_dir, const std::string& p) {
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+Eigen::Matrix3d RpyDegToR(const Eigen::Vector3d& rpy_deg) {
+  Eigen::Vector3d r = rpy_deg * kDegToRad;
+  return (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// Load block: {force_N: [..]} or {mass_kg: m, direction_body: [..]}.
+void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, double g,
+               Eigen::Vector3d* force, double* mass) {
+  if (!n.IsMap()) rd.Fail(n, key, "expected {force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}");
+  if (n["force_N"]) {
+    if (n["mass_kg"]) rd.Fail(n, key, "give either force_N or mass_kg, not both");
+    *force = rd.Vec3(n, n["force_N"], key + ".force_N");
+    return;
+  }
+  double m = rd.Required(n, "mass_kg", key + ".");
+  if (m < 0) rd.Fail(n["mass_kg"], key + ".mass_kg", "expected a mass >= 0 kg");
+  Eigen::Vector3d dir = rd.Vec3(n, n["direction_body"], key + ".direction_body");
+  if (dir.norm() < 1e-12) rd.Fail(n["direction_body"], key + ".direction_body", "expected a non-zero direction");
+  *force = m * g * dir.normalized();
+  if (mass) *mass = m;
+}
+
+}  // namespace
+
+double Experiment::SectionPrior::I_x_m4() const {
+  // Bending with tip displacement along x: the extent along x is cubed.
+  const double b = extent_z_m, h = extent_x_m;
+  const double bi = wall_m > 0 ? b - 2 * wall_m : 0.0, hi = wall_m > 0 ? h - 2 * wall_m : 0.0;
+  return (b * h * h * h - bi * hi * hi * hi) / 12.0;
+}
+double Experiment::SectionPrior::I_z_m4() const {
+  const double b = extent_x_m, h = extent_z_m;
+  const double bi = wall_m > 0 ? b - 2 * wall_m : 0.0, hi = wall_m > 0 ? h - 2 * wall_m : 0.0;
+  return (b * h * h * h - bi * hi * hi * hi) / 12.0;
+}
+
+util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const std::string& source,
+                                               const std::string& base_dir) {
+  Reader rd(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return util::InvalidArgument(source + ":" + std::to_string(e.mark.line + 1) +
+                                 ": not valid YAML: " + e.msg);
+  }
+  try {
+    Experiment ex;
+    ex.source_path = source;
+    if (!root.IsMap()) rd.Fail(root, "(top level)", "expected a map with format_version, cases");
+    double version = rd.Required(root, "format_version", "");
+    if (version != 1) rd.Fail(root["format_version"], "format_version", "expected 1");
+    if (root["name"]) ex.name = rd.String(root, root["name"], "name");
+    if (root["type"]) {
+      ex.type = rd.String(root, root["type"], "type");
+      if (ex.type != "bench")
+        rd.Fail(root["type"], "type", "expected 'bench' (single-leg bench test), got '" + ex.type + "'");
+    }
+    if (root["robot"]) ex.robot_path = Resolve(base_dir, rd.String(root, root["robot"], "robot"));
+    if (root["truth_robot"])
+      ex.truth_robot_path = Resolve(base_dir, rd.String(root, root["truth_robot"], "truth_robot"));
+    if (root["camera"]) ex.camera_path = Resolve(base_dir, rd.String(root, root["camera"], "camera"));
+    ex.gravity_mps2 = rd.Optional(root, "gravity_mps2", "", 9.81);
+    if (ex.gravity_mps2 <= 0) rd.Fail(root["gravity_mps2"], "gravity_mps2", "expected > 0");
+    ex.default_sigma_mm = rd.Optional(root, "default_sigma_mm", "", 0.05);
+    if (ex.default_sigma_mm <= 0) rd.Fail(root["default_sigma_mm"], "default_sigma_mm", "expected > 0 mm");
+
+    if (YAML::Node t = root["tags"]) {
+      if (!t.IsMap()) rd.Fail(t, "tags", "expected a map");
+      TagSetup tags;
+      if (t["family"]) tags.family = rd.String(t, t["family"], "tags.family");
+      tags.tag_size_m = rd.Required(t, "foot_tag_size_mm", "tags.") * 1e-3;
+      if (tags.tag_size_m <= 0) rd.Fail(t["foot_tag_size_mm"], "tags.foot_tag_size_mm", "expected > 0");
+      tags.foot_tag_id = static_cast<int>(rd.Required(t, "foot_tag_id", "tags."));
+      for (double id : rd.List(t, t["body_tag_ids"], "tags.body_tag_ids", 0))
+        tags.body_tag_ids.push_back(static_cast<int>(id));
+      if (tags.body_tag_ids.empty()) rd.Fail(t, "tags.body_tag_ids", "expected at least one tag id");
+      if (t["body_group"])
+        tags.body_group_path = Resolve(base_dir, rd.String(t, t["body_group"], "tags.body_group"));
+      if (t["body_R_group_rpy_deg"])
+        tags.body_R_group = RpyDegToR(rd.Vec3(t, t["body_R_group_rpy_deg"], "tags.body_R_group_rpy_deg"));
+      ex.tags = tags;
+    }
+
+    if (YAML::Node p = root["priors"]) {
+      if (!p.IsMap()) rd.Fail(p, "priors", "expected a map with weight, links");
+      ex.prior_weight = rd.Optional(p, "weight", "priors.", 1.0);
+      if (ex.prior_weight < 0) rd.Fail(p["weight"], "priors.weight", "expected >= 0");
+      YAML::Node links = p["links"];
+      if (!links || !links.IsSequence()) rd.Fail(p, "priors.links", "expected a list");
+      for (std::size_t i = 0; i < links.size(); ++i) {
+        const std::string key = "priors.links[" + std::to_string(i) + "].";
+        YAML::Node l = links[i];
+        Experiment::SectionPrior sp;
+        sp.link = rd.String(l, l["link"], key + "link");
+        sp.E_Pa = rd.Optional(l, "E_GPa", key, 2.3) * 1e9;
+        sp.E_rel_sigma = rd.Optional(l, "E_rel_sigma", key, 0.12);
+        sp.extent_x_m = rd.Required(l, "extent_x_mm", key) * 1e-3;
+        sp.extent_z_m = rd.Required(l, "extent_z_mm", key) * 1e-3;
+        sp.wall_m = rd.Optional(l, "wall_mm", key, 0.0) * 1e-3;
+        if (sp.E_Pa <= 0 || sp.E_rel_sigma <= 0 || sp.extent_x_m <= 0 || sp.extent_z_m <= 0 ||
+            sp.wall_m < 0 || 2 * sp.wall_m >= std::min(sp.extent_x_m, sp.extent_z_m))
+          rd.Fail(l, key.substr(0, key.size() - 1),
+                  "expected E_GPa > 0, E_rel_sigma > 0, extents > 0 and 0 <= 2 wall < extents");
+        ex.priors.push_back(sp);
+      }
+    }
+
+    YAML::Node cases = root["cases"];
+    if (!cases || !cases.IsSequence() || cases.size() == 0)
+      rd.Fail(cases ? cases : root, "cases", "expected a non-empty list of cases");
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const YAML::Node c = cases[i];
+      const std::string key = "cases[" + std::to_string(i) + "]";
+      if (!c.IsMap()) rd.Fail(c, key, "expected a map");
+      BenchCase bc;
+      bc.source_line = c.Mark().line + 1;
+      bc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : "case" + std::to_string(i + 1);
+      bc.leg = rd.String(c, c["leg"], key + ".leg");
+      int configs = (c["q_cmd_rad"] ? 1 : 0) + (c["q_cmd_deg"] ? 1 : 0) + (c["foot_target_mm"] ? 1 : 0);
+      if (configs != 1)
+        rd.Fail(c, key, "expected exactly one of q_cmd_rad, q_cmd_deg, foot_target_mm");
+      if (c["q_cmd_rad"]) {
+        std::vector<double> q = rd.List(c, c["q_cmd_rad"], key + ".q_cmd_rad", 0);
+        bc.q_cmd_rad = Eigen::Map<Eigen::VectorXd>(q.data(), q.size());
+      } else if (c["q_cmd_deg"]) {
+        std::vector<double> q = rd.List(c, c["q_cmd_deg"], key + ".q_cmd_deg", 0);
+        bc.q_cmd_rad = Eigen::Map<Eigen::VectorXd>(q.data(), q.size()) * kDegToRad;
+      } else {
+        bc.body_p_foot_target_m = rd.Vec3(c, c["foot_target_mm"], key + ".foot_target_mm") * 1e-3;
+      }
+      if (!c["load"]) rd.Fail(c, key + ".load", "missing (required)");
+      ParseLoad(rd, c["load"], key + ".load", ex.gravity_mps2, &bc.force_N, &bc.mass_kg);
+      if (c["reference_load"])
+        ParseLoad(rd, c["reference_load"], key + ".reference_load", ex.gravity_mps2,
+                  &bc.reference_force_N, nullptr);
+      if (YAML::Node m = c["measured"]) {
+        if (!m.IsMap()) rd.Fail(m, key + ".measured", "expected {displacement_mm: [dx, dy, dz], sigma_mm: [..]}");
+        bc.has_measurement = true;
+        bc.measured_displacement_m = rd.Vec3(m, m["displacement_mm"], key + ".measured.displacement_mm") * 1e-3;
+        if (m["sigma_mm"] && m["cov_mm2"]) rd.Fail(m, key + ".measured", "give sigma_mm or cov_mm2, not both");
+        if (m["sigma_mm"]) {
+          Eigen::Vector3d s = rd.Vec3(m, m["sigma_mm"], key + ".measured.sigma_mm");
+          if ((s.array() <= 0).any()) rd.Fail(m["sigma_mm"], key + ".measured.sigma_mm", "expected 3 sigmas > 0 mm");
+          bc.measurement_cov_m2 = (s * 1e-3).array().square().matrix().asDiagonal();
+        } else if (m["cov_mm2"]) {
+          std::vector<double> v = rd.List(m, m["cov_mm2"], key + ".measured.cov_mm2", 9);
+          Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * 1e-6;
+          Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (cov + cov.transpose()));
+          if (llt.info() != Eigen::Success || (cov - cov.transpose()).norm() > 1e-9 * cov.norm())
+            rd.Fail(m["cov_mm2"], key + ".measured.cov_mm2", "expected a symmetric positive-definite 3x3 matrix (row-major)");
+          bc.measurement_cov_m2 = cov;
+        }
+      }
+      if (YAML::Node v = c["video"]) {
+        if (!v.IsMap()) rd.Fail(v, key + ".video", "expected {tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}");
+        CaseVideo cv;
+        cv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], key + ".video.tracks"));
+        cv.unloaded = rd.Range(v, v["unloaded_frames"], key + ".video.unloaded_frames");
+        cv.loaded = rd.Range(v, v["loaded_frames"], key + ".video.loaded_frames");
+        bc.video = cv;
+      }
+      ex.cases.push_back(std::move(bc));
+    }
+    return ex;
+  } catch (const ParseError& e) {
+    return util::InvalidArgument(e.message);
+  } catch (const YAML::Exception& e) {
+    return util::InvalidArgument(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+util::Expected<Experiment> LoadExperiment(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return util::NotFound(path + ": cannot open experiment file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string base = fs::path(path).parent_path().string();
+  return ParseExperimentYaml(ss.str(), path, base.empty() ? "." : base);
+}
+
+util::Status ResolveExperiment(const model::RobotModel& robot, Experiment* ex) {
+  for (BenchCase& c : ex->cases) {
+    const std::string where = ex->source_path + ":" + std::to_string(c.source_line) + ": case '" + c.name + "'";
+    c.leg_index = robot.LegIndex(c.leg);
+    if (c.leg_index < 0)
+      return util::InvalidArgument(where + ": leg: unknown leg '" + c.leg + "' (robot has " +
+                                   robot.LegNames() + ")");
+    const model::LegModel& leg = robot.legs[c.leg_index];
+    if (c.body_p_foot_target_m) {
+      Eigen::VectorXd q = leg.q_nominal_rad.size() == leg.num_joints()
+                              ? leg.q_nominal_rad
+                              : Eigen::VectorXd::Zero(leg.num_joints());
+      util::Status s = model::SolveRigidIk(leg, *c.body_p_foot_target_m, model::IkOptions{}, &q);
+      if (!s.ok()) return util::InvalidArgument(where + ": foot_target_mm: " + s.message());
+      c.q_cmd_rad = q;
+    }
+    if (c.q_cmd_rad.size() != leg.num_joints())
+      return util::InvalidArgument(where + ": q_cmd: expected " + std::to_string(leg.num_joints()) +
+                                   " joint angles for leg " + leg.name + ", got " +
+                                   std::to_string(c.q_cmd_rad.size()));
+  }
+  return util::Status::Ok();
+}
+
+namespace {
+std::string Relative(const std::string& p, const std::string& base_dir) {
+  if (p.empty() || base_dir.empty()) return p;
+  std::error_code ec;
+  fs::path rel = fs::relative(fs::absolute(p), fs::absolute(base_dir), ec);
+  return ec || rel.empty() ? p : rel.string();
+}
+std::string Num(double v) { return util::FormatDouble(v, 10); }
+std::string Vec(const Eigen::Vector3d& v, double scale) {
+  return "[" + Num(v.x() * scale) + ", " + Num(v.y() * scale) + ", " + Num(v.z() * scale) + "]";
+}
+}  // namespace
+
+std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) {
+  std::ostringstream os;
+  os << "# Load-test experiment (format: docs/calibration.md). SI units unless a key says mm/deg.\n";
+  os << "format_version: 1\n";
+  if (!ex.name.empty()) os << "name: \"" << ex.name << "\"\n";
+  os << "type: " << ex.type << "\n";
+  if (!ex.robot_path.empty()) os << "robot: " << Relative(ex.robot_path, base_dir) << "\n";
+  if (!ex.truth_robot_path.empty()) os << "truth_robot: " << Relative(ex.truth_robot_path, base_dir) << "\n";
+  if (!ex.camera_path.empty()) os << "camera: " << Relative(ex.camera_path, base_dir) << "\n";
+  os << "gravity_mps2: " << Num(ex.gravity_mps2) << "\n";
+  os << "default_sigma_mm: " << Num(ex.default_sigma_mm) << "\n";
+  if (ex.tags) {
+    const TagSetup& t = *ex.tags;
+    Eigen::Vector3d ypr = t.body_R_group.eulerAngles(2, 1, 0) * (180.0 / 3.14159265358979323846);
+    os << "tags:\n  family: " << t.family << "\n  foot_tag_size_mm: " << Num(t.tag_size_m * 1e3)
+       << "\n  foot_tag_id: " << t.foot_tag_id << "\n  body_tag_ids: [";
+    for (std::size_t i = 0; i < t.body_tag_ids.size(); ++i) os << (i ? ", " : "") << t.body_tag_ids[i];
+    os << "]\n";
+    if (!t.body_group_path.empty()) os << "  body_group: " << Relative(t.body_group_path, base_dir) << "\n";
+    os << "  body_R_group_rpy_deg: [" << Num(ypr[2]) << ", " << Num(ypr[1]) << ", " << Num(ypr[0]) << "]\n";
+  }
+  if (!ex.priors.empty()) {
+    os << "priors:\n  weight: " << Num(ex.prior_weight) << "\n  links:\n";
+    for (const auto& p : ex.priors)
+      os << "    - {link: " << p.link << ", E_GPa: " << Num(p.E_Pa * 1e-9) << ", E_rel_sigma: "
+         << Num(p.E_rel_sigma) << ", extent_x_mm: " << Num(p.extent_x_m * 1e3)
+         << ", extent_z_mm: " << Num(p.extent_z_m * 1e3) << ", wall_mm: " << Num(p.wall_m * 1e3) << "}\n";
+  }
+  os << "cases:\n";
+  for (const BenchCase& c : ex.cases) {
+    os << "  - name: " << c.name << "\n    leg: " << c.leg << "\n";
+    if (c.q_cmd_rad.size() > 0) {
+      os << "    q_cmd_rad: [";
+      for (int j = 0; j < c.q_cmd_rad.size(); ++j) os << (j ? ", " : "") << Num(c.q_cmd_rad[j]);
+      os << "]\n";
+    } else if (c.body_p_foot_target_m) {
+      os << "    foot_target_mm: " << Vec(*c.body_p_foot_target_m, 1e3) << "\n";
+    }
+    if (c.mass_kg > 0 && c.force_N.norm() > 0)
+      os << "    load: {mass_kg: " << Num(c.mass_kg) << ", direction_body: " << Vec(c.force_N.normalized(), 1.0) << "}\n";
+    else
+      os << "    load: {force_N: " << Vec(c.force_N, 1.0) << "}\n";
+    if (c.reference_force_N.norm() > 0) os << "    reference_load: {force_N: " << Vec(c.reference_force_N, 1.0) << "}\n";
+    if (c.has_measurement) {
+      os << "    measured: {displacement_mm: " << Vec(c.measured_displacement_m, 1e3);
+      if (c.measurement_cov_m2.norm() > 0) {
+        os << ", cov_mm2: [";
+        for (int r = 0; r < 3; ++r)
+          for (int k = 0; k < 3; ++k) os << (r || k ? ", " : "") << Num(c.measurement_cov_m2(r, k) * 1e6);
+        os << "]";
+      }
+      os << "}\n";
+    }
+    if (c.video) {
+      os << "    video: {tracks: " << Relative(c.video->tracks_path, base_dir) << ", unloaded_frames: ["
+         << c.video->unloaded.first << ", " << c.video->unloaded.last << "], loaded_frames: ["
+         << c.video->loaded.first << ", " << c.video->loaded.last << "]}\n";
+    }
+  }
+  return os.str();
+}
+
+util::Status SaveExperiment(const Experiment& ex, const std::string& path) {
+  try {
+    std::string base = fs::path(path).parent_path().string();
+    util::WriteFileAtomic(path, ExperimentToYaml(ex, base.empty() ? "." : base));
+  } catch (const std::exception& e) {
+    return util::IoError(e.what());
+  }
+  return util::Status::Ok();
+}
+
+}  // namespace fgc::calib

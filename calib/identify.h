@@ -1,0 +1,119 @@
+#pragma once
+// Stiffness identification from bench load tests (Ceres): fits link EI (per
+// link and bending direction) and optionally joint stiffness so that the
+// compliant model's forward statics reproduces the measured foot
+// displacements. Method, loss scale, covariance and identifiability rules:
+// docs/calibration.md.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/experiment.h"
+#include "calib/stiffness_parameters.h"
+#include "model/robot_model.h"
+#include "model/util/status.h"
+
+namespace fgc::calib {
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+const char* ToString(RobustLoss l);
+bool FromString(const std::string& s, RobustLoss* out);
+
+// How joint (servo) stiffness is treated. EF-I's 3e4 N m/rad joints move the
+// foot by ~1e-6 m under bench loads: no mm-level video can identify them.
+enum class JointTreatment {
+  kFix,  // hold at the input robot's value (default); reported as fixed + unidentifiable
+  kFit,  // fit with a log-normal prior around the input value (joint_prior_rel_sigma)
+};
+const char* ToString(JointTreatment t);
+bool FromString(const std::string& s, JointTreatment* out);
+
+struct IdentifyOptions {
+  ParameterScope scope = ParameterScope::kShared;  // one set for all (identical) legs
+  JointTreatment joints = JointTreatment::kFix;
+  double joint_prior_rel_sigma = 1.0;  // kFit: 1-sigma of log(k_q) around the input (0 = no prior)
+  RobustLoss loss = RobustLoss::kHuber;
+  // Robust-loss scale (mm of displacement error): errors above it count
+  // linearly (Huber) / logarithmically (Cauchy). Well above tracking noise
+  // (~0.01-0.1 mm) so inliers stay in the quadratic zone and the covariance holds.
+  double loss_scale_mm = 0.5;
+  // Section/material prior weight; < 0 = the experiment file's priors.weight.
+  double prior_weight = -1.0;
+  // Scale the covariance by max(1, chi^2 / dof) (sigma of the measurements
+  // underestimated -> wider intervals; never narrower than the stated sigma).
+  bool scale_covariance_by_chi2 = true;
+  // A parameter is identifiable when its standard deviation on the log scale
+  // (= relative std) from the data alone is below this.
+  double identifiable_max_rel_std = 0.05;
+  int max_iterations = 100;           // Levenberg-Marquardt iterations
+  double function_tolerance = 1e-12;  // relative cost change to stop
+  double parameter_tolerance = 1e-10;
+};
+
+struct ParameterEstimate {
+  std::string name, unit;
+  double value = 0.0;    // fitted (or held) value
+  double initial = 0.0;  // starting value (input robot)
+  bool fixed = false;    // not fitted (held at the input value)
+  double std = 0.0;      // first-order std in `unit` (value * std_log); NaN when fixed
+  double std_log = 0.0;  // std of log(value)
+  double ci95_low = 0.0, ci95_high = 0.0;  // exp(log v -+ 1.96 std_log); NaN when fixed
+  double data_rel_std = 0.0;  // relative std from the data alone (identifiability)
+  bool identifiable = false;
+  std::optional<double> truth;
+  double k_N_per_m = 0.0;  // links: tip stiffness 3 EI / L^3 of the first leg it applies to
+};
+
+struct CaseFit {
+  std::string name, leg;
+  Eigen::Vector3d measured_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d predicted_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_m = Eigen::Vector3d::Zero();  // sqrt(diag(cov))
+  double whitened_norm = 0.0;  // |W (pred - meas)|, in sigmas
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
+};
+
+struct SensitivityDirection {
+  double singular_value = 0.0;  // of the whitened Jacobian w.r.t. log parameters
+  double rel_std = 0.0;         // 1 / singular value (log-scale std along the direction)
+  std::vector<std::pair<std::string, double>> components;  // largest first
+};
+
+struct IdentifySummary {
+  bool converged = false;
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;  // Ceres cost (0.5 sum r^2, robustified)
+  double chi2 = 0.0;        // sum of squared whitened measurement residuals
+  int dof = 0;              // residuals - fitted parameters
+  double covariance_scale = 1.0;
+  double rms_residual_mm = 0.0;
+  double solve_time_s = 0.0;
+  std::string message;
+  std::string BriefReport() const;
+};
+
+struct IdentifyResult {
+  model::RobotModel fitted;
+  std::vector<ParameterEstimate> parameters;
+  std::vector<std::string> free_names;  // order of `correlation`
+  Eigen::MatrixXd correlation;
+  std::vector<SensitivityDirection> directions;  // all parameters, data only
+  std::vector<std::string> warnings;
+  std::vector<CaseFit> cases;
+  IdentifySummary summary;
+};
+
+// `experiment` must be resolved (ResolveExperiment) against `initial`, and
+// every case must carry a measurement. `truth` (optional) fills
+// ParameterEstimate::truth.
+util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const Experiment& experiment,
+                                        const IdentifyOptions& options = {},
+                                        const model::RobotModel* truth = nullptr);
+
+// Whitening matrix of a case: W with W^T W = cov^-1 (cov = the case's, or
+// default_sigma_mm^2 I). 1/m.
+Eigen::Matrix3d CaseWhitening(const Experiment& experiment, const BenchCase& c);
+
+}  // namespace fgc::calib

@@ -1,2 +1,0 @@
-// Placeholder until the module lands.
-namespace fgc::calib { int placeholder_symbol = 0; }

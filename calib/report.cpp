@@ -1,0 +1,152 @@
+#include "calib/report.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+
+namespace fgc::calib {
+namespace {
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Mm(const Eigen::Vector3d& v) { return {v.x() * 1e3, v.y() * 1e3, v.z() * 1e3}; }
+std::string F(double v) { return std::isfinite(v) ? util::FormatDouble(v, 10) : "nan"; }
+
+}  // namespace
+
+nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex, const IdentifyOptions& opt) {
+  nlohmann::json j;
+  j["experiment"] = ex.source_path;
+  j["robot_name"] = r.fitted.name;
+  nlohmann::json params = nlohmann::json::array();
+  for (const ParameterEstimate& p : r.parameters) {
+    nlohmann::json q;
+    q["name"] = p.name;
+    q["value"] = p.value;
+    q["unit"] = p.unit;
+    q["std"] = Num(p.std);
+    q["ci95_low"] = Num(p.ci95_low);
+    q["ci95_high"] = Num(p.ci95_high);
+    q["identifiable"] = p.identifiable;
+    if (p.truth) {
+      q["truth"] = *p.truth;
+      q["error_pct"] = 100.0 * (p.value - *p.truth) / *p.truth;
+      q["truth_in_ci95"] = !p.fixed && std::isfinite(p.ci95_low) && *p.truth >= p.ci95_low &&
+                           *p.truth <= p.ci95_high;
+    }
+    q["fixed"] = p.fixed;
+    q["initial"] = p.initial;
+    q["std_log"] = Num(p.std_log);
+    q["data_rel_std"] = Num(p.data_rel_std);
+    if (p.unit == "N m^2") q["k_N_per_m"] = p.k_N_per_m;
+    params.push_back(q);
+  }
+  j["parameters"] = params;
+  j["correlation"] = {{"names", r.free_names}, {"matrix", nlohmann::json::array()}};
+  for (int a = 0; a < r.correlation.rows(); ++a) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b < r.correlation.cols(); ++b) row.push_back(Num(r.correlation(a, b)));
+    j["correlation"]["matrix"].push_back(row);
+  }
+  nlohmann::json dirs = nlohmann::json::array();
+  for (const SensitivityDirection& d : r.directions) {
+    nlohmann::json c = nlohmann::json::object();
+    for (const auto& [name, coef] : d.components) c[name] = coef;
+    dirs.push_back({{"singular_value", d.singular_value},
+                    {"log_std", Num(d.rel_std)},
+                    {"identifiable", d.rel_std <= opt.identifiable_max_rel_std},
+                    {"direction", c}});
+  }
+  j["jacobian_singular_values"] = dirs;
+  j["warnings"] = r.warnings;
+  nlohmann::json cases = nlohmann::json::array();
+  double max_mm = 0.0;
+  for (const CaseFit& c : r.cases) {
+    const Eigen::Vector3d e = c.predicted_m - c.measured_m;
+    max_mm = std::max(max_mm, e.norm() * 1e3);
+    cases.push_back({{"name", c.name},
+                     {"leg", c.leg},
+                     {"force_N", {c.force_N.x(), c.force_N.y(), c.force_N.z()}},
+                     {"measured_mm", Mm(c.measured_m)},
+                     {"predicted_mm", Mm(c.predicted_m)},
+                     {"residual_mm", Mm(e)},
+                     {"residual_norm_mm", e.norm() * 1e3},
+                     {"sigma_mm", Mm(c.sigma_m)},
+                     {"whitened_norm", c.whitened_norm}});
+  }
+  j["cases"] = cases;
+  const IdentifySummary& s = r.summary;
+  j["residual_statistics"] = {{"rms_mm", s.rms_residual_mm},
+                              {"max_case_norm_mm", max_mm},
+                              {"chi2", s.chi2},
+                              {"dof", s.dof},
+                              {"chi2_per_dof", s.dof > 0 ? s.chi2 / s.dof : 0.0},
+                              {"covariance_scale", s.covariance_scale}};
+  j["solver"] = {{"converged", s.converged},
+                 {"iterations", s.iterations},
+                 {"initial_cost", s.initial_cost},
+                 {"final_cost", s.final_cost},
+                 {"time_s", s.solve_time_s},
+                 {"message", s.message}};
+  j["options"] = {{"scope", ToString(opt.scope)},
+                  {"joints", ToString(opt.joints)},
+                  {"loss", ToString(opt.loss)},
+                  {"loss_scale_mm", opt.loss_scale_mm},
+                  {"prior_weight", opt.prior_weight >= 0 ? opt.prior_weight : ex.prior_weight},
+                  {"priors", ex.priors.size()},
+                  {"scale_covariance_by_chi2", opt.scale_covariance_by_chi2},
+                  {"identifiable_max_rel_std", opt.identifiable_max_rel_std},
+                  {"intervals", "log-parameterised: ci95 = exp(log(value) -+ 1.96 std_log); positivity "
+                                "is built in, no bounds are active"}};
+  return j;
+}
+
+util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const IdentifyOptions& opt,
+                         const std::string& dir) {
+  try {
+    util::EnsureDirectory(dir);
+    util::WriteFileAtomic(dir + "/report.json", ReportJson(r, ex, opt).dump(2) + "\n");
+    std::ostringstream cs;
+    cs << "case,leg,axis,measured_mm,predicted_mm,sigma_mm,force_x_N,force_y_N,force_z_N\n";
+    const char* axes[3] = {"x", "y", "z"};
+    for (const CaseFit& c : r.cases)
+      for (int a = 0; a < 3; ++a)
+        cs << c.name << "," << c.leg << "," << axes[a] << "," << F(c.measured_m[a] * 1e3) << ","
+           << F(c.predicted_m[a] * 1e3) << "," << F(c.sigma_m[a] * 1e3) << "," << F(c.force_N.x()) << ","
+           << F(c.force_N.y()) << "," << F(c.force_N.z()) << "\n";
+    util::WriteFileAtomic(dir + "/cases.csv", cs.str());
+    std::ostringstream ps;
+    ps << "name,value,unit,std,ci95_low,ci95_high,identifiable,fixed,truth,error_pct\n";
+    for (const ParameterEstimate& p : r.parameters)
+      ps << p.name << "," << F(p.value) << "," << p.unit << "," << F(p.std) << "," << F(p.ci95_low) << ","
+         << F(p.ci95_high) << "," << (p.identifiable ? 1 : 0) << "," << (p.fixed ? 1 : 0) << ","
+         << (p.truth ? F(*p.truth) : "nan") << ","
+         << (p.truth ? F(100.0 * (p.value - *p.truth) / *p.truth) : "nan") << "\n";
+    util::WriteFileAtomic(dir + "/parameters.csv", ps.str());
+    std::ostringstream cc;
+    cc << "name";
+    for (const std::string& n : r.free_names) cc << "," << n;
+    cc << "\n";
+    for (int a = 0; a < r.correlation.rows(); ++a) {
+      cc << r.free_names[a];
+      for (int b = 0; b < r.correlation.cols(); ++b) cc << "," << F(r.correlation(a, b));
+      cc << "\n";
+    }
+    util::WriteFileAtomic(dir + "/correlation.csv", cc.str());
+    std::ostringstream sv;
+    sv << "index,singular_value,log_std,main_parameter,main_component\n";
+    for (std::size_t d = 0; d < r.directions.size(); ++d) {
+      const SensitivityDirection& s = r.directions[d];
+      sv << d << "," << F(s.singular_value) << "," << F(s.rel_std) << ","
+         << (s.components.empty() ? "" : s.components[0].first) << ","
+         << (s.components.empty() ? "nan" : F(s.components[0].second)) << "\n";
+    }
+    util::WriteFileAtomic(dir + "/singular_values.csv", sv.str());
+  } catch (const std::exception& e) {
+    return util::IoError(e.what());
+  }
+  return util::Status::Ok();
+}
+
+}  // namespace fgc::calib
