@@ -1,8 +1,257 @@
-// Subcommands of the markerless point tracker (placeholder until the module lands).
+// `fgc track-points`: markerless point tracking of legacy footage, DLTdv-style
+// xypts CSV out, optional overlay video and track plot.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/videoio.hpp>
+
+#include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+#include "model/util/progress.h"
+#include "vision/point_overlay.h"
+#include "vision/point_tracker.h"
+#include "vision/video_source.h"
 
 namespace fgc::cli {
+namespace {
 
-void RegisterPointsCommands(CLI::App& app, Context& ctx) {}
+struct PointsArgs {
+  std::string video;
+  std::vector<std::string> seeds;
+  std::string out;
+  std::string overlay;
+  std::string diag;
+  std::string plot;
+  std::string rows = "all";
+  double fps = 0;
+  int64_t first = 0, last = -1;
+  int trail_frames = 24;
+  vision::PointTrackerOptions opt;
+};
+
+// "FRAME:X:Y" -> seed; UsageError naming --seed otherwise.
+vision::PointSeed ParseSeed(const std::string& text) {
+  const std::string expected =
+      "--seed: expected FRAME:X:Y (0-based frame, pixel x and y, e.g. 72:352.5:181), got '" + text +
+      "'";
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t c = text.find(':', start);
+    parts.push_back(util::Trim(text.substr(start, c == std::string::npos ? c : c - start)));
+    if (c == std::string::npos) break;
+    start = c + 1;
+  }
+  if (parts.size() != 3) throw UsageError(expected);
+  double f, x, y;
+  if (!util::ParseDouble(parts[0], &f) || !util::ParseDouble(parts[1], &x) ||
+      !util::ParseDouble(parts[2], &y) || !std::isfinite(x) || !std::isfinite(y))
+    throw UsageError(expected);
+  if (f < 0 || f != std::floor(f) || f > 1e12)
+    throw UsageError("--seed: frame must be a non-negative integer, got '" + parts[0] + "' in '" +
+                     text + "'");
+  return {static_cast<int64_t>(f), x, y};
+}
+
+int FourccFor(const std::string& path) {
+  auto ends = [&](const std::string& e) {
+    return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends(".avi") || ends(".AVI")) return cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  if (ends(".mp4") || ends(".MP4") || ends(".m4v") || ends(".mov"))
+    return cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+  throw UsageError("--overlay: expected a .avi (MJPG) or .mp4 (mp4v) file name, got '" + path +
+                   "'");
+}
+
+void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double fps) {
+  vision::VideoSourceOptions vo;
+  vo.fps = a.fps;
+  vo.first_frame = tracks.first_frame;
+  vo.last_frame = tracks.first_frame + tracks.num_frames() - 1;
+  vision::VideoSource src = util::ValueOrThrow(vision::VideoSource::Open(a.video, vo));
+  const std::string tmp = util::TempPathFor(a.overlay);
+  cv::VideoWriter writer(tmp, FourccFor(a.overlay), fps, cv::Size(src.width(), src.height()), true);
+  if (!writer.isOpened())
+    throw util::Error(a.overlay + ": cannot open the overlay video for writing");
+  vision::PointOverlayOptions oo;
+  oo.trail_frames = a.trail_frames;
+  util::Progress progress("overlay", static_cast<std::size_t>(tracks.num_frames()));
+  vision::Frame f;
+  std::size_t done = 0;
+  while (true) {
+    util::Status st = src.Read(&f);
+    if (st.code() == util::StatusCode::kNotFound) break;
+    if (!st.ok()) {
+      writer.release();
+      std::remove(tmp.c_str());
+      throw util::Error(st.message());
+    }
+    vision::DrawPointOverlay(tracks, f.index, oo, &f.image);
+    writer.write(f.image);
+    progress.Update(++done);
+  }
+  progress.Finish();
+  writer.release();
+  util::CommitTempFile(tmp, a.overlay);
+}
+
+int RunTrackPoints(PointsArgs a) {
+  std::vector<vision::PointSeed> seeds;
+  for (const std::string& s : a.seeds) seeds.push_back(ParseSeed(s));
+  if (a.rows != "all" && a.rows != "range")
+    throw UsageError("--rows: expected 'all' or 'range', got '" + a.rows + "'");
+  if (a.fps < 0) throw UsageError("--fps: must be > 0 (or 0 = from the file)");
+  if (a.trail_frames < 0) throw UsageError("--trail-frames: must be >= 0");
+  if (!a.overlay.empty()) FourccFor(a.overlay);  // reject a bad name before the work
+  {
+    util::Status st = vision::PointTracker::Check(a.opt, seeds, a.first, a.last);
+    if (!st.ok())
+      throw UsageError(st.message() + " (check --seed, --first, --last and the tuning flags)");
+  }
+  vision::VideoSourceOptions vo;
+  vo.fps = a.fps;
+  vo.first_frame = a.first;
+  vo.last_frame = a.last;
+  vo.grey = true;
+  vision::VideoSource src = util::ValueOrThrow(vision::VideoSource::Open(a.video, vo));
+  // Fail early, not after reading the whole video, when a seed lies beyond it.
+  const int64_t announced = src.announced_frame_count();
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    if (announced > 0 && seeds[i].frame >= announced)
+      throw util::Error(a.video + ": seed " + std::to_string(i + 1) + ": frame " +
+                        std::to_string(seeds[i].frame) + " is beyond the video, which has " +
+                        std::to_string(announced) + " frames (0.." + std::to_string(announced - 1) +
+                        ")");
+  }
+  vision::PointTracker tracker(a.opt, seeds, a.first, a.last);
+  util::Progress progress("track-points", static_cast<std::size_t>(src.range_frame_count()));
+  vision::Frame f;
+  std::size_t done = 0;
+  while (true) {
+    util::Status st = src.Read(&f);
+    if (st.code() == util::StatusCode::kNotFound) break;
+    if (!st.ok()) throw util::Error(st.message());
+    st = tracker.AddFrame(f.index, f.image);
+    if (!st.ok())
+      throw util::Error(a.video + ": frame " + std::to_string(f.index) + ": " + st.message());
+    progress.Update(++done);
+  }
+  progress.Finish();
+  util::Expected<vision::PointTracks> tracks = tracker.Finish();
+  if (!tracks.ok()) throw util::Error(a.video + ": " + tracks.status().message());
+  util::ThrowIfError(vision::WriteXyptsCsv(a.out, *tracks, a.rows == "all"));
+
+  if (!a.diag.empty()) {
+    util::AtomicFileWriter w(a.diag);
+    w.stream() << "frame,time_s,point,x_px,y_px,state,corr,fb_error_px\n";
+    for (int p = 0; p < static_cast<int>(tracks->samples.size()); ++p) {
+      for (int64_t k = 0; k < tracks->num_frames(); ++k) {
+        const int64_t fr = tracks->first_frame + k;
+        const vision::PointSample& s = tracks->at(p, fr);
+        w.stream() << fr << ',' << util::FormatDouble(fr / src.fps()) << ',' << p + 1 << ','
+                   << util::FormatDouble(s.x_px) << ',' << util::FormatDouble(s.y_px) << ','
+                   << vision::ToString(s.state) << ',' << util::FormatDouble(s.corr) << ','
+                   << util::FormatDouble(s.fb_error_px) << '\n';
+      }
+    }
+    w.Commit();
+  }
+  if (!a.overlay.empty()) WriteOverlay(a, *tracks, src.fps());
+  if (!a.plot.empty()) {
+    RunPython(ScriptsDir() + "/plots/points_track.py",
+              {a.out, a.plot, util::FormatDouble(src.fps()),
+               a.rows == "all" ? "0" : std::to_string(tracks->first_frame)});
+  }
+
+  const vision::PointTrackSummary& sum = tracks->summary;
+  nlohmann::json j;
+  j["video"] = a.video;
+  j["out"] = a.out;
+  j["fps"] = src.fps();
+  j["first_frame"] = sum.first_frame;
+  j["last_frame"] = sum.last_frame;
+  j["points"] = sum.num_points;
+  j["valid_frames"] = sum.valid_frames;
+  j["anchored"] = sum.anchored;
+  j["flow_only"] = sum.flow_only;
+  j["losses"] = sum.losses;
+  j["reacquisitions"] = sum.reacquisitions;
+  j["fb_rejections"] = sum.fb_rejections;
+  j["report"] = sum.BriefReport();
+  PrintJson(j);
+  return 0;
+}
+
+}  // namespace
+
+void RegisterPointsCommands(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<PointsArgs>();
+  CLI::App* c = app.add_subcommand(
+      "track-points",
+      "Markerless point tracking (DLTdv-style) of a video or image folder: pyramidal\n"
+      "Lucas-Kanade re-anchored to each point's seed template (no drift), forward-backward\n"
+      "check, NaN when lost, re-acquisition by template search. Output: DLTdv xypts CSV\n"
+      "(pt1_cam1_X,pt1_cam1_Y,pt2_cam1_X,...; one row per frame, NaN = not tracked).\n"
+      "Pixels in OpenCV's convention: 0-based, pixel centres at integers, y down\n"
+      "(add 1 to x and y for MATLAB/DLTdv 1-based image axes). See docs/markerless.md.");
+  c->add_option("video", a->video, "Video file (mp4, avi, ...) or folder of images")->required();
+  c->add_option("--seed", a->seeds,
+                "Point to track, FRAME:X:Y (0-based frame; x, y in px); repeat for more points. "
+                "Tracked forwards and backwards from its frame")
+      ->required();
+  c->add_option("--out", a->out, "Output xypts CSV")->required();
+  c->add_option("--overlay", a->overlay,
+                "Optional overlay video (.avi = MJPG, .mp4 = mp4v) with the points and their path");
+  c->add_option("--trail-frames", a->trail_frames, "Path length drawn in the overlay [frames]")
+      ->capture_default_str();
+  c->add_option("--diag", a->diag,
+                "Optional per-frame diagnostics CSV: frame,time_s,point,x_px,y_px,state,corr,"
+                "fb_error_px");
+  c->add_option("--plot", a->plot, "Optional PNG of x, y [px] over time [s]");
+  c->add_option("--rows", a->rows,
+                "'all': rows from frame 0 like DLTdv (NaN before --first); 'range': rows "
+                "--first..--last only")
+      ->capture_default_str();
+  c->add_option("--fps", a->fps, "Frame rate [frames/s]; 0 = from the file")->capture_default_str();
+  c->add_option("--first", a->first, "First frame to track (0-based)")->capture_default_str();
+  c->add_option("--last", a->last, "Last frame to track (0-based, inclusive; -1 = to the end)")
+      ->capture_default_str();
+  vision::PointTrackerOptions& o = a->opt;
+  c->add_option("--window-px", o.lk_window_px, "LK window side [px], odd")->capture_default_str();
+  c->add_option("--levels", o.lk_pyramid_levels, "LK pyramid levels")->capture_default_str();
+  c->add_option("--fb-max-px", o.fb_max_error_px, "Max forward-backward error [px]")
+      ->capture_default_str();
+  c->add_option("--template-half-px", o.template_half_px,
+                "Anchor template half size [px] (template is 2h+1 square)")
+      ->capture_default_str();
+  c->add_option("--anchor-min-corr", o.anchor_min_corr,
+                "Min template correlation to accept the anchored position [-]")
+      ->capture_default_str();
+  c->add_option("--max-correction-px", o.anchor_max_correction_px,
+                "Max move of the LK estimate by the anchoring [px]")
+      ->capture_default_str();
+  c->add_option("--lost-corr", o.lost_corr, "Below this template correlation the point is lost [-]")
+      ->capture_default_str();
+  c->add_option("--reacquire-radius-px", o.reacquire_radius_px,
+                "Search radius for re-acquisition around the last good position [px]")
+      ->capture_default_str();
+  c->add_option("--reacquire-growth-px", o.reacquire_growth_px_per_frame,
+                "Widening of the search per frame lost [px/frame]")
+      ->capture_default_str();
+  c->add_option("--reacquire-max-radius-px", o.reacquire_max_radius_px,
+                "Largest search radius [px]")
+      ->capture_default_str();
+  c->add_option("--reacquire-min-corr", o.reacquire_min_corr,
+                "Min correlation to accept a re-acquired point [-]")
+      ->capture_default_str();
+  c->callback([a, &ctx] { ctx.run = [a] { return RunTrackPoints(*a); }; });
+}
 
 }  // namespace fgc::cli

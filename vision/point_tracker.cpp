@@ -44,7 +44,11 @@ util::Status PointTrackerOptions::Validate() const {
   if (!(reacquire_min_corr >= -1 && reacquire_min_corr <= 1))
     return bad("reacquire_min_corr must be in [-1, 1]");
   if (!(anchor_max_correction_px > 0)) return bad("anchor_max_correction_px must be > 0");
-  if (reacquire_radius_px < 0) return bad("reacquire_radius_px must be >= 0");
+  if (reacquire_radius_px < 0 || reacquire_max_radius_px < reacquire_radius_px ||
+      !(reacquire_growth_px_per_frame >= 0))
+    return bad(
+        "need 0 <= reacquire_radius_px <= reacquire_max_radius_px and "
+        "reacquire_growth_px_per_frame >= 0");
   if (ecc_max_iterations < 1 || !(ecc_epsilon > 0))
     return bad("ecc_max_iterations must be >= 1 and ecc_epsilon > 0");
   return util::Status::Ok();
@@ -72,6 +76,8 @@ struct PointState {
   cv::Point2f pos;        // position in the previous processed frame (if active)
   cv::Point2f last_good;  // last valid position (for re-acquisition)
   cv::Mat templ;          // anchor template, CV_32F, (2h+1)^2
+  float angle_rad = 0;    // turn of the template in the last frame (Euclidean anchoring)
+  int frames_lost = 0;    // consecutive frames without a position
 };
 
 bool InsideImage(cv::Point2f p, cv::Size size) {
@@ -103,42 +109,57 @@ struct TrackerImpl {
     return t;
   }
 
-  // ECC alignment (translation) of `templ` in `grey`, started with the
-  // template centred on q and allowed to move up to `margin` px. Returns the
-  // correlation coefficient (NaN on failure) and the aligned centre in *out.
+  // ECC alignment of `templ` in `grey`, started with the template centre on q
+  // (turned by *angle_rad when the motion model is Euclidean) and allowed to
+  // move up to `margin` px. Returns the correlation coefficient (NaN on
+  // failure), the aligned centre in *out and the angle in *angle_rad.
   double Align(const cv::Mat& grey, const cv::Mat& templ, cv::Point2f q, int margin,
-               cv::Point2f* out) const {
+               cv::Point2f* out, float* angle_rad) const {
     const int h = opt.template_half_px;
-    const int half = h + margin;
+    // Room for the turned template corners as well as the shift.
+    const int half = static_cast<int>(std::ceil(h * 1.42)) + margin;
     const int cx = cvRound(q.x), cy = cvRound(q.y);
     cv::Rect roi(cx - half, cy - half, 2 * half + 1, 2 * half + 1);
     roi &= cv::Rect(0, 0, grey.cols, grey.rows);
     if (roi.width < TemplSide() || roi.height < TemplSide()) return kNaN;
     cv::Mat patch;
     grey(roi).convertTo(patch, CV_32F);
-    // warp maps template (u, v) to patch (u + tx, v + ty); the template centre
-    // (h, h) then lands on roi.tl() + (tx + h, ty + h) in the image.
-    cv::Mat warp = (cv::Mat_<float>(2, 3) << 1, 0, q.x - h - roi.x, 0, 1, q.y - h - roi.y);
+    // The warp maps template (u, v) to patch coordinates: A (u, v) + t; the
+    // template centre (h, h) lands on roi.tl() + A (h, h) + t in the image.
+    const bool euclid = opt.anchor_motion == AnchorMotion::kEuclidean;
+    const float a0 = euclid ? *angle_rad : 0.0f;
+    const float c = std::cos(a0), s = std::sin(a0);
+    cv::Mat warp = (cv::Mat_<float>(2, 3) << c, -s, q.x - roi.x - (c * h - s * h), s, c,
+                    q.y - roi.y - (s * h + c * h));
     double rho = kNaN;
     try {
-      rho = cv::findTransformECC(templ, patch, warp, cv::MOTION_TRANSLATION,
+      rho = cv::findTransformECC(templ, patch, warp,
+                                 euclid ? cv::MOTION_EUCLIDEAN : cv::MOTION_TRANSLATION,
                                  cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                                                   opt.ecc_max_iterations, opt.ecc_epsilon),
                                  cv::noArray(), 1);
     } catch (const cv::Exception&) {
       return kNaN;  // no texture / uncorrelated: treated as "not found"
     }
-    cv::Point2f a(roi.x + warp.at<float>(0, 2) + h, roi.y + warp.at<float>(1, 2) + h);
+    const cv::Mat_<float> w = warp;
+    cv::Point2f a(roi.x + w(0, 0) * h + w(0, 1) * h + w(0, 2),
+                  roi.y + w(1, 0) * h + w(1, 1) * h + w(1, 2));
     if (!std::isfinite(rho) || !InsideImage(a, size)) return kNaN;
     if (std::abs(a.x - q.x) > margin || std::abs(a.y - q.y) > margin) return kNaN;
     *out = a;
+    if (euclid) *angle_rad = std::atan2(w(1, 0), w(0, 0));
     return rho;
   }
 
   // Template search (normalised cross-correlation) around `centre`, then ECC
   // refinement; true and *out when the match is confident.
-  bool Reacquire(const cv::Mat& grey, const PointState& st, cv::Point2f* out, double* corr) const {
-    const int h = opt.template_half_px, r = opt.reacquire_radius_px;
+  bool Reacquire(const cv::Mat& grey, const PointState& st, cv::Point2f* out, double* corr,
+                 float* angle_rad) const {
+    // The point may have moved on while hidden: widen the search with the time lost.
+    const int h = opt.template_half_px;
+    const int r = static_cast<int>(std::min<double>(
+        opt.reacquire_max_radius_px,
+        opt.reacquire_radius_px + opt.reacquire_growth_px_per_frame * st.frames_lost));
     const int cx = cvRound(st.last_good.x), cy = cvRound(st.last_good.y);
     cv::Rect roi(cx - r - h, cy - r - h, 2 * (r + h) + 1, 2 * (r + h) + 1);
     roi &= cv::Rect(0, 0, grey.cols, grey.rows);
@@ -152,9 +173,11 @@ struct TrackerImpl {
     if (!(best >= opt.reacquire_min_corr - 0.1)) return false;  // cheap early reject
     cv::Point2f q(roi.x + loc.x + h, roi.y + loc.y + h);
     cv::Point2f a;
-    double rho = Align(grey, st.templ, q, 2, &a);
+    float angle = 0.0f;  // the search is for the untilted template
+    double rho = Align(grey, st.templ, q, 2, &a, &angle);
     if (!(rho >= opt.reacquire_min_corr)) return false;
     *out = a;
+    *angle_rad = angle;
     *corr = rho;
     return true;
   }
@@ -192,15 +215,18 @@ struct TrackerImpl {
         continue;  // lost in LK: try re-acquisition below
       }
       cv::Point2f a;
-      const double rho = Align(cur_grey, s.templ, p1[k], margin, &a);
+      float angle = s.angle_rad;
+      const double rho = Align(cur_grey, s.templ, p1[k], margin, &a, &angle);
       if (rho >= opt.anchor_min_corr && cv::norm(a - p1[k]) <= opt.anchor_max_correction_px) {
         s.pos = a;
+        s.angle_rad = angle;
         out.state = TrackState::kAnchored;
       } else if (rho >= opt.lost_corr) {
         // The appearance changed (rotation, scale, light): trust LK and take the
         // current patch as the new anchor.
         s.pos = p1[k];
         s.templ = CutTemplate(cur_grey, s.pos);
+        s.angle_rad = 0.0f;  // the new template is cut upright
         out.state = TrackState::kFlow;
       } else {
         continue;  // LK moved onto something that is not the point: lost
@@ -210,6 +236,7 @@ struct TrackerImpl {
       out.corr = static_cast<float>(rho);
       out.fb_error_px = fb;
       s.last_good = s.pos;
+      s.frames_lost = 0;
       done[i] = true;
     }
     for (int i : ids) {
@@ -219,9 +246,11 @@ struct TrackerImpl {
       if (!s.started) continue;
       cv::Point2f a;
       double rho;
-      if (Reacquire(cur_grey, s, &a, &rho)) {
+      ++s.frames_lost;
+      if (Reacquire(cur_grey, s, &a, &rho, &s.angle_rad)) {
         PointSample& out = samples[i][to - first];
         s.active = true;
+        s.frames_lost = 0;
         s.pos = s.last_good = a;
         out.x_px = a.x;
         out.y_px = a.y;
@@ -246,6 +275,8 @@ struct TrackerImpl {
     PointState& s = states[i];
     s.started = s.active = true;
     s.pos = s.last_good = p;
+    s.angle_rad = 0.0f;
+    s.frames_lost = 0;
     s.templ = seed_templ[i].empty() ? CutTemplate(grey, p) : seed_templ[i].clone();
     if (seed_templ[i].empty()) seed_templ[i] = s.templ.clone();
     PointSample& out = samples[i][sd.frame - first];

@@ -23,8 +23,8 @@
 // Per-frame algorithm for one point (p = its position in the previous frame):
 //  1. LK: calcOpticalFlowPyrLK p -> q (previous -> current frame), then back
 //     q -> p'; forward-backward error |p' - p| must be <= fb_max_error_px.
-//  2. Anchor: ECC alignment (translation, zero-mean normalised, so robust to
-//     brightness changes) of the anchor template -- the patch cut at the seed --
+//  2. Anchor: ECC alignment (shift + turn by default; zero-mean normalised, so
+//     robust to brightness changes) of the anchor template -- the patch cut at the seed --
 //     in the current frame, started at q. If its correlation is >=
 //     anchor_min_corr and it moves q by <= anchor_max_correction_px, the
 //     anchored position is the answer: the error no longer accumulates.
@@ -49,6 +49,12 @@
 
 namespace fgc::vision {
 
+// Motion model of the template alignment (anchoring).
+enum class AnchorMotion : uint8_t {
+  kTranslation,  // shift only
+  kEuclidean,    // shift and turn: a turning target keeps its seed template
+};
+
 struct PointTrackerOptions {
   // Lucas-Kanade window (side, odd) [px]. Larger is more robust, smaller more local.
   int lk_window_px = 21;
@@ -61,6 +67,9 @@ struct PointTrackerOptions {
   double fb_max_error_px = 1.0;
   // Anchor template half size [px]: the template is (2h+1) x (2h+1) around the point.
   int template_half_px = 12;
+  // Motion model of the anchoring (Euclidean: turns of the target up to ~30 deg
+  // do not force a re-anchor).
+  AnchorMotion anchor_motion = AnchorMotion::kEuclidean;
   // Accept the anchored (template-aligned) position when the ECC correlation
   // coefficient is at least this [-] and ...
   double anchor_min_corr = 0.85;
@@ -72,6 +81,10 @@ struct PointTrackerOptions {
   // Re-acquisition: search the template within +- this radius around the last
   // good position [px] ...
   int reacquire_radius_px = 30;
+  // ... widened by this much per frame the point has been lost [px/frame], up
+  // to reacquire_max_radius_px [px] ...
+  double reacquire_growth_px_per_frame = 3.0;
+  int reacquire_max_radius_px = 90;
   // ... and accept a match only with at least this correlation [-].
   double reacquire_min_corr = 0.9;
   // ECC refinement stop: iterations, or a change of the correlation coefficient
