@@ -4,6 +4,9 @@ add_library(fgc_fgc
   box_qp.cpp
   gait.cpp
   force_distribution.cpp
+  compensator.cpp
+  compensation_table.cpp
+  simulate.cpp
 )
 add_library(fgc::fgc ALIAS fgc_fgc)
 target_link_libraries(fgc_fgc PUBLIC fgc::model PRIVATE fgc_warnings)

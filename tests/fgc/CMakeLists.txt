@@ -1,2 +1,4 @@
 # Tests of the fgc module (force QP, gait, compensation, online compensator, CLI).
 fgc_add_test(test_box_qp SOURCES test_box_qp.cpp LIBS fgc::fgc Ceres::ceres)
+fgc_add_test(test_force_distribution SOURCES test_force_distribution.cpp LIBS fgc::fgc)
+fgc_add_test(test_gait SOURCES test_gait.cpp LIBS fgc::fgc)

@@ -1,0 +1,123 @@
+#include "fgc/compensator.h"
+
+#include <sstream>
+
+#include "model/leg_kinematics.h"
+
+namespace fgc {
+
+std::string CompensatorSummary::BriefReport() const {
+  std::ostringstream os;
+  os << "Compensator: " << (status.ok() ? "ok" : status.ToString()) << "; "
+     << forces.BriefReport() << "; statics iterations " << statics_iterations
+     << ", max residual " << max_statics_residual_m << " m";
+  return os.str();
+}
+
+std::vector<Eigen::Vector3d> NominalFeet(const model::RobotModel& robot) {
+  std::vector<Eigen::Vector3d> feet;
+  for (const model::LegModel& leg : robot.legs) {
+    Eigen::VectorXd q = leg.q_nominal_rad.size() == leg.num_joints()
+                            ? leg.q_nominal_rad
+                            : Eigen::VectorXd::Zero(leg.num_joints());
+    feet.push_back(model::BodyFootPosition<double>(leg, robot.bending, q.data(), nullptr));
+  }
+  return feet;
+}
+
+OnlineCompensator::OnlineCompensator(const model::RobotModel& robot, CompensatorOptions options)
+    : robot_(&robot), options_(options), distributor_(robot, options.forces) {
+  const int n = robot.num_legs();
+  statics_.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    statics_.emplace_back(robot, i, options_.statics);
+    const int m = robot.legs[i].num_joints();
+    model::LegState st;
+    st.q_cmd_rad.setZero(m);
+    st.q_actual_rad.setZero(m);
+    st.deflection_m.setZero(robot.legs[i].num_deflections());
+    states_.push_back(st);
+    Eigen::VectorXd q = robot.legs[i].q_nominal_rad.size() == m ? robot.legs[i].q_nominal_rad
+                                                                : Eigen::VectorXd::Zero(m);
+    q_ik_.push_back(q);
+    LegCommand c;
+    c.q_rigid_rad.setZero(m);
+    c.q_cmd_rad.setZero(m);
+    c.dq_rad.setZero(m);
+    commands_.push_back(c);
+  }
+  state_valid_.assign(n, false);
+  forces_ = ZeroLegVectors();
+}
+
+void OnlineCompensator::Reset() {
+  for (int i = 0; i < robot_->num_legs(); ++i) {
+    state_valid_[i] = false;
+    const model::LegModel& leg = robot_->legs[i];
+    if (leg.q_nominal_rad.size() == leg.num_joints()) q_ik_[i] = leg.q_nominal_rad;
+    else q_ik_[i].setZero();
+  }
+  distributor_ = ForceDistributor(*robot_, options_.forces);
+}
+
+CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
+                                             const LegVectors& body_p_foot_m) {
+  CompensatorSummary sum;
+  const int n = robot_->num_legs();
+  if (options_.enabled) {
+    sum.forces = distributor_.Solve(stance, body_p_foot_m, &forces_);
+    if (!sum.forces.converged) {
+      sum.status = sum.forces.status;
+      return sum;
+    }
+    if (!sum.forces.status.ok()) sum.status = sum.forces.status;  // infeasible box
+  } else {
+    for (int i = 0; i < n; ++i) forces_[i].setZero();
+  }
+  for (int i = 0; i < n; ++i) {
+    LegCommand& c = commands_[i];
+    c.stance = stance.Has(i);
+    c.body_p_target_m = body_p_foot_m[i];
+    c.force_N = c.stance ? forces_[i] : Eigen::Vector3d::Zero();
+    util::Status ik = model::SolveRigidIk(robot_->legs[i], body_p_foot_m[i], options_.ik, &q_ik_[i]);
+    if (!ik.ok()) {
+      if (sum.status.ok()) sum.status = ik;
+      q_ik_[i] = c.q_rigid_rad;  // keep the last good guess
+      continue;
+    }
+    c.q_rigid_rad = q_ik_[i];
+    if (!options_.enabled || !c.stance) {
+      c.q_cmd_rad = c.q_rigid_rad;
+      c.dq_rad.setZero();
+      continue;
+    }
+    model::LegState& st = states_[i];
+    if (!state_valid_[i]) {
+      // Cold start of the statics from the rigid solution.
+      st.q_cmd_rad = c.q_rigid_rad;
+      st.q_actual_rad = c.q_rigid_rad;
+      st.deflection_m.setZero();
+    }
+    model::LegStaticsSummary ls = statics_[i].SolveInverse(body_p_foot_m[i], c.force_N, &st);
+    sum.statics_iterations += ls.iterations;
+    sum.max_statics_residual_m = std::max(sum.max_statics_residual_m, ls.residual_m);
+    if (!ls.converged) {
+      state_valid_[i] = false;
+      if (sum.status.ok())
+        sum.status = ls.status.ok() ? util::Status(util::StatusCode::kNoConvergence,
+                                                   "leg " + robot_->legs[i].name +
+                                                       ": inverse statics did not converge")
+                                    : ls.status;
+      c.q_cmd_rad = c.q_rigid_rad;
+      c.dq_rad.setZero();
+      continue;
+    }
+    state_valid_[i] = true;
+    c.q_cmd_rad = st.q_cmd_rad;
+    c.dq_rad = c.q_cmd_rad - c.q_rigid_rad;
+  }
+  sum.converged = sum.status.ok();
+  return sum;
+}
+
+}  // namespace fgc

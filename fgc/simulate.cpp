@@ -1,0 +1,163 @@
+#include "fgc/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "model/leg_ik.h"
+#include "model/robot_sag.h"
+#include "model/util/csv.h"
+#include "model/util/progress.h"
+
+namespace fgc {
+
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+}
+
+std::string SimulationResult::BriefReport() const {
+  std::ostringstream os;
+  os.precision(4);
+  os << "peak-to-peak roll " << roll_p2p_rad[0] * kRadToDeg << " -> " << roll_p2p_rad[1] * kRadToDeg
+     << " deg, pitch " << pitch_p2p_rad[0] * kRadToDeg << " -> " << pitch_p2p_rad[1] * kRadToDeg
+     << " deg, CoM height " << com_z_p2p_m[0] * 1e3 << " -> " << com_z_p2p_m[1] * 1e3
+     << " mm (No FGC -> FGC)";
+  return os.str();
+}
+
+std::string SimulationResult::Csv() const {
+  std::ostringstream os;
+  os << "t_s,phase,stance,roll_nofgc_deg,pitch_nofgc_deg,com_dz_nofgc_mm,roll_fgc_deg,"
+        "pitch_fgc_deg,com_dz_fgc_mm\n";
+  for (const SimulationRow& r : rows) {
+    os << util::FormatDouble(r.t_s) << "," << r.phase << ",\"" << r.stance << "\"";
+    for (int k = 0; k < 2; ++k) {
+      os << "," << util::FormatDouble(r.rpy_rad[k](0) * kRadToDeg) << ","
+         << util::FormatDouble(r.rpy_rad[k](1) * kRadToDeg) << ","
+         << util::FormatDouble(r.com_offset_m[k](2) * 1e3);
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, const Gait& gait,
+                                              const SimulationOptions& options) {
+  if (!(options.tick_s > 0.0)) return util::InvalidArgument("tick_s must be > 0 (s)");
+  CompensationTable tables[2];
+  for (int k = 0; k < 2; ++k) {
+    CompensationTableOptions to = options.table;
+    to.online = false;
+    to.compensator.enabled = k == 1;
+    auto t = BuildCompensationTable(robot, gait, to);
+    if (!t.ok()) return t.status();
+    tables[k] = std::move(t).value();
+  }
+  model::SagOptions sag;
+  sag.climbing_angle_rad = options.table.compensator.forces.climbing_angle_rad;
+  const int n = robot.num_legs();
+  const int ticks = static_cast<int>(std::lround(gait.period_s() / options.tick_s));
+  SimulationResult res;
+  std::vector<Eigen::VectorXd> q_ik(n);
+  for (int i = 0; i < n; ++i) q_ik[i] = Eigen::VectorXd::Zero(robot.legs[i].num_joints());
+  util::Progress progress("simulate", ticks, "ticks");
+  for (int tick = 0; tick < ticks; ++tick) {
+    const double t = tick * options.tick_s;
+    SimulationRow row;
+    row.t_s = t;
+    row.phase = gait.PhaseIndex(t);
+    const StanceSet stance = gait.Stance(t);
+    row.stance = stance.ToString(gait.leg_names());
+    model::SagProblem prob;
+    prob.stance.resize(n);
+    prob.nominal_body_p_anchor_m.resize(n);
+    std::vector<Eigen::VectorXd> q_rigid(n);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d foot = gait.Foot(i, t);
+      util::Status st = model::SolveRigidIk(robot.legs[i], foot, options.table.compensator.ik,
+                                            &q_ik[i]);
+      if (!st.ok())
+        return util::Status(st.code(), "t = " + std::to_string(t) + " s, leg " +
+                                           robot.legs[i].name + ": " + st.message());
+      q_rigid[i] = q_ik[i];
+      prob.stance[i] = stance.Has(i);
+      prob.nominal_body_p_anchor_m[i] = foot;
+    }
+    for (int k = 0; k < 2; ++k) {
+      const TableSample& s = tables[k].samples[tables[k].SampleAt(t)];
+      prob.q_cmd_rad = q_rigid;
+      for (int i = 0; i < n; ++i) {
+        if (stance.Has(i)) prob.q_cmd_rad[i] += s.legs[i].dq_rad;
+      }
+      auto r = model::SolveSag(robot, prob, sag);
+      if (!r.ok())
+        return util::Status(r.status().code(),
+                            "sag at t = " + std::to_string(t) + " s: " + r.status().message());
+      row.rpy_rad[k] = r->rpy_rad;
+      row.com_offset_m[k] = r->com_offset_m;
+    }
+    res.rows.push_back(row);
+    progress.Update(tick + 1);
+  }
+  progress.Finish();
+  for (int k = 0; k < 2; ++k) {
+    double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+    for (const SimulationRow& r : res.rows) {
+      const double v[3] = {r.rpy_rad[k](0), r.rpy_rad[k](1), r.com_offset_m[k](2)};
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], v[a]), hi[a] = std::max(hi[a], v[a]);
+    }
+    res.roll_p2p_rad[k] = hi[0] - lo[0];
+    res.pitch_p2p_rad[k] = hi[1] - lo[1];
+    res.com_z_p2p_m[k] = hi[2] - lo[2];
+  }
+  return res;
+}
+
+util::Expected<std::vector<SweepRow>> SweepCompensation(const model::RobotModel& robot,
+                                                        const SweepOptions& options) {
+  const int swing = robot.LegIndex(options.swing_leg);
+  if (swing < 0) return util::InvalidArgument("unknown swing leg '" + options.swing_leg + "'");
+  if (options.num_points < 2) return util::InvalidArgument("num_points must be >= 2");
+  const int n = robot.num_legs();
+  std::vector<Eigen::Vector3d> nominal = NominalFeet(robot);
+  StanceSet stance = StanceSet::All(n);
+  stance.Set(swing, false);
+  std::vector<SweepRow> rows;
+  for (double s : options.s_values) {
+    CompensatorOptions co = options.compensator;
+    co.forces.SetScalarS(s);
+    co.enabled = true;
+    OnlineCompensator comp(robot, co);
+    for (int p = 0; p < options.num_points; ++p) {
+      const double dm = options.dm_min_m +
+                        (options.dm_max_m - options.dm_min_m) * p / (options.num_points - 1);
+      LegVectors feet = ZeroLegVectors();
+      for (int i = 0; i < n; ++i) feet[i] = nominal[i] - Eigen::Vector3d(dm, 0, 0);
+      CompensatorSummary sum = comp.Update(stance, feet);
+      if (!sum.converged)
+        return util::Status(sum.status.code(), "s = " + std::to_string(s) +
+                                                   ", D_m = " + std::to_string(dm) +
+                                                   " m: " + sum.status.message());
+      for (int i = 0; i < n; ++i) {
+        if (!stance.Has(i)) continue;
+        const LegCommand& c = comp.command(i);
+        const Eigen::Vector3d cmd = model::BodyFootPosition<double>(
+            robot.legs[i], robot.bending, c.q_cmd_rad.data(), nullptr);
+        rows.push_back({s, dm, robot.legs[i].name, cmd.z() - feet[i].z(), c.force_N.z()});
+      }
+    }
+  }
+  return rows;
+}
+
+std::string SweepCsv(const std::vector<SweepRow>& rows) {
+  std::ostringstream os;
+  os << "s,D_m_mm,leg,dz_mm,fz_N\n";
+  for (const SweepRow& r : rows) {
+    os << util::FormatDouble(r.s) << "," << util::FormatDouble(r.dm_m * 1e3) << "," << r.leg << ","
+       << util::FormatDouble(r.dz_m * 1e3) << "," << util::FormatDouble(r.fz_N) << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace fgc
