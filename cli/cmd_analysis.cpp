@@ -1,8 +1,449 @@
-// Subcommands of the analysis module (placeholder until the module lands).
+// Subcommands of the analysis module: `fgc analyse attitude|track|trials`.
+// Each parses flags into Options, runs fgc::analysis, writes JSON + CSV into
+// --out and renders the figures from those files with scripts/plots/analysis_*.py.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "fgc/analysis/attitude.h"
+#include "fgc/analysis/displacement.h"
+#include "fgc/analysis/imu_log.h"
+#include "fgc/analysis/track.h"
+#include "fgc/analysis/trials.h"
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+#include "model/util/progress.h"
 
 namespace fgc::cli {
 
-void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {}
+namespace {
+
+namespace an = fgc::analysis;
+using nlohmann::json;
+using util::FormatDouble;
+
+constexpr double kDeg = an::kDeg;
+
+struct Input {
+  std::string path, name, group;  // name = file name without directory (JSON key)
+};
+
+// --fgc/--no-fgc lists -> inputs keyed by file name; names must be unique.
+std::vector<Input> CollectInputs(const std::vector<std::string>& fgc,
+                                 const std::vector<std::string>& no_fgc) {
+  if (fgc.empty() && no_fgc.empty())
+    throw UsageError("give at least one file with --fgc or --no-fgc");
+  std::vector<Input> in;
+  std::map<std::string, std::string> seen;
+  auto add = [&](const std::vector<std::string>& files, const char* group, const char* flag) {
+    for (const std::string& p : files) {
+      Input i{p, std::filesystem::path(p).filename().string(), group};
+      if (!std::filesystem::exists(p)) throw UsageError(std::string(flag) + ": no such file: " + p);
+      if (seen.count(i.name))
+        throw UsageError(std::string(flag) + ": two inputs share the file name '" + i.name + "' (" +
+                         seen[i.name] + ", " + p + "); results are keyed by file name, rename one");
+      seen[i.name] = p;
+      in.push_back(i);
+    }
+  };
+  add(fgc, "fgc", "--fgc");
+  add(no_fgc, "no_fgc", "--no-fgc");
+  return in;
+}
+
+json AxisJson(const an::AxisStats& a) {
+  return {{"mean_max_deg", a.mean_max_rad / kDeg},
+          {"mean_min_deg", a.mean_min_rad / kDeg},
+          {"mean_p2p_deg", a.mean_p2p_rad() / kDeg}};
+}
+
+json Ratio(double num, double den) {
+  if (!std::isfinite(num) || !std::isfinite(den) || den == 0) return nullptr;
+  return num / den;
+}
+
+void RunFigure(const std::string& script, const std::vector<std::string>& args, bool plot) {
+  if (plot) RunPython(ScriptsDir() + "/plots/" + script, args);
+}
+
+// ---------------------------------------------------------------- attitude
+struct AttitudeArgs {
+  std::vector<std::string> fgc, no_fgc;
+  std::string out;
+  double period_s = 0, rate_hz = 100, gyro_deg_s = 10, limit_deg = 12, pmin = 6, pmax = 10,
+         rest_exclude_s = 0.5;
+  bool no_plot = false;
+};
+
+int RunAttitude(const AttitudeArgs& a) {
+  an::AttitudeOptions o;
+  o.sample_rate_hz = a.rate_hz;
+  o.gyro_threshold_rad_s = a.gyro_deg_s * kDeg;
+  o.attitude_limit_rad = a.limit_deg * kDeg;
+  o.period_s = a.period_s;
+  o.period_min_s = a.pmin;
+  o.period_max_s = a.pmax;
+  o.rest_exclude_s = a.rest_exclude_s;
+  if (auto st = o.Validate(); !st.ok()) throw UsageError("attitude options: " + st.message());
+  const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  util::EnsureDirectory(a.out);
+
+  std::vector<an::AttitudeSummary> results;
+  util::Progress progress("attitude", inputs.size(), "files");
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(inputs[k].path));
+    results.push_back(util::ValueOrThrow(an::AnalyseAttitude(log, o)));
+    progress.Update(k + 1);
+  }
+  progress.Finish();
+
+  json files = json::object(), groups = json::object();
+  std::ostringstream series, cycles;
+  series << "file,group,time_s,time_from_onset_s,roll_deg,pitch_deg,yaw_deg,gyro_norm_deg_s,"
+            "cycle\n";
+  cycles << "file,group,cycle,start_s,end_s,roll_max_deg,roll_min_deg,pitch_max_deg,"
+            "pitch_min_deg,yaw_max_deg,yaw_min_deg\n";
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const an::AttitudeSummary& s = results[k];
+    const Input& in = inputs[k];
+    std::cerr << s.BriefReport() << "\n";
+    for (const std::string& w : s.warnings)
+      std::cerr << "warning: " << in.name << ": " << w << "\n";
+    json f = {{"group", in.group},
+              {"path", in.path},
+              {"onset_s", s.onset_s},
+              {"end_s", s.end_s},
+              {"end_reason", an::ToString(s.end_reason)},
+              {"period_s", s.period_s},
+              {"period_detected", s.period_detected},
+              {"cycles", s.cycles},
+              {"rest_deg", {s.rest_rad[0] / kDeg, s.rest_rad[1] / kDeg, s.rest_rad[2] / kDeg}},
+              {"yaw_drift_deg_per_min", s.yaw_line.slope / kDeg * 60.0},
+              {"warnings", s.warnings}};
+    if (s.period_detected) f["acf_peak"] = s.acf_peak;
+    for (int ax = 0; ax < 3; ++ax) f[an::AxisName(ax)] = AxisJson(s.axes[ax]);
+    json per_cycle = json::array();
+    for (std::size_t c = 0; c < s.cycle.size(); ++c) {
+      const an::CycleExtremes& ce = s.cycle[c];
+      per_cycle.push_back(
+          {{"start_s", ce.start_s},
+           {"end_s", ce.end_s},
+           {"max_deg", {ce.max_rad[0] / kDeg, ce.max_rad[1] / kDeg, ce.max_rad[2] / kDeg}},
+           {"min_deg", {ce.min_rad[0] / kDeg, ce.min_rad[1] / kDeg, ce.min_rad[2] / kDeg}}});
+      cycles << in.name << "," << in.group << "," << c << "," << FormatDouble(ce.start_s) << ","
+             << FormatDouble(ce.end_s);
+      for (int ax = 0; ax < 3; ++ax)
+        cycles << "," << FormatDouble(ce.max_rad[ax] / kDeg) << ","
+               << FormatDouble(ce.min_rad[ax] / kDeg);
+      cycles << "\n";
+    }
+    f["per_cycle"] = per_cycle;
+    files[in.name] = f;
+    for (std::size_t i = 0; i < s.grid.n; ++i) {
+      const double t = s.grid.Time(i);
+      series << in.name << "," << in.group << "," << FormatDouble(t, 10) << ","
+             << FormatDouble(t - s.onset_s, 10) << "," << FormatDouble(s.zeroed_rad[0][i] / kDeg, 7)
+             << "," << FormatDouble(s.zeroed_rad[1][i] / kDeg, 7) << ","
+             << FormatDouble(s.zeroed_rad[2][i] / kDeg, 7) << ","
+             << FormatDouble(s.gyro_norm_rad_s[i] / kDeg, 7) << "," << s.CycleOf(i) << "\n";
+    }
+  }
+  std::map<std::string, std::array<an::AxisStats, 3>> pooled;
+  for (const char* g : {"fgc", "no_fgc"}) {
+    std::vector<const an::AttitudeSummary*> members;
+    json names = json::array();
+    int n_cycles = 0;
+    for (std::size_t k = 0; k < inputs.size(); ++k)
+      if (inputs[k].group == g) {
+        members.push_back(&results[k]);
+        names.push_back(inputs[k].name);
+        n_cycles += results[k].cycles;
+      }
+    if (members.empty()) continue;
+    pooled[g] = an::PoolCycles(members);
+    json gj = {{"cycles", n_cycles}, {"files", names}};
+    for (int ax = 0; ax < 3; ++ax) gj[an::AxisName(ax)] = AxisJson(pooled[g][ax]);
+    groups[g] = gj;
+  }
+  json ratios = {{"roll_p2p", nullptr},
+                 {"pitch_p2p", nullptr},
+                 {"yaw_p2p", nullptr},
+                 {"roll_max", nullptr},
+                 {"pitch_max", nullptr}};
+  if (pooled.count("fgc") && pooled.count("no_fgc")) {
+    const auto &f = pooled["fgc"], &n = pooled["no_fgc"];
+    ratios["roll_p2p"] = Ratio(n[an::kRoll].mean_p2p_rad(), f[an::kRoll].mean_p2p_rad());
+    ratios["pitch_p2p"] = Ratio(n[an::kPitch].mean_p2p_rad(), f[an::kPitch].mean_p2p_rad());
+    ratios["yaw_p2p"] = Ratio(n[an::kYaw].mean_p2p_rad(), f[an::kYaw].mean_p2p_rad());
+    ratios["roll_max"] = Ratio(n[an::kRoll].mean_max_rad, f[an::kRoll].mean_max_rad);
+    ratios["pitch_max"] = Ratio(n[an::kPitch].mean_max_rad, f[an::kPitch].mean_max_rad);
+  }
+  json method = {{"sample_rate_hz", o.sample_rate_hz},
+                 {"gyro_threshold_deg_s", o.gyro_threshold_rad_s / kDeg},
+                 {"attitude_limit_deg", o.attitude_limit_rad / kDeg},
+                 {"period_s", o.period_s > 0 ? json(o.period_s) : json("detected")},
+                 {"period_search_s", {o.period_min_s, o.period_max_s}},
+                 {"rest_exclude_s", o.rest_exclude_s},
+                 {"reference", "docs/analysis.md"}};
+  json out = {{"method", method}, {"files", files}, {"groups", groups}, {"ratios", ratios}};
+  const std::string dir = a.out;
+  util::WriteFileAtomic(dir + "/attitude_series.csv", series.str());
+  util::WriteFileAtomic(dir + "/attitude_cycles.csv", cycles.str());
+  WriteJsonFile(dir + "/attitude.json", out);
+  RunFigure("analysis_attitude.py", {dir}, !a.no_plot);
+  PrintJson({{"groups", groups}, {"ratios", ratios}, {"out", dir}});
+  return 0;
+}
+
+// ---------------------------------------------------------------- track
+struct TrackArgs {
+  std::vector<std::string> fgc, no_fgc;
+  std::string out, mm_per_px = "490/1733";
+  double fps = 0, period_s = 8.04;
+  int tag_id = -1, point = 1;
+  std::string percentiles = "5,95";
+  bool no_plot = false;
+};
+
+double ParseScale(const std::string& s) {
+  double v = 0;
+  const std::size_t slash = s.find('/');
+  if (slash != std::string::npos) {
+    double a = 0, b = 0;
+    if (util::ParseDouble(s.substr(0, slash), &a) && util::ParseDouble(s.substr(slash + 1), &b) &&
+        a > 0 && b > 0)
+      return a / b;
+  } else if (util::ParseDouble(s, &v) && v > 0) {
+    return v;
+  }
+  throw UsageError(
+      "--mm-per-px: expected a positive number or a ratio MM/PX such as 490/1733, "
+      "got '" +
+      s + "'");
+}
+
+int RunTrack(const TrackArgs& a) {
+  an::TrackReadOptions ro;
+  ro.m_per_px = ParseScale(a.mm_per_px) * 1e-3;
+  if (a.fps < 0) throw UsageError("--fps: must be positive (frames/s)");
+  ro.fps = a.fps;
+  ro.tag_id = a.tag_id;
+  if (a.point < 1) throw UsageError("--point: must be >= 1");
+  ro.point = a.point;
+  an::DisplacementOptions o;
+  o.period_s = a.period_s;
+  const std::vector<double> pc = ParseListFlag("--spread-percentiles", a.percentiles, 2);
+  o.spread_low_percent = pc[0];
+  o.spread_high_percent = pc[1];
+  if (auto st = o.Validate(); !st.ok())
+    throw UsageError("--period/--spread-percentiles: " + st.message());
+  const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  // --fps is only needed by files without a time column (DLTdv xypts).
+  if (!(a.fps > 0))
+    for (const Input& in : inputs) {
+      auto table = util::ValueOrThrow(util::ReadCsv(in.path));
+      auto format = an::DetectTrackFormat(table);
+      if (format.ok() && *format == an::TrackFormat::kXypts)
+        throw UsageError("--fps: required for DLTdv/xypts tracks (" + in.path +
+                         " has no time column); give the camera frame rate in frames/s");
+    }
+  util::EnsureDirectory(a.out);
+  std::vector<an::DisplacementSummary> results;
+  std::vector<an::Track> tracks;
+  for (const Input& in : inputs) {
+    tracks.push_back(util::ValueOrThrow(an::ReadTrack(in.path, ro)));
+    results.push_back(util::ValueOrThrow(an::AnalyseDisplacement(tracks.back(), o)));
+  }
+  json files = json::object(), groups = json::object();
+  std::ostringstream series, bands;
+  series << "file,group,frame,time_s,x_mm,y_up_mm,forward_mm,vertical_detrended_mm,cycle\n";
+  bands << "group,phase_s,forward_mean_mm,forward_std_mm,vertical_mean_mm,vertical_std_mm,"
+           "cycles\n";
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const an::DisplacementSummary& s = results[k];
+    const Input& in = inputs[k];
+    std::cerr << s.BriefReport() << "\n";
+    for (const std::string& w : s.warnings)
+      std::cerr << "warning: " << in.name << ": " << w << "\n";
+    json f = {{"group", in.group},
+              {"path", in.path},
+              {"format", an::ToString(tracks[k].format)},
+              {"metric_from_file", tracks[k].metric_from_file},
+              {"speed_mm_s", s.speed_m_s * 1e3},
+              {"vertical_spread_mm", s.vertical_spread_m * 1e3},
+              {"vertical_p2p_mm", s.vertical_p2p_m * 1e3},
+              {"cycles", s.cycles},
+              {"valid_frames", s.valid_frames},
+              {"run_start_frame", s.run_start_frame},
+              {"frames", tracks[k].frame.size()},
+              {"direction", s.direction < 0 ? "-x" : "+x"},
+              {"warnings", s.warnings}};
+    if (tracks[k].tag_id >= 0) f["tag_id"] = tracks[k].tag_id;
+    files[in.name] = f;
+    for (std::size_t i = 0; i < s.time_s.size(); ++i)
+      series << in.name << "," << in.group << "," << s.frame[i] << ","
+             << FormatDouble(s.time_s[i], 10) << "," << FormatDouble(s.x_m[i] * 1e3, 8) << ","
+             << FormatDouble(s.y_up_m[i] * 1e3, 8) << "," << FormatDouble(s.forward_m[i] * 1e3, 8)
+             << "," << FormatDouble(s.vertical_detrended_m[i] * 1e3, 8) << ","
+             << s.CycleOf(i, o.period_s) << "\n";
+  }
+  for (const char* g : {"fgc", "no_fgc"}) {
+    std::vector<const an::DisplacementSummary*> members;
+    json names = json::array();
+    double speed = 0, spread = 0, p2p = 0;
+    int cycles = 0;
+    double step = 0;
+    for (std::size_t k = 0; k < inputs.size(); ++k)
+      if (inputs[k].group == g) {
+        const an::DisplacementSummary& s = results[k];
+        members.push_back(&s);
+        names.push_back(inputs[k].name);
+        speed += s.speed_m_s;
+        spread += s.vertical_spread_m;
+        p2p += s.vertical_p2p_m;
+        cycles += s.cycles;
+        const double dt = s.time_s.back() / std::max(1, s.valid_frames - 1);
+        step = step > 0 ? std::min(step, dt) : dt;
+      }
+    if (members.empty()) continue;
+    const double n = static_cast<double>(members.size());
+    groups[g] = {{"files", names},
+                 {"cycles", cycles},
+                 {"speed_mm_s", speed / n * 1e3},
+                 {"vertical_spread_mm", spread / n * 1e3},
+                 {"vertical_p2p_mm", p2p / n * 1e3}};
+    const an::DisplacementBands b = an::ComputeBands(members, o.period_s, step);
+    for (std::size_t k = 0; k < b.phase_s.size() && b.cycles > 0; ++k)
+      bands << g << "," << FormatDouble(b.phase_s[k], 8) << ","
+            << FormatDouble(b.forward_mean_m[k] * 1e3, 8) << ","
+            << FormatDouble(b.forward_std_m[k] * 1e3, 8) << ","
+            << FormatDouble(b.vertical_mean_m[k] * 1e3, 8) << ","
+            << FormatDouble(b.vertical_std_m[k] * 1e3, 8) << "," << b.cycles << "\n";
+  }
+  json method = {{"mm_per_px", ro.m_per_px * 1e3},
+                 {"fps", a.fps > 0 ? json(a.fps) : json(nullptr)},
+                 {"period_s", o.period_s},
+                 {"spread_percentiles", {o.spread_low_percent, o.spread_high_percent}},
+                 {"vertical", "positive up (image y negated)"},
+                 {"reference", "docs/analysis.md"}};
+  json out = {{"method", method}, {"files", files}, {"groups", groups}};
+  util::WriteFileAtomic(a.out + "/track_series.csv", series.str());
+  util::WriteFileAtomic(a.out + "/track_bands.csv", bands.str());
+  WriteJsonFile(a.out + "/track.json", out);
+  RunFigure("analysis_track.py", {a.out}, !a.no_plot);
+  PrintJson({{"groups", groups}, {"out", a.out}});
+  return 0;
+}
+
+// ---------------------------------------------------------------- trials
+int RunTrials(const std::string& manifest, const std::string& out, bool no_plot) {
+  const an::TrialManifest m = util::ValueOrThrow(an::ReadTrialManifest(manifest));
+  const an::TrialSummary s = an::SummariseTrials(m);
+  util::EnsureDirectory(out);
+  json conds = json::object();
+  json order = json::array();
+  for (const an::ConditionRate& r : s.conditions) {
+    conds[r.name] = {{"label", r.label},
+                     {"successes", r.successes},
+                     {"trials", r.trials},
+                     {"success_rate", r.rate},
+                     {"text", std::to_string(r.successes) + "/" + std::to_string(r.trials)},
+                     {"wilson95", {r.wilson_low, r.wilson_high}}};
+    order.push_back(r.name);
+  }
+  json j = {{"manifest", manifest},
+            {"description", m.description},
+            {"conditions", conds},
+            {"order", order},
+            {"fisher_exact_p", std::isnan(s.fisher_p) ? json(nullptr) : json(s.fisher_p)}};
+  WriteJsonFile(out + "/trials.json", j);
+  std::cerr << s.BriefReport() << "\n";
+  if (!no_plot) RunPython(ScriptsDir() + "/plots/analysis_trials.py", {out});
+  PrintJson(j);
+  return 0;
+}
+
+}  // namespace
+
+void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
+  CLI::App* analyse = app.add_subcommand(
+      "analyse",
+      "Analyse experiments: IMU attitude, track displacement, trial success rates "
+      "(FGC vs No FGC, the paper's Results). Method: docs/analysis.md.");
+  analyse->require_subcommand(1);
+
+  auto att = std::make_shared<AttitudeArgs>();
+  CLI::App* a = analyse->add_subcommand(
+      "attitude",
+      "Roll/pitch/yaw statistics per gait cycle from IMU logs (WitMotion CSV with Chinese or "
+      "English header, or plain time_s,roll_deg,pitch_deg,yaw_deg). Writes DIR/attitude.json, "
+      "attitude_series.csv, attitude_cycles.csv, attitude_time.png, attitude_violin.png.");
+  a->add_option("--fgc", att->fgc, "IMU logs recorded with FGC")->expected(1, -1);
+  a->add_option("--no-fgc", att->no_fgc, "IMU logs recorded without FGC")->expected(1, -1);
+  a->add_option("--out", att->out, "output directory")->required();
+  a->add_option(
+      "--period", att->period_s,
+      "gait period T in s; default: detected (autocorrelation peak in the search window)");
+  a->add_option("--rate-hz", att->rate_hz, "resampling rate, Hz")->capture_default_str();
+  a->add_option("--gyro-threshold", att->gyro_deg_s,
+                "gait onset/end: gyro magnitude above this, deg/s")
+      ->capture_default_str();
+  a->add_option("--attitude-limit", att->limit_deg,
+                "gait end: first |roll| or |pitch| (as logged) above this, deg (detachment)")
+      ->capture_default_str();
+  a->add_option("--period-min", att->pmin, "period search window start, s")->capture_default_str();
+  a->add_option("--period-max", att->pmax, "period search window end, s")->capture_default_str();
+  a->add_option("--rest-exclude", att->rest_exclude_s,
+                "rest attitude excludes this much time before onset, s")
+      ->capture_default_str();
+  a->add_flag("--no-plot", att->no_plot, "write JSON/CSV only, no PNG");
+  a->callback([att, &ctx] { ctx.run = [att] { return RunAttitude(*att); }; });
+
+  auto trk = std::make_shared<TrackArgs>();
+  CLI::App* t = analyse->add_subcommand(
+      "track",
+      "Horizontal speed and vertical spread of the body from 2-D tracks (DLTdv xypts, "
+      "`fgc track-points`, or `fgc track` CSV: its tx_mm/ty_mm are used when present). Vertical is "
+      "reported positive up. Writes DIR/track.json, track_series.csv, track_bands.csv, "
+      "track_displacement.png.");
+  t->add_option("--fgc", trk->fgc, "tracks recorded with FGC")->expected(1, -1);
+  t->add_option("--no-fgc", trk->no_fgc, "tracks recorded without FGC")->expected(1, -1);
+  t->add_option("--fps", trk->fps,
+                "camera frame rate, frames/s (required for DLTdv/xypts files; `fgc track` files "
+                "carry time_s)");
+  t->add_option("--out", trk->out, "output directory")->required();
+  t->add_option("--period", trk->period_s, "gait period T, s (complete cycles from the run start)")
+      ->capture_default_str();
+  t->add_option("--mm-per-px", trk->mm_per_px,
+                "image scale for pixel columns, mm/px, a number or a ratio MM/PX")
+      ->capture_default_str();
+  t->add_option("--tag-id", trk->tag_id, "`fgc track` files: tag to use (default: the only one)");
+  t->add_option("--point", trk->point, "xypts files: point number N of ptN_cam1_X/Y")
+      ->capture_default_str();
+  t->add_option("--spread-percentiles", trk->percentiles,
+                "vertical spread = percentile range LOW,HIGH of the detrended vertical, %")
+      ->capture_default_str();
+  t->add_flag("--no-plot", trk->no_plot, "write JSON/CSV only, no PNG");
+  t->callback([trk, &ctx] { ctx.run = [trk] { return RunTrack(*trk); }; });
+
+  auto manifest = std::make_shared<std::string>();
+  auto tout = std::make_shared<std::string>();
+  auto tnoplot = std::make_shared<bool>(false);
+  CLI::App* tr = analyse->add_subcommand(
+      "trials",
+      "Success rate per condition from a YAML manifest (conditions: [{name, label, trials: "
+      "[success|failure, ...]}]), with 95 % Wilson intervals and Fisher's exact test. Writes "
+      "DIR/trials.json and trials.png.");
+  tr->add_option("--manifest", *manifest, "trial manifest YAML (e.g. data/samples/trials.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  tr->add_option("--out", *tout, "output directory")->required();
+  tr->add_flag("--no-plot", *tnoplot, "write JSON only, no PNG");
+  tr->callback([=, &ctx] { ctx.run = [=] { return RunTrials(*manifest, *tout, *tnoplot); }; });
+}
 
 }  // namespace fgc::cli

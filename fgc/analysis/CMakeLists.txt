@@ -1,4 +1,11 @@
 # fgc::analysis -- IMU attitude and track displacement analysis of experiments.
-add_library(fgc_analysis placeholder.cpp)
+add_library(fgc_analysis
+  signal.cpp
+  imu_log.cpp
+  track.cpp
+  attitude.cpp
+  displacement.cpp
+  trials.cpp
+)
 add_library(fgc::analysis ALIAS fgc_analysis)
 target_link_libraries(fgc_analysis PUBLIC fgc::model PRIVATE fgc_warnings)

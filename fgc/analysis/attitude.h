@@ -1,0 +1,91 @@
+#pragma once
+// Attitude analysis of an IMU log (the paper's Fig. 6c/6d), the reference method
+// of docs/analysis.md:
+//  1. resample onto a uniform grid (linear, 100 Hz);
+//  2. gait onset = first sample with |gyro| > 10 deg/s; gait end = the last such
+//     sample, or the first sample from onset on with |roll| or |pitch| (as logged)
+//     > 12 deg (detachment / hand intervention), whichever comes first;
+//  3. period T given, or the peak in [6, 10] s of the autocorrelation of the
+//     linearly detrended angles in the gait segment (mean of the three axes' ACFs);
+//  4. cycles [onset + kT, onset + (k+1)T) lying completely inside the segment;
+//  5. roll/pitch minus the rest attitude (mean before onset, excluding the last
+//     0.5 s); yaw minus its least-squares line over the analysed cycles;
+//  6. per cycle max and min of each angle; means over cycles.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "fgc/analysis/imu_log.h"
+#include "fgc/analysis/signal.h"
+#include "model/util/status.h"
+
+namespace fgc::analysis {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;  // rad per degree
+
+struct AttitudeOptions {
+  double sample_rate_hz = 100.0;              // resampling rate, Hz
+  double gyro_threshold_rad_s = 10.0 * kDeg;  // onset/end: |gyro| above this (default 10 deg/s)
+  double attitude_limit_rad = 12.0 * kDeg;    // end: |roll| or |pitch| above this (default 12 deg)
+  double period_s = 0.0;                      // gait period; 0 = detect by autocorrelation
+  double period_min_s = 6.0;                  // autocorrelation search window, s
+  double period_max_s = 10.0;
+  double rest_exclude_s = 0.5;  // rest mean excludes this much time just before onset, s
+  util::Status Validate() const;
+};
+
+enum class EndReason {
+  kGyroQuiet,      // last sample with |gyro| above the threshold
+  kAttitudeLimit,  // first sample with |roll| or |pitch| above the limit
+};
+const char* ToString(EndReason reason);
+
+enum Axis { kRoll = 0, kPitch = 1, kYaw = 2 };
+const char* AxisName(int axis);  // "roll", "pitch", "yaw"
+
+struct CycleExtremes {
+  double start_s = 0, end_s = 0;
+  std::array<double, 3> max_rad{}, min_rad{};
+};
+
+struct AxisStats {
+  double mean_max_rad = 0, mean_min_rad = 0;
+  double mean_p2p_rad() const { return mean_max_rad - mean_min_rad; }
+};
+
+struct AttitudeSummary {
+  std::string source;
+  double onset_s = 0, end_s = 0;  // in the log's time base
+  EndReason end_reason = EndReason::kGyroQuiet;
+  double period_s = 0;
+  bool period_detected = false;
+  double acf_peak = 0;  // mean normalised ACF at the detected period (1 = perfectly periodic)
+  int cycles = 0;
+  std::array<double, 3> rest_rad{};  // mean before onset: roll, pitch, yaw (yaw not used)
+  Line yaw_line;                     // yaw LS line over the analysed cycles (time in s)
+  std::vector<CycleExtremes> cycle;
+  std::array<AxisStats, 3> axes{};
+  std::vector<std::string> warnings;
+  // Resampled series: the grid, roll/pitch rest-zeroed, yaw detrended, |gyro|.
+  UniformGrid grid;
+  std::array<std::vector<double>, 3> zeroed_rad;
+  std::vector<double> gyro_norm_rad_s;
+  // Cycle index of a grid sample, or -1 outside the analysed cycles.
+  int CycleOf(std::size_t i) const;
+  std::string BriefReport() const;
+};
+
+util::Expected<AttitudeSummary> AnalyseAttitude(const ImuLog& log, const AttitudeOptions& options);
+
+// Pooled statistics: means over all cycles of all the given summaries.
+std::array<AxisStats, 3> PoolCycles(const std::vector<const AttitudeSummary*>& files);
+
+// Period detection alone (step 3) on resampled angles of a gait segment.
+// Returns the lag (s) of the largest interior maximum of the mean ACF in
+// [min_s, max_s], or an error when there is none (segment too short, edge maximum).
+util::Expected<double> DetectPeriod(const std::array<std::vector<double>, 3>& segment_rad,
+                                    double dt_s, double min_s, double max_s,
+                                    double* acf_peak = nullptr);
+
+}  // namespace fgc::analysis

@@ -1,0 +1,130 @@
+#include "fgc/analysis/signal.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/util/status.h"
+
+namespace fgc::analysis {
+
+UniformGrid MakeGrid(const std::vector<double>& t, double dt_s) {
+  FGC_CHECK(!t.empty(), "empty time vector");
+  FGC_CHECK(dt_s > 0, "grid step must be positive");
+  UniformGrid g;
+  g.t0_s = t.front();
+  g.dt_s = dt_s;
+  // The small epsilon keeps a last stamp lying on the grid (up to rounding) inside it.
+  g.n = static_cast<std::size_t>(std::floor((t.back() - t.front()) / dt_s + 1e-9)) + 1;
+  return g;
+}
+
+std::vector<double> ResampleLinear(const std::vector<double>& t, const std::vector<double>& v,
+                                   const UniformGrid& grid) {
+  FGC_CHECK(t.size() == v.size() && !t.empty(), "time and value sizes differ or are empty");
+  std::vector<double> out(grid.n);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < grid.n; ++i) {
+    const double ti = grid.Time(i);
+    while (j + 1 < t.size() && t[j + 1] < ti) ++j;
+    if (ti <= t.front()) {
+      out[i] = v.front();
+    } else if (j + 1 >= t.size()) {
+      out[i] = v.back();
+    } else {
+      const double w = (ti - t[j]) / (t[j + 1] - t[j]);
+      out[i] = v[j] + w * (v[j + 1] - v[j]);
+    }
+  }
+  return out;
+}
+
+double InterpolateAt(const std::vector<double>& t, const std::vector<double>& v, double at) {
+  FGC_CHECK(t.size() == v.size() && !t.empty(), "time and value sizes differ or are empty");
+  if (at <= t.front()) return v.front();
+  if (at >= t.back()) return v.back();
+  auto it = std::upper_bound(t.begin(), t.end(), at);
+  const std::size_t j = static_cast<std::size_t>(it - t.begin()) - 1;
+  const double w = (at - t[j]) / (t[j + 1] - t[j]);
+  return v[j] + w * (v[j + 1] - v[j]);
+}
+
+Line FitLine(const double* t, const double* v, std::size_t n) {
+  FGC_CHECK(n >= 2, "a line needs at least 2 samples");
+  double mt = 0, mv = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mt += t[i];
+    mv += v[i];
+  }
+  mt /= static_cast<double>(n);
+  mv /= static_cast<double>(n);
+  double stt = 0, stv = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    stt += (t[i] - mt) * (t[i] - mt);
+    stv += (t[i] - mt) * (v[i] - mv);
+  }
+  FGC_CHECK(stt > 0, "a line needs at least 2 distinct abscissae");
+  Line l;
+  l.slope = stv / stt;
+  l.intercept = mv - l.slope * mt;
+  return l;
+}
+
+Line FitLine(const std::vector<double>& t, const std::vector<double>& v) {
+  FGC_CHECK(t.size() == v.size(), "size mismatch");
+  return FitLine(t.data(), v.data(), t.size());
+}
+
+double Percentile(std::vector<double> v, double p) {
+  FGC_CHECK(!v.empty(), "percentile of an empty set");
+  FGC_CHECK(p >= 0 && p <= 100, "percentile outside [0, 100]");
+  const double pos = p / 100.0 * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo), v.end());
+  const double a = v[lo];
+  double b = a;
+  if (hi != lo) b = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(lo) + 1, v.end());
+  return a + (pos - static_cast<double>(lo)) * (b - a);
+}
+
+std::vector<double> Autocorrelation(const std::vector<double>& x, std::size_t k_min,
+                                    std::size_t k_max) {
+  FGC_CHECK(k_max >= k_min, "k_max < k_min");
+  std::vector<double> r(k_max - k_min + 1, 0.0);
+  double e = 0;
+  for (double xi : x) e += xi * xi;
+  if (e <= 0) return r;
+  const std::size_t n = x.size();
+  for (std::size_t k = k_min; k <= k_max && k < n; ++k) {
+    double s = 0;
+    for (std::size_t i = 0; i + k < n; ++i) s += x[i] * x[i + k];
+    r[k - k_min] = s / e;
+  }
+  return r;
+}
+
+std::vector<double> DetrendLinear(const std::vector<double>& x) {
+  std::vector<double> idx(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) idx[i] = static_cast<double>(i);
+  const Line l = FitLine(idx, x);
+  std::vector<double> out(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) out[i] = x[i] - l.At(idx[i]);
+  return out;
+}
+
+double Mean(const std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+double StdDev(const std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  const double m = Mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size()));
+}
+
+}  // namespace fgc::analysis
