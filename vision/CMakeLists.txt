@@ -6,6 +6,7 @@ add_library(fgc_vision
   apriltag_detector.cpp
   synth.cpp
   apriltag_tracker.cpp
+  tag_groups.cpp
   point_tracker.cpp
   point_overlay.cpp
   point_synth.cpp

@@ -82,19 +82,23 @@ bool SubpixelRefine(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners) {
     // Orient the normal outwards (away from the tag centre): inside is black.
     const cv::Point2d mid = 0.5 * (a + b);
     if ((mid - centre).dot(n) < 0) n = -n;
-    // Half-width of the profile: a fraction of a bit cell (edge/8 for 36h11)
-    // so the profile stays inside the black border and the white ring.
+    // Half-width of the profile: 0.6 of a bit cell (edge/8 for 36h11), so that
+    // with the 1 px anti-aliasing and interpolation footprint the ends stay in
+    // the black border and the white ring and never see the data bits.
     const double cell = len / 8.0;
-    const double half = std::clamp(0.8 * cell, 1.5, 6.0);
-    const double step = 0.25;
-    const int nprof = static_cast<int>(std::round(2 * half / step)) + 1;
-    std::vector<cv::Point2d> pts;
+    const double half = std::clamp(0.6 * cell, 1.5, 6.0);
+    const int nprof = static_cast<int>(std::round(2 * half / 0.25)) + 1;
+    const double step = 2 * half / (nprof - 1);  // samples span exactly [-half, half]
     const int stations = std::max(4, static_cast<int>(len));
-    std::vector<double> prof(static_cast<size_t>(nprof));
+    std::vector<double> profiles;  // stations x nprof
+    std::vector<cv::Point2d> origins;
+    std::vector<double> lows, highs;
+    const int q = std::max(2, static_cast<int>(std::round(0.75 / step)));  // plateau: outer 0.75 px
     for (int s = 0; s < stations; ++s) {
       // Stay away from the corners, where the neighbouring edge mixes in.
       const double t = 0.12 + 0.76 * (s + 0.5) / stations;
       const cv::Point2d p0 = a + t * d;
+      std::vector<double> prof(static_cast<size_t>(nprof));
       bool ok = true;
       for (int k = 0; k < nprof && ok; ++k) {
         const double off = -half + k * step;
@@ -103,28 +107,40 @@ bool SubpixelRefine(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners) {
         prof[static_cast<size_t>(k)] = v;
       }
       if (!ok) continue;
-      // Plateaus from the ends of the profile.
-      const int q = std::max(2, nprof / 6);
       double lo = 0, hi = 0;
       for (int k = 0; k < q; ++k) {
         lo += prof[static_cast<size_t>(k)];
         hi += prof[static_cast<size_t>(nprof - 1 - k)];
       }
-      lo /= q;
-      hi /= q;
-      if (hi - lo < 20) continue;  // no clear dark->bright edge here
-      // Edge position = where the integral of the normalised profile says the
-      // step is: for a step from lo to hi at offset x0 sampled on [-h, h],
-      // sum((v - lo)/(hi - lo)) * step = h - x0. Uses the whole profile, so
-      // it averages the noise better than a single crossing.
+      lows.push_back(lo / q);
+      highs.push_back(hi / q);
+      profiles.insert(profiles.end(), prof.begin(), prof.end());
+      origins.push_back(p0);
+    }
+    if (origins.size() < 4) return false;
+    // Dark and bright levels of the whole edge (medians: robust to noise and
+    // to a station that touches something else).
+    auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    const double lo = median(lows), hi = median(highs);
+    if (hi - lo < 20) return false;  // no clear dark->bright edge
+    std::vector<cv::Point2d> pts;
+    for (size_t s = 0; s < origins.size(); ++s) {
+      // Edge position from the area under the normalised profile: for a step
+      // from lo to hi at offset x0 on [-h, h], integral((v - lo)/(hi - lo)) =
+      // h - x0, for any symmetric blur. Uses the whole profile, so it averages
+      // the noise better than a single threshold crossing.
+      const double* prof = &profiles[s * static_cast<size_t>(nprof)];
       double area = 0;
       for (int k = 0; k < nprof; ++k) {
-        double w = (k == 0 || k == nprof - 1) ? 0.5 : 1.0;
-        area += w * (prof[static_cast<size_t>(k)] - lo) / (hi - lo);
+        const double w = (k == 0 || k == nprof - 1) ? 0.5 : 1.0;
+        area += w * (prof[k] - lo) / (hi - lo);
       }
       const double x0 = half - area * step;
-      if (std::abs(x0) > half - 1.0) continue;
-      pts.push_back(p0 + x0 * n);
+      if (std::abs(x0) > half - 0.75) continue;
+      pts.push_back(origins[s] + x0 * n);
     }
     if (static_cast<int>(pts.size()) < std::max(4, stations / 3)) return false;
     // Total least squares line.

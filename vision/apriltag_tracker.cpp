@@ -148,6 +148,14 @@ std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey_in, int
     o.time_s = time_s;
     o.detection = d;
     const double size = options_.TagSize(d.id);
+    if (options_.camera && options_.camera->has_distortion()) {
+      // The projective centre in the undistorted image, distorted back: the
+      // diagonals of the distorted corners do not meet at the centre's image.
+      std::vector<cv::Point2d> c(d.corners_px.begin(), d.corners_px.end());
+      std::vector<cv::Point2d> n = options_.camera->Undistort(c);
+      const cv::Point2d m = DiagonalIntersection({n[0], n[1], n[2], n[3]});
+      o.detection.centre_px = options_.camera->Project(Eigen::Vector3d(m.x, m.y, 1.0));
+    }
     if (options_.camera && size > 0) {
       o.reproj_px = EstimateTagPose(*options_.camera, d.corners_px, size, &o.camera_T_tag);
       o.has_pose = true;

@@ -54,7 +54,10 @@ struct TagTrackerOptions {
 struct TagObservation {
   int64_t frame = 0;
   double time_s = 0;
-  TagDetection detection;  // id, corners (AprilTag order), centre, margin; OpenCV pixels
+  // id, corners (AprilTag order), centre, margin; OpenCV pixels. With a
+  // distorted camera the centre is the projective centre of the undistorted
+  // corners, distorted back.
+  TagDetection detection;
   bool has_pose = false;
   Eigen::Isometry3d camera_T_tag = Eigen::Isometry3d::Identity();  // [m]
   double reproj_px = 0;  // RMS reprojection error of the four corners

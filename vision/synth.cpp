@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <numeric>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -91,10 +92,18 @@ void TagRenderer::Draw(const PatternPlacement& p, bool /*is_tag*/, cv::Mat* canv
   M.col(1) = R.col(1);
   M.col(2) = T.translation();
   const Eigen::Matrix3d Minv = M.inverse();
-  const int ss = options_.supersample;
-  std::vector<double> off(static_cast<size_t>(ss));
-  for (int a = 0; a < ss; ++a) off[static_cast<size_t>(a)] = (a + 0.5) / ss - 0.5;
-  const double n = ss * ss;
+  // Sample positions: a rank-1 lattice of N = supersample^2 points (every
+  // sample has its own x and its own y offset). A regular ss x ss grid would
+  // quantise the coverage of near-axis-aligned edges to 1/ss of a pixel and
+  // bias edge positions by up to 1/(2 ss) px; the lattice's 1/N steps do not.
+  const int N = options_.supersample * options_.supersample;
+  int gen = static_cast<int>(std::lround(N / 1.6180339887));
+  while (gen > 1 && std::gcd(gen, N) != 1) ++gen;
+  std::vector<cv::Point2d> off(static_cast<size_t>(N));
+  for (int i = 0; i < N; ++i)
+    off[static_cast<size_t>(i)] = {(i + 0.5) / N - 0.5,
+                                   std::fmod((static_cast<double>(gen) * i + 0.5) / N, 1.0) - 0.5};
+  const double n = N;
   const double inv_cell = 1.0 / p.cell_m;
   const double hc = 0.5 * bm.cols, hr = 0.5 * bm.rows;
   const bool distorted = !norm_map_.empty();
@@ -105,10 +114,9 @@ void TagRenderer::Draw(const PatternPlacement& p, bool /*is_tag*/, cv::Mat* canv
     for (int u = u0; u <= u1; ++u) {
       double sum = 0;
       int hits = 0;
-      for (int b = 0; b < ss; ++b) {
-        const double vs = v + off[static_cast<size_t>(b)];
-        for (int a = 0; a < ss; ++a) {
-          const double us = u + off[static_cast<size_t>(a)];
+      for (const cv::Point2d& o : off) {
+        {
+          const double us = u + o.x, vs = v + o.y;
           double xn, yn;
           if (distorted) {
             const double fx = us + 2, fy = vs + 2;
