@@ -6,6 +6,9 @@ add_library(fgc_model
   util/csv.cpp
   util/atomic_file.cpp
   util/progress.cpp
+  robot_model.cpp
+  leg_kinematics.cpp
+  leg_ik.cpp
 )
 add_library(fgc::model ALIAS fgc_model)
 target_include_directories(fgc_model PUBLIC ${PROJECT_SOURCE_DIR})

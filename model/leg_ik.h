@@ -32,4 +32,13 @@ util::Status SolveRigidIk(const LegModel& leg, const Eigen::Vector3d& body_p_foo
                           const IkOptions& options, Eigen::VectorXd* q,
                           IkSummary* summary = nullptr);
 
+namespace detail {
+// The EF-I closed form (facts section 2) on a shoulder-frame target; needs
+// leg.closed_form_ik (signs) and links 0..2 (L1, L2, L3). Returns kUnreachable
+// whose message is only the distance outside the workspace (m, "%.17g"), angles wrapped to (-pi,
+// pi]. Does not check that the result reproduces the target (SolveRigidIk does).
+util::Status ClosedFormIkShoulder(const LegModel& leg, const Eigen::Vector3d& shoulder_p_foot_m,
+                                  double q[3]);
+}  // namespace detail
+
 }  // namespace fgc::model

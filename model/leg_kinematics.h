@@ -15,6 +15,8 @@ namespace fgc::model {
 inline constexpr int kMaxJoints = 8;
 inline constexpr int kMaxLinks = 8;
 inline constexpr int kMaxDeflections = 2 * kMaxLinks;
+// Unknowns of one leg's statics: [omega (deflections); q (joints)].
+inline constexpr int kMaxLegVariables = kMaxDeflections + kMaxJoints;
 
 // Foot position in the shoulder frame. `q` has leg.num_joints() entries,
 // `omega` has leg.num_deflections() entries (nullptr = rigid, all zero).
@@ -41,6 +43,24 @@ struct LegJacobians {
 // Analytic (or automatic) Jacobians at (q, omega); writes `out` without allocating.
 void ComputeLegJacobians(const LegModel& leg, BendingModel bending, const double* q,
                          const double* omega, LegJacobians* out);
+
+// First and second derivatives used by the Newton solvers of the statics.
+// Variables x = [omega (num_deflections); q (num_joints)].
+//   body_p_foot_m: foot in the body frame
+//   J:  d foot / dx, body frame (3 x n); columns [J_omega, J_q]
+//   H:  d^2 (F . foot) / dx^2 (n x n, symmetric) for the body-axes force F, i.e. the
+//       derivative of the generalized spring load J^T F with respect to x. Exact
+//       (analytic, via the twists of the elementary rotations/translations of the chain).
+struct LegDerivatives {
+  Eigen::Vector3d body_p_foot_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> J;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxLegVariables, kMaxLegVariables> H;
+};
+// `omega` may be nullptr (rigid). `body_force_N` nullptr: H is not computed (left empty).
+// Allocation-free.
+void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const double* q,
+                           const double* omega, const Eigen::Vector3d* body_force_N,
+                           LegDerivatives* out);
 
 }  // namespace fgc::model
 

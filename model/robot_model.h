@@ -58,6 +58,7 @@ struct Joint {
 
 // Sign set of the verified closed-form IK of the EF-I legs (facts section 2):
 // (fx, fy, fz, f1, f2, f0). `valid == false`: no closed form, numeric IK only.
+// The loader checks that the sign set really inverts the leg's rigid chain.
 struct ClosedFormIk {
   bool valid = false;
   double fx = 1, fy = 1, fz = 1, f1 = 1, f2 = 1, f0 = 1;
@@ -87,6 +88,8 @@ struct RobotModel {
   double mass_kg = 0.0;
   double gravity_mps2 = 9.8;
   Eigen::Vector3d body_p_com_m = Eigen::Vector3d::Zero();
+  // Body box (length x, width y, height z), m; figures only (zero = not given).
+  Eigen::Vector3d body_size_m = Eigen::Vector3d::Zero();
   BendingModel bending = BendingModel::kPaperAtan;
   std::vector<LegModel> legs;
 

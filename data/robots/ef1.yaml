@@ -5,6 +5,10 @@
 # stiffness of section 3 with physical (positive) signs: links (tip, N/m)
 # link1 z 401.8 x 218.6, link2 z 516.2 x 302.7, link3 z 973.5 x 881.4; joints
 # 3e4 N m/rad; passive ankle (0.001, 0.001, 0) N m/rad. Mass 0.487 kg, g = 9.8.
+# closed_form_ik: the facts' sign sets (fx, fy, fz, f1, f2, f0) invert the authors'
+# C++ FK, which uses q1_cpp = -q1_DH on RF and RH. In the DH convention of this
+# file q1 = -q1_cpp there, i.e. fz and f1 flip: RF (1,-1,-1,-1,1,-1) -> (1,-1,1,1,1,-1),
+# RH (1,-1,-1,-1,-1,1) -> (1,-1,1,1,-1,1). The loader checks every set against the chain.
 format_version: 1
 name: EF-I
 mass_kg: 0.487
@@ -40,7 +44,7 @@ legs:
   - name: RF
     body_p_shoulder_m: [0.055, -0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [1, -1, -1, -1, 1, -1]   # (fx, fy, fz, f1, f2, f0), facts section 2
+    closed_form_ik: [1, -1, 1, 1, 1, -1]   # facts section 2 with q1 = -q1_cpp (see top)
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 218.6, k_z_N_per_m: 401.8}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 302.7, k_z_N_per_m: 516.2}
@@ -88,7 +92,7 @@ legs:
   - name: RH
     body_p_shoulder_m: [-0.055, -0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [1, -1, -1, -1, -1, 1]   # (fx, fy, fz, f1, f2, f0), facts section 2
+    closed_form_ik: [1, -1, 1, 1, -1, 1]   # facts section 2 with q1 = -q1_cpp (see top)
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 218.6, k_z_N_per_m: 401.8}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 302.7, k_z_N_per_m: 516.2}

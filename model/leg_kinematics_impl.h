@@ -1,0 +1,82 @@
+#pragma once
+// Template implementation of the compliant-leg forward kinematics (included by
+// model/leg_kinematics.h). Works for double and ceres::Jet: the math functions
+// are called unqualified after `using std::...`, so ADL finds ceres::sin etc.
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "model/robot_model.h"
+
+namespace fgc::model {
+namespace detail {
+
+// Tip-section rotation of a link of length L deflected by w (see BendingModel).
+template <typename T>
+T BendAngle(BendingModel bending, const T& w, double length_m) {
+  using std::atan;
+  if (bending == BendingModel::kEulerBernoulli) return w * T(1.5 / length_m);
+  return atan(w / T(length_m));
+}
+
+// (R, p) <- (R, p) * RotX(angle): rotates columns 1 and 2 of R.
+template <typename T>
+void RightRotX(const T& angle, Eigen::Matrix<T, 3, 3>* R) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(angle), s = sin(angle);
+  for (int i = 0; i < 3; ++i) {
+    const T r1 = (*R)(i, 1), r2 = (*R)(i, 2);
+    (*R)(i, 1) = r1 * c + r2 * s;
+    (*R)(i, 2) = r2 * c - r1 * s;
+  }
+}
+
+// (R, p) <- (R, p) * RotZ(angle): rotates columns 0 and 1 of R.
+template <typename T>
+void RightRotZ(const T& angle, Eigen::Matrix<T, 3, 3>* R) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(angle), s = sin(angle);
+  for (int i = 0; i < 3; ++i) {
+    const T r0 = (*R)(i, 0), r1 = (*R)(i, 1);
+    (*R)(i, 0) = r0 * c + r1 * s;
+    (*R)(i, 1) = r1 * c - r0 * s;
+  }
+}
+
+}  // namespace detail
+
+template <typename T>
+Eigen::Matrix<T, 3, 1> ShoulderFootPosition(const LegModel& leg, BendingModel bending, const T* q,
+                                            const T* omega) {
+  Eigen::Matrix<T, 3, 3> R = Eigen::Matrix<T, 3, 3>::Identity();
+  Eigen::Matrix<T, 3, 1> p = Eigen::Matrix<T, 3, 1>::Zero();
+  for (const ChainElement& e : leg.chain) {
+    if (e.type == ChainElement::Type::kLinkDeflection) {
+      if (omega == nullptr) continue;  // rigid: identity transform
+      const double L = leg.links[e.link].length_m;
+      const T& wx = omega[2 * e.link];
+      const T& wz = omega[2 * e.link + 1];
+      // RotX(phi(wz)) TransX(wx) RotZ(phi(wx)) TransZ(wz)
+      detail::RightRotX(detail::BendAngle(bending, wz, L), &R);
+      p += R.col(0) * wx;
+      detail::RightRotZ(detail::BendAngle(bending, wx, L), &R);
+      p += R.col(2) * wz;
+      continue;
+    }
+    // Modified DH: RotX(alpha) TransX(a) RotZ(theta + q) TransZ(d)
+    if (e.alpha_rad != 0.0) detail::RightRotX(T(e.alpha_rad), &R);
+    if (e.a_m != 0.0) p += R.col(0) * T(e.a_m);
+    if (e.type == ChainElement::Type::kJoint) {
+      detail::RightRotZ(q[e.joint] + T(e.theta_rad), &R);
+    } else if (e.theta_rad != 0.0) {
+      detail::RightRotZ(T(e.theta_rad), &R);
+    }
+    if (e.d_m != 0.0) p += R.col(2) * T(e.d_m);
+  }
+  return p;
+}
+
+}  // namespace fgc::model
