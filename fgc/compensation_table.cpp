@@ -67,6 +67,12 @@ util::Expected<CompensationTable> BuildCompensationTable(const model::RobotModel
          << "): " << sum.status.message();
       return util::Status(sum.status.code(), os.str());
     }
+    s.balanced = sum.balanced;
+    if (!sum.balanced) {
+      std::ostringstream os;
+      os << "t = " << t << " s: " << sum.forces.status.message();
+      table.warnings.push_back(os.str());
+    }
     for (int i = 0; i < robot.num_legs(); ++i) {
       const LegCommand& c = comp.command(i);
       TableLegEntry e;

@@ -30,6 +30,7 @@ struct TableLegEntry {
 };
 
 struct TableSample {
+  bool balanced = true;  // force QP balanced the load within tolerance
   double t_s = 0.0;
   int phase = 0;
   StanceSet stance;
@@ -45,6 +46,9 @@ struct CompensationTable {
   bool fgc_enabled = true;
   bool online = false;  // rows are control ticks of an online replay
   std::vector<TableSample> samples;  // increasing t_s in [0, period)
+  // One line per sample whose stance set cannot balance the load exactly
+  // (the QP compromise was used), e.g. two-foot trot phases off the CoM.
+  std::vector<std::string> warnings;
 
   // Zero-order hold: index of the sample in force at time t (periodic).
   int SampleAt(double t_s) const;

@@ -10,7 +10,7 @@ std::string CompensatorSummary::BriefReport() const {
   std::ostringstream os;
   os << "Compensator: " << (status.ok() ? "ok" : status.ToString()) << "; "
      << forces.BriefReport() << "; statics iterations " << statics_iterations
-     << ", max residual " << max_statics_residual_m << " m";
+     << ", max residual " << max_statics_residual_m << " m" << (balanced ? "" : " (UNBALANCED)");
   return os.str();
 }
 
@@ -70,7 +70,11 @@ CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
       sum.status = sum.forces.status;
       return sum;
     }
-    if (!sum.forces.status.ok()) sum.status = sum.forces.status;  // infeasible box
+    sum.balanced = sum.forces.status.ok();
+    if (!sum.balanced && options_.fail_if_unbalanced) {
+      sum.status = sum.forces.status;
+      return sum;
+    }
   } else {
     for (int i = 0; i < n; ++i) forces_[i].setZero();
   }

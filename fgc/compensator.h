@@ -30,6 +30,10 @@ struct CompensatorOptions {
   model::LegStaticsOptions statics;
   model::IkOptions ik;
   bool enabled = true;  // false: "No FGC", dq = 0 and no QP / statics solves
+  // When the stance set cannot balance the load exactly (ForceDistributor
+  // status kInfeasible) the QP optimum is still the best compromise of eq. 5,
+  // as in the paper; true makes Update() fail instead.
+  bool fail_if_unbalanced = false;
 };
 
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, model::kMaxJoints, 1>;
@@ -48,6 +52,7 @@ struct CompensatorSummary {
   util::Status status;  // first failure (QP infeasible, IK unreachable, statics)
   bool converged = false;
   ForceDistributionSummary forces;
+  bool balanced = true;  // forces.status.ok(): the load is balanced within tolerance
   int statics_iterations = 0;  // summed over the stance legs
   double max_statics_residual_m = 0.0;
   std::string BriefReport() const;

@@ -81,7 +81,7 @@ ForceDistributionSummary ForceDistributor::Solve(const StanceSet& stance,
   for (int j = 0; j < n; ++j) H_(j, j) += 2.0 * options_.alpha * options_.W_diagonal(j % 3);
   g_.noalias() = 2.0 * A_.transpose() * (options_.S * Fc);
 
-  if (!have_last_ || last_stance_ != stance || x_.size() != n) x_.resize(0);  // cold start
+  if (!options_.warm_start || !have_last_ || last_stance_ != stance || x_.size() != n) x_.resize(0);  // cold start
   sum.qp = qp_.Solve(H_, g_, lo_, hi_, &x_);
   sum.kkt_residual = sum.qp.kkt.Max();
   if (!sum.qp.converged) {
@@ -122,10 +122,13 @@ ForceDistributionSummary ForceDistributor::Solve(const StanceSet& stance,
     x_feas_ = x_;
     x_feas_.noalias() -= A_.transpose() * lambda;
     Eigen::Matrix<double, 6, 1> r = A_ * x_feas_ + Fc;
-    bool feasible = r.cwiseAbs().maxCoeff() <= options_.wrench_tolerance &&
-                    (x_feas_.array() >= lo_.array()).all() &&
+    // Rank-deficient A (e.g. two feet): exact balance may be impossible
+    // whatever the bounds (the load's moment about the support line).
+    const bool geometric = r.cwiseAbs().maxCoeff() > options_.wrench_tolerance;
+    bool feasible = !geometric && (x_feas_.array() >= lo_.array()).all() &&
                     (x_feas_.array() <= hi_.array()).all();
-    if (!feasible) {
+    if (geometric) sum.min_wrench_residual = r.cwiseAbs().maxCoeff();
+    if (!feasible && !geometric) {
       // Bounded least squares min |A f + F_c|^2 (+ a tiny ridge so the
       // Hessian stays positive definite), started from the optimum.
       H_.noalias() = A_.transpose() * A_;
@@ -141,12 +144,20 @@ ForceDistributionSummary ForceDistributor::Solve(const StanceSet& stance,
     }
     if (!feasible) {
       std::ostringstream os;
-      os << "the force bounds [" << options_.lower_N.transpose() << "] .. ["
-         << options_.upper_N.transpose() << "] N cannot balance the load " << weight_N_.norm()
-         << " N on stance legs " << StanceNames(*robot_, stance)
-         << ": smallest reachable wrench residual " << sum.min_wrench_residual
-         << " > tolerance " << options_.wrench_tolerance;
+      if (geometric) {
+        os << "the stance feet " << StanceNames(*robot_, stance)
+           << " cannot balance the load in any way (support too small for the CoM): smallest "
+              "wrench residual "
+           << sum.min_wrench_residual << " > tolerance " << options_.wrench_tolerance;
+      } else {
+        os << "the force bounds [" << options_.lower_N.transpose() << "] .. ["
+           << options_.upper_N.transpose() << "] N cannot balance the load " << weight_N_.norm()
+           << " N on stance legs " << StanceNames(*robot_, stance)
+           << ": smallest reachable wrench residual " << sum.min_wrench_residual
+           << " > tolerance " << options_.wrench_tolerance;
+      }
       sum.status = util::Status(util::StatusCode::kInfeasible, os.str());
+      sum.balance_impossible = geometric;
     }
   }
   return sum;

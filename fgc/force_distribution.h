@@ -41,6 +41,8 @@ struct ForceDistributionOptions {
   // The regularised optimum itself keeps a small residual (~0.02 for s = 500).
   double wrench_tolerance = 1e-6;
   bool check_feasibility = true;
+  // Start the QP from the previous solution when the stance set is unchanged.
+  bool warm_start = true;
   BoxQpOptions qp;
 
   void SetScalarS(double s) { S = s * Eigen::Matrix<double, 6, 6>::Identity(); }
@@ -60,6 +62,9 @@ struct ForceDistributionSummary {
   // optimum itself is not within wrench_tolerance and no exact balance inside
   // the box was found by projection; else 0).
   double min_wrench_residual = 0.0;
+  // status kInfeasible because no force at all (bounds or not) balances the
+  // load, e.g. two diagonal feet whose support line misses the CoM.
+  bool balance_impossible = false;
   // Bound state of each force component: [leg][axis], leg order.
   BoundState active[kMaxLegs][3] = {};
   std::string BriefReport() const;

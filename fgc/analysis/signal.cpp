@@ -98,7 +98,7 @@ std::vector<double> Autocorrelation(const std::vector<double>& x, std::size_t k_
   for (std::size_t k = k_min; k <= k_max && k < n; ++k) {
     double s = 0;
     for (std::size_t i = 0; i + k < n; ++i) s += x[i] * x[i + k];
-    r[k - k_min] = s / e;
+    r[k - k_min] = (s / static_cast<double>(n - k)) / (e / static_cast<double>(n));
   }
   return r;
 }

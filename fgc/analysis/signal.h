@@ -40,9 +40,11 @@ Line FitLine(const std::vector<double>& t, const std::vector<double>& v);
 // "linear" method): p in [0, 100]. Precondition: v non-empty.
 double Percentile(std::vector<double> v, double p);
 
-// Biased, variance-normalised autocorrelation r(k) = sum_i x_i x_{i+k} / sum_i x_i^2
-// for k = k_min..k_max (x is used as given; detrend it first). Returns k_max-k_min+1
-// values; lags >= x.size() give 0.
+// Unbiased, variance-normalised autocorrelation
+//   r(k) = [sum_{i<n-k} x_i x_{i+k} / (n-k)] / [sum_i x_i^2 / n],  k = k_min..k_max
+// (x is used as given; detrend it first). Unbiased because the biased estimator's
+// (n-k)/n taper pulls the peak of a short record towards shorter lags (0.05 s for a
+// sinusoid of 8 s over 3.5 cycles). Returns k_max-k_min+1 values; lags >= n give 0.
 std::vector<double> Autocorrelation(const std::vector<double>& x, std::size_t k_min,
                                     std::size_t k_max);
 

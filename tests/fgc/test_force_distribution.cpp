@@ -165,3 +165,19 @@ TEST(ForceDistribution, MomentsUseCorrectCrossProducts) {
   EXPECT_NEAR((s.wrench_residual.head<3>() - F).norm(), 0.0, 1e-14);
   EXPECT_NEAR((s.wrench_residual.tail<3>() - M).norm(), 0.0, 1e-14);
 }
+
+TEST(ForceDistribution, TwoFeetOffTheCoMCannotBalanceAtAll) {
+  model::RobotModel robot = Ef1();
+  ForceDistributor dist(robot);
+  LegVectors f;
+  // Front pair only: the weight's moment about their line cannot be resisted.
+  ForceDistributionSummary s = dist.Solve(Stance({0, 1}), NominalFeet(), &f);
+  EXPECT_TRUE(s.converged);
+  EXPECT_EQ(s.status.code(), util::StatusCode::kInfeasible);
+  EXPECT_TRUE(s.balance_impossible);
+  EXPECT_NE(s.status.message().find("in any way"), std::string::npos);
+  // A diagonal pair through the CoM balances exactly.
+  ForceDistributionSummary d = dist.Solve(Stance({1, 2}), NominalFeet(), &f);
+  EXPECT_TRUE(d.status.ok()) << d.status.message();
+  EXPECT_NEAR(f[1].z(), -0.487 * 9.8 / 2, 0.01);
+}
