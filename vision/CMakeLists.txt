@@ -7,6 +7,7 @@ add_library(fgc_vision
   synth.cpp
   apriltag_tracker.cpp
   tag_groups.cpp
+  calibration.cpp
   point_tracker.cpp
   point_overlay.cpp
   point_synth.cpp
