@@ -8,6 +8,7 @@ add_library(fgc_calib
   report.cpp
   plan.cpp
   video_measurement.cpp
+  demo.cpp
 )
 add_library(fgc::calib ALIAS fgc_calib)
 target_link_libraries(fgc_calib PUBLIC fgc::model fgc::fgc fgc::vision Ceres::ceres PRIVATE fgc_warnings)

@@ -126,6 +126,10 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot, co
       cand.c.q_cmd_rad = q;
       cand.c.mass_kg = opt.mass_kg;
       cand.c.force_N = opt.mass_kg * opt.gravity_mps2 * dir.normalized();
+      if (opt.accept && !opt.accept(cand.c)) {
+        ++plan.summary.rejected;
+        continue;
+      }
       if (!CaseSensitivity(robot, cand.c, opt.sigma_mm * 1e-3, &cand.S, &cand.d).ok() ||
           cand.d.norm() * 1e3 > opt.max_displacement_mm) {
         ++plan.summary.rejected;

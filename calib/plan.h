@@ -9,6 +9,7 @@
 // that adds the most new information.
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,8 @@ struct PlanOptions {
   std::vector<Eigen::Vector3d> directions;
   double max_displacement_mm = 20.0;  // reject candidates that deflect more (nonlinear, tag out of view)
   double min_foot_height_m = -1.0;    // reject configurations with foot z above this (body frame); -1 = off
+  // Extra feasibility test of a candidate (e.g. the foot tag stays in the camera view); empty = all.
+  std::function<bool(const BenchCase&)> accept;
   util::Status Validate() const;
 };
 

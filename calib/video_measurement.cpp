@@ -1,5 +1,6 @@
 #include "calib/video_measurement.h"
 
+#include <Eigen/Geometry>
 #include <map>
 #include <memory>
 
@@ -12,7 +13,30 @@ struct SegmentStats {
   int n = 0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cov_of_mean = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d body_mean_m = Eigen::Vector3d::Zero();  // body tag translation (camera)
 };
+
+using FrameTags = std::map<int64_t, std::map<int, const vision::TagObservation*>>;
+
+// Mean of rigid poses (chordal quaternion mean + mean translation); the
+// poses differ by noise only, so the simple mean is accurate.
+Eigen::Isometry3d MeanPose(const std::vector<Eigen::Isometry3d>& poses) {
+  Eigen::Vector4d qsum = Eigen::Vector4d::Zero();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  const Eigen::Quaterniond q0(poses[0].rotation());
+  for (const Eigen::Isometry3d& p : poses) {
+    Eigen::Quaterniond q(p.rotation());
+    if (q.dot(q0) < 0) q.coeffs() = -q.coeffs();
+    qsum += q.coeffs();
+    t += p.translation();
+  }
+  Eigen::Quaterniond q;
+  q.coeffs() = qsum.normalized();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = q.toRotationMatrix();
+  out.translation() = t / static_cast<double>(poses.size());
+  return out;
+}
 
 }  // namespace
 
@@ -22,11 +46,12 @@ bool NeedsVideoMeasurement(const Experiment& ex) {
   return false;
 }
 
-util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex) {
+util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex,
+                               VideoMeasurementDiagnostics* diag) {
   if (!ex->tags)
     return util::InvalidArgument(ex->source_path + ": tags: missing (needed to measure cases from video tracks)");
   const TagSetup& tags = *ex->tags;
-  std::map<std::string, std::vector<vision::TagObservation>> cache;
+  std::map<std::string, std::pair<std::vector<vision::TagObservation>, FrameTags>> cache;
   for (BenchCase& c : ex->cases) {
     if (!c.video || (c.has_measurement && !opt.overwrite)) continue;
     const std::string where = c.video->tracks_path + ": case '" + c.name + "'";
@@ -34,46 +59,69 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     if (it == cache.end()) {
       util::Expected<std::vector<vision::TagObservation>> rows = vision::ReadTracksCsv(c.video->tracks_path);
       if (!rows.ok()) return rows.status();
-      it = cache.emplace(c.video->tracks_path, std::move(rows).value()).first;
+      it = cache.emplace(c.video->tracks_path, std::make_pair(std::move(rows).value(), FrameTags{})).first;
+      for (const vision::TagObservation& o : it->second.first) {
+        if (!o.has_pose)
+          return util::InvalidArgument(c.video->tracks_path + ": tracks have no pose columns (track with a camera)");
+        it->second.second[o.frame][o.detection.id] = &o;
+      }
     }
-    // Per frame: the foot tag and the body tags (with poses).
-    std::map<int64_t, std::map<int, const vision::TagObservation*>> frames;
-    for (const vision::TagObservation& o : it->second) {
-      if (!o.has_pose) return util::InvalidArgument(where + ": tracks have no pose columns (track with --camera)");
-      frames[o.frame][o.detection.id] = &o;
-    }
-    // One body tag for both segments (the first listed that is seen in
-    // enough frames of each), so the difference is taken in one frame.
-    auto segment = [&](const FrameRange& r, int body_id, SegmentStats* st) {
-      std::vector<Eigen::Vector3d> pts;
+    const FrameTags& frames = it->second.second;
+    // Frames of a segment where both the body tag and the foot tag are seen.
+    auto collect = [&](const FrameRange& r, int body_id, std::vector<Eigen::Isometry3d>* body,
+                       std::vector<Eigen::Vector3d>* foot) {
       for (int f = r.first; f <= r.last; ++f) {
         auto fr = frames.find(f);
         if (fr == frames.end()) continue;
         auto b = fr->second.find(body_id), t = fr->second.find(tags.foot_tag_id);
         if (b == fr->second.end() || t == fr->second.end()) continue;
-        pts.push_back(b->second->camera_T_tag.inverse() * t->second->camera_T_tag.translation());
+        body->push_back(b->second->camera_T_tag);
+        foot->push_back(t->second->camera_T_tag.translation());
       }
-      st->n = static_cast<int>(pts.size());
-      if (st->n < opt.min_frames) return false;
-      st->mean.setZero();
-      for (const auto& p : pts) st->mean += p;
-      st->mean /= st->n;
-      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-      for (const auto& p : pts) C += (p - st->mean) * (p - st->mean).transpose();
-      C /= std::max(1, st->n - 1);
-      st->cov_of_mean = C / st->n;
-      return true;
     };
     bool done = false;
+    // One body tag for both segments (the first listed that is seen in
+    // enough frames of each), so the difference is taken in one frame.
     for (int body_id : tags.body_tag_ids) {
-      SegmentStats u, l;
-      if (!segment(c.video->unloaded, body_id, &u) || !segment(c.video->loaded, body_id, &l)) continue;
+      std::vector<Eigen::Isometry3d> bu, bl;
+      std::vector<Eigen::Vector3d> fu, fl;
+      collect(c.video->unloaded, body_id, &bu, &fu);
+      collect(c.video->loaded, body_id, &bl, &fl);
+      if (static_cast<int>(fu.size()) < opt.min_frames || static_cast<int>(fl.size()) < opt.min_frames) continue;
+      std::vector<Eigen::Isometry3d> all = bu;
+      all.insert(all.end(), bl.begin(), bl.end());
+      const Eigen::Isometry3d case_body = MeanPose(all);
+      auto stats = [&](const std::vector<Eigen::Isometry3d>& body, const std::vector<Eigen::Vector3d>& foot) {
+        SegmentStats st;
+        std::vector<Eigen::Vector3d> pts;
+        for (std::size_t i = 0; i < foot.size(); ++i) {
+          const Eigen::Isometry3d& ref = opt.body_pose == VideoMeasurementOptions::BodyPose::kPerCase ? case_body : body[i];
+          pts.push_back(ref.inverse() * foot[i]);
+          st.body_mean_m += body[i].translation();
+        }
+        st.n = static_cast<int>(pts.size());
+        st.body_mean_m /= st.n;
+        for (const auto& p : pts) st.mean += p;
+        st.mean /= st.n;
+        Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+        for (const auto& p : pts) C += (p - st.mean) * (p - st.mean).transpose();
+        C /= std::max(1, st.n - 1);
+        st.cov_of_mean = C / st.n;
+        return st;
+      };
+      const SegmentStats u = stats(bu, fu), l = stats(bl, fl);
       const Eigen::Matrix3d& R = tags.body_R_group;
       c.measured_displacement_m = R * (l.mean - u.mean);
       const double floor_m = opt.sigma_floor_mm * 1e-3;
       c.measurement_cov_m2 = R * (l.cov_of_mean + u.cov_of_mean) * R.transpose() +
                              Eigen::Matrix3d::Identity() * floor_m * floor_m;
       c.has_measurement = true;
+      if (diag) {
+        diag->case_names.push_back(c.name);
+        diag->body_motion_m.push_back((case_body.linear().transpose() * (l.body_mean_m - u.body_mean_m)).norm());
+        diag->frames_unloaded.push_back(u.n);
+        diag->frames_loaded.push_back(l.n);
+      }
       done = true;
       break;
     }

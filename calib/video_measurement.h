@@ -6,6 +6,7 @@
 // (cov_l / n_l + cov_u / n_u) plus a floor.
 
 #include <string>
+#include <vector>
 
 #include "calib/experiment.h"
 #include "model/util/status.h"
@@ -16,6 +17,23 @@ struct VideoMeasurementOptions {
   int min_frames = 3;          // frames with both body and foot seen, per segment
   double sigma_floor_mm = 0.005;  // added in quadrature per axis (pose bias, rounding)
   bool overwrite = false;      // also re-measure cases that already carry a measurement
+  // Body reference: kPerFrame maps each frame's foot through that frame's body
+  // pose (robust to a clamp that slips between segments; the body pose noise
+  // times the foot's lever arm stays in the result). kPerCase maps every frame
+  // of a case through the body pose averaged over both segments (the body must
+  // not move within a case; its pose noise is then common to both segments and
+  // cancels in the difference). The body's motion between the two segments is
+  // reported either way.
+  enum class BodyPose { kPerFrame, kPerCase };
+  BodyPose body_pose = BodyPose::kPerFrame;
+};
+
+// Per case: the body tag's translation between the segments (m, body-tag
+// frame), a diagnostic of clamp slip. Filled by MeasureFromTracks when given.
+struct VideoMeasurementDiagnostics {
+  std::vector<std::string> case_names;
+  std::vector<double> body_motion_m;
+  std::vector<int> frames_unloaded, frames_loaded;
 };
 
 // True when some case has a video: block and no measurement.
@@ -24,6 +42,7 @@ bool NeedsVideoMeasurement(const Experiment& experiment);
 // Fills measured_displacement_m / measurement_cov_m2 of the video cases.
 // Errors name the tracks file, the case and the frame range (e.g. foot tag
 // not seen in enough frames).
-util::Status MeasureFromTracks(const VideoMeasurementOptions& options, Experiment* experiment);
+util::Status MeasureFromTracks(const VideoMeasurementOptions& options, Experiment* experiment,
+                               VideoMeasurementDiagnostics* diagnostics = nullptr);
 
 }  // namespace fgc::calib

@@ -1,0 +1,330 @@
+#include "calib/demo.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "calib/bench_prediction.h"
+#include "calib/report.h"
+#include "calib/video_measurement.h"
+#include "fgc/compensation_table.h"
+#include "fgc/gait.h"
+#include "model/leg_kinematics.h"
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+#include "vision/apriltag_tracker.h"
+#include "vision/video_source.h"
+
+namespace fgc::calib {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Vector3d NominalFoot(const model::RobotModel& robot, int leg) {
+  const model::LegModel& l = robot.legs[leg];
+  Eigen::VectorXd q = l.q_nominal_rad.size() == l.num_joints() ? l.q_nominal_rad : Eigen::VectorXd::Zero(l.num_joints());
+  return model::BodyFootPosition<double>(l, robot.bending, q.data(), nullptr);
+}
+
+std::string Join(const std::string& dir, const std::string& f) { return (std::filesystem::path(dir) / f).string(); }
+
+}  // namespace
+
+BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& leg_name, int width,
+                            int height, double hfov_deg) {
+  BenchRig rig;
+  const int li = robot.RequireLeg(leg_name);
+  const Eigen::Vector3d foot = NominalFoot(robot, li);
+  const double s = foot.y() >= 0 ? 1.0 : -1.0;  // camera on the leg's side
+  rig.camera = vision::CameraModel::FromFov(width, height, hfov_deg);
+  // Mild lens distortion, known to the tracker (as after fgc calibrate-camera).
+  rig.camera.distortion = {-0.05, 0.01, 0.0, 0.0, 0.0};
+  // Camera looks along -s*y (body) at the foot's nominal height, image "down" = -z.
+  Eigen::Matrix3d body_R_camera;
+  const Eigen::Vector3d z_cam(0, -s, 0), y_cam(0, 0, -1);
+  body_R_camera.col(0) = y_cam.cross(z_cam);
+  body_R_camera.col(1) = y_cam;
+  body_R_camera.col(2) = z_cam;
+  rig.body_T_camera.linear() = body_R_camera;
+  rig.body_T_camera.translation() = Eigen::Vector3d(foot.x() - 0.03, foot.y() + s * 0.22, foot.z() + 0.005);
+  // Two body tags on the body's side face, turned 25 deg about the vertical so
+  // their orientation is well determined (fronto-parallel tags are ambiguous).
+  const double half_width = robot.body_size_m.y() > 0 ? 0.5 * robot.body_size_m.y()
+                                                      : std::abs(robot.legs[li].body_p_shoulder_m.y());
+  const Eigen::Matrix3d body_R_tag =
+      body_R_camera * Eigen::AngleAxisd(25.0 * kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const double x0 = robot.legs[li].body_p_shoulder_m.x();
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = body_R_tag;
+    t.translation() = Eigen::Vector3d(x0 - 0.085 + 0.032 * k, s * (half_width + 0.001), 0.004);
+    rig.body_T_body_tag.push_back(t);
+    rig.body_tag_ids.push_back(k);
+  }
+  return rig;
+}
+
+std::vector<vision::TagPlacement> BenchRig::Placements(const Eigen::Vector3d& body_p_foot_m) const {
+  std::vector<vision::TagPlacement> out;
+  const Eigen::Isometry3d camera_T_body = body_T_camera.inverse();
+  for (std::size_t k = 0; k < body_tag_ids.size(); ++k)
+    out.push_back({body_tag_ids[k], body_tag_size_m, camera_T_body * body_T_body_tag[k]});
+  Eigen::Isometry3d body_T_foot_tag = Eigen::Isometry3d::Identity();
+  body_T_foot_tag.linear() = body_T_camera.linear();  // faces the camera
+  body_T_foot_tag.translation() = body_p_foot_m;
+  out.push_back({foot_tag_id, foot_tag_size_m, camera_T_body * body_T_foot_tag});
+  return out;
+}
+
+bool BenchRig::InView(const Eigen::Vector3d& body_p_foot_m) const {
+  for (const vision::TagPlacement& p : Placements(body_p_foot_m))
+    if (!vision::ComputeTagTruth(camera, p).in_view) return false;
+  return true;
+}
+
+util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& rig,
+                              const BenchVideoOptions& opt, const std::string& dir, Experiment* ex) {
+  vision::SynthScene scene;
+  scene.camera = rig.camera;
+  scene.fps = opt.fps;
+  const int F = opt.frames_per_segment, T = opt.transition_frames;
+  for (BenchCase& c : ex->cases) {
+    util::Expected<BenchPrediction> p = PredictBenchCase(truth, c);
+    if (!p.ok()) return p.status();
+    const Eigen::Vector3d mid = 0.5 * (p->body_p_foot_reference_m + p->body_p_foot_loaded_m);
+    if (!rig.InView(p->body_p_foot_reference_m) || !rig.InView(p->body_p_foot_loaded_m))
+      return util::InvalidArgument("case '" + c.name + "': the foot tag leaves the camera view");
+    CaseVideo v;
+    v.tracks_path = Join(dir, "tracks.csv");
+    const int start = static_cast<int>(scene.frames.size());
+    v.unloaded = {start, start + F - 1};
+    v.loaded = {start + F + T, start + 2 * F + T - 1};
+    for (int f = 0; f < F; ++f) scene.frames.push_back(rig.Placements(p->body_p_foot_reference_m));
+    for (int f = 0; f < T; ++f) scene.frames.push_back(rig.Placements(mid));
+    for (int f = 0; f < F; ++f) scene.frames.push_back(rig.Placements(p->body_p_foot_loaded_m));
+    for (int f = 0; f < T; ++f) scene.frames.push_back(rig.Placements(mid));
+    c.video = v;
+    c.has_measurement = false;
+  }
+  vision::SynthVideoOptions so;
+  so.render = opt.render;
+  so.progress = opt.progress;
+  util::Expected<vision::SynthSummary> s =
+      vision::WriteSynthVideo(scene, so, Join(dir, opt.video_file), Join(dir, "bench_truth.csv"));
+  if (!s.ok()) return s.status();
+  if (util::Status st = vision::SaveCamera(Join(dir, "camera.yaml"), rig.camera); !st.ok()) return st;
+  TagSetup tags;
+  tags.family = scene.family;
+  tags.tag_size_m = rig.foot_tag_size_m;
+  tags.foot_tag_id = rig.foot_tag_id;
+  tags.body_tag_ids = rig.body_tag_ids;
+  tags.body_R_group = rig.body_T_body_tag.at(0).linear();
+  ex->tags = tags;
+  ex->camera_path = Join(dir, "camera.yaml");
+  return util::Status::Ok();
+}
+
+util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path, const std::string& tracks_csv,
+                             bool progress, std::string* brief) {
+  vision::VideoSourceOptions vo;
+  vo.grey = true;
+  util::Expected<vision::VideoSource> src = vision::VideoSource::Open(video_path, vo);
+  if (!src.ok()) return src.status();
+  vision::TagTrackerOptions to;
+  to.camera = rig.camera;
+  to.tag_size_m = rig.body_tag_size_m;
+  to.tag_size_by_id_m[rig.foot_tag_id] = rig.foot_tag_size_m;
+  std::vector<vision::TagObservation> rows;
+  util::Expected<vision::TrackSummary> ts = vision::TrackVideo(&src.value(), to, &rows, progress);
+  if (!ts.ok()) return ts.status();
+  if (brief) *brief = ts->BriefReport();
+  return vision::WriteTracksCsv(tracks_csv, rows, true);
+}
+
+util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
+  using Clock = std::chrono::steady_clock;
+  DemoSummary sum;
+  auto log = [&](const std::string& m) {
+    if (opt.log) opt.log(m);
+  };
+  auto stage_time = [&](const char* name, Clock::time_point t0) {
+    sum.stage_seconds[name] = std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  util::EnsureDirectory(opt.out_dir);
+  const std::string dir = opt.out_dir;
+
+  // Truth and the uninformed start robot.
+  util::Expected<model::RobotModel> truth_e = model::LoadRobot(opt.truth_robot_path);
+  if (!truth_e.ok()) return truth_e.status();
+  const model::RobotModel truth = std::move(truth_e).value();
+  model::RobotModel start = truth;
+  for (model::LegModel& leg : start.legs)
+    for (model::Link& l : leg.links) l.k_x_N_per_m = l.k_z_N_per_m = opt.start_link_k_N_per_m;
+  start.source_path = Join(dir, "start_robot.yaml");
+  if (util::Status s = model::SaveRobot(start, start.source_path); !s.ok()) return s;
+
+  // 1. Plan from the start robot (the user does not know the truth).
+  auto t0 = Clock::now();
+  const BenchRig rig = BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg);
+  PlanOptions po;
+  po.leg = opt.leg;
+  po.num_cases = opt.num_cases;
+  po.mass_kg = opt.mass_kg;
+  po.grid_points = opt.grid_points;
+  po.joint_range_rad = opt.joint_range_rad;
+  const int li = truth.RequireLeg(opt.leg);
+  // Keep the foot tag in view with a margin for the deflection (15 mm each way).
+  po.accept = [&](const BenchCase& c) {
+    const Eigen::Vector3d f = model::BodyFootPosition<double>(truth.legs[li], truth.bending, c.q_cmd_rad.data(), nullptr);
+    for (int a = 0; a < 3; ++a)
+      for (double d : {-0.015, 0.015})
+        if (!rig.InView(f + d * Eigen::Vector3d::Unit(a))) return false;
+    return true;
+  };
+  log("plan: selecting " + std::to_string(opt.num_cases) + " cases for leg " + opt.leg);
+  util::Expected<ExperimentPlan> plan = PlanExperiment(start, po);
+  if (!plan.ok()) return plan.status();
+  Experiment ex = plan->experiment;
+  ex.name = "virtual bench test (demo)";
+  ex.robot_path = start.source_path;
+  ex.truth_robot_path = opt.truth_robot_path;
+  if (util::Status s = SaveExperiment(ex, Join(dir, "plan.yaml")); !s.ok()) return s;
+  log("plan: " + plan->summary.BriefReport());
+  stage_time("plan", t0);
+
+  // 2-3. Simulate with the truth and render.
+  t0 = Clock::now();
+  log("synth: rendering " + std::to_string(ex.cases.size() * 2 * (opt.video.frames_per_segment + opt.video.transition_frames)) +
+      " frames " + std::to_string(opt.width) + "x" + std::to_string(opt.height));
+  if (util::Status s = RenderBenchVideo(truth, rig, opt.video, dir, &ex); !s.ok()) return s;
+  stage_time("render", t0);
+
+  // 4. Track.
+  t0 = Clock::now();
+  std::string brief;
+  log("track: AprilTag tracking of " + opt.video.video_file);
+  if (util::Status s = TrackBenchVideo(rig, Join(dir, opt.video.video_file), Join(dir, "tracks.csv"),
+                                       opt.video.progress, &brief); !s.ok())
+    return s;
+  log("track: " + brief);
+  stage_time("track", t0);
+
+  // 5. Displacements from the tracks (body clamped: per-case body pose).
+  t0 = Clock::now();
+  VideoMeasurementOptions vm;
+  vm.body_pose = VideoMeasurementOptions::BodyPose::kPerCase;
+  VideoMeasurementDiagnostics diag;
+  ex.source_path = Join(dir, "experiment.yaml");
+  if (util::Status s = MeasureFromTracks(vm, &ex, &diag); !s.ok()) return s;
+  if (util::Status s = SaveExperiment(ex, Join(dir, "experiment.yaml")); !s.ok()) return s;
+
+  // 6. Fit.
+  log("calibrate: fitting " + std::to_string(ex.cases.size()) + " cases");
+  util::Expected<IdentifyResult> fit = Identify(start, ex, opt.identify, &truth);
+  if (!fit.ok()) return fit.status();
+  sum.fit = std::move(fit).value();
+  log("calibrate: " + sum.fit.summary.BriefReport());
+  if (util::Status s = model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")); !s.ok()) return s;
+  if (util::Status s = WriteReport(sum.fit, ex, opt.identify, Join(dir, "report")); !s.ok()) return s;
+  stage_time("fit", t0);
+
+  bool params_ok = true;
+  for (const ParameterEstimate& p : sum.fit.parameters) {
+    if (!p.identifiable || !p.truth) continue;
+    const double e = 100.0 * (p.value - *p.truth) / *p.truth;
+    sum.parameter_errors_pct[p.name] = e;
+    sum.truth_in_ci95[p.name] = *p.truth >= p.ci95_low && *p.truth <= p.ci95_high;
+    sum.max_abs_error_pct = std::max(sum.max_abs_error_pct, std::abs(e));
+    if (std::abs(e) > 5.0) params_ok = false;
+  }
+  if (sum.parameter_errors_pct.empty()) params_ok = false;
+
+  // 7. FGC compensation tables: fitted vs true robot.
+  t0 = Clock::now();
+  log("compensate: ambling tables with the fitted and the true robot");
+  GaitOptions go;
+  go.type = GaitType::kAmbling;
+  go.period_s = opt.gait_period_s;
+  std::vector<Eigen::Vector3d> nominal;
+  std::vector<std::string> names;
+  for (int l = 0; l < truth.num_legs(); ++l) {
+    nominal.push_back(NominalFoot(truth, l));
+    names.push_back(truth.legs[l].name);
+  }
+  util::Expected<Gait> gait = Gait::Create(go, names, nominal);
+  if (!gait.ok()) return gait.status();
+  CompensationTableOptions to;
+  to.samples_per_phase = opt.samples_per_phase;
+  to.compensator.forces.climbing_angle_rad = opt.climbing_angle_deg * kPi / 180.0;
+  util::Expected<CompensationTable> tab_fit = BuildCompensationTable(sum.fit.fitted, *gait, to);
+  if (!tab_fit.ok()) return tab_fit.status();
+  util::Expected<CompensationTable> tab_true = BuildCompensationTable(truth, *gait, to);
+  if (!tab_true.ok()) return tab_true.status();
+  util::WriteFileAtomic(Join(dir, "compensation_fitted.csv"), CompensationTableCsv(*tab_fit));
+  util::WriteFileAtomic(Join(dir, "compensation_true.csv"), CompensationTableCsv(*tab_true));
+  std::ostringstream cmp;
+  cmp << "sample,t_s,leg,stance,cmd_true_x_mm,cmd_true_y_mm,cmd_true_z_mm,cmd_fitted_x_mm,cmd_fitted_y_mm,"
+         "cmd_fitted_z_mm,comp_true_z_mm,comp_fitted_z_mm,diff_mm\n";
+  double worst = 0.0;
+  FGC_CHECK(tab_fit->samples.size() == tab_true->samples.size(), "tables of different sizes");
+  for (std::size_t s = 0; s < tab_true->samples.size(); ++s) {
+    const TableSample& a = tab_true->samples[s];
+    const TableSample& b = tab_fit->samples[s];
+    for (std::size_t l = 0; l < a.legs.size(); ++l) {
+      const TableLegEntry& ea = a.legs[l];
+      const TableLegEntry& eb = b.legs[l];
+      const double d = (ea.foot_cmd_m - eb.foot_cmd_m).norm() * 1e3;
+      worst = std::max(worst, d);
+      cmp << s << "," << util::FormatDouble(a.t_s) << "," << tab_true->leg_names[l] << "," << (ea.stance ? 1 : 0);
+      for (const Eigen::Vector3d* v : {&ea.foot_cmd_m, &eb.foot_cmd_m})
+        for (int k = 0; k < 3; ++k) cmp << "," << util::FormatDouble((*v)[k] * 1e3);
+      cmp << "," << util::FormatDouble((ea.foot_cmd_m.z() - ea.foot_rigid_m.z()) * 1e3) << ","
+          << util::FormatDouble((eb.foot_cmd_m.z() - eb.foot_rigid_m.z()) * 1e3) << "," << util::FormatDouble(d) << "\n";
+    }
+  }
+  util::WriteFileAtomic(Join(dir, "compensation_compare.csv"), cmp.str());
+  sum.compensation_compared = true;
+  sum.compensation_max_diff_mm = worst;
+  stage_time("compensate", t0);
+
+  sum.passed = params_ok && sum.compensation_max_diff_mm <= 0.2;
+  sum.experiment = ex;
+
+  nlohmann::json j;
+  j["parameter_errors_pct"] = sum.parameter_errors_pct;
+  j["compensation_max_diff_mm"] = sum.compensation_max_diff_mm;
+  j["truth_in_ci95"] = sum.truth_in_ci95;
+  j["max_abs_parameter_error_pct"] = sum.max_abs_error_pct;
+  j["acceptance"] = {{"parameters_within_5_pct", params_ok},
+                     {"compensation_within_0_2_mm", sum.compensation_max_diff_mm <= 0.2},
+                     {"passed", sum.passed}};
+  nlohmann::json unident = nlohmann::json::array();
+  for (const ParameterEstimate& p : sum.fit.parameters)
+    if (!p.identifiable) unident.push_back(p.name);
+  j["unidentifiable_parameters"] = unident;
+  j["cases"] = ex.cases.size();
+  j["fit"] = {{"converged", sum.fit.summary.converged},
+              {"iterations", sum.fit.summary.iterations},
+              {"time_s", sum.fit.summary.solve_time_s},
+              {"rms_residual_mm", sum.fit.summary.rms_residual_mm},
+              {"chi2_per_dof", sum.fit.summary.dof > 0 ? sum.fit.summary.chi2 / sum.fit.summary.dof : 0.0}};
+  double max_body = 0.0;
+  for (double m : diag.body_motion_m) max_body = std::max(max_body, m);
+  j["max_body_tag_motion_between_segments_mm"] = max_body * 1e3;
+  j["video"] = {{"width", opt.width},
+                {"height", opt.height},
+                {"frames_per_segment", opt.video.frames_per_segment},
+                {"noise_sigma", opt.video.render.noise_sigma},
+                {"file", opt.video.video_file}};
+  j["stage_seconds"] = sum.stage_seconds;
+  j["compensation_table"] = {{"gait", "ambling"},
+                             {"period_s", opt.gait_period_s},
+                             {"samples_per_phase", opt.samples_per_phase},
+                             {"climbing_angle_deg", opt.climbing_angle_deg},
+                             {"compared", "rigid commanded foot positions (foot_cmd) of every entry"}};
+  util::WriteFileAtomic(Join(dir, "summary.json"), j.dump(2) + "\n");
+  return sum;
+}
+
+}  // namespace fgc::calib

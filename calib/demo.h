@@ -1,0 +1,105 @@
+#pragma once
+// End-to-end check with ground truth (`fgc demo`): a virtual bench test of a
+// robot with known stiffness. Plan the experiment (from a deliberately wrong
+// nominal robot), simulate the deflections with the TRUE robot, render them
+// with the vision synthesiser (tags on the clamped body and on the foot;
+// noise, codec compression), track the video with the AprilTag tracker, turn
+// the tracks into measured displacements, fit, and compare the FGC
+// compensation tables of the fitted and the true robot.
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "calib/experiment.h"
+#include "calib/identify.h"
+#include "calib/plan.h"
+#include "model/robot_model.h"
+#include "model/util/status.h"
+#include "vision/camera.h"
+#include "vision/synth.h"
+
+namespace fgc::calib {
+
+// Camera and tags of the virtual bench, in the body frame.
+struct BenchRig {
+  vision::CameraModel camera;
+  Eigen::Isometry3d body_T_camera = Eigen::Isometry3d::Identity();
+  int foot_tag_id = 10;
+  double foot_tag_size_m = 0.012;  // black square edge; its centre on the foot point
+  std::vector<int> body_tag_ids;
+  double body_tag_size_m = 0.02;
+  std::vector<Eigen::Isometry3d> body_T_body_tag;
+  // Side view of `leg` (camera beside it, looking across the leg at the body),
+  // width x height px, horizontal field of view hfov_deg.
+  static BenchRig SideView(const model::RobotModel& robot, const std::string& leg, int width,
+                           int height, double hfov_deg);
+  // All tags of a frame for a foot position (body frame).
+  std::vector<vision::TagPlacement> Placements(const Eigen::Vector3d& body_p_foot_m) const;
+  // Every tag of the frame fully in view (with its white border).
+  bool InView(const Eigen::Vector3d& body_p_foot_m) const;
+};
+
+struct BenchVideoOptions {
+  int frames_per_segment = 6;   // frames of each steady segment (unloaded, loaded)
+  int transition_frames = 1;    // frames between segments with the foot half-way (excluded)
+  double fps = 10.0;
+  vision::SynthRenderOptions render;  // noise, supersampling, seed
+  std::string video_file = "bench.avi";  // extension picks the codec (.avi: MJPG compression)
+  bool progress = true;
+};
+
+// Simulates every case with `truth` (forward statics, loaded and reference),
+// renders one video of all cases into dir/video_file (+ ground truth CSV),
+// writes dir/camera.yaml, and fills the cases' video blocks and ex->tags.
+util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& rig,
+                              const BenchVideoOptions& options, const std::string& dir, Experiment* ex);
+
+// Tracks dir/video with the rig's camera and tag sizes into tracks_csv.
+util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path,
+                             const std::string& tracks_csv, bool progress, std::string* brief = nullptr);
+
+struct DemoOptions {
+  std::string truth_robot_path;  // robot with the true stiffness (default ef1.yaml)
+  std::string out_dir = "demo";
+  std::string leg = "LF";
+  int num_cases = 24;
+  double mass_kg = 0.1;
+  // The fit starts from (and the plan uses) the truth robot with every link's
+  // tip stiffness replaced by this value -- an uninformed nominal guess.
+  double start_link_k_N_per_m = 500.0;
+  int width = 1280, height = 720;
+  double hfov_deg = 60.0;
+  double joint_range_rad = 0.45;  // planning grid around the nominal angles
+  int grid_points = 5;
+  BenchVideoOptions video;
+  IdentifyOptions identify;
+  // FGC tables of the fitted and the true robot (ambling gait).
+  double gait_period_s = 8.0;
+  int samples_per_phase = 2;
+  double climbing_angle_deg = 180.0;
+  std::function<void(const std::string&)> log;  // stage messages (may be empty)
+};
+
+struct DemoSummary {
+  std::map<std::string, double> parameter_errors_pct;  // identifiable parameters
+  std::map<std::string, bool> truth_in_ci95;
+  double max_abs_error_pct = 0.0;
+  double compensation_max_diff_mm = 0.0;
+  bool compensation_compared = false;
+  std::string compensation_note;
+  bool passed = false;  // all identifiable within 5 %, compensation within 0.2 mm
+  std::map<std::string, double> stage_seconds;
+  IdentifyResult fit;
+  Experiment experiment;
+};
+
+// Runs the chain, writing into out_dir: plan.yaml, experiment.yaml (with
+// measurements), bench.avi + ground truth, camera.yaml, tracks.csv,
+// fitted_robot.yaml, report/ (calibrate report), compensation_fitted.csv,
+// compensation_true.csv, compensation_compare.csv, summary.json.
+util::Expected<DemoSummary> RunDemo(const DemoOptions& options);
+
+}  // namespace fgc::calib
