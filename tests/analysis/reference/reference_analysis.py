@@ -83,7 +83,8 @@ def analyse_attitude(path, period=None):
         for ax in range(3):
             x = seg[:, ax]
             x = x - np.polyval(np.polyfit(k, x, 1), k)
-            full = np.correlate(x, x, mode='full')[N - 1:] / np.dot(x, x)  # biased ACF
+            # unbiased ACF, normalised by the variance
+            full = np.correlate(x, x, mode='full')[N - 1:] / (N - k) / (np.dot(x, x) / N)
             acf += full[kmin:kmax + 1] / 3.0
         j = int(np.argmax(acf))
         assert 0 < j < len(acf) - 1, 'no interior peak'

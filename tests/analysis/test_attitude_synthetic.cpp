@@ -1,0 +1,169 @@
+// Attitude analysis on synthetic logs with known period, rest offset, extremes and
+// a detachment spike (expected values from the formulas in synthetic.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fgc/analysis/attitude.h"
+#include "fgc/analysis/signal.h"
+#include "tests/analysis/synthetic.h"
+
+namespace fgc::analysis {
+namespace {
+
+using testing::MakeImuLog;
+using testing::SynthImu;
+constexpr double kTolDeg = 0.02;  // yaw: discrete LS-line bias ~0.004 deg; rest exact
+
+TEST(AttitudeSynthetic, KnownPeriodRestAndExtremes) {
+  SynthImu s;
+  auto r = AnalyseAttitude(MakeImuLog(s), AttitudeOptions{});
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->onset_s, s.Onset(), 1e-9);
+  EXPECT_EQ(r->end_reason, EndReason::kGyroQuiet);
+  EXPECT_NEAR(r->end_s, s.rest_s + s.gait_s - s.dt_s, 1e-9);  // last moving sample
+  EXPECT_TRUE(r->period_detected);
+  EXPECT_NEAR(r->period_s, s.period_s, 0.011);  // grid resolution
+  EXPECT_EQ(r->cycles, 3);                      // floor(30 / 8)
+  EXPECT_NEAR(r->rest_rad[kRoll] / kDeg, s.r0_deg, 1e-9);
+  EXPECT_NEAR(r->rest_rad[kPitch] / kDeg, s.p0_deg, 1e-9);
+  ASSERT_EQ(r->cycle.size(), 3u);
+  for (const CycleExtremes& c : r->cycle) {
+    EXPECT_NEAR(c.max_rad[kRoll] / kDeg, s.a_deg, kTolDeg);
+    EXPECT_NEAR(c.min_rad[kRoll] / kDeg, -s.a_deg, kTolDeg);
+    EXPECT_NEAR(c.max_rad[kPitch] / kDeg, s.b_deg, kTolDeg);
+    EXPECT_NEAR(c.min_rad[kPitch] / kDeg, -s.b_deg, kTolDeg);
+    EXPECT_NEAR(c.max_rad[kYaw] / kDeg, s.y_deg, kTolDeg);
+    EXPECT_NEAR(c.min_rad[kYaw] / kDeg, -s.y_deg, kTolDeg);
+  }
+  EXPECT_NEAR(r->axes[kRoll].mean_p2p_rad() / kDeg, 2 * s.a_deg, kTolDeg);
+  EXPECT_NEAR(r->axes[kPitch].mean_p2p_rad() / kDeg, 2 * s.b_deg, kTolDeg);
+  // The line is fitted over the detected cycles (T within one grid step): a 0.01 s
+  // mismatch leaves a partial cosine in the fit, worth ~1e-3 deg/s of slope.
+  EXPECT_NEAR(r->yaw_line.slope / kDeg, s.drift_deg_s, 3e-3);
+  EXPECT_TRUE(r->warnings.empty());
+}
+
+TEST(AttitudeSynthetic, DetachmentSpikeEndsTheSegment) {
+  SynthImu s;
+  s.spike_at_s = 22.0;  // inside the gait, as in XYZ_no_1.csv at ~33 s
+  AttitudeOptions o;
+  o.period_s = 8.0;
+  auto r = AnalyseAttitude(MakeImuLog(s), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->end_reason, EndReason::kAttitudeLimit);
+  EXPECT_NEAR(r->end_s, 22.0, 1e-9);
+  EXPECT_EQ(r->cycles, 2);  // floor((22 - 5) / 8)
+  EXPECT_FALSE(r->period_detected);
+  for (const CycleExtremes& c : r->cycle) EXPECT_LT(c.max_rad[kPitch] / kDeg, s.b_deg + kTolDeg);
+  // A spike later than the last complete cycle does not change the statistics' count.
+  o.attitude_limit_rad = 30 * kDeg;  // the 18 deg spike no longer counts as detachment
+  auto r2 = AnalyseAttitude(MakeImuLog(s), o);
+  ASSERT_TRUE(r2.ok());
+  EXPECT_EQ(r2->end_reason, EndReason::kGyroQuiet);
+  EXPECT_EQ(r2->cycles, 3);
+  EXPECT_GT(r2->cycle[2].max_rad[kPitch] / kDeg, 15.0);  // the spike is inside cycle 2 now
+}
+
+TEST(AttitudeSynthetic, RestExclusionAndThresholdsAreOptions) {
+  SynthImu s;
+  ImuLog log = MakeImuLog(s);
+  // Tilt the last 0.4 s before onset: excluded by the default 0.5 s, included with 0.
+  for (std::size_t i = 0; i < log.time_s.size(); ++i)
+    if (log.time_s[i] >= s.rest_s - 0.4 - 1e-9 && log.time_s[i] < s.rest_s - 1e-9)
+      log.angle_rad[kRoll][i] += 5 * kDeg;
+  AttitudeOptions o;
+  o.period_s = 8.0;
+  auto r = AnalyseAttitude(log, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r->rest_rad[kRoll] / kDeg, s.r0_deg, 1e-9);
+  o.rest_exclude_s = 0;
+  auto r0 = AnalyseAttitude(log, o);
+  ASSERT_TRUE(r0.ok());
+  EXPECT_NEAR(r0->rest_rad[kRoll] / kDeg, s.r0_deg + 5.0 * 40.0 / 500.0, 1e-6);
+  // A gyro threshold above the gait's 20+-3 deg/s finds no onset.
+  o.gyro_threshold_rad_s = 40 * kDeg;
+  auto none = AnalyseAttitude(log, o);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("no gait onset"), std::string::npos);
+}
+
+TEST(AttitudeSynthetic, ShortGaitAndEdgeCasesAreErrors) {
+  SynthImu s;
+  s.gait_s = 6.0;  // shorter than one period
+  AttitudeOptions o;
+  o.period_s = 8.0;
+  auto r = AnalyseAttitude(MakeImuLog(s), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("shorter than one period"), std::string::npos);
+  o.period_s = 0;  // detection needs a segment longer than the 10 s search window
+  auto d = AnalyseAttitude(MakeImuLog(s), o);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.status().message().find("--period"), std::string::npos);
+  SynthImu w;
+  w.rest_s = 0.3;  // no rest samples before onset - 0.5 s
+  o.period_s = 8.0;
+  auto nr = AnalyseAttitude(MakeImuLog(w), o);
+  ASSERT_TRUE(nr.ok());
+  ASSERT_EQ(nr->warnings.size(), 1u);
+  EXPECT_DOUBLE_EQ(nr->rest_rad[kRoll], 0.0);
+  AttitudeOptions bad;
+  bad.period_min_s = 12;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
+TEST(AttitudeSynthetic, PeriodDetectionAcrossPeriods) {
+  for (double T : {6.5, 7.3, 8.04, 9.5}) {
+    SynthImu s;
+    s.period_s = T;
+    s.gait_s = 40;
+    auto r = AnalyseAttitude(MakeImuLog(s), AttitudeOptions{});
+    ASSERT_TRUE(r.ok()) << T;
+    // Partial cycles and the linear detrend move the ACF peak by up to 2 grid steps.
+    EXPECT_NEAR(r->period_s, T, 0.025) << T;
+  }
+}
+
+TEST(AttitudeSynthetic, IrregularSamplingIsResampled) {
+  SynthImu s;
+  ImuLog log = MakeImuLog(s);
+  // Drop every 7th sample and a 0.2 s gap, as the PC-stamped logs have.
+  ImuLog g = log;
+  for (auto* v : {&g.time_s, &g.angle_rad[0], &g.angle_rad[1], &g.angle_rad[2], &g.gyro_rad_s[0],
+                  &g.gyro_rad_s[1], &g.gyro_rad_s[2]})
+    v->clear();
+  for (std::size_t i = 0; i < log.time_s.size(); ++i) {
+    if (i % 7 == 3 || (log.time_s[i] > 12.0 && log.time_s[i] < 12.2)) continue;
+    g.time_s.push_back(log.time_s[i]);
+    for (int a = 0; a < 3; ++a) {
+      g.angle_rad[a].push_back(log.angle_rad[a][i]);
+      g.gyro_rad_s[a].push_back(log.gyro_rad_s[a][i]);
+    }
+  }
+  auto r = AnalyseAttitude(g, AttitudeOptions{});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->grid.n, log.time_s.size());
+  EXPECT_EQ(r->cycles, 3);
+  EXPECT_NEAR(r->axes[kRoll].mean_p2p_rad() / kDeg, 2 * s.a_deg, 0.05);
+  EXPECT_NEAR(r->axes[kPitch].mean_p2p_rad() / kDeg, 2 * s.b_deg, 0.05);
+}
+
+TEST(Signal, HelpersMatchHandValues) {
+  EXPECT_DOUBLE_EQ(Percentile({1, 2, 3, 4, 5}, 50), 3.0);
+  EXPECT_DOUBLE_EQ(Percentile({1, 2, 3, 4}, 25), 1.75);  // numpy: 1.75
+  EXPECT_DOUBLE_EQ(Percentile({4, 1, 3, 2}, 100), 4.0);
+  const Line l = FitLine(std::vector<double>{0, 1, 2, 3}, std::vector<double>{1, 3, 5, 7});
+  EXPECT_NEAR(l.slope, 2.0, 1e-12);
+  EXPECT_NEAR(l.intercept, 1.0, 1e-12);
+  UniformGrid g = MakeGrid({0.0, 0.05, 0.1}, 0.01);
+  EXPECT_EQ(g.n, 11u);
+  auto v = ResampleLinear({0.0, 0.05, 0.1}, {0.0, 5.0, 0.0}, g);
+  EXPECT_NEAR(v[3], 3.0, 1e-12);
+  EXPECT_NEAR(v[7], 3.0, 1e-12);
+  auto r = Autocorrelation({1, -1, 1, -1}, 1, 2);
+  EXPECT_NEAR(r[0], -1.0, 1e-12);
+  EXPECT_NEAR(r[1], 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace fgc::analysis
