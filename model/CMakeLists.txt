@@ -9,6 +9,7 @@ add_library(fgc_model
   robot_model.cpp
   leg_kinematics.cpp
   leg_ik.cpp
+  leg_statics.cpp
 )
 add_library(fgc::model ALIAS fgc_model)
 target_include_directories(fgc_model PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 // surface pulls the feet towards itself: F_z < 0).
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <string>
 
 #include "model/leg_kinematics.h"
@@ -31,14 +32,41 @@ struct LegStaticsSummary {
 };
 
 struct LegState {
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1> q_cmd_rad;     // command q0
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1> q_actual_rad;  // deflected q_t
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1> q_cmd_rad;          // command q0
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1> q_actual_rad;       // deflected q_t
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDeflections, 1> deflection_m;  // [wx, wz]/link
-  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();      // force on the foot (body axes)
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();        // force on the foot (body axes)
   Eigen::Vector3d body_p_foot_m = Eigen::Vector3d::Zero();  // deflected foot
 };
 
-// Workspace for the statics of one leg (allocation-free after construction).
+namespace detail {
+// Unknowns of the largest statics problem: [omega; q_actual; F].
+inline constexpr int kMaxStaticsUnknowns = kMaxLegVariables + 3;
+using StaticsVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStaticsUnknowns, 1>;
+using StaticsMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxStaticsUnknowns,
+                                    kMaxStaticsUnknowns>;
+// Scratch space of LegStaticsSolver: fixed-capacity Eigen types (no heap), copied
+// with the solver, so copies never share state.
+struct LegStaticsWorkspace {
+  LegDerivatives deriv;
+  StaticsMatrix A;                  // Newton matrix d r / d y
+  StaticsVector r, y, dy, y_trial;  // residual, unknowns, step, trial point
+  Eigen::PartialPivLU<StaticsMatrix> lu;
+  Eigen::Matrix3d dforce_dfoot = Eigen::Matrix3d::Zero();  // last SolveFootForce, N/m
+};
+}  // namespace detail
+
+// Statics of one leg. Holds a pointer to `robot` (which must outlive it) and its
+// own workspace: allocation-free after construction, cheap to copy, and copies
+// are independent. Not thread-safe per instance (use one solver per thread).
+//
+// Unknowns are solved by Newton's method with the exact Jacobian (analytic second
+// derivatives of the foot position, see ComputeLegDerivatives) and a backtracking
+// line search. Infinite stiffness (.inf) makes the matching deflection exactly 0.
+// Warm start: if `state` holds vectors of the right sizes with finite values they
+// are the initial guess (deflection, q_actual, and for SolveFootForce the force);
+// otherwise a cold start (rigid IK / command angles, zero deflection) is used, and
+// a failed warm start is retried cold. On failure `state` stays finite.
 class LegStaticsSolver {
  public:
   LegStaticsSolver(const RobotModel& robot, int leg_index, LegStaticsOptions options = {});
@@ -60,14 +88,30 @@ class LegStaticsSolver {
 
   const LegModel& leg() const { return *leg_; }
   const RobotModel& robot() const { return *robot_; }
+  const LegStaticsOptions& options() const { return options_; }
+  int leg_index() const { return leg_index_; }
+
+  // d force / d foot (N/m, body axes) at the last converged SolveFootForce: the
+  // leg's Cartesian stiffness seen by the surface (used by the sag Jacobian).
+  const Eigen::Matrix3d& foot_force_jacobian() const { return ws_.dforce_dfoot; }
 
  private:
+  enum class Mode { kInverse, kForward, kFootForce };
+  LegStaticsSummary Solve(Mode mode, const Eigen::Vector3d& body_p_foot_m,
+                          const Eigen::Vector3d& force_N, const double* q_cmd, LegState* state);
+  bool Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m, const Eigen::Vector3d& force_N,
+              const double* q_cmd, LegStaticsSummary* sum);
+  double Evaluate(Mode mode, const detail::StaticsVector& y, const Eigen::Vector3d& body_p_foot_m,
+                  const Eigen::Vector3d& force_N, const double* q_cmd, bool jacobian);
+
   const RobotModel* robot_;
   const LegModel* leg_;
+  int leg_index_ = 0;
   LegStaticsOptions options_;
-  // Implementation-defined scratch space lives here (fixed-size, no heap).
-  struct Workspace;
-  std::shared_ptr<Workspace> ws_;
+  // Compliance 1 / k per variable [omega; q] (0 for infinite stiffness).
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxLegVariables, 1> compliance_;
+  double length_scale_m_ = 0.1;  // sum of link lengths: scales joint residuals (rad -> m)
+  detail::LegStaticsWorkspace ws_;
 };
 
 }  // namespace fgc::model

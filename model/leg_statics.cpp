@@ -1,0 +1,334 @@
+// Compliant statics of one leg: Newton's method with the exact Jacobian.
+//
+// Unknowns y = [omega (nw); q_actual (nq); F (3, SolveFootForce only)].
+// Residual rows, in compliance form so that infinite stiffness is exact:
+//   position (inverse, foot force):  foot(omega, q_actual) - target          (3, m)
+//   link springs:                    omega_i - c_i (J^T F)_i                 (nw, m)
+//   joint springs (forward, foot force): q_j - q_cmd_j - c_j (J^T F)_j      (nq, rad)
+// with c = 1/k. The inverse problem eliminates q_cmd (it follows from the joint
+// springs afterwards), leaving 3 + nw equations in nw + nq unknowns: square for
+// 3 joints (EF-I); otherwise the step is the least-squares / minimum-norm one.
+// d(J^T F)/dy is the Hessian H of F . foot (ComputeLegDerivatives) plus J^T for
+// the force columns.
+#include "model/leg_statics.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "model/leg_ik.h"
+
+namespace fgc::model {
+
+std::string LegStaticsSummary::BriefReport() const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "leg statics: %s, %d iterations, position residual %.3g m, balance residual %.3g",
+                converged ? "converged" : "FAILED", iterations, residual_m, balance_residual);
+  std::string s = buf;
+  if (!status.ok()) s += " (" + status.ToString() + ")";
+  return s;
+}
+
+LegStaticsSolver::LegStaticsSolver(const RobotModel& robot, int leg_index,
+                                   LegStaticsOptions options)
+    : robot_(&robot), leg_index_(leg_index), options_(options) {
+  FGC_CHECK(leg_index >= 0 && leg_index < robot.num_legs(),
+            "leg index " + std::to_string(leg_index) + " out of range");
+  leg_ = &robot.legs[leg_index];
+  const int nw = leg_->num_deflections(), nq = leg_->num_joints();
+  FGC_CHECK(nq <= kMaxJoints && leg_->num_links() <= kMaxLinks, "leg too large");
+  compliance_.resize(nw + nq);
+  for (int l = 0; l < leg_->num_links(); ++l) {
+    compliance_[2 * l] = 1.0 / leg_->links[l].k_x_N_per_m;  // 1/inf = 0
+    compliance_[2 * l + 1] = 1.0 / leg_->links[l].k_z_N_per_m;
+  }
+  for (int j = 0; j < nq; ++j) compliance_[nw + j] = 1.0 / leg_->joints[j].stiffness_Nm_per_rad;
+  length_scale_m_ = 0.0;
+  for (const Link& l : leg_->links) length_scale_m_ += l.length_m;
+  if (!(length_scale_m_ > 0)) length_scale_m_ = 0.1;
+}
+
+double LegStaticsSolver::Evaluate(Mode mode, const detail::StaticsVector& y,
+                                  const Eigen::Vector3d& body_p_foot_m,
+                                  const Eigen::Vector3d& force_N, const double* q_cmd,
+                                  bool jacobian) {
+  const int nw = leg_->num_deflections(), nq = leg_->num_joints(), n = nw + nq;
+  const bool has_pos = mode != Mode::kForward;
+  const bool has_joint_rows = mode != Mode::kInverse;
+  const bool has_force = mode == Mode::kFootForce;
+  const Eigen::Vector3d F = has_force ? Eigen::Vector3d(y.segment<3>(n)) : force_N;
+  auto& d = ws_.deriv;
+  ComputeLegDerivatives(*leg_, robot_->bending, y.data() + nw, y.data(), &F, &d);
+  const int rows = (has_pos ? 3 : 0) + nw + (has_joint_rows ? nq : 0);
+  const int cols = n + (has_force ? 3 : 0);
+  auto& r = ws_.r;
+  auto& A = ws_.A;
+  r.resize(rows);
+  if (jacobian) A.setZero(rows, cols);
+  double merit = 0.0;
+  int row = 0;
+  if (has_pos) {
+    r.head<3>() = d.body_p_foot_m - body_p_foot_m;
+    merit += r.head<3>().squaredNorm();
+    if (jacobian) A.topLeftCorner(3, n) = d.J;
+    row = 3;
+  }
+  const int nv = has_joint_rows ? n : nw;  // variables with a spring row
+  for (int i = 0; i < nv; ++i, ++row) {
+    const double c = compliance_[i];
+    const double g = d.J.col(i).dot(F);  // (J^T F)_i
+    if (i < nw) {
+      r[row] = y[i] - c * g;
+      merit += r[row] * r[row];
+    } else {
+      r[row] = y[i] - q_cmd[i - nw] - c * g;
+      merit += (length_scale_m_ * r[row]) * (length_scale_m_ * r[row]);
+    }
+    if (jacobian) {
+      if (c != 0.0) {
+        A.row(row).head(n) = -c * d.H.row(i);
+        if (has_force) A.block<1, 3>(row, n) = -c * d.J.col(i).transpose();
+      }
+      A(row, i) += 1.0;
+    }
+  }
+  return merit;
+}
+
+bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
+                              const Eigen::Vector3d& force_N, const double* q_cmd,
+                              LegStaticsSummary* sum) {
+  const int nw = leg_->num_deflections(), nq = leg_->num_joints(), n = nw + nq;
+  const bool has_pos = mode != Mode::kForward;
+  const bool has_joint_rows = mode != Mode::kInverse;
+  auto& y = ws_.y;
+  auto& dy = ws_.dy;
+  auto& yt = ws_.y_trial;
+  // Rigid directions: exactly zero deflection / command angle, every step.
+  auto pin = [&](detail::StaticsVector* v) {
+    for (int i = 0; i < n; ++i)
+      if (compliance_[i] == 0.0) {
+        if (i < nw)
+          (*v)[i] = 0.0;
+        else if (has_joint_rows)
+          (*v)[i] = q_cmd[i - nw];
+      }
+  };
+  pin(&y);
+  double merit = Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+  sum->converged = false;
+  sum->iterations = 0;
+  for (int it = 0;; ++it) {
+    if (!std::isfinite(merit)) return false;
+    // Residuals in physical units.
+    const auto& r = ws_.r;
+    const int spring0 = has_pos ? 3 : 0;
+    double balance = 0.0;
+    const int nv = has_joint_rows ? n : nw;
+    for (int i = 0; i < nv; ++i) {
+      const double c = compliance_[i];
+      if (c != 0.0) balance = std::max(balance, std::abs(r[spring0 + i]) / c);
+    }
+    sum->balance_residual = balance;
+    if (has_pos) sum->residual_m = r.head<3>().norm();
+
+    // Newton step.
+    const auto& A = ws_.A;
+    if (A.rows() == A.cols()) {
+      ws_.lu.compute(A);
+      dy = ws_.lu.solve(-r);
+    } else if (A.rows() > A.cols()) {  // over-determined (fewer than 3 joints)
+      detail::StaticsMatrix N = A.transpose() * A;
+      N.diagonal().array() += 1e-14 * (1.0 + N.diagonal().maxCoeff());
+      dy = N.ldlt().solve(-(A.transpose() * r));
+    } else {  // redundant leg: minimum-norm step
+      detail::StaticsMatrix N = A * A.transpose();
+      N.diagonal().array() += 1e-14 * (1.0 + N.diagonal().maxCoeff());
+      dy = A.transpose() * N.ldlt().solve(-r);
+    }
+    if (!dy.allFinite()) return false;
+    if (!has_pos) {
+      // Forward statics: first-order foot error of the remaining residual.
+      sum->residual_m = (ws_.deriv.J * dy.head(n)).norm();
+    }
+    if (sum->residual_m < options_.tolerance_m && balance < options_.tolerance_N) {
+      sum->converged = true;
+      if (has_pos) return true;
+      // Forward: take the (tiny) final step too, so the state is at least as good.
+      yt = y + dy;
+      pin(&yt);
+      const double m = Evaluate(mode, yt, body_p_foot_m, force_N, q_cmd, true);
+      if (std::isfinite(m) && m <= merit)
+        y = yt;
+      else
+        Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+      return true;
+    }
+    if (it >= options_.max_iterations) return false;
+    // Backtracking line search on the scaled residual norm.
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 30; ++k, alpha *= 0.5) {
+      yt = y + alpha * dy;
+      pin(&yt);
+      const double m = Evaluate(mode, yt, body_p_foot_m, force_N, q_cmd, true);
+      if (std::isfinite(m) && m < merit * (1.0 - 1e-4 * alpha)) {
+        y = yt;
+        merit = m;
+        accepted = true;
+        break;
+      }
+    }
+    ++sum->iterations;
+    if (!accepted) {
+      // No decrease (converged to rounding level or a singular point): re-evaluate at y.
+      merit = Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+      const auto& r2 = ws_.r;
+      double b2 = 0.0;
+      for (int i = 0; i < nv; ++i)
+        if (compliance_[i] != 0.0) b2 = std::max(b2, std::abs(r2[spring0 + i]) / compliance_[i]);
+      sum->balance_residual = b2;
+      if (has_pos) sum->residual_m = r2.head<3>().norm();
+      sum->converged =
+          has_pos && sum->residual_m < options_.tolerance_m && b2 < options_.tolerance_N;
+      return sum->converged;
+    }
+  }
+}
+
+LegStaticsSummary LegStaticsSolver::Solve(Mode mode, const Eigen::Vector3d& body_p_foot_m,
+                                          const Eigen::Vector3d& force_N, const double* q_cmd,
+                                          LegState* state) {
+  FGC_CHECK(state != nullptr, "state is null");
+  const int nw = leg_->num_deflections(), nq = leg_->num_joints(), n = nw + nq;
+  const bool has_force = mode == Mode::kFootForce;
+  LegStaticsSummary sum;
+  if (!body_p_foot_m.allFinite() || !force_N.allFinite() ||
+      (q_cmd && !Eigen::Map<const Eigen::VectorXd>(q_cmd, nq).allFinite())) {
+    sum.status = util::InvalidArgument("leg " + leg_->name + ": non-finite input to the statics");
+    sum.residual_m = std::numeric_limits<double>::infinity();
+    return sum;
+  }
+  auto& y = ws_.y;
+  y.resize(n + (has_force ? 3 : 0));
+  util::Status ik_status;
+  const bool warm = state->deflection_m.size() == nw && state->q_actual_rad.size() == nq &&
+                    state->deflection_m.allFinite() && state->q_actual_rad.allFinite() &&
+                    (!has_force || state->force_N.allFinite());
+  auto cold_start = [&]() {
+    y.head(nw).setZero();
+    if (mode == Mode::kInverse) {
+      // Rigid IK of the target (the closed form directly: no allocation).
+      bool done = false;
+      if (leg_->closed_form_ik.valid) {
+        const Eigen::Vector3d s =
+            leg_->body_R_shoulder.transpose() * (body_p_foot_m - leg_->body_p_shoulder_m);
+        double qc[3];
+        if (detail::ClosedFormIkShoulder(*leg_, s, qc).ok() &&
+            (ShoulderFootPosition<double>(*leg_, robot_->bending, qc, nullptr) - s).norm() < 1e-9) {
+          for (int j = 0; j < 3; ++j) y[nw + j] = qc[j];
+          done = true;
+        }
+      }
+      if (!done) {
+        Eigen::VectorXd q = state->q_actual_rad.size() == nq ? Eigen::VectorXd(state->q_actual_rad)
+                                                             : leg_->q_nominal_rad;
+        if (q.size() != nq || !q.allFinite()) q = Eigen::VectorXd::Zero(nq);
+        ik_status = SolveRigidIk(*leg_, body_p_foot_m, IkOptions{}, &q);
+        y.segment(nw, nq) = q;
+      }
+    } else {
+      for (int j = 0; j < nq; ++j) y[nw + j] = q_cmd[j];
+    }
+    if (has_force) y.tail<3>().setZero();
+  };
+  bool ok = false;
+  if (warm) {
+    y.head(nw) = state->deflection_m;
+    y.segment(nw, nq) = state->q_actual_rad;
+    if (has_force) y.tail<3>() = state->force_N;
+    ok = Newton(mode, body_p_foot_m, force_N, q_cmd, &sum);
+  }
+  if (!ok) {
+    const int warm_iterations = sum.iterations;
+    cold_start();
+    ok = Newton(mode, body_p_foot_m, force_N, q_cmd, &sum);
+    sum.iterations += warm_iterations;
+  }
+  if (!y.allFinite()) {  // never hand out NaN: fall back to the cold start point
+    cold_start();
+    Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+    ok = false;
+  }
+
+  // Fill the state from y (ws_.deriv was evaluated at y).
+  const Eigen::Vector3d F = has_force ? Eigen::Vector3d(y.tail<3>()) : force_N;
+  state->deflection_m = y.head(nw);
+  state->q_actual_rad = y.segment(nw, nq);
+  state->force_N = F;
+  state->body_p_foot_m = ws_.deriv.body_p_foot_m;
+  state->q_cmd_rad.resize(nq);
+  for (int j = 0; j < nq; ++j) {
+    if (mode == Mode::kInverse)
+      state->q_cmd_rad[j] = y[nw + j] - compliance_[nw + j] * ws_.deriv.J.col(nw + j).dot(F);
+    else
+      state->q_cmd_rad[j] = q_cmd[j];
+  }
+  if (mode == Mode::kInverse) {
+    // Joint-spring balance holds by construction of q_cmd; include it for completeness.
+    for (int j = 0; j < nq; ++j) {
+      const double c = compliance_[nw + j];
+      if (c == 0.0) continue;
+      const double b = std::abs((state->q_actual_rad[j] - state->q_cmd_rad[j]) / c -
+                                ws_.deriv.J.col(nw + j).dot(F));
+      sum.balance_residual = std::max(sum.balance_residual, b);
+    }
+  }
+  if (ok && has_force) {
+    // dF/dp: A dy = [I3; 0] dp for the position rows (r_pos = foot - p).
+    ws_.lu.compute(ws_.A);
+    Eigen::Matrix<double, Eigen::Dynamic, 3, 0, detail::kMaxStaticsUnknowns, 3> rhs(n + 3, 3);
+    rhs.setZero();
+    rhs.topRows<3>().setIdentity();
+    ws_.dforce_dfoot = ws_.lu.solve(rhs).bottomRows<3>();
+  }
+  sum.converged = ok;
+  if (!ok) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "leg %s: statics did not converge (%d iterations, position residual %.3g m, "
+                  "balance residual %.3g)",
+                  leg_->name.c_str(), sum.iterations, sum.residual_m, sum.balance_residual);
+    if (!ik_status.ok())
+      sum.status = ik_status;
+    else
+      sum.status = util::Status(util::StatusCode::kNoConvergence, buf);
+  }
+  return sum;
+}
+
+LegStaticsSummary LegStaticsSolver::SolveInverse(const Eigen::Vector3d& body_p_target_m,
+                                                 const Eigen::Vector3d& force_N, LegState* state) {
+  return Solve(Mode::kInverse, body_p_target_m, force_N, nullptr, state);
+}
+
+LegStaticsSummary LegStaticsSolver::SolveForward(const Eigen::Ref<const Eigen::VectorXd>& q_cmd_rad,
+                                                 const Eigen::Vector3d& force_N, LegState* state) {
+  FGC_CHECK(q_cmd_rad.size() == leg_->num_joints(),
+            "q_cmd has " + std::to_string(q_cmd_rad.size()) + " entries, leg " + leg_->name +
+                " has " + std::to_string(leg_->num_joints()) + " joints");
+  return Solve(Mode::kForward, Eigen::Vector3d::Zero(), force_N, q_cmd_rad.data(), state);
+}
+
+LegStaticsSummary LegStaticsSolver::SolveFootForce(
+    const Eigen::Ref<const Eigen::VectorXd>& q_cmd_rad, const Eigen::Vector3d& body_p_foot_m,
+    LegState* state) {
+  FGC_CHECK(q_cmd_rad.size() == leg_->num_joints(),
+            "q_cmd has " + std::to_string(q_cmd_rad.size()) + " entries, leg " + leg_->name +
+                " has " + std::to_string(leg_->num_joints()) + " joints");
+  return Solve(Mode::kFootForce, body_p_foot_m, Eigen::Vector3d::Zero(), q_cmd_rad.data(), state);
+}
+
+}  // namespace fgc::model
