@@ -43,8 +43,9 @@ void DrawPointOverlay(const PointTracks& tracks, int64_t frame, const PointOverl
                               cvRound(s.y_px) - options.marker_radius_px),
                     cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
     } else if (options.labels) {
-      cv::putText(*bgr, name + " lost", cv::Point(8, 20 + 18 * i), cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                  colour, 1, cv::LINE_AA);
+      // Listed at the bottom left, away from the title bars of legacy clips.
+      cv::putText(*bgr, name + " lost", cv::Point(8, bgr->rows - 10 - 18 * i),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
     }
   }
 }

@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""Figure of markerless point tracks from an xypts CSV (DLTdv layout).
+
+usage: points_track.py XYPTS.csv OUT.png FPS [ROW0_FRAME]
+
+XYPTS.csv: header pt1_cam1_X,pt1_cam1_Y,...; one row per frame, NaN = not
+tracked; ROW0_FRAME is the video frame of the first row (0 for `--rows all`).
+Left: x and y [px] over video time [s]; right: the paths in the image (y down).
+Reads only the CSV, so the figure is reproducible from the data.
+"""
+import csv
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    if len(sys.argv) < 4:
+        sys.exit(__doc__)
+    path, out, fps = sys.argv[1], sys.argv[2], float(sys.argv[3])
+    row0 = int(sys.argv[4]) if len(sys.argv) > 4 else 0
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], rows[1:]
+    npts = len(header) // 2
+    cols = [[float(r[c]) for r in data] for c in range(2 * npts)]
+    t = [(row0 + i) / fps for i in range(len(data))]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    for p in range(npts):
+        x, y = cols[2 * p], cols[2 * p + 1]
+        keep = [i for i in range(len(t)) if not math.isnan(x[i])]
+        if not keep:
+            continue
+        name = header[2 * p].replace("_cam1_X", "")
+        c = "C%d" % (p % 10)
+        # Full arrays: matplotlib breaks the lines at NaN (lost frames stay gaps).
+        ax1.plot(t, x, "-", lw=1.2, color=c, label=name + " x")
+        ax1.plot(t, y, "--", lw=1.2, color=c, label=name + " y")
+        ax2.plot(x, y, "-", lw=1.2, color=c, label=name)
+        ax2.plot(x[keep[0]], y[keep[0]], "o", ms=4, color=c)
+    ax1.set_xlabel("video time [s]")
+    ax1.set_ylabel("position [px]")
+    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=7, ncol=2)
+    ax2.set_xlabel("x [px]")
+    ax2.set_ylabel("y [px] (down)")
+    ax2.invert_yaxis()
+    ax2.set_aspect("equal", adjustable="datalim")
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=7)
+    ax2.set_title("paths (o = first tracked frame)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=90)
+
+
+if __name__ == "__main__":
+    main()
