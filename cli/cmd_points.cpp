@@ -165,9 +165,14 @@ int RunTrackPoints(PointsArgs a) {
   }
   if (!a.overlay.empty()) WriteOverlay(a, *tracks, src.fps());
   if (!a.plot.empty()) {
-    RunPython(ScriptsDir() + "/plots/points_track.py",
-              {a.out, a.plot, util::FormatDouble(src.fps()),
-               a.rows == "all" ? "0" : std::to_string(tracks->first_frame)});
+    // matplotlib writes the temp file; renamed only when the script succeeded.
+    const std::string tmp = util::TempPathFor(a.plot);
+    if (RunPython(ScriptsDir() + "/plots/points_track.py",
+                  {a.out, tmp, util::FormatDouble(src.fps()),
+                   a.rows == "all" ? "0" : std::to_string(tracks->first_frame)}))
+      util::CommitTempFile(tmp, a.plot);
+    else
+      std::remove(tmp.c_str());
   }
 
   const vision::PointTrackSummary& sum = tracks->summary;
