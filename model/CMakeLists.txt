@@ -10,6 +10,7 @@ add_library(fgc_model
   leg_kinematics.cpp
   leg_ik.cpp
   leg_statics.cpp
+  robot_sag.cpp
 )
 add_library(fgc::model ALIAS fgc_model)
 target_include_directories(fgc_model PUBLIC ${PROJECT_SOURCE_DIR})

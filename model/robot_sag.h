@@ -15,7 +15,7 @@ namespace fgc::model {
 
 struct SagOptions {
   double climbing_angle_rad = 3.14159265358979323846;  // 0 floor, pi/2 wall, pi ceiling
-  double tolerance = 1e-10;  // on the force (N) and moment (N m) balance
+  double tolerance = 1e-10;                            // on the force (N) and moment (N m) balance
   int max_iterations = 50;
 };
 
@@ -36,7 +36,7 @@ struct SagResult {
   double residual = 0.0;
   util::Status status;
   // Body pose relative to the nominal pose: nominal_T_body.
-  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();  // roll (x), pitch (y), yaw (z), ZYX
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();       // roll (x), pitch (y), yaw (z), ZYX
   Eigen::Vector3d com_offset_m = Eigen::Vector3d::Zero();  // CoM displacement, nominal frame
   Eigen::Matrix3d nominal_R_body = Eigen::Matrix3d::Identity();
   Eigen::Vector3d nominal_p_body_m = Eigen::Vector3d::Zero();
@@ -45,6 +45,10 @@ struct SagResult {
   std::string BriefReport() const;
 };
 
+// Newton on the body pose with the exact Jacobian (each stance leg's dF/dp); see
+// robot_sag.cpp and docs/model.md. Returns the equilibrium, or an error: invalid
+// problem (kInvalidArgument), a stance leg that cannot hold its anchor (its
+// status), or kNoConvergence (e.g. fewer than 3 stance legs hanging freely).
 util::Expected<SagResult> SolveSag(const RobotModel& robot, const SagProblem& problem,
                                    const SagOptions& options = {});
 
