@@ -1,8 +1,431 @@
-// Subcommands of the vision module (placeholder until the module lands).
+// Subcommands of the vision module: track (AprilTags), synth (synthetic
+// ground-truth videos), calibrate-camera, scale (planar mm/px).
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "model/util/csv.h"
+#include "model/util/status.h"
+#include "vision/apriltag_tracker.h"
+#include "vision/calibration.h"
+#include "vision/camera.h"
+#include "vision/scale.h"
+#include "vision/synth.h"
+#include "vision/tag_groups.h"
+#include "vision/video_source.h"
 
 namespace fgc::cli {
+namespace {
+namespace fs = std::filesystem;
+using util::ValueOrThrow;
 
-void RegisterVisionCommands(CLI::App& app, Context& ctx) {}
+// Path beside `path` with its extension replaced by `suffix` ("clip.mp4" -> "clip_truth.csv").
+std::string Beside(const std::string& path, const std::string& suffix) {
+  fs::path p(path);
+  std::string s = p.string();
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  p = s;
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
+}
+
+struct SourceArgs {
+  double fps = 0;
+  int64_t first = 0, last = -1;
+};
+
+void AddSourceFlags(CLI::App* sub, SourceArgs* a) {
+  sub->add_option("--fps", a->fps,
+                  "Frame rate [frames/s]; default: from the video, 30 for image folders")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--first-frame", a->first, "First frame to use (0-based, inclusive)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--last-frame", a->last,
+                  "Last frame to use (0-based, inclusive; -1 = to the end)");
+}
+
+vision::VideoSource OpenSource(const std::string& path, const SourceArgs& a) {
+  vision::VideoSourceOptions o;
+  o.fps = a.fps;
+  o.first_frame = a.first;
+  o.last_frame = a.last;
+  o.grey = true;
+  if (a.last >= 0 && a.last < a.first) throw UsageError("--last-frame: must be >= --first-frame");
+  return ValueOrThrow(vision::VideoSource::Open(path, o));
+}
+
+// ---- track -------------------------------------------------------------------
+
+struct TrackArgs {
+  std::string video, camera, out, groups_out, plot;
+  double tag_size_mm = 0;
+  std::vector<std::string> tag_sizes, groups;
+  std::string ids;
+  SourceArgs src;
+  bool no_roi = false, no_subpixel = false, no_refine_edges = false;
+  int layout_frames = 0;
+  vision::TagTrackerOptions opt;
+};
+
+int RunTrack(TrackArgs& a) {
+  if (!vision::IsSupportedTagFamily(a.opt.detector.family))
+    throw UsageError("--family: unknown tag family '" + a.opt.detector.family + "'");
+  a.opt.tag_size_m = a.tag_size_mm * 1e-3;
+  for (const std::string& s : a.tag_sizes) {
+    auto eq = s.find('=');
+    double id = -1, mm = 0;
+    if (eq == std::string::npos || !util::ParseDouble(util::Trim(s.substr(0, eq)), &id) ||
+        !util::ParseDouble(util::Trim(s.substr(eq + 1)), &mm) || id < 0 || id != std::floor(id) ||
+        !(mm > 0))
+      throw UsageError("--tag-size: expected ID=MM (e.g. 4=30), got '" + s + "'");
+    a.opt.tag_size_by_id_m[static_cast<int>(id)] = mm * 1e-3;
+  }
+  if (!a.ids.empty())
+    for (double v : ParseListFlag("--ids", a.ids)) a.opt.only_ids.push_back(static_cast<int>(v));
+  a.opt.roi_redetect = !a.no_roi;
+  a.opt.detector.subpixel_refine = !a.no_subpixel;
+  a.opt.detector.refine_edges = !a.no_refine_edges;
+  std::vector<vision::TagGroup> groups;
+  for (const std::string& g : a.groups) {
+    auto parsed = vision::ParseTagGroup(g);
+    if (!parsed.ok()) throw UsageError("--group: " + parsed.status().message());
+    groups.push_back(*parsed);
+  }
+  if (!a.camera.empty()) {
+    a.opt.camera = ValueOrThrow(vision::LoadCamera(a.camera));
+    if (!(a.tag_size_mm > 0) && a.opt.tag_size_by_id_m.empty())
+      throw UsageError("--tag-size-mm: needed with --camera (poses need the tag size)");
+  }
+  if (!groups.empty() && a.camera.empty())
+    throw UsageError("--group: needs --camera (group poses need intrinsics)");
+  for (const auto& g : groups)
+    for (int id : g.tag_ids)
+      if (!(a.opt.TagSize(id) > 0))
+        throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
+
+  vision::VideoSource src = OpenSource(a.video, a.src);
+  std::vector<vision::TagObservation> rows;
+  vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(&src, a.opt, &rows));
+  util::ThrowIfError(vision::WriteTracksCsv(a.out, rows, a.opt.camera.has_value()));
+  nlohmann::json j;
+  j["tracks_csv"] = a.out;
+  j["frames"] = sum.stats.frames;
+  j["observations"] = sum.stats.observations;
+  j["frames_without_tags"] = sum.frames_without_tags;
+  j["full_frame_searches"] = sum.stats.full_frame_detections;
+  j["roi_searches"] = sum.stats.roi_detections;
+  j["frames_per_s"] = sum.fps();
+  for (const auto& [id, n] : sum.frames_per_tag) j["frames_per_tag"][std::to_string(id)] = n;
+  if (!groups.empty()) {
+    vision::TagGroupOptions go;
+    go.layout_frames = a.layout_frames;
+    for (auto& g : groups) {
+      util::Status s = vision::EstimateGroupLayout(rows, go, &g);
+      if (!s.ok()) throw util::Error(a.video + ": " + s.message());
+    }
+    auto res = ValueOrThrow(vision::ComputeGroupPoses(rows, *a.opt.camera, a.opt, groups, go));
+    const std::string gout = a.groups_out.empty() ? Beside(a.out, "_groups.csv") : a.groups_out;
+    util::ThrowIfError(vision::WriteGroupCsv(gout, res));
+    j["groups_csv"] = gout;
+    j["group_poses"] = res.group_poses.size();
+    j["relative_poses"] = res.relative_poses.size();
+  }
+  if (!a.plot.empty() && RunPython(ScriptsDir() + "/plots/vision_tracks.py", {a.out, a.plot}))
+    j["plot"] = a.plot;
+  PrintJson(j);
+  return 0;
+}
+
+void RegisterTrack(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<TrackArgs>();
+  CLI::App* sub = app.add_subcommand("track",
+                                     "Track AprilTags through a video or image folder. Writes one "
+                                     "CSV row per frame and tag: frame (0-based), "
+                                     "time_s, tag_id, cx_px, cy_px (projective centre), "
+                                     "c0x_px..c3y_px (corners in AprilTag order: with the tag "
+                                     "upright and facing the camera c0 bottom-left, c1 "
+                                     "bottom-right, c2 top-right, c3 top-left), margin; with "
+                                     "--camera also tx_mm, ty_mm, tz_mm, rx_rad, ry_rad, rz_rad "
+                                     "(camera_T_tag, Rodrigues; tag frame x right, y "
+                                     "down, z into the tag) and reproj_px. Pixels in OpenCV's "
+                                     "convention (pixel centres at integers).");
+  sub->add_option("video", a->video, "Video file (mp4, avi, ...) or folder of images")->required();
+  sub->add_option("--out", a->out, "Output tracks CSV")->required();
+  sub->add_option("--family", a->opt.detector.family,
+                  "Tag family (tag36h11, tag25h9, tag16h5, tagStandard41h12, ...)")
+      ->capture_default_str();
+  sub->add_option("--tag-size-mm", a->tag_size_mm,
+                  "Black-square edge of the tags [mm] (needed for poses)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--tag-size", a->tag_sizes,
+                  "Per-tag size override ID=MM (repeatable), e.g. --tag-size 4=30");
+  sub->add_option("--camera", a->camera,
+                  "Camera YAML (fgc calibrate-camera / OpenCV FileStorage): enables poses");
+  sub->add_option("--group", a->groups,
+                  "Rigid group NAME=ID,ID,... (repeatable), e.g. --group body=0,1,2: one pose per "
+                  "frame from all its "
+                  "corners, and every other tag's pose relative to it (group_T_tag). Frame = first "
+                  "tag's; layout "
+                  "estimated from the frames showing all members. Needs --camera");
+  sub->add_option("--groups-out", a->groups_out, "Group CSV (default: <out>_groups.csv)");
+  sub->add_option("--plot", a->plot,
+                  "Also write a PNG of the tag displacements (scripts/plots/vision_tracks.py)");
+  sub->add_option("--layout-frames", a->layout_frames,
+                  "Frames averaged for group layouts (0 = all)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--ids", a->ids, "Only these tag ids, e.g. 0,1,4");
+  sub->add_option("--decimate", a->opt.detector.quad_decimate,
+                  "Quad detection decimation factor (>= 1; faster)")
+      ->check(CLI::Range(1.0, 8.0))
+      ->capture_default_str();
+  sub->add_option("--quad-sigma", a->opt.detector.quad_sigma,
+                  "Gaussian blur before quad detection [px]")
+      ->capture_default_str();
+  sub->add_option("--threads", a->opt.detector.threads, "Detector threads")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  sub->add_option("--min-margin", a->opt.detector.min_margin,
+                  "Drop detections with a lower decision margin")
+      ->capture_default_str();
+  sub->add_flag("--no-refine-edges", a->no_refine_edges, "Disable the library's edge refinement");
+  sub->add_flag("--no-subpixel", a->no_subpixel,
+                "Disable the sub-pixel edge fit (library corners only)");
+  sub->add_flag("--no-roi", a->no_roi, "Search every frame whole (no ROI re-detection)");
+  sub->add_option("--full-frame-every", a->opt.full_frame_interval,
+                  "Also search the whole frame every N frames to pick up new tags (0 = only when a "
+                  "tag is lost)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  AddSourceFlags(sub, &a->src);
+  sub->callback([&ctx, a]() { ctx.run = [a]() { return RunTrack(*a); }; });
+}
+
+// ---- synth -------------------------------------------------------------------
+
+struct SynthArgs {
+  std::string scene, out, truth;
+  vision::SynthVideoOptions opt;
+};
+
+int RunSynth(SynthArgs& a) {
+  vision::SynthScene scene = ValueOrThrow(vision::LoadSynthScene(a.scene));
+  const std::string truth = a.truth.empty() ? Beside(a.out, "_truth.csv") : a.truth;
+  util::Status s = a.opt.render.Validate();
+  if (!s.ok()) throw UsageError(s.message());
+  vision::SynthSummary sum = ValueOrThrow(vision::WriteSynthVideo(scene, a.opt, a.out, truth));
+  nlohmann::json j;
+  j["video"] = sum.video_path;
+  j["ground_truth_csv"] = sum.ground_truth_path;
+  j["codec"] = sum.codec;
+  j["frames"] = sum.frames;
+  j["tag_rows"] = sum.tag_rows;
+  j["tags_out_of_view"] = sum.tags_out_of_view;
+  j["seconds"] = sum.seconds;
+  PrintJson(j);
+  return 0;
+}
+
+void RegisterSynth(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<SynthArgs>();
+  CLI::App* sub =
+      app.add_subcommand("synth",
+                         "Render a synthetic video of AprilTags moving along known trajectories "
+                         "(scene YAML, see docs/vision.md) seen "
+                         "by a known pinhole camera with distortion; supersampled anti-aliasing, "
+                         "sensor noise, optional blur, codec. "
+                         "Writes the ground truth CSV beside the video (frame, time_s, tag_id, "
+                         "size_mm, cx_px, cy_px, c0x_px..c3y_px, "
+                         "tx_mm..rz_rad camera_T_tag, in_view), same conventions as fgc track.");
+  sub->add_option("--scene", a->scene,
+                  "Scene YAML (camera, fps, frames, tags with pose/keyframes/sine, poses_csv)")
+      ->required();
+  sub->add_option("--out", a->out,
+                  "Output video: .mp4 (H.264 avc1), .avi (MJPG), .mkv (FFV1, lossless), or a "
+                  "folder (PNG frames)")
+      ->required();
+  sub->add_option("--truth", a->truth, "Ground-truth CSV (default: <out>_truth.csv)");
+  sub->add_option("--codec", a->opt.codec,
+                  "FourCC overriding the extension's default (avc1, mp4v, MJPG, FFV1, ...)");
+  sub->add_option("--noise-sigma", a->opt.render.noise_sigma, "Gaussian sensor noise [grey levels]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--blur-sigma-px", a->opt.render.blur_sigma_px, "Gaussian blur [px] (0 = none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--supersample", a->opt.render.supersample, "Anti-aliasing: N*N rays per pixel")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  sub->add_option("--seed", a->opt.render.seed, "Noise seed")->capture_default_str();
+  sub->add_option("--black-level", a->opt.render.black_level, "Grey level of black print")
+      ->capture_default_str();
+  sub->add_option("--white-level", a->opt.render.white_level, "Grey level of white print")
+      ->capture_default_str();
+  sub->add_option("--background-level", a->opt.render.background_level,
+                  "Grey level of the background")
+      ->capture_default_str();
+  sub->add_option("--border-cells", a->opt.render.white_border_cells,
+                  "White border around each tag [bit cells]")
+      ->check(CLI::Range(1, 20))
+      ->capture_default_str();
+  sub->callback([&ctx, a]() { ctx.run = [a]() { return RunSynth(*a); }; });
+}
+
+// ---- calibrate-camera --------------------------------------------------------
+
+struct CalibArgs {
+  std::string input, board, out;
+  SourceArgs src;
+  bool k3 = false;
+  vision::CameraCalibrationOptions opt;
+};
+
+int RunCalibrate(CalibArgs& a) {
+  vision::CalibrationBoard board = ValueOrThrow(vision::LoadBoard(a.board));
+  a.opt.fix_k3 = !a.k3;
+  vision::VideoSource src = OpenSource(a.input, a.src);
+  vision::CameraCalibrationSummary sum = ValueOrThrow(vision::CalibrateCamera(&src, board, a.opt));
+  util::ThrowIfError(vision::SaveCalibration(a.out, sum));
+  nlohmann::json j;
+  j["camera_yaml"] = a.out;
+  j["rms_px"] = sum.rms_px;
+  j["views"] = sum.views.size();
+  j["frames_read"] = sum.frames_read;
+  j["frames_without_board"] = sum.frames_without_board;
+  j["fx_px"] = sum.camera.fx;
+  j["fy_px"] = sum.camera.fy;
+  j["cx_px"] = sum.camera.cx;
+  j["cy_px"] = sum.camera.cy;
+  j["std_px"] = {{"fx", sum.std_fx}, {"fy", sum.std_fy}, {"cx", sum.std_cx}, {"cy", sum.std_cy}};
+  j["distortion"] = sum.camera.distortion;
+  for (const auto& v : sum.views)
+    j["per_view"].push_back({{"frame", v.frame}, {"points", v.points}, {"rms_px", v.rms_px}});
+  PrintJson(j);
+  return 0;
+}
+
+void RegisterCalibrate(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<CalibArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "calibrate-camera",
+      "Camera intrinsics and distortion from views of a board (Kalibr-style aprilgrid or "
+      "checkerboard YAML, see "
+      "docs/vision.md) with cv::calibrateCamera. Writes an OpenCV FileStorage YAML (camera_matrix, "
+      "distortion_coefficients, image_width, image_height, rms, per_view_errors) and prints RMS "
+      "and per-view errors.");
+  sub->add_option("input", a->input, "Video or folder of images of the board")->required();
+  sub->add_option("--board", a->board, "Board YAML (target_type: aprilgrid | checkerboard)")
+      ->required();
+  sub->add_option("--out", a->out, "Output camera YAML")->required();
+  sub->add_option("--step", a->opt.frame_step, "Use every N-th frame")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--max-views", a->opt.max_views, "At most this many views (evenly spread)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--min-points", a->opt.min_points_per_view, "Board points a view needs")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_flag("--k3", a->k3, "Also estimate k3 (default: k1, k2, p1, p2 only)");
+  sub->add_flag("--zero-tangent", a->opt.zero_tangent, "Fix p1 = p2 = 0");
+  sub->add_flag("--fix-aspect", a->opt.fix_aspect_ratio, "Fix fx/fy");
+  AddSourceFlags(sub, &a->src);
+  sub->callback([&ctx, a]() { ctx.run = [a]() { return RunCalibrate(*a); }; });
+}
+
+// ---- scale -------------------------------------------------------------------
+
+struct ScaleArgs {
+  std::string video, points, tracks_out;
+  double length_mm = 0, tag_size_mm = 0;
+  int tag_id = -1;
+  std::string family = "tag36h11";
+  SourceArgs src;
+};
+
+int RunScale(ScaleArgs& a) {
+  vision::PlanarScale scale;
+  std::vector<vision::TagObservation> rows;
+  if (!a.points.empty()) {
+    if (!(a.length_mm > 0))
+      throw UsageError("--length-mm: needed with --points (the known length, > 0 mm)");
+    std::vector<double> p = ParseListFlag("--points", a.points, 4);
+    auto s = vision::ScaleFromPoints({p[0], p[1]}, {p[2], p[3]}, a.length_mm);
+    if (!s.ok()) throw UsageError("--points: " + s.status().message());
+    scale = *s;
+  } else if (a.tag_id >= 0) {
+    if (a.video.empty()) throw UsageError("--tag-id: needs the VIDEO to measure the tag in");
+    if (!(a.tag_size_mm > 0)) throw UsageError("--tag-size-mm: needed with --tag-id (> 0 mm)");
+    if (!vision::IsSupportedTagFamily(a.family))
+      throw UsageError("--family: unknown tag family '" + a.family + "'");
+    vision::TagTrackerOptions to;
+    to.detector.family = a.family;
+    vision::VideoSource src = OpenSource(a.video, a.src);
+    ValueOrThrow(vision::TrackVideo(&src, to, &rows));
+    scale = ValueOrThrow(vision::ScaleFromTag(rows, a.tag_id, a.tag_size_mm));
+  } else {
+    throw UsageError(
+        "give --points X1,Y1,X2,Y2 with --length-mm, or VIDEO with --tag-id and --tag-size-mm");
+  }
+  nlohmann::json j;
+  j["method"] = scale.method;
+  j["mm_per_px"] = scale.mm_per_px;
+  j["px_per_mm"] = 1.0 / scale.mm_per_px;
+  j["length_px"] = scale.length_px;
+  j["length_mm"] = scale.length_mm;
+  if (scale.method == "tag") {
+    j["edges_averaged"] = scale.samples;
+    j["edge_spread_px"] = scale.spread_px;
+  }
+  if (!a.tracks_out.empty()) {
+    if (rows.empty()) {
+      if (a.video.empty()) throw UsageError("--tracks-out: needs the VIDEO to track");
+      vision::VideoSource src = OpenSource(a.video, a.src);
+      vision::TagTrackerOptions to;
+      to.detector.family = a.family;
+      ValueOrThrow(vision::TrackVideo(&src, to, &rows));
+    }
+    util::ThrowIfError(vision::WritePlanarTracksCsv(a.tracks_out, rows, scale));
+    j["tracks_csv"] = a.tracks_out;
+  }
+  PrintJson(j);
+  return 0;
+}
+
+void RegisterScale(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<ScaleArgs>();
+  CLI::App* sub = app.add_subcommand("scale",
+                                     "Planar scale without intrinsics (as the paper: 490 mm = 1733 "
+                                     "px): mm per pixel from two picked points a "
+                                     "known length apart, or from a tag's known size measured in "
+                                     "VIDEO. With --tracks-out also tracks the tags "
+                                     "and writes planar positions/displacements in mm (frame, "
+                                     "time_s, tag_id, x_mm, y_mm, dx_mm, dy_mm). Valid "
+                                     "for motion in a plane parallel to the image.");
+  sub->add_option("video", a->video, "Video or image folder (for --tag-id / --tracks-out)");
+  sub->add_option("--points", a->points, "Two picked points X1,Y1,X2,Y2 [px]");
+  sub->add_option("--length-mm", a->length_mm, "Known length between the points [mm]")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--tag-id", a->tag_id, "Tag whose known size gives the scale")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--tag-size-mm", a->tag_size_mm, "Black-square edge of that tag [mm]")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--family", a->family, "Tag family")->capture_default_str();
+  sub->add_option("--tracks-out", a->tracks_out, "Also write planar tag tracks in mm to this CSV");
+  AddSourceFlags(sub, &a->src);
+  sub->callback([&ctx, a]() { ctx.run = [a]() { return RunScale(*a); }; });
+}
+
+}  // namespace
+
+void RegisterVisionCommands(CLI::App& app, Context& ctx) {
+  RegisterTrack(app, ctx);
+  RegisterSynth(app, ctx);
+  RegisterCalibrate(app, ctx);
+  RegisterScale(app, ctx);
+}
 
 }  // namespace fgc::cli

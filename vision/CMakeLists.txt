@@ -8,6 +8,7 @@ add_library(fgc_vision
   apriltag_tracker.cpp
   tag_groups.cpp
   calibration.cpp
+  scale.cpp
   point_tracker.cpp
   point_overlay.cpp
   point_synth.cpp
