@@ -18,17 +18,6 @@ model::RobotModel OneLegRobot(const model::RobotModel& robot, int leg_index) {
   return r;
 }
 
-// G(x) = [J_omega^T F; J_q^T F] from the model's Jacobians.
-Eigen::VectorXd JtF(const model::LegModel& leg, model::BendingModel bending, const double* q,
-                    const double* w, const Eigen::Vector3d& F) {
-  model::LegJacobians jac;
-  model::ComputeLegJacobians(leg, bending, q, w, &jac);
-  Eigen::VectorXd out(leg.num_deflections() + leg.num_joints());
-  out.head(leg.num_deflections()) = jac.J_omega.transpose() * F;
-  out.tail(leg.num_joints()) = jac.J_q.transpose() * F;
-  return out;
-}
-
 }  // namespace
 
 util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot, const Eigen::VectorXd& k_local,
@@ -36,7 +25,7 @@ util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot, const Eige
                               EquilibriumState* s) {
   model::RobotModel robot = one_leg_robot;  // stiffness of this evaluation
   model::LegModel& leg = robot.legs[0];
-  const int nl = leg.num_links(), nj = leg.num_joints(), n = 2 * nl + nj;
+  const int nl = leg.num_links(), nj = leg.num_joints();
   for (int i = 0; i < nl; ++i) {
     leg.links[i].k_x_N_per_m = k_local[2 * i];
     leg.links[i].k_z_N_per_m = k_local[2 * i + 1];
@@ -50,21 +39,11 @@ util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot, const Eige
                         "forward statics did not converge: " + sum.BriefReport());
   s->omega_m = state.deflection_m;
   s->q_actual_rad = state.q_actual_rad;
-  s->JtF = JtF(leg, robot.bending, s->q_actual_rad.data(), s->omega_m.data(), force_N);
-  // H = K - dG/dx by central differences of the model's analytic Jacobians.
-  Eigen::VectorXd x(n);
-  x << s->omega_m, s->q_actual_rad;
-  s->H = k_local.asDiagonal();
-  const double h = 1e-7;
-  for (int c = 0; c < n; ++c) {
-    Eigen::VectorXd xp = x, xm = x;
-    xp[c] += h;
-    xm[c] -= h;
-    Eigen::VectorXd gp = JtF(leg, robot.bending, xp.data() + 2 * nl, xp.data(), force_N);
-    Eigen::VectorXd gm = JtF(leg, robot.bending, xm.data() + 2 * nl, xm.data(), force_N);
-    s->H.col(c) -= (gp - gm) / (2 * h);
-  }
-  s->H = 0.5 * (s->H + s->H.transpose());  // a Hessian of F.p: symmetric
+  // J^T F and H = K - d(J^T F)/dx at x*, from the model's exact second derivatives.
+  model::LegDerivatives d;
+  model::ComputeLegDerivatives(leg, robot.bending, s->q_actual_rad.data(), s->omega_m.data(), &force_N, &d);
+  s->JtF = d.J.transpose() * force_N;
+  s->H = Eigen::MatrixXd(k_local.asDiagonal()) - Eigen::MatrixXd(d.H);
   return util::Status::Ok();
 }
 

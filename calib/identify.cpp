@@ -152,6 +152,7 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
   }
   // Priors: section geometry + material for links, a wide log-normal for fitted joints.
   const double prior_weight = opt.prior_weight >= 0 ? opt.prior_weight : ex.prior_weight;
+  std::vector<double> prior_info(P, 0.0);  // Fisher information of the priors (log scale)
   if (prior_weight > 0) {
     for (const Experiment::SectionPrior& sp : ex.priors) {
       bool found = false;
@@ -163,6 +164,7 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
         found = true;
         if (!free[i]) continue;
         const double I = p.kind == StiffnessParameter::Kind::kLinkEIx ? sp.I_x_m4() : sp.I_z_m4();
+        prior_info[i] += std::pow(prior_weight / sp.E_rel_sigma, 2);
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogPrior, 1, 1>(
                                      new LogPrior{std::log(sp.E_Pa * I), prior_weight / sp.E_rel_sigma}),
                                  nullptr, &x[i]);
@@ -173,10 +175,12 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
   }
   if (opt.joints == JointTreatment::kFit && opt.joint_prior_rel_sigma > 0) {
     for (int i = 0; i < P; ++i)
-      if (free[i] && params[i].kind == StiffnessParameter::Kind::kJoint)
+      if (free[i] && params[i].kind == StiffnessParameter::Kind::kJoint) {
+        prior_info[i] += 1.0 / (opt.joint_prior_rel_sigma * opt.joint_prior_rel_sigma);
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogPrior, 1, 1>(
                                      new LogPrior{x0[i], 1.0 / opt.joint_prior_rel_sigma}),
                                  nullptr, &x[i]);
+      }
   }
 
   ceres::Solver::Options so;
@@ -288,15 +292,17 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
       for (int b = 0; b < F; ++b)
         res.correlation(a, b) = cov_log(a, b) / std::sqrt(cov_log(a, a) * cov_log(b, b));
 
-  // Identifiability from the data alone: log-scale std of each parameter
-  // when it is fitted together with all fitted ones.
+  // Identifiability from the data: log-scale std of each parameter when it
+  // is fitted together with all fitted ones, the others keeping their prior
+  // information but this one getting none (what the data alone say about it).
   const Eigen::MatrixXd FI = S.transpose() * S;
   auto data_rel_std = [&](int j) {
     std::vector<int> set = free_idx;
     if (!free[j]) set.push_back(j);
     Eigen::MatrixXd sub(set.size(), set.size());
     for (std::size_t a = 0; a < set.size(); ++a)
-      for (std::size_t b = 0; b < set.size(); ++b) sub(a, b) = FI(set[a], set[b]);
+      for (std::size_t b = 0; b < set.size(); ++b)
+        sub(a, b) = FI(set[a], set[b]) + (a == b && set[a] != j ? prior_info[set[a]] : 0.0);
     Eigen::MatrixXd inv;
     if (!SymInverse(sub, &inv)) return kInf;
     const std::size_t pos = std::find(set.begin(), set.end(), j) - set.begin();

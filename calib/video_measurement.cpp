@@ -106,7 +106,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
         for (const auto& p : pts) C += (p - st.mean) * (p - st.mean).transpose();
         C /= std::max(1, st.n - 1);
-        st.cov_of_mean = C / st.n;
+        st.cov_of_mean = C * (1.0 / st.n + opt.static_bias_factor);
         return st;
       };
       const SegmentStats u = stats(bu, fu), l = stats(bl, fl);

@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int Run(const std::string& args, std::string* out = nullptr) {
+int RunFgc(const std::string& args, std::string* out = nullptr) {
   const std::string cmd = std::string(FGC_CLI_PATH) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string text;
@@ -46,7 +46,7 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
   ASSERT_TRUE(SaveExperiment(ex, P("ex.yaml")).ok());
   std::string out;
   const std::string robot = std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml";
-  ASSERT_EQ(Run("calibrate --robot " + robot + " --experiment " + P("ex.yaml") + " --out " + P("fit.yaml") +
+  ASSERT_EQ(RunFgc("calibrate --robot " + robot + " --experiment " + P("ex.yaml") + " --out " + P("fit.yaml") +
                     " --report " + P("rep") + " --truth " + robot,
                 &out),
             0)
@@ -72,23 +72,23 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
 
 TEST_F(CalibCli, UsageAndRuntimeErrors) {
   std::string out;
-  EXPECT_EQ(Run("calibrate --experiment x.yaml --out " + P("o.yaml") + " --loss foo", &out), 2);
+  EXPECT_EQ(RunFgc("calibrate --experiment x.yaml --out " + P("o.yaml") + " --loss foo", &out), 2);
   EXPECT_NE(out.find("--loss"), std::string::npos) << out;
-  EXPECT_EQ(Run("calibrate --experiment " + P("missing.yaml") + " --out " + P("o.yaml"), &out), 1);
+  EXPECT_EQ(RunFgc("calibrate --experiment " + P("missing.yaml") + " --out " + P("o.yaml"), &out), 1);
   EXPECT_NE(out.find("missing.yaml"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(P("o.yaml")));
   // A case without a measurement: runtime error naming the case, no output.
   std::ofstream(P("bad.yaml")) << "format_version: 1\ncases:\n  - {name: k1, leg: LF, q_cmd_rad: [0, 0, 0], load: {force_N: [0, 0, 1]}}\n";
-  EXPECT_EQ(Run("calibrate --experiment " + P("bad.yaml") + " --out " + P("o.yaml"), &out), 1);
+  EXPECT_EQ(RunFgc("calibrate --experiment " + P("bad.yaml") + " --out " + P("o.yaml"), &out), 1);
   EXPECT_NE(out.find("k1"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(P("o.yaml")));
-  EXPECT_EQ(Run("plan-experiment --cases 0 --out " + P("p.yaml"), &out), 2);
+  EXPECT_EQ(RunFgc("plan-experiment --cases 0 --out " + P("p.yaml"), &out), 2);
   EXPECT_NE(out.find("num_cases"), std::string::npos) << out;
 }
 
 TEST_F(CalibCli, PlanExperimentWritesALoadableSkeleton) {
   std::string out;
-  ASSERT_EQ(Run("plan-experiment --cases 8 --grid 3 --out " + P("plan.yaml") + " --json", &out), 0) << out;
+  ASSERT_EQ(RunFgc("plan-experiment --cases 8 --grid 3 --out " + P("plan.yaml") + " --json", &out), 0) << out;
   nlohmann::json j = nlohmann::json::parse(out);
   EXPECT_EQ(j["cases"].size(), 8u);
   Experiment ex = util::ValueOrThrow(LoadExperiment(P("plan.yaml")));

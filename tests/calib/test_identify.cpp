@@ -170,7 +170,9 @@ TEST(Identify, PerLegScopeFlagsUntestedLegs) {
     const bool lf = p.name.rfind("LF.", 0) == 0;
     const bool link = p.unit == "N m^2";
     EXPECT_EQ(p.identifiable, lf && link) << p.name;
-    if (!lf) EXPECT_DOUBLE_EQ(p.value, p.initial) << p.name;  // untouched
+    if (!lf) {
+      EXPECT_DOUBLE_EQ(p.value, p.initial) << p.name;  // untouched
+    }
   }
   // RF kept the start stiffness, LF got the truth.
   EXPECT_NEAR(r.fitted.legs[truth.LegIndex("LF")].links[1].k_z_N_per_m, 516.2, 1e-3);
