@@ -4,3 +4,5 @@ fgc_add_test(test_leg_kinematics SOURCES test_leg_kinematics.cpp LIBS fgc::model
 fgc_add_test(test_leg_ik SOURCES test_leg_ik.cpp LIBS fgc::model)
 fgc_add_test(test_leg_statics SOURCES test_leg_statics.cpp LIBS fgc::model)
 fgc_add_test(test_robot_sag SOURCES test_robot_sag.cpp LIBS fgc::model)
+fgc_add_test(test_cli_model SOURCES test_cli_model.cpp LIBS fgc::model)
+add_dependencies(test_cli_model fgc)
