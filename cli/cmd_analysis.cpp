@@ -93,9 +93,15 @@ int RunAttitude(const AttitudeArgs& a) {
   util::EnsureDirectory(a.out);
 
   std::vector<an::AttitudeSummary> results;
+  std::vector<json> log_info;
   util::Progress progress("attitude", inputs.size(), "files");
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(inputs[k].path));
+    log_info.push_back({{"layout", an::ToString(log.layout)},
+                        {"gyro_from_angles", log.gyro_from_angles},
+                        {"samples", log.time_s.size()},
+                        {"dropped_samples", log.dropped_samples},
+                        {"midnight_wraps", log.midnight_wraps}});
     results.push_back(util::ValueOrThrow(an::AnalyseAttitude(log, o)));
     progress.Update(k + 1);
   }
@@ -142,6 +148,7 @@ int RunAttitude(const AttitudeArgs& a) {
       cycles << "\n";
     }
     f["per_cycle"] = per_cycle;
+    f["log"] = log_info[k];
     files[in.name] = f;
     for (std::size_t i = 0; i < s.grid.n; ++i) {
       const double t = s.grid.Time(i);
@@ -254,10 +261,13 @@ int RunTrack(const TrackArgs& a) {
   util::EnsureDirectory(a.out);
   std::vector<an::DisplacementSummary> results;
   std::vector<an::Track> tracks;
+  util::Progress progress("track", inputs.size(), "files");
   for (const Input& in : inputs) {
     tracks.push_back(util::ValueOrThrow(an::ReadTrack(in.path, ro)));
     results.push_back(util::ValueOrThrow(an::AnalyseDisplacement(tracks.back(), o)));
+    progress.Update(results.size());
   }
+  progress.Finish();
   json files = json::object(), groups = json::object();
   std::ostringstream series, bands;
   series << "file,group,frame,time_s,x_mm,y_up_mm,forward_mm,vertical_detrended_mm,cycle\n";
