@@ -7,6 +7,7 @@ add_library(fgc_fgc
   compensator.cpp
   compensation_table.cpp
   simulate.cpp
+  sweep.cpp
 )
 add_library(fgc::fgc ALIAS fgc_fgc)
 target_link_libraries(fgc_fgc PUBLIC fgc::model PRIVATE fgc_warnings)

@@ -1,0 +1,198 @@
+// Offline FGC tables and the online compensator on the bundled EF-I robot:
+// an entry recomputed independently (tests/fgc/reference/table_entry.py),
+// --no-fgc gives exact zeros, ZOH lookup, the online compensator equals the
+// table at the sampling instants, and no heap allocation in Update().
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "fgc/compensation_table.h"
+#include "fgc/compensator.h"
+#include "fgc/gait.h"
+#include "model/robot_model.h"
+
+// Counting replacement of the global allocation functions (whole binary).
+// GCC's mismatched-new-delete heuristic does not know these are the pair.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace fgc;
+
+namespace {
+model::RobotModel Robot() {
+  return util::ValueOrThrow(model::LoadRobot(std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml"));
+}
+Gait MakeGait(const model::RobotModel& r, double velocity) {
+  GaitOptions o;
+  o.body_velocity_mps = velocity;
+  std::vector<std::string> names;
+  for (const auto& l : r.legs) names.push_back(l.name);
+  return util::ValueOrThrow(Gait::Create(o, names, NominalFeet(r)));
+}
+}  // namespace
+
+TEST(Compensation, TableEntryRecomputedIndependently) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.0);  // feet stay at nominal: the script's targets
+  CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, g, {}));
+  ASSERT_EQ(t.samples.size(), 8u);
+  const TableSample& s = t.samples[4];  // t = 4 s: LF swing phase
+  EXPECT_NEAR(s.t_s, 4.0, 1e-12);
+  EXPECT_EQ(s.stance.ToString(t.leg_names), "RF,LH,RH");
+  // tests/fgc/reference/table_entry.py (numpy QP + DH statics, Newton).
+  const double ref[3][3] = {{0.2672861257, 0.0206123635, 0.1363460097},
+                            {0.2619382717, 0.0207003616, 0.1334950723},
+                            {0.0238517985, -0.0059007172, -0.001531761}};
+  const int legs[3] = {r.LegIndex("RF"), r.LegIndex("LH"), r.LegIndex("RH")};
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(s.legs[legs[k]].dq_rad(j), ref[k][j], 2e-8) << "leg " << k << " joint " << j;
+  }
+  EXPECT_NEAR(s.legs[legs[0]].force_N.z(), -2.304610327168, 1e-8);
+  const int lf = r.LegIndex("LF");
+  EXPECT_FALSE(s.legs[lf].stance);
+  EXPECT_TRUE(s.legs[lf].dq_rad.isZero(0.0));
+  // Compensated commands bring the loaded feet towards the body (+z), by
+  // ~15 mm for a leg carrying ~2.3 N (facts section 5 rule of thumb).
+  const double dz = s.legs[legs[0]].foot_cmd_m.z() - s.legs[legs[0]].foot_rigid_m.z();
+  EXPECT_GT(dz, 0.012);
+  EXPECT_LT(dz, 0.018);
+}
+
+TEST(Compensation, NoFgcGivesExactZeros) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  CompensationTableOptions o;
+  o.compensator.enabled = false;
+  o.samples_per_phase = 2;
+  CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, g, o));
+  ASSERT_EQ(t.samples.size(), 16u);
+  for (const TableSample& s : t.samples) {
+    for (const TableLegEntry& e : s.legs) {
+      for (int j = 0; j < e.dq_rad.size(); ++j) EXPECT_EQ(e.dq_rad(j), 0.0);
+      EXPECT_EQ((e.q_cmd_rad - e.q_rigid_rad).cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+  EXPECT_NE(CompensationTableCHeader(t).find("No FGC"), std::string::npos);
+}
+
+TEST(Compensation, ZeroOrderHoldLookup) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, g, {}));
+  EXPECT_EQ(t.SampleAt(0.0), 0);
+  EXPECT_EQ(t.SampleAt(1.49), 0);
+  EXPECT_EQ(t.SampleAt(1.5), 1);
+  EXPECT_EQ(t.SampleAt(7.9), 7);
+  EXPECT_EQ(t.SampleAt(8.2), 0);
+  EXPECT_EQ(t.SampleAt(-0.1), 7);
+}
+
+TEST(Compensation, FormatsCarryTheTable) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, g, {}));
+  const std::string csv = CompensationTableCsv(t);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "sample,t_s,phase,leg,stance,dq1_rad,dq2_rad,dq3_rad,q_rigid1_rad,q_rigid2_rad,"
+            "q_rigid3_rad,q_cmd1_rad,q_cmd2_rad,q_cmd3_rad,fx_N,fy_N,fz_N,foot_rigid_x_m,"
+            "foot_rigid_y_m,foot_rigid_z_m,foot_cmd_x_m,foot_cmd_y_m,foot_cmd_z_m");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 8 * 4);
+  const std::string h = CompensationTableCHeader(t);
+  EXPECT_NE(h.find("#define FGC_NUM_SAMPLES 8"), std::string::npos);
+  EXPECT_NE(h.find("static const float fgc_dq_rad[FGC_NUM_SAMPLES][FGC_NUM_LEGS][FGC_NUM_JOINTS]"),
+            std::string::npos);
+  EXPECT_NE(CompensationTableJson(t).find("\"samples\""), std::string::npos);
+}
+
+TEST(OnlineCompensator, EqualsOfflineTableAtSamplingInstants) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  CompensationTableOptions o;
+  o.samples_per_phase = 2;
+  CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, g, o));
+  // Run the online compensator tick by tick (20 Hz) through the cycle, warm
+  // starting from tick to tick; at the sampling instants it must reproduce
+  // the table.
+  OnlineCompensator comp(r);
+  LegVectors feet = ZeroLegVectors();
+  std::vector<double> instants = g.SamplingInstants(2);
+  // Ticks at 40 Hz merged with the sampling instants (some fall between ticks).
+  std::vector<std::pair<double, int>> times;  // (t, sample index or -1)
+  for (int tick = 0; tick < 320; ++tick) times.push_back({tick * 0.025, -1});
+  for (std::size_t k = 0; k < instants.size(); ++k) times.push_back({instants[k], static_cast<int>(k)});
+  std::sort(times.begin(), times.end());
+  int matched = 0;
+  for (const auto& [time, sample] : times) {
+    g.Feet(time, &feet);
+    CompensatorSummary s = comp.Update(g.Stance(time), feet);
+    ASSERT_TRUE(s.converged) << s.BriefReport();
+    if (sample < 0) continue;
+    const TableSample& ts = t.samples[sample];
+    for (int i = 0; i < r.num_legs(); ++i) {
+      EXPECT_LT((comp.command(i).dq_rad - ts.legs[i].dq_rad).cwiseAbs().maxCoeff(), 1e-9)
+          << "sample " << sample << " leg " << i;
+      EXPECT_EQ(comp.command(i).stance, ts.legs[i].stance);
+    }
+    ++matched;
+  }
+  EXPECT_EQ(matched, 16);
+}
+
+TEST(OnlineCompensator, NoHeapAllocationInSteadyState) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  OnlineCompensator comp(r);
+  LegVectors feet = ZeroLegVectors();
+  // Warm up over a whole cycle (every stance set once).
+  for (int tick = 0; tick < 160; ++tick) {
+    g.Feet(tick * 0.05, &feet);
+    ASSERT_TRUE(comp.Update(g.Stance(tick * 0.05), feet).converged);
+  }
+  long before = g_allocations.load();
+  for (int tick = 160; tick < 320; ++tick) {
+    const double t = tick * 0.05;
+    g.Feet(t, &feet);
+    CompensatorSummary s = comp.Update(g.Stance(t), feet);
+    if (!s.converged) FAIL() << s.BriefReport();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations in 160 Update() calls";
+  // The counter works: a vector allocates.
+  before = g_allocations.load();
+  std::vector<double>* v = new std::vector<double>(10);
+  delete v;
+  EXPECT_GE(g_allocations.load() - before, 1);
+}
+
+TEST(OnlineCompensator, NoFgcCommandsAreRigidIk) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  CompensatorOptions o;
+  o.enabled = false;
+  OnlineCompensator comp(r, o);
+  LegVectors feet = ZeroLegVectors();
+  g.Feet(4.2, &feet);
+  ASSERT_TRUE(comp.Update(g.Stance(4.2), feet).converged);
+  for (int i = 0; i < r.num_legs(); ++i) {
+    EXPECT_TRUE(comp.command(i).dq_rad.isZero(0.0));
+    EXPECT_EQ(comp.command(i).q_cmd_rad, comp.command(i).q_rigid_rad);
+  }
+}
