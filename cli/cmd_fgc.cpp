@@ -281,13 +281,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         so.table.compensator.forces = qp->Options();
         so.table.samples_per_phase = *spp;
         so.tick_s = *tick;
-#ifdef FGC_HAVE_SAG
         SimulationResult res = util::ValueOrThrow(SimulateGait(r, g, so));
-#else
-        // Until model::SolveSag (model issue 2) is in the build.
-        SimulationResult res;
-        throw util::Error("fgc simulate: model::SolveSag is not available in this build yet");
-#endif
         if (*no_fgc) {
           for (SimulationRow& row : res.rows) {
             row.rpy_rad[1] = row.rpy_rad[0];
