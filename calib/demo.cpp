@@ -119,6 +119,7 @@ util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& ri
   tags.tag_size_m = rig.foot_tag_size_m;
   tags.foot_tag_id = rig.foot_tag_id;
   tags.body_tag_ids = rig.body_tag_ids;
+  tags.body_tag_size_m = rig.body_tag_size_m;
   tags.body_R_group = rig.body_T_body_tag.at(0).linear();
   ex->tags = tags;
   ex->camera_path = Join(dir, "camera.yaml");

@@ -171,6 +171,8 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       for (double id : rd.List(t, t["body_tag_ids"], "tags.body_tag_ids", 0))
         tags.body_tag_ids.push_back(static_cast<int>(id));
       if (tags.body_tag_ids.empty()) rd.Fail(t, "tags.body_tag_ids", "expected at least one tag id");
+      tags.body_tag_size_m = rd.Optional(t, "body_tag_size_mm", "tags.", 0.0) * 1e-3;
+      if (tags.body_tag_size_m < 0) rd.Fail(t["body_tag_size_mm"], "tags.body_tag_size_mm", "expected > 0");
       if (t["body_group"])
         tags.body_group_path = Resolve(base_dir, rd.String(t, t["body_group"], "tags.body_group"));
       if (t["body_R_group_rpy_deg"])
@@ -308,7 +310,8 @@ std::string Relative(const std::string& p, const std::string& base_dir) {
 }
 std::string Num(double v) { return util::FormatDouble(v, 10); }
 std::string Vec(const Eigen::Vector3d& v, double scale) {
-  return "[" + Num(v.x() * scale) + ", " + Num(v.y() * scale) + ", " + Num(v.z() * scale) + "]";
+  // + 0.0 turns -0 into 0 in the file.
+  return "[" + Num(v.x() * scale + 0.0) + ", " + Num(v.y() * scale + 0.0) + ", " + Num(v.z() * scale + 0.0) + "]";
 }
 }  // namespace
 
@@ -330,6 +333,7 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
        << "\n  foot_tag_id: " << t.foot_tag_id << "\n  body_tag_ids: [";
     for (std::size_t i = 0; i < t.body_tag_ids.size(); ++i) os << (i ? ", " : "") << t.body_tag_ids[i];
     os << "]\n";
+    if (t.body_tag_size_m > 0) os << "  body_tag_size_mm: " << Num(t.body_tag_size_m * 1e3) << "\n";
     if (!t.body_group_path.empty()) os << "  body_group: " << Relative(t.body_group_path, base_dir) << "\n";
     os << "  body_R_group_rpy_deg: [" << Num(ypr[2]) << ", " << Num(ypr[1]) << ", " << Num(ypr[0]) << "]\n";
   }

@@ -57,10 +57,11 @@ struct BenchCase {
 struct TagSetup {
   std::string family = "tag36h11";
   double tag_size_m = 0.0;           // foot tag edge (black border), m
-  std::vector<int> body_tag_ids;     // rigid group on the clamped body
+  std::vector<int> body_tag_ids;     // rigid group on the clamped body (first = group frame)
+  double body_tag_size_m = 0.0;      // body tags' edge; with a camera file: one solvePnP pose per frame from all body tags
   std::string body_group_path;       // vision tag-group layout file (optional)
   int foot_tag_id = -1;
-  // Orientation of the body tag group's frame in the body frame.
+  // Orientation of the body tag group's frame (= its first tag's frame) in the body frame.
   Eigen::Matrix3d body_R_group = Eigen::Matrix3d::Identity();
 };
 

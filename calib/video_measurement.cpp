@@ -2,9 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <map>
+#include <optional>
 #include <memory>
 
 #include "vision/apriltag_tracker.h"
+#include "vision/camera.h"
+#include "vision/tag_groups.h"
 
 namespace fgc::calib {
 namespace {
@@ -51,7 +54,22 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
   if (!ex->tags)
     return util::InvalidArgument(ex->source_path + ": tags: missing (needed to measure cases from video tracks)");
   const TagSetup& tags = *ex->tags;
-  std::map<std::string, std::pair<std::vector<vision::TagObservation>, FrameTags>> cache;
+  // Rigid body group (vision::ComputeGroupPoses: one solvePnP over all body
+  // tags' corners per frame) when there are several body tags, their size and
+  // the camera; otherwise one body tag at a time.
+  const bool use_group = tags.body_tag_ids.size() > 1 && tags.body_tag_size_m > 0 && !ex->camera_path.empty();
+  std::optional<vision::CameraModel> camera;
+  if (use_group) {
+    util::Expected<vision::CameraModel> cam = vision::LoadCamera(ex->camera_path);
+    if (!cam.ok()) return cam.status();
+    camera = cam.value();
+  }
+  struct TrackData {
+    std::vector<vision::TagObservation> rows;
+    FrameTags frames;
+    std::map<int64_t, Eigen::Isometry3d> group_poses;  // camera_T_group per frame
+  };
+  std::map<std::string, TrackData> cache;
   for (BenchCase& c : ex->cases) {
     if (!c.video || (c.has_measurement && !opt.overwrite)) continue;
     const std::string where = c.video->tracks_path + ": case '" + c.name + "'";
@@ -59,30 +77,54 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     if (it == cache.end()) {
       util::Expected<std::vector<vision::TagObservation>> rows = vision::ReadTracksCsv(c.video->tracks_path);
       if (!rows.ok()) return rows.status();
-      it = cache.emplace(c.video->tracks_path, std::make_pair(std::move(rows).value(), FrameTags{})).first;
-      for (const vision::TagObservation& o : it->second.first) {
+      it = cache.emplace(c.video->tracks_path, TrackData{}).first;
+      it->second.rows = std::move(rows).value();
+      for (const vision::TagObservation& o : it->second.rows) {
         if (!o.has_pose)
           return util::InvalidArgument(c.video->tracks_path + ": tracks have no pose columns (track with a camera)");
-        it->second.second[o.frame][o.detection.id] = &o;
+        it->second.frames[o.frame][o.detection.id] = &o;
+      }
+      if (use_group) {
+        vision::TagGroup group{"body", tags.body_tag_ids, {}};
+        if (util::Status s = vision::EstimateGroupLayout(it->second.rows, vision::TagGroupOptions{}, &group); !s.ok())
+          return util::InvalidArgument(c.video->tracks_path + ": body tag group: " + s.message());
+        vision::TagTrackerOptions to;
+        to.camera = camera;
+        to.tag_size_m = tags.body_tag_size_m;
+        to.tag_size_by_id_m[tags.foot_tag_id] = tags.tag_size_m;
+        util::Expected<vision::GroupTrackResult> g =
+            vision::ComputeGroupPoses(it->second.rows, *camera, to, {group});
+        if (!g.ok()) return g.status();
+        for (const vision::GroupPose& gp : g->group_poses) it->second.group_poses[gp.frame] = gp.camera_T_group;
       }
     }
-    const FrameTags& frames = it->second.second;
+    const FrameTags& frames = it->second.frames;
+    const std::map<int64_t, Eigen::Isometry3d>& group_poses = it->second.group_poses;
     // Frames of a segment where both the body tag and the foot tag are seen.
     auto collect = [&](const FrameRange& r, int body_id, std::vector<Eigen::Isometry3d>* body,
                        std::vector<Eigen::Vector3d>* foot) {
       for (int f = r.first; f <= r.last; ++f) {
         auto fr = frames.find(f);
         if (fr == frames.end()) continue;
-        auto b = fr->second.find(body_id), t = fr->second.find(tags.foot_tag_id);
-        if (b == fr->second.end() || t == fr->second.end()) continue;
-        body->push_back(b->second->camera_T_tag);
+        auto t = fr->second.find(tags.foot_tag_id);
+        if (t == fr->second.end()) continue;
+        if (use_group) {
+          auto g = group_poses.find(f);
+          if (g == group_poses.end()) continue;
+          body->push_back(g->second);
+        } else {
+          auto b = fr->second.find(body_id);
+          if (b == fr->second.end()) continue;
+          body->push_back(b->second->camera_T_tag);
+        }
         foot->push_back(t->second->camera_T_tag.translation());
       }
     };
     bool done = false;
     // One body tag for both segments (the first listed that is seen in
     // enough frames of each), so the difference is taken in one frame.
-    for (int body_id : tags.body_tag_ids) {
+    const std::vector<int> candidates = use_group ? std::vector<int>{tags.body_tag_ids[0]} : tags.body_tag_ids;
+    for (int body_id : candidates) {
       std::vector<Eigen::Isometry3d> bu, bl;
       std::vector<Eigen::Vector3d> fu, fl;
       collect(c.video->unloaded, body_id, &bu, &fu);
@@ -130,8 +172,8 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
           where + ": frames " + std::to_string(c.video->unloaded.first) + "-" +
           std::to_string(c.video->unloaded.last) + " / " + std::to_string(c.video->loaded.first) + "-" +
           std::to_string(c.video->loaded.last) + ": the foot tag " + std::to_string(tags.foot_tag_id) +
-          " and one body tag were not both seen in at least " + std::to_string(opt.min_frames) +
-          " frames of each segment");
+          (use_group ? " and the body tag group were" : " and one body tag were") + " not both seen in at least " +
+          std::to_string(opt.min_frames) + " frames of each segment");
   }
   return util::Status::Ok();
 }

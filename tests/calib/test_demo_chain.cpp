@@ -20,10 +20,9 @@ TEST(DemoChain, ReducedChainMeetsTheAcceptance) {
   o.truth_robot_path = std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml";
   o.out_dir = dir.string();
   o.num_cases = 12;
-  o.width = 960;
-  o.height = 540;
+  // Full demo resolution (1280x720; at 960x540 with 2x2 supersampling the
+  // link-2/3 z errors reach ~6 %), fewer cases and frames: ~16 s on 2 cores.
   o.video.frames_per_segment = 4;
-  o.video.render.supersample = 2;
   o.video.progress = false;
   util::Expected<DemoSummary> s = RunDemo(o);
   ASSERT_TRUE(s.ok()) << s.status().message();
