@@ -31,9 +31,10 @@ constexpr double kAprilTagPixelOffset = -0.5;
 
 struct AprilTagDetectorOptions {
   std::string family = "tag36h11";  // tag36h11, tag25h9, tag16h5, tagStandard41h12, ...
-  // Detect quads on an image decimated by this factor (>= 1); faster, corners
-  // still refined on the full image when refine_edges. Default 1 (none).
-  double quad_decimate = 1.0;
+  // Detect quads on an image decimated by this factor (>= 1): ~4x faster at 2;
+  // corners are still refined on the full image (refine_edges, subpixel_refine),
+  // so accuracy is kept for tags >= ~30 px. Default 2 (the library's default).
+  double quad_decimate = 2.0;
   // Gaussian blur sigma [px] before quad detection (0 = none; negative sharpens).
   double quad_sigma = 0.0;
   int threads = 1;           // worker threads of the C library

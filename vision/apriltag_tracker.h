@@ -37,8 +37,8 @@ struct TagTrackerOptions {
   // the whole frame is searched when a tag is lost, on the first frame, and
   // every full_frame_interval frames (to pick up new tags; 0 = never).
   bool roi_redetect = true;
-  double roi_grow = 0.6;  // ROI = tag bounding box grown by this fraction of its size on each side
-  int roi_min_pad_px = 24;  // ... and by at least this many pixels
+  double roi_grow = 0.3;  // ROI = tag bounding box grown by this fraction of its size on each side
+  int roi_min_pad_px = 16;  // ... and by at least this many pixels
   int full_frame_interval = 0;
   // A tag seen within this many frames but missing now counts as lost: the
   // whole frame is searched until it is found again or the time runs out.

@@ -38,8 +38,9 @@ std::vector<TagPlacement> Tags(double t, double dx_mm = 0) {
   return tags;
 }
 
-TagTrackerOptions TrackerOptions(bool roi) {
+TagTrackerOptions TrackerOptions(bool roi, double decimate = 2.0) {
   TagTrackerOptions o;
+  o.detector.quad_decimate = decimate;
   o.tag_size_by_id_m = {{0, 0.012}, {1, 0.016}, {2, 0.020}, {3, 0.024}, {4, 0.027}, {5, 0.030}};
   o.camera = Camera1080();
   o.roi_redetect = roi;
@@ -113,9 +114,10 @@ const std::vector<cv::Mat>& Frames() {
   return frames;
 }
 
+// Argument: quad_decimate (1 = none, 2 = default).
 void Track(benchmark::State& state, bool roi) {
   const auto& frames = Frames();
-  AprilTagTracker tracker(TrackerOptions(roi));
+  AprilTagTracker tracker(TrackerOptions(roi, static_cast<double>(state.range(0))));
   int64_t f = 0;
   for (auto _ : state) {
     auto obs = tracker.Process(frames[static_cast<size_t>(f % 40)], f, 0);
@@ -130,8 +132,8 @@ void Track(benchmark::State& state, bool roi) {
 }
 void BM_TrackRoi(benchmark::State& state) { Track(state, true); }
 void BM_TrackFullFrame(benchmark::State& state) { Track(state, false); }
-BENCHMARK(BM_TrackRoi)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_TrackFullFrame)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrackRoi)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TrackFullFrame)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // Both modes on the same 40 frames, timed back to back: the speed-up ratio.
 void BM_TrackRoiVsFull(benchmark::State& state) {
@@ -154,7 +156,7 @@ void BM_TrackRoiVsFull(benchmark::State& state) {
   state.counters["full_fps"] = n / full_s;
   state.counters["roi_speedup"] = full_s / roi_s;
 }
-BENCHMARK(BM_TrackRoiVsFull)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackRoiVsFull)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace fgc::vision
