@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -131,5 +132,23 @@ TEST(CliFgc, UnreadableRobotLeavesNoOutput) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("nonexistent.yaml"), std::string::npos);
   EXPECT_FALSE(fs::exists(d / "t.csv"));
+  fs::remove_all(d);
+}
+
+TEST(CliFgc, SimulateAndSweepWriteTheirFiles) {
+  fs::path d = TempDir("sim");
+  CliResult r = Cli("simulate --gait ambling --period 8 --tick 0.5 --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("peak-to-peak roll"), std::string::npos);
+  EXPECT_EQ(ReadAll(d / "fgc_simulate.csv").rfind("t_s,phase,stance,roll_nofgc_deg,pitch_nofgc_deg,"
+                                                  "com_dz_nofgc_mm,roll_fgc_deg,", 0), 0u);
+  auto j = nlohmann::json::parse(ReadAll(d / "fgc_simulate.json"));
+  EXPECT_LT(j["fgc"]["pitch_p2p_deg"].get<double>(), j["no_fgc"]["pitch_p2p_deg"].get<double>());
+  r = Cli("sweep --points 5 --s-values 10,500 --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::string csv = ReadAll(d / "fgc_sweep.csv");
+  EXPECT_EQ(csv.rfind("s,D_m_mm,leg,dz_mm,fz_N\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 5 * 3);
+  EXPECT_EQ(Cli("sweep --dm-range-mm 5,-5 --out " + d.string()).code, 2);
   fs::remove_all(d);
 }

@@ -12,6 +12,7 @@
 
 #include "fgc/compensation_table.h"
 #include "fgc/compensator.h"
+#include "fgc/simulate.h"
 #include "fgc/gait.h"
 #include "model/robot_model.h"
 
@@ -195,4 +196,23 @@ TEST(OnlineCompensator, NoFgcCommandsAreRigidIk) {
     EXPECT_TRUE(comp.command(i).dq_rad.isZero(0.0));
     EXPECT_EQ(comp.command(i).q_cmd_rad, comp.command(i).q_rigid_rad);
   }
+}
+
+TEST(Simulation, FgcRemovesPredictedTiltWhenBalanceIsExact) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.0);
+  SimulationOptions o;
+  o.tick_s = 0.5;
+  o.table.compensator.forces.SetScalarS(1e5);  // QP balance residual ~1e-4
+  // The model statics can stall at ~1e-7 N balance with these forces (its
+  // default asks 1e-9 N); 1e-6 N is far below what moves the body.
+  o.table.compensator.statics.tolerance_N = 1e-6;
+  SimulationResult res = util::ValueOrThrow(SimulateGait(r, g, o));
+  ASSERT_EQ(res.rows.size(), 16u);
+  const double deg = 3.14159265358979323846 / 180.0;
+  EXPECT_GT(res.roll_p2p_rad[0], 5 * deg);   // No FGC: the body rocks by degrees
+  EXPECT_GT(res.pitch_p2p_rad[0], 5 * deg);
+  EXPECT_LT(res.roll_p2p_rad[1], 0.05 * deg);  // FGC: flat
+  EXPECT_LT(res.pitch_p2p_rad[1], 0.05 * deg);
+  EXPECT_LT(res.com_z_p2p_m[1], 1e-4);
 }
