@@ -31,7 +31,7 @@ struct VideoMeasurementOptions {
   // cancels in the difference). The body's motion between the two segments is
   // reported either way.
   enum class BodyPose { kPerFrame, kPerCase };
-  BodyPose body_pose = BodyPose::kPerFrame;
+  BodyPose body_pose = BodyPose::kPerCase;  // bench tests clamp the body; slip is reported
 };
 
 // Per case: the body tag's translation between the segments (m, body-tag

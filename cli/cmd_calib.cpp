@@ -24,6 +24,7 @@ struct CalibrateArgs {
   double prior_weight = -1.0;
   double joint_prior_rel_sigma = 1.0;
   double identifiable_max_rel_std = 0.05;
+  std::string body_pose = "per-case";
   bool no_chi2_scale = false;
   bool json = false;
 };
@@ -47,7 +48,10 @@ int RunCalibrate(const CalibrateArgs& a) {
   model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
   util::ThrowIfError(calib::ResolveExperiment(robot, &ex));
   if (calib::NeedsVideoMeasurement(ex)) {
-    util::ThrowIfError(calib::MeasureFromTracks(calib::VideoMeasurementOptions{}, &ex));
+    calib::VideoMeasurementOptions vm;
+    if (a.body_pose == "per-frame") vm.body_pose = calib::VideoMeasurementOptions::BodyPose::kPerFrame;
+    else if (a.body_pose != "per-case") throw UsageError("--body-pose: expected per-case or per-frame, got '" + a.body_pose + "'");
+    util::ThrowIfError(calib::MeasureFromTracks(vm, &ex));
   }
   std::unique_ptr<model::RobotModel> truth;
   std::string truth_path = a.truth.empty() ? ex.truth_robot_path : a.truth;
@@ -165,6 +169,7 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   c->add_option("--loss-scale-mm", ca->loss_scale_mm, "Robust-loss scale in mm of displacement error (default 0.5 mm)");
   c->add_option("--prior-weight", ca->prior_weight, "Weight of the section/material priors of the experiment file (default: the file's priors.weight; 0 = off)");
   c->add_option("--identifiable-rel-std", ca->identifiable_max_rel_std, "A parameter is identifiable when its relative std from the data is below this (default 0.05)");
+  c->add_option("--body-pose", ca->body_pose, "Video cases: per-case (body tag pose averaged over both segments of a case; clamped body, default) or per-frame (each frame's body pose; robust to clamp slip, noisier)");
   c->add_flag("--no-chi2-scale", ca->no_chi2_scale, "Do not scale the covariance by max(1, chi2/dof)");
   c->add_flag("--json", ca->json, "Print the report JSON to stdout");
   c->callback([ca, &ctx] { ctx.run = [ca] { return RunCalibrate(*ca); }; });
