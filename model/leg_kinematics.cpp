@@ -12,6 +12,7 @@
 //   d2(F.p)/dx_u dx_v = sum_{j in u, k in v} f_j' f_k' F.(d2p/ds_j ds_k)
 //                       + delta_uv sum_{j in u} f_j'' F.v_j.
 #include <array>
+#include <cmath>
 
 #include "model/leg_kinematics.h"
 #include "model/util/status.h"
@@ -19,16 +20,59 @@
 namespace fgc::model {
 namespace {
 
-struct Motion {
-  bool rotation = false;
+struct Motion {  // filled field by field (no initializers: the array is on every call's stack)
   Eigen::Vector3d axis;    // world (shoulder) axis
   Eigen::Vector3d origin;  // world origin (rotations only)
-  int var = 0;             // index into x = [omega; q]
-  double d1 = 1.0;         // f'
-  double d2 = 0.0;         // f''
+  double d1;               // f'  (never 0)
+  double d2;               // f''
+  int var;                 // index into x = [omega; q]
+  bool rotation;
 };
 
 constexpr int kMaxMotions = 4 * kMaxLinks + kMaxJoints;
+constexpr double kHalfPi = 1.5707963267948966;
+
+// sin/cos of a constant chain angle; exact for 0, +-pi/2, pi (no trig call).
+inline void ConstSinCos(double a, double* s, double* c) {
+  if (a == 0.0) {
+    *s = 0.0, *c = 1.0;
+  } else if (a == kHalfPi) {
+    *s = 1.0, *c = 0.0;
+  } else if (a == -kHalfPi) {
+    *s = -1.0, *c = 0.0;
+  } else {
+    *s = std::sin(a), *c = std::cos(a);
+  }
+}
+
+// sin/cos of the bending rotation phi(w), without atan for the paper model:
+// cos(atan u) = 1/sqrt(1+u^2), sin(atan u) = u/sqrt(1+u^2).
+inline void BendSinCos(BendingModel bending, double w, double L, double* s, double* c) {
+  if (bending == BendingModel::kEulerBernoulli) {
+    const double a = 1.5 * w / L;
+    *s = std::sin(a), *c = std::cos(a);
+    return;
+  }
+  const double u = w / L;
+  const double inv = 1.0 / std::sqrt(1.0 + u * u);
+  *s = u * inv, *c = inv;
+}
+
+// (R) <- R * RotX / RotZ with given sin, cos.
+inline void RotX(double s, double c, Eigen::Matrix3d* R) {
+  for (int i = 0; i < 3; ++i) {
+    const double r1 = (*R)(i, 1), r2 = (*R)(i, 2);
+    (*R)(i, 1) = r1 * c + r2 * s;
+    (*R)(i, 2) = r2 * c - r1 * s;
+  }
+}
+inline void RotZ(double s, double c, Eigen::Matrix3d* R) {
+  for (int i = 0; i < 3; ++i) {
+    const double r0 = (*R)(i, 0), r1 = (*R)(i, 1);
+    (*R)(i, 0) = r0 * c + r1 * s;
+    (*R)(i, 1) = r1 * c - r0 * s;
+  }
+}
 
 // phi'(w), phi''(w) of the bending rotation.
 void BendDerivatives(BendingModel bending, double w, double L, double* d1, double* d2) {
@@ -69,7 +113,9 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       m1.origin = p;
       m1.var = ix + 1;
       BendDerivatives(bending, wz, L, &m1.d1, &m1.d2);
-      detail::RightRotX(detail::BendAngle(bending, wz, L), &R);
+      double sn, cs;
+      BendSinCos(bending, wz, L, &sn, &cs);
+      RotX(sn, cs, &R);
       Motion& m2 = motions[count++];  // TransX(wx)
       m2.rotation = false;
       m2.axis = R.col(0);
@@ -83,7 +129,8 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       m3.origin = p;
       m3.var = ix;
       BendDerivatives(bending, wx, L, &m3.d1, &m3.d2);
-      detail::RightRotZ(detail::BendAngle(bending, wx, L), &R);
+      BendSinCos(bending, wx, L, &sn, &cs);
+      RotZ(sn, cs, &R);
       Motion& m4 = motions[count++];  // TransZ(wz)
       m4.rotation = false;
       m4.axis = R.col(2);
@@ -93,7 +140,11 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       p += R.col(2) * wz;
       continue;
     }
-    if (e.alpha_rad != 0.0) detail::RightRotX(e.alpha_rad, &R);
+    double sn, cs;
+    if (e.alpha_rad != 0.0) {
+      ConstSinCos(e.alpha_rad, &sn, &cs);
+      RotX(sn, cs, &R);
+    }
     if (e.a_m != 0.0) p += R.col(0) * e.a_m;
     if (e.type == ChainElement::Type::kJoint) {
       Motion& m = motions[count++];
@@ -103,22 +154,30 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       m.var = nw + e.joint;
       m.d1 = 1.0;
       m.d2 = 0.0;
-      detail::RightRotZ(q[e.joint] + e.theta_rad, &R);
+      // sin/cos(q + theta) from sin/cos(q) and the (often exact) constant theta.
+      double st, ct;
+      ConstSinCos(e.theta_rad, &st, &ct);
+      const double sq = std::sin(q[e.joint]), cq = std::cos(q[e.joint]);
+      RotZ(sq * ct + cq * st, cq * ct - sq * st, &R);
     } else if (e.theta_rad != 0.0) {
-      detail::RightRotZ(e.theta_rad, &R);
+      ConstSinCos(e.theta_rad, &sn, &cs);
+      RotZ(sn, cs, &R);
     }
     if (e.d_m != 0.0) p += R.col(2) * e.d_m;
   }
 
-  // Per-motion foot velocities (shoulder frame).
-  std::array<Eigen::Vector3d, kMaxMotions> v;
-  for (int j = 0; j < count; ++j)
-    v[j] = motions[j].rotation ? Eigen::Vector3d(motions[j].axis.cross(p - motions[j].origin))
-                               : motions[j].axis;
-
+  // Per-motion foot velocities (shoulder frame), weighted by f_j', as structure of
+  // arrays so the Hessian's dot products vectorize.
+  alignas(32) double wx[kMaxMotions], wy[kMaxMotions], wz[kMaxMotions];
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> Js(3, n);
   Js.setZero();
-  for (int j = 0; j < count; ++j) Js.col(motions[j].var) += motions[j].d1 * v[j];
+  for (int j = 0; j < count; ++j) {
+    const Motion& m = motions[j];
+    const Eigen::Vector3d vj = m.rotation ? Eigen::Vector3d(m.axis.cross(p - m.origin)) : m.axis;
+    const Eigen::Vector3d w = m.d1 * vj;
+    wx[j] = w.x(), wy[j] = w.y(), wz[j] = w.z();
+    Js.col(m.var) += w;
+  }
   out->body_p_foot_m = leg.body_R_shoulder * p + leg.body_p_shoulder_m;
   out->J.noalias() = leg.body_R_shoulder * Js;
 
@@ -127,26 +186,33 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
     return;
   }
   const Eigen::Vector3d F = leg.body_R_shoulder.transpose() * (*body_force_N);
-  auto& H = out->H;
-  H.setZero(n, n);
+  // Accumulate in a fixed-stride local array, then copy the n x n block.
+  constexpr int kLd = kMaxLegVariables;
+  double Hm[kLd * kLd];
+  for (int u = 0; u < n; ++u)
+    for (int v = 0; v < n; ++v) Hm[u * kLd + v] = 0.0;
+  alignas(32) double t[kMaxMotions];
   for (int j = 0; j < count; ++j) {
     const Motion& mj = motions[j];
-    H(mj.var, mj.var) += mj.d2 * F.dot(v[j]);
+    if (mj.d2 != 0.0)  // f'' term: F . v_j (v_j = w_j / f_j')
+      Hm[mj.var * kLd + mj.var] += mj.d2 / mj.d1 * (F.x() * wx[j] + F.y() * wy[j] + F.z() * wz[j]);
     if (!mj.rotation) continue;
-    const Eigen::Vector3d c = F.cross(mj.axis);  // F.(a x v) = (F x a).v
-    for (int k = j; k < count; ++k) {
-      const Motion& mk = motions[k];
-      const double t = mj.d1 * mk.d1 * c.dot(v[k]);
-      if (k == j) {
-        H(mj.var, mj.var) += t;
-      } else if (mj.var == mk.var) {
-        H(mj.var, mj.var) += 2.0 * t;
-      } else {
-        H(mj.var, mk.var) += t;
-        H(mk.var, mj.var) += t;
-      }
+    // F . (a_j x v_k) = (F x a_j) . v_k, times f_j' f_k'.
+    const Eigen::Vector3d c = mj.d1 * F.cross(mj.axis);
+    const double cx = c.x(), cy = c.y(), cz = c.z();
+    for (int k = j; k < count; ++k) t[k] = cx * wx[k] + cy * wy[k] + cz * wz[k];
+    const int u = mj.var;
+    Hm[u * kLd + u] += t[j];
+    for (int k = j + 1; k < count; ++k) {  // symmetric: (u, v) and (v, u); u == v adds 2t
+      const int v = motions[k].var;
+      Hm[u * kLd + v] += t[k];
+      Hm[v * kLd + u] += t[k];
     }
   }
+  auto& H = out->H;
+  H.resize(n, n);
+  for (int v = 0; v < n; ++v)
+    for (int u = 0; u < n; ++u) H(u, v) = Hm[u * kLd + v];
 }
 
 void ComputeLegJacobians(const LegModel& leg, BendingModel bending, const double* q,

@@ -20,6 +20,62 @@
 #include "model/leg_ik.h"
 
 namespace fgc::model {
+namespace {
+
+// Small dense solver: Gaussian elimination with partial pivoting on the
+// row-major augmented matrix [A | B] (contiguous rows: the compiler vectorizes
+// the row operations; for the EF-I sizes n = 9, 12 the size is a compile-time
+// constant). About 3x fewer instructions than Eigen's dynamic-size LU here.
+// A is column-major with leading dimension n (Eigen layout); B has nrhs columns
+// (column-major, leading dimension n) and is overwritten with the solution.
+// Returns false for a (numerically) singular A.
+template <int kN>  // kN > 0: compile-time size; 0: runtime n
+bool GaussSolveT(const double* A, int n_runtime, double* B, int nrhs) {
+  const int n = kN > 0 ? kN : n_runtime;
+  constexpr int kMaxCols = detail::kMaxStaticsUnknowns + 3;
+  const int cols = n + nrhs;
+  double m[detail::kMaxStaticsUnknowns][kMaxCols];
+  double scale = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      m[i][j] = A[i + j * n];
+      scale = std::max(scale, std::abs(m[i][j]));
+    }
+    for (int r = 0; r < nrhs; ++r) m[i][n + r] = B[i + r * n];
+  }
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  for (int k = 0; k < n; ++k) {
+    int p = k;
+    double best = std::abs(m[k][k]);
+    for (int i = k + 1; i < n; ++i)
+      if (std::abs(m[i][k]) > best) best = std::abs(m[i][k]), p = i;
+    if (best <= 1e-14 * scale) return false;
+    if (p != k)
+      for (int j = k; j < cols; ++j) std::swap(m[k][j], m[p][j]);
+    const double inv = 1.0 / m[k][k];
+    for (int i = k + 1; i < n; ++i) {
+      const double f = m[i][k] * inv;
+      if (f == 0.0) continue;
+      for (int j = k + 1; j < cols; ++j) m[i][j] -= f * m[k][j];
+    }
+  }
+  for (int r = 0; r < nrhs; ++r)
+    for (int k = n - 1; k >= 0; --k) {
+      double v = m[k][n + r];
+      for (int j = k + 1; j < n; ++j) v -= m[k][j] * B[j + r * n];
+      B[k + r * n] = v / m[k][k];
+    }
+  return true;
+}
+
+// EF-I sizes: 9 (inverse, forward: 6 deflections + 3 joints), 12 (foot force).
+bool GaussSolve(const double* A, int n, double* B, int nrhs) {
+  if (n == 9) return GaussSolveT<9>(A, 9, B, nrhs);
+  if (n == 12) return GaussSolveT<12>(A, 12, B, nrhs);
+  return GaussSolveT<0>(A, n, B, nrhs);
+}
+
+}  // namespace
 
 std::string LegStaticsSummary::BriefReport() const {
   char buf[256];
@@ -137,8 +193,9 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
     // Newton step.
     const auto& A = ws_.A;
     if (A.rows() == A.cols()) {
-      ws_.lu.compute(A);
-      dy = ws_.lu.solve(-r);
+      dy = -r;
+      if (!GaussSolve(A.data(), static_cast<int>(A.rows()), dy.data(), 1))
+        return false;                  // singular (e.g. a rigid leg asked for a foot force)
     } else if (A.rows() > A.cols()) {  // over-determined (fewer than 3 joints)
       detail::StaticsMatrix N = A.transpose() * A;
       N.diagonal().array() += 1e-14 * (1.0 + N.diagonal().maxCoeff());
@@ -220,16 +277,31 @@ LegStaticsSummary LegStaticsSolver::Solve(Mode mode, const Eigen::Vector3d& body
   auto cold_start = [&]() {
     y.head(nw).setZero();
     if (mode == Mode::kInverse) {
-      // Rigid IK of the target (the closed form directly: no allocation).
+      // Rigid IK of the target (the closed form directly: no allocation). The loader
+      // checked that the sign set inverts the chain; Newton checks the result anyway.
       bool done = false;
       if (leg_->closed_form_ik.valid) {
         const Eigen::Vector3d s =
             leg_->body_R_shoulder.transpose() * (body_p_foot_m - leg_->body_p_shoulder_m);
         double qc[3];
-        if (detail::ClosedFormIkShoulder(*leg_, s, qc).ok() &&
-            (ShoulderFootPosition<double>(*leg_, robot_->bending, qc, nullptr) - s).norm() < 1e-9) {
+        if (detail::ClosedFormIkShoulder(*leg_, s, qc).ok()) {
           for (int j = 0; j < 3; ++j) y[nw + j] = qc[j];
           done = true;
+          // Predictor: deflect the rigid pose under F (omega = C J_w^T F), then re-aim the
+          // rigid IK at the target shifted back by that deflection (exact FK: the first-order
+          // J_w omega is too crude here). Saves about one Newton iteration.
+          ComputeLegDerivatives(*leg_, robot_->bending, qc, nullptr, nullptr, &ws_.deriv);
+          for (int i = 0; i < nw; ++i) y[i] = compliance_[i] * ws_.deriv.J.col(i).dot(force_N);
+          const Eigen::Vector3d d =
+              BodyFootPosition<double>(*leg_, robot_->bending, qc, y.data()) - body_p_foot_m;
+          double qp[3];
+          if (y.head(nw).allFinite() &&
+              detail::ClosedFormIkShoulder(*leg_, s - leg_->body_R_shoulder.transpose() * d, qp)
+                  .ok()) {
+            for (int j = 0; j < 3; ++j) y[nw + j] = qp[j];
+          } else {
+            y.head(nw).setZero();
+          }
         }
       }
       if (!done) {
@@ -288,11 +360,10 @@ LegStaticsSummary LegStaticsSolver::Solve(Mode mode, const Eigen::Vector3d& body
   }
   if (ok && has_force) {
     // dF/dp: A dy = [I3; 0] dp for the position rows (r_pos = foot - p).
-    ws_.lu.compute(ws_.A);
-    Eigen::Matrix<double, Eigen::Dynamic, 3, 0, detail::kMaxStaticsUnknowns, 3> rhs(n + 3, 3);
-    rhs.setZero();
-    rhs.topRows<3>().setIdentity();
-    ws_.dforce_dfoot = ws_.lu.solve(rhs).bottomRows<3>();
+    const int m = n + 3;
+    ws_.lu.setZero(m, 3);  // right-hand sides [I3; 0], then the solution
+    ws_.lu.topRows<3>().setIdentity();
+    if (GaussSolve(ws_.A.data(), m, ws_.lu.data(), 3)) ws_.dforce_dfoot = ws_.lu.bottomRows<3>();
   }
   sum.converged = ok;
   if (!ok) {

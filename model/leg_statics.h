@@ -7,7 +7,6 @@
 // surface pulls the feet towards itself: F_z < 0).
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <string>
 
 #include "model/leg_kinematics.h"
@@ -49,9 +48,9 @@ using StaticsMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, k
 // with the solver, so copies never share state.
 struct LegStaticsWorkspace {
   LegDerivatives deriv;
-  StaticsMatrix A;                  // Newton matrix d r / d y
-  StaticsVector r, y, dy, y_trial;  // residual, unknowns, step, trial point
-  Eigen::PartialPivLU<StaticsMatrix> lu;
+  StaticsMatrix A;                                         // Newton matrix d r / d y
+  StaticsVector r, y, dy, y_trial;                         // residual, unknowns, step, trial point
+  StaticsMatrix lu;                                        // scratch right-hand sides / solutions
   Eigen::Matrix3d dforce_dfoot = Eigen::Matrix3d::Zero();  // last SolveFootForce, N/m
 };
 }  // namespace detail
