@@ -20,9 +20,9 @@ model::RobotModel OneLegRobot(const model::RobotModel& robot, int leg_index) {
 
 }  // namespace
 
-util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot, const Eigen::VectorXd& k_local,
-                              const Eigen::VectorXd& q_cmd, const Eigen::Vector3d& force_N,
-                              EquilibriumState* s) {
+util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot,
+                              const Eigen::VectorXd& k_local, const Eigen::VectorXd& q_cmd,
+                              const Eigen::Vector3d& force_N, EquilibriumState* s) {
   model::RobotModel robot = one_leg_robot;  // stiffness of this evaluation
   model::LegModel& leg = robot.legs[0];
   const int nl = leg.num_links(), nj = leg.num_joints();
@@ -41,7 +41,8 @@ util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot, const Eige
   s->q_actual_rad = state.q_actual_rad;
   // J^T F and H = K - d(J^T F)/dx at x*, from the model's exact second derivatives.
   model::LegDerivatives d;
-  model::ComputeLegDerivatives(leg, robot.bending, s->q_actual_rad.data(), s->omega_m.data(), &force_N, &d);
+  model::ComputeLegDerivatives(leg, robot.bending, s->q_actual_rad.data(), s->omega_m.data(),
+                               &force_N, &d);
   s->JtF = d.J.transpose() * force_N;
   s->H = Eigen::MatrixXd(k_local.asDiagonal()) - Eigen::MatrixXd(d.H);
   return util::Status::Ok();
@@ -69,8 +70,9 @@ util::Expected<BenchPrediction> PredictBenchCase(const model::RobotModel& robot,
     model::LegState state;
     model::LegStaticsSummary s = solver.SolveForward(c.q_cmd_rad, *forces[i], &state);
     if (!s.converged)
-      return util::Status(util::StatusCode::kNoConvergence,
-                          "case '" + c.name + "': forward statics did not converge: " + s.BriefReport());
+      return util::Status(
+          util::StatusCode::kNoConvergence,
+          "case '" + c.name + "': forward statics did not converge: " + s.BriefReport());
     *feet[i] = state.body_p_foot_m;
     p.iterations += s.iterations;
   }

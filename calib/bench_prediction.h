@@ -50,18 +50,18 @@ double Value(const ceres::Jet<T, N>& v) {
 // Converged deflected state of one leg under a force, with what the Newton
 // step in T needs: G = J^T F at x*, and H = K - dG/dx.
 struct EquilibriumState {
-  Eigen::VectorXd omega_m;     // 2 * links
+  Eigen::VectorXd omega_m;  // 2 * links
   Eigen::VectorXd q_actual_rad;
-  Eigen::VectorXd JtF;         // [J_omega^T F; J_q^T F]
-  Eigen::MatrixXd H;           // tangent stiffness (n x n)
-  bool rigid = false;          // zero force: x* = (0, q_cmd), no step needed
+  Eigen::VectorXd JtF;  // [J_omega^T F; J_q^T F]
+  Eigen::MatrixXd H;    // tangent stiffness (n x n)
+  bool rigid = false;   // zero force: x* = (0, q_cmd), no step needed
 };
 
 // Solves forward statics with stiffness k_local = [k_x(l0), k_z(l0), ..., k_q(j0), ...]
 // (tip stiffness N/m and joint N m/rad) on a one-leg robot.
-util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot, const Eigen::VectorXd& k_local,
-                              const Eigen::VectorXd& q_cmd, const Eigen::Vector3d& force_N,
-                              EquilibriumState* state);
+util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot,
+                              const Eigen::VectorXd& k_local, const Eigen::VectorXd& q_cmd,
+                              const Eigen::Vector3d& force_N, EquilibriumState* state);
 
 // Residual of one case: r = W (d_pred - d_meas), W = whitening (3x3, 1/m).
 // Parameter blocks (size 1 each): log of the leg's local entries
@@ -83,8 +83,8 @@ class BenchCaseResidual {
       k_T[i] = i < 2 * nl ? v * T(3.0 / std::pow(leg().links[i / 2].length_m, 3)) : v;
       k_local[i] = Value(k_T[i]);
     }
-    Eigen::Matrix<T, 3, 1> d = FootInT<T>(k_local, k_T, case_.force_N) -
-                               FootInT<T>(k_local, k_T, case_.reference_force_N);
+    Eigen::Matrix<T, 3, 1> d =
+        FootInT<T>(k_local, k_T, case_.force_N) - FootInT<T>(k_local, k_T, case_.reference_force_N);
     Eigen::Matrix<T, 3, 1> e = d - case_.measured_displacement_m.cast<T>();
     Eigen::Matrix<T, 3, 1> r = W_.cast<T>() * e;
     for (int i = 0; i < 3; ++i) residual[i] = r[i];
@@ -114,13 +114,16 @@ class BenchCaseResidual {
     std::vector<T> g(n);
     for (int i = 0; i < 2 * nl; ++i) g[i] = k_T[i] * T(s.omega_m[i]) - T(s.JtF[i]);
     for (int j = 0; j < nj; ++j)
-      g[2 * nl + j] = k_T[2 * nl + j] * T(s.q_actual_rad[j] - case_.q_cmd_rad[j]) - T(s.JtF[2 * nl + j]);
+      g[2 * nl + j] =
+          k_T[2 * nl + j] * T(s.q_actual_rad[j] - case_.q_cmd_rad[j]) - T(s.JtF[2 * nl + j]);
     const Eigen::MatrixXd Hinv = s.H.inverse();
     for (int i = 0; i < n; ++i) {
       T step(0.0);
       for (int k = 0; k < n; ++k) step += T(Hinv(i, k)) * g[k];
-      if (i < 2 * nl) w[i] = T(s.omega_m[i]) - step;
-      else q[i - 2 * nl] = T(s.q_actual_rad[i - 2 * nl]) - step;
+      if (i < 2 * nl)
+        w[i] = T(s.omega_m[i]) - step;
+      else
+        q[i - 2 * nl] = T(s.q_actual_rad[i - 2 * nl]) - step;
     }
     return model::BodyFootPosition<T>(leg(), robot_.bending, q.data(), w.data());
   }

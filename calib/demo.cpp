@@ -23,11 +23,15 @@ constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d NominalFoot(const model::RobotModel& robot, int leg) {
   const model::LegModel& l = robot.legs[leg];
-  Eigen::VectorXd q = l.q_nominal_rad.size() == l.num_joints() ? l.q_nominal_rad : Eigen::VectorXd::Zero(l.num_joints());
+  Eigen::VectorXd q = l.q_nominal_rad.size() == l.num_joints()
+                          ? l.q_nominal_rad
+                          : Eigen::VectorXd::Zero(l.num_joints());
   return model::BodyFootPosition<double>(l, robot.bending, q.data(), nullptr);
 }
 
-std::string Join(const std::string& dir, const std::string& f) { return (std::filesystem::path(dir) / f).string(); }
+std::string Join(const std::string& dir, const std::string& f) {
+  return (std::filesystem::path(dir) / f).string();
+}
 
 }  // namespace
 
@@ -47,13 +51,16 @@ BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& l
   body_R_camera.col(1) = y_cam;
   body_R_camera.col(2) = z_cam;
   rig.body_T_camera.linear() = body_R_camera;
-  rig.body_T_camera.translation() = Eigen::Vector3d(foot.x() - 0.03, foot.y() + s * 0.22, foot.z() + 0.005);
+  rig.body_T_camera.translation() =
+      Eigen::Vector3d(foot.x() - 0.03, foot.y() + s * 0.22, foot.z() + 0.005);
   // Two body tags on the body's side face, turned 25 deg about the vertical so
   // their orientation is well determined (fronto-parallel tags are ambiguous).
-  const double half_width = robot.body_size_m.y() > 0 ? 0.5 * robot.body_size_m.y()
-                                                      : std::abs(robot.legs[li].body_p_shoulder_m.y());
+  const double half_width = robot.body_size_m.y() > 0
+                                ? 0.5 * robot.body_size_m.y()
+                                : std::abs(robot.legs[li].body_p_shoulder_m.y());
   const Eigen::Matrix3d body_R_tag =
-      body_R_camera * Eigen::AngleAxisd(25.0 * kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      body_R_camera *
+      Eigen::AngleAxisd(25.0 * kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const double x0 = robot.legs[li].body_p_shoulder_m.x();
   for (int k = 0; k < 2; ++k) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -84,7 +91,8 @@ bool BenchRig::InView(const Eigen::Vector3d& body_p_foot_m) const {
 }
 
 util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& rig,
-                              const BenchVideoOptions& opt, const std::string& dir, Experiment* ex) {
+                              const BenchVideoOptions& opt, const std::string& dir,
+                              Experiment* ex) {
   vision::SynthScene scene;
   scene.camera = rig.camera;
   scene.fps = opt.fps;
@@ -113,7 +121,8 @@ util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& ri
   util::Expected<vision::SynthSummary> s =
       vision::WriteSynthVideo(scene, so, Join(dir, opt.video_file), Join(dir, "bench_truth.csv"));
   if (!s.ok()) return s.status();
-  if (util::Status st = vision::SaveCamera(Join(dir, "camera.yaml"), rig.camera); !st.ok()) return st;
+  if (util::Status st = vision::SaveCamera(Join(dir, "camera.yaml"), rig.camera); !st.ok())
+    return st;
   TagSetup tags;
   tags.family = scene.family;
   tags.tag_size_m = rig.foot_tag_size_m;
@@ -126,8 +135,8 @@ util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& ri
   return util::Status::Ok();
 }
 
-util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path, const std::string& tracks_csv,
-                             bool progress, std::string* brief) {
+util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path,
+                             const std::string& tracks_csv, bool progress, std::string* brief) {
   vision::VideoSourceOptions vo;
   vo.grey = true;
   util::Expected<vision::VideoSource> src = vision::VideoSource::Open(video_path, vo);
@@ -177,7 +186,8 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   const int li = truth.RequireLeg(opt.leg);
   // Keep the foot tag in view with a margin for the deflection (15 mm each way).
   po.accept = [&](const BenchCase& c) {
-    const Eigen::Vector3d f = model::BodyFootPosition<double>(truth.legs[li], truth.bending, c.q_cmd_rad.data(), nullptr);
+    const Eigen::Vector3d f =
+        model::BodyFootPosition<double>(truth.legs[li], truth.bending, c.q_cmd_rad.data(), nullptr);
     for (int a = 0; a < 3; ++a)
       for (double d : {-0.015, 0.015})
         if (!rig.InView(f + d * Eigen::Vector3d::Unit(a))) return false;
@@ -196,7 +206,9 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
 
   // 2-3. Simulate with the truth and render.
   t0 = Clock::now();
-  log("synth: rendering " + std::to_string(ex.cases.size() * 2 * (opt.video.frames_per_segment + opt.video.transition_frames)) +
+  log("synth: rendering " +
+      std::to_string(ex.cases.size() * 2 *
+                     (opt.video.frames_per_segment + opt.video.transition_frames)) +
       " frames " + std::to_string(opt.width) + "x" + std::to_string(opt.height));
   if (util::Status s = RenderBenchVideo(truth, rig, opt.video, dir, &ex); !s.ok()) return s;
   stage_time("render", t0);
@@ -205,8 +217,9 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   t0 = Clock::now();
   std::string brief;
   log("track: AprilTag tracking of " + opt.video.video_file);
-  if (util::Status s = TrackBenchVideo(rig, Join(dir, opt.video.video_file), Join(dir, "tracks.csv"),
-                                       opt.video.progress, &brief); !s.ok())
+  if (util::Status s = TrackBenchVideo(rig, Join(dir, opt.video.video_file),
+                                       Join(dir, "tracks.csv"), opt.video.progress, &brief);
+      !s.ok())
     return s;
   log("track: " + brief);
   stage_time("track", t0);
@@ -226,8 +239,10 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   if (!fit.ok()) return fit.status();
   sum.fit = std::move(fit).value();
   log("calibrate: " + sum.fit.summary.BriefReport());
-  if (util::Status s = model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")); !s.ok()) return s;
-  if (util::Status s = WriteReport(sum.fit, ex, opt.identify, Join(dir, "report")); !s.ok()) return s;
+  if (util::Status s = model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")); !s.ok())
+    return s;
+  if (util::Status s = WriteReport(sum.fit, ex, opt.identify, Join(dir, "report")); !s.ok())
+    return s;
   stage_time("fit", t0);
 
   bool params_ok = true;
@@ -265,7 +280,8 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   util::WriteFileAtomic(Join(dir, "compensation_fitted.csv"), CompensationTableCsv(*tab_fit));
   util::WriteFileAtomic(Join(dir, "compensation_true.csv"), CompensationTableCsv(*tab_true));
   std::ostringstream cmp;
-  cmp << "sample,t_s,leg,stance,cmd_true_x_mm,cmd_true_y_mm,cmd_true_z_mm,cmd_fitted_x_mm,cmd_fitted_y_mm,"
+  cmp << "sample,t_s,leg,stance,cmd_true_x_mm,cmd_true_y_mm,cmd_true_z_mm,cmd_fitted_x_mm,cmd_"
+         "fitted_y_mm,"
          "cmd_fitted_z_mm,comp_true_z_mm,comp_fitted_z_mm,diff_mm\n";
   double worst = 0.0;
   FGC_CHECK(tab_fit->samples.size() == tab_true->samples.size(), "tables of different sizes");
@@ -277,11 +293,13 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
       const TableLegEntry& eb = b.legs[l];
       const double d = (ea.foot_cmd_m - eb.foot_cmd_m).norm() * 1e3;
       worst = std::max(worst, d);
-      cmp << s << "," << util::FormatDouble(a.t_s) << "," << tab_true->leg_names[l] << "," << (ea.stance ? 1 : 0);
+      cmp << s << "," << util::FormatDouble(a.t_s) << "," << tab_true->leg_names[l] << ","
+          << (ea.stance ? 1 : 0);
       for (const Eigen::Vector3d* v : {&ea.foot_cmd_m, &eb.foot_cmd_m})
         for (int k = 0; k < 3; ++k) cmp << "," << util::FormatDouble((*v)[k] * 1e3);
       cmp << "," << util::FormatDouble((ea.foot_cmd_m.z() - ea.foot_rigid_m.z()) * 1e3) << ","
-          << util::FormatDouble((eb.foot_cmd_m.z() - eb.foot_rigid_m.z()) * 1e3) << "," << util::FormatDouble(d) << "\n";
+          << util::FormatDouble((eb.foot_cmd_m.z() - eb.foot_rigid_m.z()) * 1e3) << ","
+          << util::FormatDouble(d) << "\n";
     }
   }
   util::WriteFileAtomic(Join(dir, "compensation_compare.csv"), cmp.str());
@@ -305,11 +323,12 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     if (!p.identifiable) unident.push_back(p.name);
   j["unidentifiable_parameters"] = unident;
   j["cases"] = ex.cases.size();
-  j["fit"] = {{"converged", sum.fit.summary.converged},
-              {"iterations", sum.fit.summary.iterations},
-              {"time_s", sum.fit.summary.solve_time_s},
-              {"rms_residual_mm", sum.fit.summary.rms_residual_mm},
-              {"chi2_per_dof", sum.fit.summary.dof > 0 ? sum.fit.summary.chi2 / sum.fit.summary.dof : 0.0}};
+  j["fit"] = {
+      {"converged", sum.fit.summary.converged},
+      {"iterations", sum.fit.summary.iterations},
+      {"time_s", sum.fit.summary.solve_time_s},
+      {"rms_residual_mm", sum.fit.summary.rms_residual_mm},
+      {"chi2_per_dof", sum.fit.summary.dof > 0 ? sum.fit.summary.chi2 / sum.fit.summary.dof : 0.0}};
   double max_body = 0.0;
   for (double m : diag.body_motion_m) max_body = std::max(max_body, m);
   j["max_body_tag_motion_between_segments_mm"] = max_body * 1e3;
@@ -319,11 +338,12 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
                 {"noise_sigma", opt.video.render.noise_sigma},
                 {"file", opt.video.video_file}};
   j["stage_seconds"] = sum.stage_seconds;
-  j["compensation_table"] = {{"gait", "ambling"},
-                             {"period_s", opt.gait_period_s},
-                             {"samples_per_phase", opt.samples_per_phase},
-                             {"climbing_angle_deg", opt.climbing_angle_deg},
-                             {"compared", "rigid commanded foot positions (foot_cmd) of every entry"}};
+  j["compensation_table"] = {
+      {"gait", "ambling"},
+      {"period_s", opt.gait_period_s},
+      {"samples_per_phase", opt.samples_per_phase},
+      {"climbing_angle_deg", opt.climbing_angle_deg},
+      {"compared", "rigid commanded foot positions (foot_cmd) of every entry"}};
   util::WriteFileAtomic(Join(dir, "summary.json"), j.dump(2) + "\n");
   return sum;
 }

@@ -43,10 +43,10 @@ struct BenchRig {
 };
 
 struct BenchVideoOptions {
-  int frames_per_segment = 6;   // frames of each steady segment (unloaded, loaded)
-  int transition_frames = 1;    // frames between segments with the foot half-way (excluded)
+  int frames_per_segment = 6;  // frames of each steady segment (unloaded, loaded)
+  int transition_frames = 1;   // frames between segments with the foot half-way (excluded)
   double fps = 10.0;
-  vision::SynthRenderOptions render;  // noise, supersampling, seed
+  vision::SynthRenderOptions render;     // noise, supersampling, seed
   std::string video_file = "bench.avi";  // extension picks the codec (.avi: MJPG compression)
   bool progress = true;
 };
@@ -55,11 +55,13 @@ struct BenchVideoOptions {
 // renders one video of all cases into dir/video_file (+ ground truth CSV),
 // writes dir/camera.yaml, and fills the cases' video blocks and ex->tags.
 util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& rig,
-                              const BenchVideoOptions& options, const std::string& dir, Experiment* ex);
+                              const BenchVideoOptions& options, const std::string& dir,
+                              Experiment* ex);
 
 // Tracks dir/video with the rig's camera and tag sizes into tracks_csv.
 util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path,
-                             const std::string& tracks_csv, bool progress, std::string* brief = nullptr);
+                             const std::string& tracks_csv, bool progress,
+                             std::string* brief = nullptr);
 
 struct DemoOptions {
   std::string truth_robot_path;  // robot with the true stiffness (default ef1.yaml)

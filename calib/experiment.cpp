@@ -57,8 +57,8 @@ class Reader {
                            std::size_t count) const {
     if (!n || !n.IsSequence()) Fail(n ? n : parent, key, "expected a list of numbers");
     if (count && n.size() != count)
-      Fail(n, key, "expected " + std::to_string(count) + " numbers, got " +
-                       std::to_string(n.size()));
+      Fail(n, key,
+           "expected " + std::to_string(count) + " numbers, got " + std::to_string(n.size()));
     std::vector<double> v;
     for (std::size_t i = 0; i < n.size(); ++i)
       v.push_back(Number(n, n[i], key + "[" + std::to_string(i) + "]"));
@@ -102,7 +102,8 @@ Eigen::Matrix3d RpyDegToR(const Eigen::Vector3d& rpy_deg) {
 // Load block: {force_N: [..]} or {mass_kg: m, direction_body: [..]}.
 void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, double g,
                Eigen::Vector3d* force, double* mass) {
-  if (!n.IsMap()) rd.Fail(n, key, "expected {force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}");
+  if (!n.IsMap())
+    rd.Fail(n, key, "expected {force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}");
   if (n["force_N"]) {
     if (n["mass_kg"]) rd.Fail(n, key, "give either force_N or mass_kg, not both");
     *force = rd.Vec3(n, n["force_N"], key + ".force_N");
@@ -111,7 +112,8 @@ void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, do
   double m = rd.Required(n, "mass_kg", key + ".");
   if (m < 0) rd.Fail(n["mass_kg"], key + ".mass_kg", "expected a mass >= 0 kg");
   Eigen::Vector3d dir = rd.Vec3(n, n["direction_body"], key + ".direction_body");
-  if (dir.norm() < 1e-12) rd.Fail(n["direction_body"], key + ".direction_body", "expected a non-zero direction");
+  if (dir.norm() < 1e-12)
+    rd.Fail(n["direction_body"], key + ".direction_body", "expected a non-zero direction");
   *force = m * g * dir.normalized();
   if (mass) *mass = m;
 }
@@ -150,33 +152,40 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
     if (root["type"]) {
       ex.type = rd.String(root, root["type"], "type");
       if (ex.type != "bench")
-        rd.Fail(root["type"], "type", "expected 'bench' (single-leg bench test), got '" + ex.type + "'");
+        rd.Fail(root["type"], "type",
+                "expected 'bench' (single-leg bench test), got '" + ex.type + "'");
     }
     if (root["robot"]) ex.robot_path = Resolve(base_dir, rd.String(root, root["robot"], "robot"));
     if (root["truth_robot"])
       ex.truth_robot_path = Resolve(base_dir, rd.String(root, root["truth_robot"], "truth_robot"));
-    if (root["camera"]) ex.camera_path = Resolve(base_dir, rd.String(root, root["camera"], "camera"));
+    if (root["camera"])
+      ex.camera_path = Resolve(base_dir, rd.String(root, root["camera"], "camera"));
     ex.gravity_mps2 = rd.Optional(root, "gravity_mps2", "", 9.81);
     if (ex.gravity_mps2 <= 0) rd.Fail(root["gravity_mps2"], "gravity_mps2", "expected > 0");
     ex.default_sigma_mm = rd.Optional(root, "default_sigma_mm", "", 0.05);
-    if (ex.default_sigma_mm <= 0) rd.Fail(root["default_sigma_mm"], "default_sigma_mm", "expected > 0 mm");
+    if (ex.default_sigma_mm <= 0)
+      rd.Fail(root["default_sigma_mm"], "default_sigma_mm", "expected > 0 mm");
 
     if (YAML::Node t = root["tags"]) {
       if (!t.IsMap()) rd.Fail(t, "tags", "expected a map");
       TagSetup tags;
       if (t["family"]) tags.family = rd.String(t, t["family"], "tags.family");
       tags.tag_size_m = rd.Required(t, "foot_tag_size_mm", "tags.") * 1e-3;
-      if (tags.tag_size_m <= 0) rd.Fail(t["foot_tag_size_mm"], "tags.foot_tag_size_mm", "expected > 0");
+      if (tags.tag_size_m <= 0)
+        rd.Fail(t["foot_tag_size_mm"], "tags.foot_tag_size_mm", "expected > 0");
       tags.foot_tag_id = static_cast<int>(rd.Required(t, "foot_tag_id", "tags."));
       for (double id : rd.List(t, t["body_tag_ids"], "tags.body_tag_ids", 0))
         tags.body_tag_ids.push_back(static_cast<int>(id));
-      if (tags.body_tag_ids.empty()) rd.Fail(t, "tags.body_tag_ids", "expected at least one tag id");
+      if (tags.body_tag_ids.empty())
+        rd.Fail(t, "tags.body_tag_ids", "expected at least one tag id");
       tags.body_tag_size_m = rd.Optional(t, "body_tag_size_mm", "tags.", 0.0) * 1e-3;
-      if (tags.body_tag_size_m < 0) rd.Fail(t["body_tag_size_mm"], "tags.body_tag_size_mm", "expected > 0");
+      if (tags.body_tag_size_m < 0)
+        rd.Fail(t["body_tag_size_mm"], "tags.body_tag_size_mm", "expected > 0");
       if (t["body_group"])
         tags.body_group_path = Resolve(base_dir, rd.String(t, t["body_group"], "tags.body_group"));
       if (t["body_R_group_rpy_deg"])
-        tags.body_R_group = RpyDegToR(rd.Vec3(t, t["body_R_group_rpy_deg"], "tags.body_R_group_rpy_deg"));
+        tags.body_R_group =
+            RpyDegToR(rd.Vec3(t, t["body_R_group_rpy_deg"], "tags.body_R_group_rpy_deg"));
       ex.tags = tags;
     }
 
@@ -215,7 +224,8 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       bc.source_line = c.Mark().line + 1;
       bc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : "case" + std::to_string(i + 1);
       bc.leg = rd.String(c, c["leg"], key + ".leg");
-      int configs = (c["q_cmd_rad"] ? 1 : 0) + (c["q_cmd_deg"] ? 1 : 0) + (c["foot_target_mm"] ? 1 : 0);
+      int configs =
+          (c["q_cmd_rad"] ? 1 : 0) + (c["q_cmd_deg"] ? 1 : 0) + (c["foot_target_mm"] ? 1 : 0);
       if (configs != 1)
         rd.Fail(c, key, "expected exactly one of q_cmd_rad, q_cmd_deg, foot_target_mm");
       if (c["q_cmd_rad"]) {
@@ -233,25 +243,33 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
         ParseLoad(rd, c["reference_load"], key + ".reference_load", ex.gravity_mps2,
                   &bc.reference_force_N, nullptr);
       if (YAML::Node m = c["measured"]) {
-        if (!m.IsMap()) rd.Fail(m, key + ".measured", "expected {displacement_mm: [dx, dy, dz], sigma_mm: [..]}");
+        if (!m.IsMap())
+          rd.Fail(m, key + ".measured", "expected {displacement_mm: [dx, dy, dz], sigma_mm: [..]}");
         bc.has_measurement = true;
-        bc.measured_displacement_m = rd.Vec3(m, m["displacement_mm"], key + ".measured.displacement_mm") * 1e-3;
-        if (m["sigma_mm"] && m["cov_mm2"]) rd.Fail(m, key + ".measured", "give sigma_mm or cov_mm2, not both");
+        bc.measured_displacement_m =
+            rd.Vec3(m, m["displacement_mm"], key + ".measured.displacement_mm") * 1e-3;
+        if (m["sigma_mm"] && m["cov_mm2"])
+          rd.Fail(m, key + ".measured", "give sigma_mm or cov_mm2, not both");
         if (m["sigma_mm"]) {
           Eigen::Vector3d s = rd.Vec3(m, m["sigma_mm"], key + ".measured.sigma_mm");
-          if ((s.array() <= 0).any()) rd.Fail(m["sigma_mm"], key + ".measured.sigma_mm", "expected 3 sigmas > 0 mm");
+          if ((s.array() <= 0).any())
+            rd.Fail(m["sigma_mm"], key + ".measured.sigma_mm", "expected 3 sigmas > 0 mm");
           bc.measurement_cov_m2 = (s * 1e-3).array().square().matrix().asDiagonal();
         } else if (m["cov_mm2"]) {
           std::vector<double> v = rd.List(m, m["cov_mm2"], key + ".measured.cov_mm2", 9);
-          Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * 1e-6;
+          Eigen::Matrix3d cov =
+              Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * 1e-6;
           Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (cov + cov.transpose()));
           if (llt.info() != Eigen::Success || (cov - cov.transpose()).norm() > 1e-9 * cov.norm())
-            rd.Fail(m["cov_mm2"], key + ".measured.cov_mm2", "expected a symmetric positive-definite 3x3 matrix (row-major)");
+            rd.Fail(m["cov_mm2"], key + ".measured.cov_mm2",
+                    "expected a symmetric positive-definite 3x3 matrix (row-major)");
           bc.measurement_cov_m2 = cov;
         }
       }
       if (YAML::Node v = c["video"]) {
-        if (!v.IsMap()) rd.Fail(v, key + ".video", "expected {tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}");
+        if (!v.IsMap())
+          rd.Fail(v, key + ".video",
+                  "expected {tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}");
         CaseVideo cv;
         cv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], key + ".video.tracks"));
         cv.unloaded = rd.Range(v, v["unloaded_frames"], key + ".video.unloaded_frames");
@@ -279,7 +297,8 @@ util::Expected<Experiment> LoadExperiment(const std::string& path) {
 
 util::Status ResolveExperiment(const model::RobotModel& robot, Experiment* ex) {
   for (BenchCase& c : ex->cases) {
-    const std::string where = ex->source_path + ":" + std::to_string(c.source_line) + ": case '" + c.name + "'";
+    const std::string where =
+        ex->source_path + ":" + std::to_string(c.source_line) + ": case '" + c.name + "'";
     c.leg_index = robot.LegIndex(c.leg);
     if (c.leg_index < 0)
       return util::InvalidArgument(where + ": leg: unknown leg '" + c.leg + "' (robot has " +
@@ -311,18 +330,21 @@ std::string Relative(const std::string& p, const std::string& base_dir) {
 std::string Num(double v) { return util::FormatDouble(v, 10); }
 std::string Vec(const Eigen::Vector3d& v, double scale) {
   // + 0.0 turns -0 into 0 in the file.
-  return "[" + Num(v.x() * scale + 0.0) + ", " + Num(v.y() * scale + 0.0) + ", " + Num(v.z() * scale + 0.0) + "]";
+  return "[" + Num(v.x() * scale + 0.0) + ", " + Num(v.y() * scale + 0.0) + ", " +
+         Num(v.z() * scale + 0.0) + "]";
 }
 }  // namespace
 
 std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) {
   std::ostringstream os;
-  os << "# Load-test experiment (format: docs/calibration.md). SI units unless a key says mm/deg.\n";
+  os << "# Load-test experiment (format: docs/calibration.md). SI units unless a key says "
+        "mm/deg.\n";
   os << "format_version: 1\n";
   if (!ex.name.empty()) os << "name: \"" << ex.name << "\"\n";
   os << "type: " << ex.type << "\n";
   if (!ex.robot_path.empty()) os << "robot: " << Relative(ex.robot_path, base_dir) << "\n";
-  if (!ex.truth_robot_path.empty()) os << "truth_robot: " << Relative(ex.truth_robot_path, base_dir) << "\n";
+  if (!ex.truth_robot_path.empty())
+    os << "truth_robot: " << Relative(ex.truth_robot_path, base_dir) << "\n";
   if (!ex.camera_path.empty()) os << "camera: " << Relative(ex.camera_path, base_dir) << "\n";
   os << "gravity_mps2: " << Num(ex.gravity_mps2) << "\n";
   os << "default_sigma_mm: " << Num(ex.default_sigma_mm) << "\n";
@@ -331,18 +353,22 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
     Eigen::Vector3d ypr = t.body_R_group.eulerAngles(2, 1, 0) * (180.0 / 3.14159265358979323846);
     os << "tags:\n  family: " << t.family << "\n  foot_tag_size_mm: " << Num(t.tag_size_m * 1e3)
        << "\n  foot_tag_id: " << t.foot_tag_id << "\n  body_tag_ids: [";
-    for (std::size_t i = 0; i < t.body_tag_ids.size(); ++i) os << (i ? ", " : "") << t.body_tag_ids[i];
+    for (std::size_t i = 0; i < t.body_tag_ids.size(); ++i)
+      os << (i ? ", " : "") << t.body_tag_ids[i];
     os << "]\n";
     if (t.body_tag_size_m > 0) os << "  body_tag_size_mm: " << Num(t.body_tag_size_m * 1e3) << "\n";
-    if (!t.body_group_path.empty()) os << "  body_group: " << Relative(t.body_group_path, base_dir) << "\n";
-    os << "  body_R_group_rpy_deg: [" << Num(ypr[2]) << ", " << Num(ypr[1]) << ", " << Num(ypr[0]) << "]\n";
+    if (!t.body_group_path.empty())
+      os << "  body_group: " << Relative(t.body_group_path, base_dir) << "\n";
+    os << "  body_R_group_rpy_deg: [" << Num(ypr[2]) << ", " << Num(ypr[1]) << ", " << Num(ypr[0])
+       << "]\n";
   }
   if (!ex.priors.empty()) {
     os << "priors:\n  weight: " << Num(ex.prior_weight) << "\n  links:\n";
     for (const auto& p : ex.priors)
-      os << "    - {link: " << p.link << ", E_GPa: " << Num(p.E_Pa * 1e-9) << ", E_rel_sigma: "
-         << Num(p.E_rel_sigma) << ", extent_x_mm: " << Num(p.extent_x_m * 1e3)
-         << ", extent_z_mm: " << Num(p.extent_z_m * 1e3) << ", wall_mm: " << Num(p.wall_m * 1e3) << "}\n";
+      os << "    - {link: " << p.link << ", E_GPa: " << Num(p.E_Pa * 1e-9)
+         << ", E_rel_sigma: " << Num(p.E_rel_sigma) << ", extent_x_mm: " << Num(p.extent_x_m * 1e3)
+         << ", extent_z_mm: " << Num(p.extent_z_m * 1e3) << ", wall_mm: " << Num(p.wall_m * 1e3)
+         << "}\n";
   }
   os << "cases:\n";
   for (const BenchCase& c : ex.cases) {
@@ -355,24 +381,28 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
       os << "    foot_target_mm: " << Vec(*c.body_p_foot_target_m, 1e3) << "\n";
     }
     if (c.mass_kg > 0 && c.force_N.norm() > 0)
-      os << "    load: {mass_kg: " << Num(c.mass_kg) << ", direction_body: " << Vec(c.force_N.normalized(), 1.0) << "}\n";
+      os << "    load: {mass_kg: " << Num(c.mass_kg)
+         << ", direction_body: " << Vec(c.force_N.normalized(), 1.0) << "}\n";
     else
       os << "    load: {force_N: " << Vec(c.force_N, 1.0) << "}\n";
-    if (c.reference_force_N.norm() > 0) os << "    reference_load: {force_N: " << Vec(c.reference_force_N, 1.0) << "}\n";
+    if (c.reference_force_N.norm() > 0)
+      os << "    reference_load: {force_N: " << Vec(c.reference_force_N, 1.0) << "}\n";
     if (c.has_measurement) {
       os << "    measured: {displacement_mm: " << Vec(c.measured_displacement_m, 1e3);
       if (c.measurement_cov_m2.norm() > 0) {
         os << ", cov_mm2: [";
         for (int r = 0; r < 3; ++r)
-          for (int k = 0; k < 3; ++k) os << (r || k ? ", " : "") << Num(c.measurement_cov_m2(r, k) * 1e6);
+          for (int k = 0; k < 3; ++k)
+            os << (r || k ? ", " : "") << Num(c.measurement_cov_m2(r, k) * 1e6);
         os << "]";
       }
       os << "}\n";
     }
     if (c.video) {
-      os << "    video: {tracks: " << Relative(c.video->tracks_path, base_dir) << ", unloaded_frames: ["
-         << c.video->unloaded.first << ", " << c.video->unloaded.last << "], loaded_frames: ["
-         << c.video->loaded.first << ", " << c.video->loaded.last << "]}\n";
+      os << "    video: {tracks: " << Relative(c.video->tracks_path, base_dir)
+         << ", unloaded_frames: [" << c.video->unloaded.first << ", " << c.video->unloaded.last
+         << "], loaded_frames: [" << c.video->loaded.first << ", " << c.video->loaded.last
+         << "]}\n";
     }
   }
   return os.str();

@@ -56,10 +56,11 @@ struct BenchCase {
 // point (the model predicts the point, not the foot orientation).
 struct TagSetup {
   std::string family = "tag36h11";
-  double tag_size_m = 0.0;           // foot tag edge (black border), m
-  std::vector<int> body_tag_ids;     // rigid group on the clamped body (first = group frame)
-  double body_tag_size_m = 0.0;      // body tags' edge; with a camera file: one solvePnP pose per frame from all body tags
-  std::string body_group_path;       // vision tag-group layout file (optional)
+  double tag_size_m = 0.0;        // foot tag edge (black border), m
+  std::vector<int> body_tag_ids;  // rigid group on the clamped body (first = group frame)
+  double body_tag_size_m =
+      0.0;  // body tags' edge; with a camera file: one solvePnP pose per frame from all body tags
+  std::string body_group_path;  // vision tag-group layout file (optional)
   int foot_tag_id = -1;
   // Orientation of the body tag group's frame (= its first tag's frame) in the body frame.
   Eigen::Matrix3d body_R_group = Eigen::Matrix3d::Identity();
@@ -68,24 +69,24 @@ struct TagSetup {
 struct Experiment {
   std::string name;
   std::string source_path;
-  std::string type = "bench";       // only bench tests are supported
-  std::string robot_path;           // optional nominal robot (resolved path)
-  std::string truth_robot_path;     // optional ground truth (synthetic experiments)
-  std::string camera_path;          // optional camera intrinsics for the tracks
-  double gravity_mps2 = 9.81;       // converts hung masses to forces
-  double default_sigma_mm = 0.05;   // per-axis measurement sigma when a case gives none
+  std::string type = "bench";      // only bench tests are supported
+  std::string robot_path;          // optional nominal robot (resolved path)
+  std::string truth_robot_path;    // optional ground truth (synthetic experiments)
+  std::string camera_path;         // optional camera intrinsics for the tracks
+  double gravity_mps2 = 9.81;      // converts hung masses to forces
+  double default_sigma_mm = 0.05;  // per-axis measurement sigma when a case gives none
   std::optional<TagSetup> tags;
   std::vector<BenchCase> cases;
   // Optional priors from section geometry and material (see SectionPrior).
   struct SectionPrior {
-    std::string link;               // link name
-    double E_Pa = 2.3e9;            // Young's modulus (Formlabs Tough 2000: 2.0-2.6 GPa)
-    double E_rel_sigma = 0.12;      // relative 1-sigma of E (and of the section)
+    std::string link;           // link name
+    double E_Pa = 2.3e9;        // Young's modulus (Formlabs Tough 2000: 2.0-2.6 GPa)
+    double E_rel_sigma = 0.12;  // relative 1-sigma of E (and of the section)
     // Hollow rectangular section: outer extents along the deflection axes and wall.
-    double extent_x_m = 0.0;        // section extent along the link-frame x deflection
-    double extent_z_m = 0.0;        // along the z deflection
-    double wall_m = 0.0;            // 0 = solid
-    double I_x_m4() const;          // second moment for bending in x
+    double extent_x_m = 0.0;  // section extent along the link-frame x deflection
+    double extent_z_m = 0.0;  // along the z deflection
+    double wall_m = 0.0;      // 0 = solid
+    double I_x_m4() const;    // second moment for bending in x
     double I_z_m4() const;
   };
   std::vector<SectionPrior> priors;

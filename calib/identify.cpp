@@ -18,24 +18,34 @@ namespace fgc::calib {
 
 const char* ToString(RobustLoss l) {
   switch (l) {
-    case RobustLoss::kNone: return "none";
-    case RobustLoss::kHuber: return "huber";
-    case RobustLoss::kCauchy: return "cauchy";
+    case RobustLoss::kNone:
+      return "none";
+    case RobustLoss::kHuber:
+      return "huber";
+    case RobustLoss::kCauchy:
+      return "cauchy";
   }
   return "?";
 }
 bool FromString(const std::string& s, RobustLoss* out) {
-  if (s == "none") *out = RobustLoss::kNone;
-  else if (s == "huber") *out = RobustLoss::kHuber;
-  else if (s == "cauchy") *out = RobustLoss::kCauchy;
-  else return false;
+  if (s == "none")
+    *out = RobustLoss::kNone;
+  else if (s == "huber")
+    *out = RobustLoss::kHuber;
+  else if (s == "cauchy")
+    *out = RobustLoss::kCauchy;
+  else
+    return false;
   return true;
 }
 const char* ToString(JointTreatment t) { return t == JointTreatment::kFix ? "fix" : "fit"; }
 bool FromString(const std::string& s, JointTreatment* out) {
-  if (s == "fix") *out = JointTreatment::kFix;
-  else if (s == "fit") *out = JointTreatment::kFit;
-  else return false;
+  if (s == "fix")
+    *out = JointTreatment::kFix;
+  else if (s == "fit")
+    *out = JointTreatment::kFit;
+  else
+    return false;
   return true;
 }
 
@@ -49,7 +59,8 @@ std::string IdentifySummary::BriefReport() const {
 
 Eigen::Matrix3d CaseWhitening(const Experiment& ex, const BenchCase& c) {
   Eigen::Matrix3d cov = c.measurement_cov_m2;
-  if (cov.norm() == 0.0) cov = Eigen::Matrix3d::Identity() * std::pow(ex.default_sigma_mm * 1e-3, 2);
+  if (cov.norm() == 0.0)
+    cov = Eigen::Matrix3d::Identity() * std::pow(ex.default_sigma_mm * 1e-3, 2);
   // W = L^-1 with cov = L L^T: |W e|^2 = e^T cov^-1 e.
   Eigen::Matrix3d L = Eigen::LLT<Eigen::Matrix3d>(cov).matrixL();
   return L.inverse();
@@ -86,15 +97,18 @@ bool SymInverse(const Eigen::MatrixXd& A, Eigen::MatrixXd* inv) {
 }  // namespace
 
 util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const Experiment& ex,
-                                        const IdentifyOptions& opt, const model::RobotModel* truth) {
+                                        const IdentifyOptions& opt,
+                                        const model::RobotModel* truth) {
   const auto t0 = std::chrono::steady_clock::now();
   if (ex.cases.empty()) return util::InvalidArgument(ex.source_path + ": no cases");
   for (const BenchCase& c : ex.cases) {
     if (c.leg_index < 0 || c.q_cmd_rad.size() != initial.legs.at(c.leg_index).num_joints())
-      return util::InvalidArgument(ex.source_path + ": case '" + c.name + "' is not resolved against the robot");
+      return util::InvalidArgument(ex.source_path + ": case '" + c.name +
+                                   "' is not resolved against the robot");
     if (!c.has_measurement)
-      return util::InvalidArgument(ex.source_path + ":" + std::to_string(c.source_line) + ": case '" +
-                                   c.name + "': no measured displacement (give measured: or video:, "
+      return util::InvalidArgument(ex.source_path + ":" + std::to_string(c.source_line) +
+                                   ": case '" + c.name +
+                                   "': no measured displacement (give measured: or video:, "
                                    "and resolve videos with the tracks first)");
   }
   if (opt.loss_scale_mm <= 0) return util::InvalidArgument("loss_scale_mm must be > 0");
@@ -107,7 +121,8 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     const double v = ParameterValue(initial, params[i]);
     if (!(v > 0) || !std::isfinite(v))
       return util::InvalidArgument(initial.source_path + ": parameter " + params[i].name +
-                                   " must be positive and finite to be identified, got " + std::to_string(v));
+                                   " must be positive and finite to be identified, got " +
+                                   std::to_string(v));
     x[i] = std::log(v);
   }
   const std::vector<double> x0 = x;
@@ -165,8 +180,8 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
         if (!free[i]) continue;
         const double I = p.kind == StiffnessParameter::Kind::kLinkEIx ? sp.I_x_m4() : sp.I_z_m4();
         prior_info[i] += std::pow(prior_weight / sp.E_rel_sigma, 2);
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogPrior, 1, 1>(
-                                     new LogPrior{std::log(sp.E_Pa * I), prior_weight / sp.E_rel_sigma}),
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogPrior, 1, 1>(new LogPrior{
+                                     std::log(sp.E_Pa * I), prior_weight / sp.E_rel_sigma}),
                                  nullptr, &x[i]);
       }
       if (!found)
@@ -223,7 +238,8 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     }
     double r[3];
     if (!costs[k]->Evaluate(pv.data(), r, jp.data()))
-      return util::Status(util::StatusCode::kNoConvergence, "case '" + ex.cases[k].name + "': evaluation failed at the solution");
+      return util::Status(util::StatusCode::kNoConvergence,
+                          "case '" + ex.cases[k].name + "': evaluation failed at the solution");
     for (int e = 0; e < n; ++e)
       for (int row = 0; row < 3; ++row) S(3 * k + row, idx[e]) += jac[e][row];
     const Eigen::Vector3d rw(r[0], r[1], r[2]);
@@ -280,7 +296,8 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     } else if (F > 0) {
       res.warnings.push_back(
           "covariance: the Jacobian at the solution is rank deficient; some fitted parameters are "
-          "not determined by the data (see the singular values); standard deviations are reported as "
+          "not determined by the data (see the singular values); standard deviations are reported "
+          "as "
           "infinite");
     }
   }
@@ -319,7 +336,8 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     pe.fixed = !free[i];
     pe.data_rel_std = used.count(i) ? data_rel_std(i) : kInf;
     if (free[i]) {
-      const int a = static_cast<int>(std::find(free_idx.begin(), free_idx.end(), i) - free_idx.begin());
+      const int a =
+          static_cast<int>(std::find(free_idx.begin(), free_idx.end(), i) - free_idx.begin());
       pe.std_log = cov_ok ? std::sqrt(cov_log(a, a)) : kInf;
       pe.std = pe.value * pe.std_log;
       pe.ci95_low = std::exp(x[i] - 1.96 * pe.std_log);
@@ -327,27 +345,32 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     } else {
       pe.std = pe.std_log = pe.ci95_low = pe.ci95_high = kNaN;
     }
-    pe.identifiable = std::isfinite(pe.data_rel_std) && pe.data_rel_std <= opt.identifiable_max_rel_std &&
+    pe.identifiable = std::isfinite(pe.data_rel_std) &&
+                      pe.data_rel_std <= opt.identifiable_max_rel_std &&
                       (pe.fixed || std::isfinite(pe.std_log));
     if (pe.fixed) pe.identifiable = false;  // not estimated: nothing to claim
     if (truth) pe.truth = ParameterValue(*truth, p);
     if (p.kind != StiffnessParameter::Kind::kJoint) {
       const model::Link& link = res.fitted.legs[p.leg < 0 ? 0 : p.leg].links[p.index];
-      pe.k_N_per_m = p.kind == StiffnessParameter::Kind::kLinkEIx ? link.k_x_N_per_m : link.k_z_N_per_m;
+      pe.k_N_per_m =
+          p.kind == StiffnessParameter::Kind::kLinkEIx ? link.k_x_N_per_m : link.k_z_N_per_m;
     }
     if (!used.count(i)) {
-      res.warnings.push_back(p.name + ": no case loads this parameter's leg; held at the input value");
+      res.warnings.push_back(p.name +
+                             ": no case loads this parameter's leg; held at the input value");
     } else if (pe.fixed) {
       std::ostringstream os;
       os << p.name << ": held fixed at " << pe.value << " " << p.unit
          << " (not fitted); the data alone would give a relative std of " << pe.data_rel_std
-         << (pe.data_rel_std > opt.identifiable_max_rel_std ? " -> UNIDENTIFIABLE by this experiment"
-                                                             : " -> could be fitted");
+         << (pe.data_rel_std > opt.identifiable_max_rel_std
+                 ? " -> UNIDENTIFIABLE by this experiment"
+                 : " -> could be fitted");
       res.warnings.push_back(os.str());
     } else if (!pe.identifiable) {
       std::ostringstream os;
-      os << p.name << ": fitted but NOT identifiable from the data (relative std " << pe.data_rel_std
-         << " > " << opt.identifiable_max_rel_std << "); its value comes from the prior/start";
+      os << p.name << ": fitted but NOT identifiable from the data (relative std "
+         << pe.data_rel_std << " > " << opt.identifiable_max_rel_std
+         << "); its value comes from the prior/start";
       res.warnings.push_back(os.str());
     }
     res.parameters.push_back(pe);
@@ -365,9 +388,11 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
       dir.singular_value = sv[d];
       dir.rel_std = sv[d] > 0 ? std::sqrt(scale) / sv[d] : kInf;
       std::vector<std::pair<std::string, double>> comp;
-      for (std::size_t c = 0; c < cols.size(); ++c) comp.emplace_back(params[cols[c]].name, svd.matrixV()(c, d));
-      std::sort(comp.begin(), comp.end(),
-                [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
+      for (std::size_t c = 0; c < cols.size(); ++c)
+        comp.emplace_back(params[cols[c]].name, svd.matrixV()(c, d));
+      std::sort(comp.begin(), comp.end(), [](const auto& a, const auto& b) {
+        return std::abs(a.second) > std::abs(b.second);
+      });
       dir.components = comp;
       if (dir.rel_std > opt.identifiable_max_rel_std) {
         std::ostringstream os;

@@ -60,7 +60,7 @@ struct ParameterEstimate {
   double std = 0.0;      // first-order std in `unit` (value * std_log); NaN when fixed
   double std_log = 0.0;  // std of log(value)
   double ci95_low = 0.0, ci95_high = 0.0;  // exp(log v -+ 1.96 std_log); NaN when fixed
-  double data_rel_std = 0.0;  // relative std from the data alone (identifiability)
+  double data_rel_std = 0.0;               // relative std from the data alone (identifiability)
   bool identifiable = false;
   std::optional<double> truth;
   double k_N_per_m = 0.0;  // links: tip stiffness 3 EI / L^3 of the first leg it applies to
@@ -71,7 +71,7 @@ struct CaseFit {
   Eigen::Vector3d measured_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d predicted_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_m = Eigen::Vector3d::Zero();  // sqrt(diag(cov))
-  double whitened_norm = 0.0;  // |W (pred - meas)|, in sigmas
+  double whitened_norm = 0.0;                         // |W (pred - meas)|, in sigmas
   Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
 };
 
@@ -85,8 +85,8 @@ struct IdentifySummary {
   bool converged = false;
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;  // Ceres cost (0.5 sum r^2, robustified)
-  double chi2 = 0.0;        // sum of squared whitened measurement residuals
-  int dof = 0;              // residuals - fitted parameters
+  double chi2 = 0.0;                            // sum of squared whitened measurement residuals
+  int dof = 0;                                  // residuals - fitted parameters
   double covariance_scale = 1.0;
   double rms_residual_mm = 0.0;
   double solve_time_s = 0.0;
@@ -108,7 +108,8 @@ struct IdentifyResult {
 // `experiment` must be resolved (ResolveExperiment) against `initial`, and
 // every case must carry a measurement. `truth` (optional) fills
 // ParameterEstimate::truth.
-util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const Experiment& experiment,
+util::Expected<IdentifyResult> Identify(const model::RobotModel& initial,
+                                        const Experiment& experiment,
                                         const IdentifyOptions& options = {},
                                         const model::RobotModel* truth = nullptr);
 

@@ -30,7 +30,8 @@ std::string PlanSummary::BriefReport() const {
   os << candidates << " candidates (" << rejected << " rejected), smallest singular value "
      << (singular_values.size() ? singular_values.minCoeff() : 0.0) << ", condition number "
      << condition_number << ", worst predicted relative std "
-     << (predicted_rel_std.size() ? predicted_rel_std.maxCoeff() : 0.0) << ", " << seconds * 1e3 << " ms";
+     << (predicted_rel_std.size() ? predicted_rel_std.maxCoeff() : 0.0) << ", " << seconds * 1e3
+     << " ms";
   return os.str();
 }
 
@@ -61,7 +62,8 @@ util::Status CaseSensitivity(const model::RobotModel& robot, const BenchCase& c,
   double r[3];
   if (!cost->Evaluate(pv.data(), r, jp.data()) || !std::isfinite(r[0]) || !std::isfinite(r[1]) ||
       !std::isfinite(r[2]))
-    return util::Status(util::StatusCode::kNoConvergence, "case '" + c.name + "': forward statics failed");
+    return util::Status(util::StatusCode::kNoConvergence,
+                        "case '" + c.name + "': forward statics failed");
   S->resize(3, n);
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) (*S)(k, i) = jac[i][k];
@@ -69,11 +71,14 @@ util::Status CaseSensitivity(const model::RobotModel& robot, const BenchCase& c,
   return util::Status::Ok();
 }
 
-util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot, const PlanOptions& opt) {
+util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
+                                              const PlanOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   if (util::Status s = opt.Validate(); !s.ok()) return s;
   const int li = robot.LegIndex(opt.leg);
-  if (li < 0) return util::InvalidArgument("leg: unknown leg '" + opt.leg + "' (robot has " + robot.LegNames() + ")");
+  if (li < 0)
+    return util::InvalidArgument("leg: unknown leg '" + opt.leg + "' (robot has " +
+                                 robot.LegNames() + ")");
   const model::LegModel& leg = robot.legs[li];
   const int nl = leg.num_links(), nj = leg.num_joints(), p = 2 * nl;
   std::vector<Eigen::Vector3d> dirs = opt.directions;
@@ -82,7 +87,8 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot, co
       for (double s : {1.0, -1.0}) dirs.push_back(s * Eigen::Vector3d::Unit(a));
 
   // Candidate grid.
-  Eigen::VectorXd q0 = leg.q_nominal_rad.size() == nj ? leg.q_nominal_rad : Eigen::VectorXd::Zero(nj);
+  Eigen::VectorXd q0 =
+      leg.q_nominal_rad.size() == nj ? leg.q_nominal_rad : Eigen::VectorXd::Zero(nj);
   std::vector<Eigen::VectorXd> configs;
   int total = 1;
   for (int j = 0; j < nj; ++j) total *= opt.grid_points;
@@ -140,13 +146,16 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot, co
   }
   progress.Finish();
   plan.summary.candidates = static_cast<int>(cands.size());
-  if (cands.empty()) return util::InvalidArgument("plan-experiment: no feasible candidate (check the grid and max displacement)");
+  if (cands.empty())
+    return util::InvalidArgument(
+        "plan-experiment: no feasible candidate (check the grid and max displacement)");
 
   // Greedy selection on the link columns.
   Eigen::MatrixXd FI = Eigen::MatrixXd::Zero(p, p);
   std::vector<bool> taken(cands.size(), false);
   auto min_eig = [](const Eigen::MatrixXd& A) {
-    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly).eigenvalues()[0];
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly)
+        .eigenvalues()[0];
   };
   for (int k = 0; k < opt.num_cases && k < static_cast<int>(cands.size()); ++k) {
     const bool full_rank = min_eig(FI) > 1.0;
@@ -161,7 +170,10 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot, co
         score = min_eig(A);
       } else {
         score = Eigen::LDLT<Eigen::MatrixXd>(A + Eigen::MatrixXd::Identity(p, p))
-                    .vectorD().array().log().sum();
+                    .vectorD()
+                    .array()
+                    .log()
+                    .sum();
       }
       if (score > best_score) {
         best_score = score;
@@ -193,8 +205,9 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot, co
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Sall.leftCols(p));
   s.singular_values = svd.singularValues();
-  s.condition_number = s.singular_values.minCoeff() > 0 ? s.singular_values.maxCoeff() / s.singular_values.minCoeff()
-                                                        : std::numeric_limits<double>::infinity();
+  s.condition_number = s.singular_values.minCoeff() > 0
+                           ? s.singular_values.maxCoeff() / s.singular_values.minCoeff()
+                           : std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd FIl = Sall.leftCols(p).transpose() * Sall.leftCols(p);
   s.predicted_rel_std = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::infinity());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(FIl);

@@ -9,13 +9,16 @@
 namespace fgc::calib {
 namespace {
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 nlohmann::json Mm(const Eigen::Vector3d& v) { return {v.x() * 1e3, v.y() * 1e3, v.z() * 1e3}; }
 std::string F(double v) { return std::isfinite(v) ? util::FormatDouble(v, 10) : "nan"; }
 
 }  // namespace
 
-nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex, const IdentifyOptions& opt) {
+nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
+                          const IdentifyOptions& opt) {
   nlohmann::json j;
   j["experiment"] = ex.source_path;
   j["robot_name"] = r.fitted.name;
@@ -83,12 +86,9 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex, const I
                               {"dof", s.dof},
                               {"chi2_per_dof", s.dof > 0 ? s.chi2 / s.dof : 0.0},
                               {"covariance_scale", s.covariance_scale}};
-  j["solver"] = {{"converged", s.converged},
-                 {"iterations", s.iterations},
-                 {"initial_cost", s.initial_cost},
-                 {"final_cost", s.final_cost},
-                 {"time_s", s.solve_time_s},
-                 {"message", s.message}};
+  j["solver"] = {{"converged", s.converged},       {"iterations", s.iterations},
+                 {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost},
+                 {"time_s", s.solve_time_s},       {"message", s.message}};
   j["options"] = {{"scope", ToString(opt.scope)},
                   {"joints", ToString(opt.joints)},
                   {"loss", ToString(opt.loss)},
@@ -97,8 +97,9 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex, const I
                   {"priors", ex.priors.size()},
                   {"scale_covariance_by_chi2", opt.scale_covariance_by_chi2},
                   {"identifiable_max_rel_std", opt.identifiable_max_rel_std},
-                  {"intervals", "log-parameterised: ci95 = exp(log(value) -+ 1.96 std_log); positivity "
-                                "is built in, no bounds are active"}};
+                  {"intervals",
+                   "log-parameterised: ci95 = exp(log(value) -+ 1.96 std_log); positivity "
+                   "is built in, no bounds are active"}};
   return j;
 }
 
@@ -113,15 +114,15 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
     for (const CaseFit& c : r.cases)
       for (int a = 0; a < 3; ++a)
         cs << c.name << "," << c.leg << "," << axes[a] << "," << F(c.measured_m[a] * 1e3) << ","
-           << F(c.predicted_m[a] * 1e3) << "," << F(c.sigma_m[a] * 1e3) << "," << F(c.force_N.x()) << ","
-           << F(c.force_N.y()) << "," << F(c.force_N.z()) << "\n";
+           << F(c.predicted_m[a] * 1e3) << "," << F(c.sigma_m[a] * 1e3) << "," << F(c.force_N.x())
+           << "," << F(c.force_N.y()) << "," << F(c.force_N.z()) << "\n";
     util::WriteFileAtomic(dir + "/cases.csv", cs.str());
     std::ostringstream ps;
     ps << "name,value,unit,std,ci95_low,ci95_high,identifiable,fixed,truth,error_pct\n";
     for (const ParameterEstimate& p : r.parameters)
-      ps << p.name << "," << F(p.value) << "," << p.unit << "," << F(p.std) << "," << F(p.ci95_low) << ","
-         << F(p.ci95_high) << "," << (p.identifiable ? 1 : 0) << "," << (p.fixed ? 1 : 0) << ","
-         << (p.truth ? F(*p.truth) : "nan") << ","
+      ps << p.name << "," << F(p.value) << "," << p.unit << "," << F(p.std) << "," << F(p.ci95_low)
+         << "," << F(p.ci95_high) << "," << (p.identifiable ? 1 : 0) << "," << (p.fixed ? 1 : 0)
+         << "," << (p.truth ? F(*p.truth) : "nan") << ","
          << (p.truth ? F(100.0 * (p.value - *p.truth) / *p.truth) : "nan") << "\n";
     util::WriteFileAtomic(dir + "/parameters.csv", ps.str());
     std::ostringstream cc;

@@ -20,8 +20,8 @@ struct StiffnessParameter {
   std::string name;  // "link1.EI_x", "q2.stiffness", per leg "LF.link1.EI_x"
   std::string unit;  // "N m^2" or "N m/rad"
   Kind kind = Kind::kLinkEIx;
-  int leg = -1;      // -1: shared by all legs
-  int index = 0;     // link or joint index within the leg
+  int leg = -1;   // -1: shared by all legs
+  int index = 0;  // link or joint index within the leg
 };
 
 // Parameters of a robot in a scope (links first, then joints; legs in file order).
@@ -37,7 +37,6 @@ bool AppliesToLeg(const StiffnessParameter& p, int leg_index);
 
 // Position of the parameter that drives entry `entry` of leg `leg`'s local
 // stiffness vector [EI_x(l0), EI_z(l0), EI_x(l1), ..., k_q(j0), ...], or -1.
-int FindParameter(const std::vector<StiffnessParameter>& params, int leg, int entry,
-                  int num_links);
+int FindParameter(const std::vector<StiffnessParameter>& params, int leg, int entry, int num_links);
 
 }  // namespace fgc::calib

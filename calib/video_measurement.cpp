@@ -2,8 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 
 #include "vision/apriltag_tracker.h"
 #include "vision/camera.h"
@@ -52,12 +52,14 @@ bool NeedsVideoMeasurement(const Experiment& ex) {
 util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex,
                                VideoMeasurementDiagnostics* diag) {
   if (!ex->tags)
-    return util::InvalidArgument(ex->source_path + ": tags: missing (needed to measure cases from video tracks)");
+    return util::InvalidArgument(ex->source_path +
+                                 ": tags: missing (needed to measure cases from video tracks)");
   const TagSetup& tags = *ex->tags;
   // Rigid body group (vision::ComputeGroupPoses: one solvePnP over all body
   // tags' corners per frame) when there are several body tags, their size and
   // the camera; otherwise one body tag at a time.
-  const bool use_group = tags.body_tag_ids.size() > 1 && tags.body_tag_size_m > 0 && !ex->camera_path.empty();
+  const bool use_group =
+      tags.body_tag_ids.size() > 1 && tags.body_tag_size_m > 0 && !ex->camera_path.empty();
   std::optional<vision::CameraModel> camera;
   if (use_group) {
     util::Expected<vision::CameraModel> cam = vision::LoadCamera(ex->camera_path);
@@ -75,18 +77,22 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     const std::string where = c.video->tracks_path + ": case '" + c.name + "'";
     auto it = cache.find(c.video->tracks_path);
     if (it == cache.end()) {
-      util::Expected<std::vector<vision::TagObservation>> rows = vision::ReadTracksCsv(c.video->tracks_path);
+      util::Expected<std::vector<vision::TagObservation>> rows =
+          vision::ReadTracksCsv(c.video->tracks_path);
       if (!rows.ok()) return rows.status();
       it = cache.emplace(c.video->tracks_path, TrackData{}).first;
       it->second.rows = std::move(rows).value();
       for (const vision::TagObservation& o : it->second.rows) {
         if (!o.has_pose)
-          return util::InvalidArgument(c.video->tracks_path + ": tracks have no pose columns (track with a camera)");
+          return util::InvalidArgument(c.video->tracks_path +
+                                       ": tracks have no pose columns (track with a camera)");
         it->second.frames[o.frame][o.detection.id] = &o;
       }
       if (use_group) {
         vision::TagGroup group{"body", tags.body_tag_ids, {}};
-        if (util::Status s = vision::EstimateGroupLayout(it->second.rows, vision::TagGroupOptions{}, &group); !s.ok())
+        if (util::Status s =
+                vision::EstimateGroupLayout(it->second.rows, vision::TagGroupOptions{}, &group);
+            !s.ok())
           return util::InvalidArgument(c.video->tracks_path + ": body tag group: " + s.message());
         vision::TagTrackerOptions to;
         to.camera = camera;
@@ -95,7 +101,8 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         util::Expected<vision::GroupTrackResult> g =
             vision::ComputeGroupPoses(it->second.rows, *camera, to, {group});
         if (!g.ok()) return g.status();
-        for (const vision::GroupPose& gp : g->group_poses) it->second.group_poses[gp.frame] = gp.camera_T_group;
+        for (const vision::GroupPose& gp : g->group_poses)
+          it->second.group_poses[gp.frame] = gp.camera_T_group;
       }
     }
     const FrameTags& frames = it->second.frames;
@@ -123,21 +130,26 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     bool done = false;
     // One body tag for both segments (the first listed that is seen in
     // enough frames of each), so the difference is taken in one frame.
-    const std::vector<int> candidates = use_group ? std::vector<int>{tags.body_tag_ids[0]} : tags.body_tag_ids;
+    const std::vector<int> candidates =
+        use_group ? std::vector<int>{tags.body_tag_ids[0]} : tags.body_tag_ids;
     for (int body_id : candidates) {
       std::vector<Eigen::Isometry3d> bu, bl;
       std::vector<Eigen::Vector3d> fu, fl;
       collect(c.video->unloaded, body_id, &bu, &fu);
       collect(c.video->loaded, body_id, &bl, &fl);
-      if (static_cast<int>(fu.size()) < opt.min_frames || static_cast<int>(fl.size()) < opt.min_frames) continue;
+      if (static_cast<int>(fu.size()) < opt.min_frames ||
+          static_cast<int>(fl.size()) < opt.min_frames)
+        continue;
       std::vector<Eigen::Isometry3d> all = bu;
       all.insert(all.end(), bl.begin(), bl.end());
       const Eigen::Isometry3d case_body = MeanPose(all);
-      auto stats = [&](const std::vector<Eigen::Isometry3d>& body, const std::vector<Eigen::Vector3d>& foot) {
+      auto stats = [&](const std::vector<Eigen::Isometry3d>& body,
+                       const std::vector<Eigen::Vector3d>& foot) {
         SegmentStats st;
         std::vector<Eigen::Vector3d> pts;
         for (std::size_t i = 0; i < foot.size(); ++i) {
-          const Eigen::Isometry3d& ref = opt.body_pose == VideoMeasurementOptions::BodyPose::kPerCase ? case_body : body[i];
+          const Eigen::Isometry3d& ref =
+              opt.body_pose == VideoMeasurementOptions::BodyPose::kPerCase ? case_body : body[i];
           pts.push_back(ref.inverse() * foot[i]);
           st.body_mean_m += body[i].translation();
         }
@@ -160,7 +172,8 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
       c.has_measurement = true;
       if (diag) {
         diag->case_names.push_back(c.name);
-        diag->body_motion_m.push_back((case_body.linear().transpose() * (l.body_mean_m - u.body_mean_m)).norm());
+        diag->body_motion_m.push_back(
+            (case_body.linear().transpose() * (l.body_mean_m - u.body_mean_m)).norm());
         diag->frames_unloaded.push_back(u.n);
         diag->frames_loaded.push_back(l.n);
       }
@@ -170,10 +183,12 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     if (!done)
       return util::InvalidArgument(
           where + ": frames " + std::to_string(c.video->unloaded.first) + "-" +
-          std::to_string(c.video->unloaded.last) + " / " + std::to_string(c.video->loaded.first) + "-" +
-          std::to_string(c.video->loaded.last) + ": the foot tag " + std::to_string(tags.foot_tag_id) +
-          (use_group ? " and the body tag group were" : " and one body tag were") + " not both seen in at least " +
-          std::to_string(opt.min_frames) + " frames of each segment");
+          std::to_string(c.video->unloaded.last) + " / " + std::to_string(c.video->loaded.first) +
+          "-" + std::to_string(c.video->loaded.last) + ": the foot tag " +
+          std::to_string(tags.foot_tag_id) +
+          (use_group ? " and the body tag group were" : " and one body tag were") +
+          " not both seen in at least " + std::to_string(opt.min_frames) +
+          " frames of each segment");
   }
   return util::Status::Ok();
 }

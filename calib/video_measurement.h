@@ -14,7 +14,7 @@
 namespace fgc::calib {
 
 struct VideoMeasurementOptions {
-  int min_frames = 3;          // frames with both body and foot seen, per segment
+  int min_frames = 3;             // frames with both body and foot seen, per segment
   double sigma_floor_mm = 0.005;  // added in quadrature per axis (pose bias, rounding)
   // Tag corner localisation has a bias that stays fixed while the tag is
   // static (it depends on the edges' sub-pixel phase), so averaging frames
@@ -22,7 +22,7 @@ struct VideoMeasurementOptions {
   // C (1/n + static_bias_factor), C = frame-to-frame covariance: the static
   // bias is taken as large as one frame's scatter (factor 1).
   double static_bias_factor = 1.0;
-  bool overwrite = false;      // also re-measure cases that already carry a measurement
+  bool overwrite = false;  // also re-measure cases that already carry a measurement
   // Body reference: kPerFrame maps each frame's foot through that frame's body
   // pose (robust to a clamp that slips between segments; the body pose noise
   // times the foot's lever arm stays in the result). kPerCase maps every frame

@@ -31,9 +31,12 @@ struct CalibrateArgs {
 
 int RunCalibrate(const CalibrateArgs& a) {
   calib::IdentifyOptions opt;
-  if (!calib::FromString(a.scope, &opt.scope)) throw UsageError("--scope: expected shared or per-leg, got '" + a.scope + "'");
-  if (!calib::FromString(a.joints, &opt.joints)) throw UsageError("--joints: expected fix or fit, got '" + a.joints + "'");
-  if (!calib::FromString(a.loss, &opt.loss)) throw UsageError("--loss: expected huber, cauchy or none, got '" + a.loss + "'");
+  if (!calib::FromString(a.scope, &opt.scope))
+    throw UsageError("--scope: expected shared or per-leg, got '" + a.scope + "'");
+  if (!calib::FromString(a.joints, &opt.joints))
+    throw UsageError("--joints: expected fix or fit, got '" + a.joints + "'");
+  if (!calib::FromString(a.loss, &opt.loss))
+    throw UsageError("--loss: expected huber, cauchy or none, got '" + a.loss + "'");
   if (!(a.loss_scale_mm > 0)) throw UsageError("--loss-scale-mm: expected > 0 mm");
   if (!(a.joint_prior_rel_sigma >= 0)) throw UsageError("--joint-prior-rel-sigma: expected >= 0");
   if (!(a.identifiable_max_rel_std > 0)) throw UsageError("--identifiable-rel-std: expected > 0");
@@ -44,25 +47,30 @@ int RunCalibrate(const CalibrateArgs& a) {
   opt.scale_covariance_by_chi2 = !a.no_chi2_scale;
 
   calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
-  std::string robot_path = a.robot.empty() ? (ex.robot_path.empty() ? DefaultRobotPath() : ex.robot_path) : a.robot;
+  std::string robot_path =
+      a.robot.empty() ? (ex.robot_path.empty() ? DefaultRobotPath() : ex.robot_path) : a.robot;
   model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
   util::ThrowIfError(calib::ResolveExperiment(robot, &ex));
   if (calib::NeedsVideoMeasurement(ex)) {
     calib::VideoMeasurementOptions vm;
-    if (a.body_pose == "per-frame") vm.body_pose = calib::VideoMeasurementOptions::BodyPose::kPerFrame;
-    else if (a.body_pose != "per-case") throw UsageError("--body-pose: expected per-case or per-frame, got '" + a.body_pose + "'");
+    if (a.body_pose == "per-frame")
+      vm.body_pose = calib::VideoMeasurementOptions::BodyPose::kPerFrame;
+    else if (a.body_pose != "per-case")
+      throw UsageError("--body-pose: expected per-case or per-frame, got '" + a.body_pose + "'");
     util::ThrowIfError(calib::MeasureFromTracks(vm, &ex));
   }
   std::unique_ptr<model::RobotModel> truth;
   std::string truth_path = a.truth.empty() ? ex.truth_robot_path : a.truth;
-  if (!truth_path.empty()) truth = std::make_unique<model::RobotModel>(util::ValueOrThrow(model::LoadRobot(truth_path)));
+  if (!truth_path.empty())
+    truth = std::make_unique<model::RobotModel>(util::ValueOrThrow(model::LoadRobot(truth_path)));
 
   calib::IdentifyResult res = util::ValueOrThrow(calib::Identify(robot, ex, opt, truth.get()));
   util::ThrowIfError(model::SaveRobot(res.fitted, a.out));
   if (!a.report.empty()) {
     util::ThrowIfError(calib::WriteReport(res, ex, opt, a.report));
-    RunPython(ScriptsDir() + "/plots/calib_fit.py", {a.report + "/cases.csv", a.report + "/report.json",
-                                                     a.report + "/measured_vs_predicted.png"});
+    RunPython(ScriptsDir() + "/plots/calib_fit.py",
+              {a.report + "/cases.csv", a.report + "/report.json",
+               a.report + "/measured_vs_predicted.png"});
   }
   if (a.json) {
     PrintJson(calib::ReportJson(res, ex, opt));
@@ -70,14 +78,19 @@ int RunCalibrate(const CalibrateArgs& a) {
     std::cout << "calibrate: " << res.summary.BriefReport() << "\n";
     for (const calib::ParameterEstimate& p : res.parameters) {
       std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
-      if (!p.fixed) std::cout << "  (95% " << p.ci95_low << " .. " << p.ci95_high << ")";
-      else std::cout << "  (fixed)";
+      if (!p.fixed)
+        std::cout << "  (95% " << p.ci95_low << " .. " << p.ci95_high << ")";
+      else
+        std::cout << "  (fixed)";
       if (!p.identifiable) std::cout << "  UNIDENTIFIABLE";
-      if (p.truth) std::cout << "  truth " << *p.truth << " (" << 100.0 * (p.value - *p.truth) / *p.truth << " %)";
+      if (p.truth)
+        std::cout << "  truth " << *p.truth << " (" << 100.0 * (p.value - *p.truth) / *p.truth
+                  << " %)";
       std::cout << "\n";
     }
     for (const std::string& w : res.warnings) std::cout << "  warning: " << w << "\n";
-    std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json") << "\n";
+    std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
+              << "\n";
   }
   return res.summary.converged ? 0 : 1;
 }
@@ -100,11 +113,14 @@ int RunPlan(const PlanArgs& a) {
   opt.max_displacement_mm = a.max_displacement_mm;
   if (!a.directions.empty()) {
     std::vector<double> v = ParseListFlag("--directions", a.directions);
-    if (v.empty() || v.size() % 3 != 0) throw UsageError("--directions: expected x,y,z[,x,y,z...] (body axes)");
-    for (std::size_t i = 0; i < v.size(); i += 3) opt.directions.emplace_back(v[i], v[i + 1], v[i + 2]);
+    if (v.empty() || v.size() % 3 != 0)
+      throw UsageError("--directions: expected x,y,z[,x,y,z...] (body axes)");
+    for (std::size_t i = 0; i < v.size(); i += 3)
+      opt.directions.emplace_back(v[i], v[i + 1], v[i + 2]);
   }
   if (util::Status s = opt.Validate(); !s.ok()) throw UsageError("plan-experiment: " + s.message());
-  model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(a.robot.empty() ? DefaultRobotPath() : a.robot));
+  model::RobotModel robot =
+      util::ValueOrThrow(model::LoadRobot(a.robot.empty() ? DefaultRobotPath() : a.robot));
   opt.gravity_mps2 = 9.81;
   calib::ExperimentPlan plan = util::ValueOrThrow(calib::PlanExperiment(robot, opt));
   util::ThrowIfError(calib::SaveExperiment(plan.experiment, a.out));
@@ -113,23 +129,28 @@ int RunPlan(const PlanArgs& a) {
   j["candidates"] = plan.summary.candidates;
   j["rejected"] = plan.summary.rejected;
   j["condition_number"] = plan.summary.condition_number;
-  j["singular_values"] = std::vector<double>(plan.summary.singular_values.data(),
-                                             plan.summary.singular_values.data() + plan.summary.singular_values.size());
+  j["singular_values"] = std::vector<double>(
+      plan.summary.singular_values.data(),
+      plan.summary.singular_values.data() + plan.summary.singular_values.size());
   nlohmann::json params = nlohmann::json::object();
   for (std::size_t i = 0; i < plan.summary.parameter_names.size(); ++i)
     params[plan.summary.parameter_names[i]] = plan.summary.predicted_rel_std[i];
   j["predicted_rel_std"] = params;
   nlohmann::json joints = nlohmann::json::object();
-  for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i) joints[plan.summary.joint_names[i]] = plan.summary.joint_rel_std[i];
+  for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
+    joints[plan.summary.joint_names[i]] = plan.summary.joint_rel_std[i];
   j["joint_rel_std_if_fitted"] = joints;
   nlohmann::json cases = nlohmann::json::array();
   for (const calib::PlannedCase& pc : plan.cases) {
     const Eigen::Vector3d d = pc.predicted_displacement_m * 1e3;
-    cases.push_back({{"name", pc.config.name},
-                     {"q_cmd_rad", std::vector<double>(pc.config.q_cmd_rad.data(), pc.config.q_cmd_rad.data() + pc.config.q_cmd_rad.size())},
-                     {"force_N", {pc.config.force_N.x(), pc.config.force_N.y(), pc.config.force_N.z()}},
-                     {"predicted_displacement_mm", {d.x(), d.y(), d.z()}},
-                     {"min_singular_value_after", pc.min_singular_value_after}});
+    cases.push_back(
+        {{"name", pc.config.name},
+         {"q_cmd_rad",
+          std::vector<double>(pc.config.q_cmd_rad.data(),
+                              pc.config.q_cmd_rad.data() + pc.config.q_cmd_rad.size())},
+         {"force_N", {pc.config.force_N.x(), pc.config.force_N.y(), pc.config.force_N.z()}},
+         {"predicted_displacement_mm", {d.x(), d.y(), d.z()}},
+         {"min_singular_value_after", pc.min_singular_value_after}});
   }
   j["cases"] = cases;
   if (a.json) {
@@ -142,7 +163,8 @@ int RunPlan(const PlanArgs& a) {
     for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
       std::cout << "  " << plan.summary.joint_names[i] << ": relative std if fitted "
                 << plan.summary.joint_rel_std[i] * 100 << " %"
-                << (plan.summary.joint_rel_std[i] > 0.05 ? "  (unidentifiable: keep fixed)" : "") << "\n";
+                << (plan.summary.joint_rel_std[i] > 0.05 ? "  (unidentifiable: keep fixed)" : "")
+                << "\n";
     std::cout << "wrote " << a.out << " (" << plan.cases.size() << " cases to film)\n";
   }
   return 0;
@@ -152,25 +174,49 @@ int RunPlan(const PlanArgs& a) {
 
 void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   auto ca = std::make_shared<CalibrateArgs>();
-  CLI::App* c = app.add_subcommand(
-      "calibrate",
-      "Fit link EI (per link and bending direction) and optionally joint stiffness from measured foot "
-      "displacements under known loads (bench test; format: docs/calibration.md). Writes the fitted "
-      "robot YAML and, with --report, report.json + CSV + figure.");
-  c->add_option("--robot", ca->robot, "Nominal robot YAML (start values; default: the experiment's robot:, else data/robots/ef1.yaml)");
-  c->add_option("--experiment", ca->experiment, "Experiment YAML (cases, loads, measured displacements or tracks)")->required();
-  c->add_option("--out", ca->out, "Fitted robot YAML to write (same format as ef1.yaml)")->required();
-  c->add_option("--report", ca->report, "Folder for report.json, cases.csv, parameters.csv, correlation.csv, singular_values.csv, measured_vs_predicted.png");
-  c->add_option("--truth", ca->truth, "Ground-truth robot YAML (synthetic tests): adds truth and error_pct to the report");
-  c->add_option("--scope", ca->scope, "shared (one set of parameters for all identical legs, default) or per-leg");
-  c->add_option("--joints", ca->joints, "fix (hold joint stiffness at the robot file's value, default) or fit (log-normal prior, --joint-prior-rel-sigma)");
-  c->add_option("--joint-prior-rel-sigma", ca->joint_prior_rel_sigma, "1-sigma of log(joint stiffness) around the file value when --joints fit (default 1.0; 0 = no prior)");
+  CLI::App* c = app.add_subcommand("calibrate",
+                                   "Fit link EI (per link and bending direction) and optionally "
+                                   "joint stiffness from measured foot "
+                                   "displacements under known loads (bench test; format: "
+                                   "docs/calibration.md). Writes the fitted "
+                                   "robot YAML and, with --report, report.json + CSV + figure.");
+  c->add_option("--robot", ca->robot,
+                "Nominal robot YAML (start values; default: the experiment's robot:, else "
+                "data/robots/ef1.yaml)");
+  c->add_option("--experiment", ca->experiment,
+                "Experiment YAML (cases, loads, measured displacements or tracks)")
+      ->required();
+  c->add_option("--out", ca->out, "Fitted robot YAML to write (same format as ef1.yaml)")
+      ->required();
+  c->add_option("--report", ca->report,
+                "Folder for report.json, cases.csv, parameters.csv, correlation.csv, "
+                "singular_values.csv, measured_vs_predicted.png");
+  c->add_option(
+      "--truth", ca->truth,
+      "Ground-truth robot YAML (synthetic tests): adds truth and error_pct to the report");
+  c->add_option("--scope", ca->scope,
+                "shared (one set of parameters for all identical legs, default) or per-leg");
+  c->add_option("--joints", ca->joints,
+                "fix (hold joint stiffness at the robot file's value, default) or fit (log-normal "
+                "prior, --joint-prior-rel-sigma)");
+  c->add_option("--joint-prior-rel-sigma", ca->joint_prior_rel_sigma,
+                "1-sigma of log(joint stiffness) around the file value when --joints fit (default "
+                "1.0; 0 = no prior)");
   c->add_option("--loss", ca->loss, "Robust loss: huber (default), cauchy or none");
-  c->add_option("--loss-scale-mm", ca->loss_scale_mm, "Robust-loss scale in mm of displacement error (default 0.5 mm)");
-  c->add_option("--prior-weight", ca->prior_weight, "Weight of the section/material priors of the experiment file (default: the file's priors.weight; 0 = off)");
-  c->add_option("--identifiable-rel-std", ca->identifiable_max_rel_std, "A parameter is identifiable when its relative std from the data is below this (default 0.05)");
-  c->add_option("--body-pose", ca->body_pose, "Video cases: per-case (body tag pose averaged over both segments of a case; clamped body, default) or per-frame (each frame's body pose; robust to clamp slip, noisier)");
-  c->add_flag("--no-chi2-scale", ca->no_chi2_scale, "Do not scale the covariance by max(1, chi2/dof)");
+  c->add_option("--loss-scale-mm", ca->loss_scale_mm,
+                "Robust-loss scale in mm of displacement error (default 0.5 mm)");
+  c->add_option("--prior-weight", ca->prior_weight,
+                "Weight of the section/material priors of the experiment file (default: the file's "
+                "priors.weight; 0 = off)");
+  c->add_option("--identifiable-rel-std", ca->identifiable_max_rel_std,
+                "A parameter is identifiable when its relative std from the data is below this "
+                "(default 0.05)");
+  c->add_option(
+      "--body-pose", ca->body_pose,
+      "Video cases: per-case (body tag pose averaged over both segments of a case; clamped body, "
+      "default) or per-frame (each frame's body pose; robust to clamp slip, noisier)");
+  c->add_flag("--no-chi2-scale", ca->no_chi2_scale,
+              "Do not scale the covariance by max(1, chi2/dof)");
   c->add_flag("--json", ca->json, "Print the report JSON to stdout");
   c->callback([ca, &ctx] { ctx.run = [ca] { return RunCalibrate(*ca); }; });
 
@@ -180,15 +226,21 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
       "Propose bench-test cases (leg configurations x hung-mass directions) that make every link "
       "stiffness identifiable: greedy maximisation of the smallest singular value of the scaled "
       "sensitivity matrix. Writes an experiment YAML skeleton to film and fill in.");
-  p->add_option("--robot", pa->robot, "Robot YAML with nominal stiffness (default data/robots/ef1.yaml)");
+  p->add_option("--robot", pa->robot,
+                "Robot YAML with nominal stiffness (default data/robots/ef1.yaml)");
   p->add_option("--leg", pa->leg, "Leg on the bench (default LF)");
   p->add_option("--cases", pa->cases, "Number of cases to select (default 24)");
   p->add_option("--mass-kg", pa->mass_kg, "Hung mass per case, kg (default 0.1)");
-  p->add_option("--sigma-mm", pa->sigma_mm, "Expected displacement noise per axis, mm (default 0.05)");
-  p->add_option("--grid", pa->grid, "Grid points per joint for candidate configurations (default 5)");
-  p->add_option("--range-deg", pa->range_deg, "Candidate joint range around the nominal angles, +- deg (default 35)");
-  p->add_option("--directions", pa->directions, "Load directions in body axes, x,y,z[,x,y,z...] (default +-x,+-y,+-z)");
-  p->add_option("--max-displacement-mm", pa->max_displacement_mm, "Reject candidates deflecting more than this, mm (default 20)");
+  p->add_option("--sigma-mm", pa->sigma_mm,
+                "Expected displacement noise per axis, mm (default 0.05)");
+  p->add_option("--grid", pa->grid,
+                "Grid points per joint for candidate configurations (default 5)");
+  p->add_option("--range-deg", pa->range_deg,
+                "Candidate joint range around the nominal angles, +- deg (default 35)");
+  p->add_option("--directions", pa->directions,
+                "Load directions in body axes, x,y,z[,x,y,z...] (default +-x,+-y,+-z)");
+  p->add_option("--max-displacement-mm", pa->max_displacement_mm,
+                "Reject candidates deflecting more than this, mm (default 20)");
   p->add_option("--out", pa->out, "Experiment YAML skeleton to write")->required();
   p->add_flag("--json", pa->json, "Print the plan as JSON");
   p->callback([pa, &ctx] { ctx.run = [pa] { return RunPlan(*pa); }; });

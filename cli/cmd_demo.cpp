@@ -22,7 +22,8 @@ struct DemoArgs {
 int RunDemoCommand(const DemoArgs& a) {
   if (a.cases < 6) throw UsageError("--cases: expected >= 6 (six link parameters)");
   if (a.frames < 3) throw UsageError("--frames: expected >= 3 frames per segment");
-  if (a.width < 320 || a.height < 240) throw UsageError("--width/--height: expected at least 320x240 px");
+  if (a.width < 320 || a.height < 240)
+    throw UsageError("--width/--height: expected at least 320x240 px");
   if (!(a.noise >= 0)) throw UsageError("--noise: expected >= 0 grey levels");
   if (!(a.mass_kg > 0)) throw UsageError("--mass-kg: expected > 0 kg");
   if (a.supersample < 1) throw UsageError("--supersample: expected >= 1");
@@ -40,17 +41,24 @@ int RunDemoCommand(const DemoArgs& a) {
   opt.video.video_file = a.video;
   opt.log = [](const std::string& m) { std::cerr << "demo: " << m << std::endl; };
   calib::DemoSummary s = util::ValueOrThrow(calib::RunDemo(opt));
-  RunPython(ScriptsDir() + "/plots/calib_fit.py", {a.out + "/report/cases.csv", a.out + "/report/report.json",
-                                                   a.out + "/report/measured_vs_predicted.png"});
-  RunPython(ScriptsDir() + "/plots/calib_compensation.py", {a.out + "/compensation_compare.csv", a.out + "/summary.json",
-                                                            a.out + "/compensation_compare.png"});
+  RunPython(ScriptsDir() + "/plots/calib_fit.py",
+            {a.out + "/report/cases.csv", a.out + "/report/report.json",
+             a.out + "/report/measured_vs_predicted.png"});
+  RunPython(ScriptsDir() + "/plots/calib_compensation.py",
+            {a.out + "/compensation_compare.csv", a.out + "/summary.json",
+             a.out + "/compensation_compare.png"});
   std::cout << "demo: " << s.fit.summary.BriefReport() << "\n";
   for (const auto& [name, e] : s.parameter_errors_pct)
-    std::cout << "  " << name << ": error " << e << " %" << (s.truth_in_ci95.at(name) ? "" : "  (truth outside 95% CI)") << "\n";
+    std::cout << "  " << name << ": error " << e << " %"
+              << (s.truth_in_ci95.at(name) ? "" : "  (truth outside 95% CI)") << "\n";
   for (const calib::ParameterEstimate& p : s.fit.parameters)
-    if (!p.identifiable) std::cout << "  " << p.name << ": not identifiable (held at " << p.value << " " << p.unit << ")\n";
-  std::cout << "  compensation max diff (fitted vs true table): " << s.compensation_max_diff_mm << " mm\n";
-  std::cout << "demo: " << (s.passed ? "PASSED" : "FAILED") << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in "
+    if (!p.identifiable)
+      std::cout << "  " << p.name << ": not identifiable (held at " << p.value << " " << p.unit
+                << ")\n";
+  std::cout << "  compensation max diff (fitted vs true table): " << s.compensation_max_diff_mm
+            << " mm\n";
+  std::cout << "demo: " << (s.passed ? "PASSED" : "FAILED")
+            << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in "
             << a.out << "/summary.json\n";
   return s.passed ? 0 : 1;
 }
@@ -67,16 +75,19 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
       "Writes DIR/summary.json (parameter_errors_pct, compensation_max_diff_mm), figures, tables, "
       "fitted YAML. Exit 0 when the acceptance holds.");
   d->add_option("--out", a->out, "Output folder (default demo)");
-  d->add_option("--robot", a->robot, "Robot with the TRUE stiffness (default data/robots/ef1.yaml)");
+  d->add_option("--robot", a->robot,
+                "Robot with the TRUE stiffness (default data/robots/ef1.yaml)");
   d->add_option("--cases", a->cases, "Bench cases to plan and film (default 24)");
-  d->add_option("--frames", a->frames, "Frames per steady segment, unloaded and loaded (default 6)");
+  d->add_option("--frames", a->frames,
+                "Frames per steady segment, unloaded and loaded (default 6)");
   d->add_option("--width", a->width, "Video width, px (default 1280)");
   d->add_option("--height", a->height, "Video height, px (default 720)");
   d->add_option("--noise", a->noise, "Sensor noise sigma, grey levels (default 2)");
   d->add_option("--supersample", a->supersample, "Render supersampling per axis (default 3)");
   d->add_option("--mass-kg", a->mass_kg, "Hung mass per case, kg (default 0.1)");
   d->add_option("--seed", a->seed, "Noise seed (default 1)");
-  d->add_option("--video", a->video, "Video file name in DIR; extension picks the codec (default bench.avi = MJPG)");
+  d->add_option("--video", a->video,
+                "Video file name in DIR; extension picks the codec (default bench.avi = MJPG)");
   d->callback([a, &ctx] { ctx.run = [a] { return RunDemoCommand(*a); }; });
 }
 

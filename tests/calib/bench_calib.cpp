@@ -36,7 +36,8 @@ void BM_Fit30Cases(benchmark::State& state) {
     c.name = "c" + std::to_string(k);
     c.leg = "LF";
     c.leg_index = 0;
-    c.q_cmd_rad = Eigen::Vector3d(0.35 * std::sin(1.3 * k), 0.4 * std::cos(0.7 * k + 0.3), 0.45 * std::sin(0.9 * k + 1.0));
+    c.q_cmd_rad = Eigen::Vector3d(0.35 * std::sin(1.3 * k), 0.4 * std::cos(0.7 * k + 0.3),
+                                  0.45 * std::sin(0.9 * k + 1.0));
     c.force_N = ((k / 3) % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(k % 3);
     c.measured_displacement_m = util::ValueOrThrow(PredictBenchCase(truth, c)).displacement_m +
                                 Eigen::Vector3d(n(rng), n(rng), n(rng));
@@ -61,7 +62,8 @@ void BM_MonteCarloDemo(benchmark::State& state) {
     for (int r = 0; r < repeats; ++r) {
       DemoOptions o;
       o.truth_robot_path = std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml";
-      o.out_dir = (std::filesystem::temp_directory_path() / ("fgc_mc_" + std::to_string(r))).string();
+      o.out_dir =
+          (std::filesystem::temp_directory_path() / ("fgc_mc_" + std::to_string(r))).string();
       o.video.render.seed = 1000 + 7919 * r;
       o.video.progress = false;
       DemoSummary s = util::ValueOrThrow(RunDemo(o));

@@ -34,7 +34,8 @@ inline Experiment MakeCases(const model::RobotModel& robot, int n, const std::st
     c.name = "c" + std::to_string(k);
     c.leg = leg;
     c.leg_index = li;
-    c.q_cmd_rad = Eigen::Vector3d(0.35 * std::sin(1.3 * k), 0.4 * std::cos(0.7 * k + 0.3), 0.45 * std::sin(0.9 * k + 1.0));
+    c.q_cmd_rad = Eigen::Vector3d(0.35 * std::sin(1.3 * k), 0.4 * std::cos(0.7 * k + 0.3),
+                                  0.45 * std::sin(0.9 * k + 1.0));
     const int axis = k % 3, sign = (k / 3) % 2 ? -1 : 1;
     c.force_N = sign * Eigen::Vector3d::Unit(axis);
     ex.cases.push_back(c);
@@ -43,7 +44,8 @@ inline Experiment MakeCases(const model::RobotModel& robot, int n, const std::st
 }
 
 // Fills the measurements with truth predictions + N(0, sigma_mm) noise per axis.
-inline void Simulate(const model::RobotModel& truth, double sigma_mm, unsigned seed, Experiment* ex) {
+inline void Simulate(const model::RobotModel& truth, double sigma_mm, unsigned seed,
+                     Experiment* ex) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, sigma_mm * 1e-3);
   for (BenchCase& c : ex->cases) {

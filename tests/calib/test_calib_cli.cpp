@@ -46,9 +46,9 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
   ASSERT_TRUE(SaveExperiment(ex, P("ex.yaml")).ok());
   std::string out;
   const std::string robot = std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml";
-  ASSERT_EQ(RunFgc("calibrate --robot " + robot + " --experiment " + P("ex.yaml") + " --out " + P("fit.yaml") +
-                    " --report " + P("rep") + " --truth " + robot,
-                &out),
+  ASSERT_EQ(RunFgc("calibrate --robot " + robot + " --experiment " + P("ex.yaml") + " --out " +
+                       P("fit.yaml") + " --report " + P("rep") + " --truth " + robot,
+                   &out),
             0)
       << out;
   model::RobotModel fitted = util::ValueOrThrow(model::LoadRobot(P("fit.yaml")));
@@ -57,7 +57,8 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
   ASSERT_TRUE(j["parameters"].is_array());
   ASSERT_EQ(j["parameters"].size(), 9u);  // 3 links x 2 directions + 3 joints
   for (const auto& p : j["parameters"]) {
-    for (const char* k : {"name", "value", "unit", "std", "ci95_low", "ci95_high", "identifiable", "truth"})
+    for (const char* k :
+         {"name", "value", "unit", "std", "ci95_low", "ci95_high", "identifiable", "truth"})
       EXPECT_TRUE(p.contains(k)) << k;
     if (p["identifiable"].get<bool>()) {
       EXPECT_LE(p["ci95_low"].get<double>(), p["value"].get<double>());
@@ -74,11 +75,13 @@ TEST_F(CalibCli, UsageAndRuntimeErrors) {
   std::string out;
   EXPECT_EQ(RunFgc("calibrate --experiment x.yaml --out " + P("o.yaml") + " --loss foo", &out), 2);
   EXPECT_NE(out.find("--loss"), std::string::npos) << out;
-  EXPECT_EQ(RunFgc("calibrate --experiment " + P("missing.yaml") + " --out " + P("o.yaml"), &out), 1);
+  EXPECT_EQ(RunFgc("calibrate --experiment " + P("missing.yaml") + " --out " + P("o.yaml"), &out),
+            1);
   EXPECT_NE(out.find("missing.yaml"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(P("o.yaml")));
   // A case without a measurement: runtime error naming the case, no output.
-  std::ofstream(P("bad.yaml")) << "format_version: 1\ncases:\n  - {name: k1, leg: LF, q_cmd_rad: [0, 0, 0], load: {force_N: [0, 0, 1]}}\n";
+  std::ofstream(P("bad.yaml")) << "format_version: 1\ncases:\n  - {name: k1, leg: LF, q_cmd_rad: "
+                                  "[0, 0, 0], load: {force_N: [0, 0, 1]}}\n";
   EXPECT_EQ(RunFgc("calibrate --experiment " + P("bad.yaml") + " --out " + P("o.yaml"), &out), 1);
   EXPECT_NE(out.find("k1"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(P("o.yaml")));
@@ -88,7 +91,9 @@ TEST_F(CalibCli, UsageAndRuntimeErrors) {
 
 TEST_F(CalibCli, PlanExperimentWritesALoadableSkeleton) {
   std::string out;
-  ASSERT_EQ(RunFgc("plan-experiment --cases 8 --grid 3 --out " + P("plan.yaml") + " --json", &out), 0) << out;
+  ASSERT_EQ(RunFgc("plan-experiment --cases 8 --grid 3 --out " + P("plan.yaml") + " --json", &out),
+            0)
+      << out;
   nlohmann::json j = nlohmann::json::parse(out);
   EXPECT_EQ(j["cases"].size(), 8u);
   Experiment ex = util::ValueOrThrow(LoadExperiment(P("plan.yaml")));

@@ -29,7 +29,8 @@ TEST(DemoChain, ReducedChainMeetsTheAcceptance) {
   nlohmann::json j = nlohmann::json::parse(std::ifstream((dir / "summary.json").string()));
   ASSERT_TRUE(j["parameter_errors_pct"].is_object());
   EXPECT_EQ(j["parameter_errors_pct"].size(), 6u);  // all six link EI; joints unidentifiable
-  for (const auto& [name, e] : j["parameter_errors_pct"].items()) EXPECT_LT(std::abs(e.get<double>()), 5.0) << name;
+  for (const auto& [name, e] : j["parameter_errors_pct"].items())
+    EXPECT_LT(std::abs(e.get<double>()), 5.0) << name;
   EXPECT_LT(j["compensation_max_diff_mm"].get<double>(), 0.2);
   EXPECT_TRUE(j["acceptance"]["passed"].get<bool>());
   for (const char* f : {"fitted_robot.yaml", "experiment.yaml", "tracks.csv", "report/report.json",

@@ -51,7 +51,8 @@ TEST(Experiment, ParsesAllForms) {
   EXPECT_NEAR(e->priors[0].I_x_m4(), 61.3333333333e-12, 1e-20);
   EXPECT_DOUBLE_EQ(e->prior_weight, 0.5);
   // body_R_group: yaw 90 deg maps x to y.
-  EXPECT_NEAR((e->tags->body_R_group * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0, 1e-12);
+  EXPECT_NEAR((e->tags->body_R_group * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(),
+              0, 1e-12);
 }
 
 TEST(Experiment, ResolvesFootTargetsAndLegs) {
@@ -73,13 +74,21 @@ TEST(Experiment, ErrorsNameFileLineAndKey) {
   const std::string head = "format_version: 1\ncases:\n  - name: a\n    leg: LF\n";
   std::vector<BadCase> bad = {
       {"no load", head + "    q_cmd_rad: [0, 0, 0]\n", "bad.yaml:3: cases[0].load: missing"},
-      {"two configs", head + "    q_cmd_rad: [0, 0, 0]\n    q_cmd_deg: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n",
+      {"two configs",
+       head +
+           "    q_cmd_rad: [0, 0, 0]\n    q_cmd_deg: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n",
        "exactly one of q_cmd_rad"},
-      {"bad number", head + "    q_cmd_rad: [0, x, 0]\n    load: {force_N: [0, 0, 1]}\n", "bad.yaml:5: cases[0].q_cmd_rad[1]"},
-      {"bad force", head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 1]}\n", "cases[0].load.force_N: expected 3 numbers"},
-      {"bad sigma", head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n    measured: {displacement_mm: [1, 2, 3], sigma_mm: [0, 1, 1]}\n",
+      {"bad number", head + "    q_cmd_rad: [0, x, 0]\n    load: {force_N: [0, 0, 1]}\n",
+       "bad.yaml:5: cases[0].q_cmd_rad[1]"},
+      {"bad force", head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 1]}\n",
+       "cases[0].load.force_N: expected 3 numbers"},
+      {"bad sigma",
+       head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n    measured: "
+              "{displacement_mm: [1, 2, 3], sigma_mm: [0, 1, 1]}\n",
        "sigma_mm: expected 3 sigmas > 0"},
-      {"bad frames", head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n    video: {tracks: t.csv, unloaded_frames: [5, 2], loaded_frames: [6, 9]}\n",
+      {"bad frames",
+       head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n    video: {tracks: "
+              "t.csv, unloaded_frames: [5, 2], loaded_frames: [6, 9]}\n",
        "unloaded_frames: expected [first, last]"},
       {"version", "format_version: 2\ncases: []\n", "format_version: expected 1"},
       {"no cases", "format_version: 1\n", "cases: expected a non-empty list"},
@@ -88,26 +97,32 @@ TEST(Experiment, ErrorsNameFileLineAndKey) {
   for (const BadCase& b : bad) {
     util::Expected<Experiment> e = ParseExperimentYaml(b.yaml, "bad.yaml");
     ASSERT_FALSE(e.ok()) << b.what;
-    EXPECT_NE(e.status().message().find(b.expect), std::string::npos) << b.what << ": " << e.status().message();
+    EXPECT_NE(e.status().message().find(b.expect), std::string::npos)
+        << b.what << ": " << e.status().message();
   }
   // Resolution errors name the case and what was expected.
   model::RobotModel robot = testing::Ef1();
-  Experiment e = util::ValueOrThrow(ParseExperimentYaml(head + "    q_cmd_rad: [0, 0]\n    load: {force_N: [0, 0, 1]}\n", "bad.yaml"));
+  Experiment e = util::ValueOrThrow(ParseExperimentYaml(
+      head + "    q_cmd_rad: [0, 0]\n    load: {force_N: [0, 0, 1]}\n", "bad.yaml"));
   util::Status s = ResolveExperiment(robot, &e);
   EXPECT_NE(s.message().find("expected 3 joint angles"), std::string::npos) << s.message();
-  Experiment e2 = util::ValueOrThrow(ParseExperimentYaml(
-      "format_version: 1\ncases:\n  - {leg: XX, q_cmd_rad: [0, 0, 0], load: {force_N: [0, 0, 1]}}\n", "bad.yaml"));
+  Experiment e2 =
+      util::ValueOrThrow(ParseExperimentYaml("format_version: 1\ncases:\n  - {leg: XX, q_cmd_rad: "
+                                             "[0, 0, 0], load: {force_N: [0, 0, 1]}}\n",
+                                             "bad.yaml"));
   s = ResolveExperiment(robot, &e2);
   EXPECT_NE(s.message().find("unknown leg 'XX'"), std::string::npos) << s.message();
 }
 
 TEST(Experiment, RoundTripsThroughYaml) {
   Experiment a = util::ValueOrThrow(ParseExperimentYaml(kGood, "good.yaml", "/base"));
-  Experiment b = util::ValueOrThrow(ParseExperimentYaml(ExperimentToYaml(a, "/base"), "rt.yaml", "/base"));
+  Experiment b =
+      util::ValueOrThrow(ParseExperimentYaml(ExperimentToYaml(a, "/base"), "rt.yaml", "/base"));
   ASSERT_EQ(a.cases.size(), b.cases.size());
   for (std::size_t i = 0; i < a.cases.size(); ++i) {
     EXPECT_NEAR((a.cases[i].force_N - b.cases[i].force_N).norm(), 0, 1e-12);
-    EXPECT_NEAR((a.cases[i].measured_displacement_m - b.cases[i].measured_displacement_m).norm(), 0, 1e-12);
+    EXPECT_NEAR((a.cases[i].measured_displacement_m - b.cases[i].measured_displacement_m).norm(), 0,
+                1e-12);
     EXPECT_NEAR((a.cases[i].measurement_cov_m2 - b.cases[i].measurement_cov_m2).norm(), 0, 1e-18);
     EXPECT_EQ(a.cases[i].video.has_value(), b.cases[i].video.has_value());
   }

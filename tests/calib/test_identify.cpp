@@ -26,12 +26,15 @@ TEST(BenchResidual, JacobianMatchesFiniteDifferences) {
   for (const BenchCase& c : ex.cases) {
     BenchCase cc = c;
     cc.measured_displacement_m += Eigen::Vector3d(1e-4, -2e-4, 3e-4);
-    std::unique_ptr<ceres::CostFunction> cost(MakeBenchCaseCost(WithLinkK(robot, 400), cc, Eigen::Matrix3d::Identity() * 1e4));
+    std::unique_ptr<ceres::CostFunction> cost(
+        MakeBenchCaseCost(WithLinkK(robot, 400), cc, Eigen::Matrix3d::Identity() * 1e4));
     const int n = 9;
     std::vector<double> x(n);
     const model::LegModel& leg = robot.legs[c.leg_index];
-    for (int i = 0; i < 6; ++i) x[i] = std::log((i % 2 ? leg.links[i / 2].EI_z_Nm2() : leg.links[i / 2].EI_x_Nm2()) * 0.8);
-    for (int j = 0; j < 3; ++j) x[6 + j] = std::log(300.0);  // soft joints so their columns are not ~0
+    for (int i = 0; i < 6; ++i)
+      x[i] = std::log((i % 2 ? leg.links[i / 2].EI_z_Nm2() : leg.links[i / 2].EI_x_Nm2()) * 0.8);
+    for (int j = 0; j < 3; ++j)
+      x[6 + j] = std::log(300.0);  // soft joints so their columns are not ~0
     std::vector<const double*> pv(n);
     std::vector<std::vector<double>> jac(n, std::vector<double>(3));
     std::vector<double*> jp(n);
@@ -56,7 +59,8 @@ TEST(BenchResidual, JacobianMatchesFiniteDifferences) {
       ASSERT_TRUE(cost->Evaluate(pm.data(), rm, nullptr));
       for (int k = 0; k < 3; ++k) {
         const double fd = (rp[k] - rm[k]) / (2 * h);
-        EXPECT_NEAR(jac[i][k], fd, 1e-6 * (1.0 + std::abs(fd))) << c.name << " param " << i << " row " << k;
+        EXPECT_NEAR(jac[i][k], fd, 1e-6 * (1.0 + std::abs(fd)))
+            << c.name << " param " << i << " row " << k;
       }
     }
   }
@@ -79,8 +83,9 @@ TEST(BenchPrediction, SmallLoadMatchesLinearCompliance) {
       kw[2 * i + 1] = leg.links[i].k_z_N_per_m;
       kq[i] = leg.joints[i].stiffness_Nm_per_rad;
     }
-    const Eigen::Matrix3d C = jac.J_omega * kw.cwiseInverse().asDiagonal() * jac.J_omega.transpose() +
-                              jac.J_q * kq.cwiseInverse().asDiagonal() * jac.J_q.transpose();
+    const Eigen::Matrix3d C =
+        jac.J_omega * kw.cwiseInverse().asDiagonal() * jac.J_omega.transpose() +
+        jac.J_q * kq.cwiseInverse().asDiagonal() * jac.J_q.transpose();
     BenchPrediction p = util::ValueOrThrow(PredictBenchCase(robot, c));
     const Eigen::Vector3d lin = C * c.force_N;
     EXPECT_LT((p.displacement_m - lin).norm(), 1e-3 * lin.norm()) << c.name;

@@ -11,7 +11,8 @@
 namespace fgc::calib {
 namespace {
 
-double MinSingular(const model::RobotModel& robot, const std::vector<BenchCase>& cases, double sigma_m) {
+double MinSingular(const model::RobotModel& robot, const std::vector<BenchCase>& cases,
+                   double sigma_m) {
   Eigen::MatrixXd S(3 * cases.size(), 6);
   for (std::size_t i = 0; i < cases.size(); ++i) {
     Eigen::MatrixXd Si;
@@ -44,7 +45,8 @@ TEST(Plan, MakesLinksIdentifiableAndBeatsAnArbitraryDesign) {
   EXPECT_EQ(distinct.size(), plan.cases.size());
   // The criterion never decreases along the greedy sequence.
   for (std::size_t k = 1; k < plan.cases.size(); ++k)
-    EXPECT_GE(plan.cases[k].min_singular_value_after, plan.cases[k - 1].min_singular_value_after - 1e-9);
+    EXPECT_GE(plan.cases[k].min_singular_value_after,
+              plan.cases[k - 1].min_singular_value_after - 1e-9);
   // Against the first 10 cases of a deterministic spread with the same load size.
   Experiment other = testing::MakeCases(robot, 10);
   for (BenchCase& c : other.cases) c.force_N *= 0.1 * 9.81;
