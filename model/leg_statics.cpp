@@ -292,8 +292,8 @@ LegStaticsSummary LegStaticsSolver::Solve(Mode mode, const Eigen::Vector3d& body
           // J_w omega is too crude here). Saves about one Newton iteration.
           ComputeLegDerivatives(*leg_, robot_->bending, qc, nullptr, nullptr, &ws_.deriv);
           for (int i = 0; i < nw; ++i) y[i] = compliance_[i] * ws_.deriv.J.col(i).dot(force_N);
-          const Eigen::Vector3d d =
-              BodyFootPosition<double>(*leg_, robot_->bending, qc, y.data()) - body_p_foot_m;
+          ComputeLegDerivatives(*leg_, robot_->bending, qc, y.data(), nullptr, &ws_.deriv);
+          const Eigen::Vector3d d = ws_.deriv.body_p_foot_m - body_p_foot_m;
           double qp[3];
           if (y.head(nw).allFinite() &&
               detail::ClosedFormIkShoulder(*leg_, s - leg_->body_R_shoulder.transpose() * d, qp)
