@@ -3,6 +3,8 @@
 //   K_omega * omega      = J_omega(omega, q_t)^T F
 //   K_q * (q_t - q_cmd)  = J_q(omega, q_t)^T F
 //   foot(omega, q_t)     = target
+// q_t is the actual (deflected) joint angle, q_actual below; see docs/model.md
+// for the naming (q_actual, q_rigid, q_cmd, dq = q_cmd - q_rigid).
 // F: force applied TO THE FOOT BY THE SURFACE, body axes, N (on the ceiling the
 // surface pulls the feet towards itself: F_z < 0).
 
@@ -56,8 +58,8 @@ struct LegStaticsWorkspace {
 }  // namespace detail
 
 // Statics of one leg. Holds a pointer to `robot` (which must outlive it) and its
-// own workspace: allocation-free after construction, cheap to copy, and copies
-// are independent. Not thread-safe per instance (use one solver per thread).
+// own workspace: allocation-free after construction, copyable (about 17 KB, no
+// heap), and copies are independent. Not thread-safe per instance (use one solver per thread).
 //
 // Unknowns are solved by Newton's method with the exact Jacobian (analytic second
 // derivatives of the foot position, see ComputeLegDerivatives) and a backtracking
