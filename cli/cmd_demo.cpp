@@ -1,12 +1,22 @@
 // `fgc demo`: the end-to-end check with ground truth (virtual bench test of
 // EF-I -> synthetic video -> AprilTag tracking -> stiffness fit -> FGC tables
-// of the fitted vs the true robot). See docs/calibration.md.
+// of the fitted vs the true robot). See docs/calibration.md. Then the other
+// jobs of the toolkit on the bundled defaults: the FGC table (C header) and the
+// predicted attitude of EF-I, and the paper's analysis of the bundled real logs.
+#include <unistd.h>
+
+#include <climits>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "calib/demo.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "model/util/atomic_file.h"
 #include "model/util/status.h"
 
 namespace fgc::cli {
@@ -17,7 +27,85 @@ struct DemoArgs {
   int cases = 24, frames = 6, width = 1280, height = 720, seed = 1, supersample = 3;
   double noise = 2.0, mass_kg = 0.1;
   std::string video = "bench.avi";
+  bool skip_samples = false;
 };
+
+// Path of this executable, so the demo runs the very same subcommands a user would.
+std::string SelfPath() {
+  char buf[PATH_MAX];
+  ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw util::Error("demo: cannot locate the fgc executable (/proc/self/exe)");
+  buf[n] = '\0';
+  return buf;
+}
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Step {
+  std::string name;
+  std::vector<std::string> args;  // subcommand and flags
+  std::string output;             // main product, relative to DIR
+};
+
+// The remaining jobs of the toolkit on the bundled defaults, run as subcommands.
+nlohmann::json RunProductSteps(const std::string& out, const std::string& robot, bool* all_ok) {
+  const std::string s = DataDir() + "/samples";
+  util::EnsureDirectory(out + "/fgc");
+  util::EnsureDirectory(out + "/samples");
+  const std::vector<Step> steps = {
+      {"compensation table (C header)",
+       {"compensate", "--robot", robot, "--gait", "ambling", "--period", "8", "--format",
+        "c-header", "--out", out + "/fgc/compensation_ef1.h"},
+       "fgc/compensation_ef1.h"},
+      {"compensation table (CSV)",
+       {"compensate", "--robot", robot, "--gait", "ambling", "--period", "8", "--format", "csv",
+        "--out", out + "/fgc/compensation_ef1.csv"},
+       "fgc/compensation_ef1.csv"},
+      {"predicted attitude with/without FGC",
+       {"simulate", "--robot", robot, "--gait", "ambling", "--period", "8", "--out",
+        out + "/fgc/simulate"},
+       "fgc/simulate/fgc_simulate.png"},
+      {"attitude analysis of the bundled IMU logs",
+       {"analyse", "attitude", "--fgc", s + "/imu/XYZ_forwardNew_2.csv", "--no-fgc",
+        s + "/imu/XYZ_no_1.csv", "--out", out + "/samples/attitude"},
+       "samples/attitude/attitude.json"},
+      {"displacement analysis of the bundled DLTdv tracks",
+       {"analyse", "track", "--fgc", s + "/dltdv/data_10xypts.csv", "--no-fgc",
+        s + "/dltdv/data_03_1xypts.csv", "--fps", "60", "--out", out + "/samples/track"},
+       "samples/track/track.json"},
+      {"trial success rates",
+       {"analyse", "trials", "--manifest", s + "/trials.yaml", "--out", out + "/samples/trials"},
+       "samples/trials/trials.json"},
+      {"markerless tracking of the bundled real clip",
+       {"track-points", s + "/video/ef1_fgc_underside.mp4", "--first", "72", "--seed",
+        "72:366:178", "--seed", "72:81.7:79.7", "--out", out + "/samples/markerless_xypts.csv",
+        "--overlay", out + "/samples/markerless_overlay.mp4"},
+       "samples/markerless_xypts.csv"},
+  };
+  const std::string self = SelfPath();
+  util::EnsureDirectory(out + "/logs");
+  nlohmann::json products = nlohmann::json::array();
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const Step& st = steps[k];
+    std::cerr << "demo: [" << k + 1 << "/" << steps.size() << "] " << st.name << std::endl;
+    std::string cmd = Quote(self);
+    for (const std::string& arg : st.args) cmd += " " + Quote(arg);
+    const std::string log = out + "/logs/" + std::to_string(k + 1) + "_" + st.args[0] + ".log";
+    cmd += " > " + Quote(log) + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    const bool ok = rc == 0;
+    if (!ok) {
+      *all_ok = false;
+      std::cerr << "demo: step failed (" << st.name << "), see " << log << "\n";
+    }
+    products.push_back({{"step", st.name}, {"ok", ok}, {"output", st.output}, {"log", log}});
+  }
+  return products;
+}
 
 int RunDemoCommand(const DemoArgs& a) {
   if (a.cases < 6) throw UsageError("--cases: expected >= 6 (six link parameters)");
@@ -60,7 +148,22 @@ int RunDemoCommand(const DemoArgs& a) {
   std::cout << "demo: " << (s.passed ? "PASSED" : "FAILED")
             << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in "
             << a.out << "/summary.json\n";
-  return s.passed ? 0 : 1;
+  bool products_ok = true;
+  if (!a.skip_samples) {
+    nlohmann::json products = RunProductSteps(a.out, opt.truth_robot_path, &products_ok);
+    // Record the other products in summary.json (written by the chain above).
+    const std::string summary_path = a.out + "/summary.json";
+    std::ifstream in(summary_path);
+    nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded()) throw util::Error(summary_path + ": cannot re-read the summary");
+    summary["products"] = products;
+    WriteJsonFile(summary_path, summary);
+    for (const auto& p : products)
+      std::cout << "  " << (p["ok"].get<bool>() ? "ok    " : "FAILED") << " "
+                << p["step"].get<std::string>() << ": " << a.out << "/"
+                << p["output"].get<std::string>() << "\n";
+  }
+  return s.passed && products_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -88,6 +191,9 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
   d->add_option("--seed", a->seed, "Noise seed (default 1)");
   d->add_option("--video", a->video,
                 "Video file name in DIR; extension picks the codec (default bench.avi = MJPG)");
+  d->add_flag("--skip-samples", a->skip_samples,
+              "Only the calibration chain: skip the FGC table/simulation and the analysis of "
+              "the bundled real logs");
   d->callback([a, &ctx] { ctx.run = [a] { return RunDemoCommand(*a); }; });
 }
 
