@@ -4,6 +4,7 @@ add_library(fgc_calib
   experiment.cpp
   stiffness_parameters.cpp
   bench_prediction.cpp
+  sag_prediction.cpp
   identify.cpp
   report.cpp
   plan.cpp

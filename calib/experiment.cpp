@@ -118,6 +118,75 @@ void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, do
   if (mass) *mass = m;
 }
 
+// One `type: sag` case (format: docs/calibration.md, "Sag test").
+SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& key,
+                     const Experiment& ex) {
+  SagCase sc;
+  sc.source_line = c.Mark().line + 1;
+  sc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : key;
+  if (c["climbing_angle_deg"] && c["climbing_angle_rad"])
+    rd.Fail(c, key, "give climbing_angle_deg or climbing_angle_rad, not both");
+  if (c["climbing_angle_deg"])
+    sc.climbing_angle_rad =
+        rd.Number(c, c["climbing_angle_deg"], key + ".climbing_angle_deg") * kDegToRad;
+  else if (c["climbing_angle_rad"])
+    sc.climbing_angle_rad = rd.Number(c, c["climbing_angle_rad"], key + ".climbing_angle_rad");
+  else
+    rd.Fail(c, key + ".climbing_angle_deg", "missing (required; 0 floor, 90 wall, 180 ceiling)");
+  YAML::Node st = c["stance_legs"];
+  if (!st || !st.IsSequence() || st.size() == 0)
+    rd.Fail(st ? st : c, key + ".stance_legs", "expected a non-empty list of leg names");
+  for (std::size_t i = 0; i < st.size(); ++i)
+    sc.stance_legs.push_back(rd.String(st, st[i], key + ".stance_legs[" + std::to_string(i) + "]"));
+  for (const char* qk : {"q_cmd_rad", "q_cmd_deg"}) {
+    YAML::Node q = c[qk];
+    if (!q) continue;
+    if (q.IsScalar() && q.Scalar() == "nominal") continue;
+    if (!q.IsMap()) rd.Fail(q, key + "." + qk, "expected 'nominal' or a map leg -> [q1, q2, ...]");
+    sc.q_cmd_given_line = q.Mark().line + 1;
+    const double f = std::string(qk) == "q_cmd_deg" ? kDegToRad : 1.0;
+    for (const auto& kv : q) {
+      const std::string leg = kv.first.as<std::string>();
+      std::vector<double> v = rd.List(q, kv.second, key + "." + qk + "." + leg, 0);
+      sc.q_cmd_given_rad.emplace_back(leg, Eigen::Map<Eigen::VectorXd>(v.data(), v.size()) * f);
+    }
+  }
+  if (c["q_cmd_rad"] && c["q_cmd_deg"]) rd.Fail(c, key, "give q_cmd_rad or q_cmd_deg, not both");
+  sc.payload_kg = rd.Required(c, "payload_kg", key + ".");
+  sc.reference_payload_kg = rd.Optional(c, "reference_payload_kg", key + ".", 0.0);
+  if (sc.payload_kg < 0 || sc.reference_payload_kg < 0 || sc.payload_kg == sc.reference_payload_kg)
+    rd.Fail(c["payload_kg"], key + ".payload_kg",
+            "expected payload_kg >= 0, reference_payload_kg >= 0 and different from it");
+  if (c["video"])
+    rd.Fail(c["video"], key + ".video",
+            "video measurement of sag cases is not implemented yet; give measured: "
+            "{translation_mm, rotation_deg} (body pose change relative to the surface tags)");
+  if (YAML::Node m = c["measured"]) {
+    if (!m.IsMap())
+      rd.Fail(m, key + ".measured",
+              "expected {translation_mm: [dx, dy, dz], rotation_deg: [droll, dpitch, dyaw]}");
+    sc.has_measurement = true;
+    sc.measured_pose_change.head<3>() =
+        rd.Vec3(m, m["translation_mm"], key + ".measured.translation_mm") * 1e-3;
+    sc.measured_pose_change.tail<3>() =
+        rd.Vec3(m, m["rotation_deg"], key + ".measured.rotation_deg") * kDegToRad;
+    if (m["sigma_mm"]) {
+      Eigen::Vector3d s = rd.Vec3(m, m["sigma_mm"], key + ".measured.sigma_mm");
+      if ((s.array() <= 0).any())
+        rd.Fail(m["sigma_mm"], key + ".measured.sigma_mm", "expected 3 sigmas > 0 mm");
+      sc.sigma_translation_m = s * 1e-3;
+    }
+    if (m["sigma_deg"]) {
+      Eigen::Vector3d s = rd.Vec3(m, m["sigma_deg"], key + ".measured.sigma_deg");
+      if ((s.array() <= 0).any())
+        rd.Fail(m["sigma_deg"], key + ".measured.sigma_deg", "expected 3 sigmas > 0 deg");
+      sc.sigma_rotation_rad = s * kDegToRad;
+    }
+  }
+  (void)ex;
+  return sc;
+}
+
 }  // namespace
 
 double Experiment::SectionPrior::I_x_m4() const {
@@ -151,9 +220,10 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
     if (root["name"]) ex.name = rd.String(root, root["name"], "name");
     if (root["type"]) {
       ex.type = rd.String(root, root["type"], "type");
-      if (ex.type != "bench")
+      if (ex.type != "bench" && ex.type != "sag")
         rd.Fail(root["type"], "type",
-                "expected 'bench' (single-leg bench test), got '" + ex.type + "'");
+                "expected 'bench' (single-leg bench test) or 'sag' (whole-robot sag test), got '" +
+                    ex.type + "'");
     }
     if (root["robot"]) ex.robot_path = Resolve(base_dir, rd.String(root, root["robot"], "robot"));
     if (root["truth_robot"])
@@ -165,6 +235,9 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
     ex.default_sigma_mm = rd.Optional(root, "default_sigma_mm", "", 0.05);
     if (ex.default_sigma_mm <= 0)
       rd.Fail(root["default_sigma_mm"], "default_sigma_mm", "expected > 0 mm");
+    ex.default_sigma_deg = rd.Optional(root, "default_sigma_deg", "", 0.02);
+    if (ex.default_sigma_deg <= 0)
+      rd.Fail(root["default_sigma_deg"], "default_sigma_deg", "expected > 0 deg");
 
     if (YAML::Node t = root["tags"]) {
       if (!t.IsMap()) rd.Fail(t, "tags", "expected a map");
@@ -220,6 +293,13 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       const YAML::Node c = cases[i];
       const std::string key = "cases[" + std::to_string(i) + "]";
       if (!c.IsMap()) rd.Fail(c, key, "expected a map");
+      const std::string type = c["type"] ? rd.String(c, c["type"], key + ".type") : ex.type;
+      if (type == "sag") {
+        ex.sag_cases.push_back(ParseSagCase(rd, c, key, ex));
+        continue;
+      }
+      if (type != "bench")
+        rd.Fail(c["type"], key + ".type", "expected 'bench' or 'sag', got '" + type + "'");
       BenchCase bc;
       bc.source_line = c.Mark().line + 1;
       bc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : "case" + std::to_string(i + 1);
@@ -316,6 +396,36 @@ util::Status ResolveExperiment(const model::RobotModel& robot, Experiment* ex) {
       return util::InvalidArgument(where + ": q_cmd: expected " + std::to_string(leg.num_joints()) +
                                    " joint angles for leg " + leg.name + ", got " +
                                    std::to_string(c.q_cmd_rad.size()));
+  }
+  for (SagCase& c : ex->sag_cases) {
+    const std::string where =
+        ex->source_path + ":" + std::to_string(c.source_line) + ": case '" + c.name + "'";
+    c.stance_indices.clear();
+    for (const std::string& name : c.stance_legs) {
+      const int l = robot.LegIndex(name);
+      if (l < 0)
+        return util::InvalidArgument(where + ": stance_legs: unknown leg '" + name +
+                                     "' (robot has " + robot.LegNames() + ")");
+      c.stance_indices.push_back(l);
+    }
+    c.q_cmd_rad.assign(robot.num_legs(), Eigen::VectorXd());
+    for (int l = 0; l < robot.num_legs(); ++l) {
+      const model::LegModel& leg = robot.legs[l];
+      c.q_cmd_rad[l] = leg.q_nominal_rad.size() == leg.num_joints()
+                           ? leg.q_nominal_rad
+                           : Eigen::VectorXd::Zero(leg.num_joints());
+    }
+    for (const auto& [name, q] : c.q_cmd_given_rad) {
+      const int l = robot.LegIndex(name);
+      if (l < 0)
+        return util::InvalidArgument(where + ": q_cmd." + name + ": unknown leg '" + name +
+                                     "' (robot has " + robot.LegNames() + ")");
+      if (q.size() != robot.legs[l].num_joints())
+        return util::InvalidArgument(where + ": q_cmd." + name + ": expected " +
+                                     std::to_string(robot.legs[l].num_joints()) +
+                                     " joint angles, got " + std::to_string(q.size()));
+      c.q_cmd_rad[l] = q;
+    }
   }
   return util::Status::Ok();
 }

@@ -52,6 +52,30 @@ struct BenchCase {
   std::optional<CaseVideo> video;
 };
 
+// Whole-robot sag case (type: sag): stance feet anchored on a surface at
+// climbing angle (0 floor, pi/2 wall, pi ceiling), legs at their command
+// angles, payload on the body (at the CoM). Measured: body pose change
+// loaded - reference in the surface frame (= nominal body frame).
+struct SagCase {
+  std::string name;
+  int source_line = 0;
+  double climbing_angle_rad = 3.14159265358979323846;
+  std::vector<std::string> stance_legs;  // names; resolved to stance_indices
+  std::vector<int> stance_indices;
+  // Per-leg command angles given in the file (leg name -> q); legs not listed
+  // use the robot's q_nominal_rad. Resolved: q_cmd_rad for every leg.
+  std::vector<std::pair<std::string, Eigen::VectorXd>> q_cmd_given_rad;
+  int q_cmd_given_line = 0;
+  std::vector<Eigen::VectorXd> q_cmd_rad;
+  double payload_kg = 0.0;            // loaded segment
+  double reference_payload_kg = 0.0;  // unloaded / lighter segment
+  bool has_measurement = false;
+  // [dx, dy, dz (m); droll, dpitch, dyaw (rad)], loaded - reference.
+  Eigen::Matrix<double, 6, 1> measured_pose_change = Eigen::Matrix<double, 6, 1>::Zero();
+  std::optional<Eigen::Vector3d> sigma_translation_m;  // default: default_sigma_mm
+  std::optional<Eigen::Vector3d> sigma_rotation_rad;   // default: default_sigma_deg
+};
+
 // Tags of a video bench test. The foot tag's centre must sit on the foot
 // point (the model predicts the point, not the foot orientation).
 struct TagSetup {
@@ -69,14 +93,16 @@ struct TagSetup {
 struct Experiment {
   std::string name;
   std::string source_path;
-  std::string type = "bench";      // only bench tests are supported
-  std::string robot_path;          // optional nominal robot (resolved path)
-  std::string truth_robot_path;    // optional ground truth (synthetic experiments)
-  std::string camera_path;         // optional camera intrinsics for the tracks
-  double gravity_mps2 = 9.81;      // converts hung masses to forces
-  double default_sigma_mm = 0.05;  // per-axis measurement sigma when a case gives none
+  std::string type = "bench";       // default case type: bench or sag (a case may override)
+  std::string robot_path;           // optional nominal robot (resolved path)
+  std::string truth_robot_path;     // optional ground truth (synthetic experiments)
+  std::string camera_path;          // optional camera intrinsics for the tracks
+  double gravity_mps2 = 9.81;       // converts hung masses to forces
+  double default_sigma_mm = 0.05;   // per-axis measurement sigma when a case gives none
+  double default_sigma_deg = 0.02;  // per-axis rotation sigma of sag cases without their own
   std::optional<TagSetup> tags;
-  std::vector<BenchCase> cases;
+  std::vector<BenchCase> cases;    // type: bench
+  std::vector<SagCase> sag_cases;  // type: sag
   // Optional priors from section geometry and material (see SectionPrior).
   struct SectionPrior {
     std::string link;           // link name

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "calib/bench_prediction.h"
+#include "calib/sag_prediction.h"
 
 namespace fgc::calib {
 
@@ -100,7 +101,18 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
                                         const IdentifyOptions& opt,
                                         const model::RobotModel* truth) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (ex.cases.empty()) return util::InvalidArgument(ex.source_path + ": no cases");
+  if (ex.cases.empty() && ex.sag_cases.empty())
+    return util::InvalidArgument(ex.source_path + ": no cases");
+  for (const SagCase& c : ex.sag_cases) {
+    if (static_cast<int>(c.q_cmd_rad.size()) != initial.num_legs() || c.stance_indices.empty())
+      return util::InvalidArgument(ex.source_path + ": sag case '" + c.name +
+                                   "' is not resolved against the robot");
+    if (!c.has_measurement)
+      return util::InvalidArgument(ex.source_path + ":" + std::to_string(c.source_line) +
+                                   ": case '" + c.name +
+                                   "': measured: missing (body pose change: translation_mm, "
+                                   "rotation_deg)");
+  }
   for (const BenchCase& c : ex.cases) {
     if (c.leg_index < 0 || c.q_cmd_rad.size() != initial.legs.at(c.leg_index).num_joints())
       return util::InvalidArgument(ex.source_path + ": case '" + c.name +
@@ -156,6 +168,29 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     costs.push_back(cost);
     case_params.push_back(idx);
     whitening.push_back(W);
+  }
+  // Sag cases: 6 residuals each over every parameter of the stance legs.
+  std::vector<ceres::CostFunction*> sag_costs;
+  std::vector<std::vector<int>> sag_params;
+  std::vector<Eigen::Matrix<double, 6, 6>> sag_whitening;
+  for (const SagCase& c : ex.sag_cases) {
+    const std::vector<int> idx = SagCaseParameters(initial, params, c);
+    std::vector<double*> blocks;
+    for (int i : idx) {
+      blocks.push_back(&x[i]);
+      used.insert(i);
+    }
+    const Eigen::Matrix<double, 6, 6> W = SagCaseWhitening(ex, c);
+    ceres::CostFunction* cost = MakeSagCaseCost(initial, params, idx, c, W);
+    // Loss scale: loss_scale_mm over the mean translation sigma (rotations share it).
+    const double a = opt.loss_scale_mm * 1e-3 * W.diagonal().head<3>().mean();
+    ceres::LossFunction* loss = nullptr;
+    if (opt.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(a);
+    if (opt.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(a);
+    problem.AddResidualBlock(cost, loss, blocks);
+    sag_costs.push_back(cost);
+    sag_params.push_back(idx);
+    sag_whitening.push_back(W);
   }
   // Which parameters are fitted.
   std::vector<bool> free(P, false);
@@ -224,7 +259,9 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
   // Per-case residuals (no loss) and the whitened sensitivity matrix S
   // (rows: 3 per case, columns: all P log-parameters).
   const int N = static_cast<int>(ex.cases.size());
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(3 * N, P);
+  const int NS = static_cast<int>(ex.sag_cases.size());
+  const int R = 3 * N + 6 * NS;  // measurement residuals
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(R, P);
   double chi2 = 0.0, sq_mm = 0.0;
   for (int k = 0; k < N; ++k) {
     const std::vector<int>& idx = case_params[k];
@@ -257,11 +294,42 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     sq_mm += (cf.predicted_m - cf.measured_m).squaredNorm() * 1e6;
     res.cases.push_back(cf);
   }
+  for (int k = 0; k < NS; ++k) {
+    const std::vector<int>& idx = sag_params[k];
+    const int n = static_cast<int>(idx.size());
+    std::vector<const double*> pv(n);
+    std::vector<std::vector<double>> jac(n, std::vector<double>(6));
+    std::vector<double*> jp(n);
+    for (int e = 0; e < n; ++e) {
+      pv[e] = &x[idx[e]];
+      jp[e] = jac[e].data();
+    }
+    Vector6d rw;
+    if (!sag_costs[k]->Evaluate(pv.data(), rw.data(), jp.data()))
+      return util::Status(
+          util::StatusCode::kNoConvergence,
+          "sag case '" + ex.sag_cases[k].name + "': evaluation failed at the solution");
+    for (int e = 0; e < n; ++e)
+      for (int row = 0; row < 6; ++row) S(3 * N + 6 * k + row, idx[e]) += jac[e][row];
+    chi2 += rw.squaredNorm();
+    const SagCase& c = ex.sag_cases[k];
+    SagCaseFit f;
+    f.name = c.name;
+    f.climbing_angle_rad = c.climbing_angle_rad;
+    f.payload_kg = c.payload_kg;
+    f.reference_payload_kg = c.reference_payload_kg;
+    f.measured = c.measured_pose_change;
+    f.sigma = sag_whitening[k].diagonal().cwiseInverse();
+    f.predicted = f.measured + f.sigma.cwiseProduct(rw);
+    f.whitened_norm = rw.norm();
+    sq_mm += (f.predicted - f.measured).head<3>().squaredNorm() * 1e6;
+    res.sag_cases.push_back(f);
+  }
   int n_free = 0;
   for (int i = 0; i < P; ++i) n_free += free[i] ? 1 : 0;
   res.summary.chi2 = chi2;
-  res.summary.dof = 3 * N - n_free;
-  res.summary.rms_residual_mm = std::sqrt(sq_mm / (3.0 * N));
+  res.summary.dof = R - n_free;
+  res.summary.rms_residual_mm = std::sqrt(sq_mm / (3.0 * (N + NS)));
   const double scale = opt.scale_covariance_by_chi2 && res.summary.dof > 0
                            ? std::max(1.0, chi2 / res.summary.dof)
                            : 1.0;
@@ -379,7 +447,7 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
   // Singular directions of S over all parameters the cases touch.
   {
     std::vector<int> cols(used.begin(), used.end());
-    Eigen::MatrixXd Su(3 * N, cols.size());
+    Eigen::MatrixXd Su(R, cols.size());
     for (std::size_t c = 0; c < cols.size(); ++c) Su.col(c) = S.col(cols[c]);
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(Su, Eigen::ComputeThinV);
     const Eigen::VectorXd sv = svd.singularValues();

@@ -75,6 +75,16 @@ struct CaseFit {
   Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
 };
 
+// Fit of one sag case: body pose change [dx, dy, dz (m); droll, dpitch, dyaw (rad)].
+struct SagCaseFit {
+  std::string name;
+  double climbing_angle_rad = 0.0, payload_kg = 0.0, reference_payload_kg = 0.0;
+  Eigen::Matrix<double, 6, 1> measured = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> predicted = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> sigma = Eigen::Matrix<double, 6, 1>::Zero();
+  double whitened_norm = 0.0;
+};
+
 struct SensitivityDirection {
   double singular_value = 0.0;  // of the whitened Jacobian w.r.t. log parameters
   double rel_std = 0.0;         // 1 / singular value (log-scale std along the direction)
@@ -88,7 +98,7 @@ struct IdentifySummary {
   double chi2 = 0.0;                            // sum of squared whitened measurement residuals
   int dof = 0;                                  // residuals - fitted parameters
   double covariance_scale = 1.0;
-  double rms_residual_mm = 0.0;
+  double rms_residual_mm = 0.0;  // bench displacements and sag translations
   double solve_time_s = 0.0;
   std::string message;
   std::string BriefReport() const;
@@ -102,6 +112,7 @@ struct IdentifyResult {
   std::vector<SensitivityDirection> directions;  // all parameters, data only
   std::vector<std::string> warnings;
   std::vector<CaseFit> cases;
+  std::vector<SagCaseFit> sag_cases;
   IdentifySummary summary;
 };
 

@@ -79,6 +79,25 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
                      {"whitened_norm", c.whitened_norm}});
   }
   j["cases"] = cases;
+  nlohmann::json sag = nlohmann::json::array();
+  for (const SagCaseFit& c : r.sag_cases) {
+    auto split = [](const Eigen::Matrix<double, 6, 1>& v, const char* t, const char* rot) {
+      const double d = 180.0 / 3.14159265358979323846;
+      return nlohmann::json{{t, {v[0] * 1e3, v[1] * 1e3, v[2] * 1e3}},
+                            {rot, {v[3] * d, v[4] * d, v[5] * d}}};
+    };
+    const Eigen::Matrix<double, 6, 1> e = c.predicted - c.measured;
+    sag.push_back({{"name", c.name},
+                   {"climbing_angle_deg", c.climbing_angle_rad * 180.0 / 3.14159265358979323846},
+                   {"payload_kg", c.payload_kg},
+                   {"reference_payload_kg", c.reference_payload_kg},
+                   {"measured", split(c.measured, "translation_mm", "rotation_deg")},
+                   {"predicted", split(c.predicted, "translation_mm", "rotation_deg")},
+                   {"residual", split(e, "translation_mm", "rotation_deg")},
+                   {"sigma", split(c.sigma, "translation_mm", "rotation_deg")},
+                   {"whitened_norm", c.whitened_norm}});
+  }
+  j["sag_cases"] = sag;
   const IdentifySummary& s = r.summary;
   j["residual_statistics"] = {{"rms_mm", s.rms_residual_mm},
                               {"max_case_norm_mm", max_mm},
@@ -117,6 +136,21 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
            << F(c.predicted_m[a] * 1e3) << "," << F(c.sigma_m[a] * 1e3) << "," << F(c.force_N.x())
            << "," << F(c.force_N.y()) << "," << F(c.force_N.z()) << "\n";
     util::WriteFileAtomic(dir + "/cases.csv", cs.str());
+    if (!r.sag_cases.empty()) {
+      std::ostringstream ss;
+      ss << "case,quantity,unit,measured,predicted,sigma,climbing_angle_deg,payload_kg,"
+            "reference_payload_kg\n";
+      const char* q[6] = {"dx", "dy", "dz", "droll", "dpitch", "dyaw"};
+      for (const SagCaseFit& c : r.sag_cases)
+        for (int a = 0; a < 6; ++a) {
+          const double f = a < 3 ? 1e3 : 180.0 / 3.14159265358979323846;
+          ss << c.name << "," << q[a] << "," << (a < 3 ? "mm" : "deg") << ","
+             << F(c.measured[a] * f) << "," << F(c.predicted[a] * f) << "," << F(c.sigma[a] * f)
+             << "," << F(c.climbing_angle_rad * 180.0 / 3.14159265358979323846) << ","
+             << F(c.payload_kg) << "," << F(c.reference_payload_kg) << "\n";
+        }
+      util::WriteFileAtomic(dir + "/sag_cases.csv", ss.str());
+    }
     std::ostringstream ps;
     ps << "name,value,unit,std,ci95_low,ci95_high,identifiable,fixed,truth,error_pct\n";
     for (const ParameterEstimate& p : r.parameters)
