@@ -480,9 +480,41 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
          << ", extent_z_mm: " << Num(p.extent_z_m * 1e3) << ", wall_mm: " << Num(p.wall_m * 1e3)
          << "}\n";
   }
+  if (ex.sag_cases.size() > 0) os << "default_sigma_deg: " << Num(ex.default_sigma_deg) << "\n";
   os << "cases:\n";
+  for (const SagCase& c : ex.sag_cases) {
+    const double d = 180.0 / 3.14159265358979323846;
+    os << "  - name: " << c.name
+       << "\n    type: sag\n    climbing_angle_deg: " << Num(c.climbing_angle_rad * d)
+       << "\n    stance_legs: [";
+    for (std::size_t i = 0; i < c.stance_legs.size(); ++i)
+      os << (i ? ", " : "") << c.stance_legs[i];
+    os << "]\n";
+    if (!c.q_cmd_given_rad.empty()) {
+      os << "    q_cmd_rad: {";
+      for (std::size_t i = 0; i < c.q_cmd_given_rad.size(); ++i) {
+        os << (i ? ", " : "") << c.q_cmd_given_rad[i].first << ": [";
+        const Eigen::VectorXd& q = c.q_cmd_given_rad[i].second;
+        for (int j = 0; j < q.size(); ++j) os << (j ? ", " : "") << Num(q[j]);
+        os << "]";
+      }
+      os << "}\n";
+    }
+    os << "    payload_kg: " << Num(c.payload_kg) << "\n";
+    if (c.reference_payload_kg > 0)
+      os << "    reference_payload_kg: " << Num(c.reference_payload_kg) << "\n";
+    if (c.has_measurement) {
+      const Eigen::Vector3d t = c.measured_pose_change.head<3>(),
+                            r = c.measured_pose_change.tail<3>();
+      os << "    measured: {translation_mm: " << Vec(t, 1e3) << ", rotation_deg: " << Vec(r, d);
+      if (c.sigma_translation_m) os << ", sigma_mm: " << Vec(*c.sigma_translation_m, 1e3);
+      if (c.sigma_rotation_rad) os << ", sigma_deg: " << Vec(*c.sigma_rotation_rad, d);
+      os << "}\n";
+    }
+  }
   for (const BenchCase& c : ex.cases) {
     os << "  - name: " << c.name << "\n    leg: " << c.leg << "\n";
+    if (ex.type != "bench") os << "    type: bench\n";
     if (c.q_cmd_rad.size() > 0) {
       os << "    q_cmd_rad: [";
       for (int j = 0; j < c.q_cmd_rad.size(); ++j) os << (j ? ", " : "") << Num(c.q_cmd_rad[j]);

@@ -174,12 +174,15 @@ int RunPlan(const PlanArgs& a) {
 
 void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   auto ca = std::make_shared<CalibrateArgs>();
-  CLI::App* c = app.add_subcommand("calibrate",
-                                   "Fit link EI (per link and bending direction) and optionally "
-                                   "joint stiffness from measured foot "
-                                   "displacements under known loads (bench test; format: "
-                                   "docs/calibration.md). Writes the fitted "
-                                   "robot YAML and, with --report, report.json + CSV + figure.");
+  CLI::App* c =
+      app.add_subcommand("calibrate",
+                         "Fit link EI (per link and bending direction) and optionally "
+                         "joint stiffness from measured foot "
+                         "displacements under known loads (bench test: foot displacement; "
+                         "sag test: body pose change of the whole robot on a surface "
+                         "under a payload, mm/deg; format: "
+                         "docs/calibration.md). Writes the fitted "
+                         "robot YAML and, with --report, report.json + CSV + figure.");
   c->add_option("--robot", ca->robot,
                 "Nominal robot YAML (start values; default: the experiment's robot:, else "
                 "data/robots/ef1.yaml)");
@@ -190,7 +193,7 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
       ->required();
   c->add_option("--report", ca->report,
                 "Folder for report.json, cases.csv, parameters.csv, correlation.csv, "
-                "singular_values.csv, measured_vs_predicted.png");
+                "singular_values.csv, measured_vs_predicted.png (+ sag_cases.csv for sag cases)");
   c->add_option(
       "--truth", ca->truth,
       "Ground-truth robot YAML (synthetic tests): adds truth and error_pct to the report");

@@ -86,6 +86,18 @@ TEST(SagExperiment, ParsesCasesAndMixesWithBench) {
   EXPECT_NEAR(ex.sag_cases[1].reference_payload_kg, 0.1, 1e-15);
   EXPECT_EQ(ex.sag_cases[4].stance_indices.size(), 3u);
   EXPECT_EQ(ex.sag_cases[0].q_cmd_rad[2], robot.legs[2].q_nominal_rad);
+  // Round trip through ExperimentToYaml keeps the sag cases.
+  Experiment back = util::ValueOrThrow(ParseExperimentYaml(ExperimentToYaml(ex), "rt.yaml"));
+  util::ThrowIfError(ResolveExperiment(robot, &back));
+  ASSERT_EQ(back.sag_cases.size(), 6u);
+  ASSERT_EQ(back.cases.size(), 1u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(back.sag_cases[k].climbing_angle_rad, ex.sag_cases[k].climbing_angle_rad, 1e-9);
+    EXPECT_EQ(back.sag_cases[k].stance_indices, ex.sag_cases[k].stance_indices);
+    for (int l = 0; l < 4; ++l)
+      EXPECT_LT((back.sag_cases[k].q_cmd_rad[l] - ex.sag_cases[k].q_cmd_rad[l]).norm(), 1e-9);
+    EXPECT_EQ(back.sag_cases[k].payload_kg, ex.sag_cases[k].payload_kg);
+  }
 }
 
 TEST(SagExperiment, PoseChangeLinearInPayloadAndCompliance) {
