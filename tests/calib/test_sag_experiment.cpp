@@ -192,6 +192,28 @@ TEST(SagExperiment, RecoversIdentifiableStiffnessFromPerturbedStart) {
   }
 }
 
+TEST(SagExperiment, BenchAndSagCasesFitTogether) {
+  const model::RobotModel truth = Ef1();
+  const model::RobotModel start = Perturbed(truth);
+  Experiment ex = LoadSag(start);
+  ex.sag_cases.resize(2);  // two sag cases + 6 bench cases on LF
+  Experiment bench = testing::MakeCases(start, 6);
+  testing::Simulate(truth, 0.0, 1, &bench);
+  ex.cases = bench.cases;
+  SimulateSag(truth, &ex);
+  IdentifyOptions opt;
+  opt.loss = RobustLoss::kNone;
+  IdentifyResult res = util::ValueOrThrow(Identify(start, ex, opt, &truth));
+  EXPECT_TRUE(res.summary.converged) << res.summary.BriefReport();
+  EXPECT_EQ(res.cases.size(), 6u);
+  EXPECT_EQ(res.sag_cases.size(), 2u);
+  EXPECT_EQ(res.summary.dof, 6 * 3 + 2 * 6 - 6);
+  for (const ParameterEstimate& p : res.parameters)
+    if (!p.fixed) {
+      EXPECT_NEAR(p.value / *p.truth, 1.0, 0.01) << p.name;
+    }
+}
+
 TEST(SagExperiment, SingleCaseLeavesLinkCombinationsUnidentifiable) {
   // One ceiling case: 6 pose numbers, all legs share the links -> at most
   // combinations of the six EI; Identify must say so, not claim them.
