@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -120,7 +121,7 @@ void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, do
 
 // One `type: sag` case (format: docs/calibration.md, "Sag test").
 SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& key,
-                     const Experiment& ex) {
+                     const std::string& base_dir) {
   SagCase sc;
   sc.source_line = c.Mark().line + 1;
   sc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : key;
@@ -157,10 +158,37 @@ SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& k
   if (sc.payload_kg < 0 || sc.reference_payload_kg < 0 || sc.payload_kg == sc.reference_payload_kg)
     rd.Fail(c["payload_kg"], key + ".payload_kg",
             "expected payload_kg >= 0, reference_payload_kg >= 0 and different from it");
-  if (c["video"])
-    rd.Fail(c["video"], key + ".video",
-            "video measurement of sag cases is not implemented yet; give measured: "
-            "{translation_mm, rotation_deg} (body pose change relative to the surface tags)");
+  if (YAML::Node v = c["video"]) {
+    const std::string vk = key + ".video";
+    if (!v.IsMap())
+      rd.Fail(v, vk,
+              "expected {tracks, unloaded_frames, loaded_frames, surface_tags, body_tags, "
+              "tag_size_mm}");
+    SagVideo sv;
+    sv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], vk + ".tracks"));
+    sv.unloaded = rd.Range(v, v["unloaded_frames"], vk + ".unloaded_frames");
+    sv.loaded = rd.Range(v, v["loaded_frames"], vk + ".loaded_frames");
+    auto ids = [&](const char* name) {
+      std::vector<double> d = rd.List(v, v[name], vk + "." + name, 0);
+      std::vector<int> out;
+      for (double x : d) {
+        if (x < 0 || x != std::floor(x)) rd.Fail(v[name], vk + "." + name, "expected tag ids >= 0");
+        out.push_back(static_cast<int>(x));
+      }
+      if (out.empty()) rd.Fail(v[name], vk + "." + name, "expected a non-empty list of tag ids");
+      return out;
+    };
+    sv.surface_tag_ids = ids("surface_tags");
+    sv.body_tag_ids = ids("body_tags");
+    for (int id : sv.body_tag_ids)
+      if (std::find(sv.surface_tag_ids.begin(), sv.surface_tag_ids.end(), id) !=
+          sv.surface_tag_ids.end())
+        rd.Fail(v["body_tags"], vk + ".body_tags",
+                "tag " + std::to_string(id) + " is also a surface tag");
+    sv.tag_size_m = rd.Required(v, "tag_size_mm", vk + ".") * 1e-3;
+    if (sv.tag_size_m <= 0) rd.Fail(v["tag_size_mm"], vk + ".tag_size_mm", "expected > 0 mm");
+    sc.video = sv;
+  }
   if (YAML::Node m = c["measured"]) {
     if (!m.IsMap())
       rd.Fail(m, key + ".measured",
@@ -183,7 +211,6 @@ SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& k
       sc.sigma_rotation_rad = s * kDegToRad;
     }
   }
-  (void)ex;
   return sc;
 }
 
@@ -295,7 +322,7 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       if (!c.IsMap()) rd.Fail(c, key, "expected a map");
       const std::string type = c["type"] ? rd.String(c, c["type"], key + ".type") : ex.type;
       if (type == "sag") {
-        ex.sag_cases.push_back(ParseSagCase(rd, c, key, ex));
+        ex.sag_cases.push_back(ParseSagCase(rd, c, key, base_dir));
         continue;
       }
       if (type != "bench")
@@ -510,6 +537,19 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
       if (c.sigma_translation_m) os << ", sigma_mm: " << Vec(*c.sigma_translation_m, 1e3);
       if (c.sigma_rotation_rad) os << ", sigma_deg: " << Vec(*c.sigma_rotation_rad, d);
       os << "}\n";
+    }
+    if (c.video) {
+      auto ids = [&](const std::vector<int>& v) {
+        std::string out;
+        for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + std::to_string(v[i]);
+        return out;
+      };
+      os << "    video: {tracks: " << Relative(c.video->tracks_path, base_dir)
+         << ", unloaded_frames: [" << c.video->unloaded.first << ", " << c.video->unloaded.last
+         << "], loaded_frames: [" << c.video->loaded.first << ", " << c.video->loaded.last
+         << "], surface_tags: [" << ids(c.video->surface_tag_ids) << "], body_tags: ["
+         << ids(c.video->body_tag_ids) << "], tag_size_mm: " << Num(c.video->tag_size_m * 1e3)
+         << "}\n";
     }
   }
   for (const BenchCase& c : ex.cases) {

@@ -52,6 +52,19 @@ struct BenchCase {
   std::optional<CaseVideo> video;
 };
 
+// Where a sag case's pose change comes from when it is measured on video:
+// surface_T_body from two rigid tag groups (vision::ComputeGroupPoses), per
+// frame, averaged over each segment. The groups' frames (= their first tags'
+// frames) are taken as the surface frame and the body frame.
+struct SagVideo {
+  std::string tracks_path;  // `fgc track --camera` CSV (resolved against the experiment file)
+  FrameRange unloaded;      // frames with the reference payload
+  FrameRange loaded;        // frames with the full payload
+  std::vector<int> surface_tag_ids;  // rigid group on the surface (first = surface frame)
+  std::vector<int> body_tag_ids;     // rigid group on the body (first = body frame)
+  double tag_size_m = 0.0;           // edge (black border) of the surface and body tags
+};
+
 // Whole-robot sag case (type: sag): stance feet anchored on a surface at
 // climbing angle (0 floor, pi/2 wall, pi ceiling), legs at their command
 // angles, payload on the body (at the CoM). Measured: body pose change
@@ -74,6 +87,7 @@ struct SagCase {
   Eigen::Matrix<double, 6, 1> measured_pose_change = Eigen::Matrix<double, 6, 1>::Zero();
   std::optional<Eigen::Vector3d> sigma_translation_m;  // default: default_sigma_mm
   std::optional<Eigen::Vector3d> sigma_rotation_rad;   // default: default_sigma_deg
+  std::optional<SagVideo> video;  // measured from tag tracks (calib/video_measurement.h)
 };
 
 // Tags of a video bench test. The foot tag's centre must sit on the foot

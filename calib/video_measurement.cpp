@@ -1,6 +1,8 @@
 #include "calib/video_measurement.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
@@ -41,16 +43,118 @@ Eigen::Isometry3d MeanPose(const std::vector<Eigen::Isometry3d>& poses) {
   return out;
 }
 
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// [t; roll, pitch, yaw] (ZYX, as model::SagResult::rpy_rad) of surface_T_body.
+Vector6d PoseVector(const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = T.linear();
+  Vector6d v;
+  v.head<3>() = T.translation();
+  v.tail<3>() << std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+      std::atan2(R(1, 0), R(0, 0));
+  return v;
+}
+
+std::string RangeText(const FrameRange& r) {
+  return std::to_string(r.first) + "-" + std::to_string(r.last);
+}
+
+util::Status MeasureSagCases(const VideoMeasurementOptions& opt, Experiment* ex) {
+  std::optional<vision::CameraModel> camera;
+  for (SagCase& c : ex->sag_cases) {
+    if (!c.video || (c.has_measurement && !opt.overwrite)) continue;
+    const SagVideo& v = *c.video;
+    const std::string where = v.tracks_path + ": sag case '" + c.name + "'";
+    if (ex->camera_path.empty())
+      return util::InvalidArgument(ex->source_path +
+                                   ": camera: missing (needed to measure sag case '" + c.name +
+                                   "' from video tracks)");
+    if (!camera) {
+      util::Expected<vision::CameraModel> cam = vision::LoadCamera(ex->camera_path);
+      if (!cam.ok()) return cam.status();
+      camera = cam.value();
+    }
+    util::Expected<std::vector<vision::TagObservation>> rows = vision::ReadTracksCsv(v.tracks_path);
+    if (!rows.ok()) return rows.status();
+    for (const vision::TagObservation& o : *rows)
+      if (!o.has_pose)
+        return util::InvalidArgument(v.tracks_path +
+                                     ": tracks have no pose columns (track with a camera)");
+    vision::TagGroup surface{"surface", v.surface_tag_ids, {}}, body{"body", v.body_tag_ids, {}};
+    for (vision::TagGroup* g : {&surface, &body})
+      if (util::Status s = vision::EstimateGroupLayout(*rows, vision::TagGroupOptions{}, g);
+          !s.ok())
+        return util::InvalidArgument(where + ": " + g->name + " tag group: " + s.message());
+    vision::TagTrackerOptions to;
+    to.camera = camera;
+    to.tag_size_m = v.tag_size_m;
+    util::Expected<vision::GroupTrackResult> g =
+        vision::ComputeGroupPoses(*rows, *camera, to, {surface, body});
+    if (!g.ok()) return g.status();
+    std::map<int64_t, Eigen::Isometry3d> cam_T_surface, cam_T_body;
+    for (const vision::GroupPose& gp : g->group_poses)
+      (gp.group == "surface" ? cam_T_surface : cam_T_body)[gp.frame] = gp.camera_T_group;
+    struct Seg {
+      int n = 0;
+      Vector6d mean = Vector6d::Zero(), var_of_mean = Vector6d::Zero();
+    };
+    std::optional<Vector6d> first;  // angle unwrapping reference
+    auto segment = [&](const FrameRange& r) {
+      std::vector<Vector6d> x;
+      for (int f = r.first; f <= r.last; ++f) {
+        auto s = cam_T_surface.find(f), b = cam_T_body.find(f);
+        if (s == cam_T_surface.end() || b == cam_T_body.end()) continue;
+        Vector6d p = PoseVector(s->second.inverse() * b->second);
+        if (!first) first = p;
+        for (int k = 3; k < 6; ++k)
+          p[k] = (*first)[k] + std::remainder(p[k] - (*first)[k], 2 * 3.14159265358979323846);
+        x.push_back(p);
+      }
+      Seg st;
+      st.n = static_cast<int>(x.size());
+      if (st.n == 0) return st;
+      for (const Vector6d& p : x) st.mean += p;
+      st.mean /= st.n;
+      Vector6d var = Vector6d::Zero();
+      for (const Vector6d& p : x) var += (p - st.mean).cwiseAbs2();
+      var /= std::max(1, st.n - 1);
+      st.var_of_mean = var * (1.0 / st.n + opt.static_bias_factor);
+      return st;
+    };
+    const Seg u = segment(v.unloaded), l = segment(v.loaded);
+    if (u.n < opt.min_frames || l.n < opt.min_frames)
+      return util::InvalidArgument(
+          where + ": frames " + RangeText(v.unloaded) + " / " + RangeText(v.loaded) +
+          ": the surface and the body tag group were both seen in " + std::to_string(u.n) + " / " +
+          std::to_string(l.n) + " frames, need at least " + std::to_string(opt.min_frames) +
+          " per segment");
+    c.measured_pose_change = l.mean - u.mean;
+    const Vector6d var = u.var_of_mean + l.var_of_mean;
+    const double ft = opt.sigma_floor_mm * 1e-3,
+                 fr = opt.sigma_floor_deg * 3.14159265358979323846 / 180;
+    c.sigma_translation_m = (var.head<3>().array() + ft * ft).sqrt().matrix();
+    c.sigma_rotation_rad = (var.tail<3>().array() + fr * fr).sqrt().matrix();
+    c.has_measurement = true;
+  }
+  return util::Status::Ok();
+}
+
 }  // namespace
 
 bool NeedsVideoMeasurement(const Experiment& ex) {
   for (const BenchCase& c : ex.cases)
+    if (c.video && !c.has_measurement) return true;
+  for (const SagCase& c : ex.sag_cases)
     if (c.video && !c.has_measurement) return true;
   return false;
 }
 
 util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex,
                                VideoMeasurementDiagnostics* diag) {
+  if (util::Status s = MeasureSagCases(opt, ex); !s.ok()) return s;
+  bool bench_video = false;
+  for (const BenchCase& c : ex->cases) bench_video = bench_video || c.video.has_value();
+  if (!bench_video && !ex->sag_cases.empty()) return util::Status::Ok();
   if (!ex->tags)
     return util::InvalidArgument(ex->source_path +
                                  ": tags: missing (needed to measure cases from video tracks)");

@@ -22,7 +22,8 @@ struct VideoMeasurementOptions {
   // C (1/n + static_bias_factor), C = frame-to-frame covariance: the static
   // bias is taken as large as one frame's scatter (factor 1).
   double static_bias_factor = 1.0;
-  bool overwrite = false;  // also re-measure cases that already carry a measurement
+  double sigma_floor_deg = 0.0005;  // sag cases: rotation floor, added in quadrature per axis
+  bool overwrite = false;           // also re-measure cases that already carry a measurement
   // Body reference: kPerFrame maps each frame's foot through that frame's body
   // pose (robust to a clamp that slips between segments; the body pose noise
   // times the foot's lever arm stays in the result). kPerCase maps every frame
@@ -42,10 +43,16 @@ struct VideoMeasurementDiagnostics {
   std::vector<int> frames_unloaded, frames_loaded;
 };
 
-// True when some case has a video: block and no measurement.
+// True when some case (bench or sag) has a video: block and no measurement.
 bool NeedsVideoMeasurement(const Experiment& experiment);
 
-// Fills measured_displacement_m / measurement_cov_m2 of the video cases.
+// Fills measured_displacement_m / measurement_cov_m2 of the bench video cases,
+// and measured_pose_change / sigma_translation_m / sigma_rotation_rad of the
+// sag video cases: per frame surface_T_body = (camera_T_surface)^-1
+// camera_T_body from the two tag groups (vision::ComputeGroupPoses, layouts
+// by vision::EstimateGroupLayout, camera = the experiment's camera:), as
+// [translation; ZYX roll, pitch, yaw]; loaded mean - reference mean; sigma^2
+// per component = sum over segments of var (1/n + static_bias_factor) + floor^2.
 // Errors name the tracks file, the case and the frame range (e.g. foot tag
 // not seen in enough frames).
 util::Status MeasureFromTracks(const VideoMeasurementOptions& options, Experiment* experiment,
