@@ -51,13 +51,19 @@ void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
   util::WriteFileAtomic(path, j.dump(2) + "\n");
 }
 
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 bool RunPython(const std::string& script_path, const std::vector<std::string>& args) {
   // Debian's interpreter has python3-matplotlib; a pyenv/venv python3 first on
   // PATH may not, so prefer /usr/bin/python3 when it exists.
   const char* env = std::getenv("FGC_PYTHON");
   std::string python = env ? env : (::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
-  std::string cmd = python + " '" + script_path + "'";
-  for (const std::string& a : args) cmd += " '" + a + "'";
+  std::string cmd = ShellQuote(python) + " " + ShellQuote(script_path);
+  for (const std::string& a : args) cmd += " " + ShellQuote(a);
   int rc = std::system(cmd.c_str());
   if (rc != 0) {
     std::cerr << "warning: figure script failed (" << script_path

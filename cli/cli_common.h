@@ -28,6 +28,9 @@ void PrintJson(const nlohmann::json& j);
 // JSON to a file, atomically.
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);
 
+// Quotes one argument for /bin/sh (single quotes; embedded ' handled).
+std::string ShellQuote(const std::string& s);
+
 // Runs python3 on a plotting script (for PNG figures). Returns false (and
 // prints a warning) when python3/matplotlib is unavailable; figures are
 // optional products, the CSV/JSON beside them are the data.

@@ -39,12 +39,6 @@ std::string SelfPath() {
   return buf;
 }
 
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 struct Step {
   std::string name;
   std::vector<std::string> args;  // subcommand and flags
@@ -92,10 +86,10 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& robot,
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const Step& st = steps[k];
     std::cerr << "demo: [" << k + 1 << "/" << steps.size() << "] " << st.name << std::endl;
-    std::string cmd = Quote(self);
-    for (const std::string& arg : st.args) cmd += " " + Quote(arg);
+    std::string cmd = ShellQuote(self);
+    for (const std::string& arg : st.args) cmd += " " + ShellQuote(arg);
     const std::string log = out + "/logs/" + std::to_string(k + 1) + "_" + st.args[0] + ".log";
-    cmd += " > " + Quote(log) + " 2>&1";
+    cmd += " > " + ShellQuote(log) + " 2>&1";
     const int rc = std::system(cmd.c_str());
     const bool ok = rc == 0;
     if (!ok) {
