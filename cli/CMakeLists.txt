@@ -10,6 +10,7 @@ add_executable(fgc
   cmd_analysis.cpp
   cmd_calib.cpp
   cmd_demo.cpp
+  cmd_tags.cpp
 )
 target_link_libraries(fgc PRIVATE fgc::model fgc::fgc fgc::analysis fgc::vision fgc::calib
   CLI11::CLI11 nlohmann_json::nlohmann_json fgc_warnings)

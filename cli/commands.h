@@ -28,5 +28,6 @@ void RegisterPointsCommands(CLI::App& app, Context& ctx);    // track-points (ma
 void RegisterAnalysisCommands(CLI::App& app, Context& ctx);  // analyse ...
 void RegisterCalibCommands(CLI::App& app, Context& ctx);     // calibrate, plan-experiment
 void RegisterDemoCommands(CLI::App& app, Context& ctx);      // demo, bench
+void RegisterTagCommands(CLI::App& app, Context& ctx);       // tag-sheet
 
 }  // namespace fgc::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   fgc::cli::RegisterAnalysisCommands(app, ctx);
   fgc::cli::RegisterCalibCommands(app, ctx);
   fgc::cli::RegisterDemoCommands(app, ctx);
+  fgc::cli::RegisterTagCommands(app, ctx);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

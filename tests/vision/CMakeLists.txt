@@ -11,3 +11,6 @@ fgc_add_test(test_point_tracker SOURCES test_point_tracker.cpp LIBS fgc::vision)
 fgc_add_test(test_point_tracker_cli SOURCES test_point_tracker_cli.cpp LIBS fgc::vision)
 fgc_add_test(test_point_tracker_real SOURCES test_point_tracker_real.cpp LIBS fgc::vision)
 fgc_add_benchmark(bench_point_tracker SOURCES bench_point_tracker.cpp LIBS fgc::vision)
+# Printable tag sheets (vision/tag_sheet.h, `fgc tag-sheet`).
+find_package(ZLIB REQUIRED)
+fgc_add_test(test_tag_sheet SOURCES test_tag_sheet.cpp LIBS fgc::vision ZLIB::ZLIB)
