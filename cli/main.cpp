@@ -3,13 +3,80 @@
 // command-line usage.
 
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/commands.h"
 #include "model/util/status.h"
 
+namespace {
+
+// Examples shown under each subcommand's --help. They run as written from the
+// repository root, in this order (later ones use earlier outputs; `<...>` marks
+// a file of your own); tests/cli/test_help_examples.cpp runs every one of them.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& Examples() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> kExamples = {
+      {"leg-solve",
+       {"fgc leg-solve --leg RF --target 0.115,-0.090,-0.030 --force 0,0,-2.3608 --json"}},
+      {"sag", {"fgc sag --nominal --stance RF,LH,RH --json"}},
+      {"distribute", {"fgc distribute --stance RF,LH,RH --nominal --json"}},
+      {"compensate",
+       {"fgc compensate --gait ambling --period 8 --format c-header --out fgc_table.h",
+        "fgc compensate --gait trot --period 4 --samples-per-phase 2 --out fgc_table.csv"}},
+      {"simulate", {"fgc simulate --gait ambling --period 8 --out simulate"}},
+      {"sweep", {"fgc sweep --s-values 1,100,500 --out sweep"}},
+      {"tag-sheet",
+       {"fgc tag-sheet --ids 0,1,10 --tag-size-mm 20 --tag-size 10=12 --out tags.svg --png "
+        "tags.png",
+        "fgc tag-sheet --grid 6x6 --tag-size-mm 24 --out board.svg --board-out board.yaml"}},
+      {"synth", {"fgc synth --scene data/scenes/two_tags.yaml --out clip.mp4"}},
+      {"track", {"fgc track clip.mp4 --tag-size-mm 30 --out tracks.csv --plot tracks.png"}},
+      {"scale", {"fgc scale clip.mp4 --tag-id 0 --tag-size-mm 30 --tracks-out planar.csv"}},
+      {"calibrate-camera",
+       {"fgc calibrate-camera <board_video.mp4> --board board.yaml --out camera.yaml"}},
+      {"track-points",
+       {"fgc track-points data/samples/video/ef1_fgc_underside.mp4 --seed 72:366:178 --out "
+        "xypts.csv --plot xypts.png"}},
+      {"analyse",
+       {"fgc analyse attitude --fgc data/samples/imu/XYZ_forwardNew_2.csv --no-fgc "
+        "data/samples/imu/XYZ_no_1.csv --out attitude",
+        "fgc analyse track --fgc data/samples/dltdv/data_10xypts.csv --no-fgc "
+        "data/samples/dltdv/data_03_1xypts.csv --fps 60 --out track",
+        "fgc analyse trials --manifest data/samples/trials.yaml --out trials"}},
+      {"plan-experiment", {"fgc plan-experiment --leg LF --cases 12 --out plan.yaml"}},
+      {"calibrate",
+       {"fgc calibrate --experiment data/experiments/ef1_lf_bench_virtual.yaml --out fitted.yaml "
+        "--report report"}},
+      {"demo", {"fgc demo --out demo"}},
+  };
+  return kExamples;
+}
+
+void AddHelpFooters(CLI::App& app) {
+  for (const auto& [name, lines] : Examples()) {
+    std::string text =
+        "\nExample" + std::string(lines.size() > 1 ? "s" : "") + " (from the repository root):\n";
+    for (const std::string& l : lines) text += "  " + l + "\n";
+    app.get_subcommand(name)->footer(text);
+  }
+  app.footer(
+      "\nStart with `fgc demo --out demo` (the whole chain on bundled data, ~20 s).\n"
+      "Your own robot, step by step (docs/tutorial.md): describe it (robot YAML, "
+      "docs/robot-format.md) -> tag-sheet -> calibrate-camera -> plan-experiment -> film the "
+      "load test -> track -> calibrate -> compensate --format c-header / simulate.\n"
+      "Every subcommand: fgc <subcommand> --help (flags with units, defaults, an example).\n"
+      "Exit codes: 0 ok; 1 bad input or failed run (the message names the file, line, frame or "
+      "key and what was expected; no complete-looking output is left); 2 bad command line.\n"
+      "Bundled data: $FGC_DATA_DIR, default the source tree's data/.");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"fgc -- stiffness calibration and feedforward gravity compensation (FGC) for "
-               "small legged climbing robots.\nSI units (m, N, rad, s) unless a flag says mm/deg."};
+  CLI::App app{
+      "fgc -- stiffness calibration and feedforward gravity compensation (FGC) for "
+      "small legged climbing robots.\nSI units (m, N, rad, s) unless a flag says mm/deg."};
   app.set_version_flag("--version", FGC_VERSION);
   app.require_subcommand(1);
   fgc::cli::Context ctx;
@@ -21,6 +88,7 @@ int main(int argc, char** argv) {
   fgc::cli::RegisterCalibCommands(app, ctx);
   fgc::cli::RegisterDemoCommands(app, ctx);
   fgc::cli::RegisterTagCommands(app, ctx);
+  AddHelpFooters(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
