@@ -1,3 +1,8 @@
 # CLI tests are added here.
 # Every example of every subcommand's --help runs (includes `fgc demo`: ~40 s).
 fgc_add_test(test_help_examples SOURCES test_help_examples.cpp LIBS LABELS slow)
+# docs/tutorial.md's path, quick variant (scripts/tutorial runs its commands in order).
+add_test(NAME tutorial_script
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/tutorial ${CMAKE_CURRENT_BINARY_DIR}/tutorial)
+set_tests_properties(tutorial_script PROPERTIES LABELS slow TIMEOUT 300
+  ENVIRONMENT "FGC_TUTORIAL_QUICK=1;FGC_NO_PROGRESS=1;FGC_BIN=$<TARGET_FILE:fgc>")
