@@ -30,11 +30,14 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Examples() 
        {"fgc tag-sheet --ids 0,1,10 --tag-size-mm 20 --tag-size 10=12 --out tags.svg --png "
         "tags.png",
         "fgc tag-sheet --grid 6x6 --tag-size-mm 24 --out board.svg --board-out board.yaml"}},
-      {"synth", {"fgc synth --scene data/scenes/two_tags.yaml --out clip.mp4"}},
+      {"synth",
+       {"fgc synth --scene data/scenes/two_tags.yaml --out clip.mp4",
+        "fgc synth --scene data/scenes/board_views.yaml --out board_views.mkv"}},
       {"track", {"fgc track clip.mp4 --tag-size-mm 30 --out tracks.csv --plot tracks.png"}},
       {"scale", {"fgc scale clip.mp4 --tag-id 0 --tag-size-mm 30 --tracks-out planar.csv"}},
       {"calibrate-camera",
-       {"fgc calibrate-camera <board_video.mp4> --board board.yaml --out camera.yaml"}},
+       {"fgc calibrate-camera board_views.mkv --board data/scenes/board_6x6_24mm.yaml --out "
+        "camera.yaml"}},
       {"track-points",
        {"fgc track-points data/samples/video/ef1_fgc_underside.mp4 --seed 72:366:178 --out "
         "xypts.csv --plot xypts.png"}},

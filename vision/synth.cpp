@@ -1,5 +1,7 @@
 #include "vision/synth.h"
 
+#include "vision/calibration.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -513,12 +515,65 @@ util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
     if (root["family"]) scene.family = root["family"].as<std::string>();
     if (!IsSupportedTagFamily(scene.family))
       throw SceneError("family: unknown tag family '" + scene.family + "'");
-    const int nframes = static_cast<int>(Num(root["frames"], "frames"));
+    // board: a calibration AprilGrid seen from `views` poses (one per frame),
+    // for camera-calibration examples and tests with known intrinsics.
+    std::vector<std::vector<TagPlacement>> board_frames;
+    if (const YAML::Node b = root["board"]) {
+      if (!b.IsMap() || !b["file"])
+        throw SceneError(
+            "board: expected {file: board.yaml, views: N, distance_mm: D, tilt_deg: T}");
+      fs::path bp = b["file"].as<std::string>();
+      if (bp.is_relative()) bp = dir / bp;
+      auto board = LoadBoard(bp.string());
+      if (!board.ok()) return board.status();
+      if (board->type != CalibrationBoard::Type::kAprilGrid)
+        throw SceneError("board.file: only aprilgrid boards are rendered");
+      const int views = b["views"] ? static_cast<int>(Num(b["views"], "board.views")) : 12;
+      const double dist_m =
+          (b["distance_mm"] ? Num(b["distance_mm"], "board.distance_mm") : 400) * 1e-3;
+      const double tilt = (b["tilt_deg"] ? Num(b["tilt_deg"], "board.tilt_deg") : 25) * M_PI / 180;
+      if (views < 1 || views > 1000) throw SceneError("board.views: expected 1..1000");
+      if (!(dist_m > 0)) throw SceneError("board.distance_mm: must be > 0");
+      if (!(tilt >= 0 && tilt < 1.4)) throw SceneError("board.tilt_deg: expected 0..80");
+      const double pitch = board->tag_size_m * (1 + board->tag_spacing);
+      Eigen::Isometry3d centre_T_board = Eigen::Isometry3d::Identity();
+      centre_T_board.translation() =
+          -0.5 * pitch * Eigen::Vector3d(board->tag_cols - 1, board->tag_rows - 1, 0);
+      for (int i = 0; i < views; ++i) {
+        // View 0 faces the camera; the others tilt towards directions spread
+        // around the circle (tilts make the focal length observable), with a
+        // little roll and distance change.
+        double rx = 0, ry = 0;
+        if (i > 0) {
+          const double phi = 2 * M_PI * (i - 1) / std::max(1, views - 1);
+          const double mag = (i % 2 ? 1.0 : 0.6) * tilt;
+          rx = mag * std::cos(phi), ry = mag * std::sin(phi);
+        }
+        const Eigen::Isometry3d camera_T_centre =
+            PoseFromRvecTvec({rx, ry, 0.15 * std::sin(3.0 * i)},
+                             {0.02 * dist_m * std::sin(1.7 * i), 0.02 * dist_m * std::cos(1.3 * i),
+                              dist_m * (1 + 0.08 * std::sin(2.1 * i))});
+        board_frames.push_back(board->Tags(camera_T_centre * centre_T_board));
+      }
+      if (board->family != scene.family) {
+        if (root["family"])
+          throw SceneError("board: the board's family " + board->family +
+                           " differs from the scene's family " + scene.family);
+        scene.family = board->family;
+      }
+    }
+    const int nframes = board_frames.empty() || root["frames"]
+                            ? static_cast<int>(Num(root["frames"], "frames"))
+                            : static_cast<int>(board_frames.size());
     if (nframes < 1) throw SceneError("frames: must be >= 1");
+    if (!board_frames.empty() && nframes != static_cast<int>(board_frames.size()))
+      throw SceneError("frames: with a board, frames must equal board.views (or be left out)");
     scene.frames.assign(static_cast<size_t>(nframes), {});
+    for (size_t f = 0; f < board_frames.size(); ++f) scene.frames[f] = board_frames[f];
 
     std::map<int, double> sizes;
     const YAML::Node tags = root["tags"];
+    if (!board_frames.empty() && !tags) return scene;
     if (!tags || !tags.IsSequence() || tags.size() == 0)
       throw SceneError("tags: expected a non-empty list");
     std::map<int, std::vector<Eigen::Isometry3d>> motion;  // id -> per frame pose

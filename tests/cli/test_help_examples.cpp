@@ -118,12 +118,12 @@ TEST(HelpExamples, EveryExampleRunsAsWritten) {
     }
     todo = failed;
   }
-  EXPECT_GE(ran, 19);
-  EXPECT_LE(skipped, 1);  // calibrate-camera needs a filmed board
+  EXPECT_GE(ran, 21);
+  EXPECT_EQ(skipped, 0);
   // A few products the examples promise.
   for (const char* f : {"fgc_table.h", "tags.svg", "board.yaml", "clip.mp4", "tracks.csv",
                         "xypts.csv", "fitted.yaml", "report/report.json", "demo/summary.json",
-                        "attitude/attitude.json", "simulate/fgc_simulate.csv"})
+                        "attitude/attitude.json", "simulate/fgc_simulate.csv", "camera.yaml"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   fs::remove_all(dir);
 }

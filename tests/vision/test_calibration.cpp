@@ -143,5 +143,61 @@ TEST(Calibration, ChessboardRecoversIntrinsics) {
   EXPECT_NEAR(sum->camera.cy, truth.cy, 1.5);
 }
 
+// The bundled calibration film of the CLI examples (scene `board:` key): every
+// view shows the whole board, and calibrate-camera recovers the intrinsics
+// written in the scene file (fx 830, fy 828, cx 482, cy 268, k1 -0.12, k2 0.05).
+TEST(Calibration, BundledBoardSceneRecoversItsCamera) {
+  auto scene = LoadSynthScene(std::string(FGC_TEST_DATA_DIR) + "/scenes/board_views.yaml");
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  ASSERT_EQ(scene->frames.size(), 12u);
+  for (const auto& f : scene->frames) EXPECT_EQ(f.size(), 36u);
+  const std::string dir = TempDir("board_scene");
+  SynthVideoOptions vo;
+  vo.progress = false;
+  vo.render.supersample = 3;
+  auto synth = WriteSynthVideo(*scene, vo, dir + "/views", dir + "/truth.csv");
+  ASSERT_TRUE(synth.ok()) << synth.status().message();
+  EXPECT_EQ(synth->tags_out_of_view, 0);
+  auto board = LoadBoard(std::string(FGC_TEST_DATA_DIR) + "/scenes/board_6x6_24mm.yaml");
+  ASSERT_TRUE(board.ok()) << board.status().message();
+  VideoSourceOptions so;
+  so.grey = true;
+  auto src = VideoSource::Open(dir + "/views", so);
+  ASSERT_TRUE(src.ok()) << src.status().message();
+  CameraCalibrationOptions co;
+  co.progress = false;
+  auto sum = CalibrateCamera(&*src, *board, co);
+  ASSERT_TRUE(sum.ok()) << sum.status().message();
+  EXPECT_EQ(sum->views.size(), 12u);
+  EXPECT_LT(sum->rms_px, 0.1);
+  EXPECT_NEAR(sum->camera.fx, 830.0, 0.003 * 830.0);
+  EXPECT_NEAR(sum->camera.fy, 828.0, 0.003 * 828.0);
+  EXPECT_NEAR(sum->camera.cx, 482.0, 1.0);
+  EXPECT_NEAR(sum->camera.cy, 268.0, 1.0);
+  EXPECT_NEAR(sum->camera.distortion[0], -0.12, 0.01);
+  EXPECT_NEAR(sum->camera.distortion[1], 0.05, 0.02);
+  fs::remove_all(dir);
+}
+
+// A scene's board must be an aprilgrid file, and frames must match its views.
+TEST(Calibration, BoardSceneErrors) {
+  const std::string dir = TempDir("board_scene_err");
+  std::ofstream(dir + "/b.yaml")
+      << "target_type: aprilgrid\ntagCols: 3\ntagRows: 3\ntagSize: 0.02\n"
+         "tagSpacing: 0.3\n";
+  std::ofstream(dir + "/s.yaml") << "camera: {width: 320, height: 240, hfov_deg: 60}\nframes: 5\n"
+                                    "board: {file: b.yaml, views: 4}\n";
+  auto s = LoadSynthScene(dir + "/s.yaml");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.status().message().find("frames must equal board.views"), std::string::npos)
+      << s.status().message();
+  std::ofstream(dir + "/s2.yaml") << "camera: {width: 320, height: 240, hfov_deg: 60}\n"
+                                     "board: {file: missing.yaml}\n";
+  auto s2 = LoadSynthScene(dir + "/s2.yaml");
+  ASSERT_FALSE(s2.ok());
+  EXPECT_NE(s2.status().message().find("missing.yaml"), std::string::npos) << s2.status().message();
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace fgc::vision
