@@ -10,6 +10,7 @@ add_library(fgc_calib
   plan.cpp
   video_measurement.cpp
   demo.cpp
+  segments.cpp
 )
 add_library(fgc::calib ALIAS fgc_calib)
 target_link_libraries(fgc_calib PUBLIC fgc::model fgc::fgc fgc::vision Ceres::ceres PRIVATE fgc_warnings)

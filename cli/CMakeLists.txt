@@ -11,6 +11,7 @@ add_executable(fgc
   cmd_calib.cpp
   cmd_demo.cpp
   cmd_tags.cpp
+  cmd_segments.cpp
 )
 target_link_libraries(fgc PRIVATE fgc::model fgc::fgc fgc::analysis fgc::vision fgc::calib
   CLI11::CLI11 nlohmann_json::nlohmann_json fgc_warnings)

@@ -29,5 +29,6 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx);  // analyse ...
 void RegisterCalibCommands(CLI::App& app, Context& ctx);     // calibrate, plan-experiment
 void RegisterDemoCommands(CLI::App& app, Context& ctx);      // demo, bench
 void RegisterTagCommands(CLI::App& app, Context& ctx);       // tag-sheet
+void RegisterSegmentCommands(CLI::App& app, Context& ctx);   // find-segments
 
 }  // namespace fgc::cli

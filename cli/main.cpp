@@ -52,6 +52,10 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Examples() 
        {"fgc calibrate --experiment data/experiments/ef1_lf_bench_virtual.yaml --out fitted.yaml "
         "--report report"}},
       {"demo", {"fgc demo --out demo"}},
+      {"find-segments",
+       {"fgc find-segments --experiment demo/plan.yaml --tracks demo/tracks.csv --foot-tag 10 "
+        "--body-tags 0,1 --foot-tag-size-mm 12 --body-tag-size-mm 20 --body-rpy-deg -90,0,155 "
+        "--camera demo/camera.yaml --out experiment.yaml --plot segments.png"}},
   };
   return kExamples;
 }
@@ -67,7 +71,8 @@ void AddHelpFooters(CLI::App& app) {
       "\nStart with `fgc demo --out demo` (the whole chain on bundled data, ~20 s).\n"
       "Your own robot, step by step (docs/tutorial.md): describe it (robot YAML, "
       "docs/robot-format.md) -> tag-sheet -> calibrate-camera -> plan-experiment -> film the "
-      "load test -> track -> calibrate -> compensate --format c-header / simulate.\n"
+      "load test -> track -> find-segments -> calibrate -> compensate --format c-header / "
+      "simulate.\n"
       "Every subcommand: fgc <subcommand> --help (flags with units, defaults, an example).\n"
       "Exit codes: 0 ok; 1 bad input or failed run (the message names the file, line, frame or "
       "key and what was expected; no complete-looking output is left); 2 bad command line.\n"
@@ -91,6 +96,7 @@ int main(int argc, char** argv) {
   fgc::cli::RegisterCalibCommands(app, ctx);
   fgc::cli::RegisterDemoCommands(app, ctx);
   fgc::cli::RegisterTagCommands(app, ctx);
+  fgc::cli::RegisterSegmentCommands(app, ctx);
   AddHelpFooters(app);
   try {
     app.parse(argc, argv);

@@ -7,3 +7,4 @@ fgc_add_test(test_calib_demo_chain SOURCES test_demo_chain.cpp LIBS fgc::calib n
 fgc_add_benchmark(bench_calib SOURCES bench_calib.cpp LIBS fgc::calib)
 fgc_add_test(test_sag_experiment SOURCES test_sag_experiment.cpp LIBS fgc::calib)
 fgc_add_test(test_sag_video SOURCES test_sag_video.cpp LIBS fgc::calib)
+fgc_add_test(test_segments SOURCES test_segments.cpp LIBS fgc::calib)

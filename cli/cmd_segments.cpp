@@ -1,0 +1,134 @@
+// `fgc find-segments`: steady (unloaded, loaded) segments of a filmed bench
+// test, written into the experiment's video blocks (calib/segments.h).
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "calib/experiment.h"
+#include "calib/segments.h"
+#include "cli/cli_common.h"
+#include "cli/commands.h"
+#include "model/util/atomic_file.h"
+#include "model/util/csv.h"
+#include "model/util/status.h"
+#include "vision/apriltag_tracker.h"
+
+namespace fgc::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct SegmentArgs {
+  std::string experiment, tracks, out, body_tags, body_rpy, camera, csv, plot;
+  int foot_tag = -1;
+  double foot_size_mm = 0, body_size_mm = 0;
+  calib::SegmentOptions opt;
+};
+
+int RunFindSegments(SegmentArgs a) {
+  if (a.foot_tag < 0) throw UsageError("--foot-tag: required (id of the tag on the foot)");
+  a.opt.foot_tag_id = a.foot_tag;
+  if (!a.body_tags.empty())
+    for (double v : ParseListFlag("--body-tags", a.body_tags))
+      a.opt.body_tag_ids.push_back(static_cast<int>(v));
+  if (!(a.opt.still_px > 0)) throw UsageError("--still-px: expected > 0 px");
+  if (a.opt.min_frames < 1) throw UsageError("--min-frames: expected >= 1");
+  if (a.opt.trim_frames < 0) throw UsageError("--trim-frames: expected >= 0");
+
+  calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
+  const auto tracks = util::ValueOrThrow(vision::ReadTracksCsv(a.tracks));
+  const calib::SegmentSummary sum = util::ValueOrThrow(calib::FindSteadySegments(tracks, a.opt));
+
+  // Per-frame diagnostics (and the figure) are written even when the count is
+  // wrong: they are what the user needs to see why.
+  const std::string csv_path =
+      a.csv.empty()
+          ? (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_segments.csv"))
+                .string()
+          : a.csv;
+  {
+    std::ostringstream s;
+    s << "segment,role,case,first_frame,last_frame,frames,mean_x_px,mean_y_px,max_step_px\n";
+    for (size_t i = 0; i < sum.segments.size(); ++i) {
+      const auto& g = sum.segments[i];
+      const size_t c = i / 2;
+      s << i << "," << (i % 2 ? "loaded" : "unloaded") << ","
+        << (c < ex.cases.size() ? ex.cases[c].name : std::string("-")) << "," << g.frames.first
+        << "," << g.frames.last << "," << g.frames.count() << ","
+        << util::FormatDouble(g.mean_px.x(), 6) << "," << util::FormatDouble(g.mean_px.y(), 6)
+        << "," << util::FormatDouble(g.max_step_px, 4) << "\n";
+    }
+    util::WriteFileAtomic(csv_path, s.str());
+  }
+  if (!a.plot.empty()) {
+    std::vector<std::string> args = {a.tracks, csv_path, a.plot, std::to_string(a.foot_tag)};
+    if (!a.opt.body_tag_ids.empty()) args.push_back(std::to_string(a.opt.body_tag_ids.front()));
+    RunPython(ScriptsDir() + "/plots/calib_segments.py", args);
+  }
+  util::ThrowIfError(calib::AssignSegments(sum, fs::absolute(a.tracks).string(), &ex));
+
+  // The tags block calibrate needs for video cases (flags override the file's).
+  calib::TagSetup tags = ex.tags.value_or(calib::TagSetup{});
+  tags.foot_tag_id = a.foot_tag;
+  if (!a.opt.body_tag_ids.empty()) tags.body_tag_ids = a.opt.body_tag_ids;
+  if (a.foot_size_mm > 0) tags.tag_size_m = a.foot_size_mm * 1e-3;
+  if (a.body_size_mm > 0) tags.body_tag_size_m = a.body_size_mm * 1e-3;
+  if (!a.body_rpy.empty()) {
+    const auto rpy = ParseVec3Flag("--body-rpy-deg", a.body_rpy);
+    const double d = M_PI / 180;
+    tags.body_R_group = (Eigen::AngleAxisd(rpy[2] * d, Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(rpy[1] * d, Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(rpy[0] * d, Eigen::Vector3d::UnitX()))
+                            .toRotationMatrix();
+  }
+  if (!(tags.tag_size_m > 0))
+    throw UsageError("--foot-tag-size-mm: required (the experiment has no tags block)");
+  if (tags.body_tag_ids.empty())
+    throw UsageError("--body-tags: required (the experiment has no tags block)");
+  ex.tags = tags;
+  if (!a.camera.empty()) ex.camera_path = fs::absolute(a.camera).string();
+  util::ThrowIfError(calib::SaveExperiment(ex, a.out));
+  std::cout << "find-segments: " << sum.BriefReport() << " -> " << ex.cases.size() << " cases in "
+            << a.out << " (segments: " << csv_path << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+void RegisterSegmentCommands(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<SegmentArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "find-segments",
+      "Steady segments of a filmed bench test: where the foot tag stands still relative to the "
+      "body tags. Assigns them in order to the experiment's cases as (unloaded, loaded) pairs and "
+      "writes the experiment with its video blocks and tags block filled, ready for calibrate. "
+      "Also writes <out>_segments.csv (segment, role, case, first_frame, last_frame, frames, "
+      "mean_x_px, mean_y_px, max_step_px).");
+  sub->add_option("--experiment", a->experiment,
+                  "Experiment YAML with the cases in filming order (e.g. from plan-experiment)")
+      ->required();
+  sub->add_option("--tracks", a->tracks, "`fgc track --camera` CSV of the film")->required();
+  sub->add_option("--out", a->out, "Experiment YAML to write")->required();
+  sub->add_option("--foot-tag", a->foot_tag, "Id of the tag on the foot")->required();
+  sub->add_option("--body-tags", a->body_tags,
+                  "Ids of the tags on the clamped body, e.g. 0,1 (first = pixel reference)");
+  sub->add_option("--foot-tag-size-mm", a->foot_size_mm, "Foot tag black-square edge [mm]");
+  sub->add_option("--body-tag-size-mm", a->body_size_mm, "Body tags' black-square edge [mm]");
+  sub->add_option(
+      "--body-rpy-deg", a->body_rpy,
+      "Orientation of the body tags in the body frame, roll,pitch,yaw [deg] (R = Rz Ry Rx)");
+  sub->add_option("--camera", a->camera,
+                  "Camera YAML the tracks were made with (recorded in the experiment)");
+  sub->add_option("--still-px", a->opt.still_px, "Max frame-to-frame motion of a still foot [px]")
+      ->capture_default_str();
+  sub->add_option("--min-frames", a->opt.min_frames,
+                  "Shortest segment kept, after trimming [frames]")
+      ->capture_default_str();
+  sub->add_option("--trim-frames", a->opt.trim_frames, "Frames dropped at both ends of a still run")
+      ->capture_default_str();
+  sub->add_option("--segments-csv", a->csv, "Segments CSV (default <out>_segments.csv)");
+  sub->add_option("--plot", a->plot, "PNG of the foot track with the segments shaded");
+  sub->callback([&ctx, a] { ctx.run = [a] { return RunFindSegments(*a); }; });
+}
+
+}  // namespace fgc::cli
