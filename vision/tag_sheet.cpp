@@ -47,6 +47,21 @@ std::string Mm(double m) {
   return s;
 }
 
+// A tag's bitmap (white border included) and where its top-left cell lies on the page.
+struct PlacedBitmap {
+  cv::Mat bitmap;
+  double cell_m = 0, x0_m = 0, y0_m = 0;
+};
+PlacedBitmap Place(const std::string& family, const TagSheetItem& t) {
+  PlacedBitmap p;
+  int black_cells = 0;
+  p.bitmap = AprilTagBitmap(family, t.id, &black_cells);
+  p.cell_m = t.size_m / black_cells;
+  p.x0_m = t.page_centre_m.x() - 0.5 * p.bitmap.cols * p.cell_m;
+  p.y0_m = t.page_centre_m.y() - 0.5 * p.bitmap.rows * p.cell_m;
+  return p;
+}
+
 std::string Label(const TagSheetItem& t) {
   return "id " + std::to_string(t.id) + "  " + Mm(t.size_m) + " mm";
 }
@@ -171,11 +186,9 @@ std::string TagSheetSvg(const TagSheetLayout& l) {
     << "<text x=\"" << Mm(l.title_origin_m.x()) << "\" y=\"" << Mm(l.title_origin_m.y())
     << "\" font-family=\"sans-serif\" font-size=\"3\">" << l.title << "</text>\n";
   for (const TagSheetItem& t : l.items) {
-    int black_cells = 0;
-    const cv::Mat bm = AprilTagBitmap(l.family, t.id, &black_cells);
-    const double cell = t.size_m / black_cells;
-    const double x0 = t.page_centre_m.x() - 0.5 * bm.cols * cell;
-    const double y0 = t.page_centre_m.y() - 0.5 * bm.rows * cell;
+    const PlacedBitmap pb = Place(l.family, t);
+    const cv::Mat& bm = pb.bitmap;
+    const double cell = pb.cell_m, x0 = pb.x0_m, y0 = pb.y0_m;
     s << "<g id=\"tag" << t.id << "\" fill=\"black\" shape-rendering=\"crispEdges\">\n";
     for (int r = 0; r < bm.rows; ++r) {
       for (int c = 0; c < bm.cols;) {
@@ -230,11 +243,9 @@ cv::Mat RenderTagSheet(const TagSheetLayout& l, double dpi) {
   };
   text(l.title, l.title_origin_m.x(), l.title_origin_m.y(), 0.0022, false);
   for (const TagSheetItem& t : l.items) {
-    int black_cells = 0;
-    const cv::Mat bm = AprilTagBitmap(l.family, t.id, &black_cells);
-    const double cell = t.size_m / black_cells;
-    const double x0 = t.page_centre_m.x() - 0.5 * bm.cols * cell;
-    const double y0 = t.page_centre_m.y() - 0.5 * bm.rows * cell;
+    const PlacedBitmap pb = Place(l.family, t);
+    const cv::Mat& bm = pb.bitmap;
+    const double cell = pb.cell_m, x0 = pb.x0_m, y0 = pb.y0_m;
     for (int r = 0; r < bm.rows; ++r)
       for (int c = 0; c < bm.cols; ++c) {
         if (bm.at<uint8_t>(r, c) != 0) continue;
