@@ -65,7 +65,16 @@ void AddHelpFooters(CLI::App& app) {
     std::string text =
         "\nExample" + std::string(lines.size() > 1 ? "s" : "") + " (from the repository root):\n";
     for (const std::string& l : lines) text += "  " + l + "\n";
-    app.get_subcommand(name)->footer(text);
+    CLI::App* sub = app.get_subcommand(name);
+    sub->footer(text);
+    // Nested subcommands (analyse attitude|track|trials) show their own lines.
+    for (CLI::App* nested : sub->get_subcommands({})) {
+      const std::string prefix = "fgc " + name + " " + nested->get_name() + " ";
+      std::string own;
+      for (const std::string& l : lines)
+        if (l.rfind(prefix, 0) == 0) own += "  " + l + "\n";
+      if (!own.empty()) nested->footer("\nExample (from the repository root):\n" + own);
+    }
   }
   app.footer(
       "\nStart with `fgc demo --out demo` (the whole chain on bundled data, ~20 s).\n"
