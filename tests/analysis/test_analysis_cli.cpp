@@ -9,33 +9,22 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include "../cli_runner.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-std::string Cli() {
-  // FGC_CLI_OVERRIDE lets a developer point the test at another build of fgc.
-  const char* env = std::getenv("FGC_CLI_OVERRIDE");
-  return env ? env : FGC_CLI_PATH;
-}
-
 struct CliRun {
   int code;
   std::string output;  // stdout + stderr
 };
 
+// $FGC_CLI_OVERRIDE lets a developer point the test at another build of fgc (see cli_runner.h).
 CliRun Exec(const std::string& args) {
-  const std::string cmd = "'" + Cli() + "' " + args + " 2>&1";
-  CliRun r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+  const fgc::cli_test::CliResult c = fgc::cli_test::Run(args);
+  return {c.code, c.all()};
 }
 
 std::string Sample(const std::string& rel) {

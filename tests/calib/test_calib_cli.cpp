@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../cli_runner.h"
 #include "calib/experiment.h"
 #include "calib_test_helpers.h"
 
@@ -17,14 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 
 int RunFgc(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(FGC_CLI_PATH) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string text;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof(buf), p)) text.append(buf, n);
-  int rc = pclose(p);
-  if (out) *out = text;
-  return WEXITSTATUS(rc);
+  const cli_test::CliResult c = cli_test::Run(args);
+  if (out) *out = c.all();
+  return c.code;
 }
 
 class CalibCli : public ::testing::Test {

@@ -14,6 +14,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../cli_runner.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -22,14 +24,8 @@ struct CliResult {
   std::string out;
 };
 CliResult Cli(const std::string& args) {
-  const std::string cmd = std::string(FGC_CLI_PATH) + " " + args + " 2>&1";
-  CliResult r{0, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WEXITSTATUS(status);
-  return r;
+  const fgc::cli_test::CliResult c = fgc::cli_test::Run(args);
+  return {c.code, c.all()};
 }
 std::string ReadAll(const fs::path& p) {
   std::ifstream f(p);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../cli_runner.h"
 #include "model/robot_sag.h"
 #include "test_helpers.h"
 
@@ -20,17 +21,8 @@ struct CliRun {
 };
 
 CliRun Fgc(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd =
-      std::string(FGC_CLI_PATH) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const cli_test::CliResult c = cli_test::Run(args);
+  return {c.code, merge_stderr ? c.all() : c.out};
 }
 
 nlohmann::json Json(const std::string& args) {

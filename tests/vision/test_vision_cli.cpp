@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../cli_runner.h"
 #include "model/util/csv.h"
 #include "vision/camera.h"
 
@@ -24,15 +25,9 @@ std::string TempDir(const std::string& name) {
 
 // Runs the CLI; returns the exit code, stdout+stderr in *out.
 int RunFgc(const std::string& args, std::string* out) {
-  std::string cmd = std::string(FGC_CLI_PATH) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string text;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
-  int rc = pclose(p);
-  *out = text;
-  return WEXITSTATUS(rc);
+  const cli_test::CliResult c = cli_test::Run(args);
+  *out = c.all();
+  return c.code;
 }
 
 std::string FirstLine(const std::string& path) {
