@@ -127,14 +127,54 @@ double CsvTable::Number(std::size_t row, int col, bool allow_nan) const {
   return v;
 }
 
+namespace detail {
+
+std::string FindInvalidUtf8(const std::string& text) {
+  int line = 1;
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    std::size_t len = c < 0x80           ? 1
+                      : (c >> 5) == 0x6  ? 2
+                      : (c >> 4) == 0xE  ? 3
+                      : (c >> 3) == 0x1E ? 4
+                                         : 0;
+    bool ok = len > 0 && i + len <= n && !(len == 2 && c < 0xC2);
+    for (std::size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", c);
+      return std::to_string(line) + ": invalid byte " + hex;
+    }
+    i += len;
+  }
+  return {};
+}
+
+}  // namespace detail
+
 Expected<CsvTable> ParseCsv(const std::string& text_in, const std::string& source,
                             const CsvReadOptions& options) {
   std::string text = text_in;
   if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
       static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
     text = text.substr(3);
+  if (text.size() >= 2 && ((static_cast<unsigned char>(text[0]) == 0xFF &&
+                            static_cast<unsigned char>(text[1]) == 0xFE) ||
+                           (static_cast<unsigned char>(text[0]) == 0xFE &&
+                            static_cast<unsigned char>(text[1]) == 0xFF)))
+    return InvalidArgument(source + ": UTF-16 text (byte-order mark " +
+                           (text[0] == '\xFF' ? std::string("FF FE") : std::string("FE FF")) +
+                           "); expected UTF-8 (re-save the file as UTF-8)");
   if (text.find('\0') != std::string::npos)
     return InvalidArgument(source + ": binary data (NUL byte); expected a text CSV file");
+  if (std::string where = detail::FindInvalidUtf8(text); !where.empty())
+    return InvalidArgument(source + ":" + where +
+                           "; the file is not valid UTF-8 (another encoding?); expected UTF-8 "
+                           "text (re-save the file as UTF-8)");
   CsvTable table;
   table.source = source;
   std::istringstream in(text);

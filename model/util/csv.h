@@ -35,11 +35,17 @@ struct CsvReadOptions {
 };
 
 // Reads a whole file. Fails (NotFound / InvalidArgument) on a missing file, an
-// empty file, a file without the header, or a binary/non-UTF-8 looking file.
+// empty file, a file without the header, or a binary/non-UTF-8 looking file
+// (UTF-16 byte-order mark, NUL bytes, invalid UTF-8: the message names the line and byte).
 Expected<CsvTable> ReadCsv(const std::string& path, const CsvReadOptions& options = {});
 // Same from a string (source is used in messages).
 Expected<CsvTable> ParseCsv(const std::string& text, const std::string& source,
                             const CsvReadOptions& options = {});
+
+namespace detail {
+// "<line>: invalid byte 0xNN" for the first byte that is not valid UTF-8, or "".
+std::string FindInvalidUtf8(const std::string& text);
+}  // namespace detail
 
 std::string Trim(const std::string& s);
 std::vector<std::string> SplitCsvLine(const std::string& line, char delimiter = ',');
