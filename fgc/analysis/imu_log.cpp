@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <initializer_list>
+#include <iterator>
 
 namespace fgc::analysis {
 
@@ -80,7 +82,9 @@ double Cell(const util::CsvTable& t, std::size_t row, int col) {
   if (static_cast<std::size_t>(col) >= t.rows[row].size())
     throw util::Error(t.source + ":" + std::to_string(t.line_numbers[row]) + ": column '" +
                       t.header[col] + "' missing: the row has only " +
-                      std::to_string(t.rows[row].size()) + " fields (file cut mid-line?)");
+                      std::to_string(t.rows[row].size()) +
+                      " fields (file cut mid-line?); expected " + std::to_string(t.header.size()) +
+                      " fields as in the header");
   return t.Number(row, col);
 }
 
@@ -205,6 +209,23 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
 util::Expected<ImuLog> ReadImuLog(const std::string& path) {
   auto table = util::ReadCsv(path);
   if (!table.ok()) return table.status();
+  // A last line without a line end and with fewer fields than the header was cut while the
+  // logger wrote it; its last field may be a truncated number, so do not use it.
+  if (!table->rows.empty()) {
+    std::ifstream f(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (!text.empty() && text.back() != '\n') {
+      const std::size_t nl = text.rfind('\n');
+      const std::size_t fields =
+          util::SplitCsvLine(text.substr(nl == std::string::npos ? 0 : nl + 1)).size();
+      if (fields < table->header.size())
+        return util::InvalidArgument(
+            path + ":" + std::to_string(table->line_numbers.back()) +
+            ": the last line stops after " + std::to_string(fields) + " of " +
+            std::to_string(table->header.size()) +
+            " fields without a line end (file cut mid-line?); expected complete rows");
+    }
+  }
   return ParseImuLog(*table);
 }
 
