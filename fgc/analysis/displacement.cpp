@@ -49,10 +49,14 @@ util::Expected<DisplacementSummary> AnalyseDisplacement(const Track& tr,
       in_run = false;
     }
   }
-  if (best_len < 2)
+  if (best_len < 2) {
+    std::size_t valid = 0;
+    for (std::size_t i = 0; i < tr.frame.size(); ++i) valid += tr.Valid(i) ? 1 : 0;
     return util::InvalidArgument(tr.source + ": no run of at least 2 valid frames (" +
-                                 std::to_string(tr.frame.size()) +
-                                 " frames, all or nearly all NaN)");
+                                 std::to_string(tr.frame.size()) + " frames, " +
+                                 std::to_string(tr.frame.size() - valid) +
+                                 " of them NaN); expected at least 2 consecutive tracked frames");
+  }
   s.run_start_frame = tr.frame[best_begin];
   s.valid_frames = static_cast<int>(best_len);
   const double t0 = tr.time_s[best_begin];
