@@ -165,10 +165,13 @@ util::Expected<SagResult> SolveSag(const RobotModel& robot, const SagProblem& pr
     }
     Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(J);
     if (lu.rank() < 6) {
-      res.status =
-          util::Status(util::StatusCode::kNoConvergence,
-                       "sag: singular equilibrium Jacobian (rank " + std::to_string(lu.rank()) +
-                           "): the stance legs do not hold the body in all 6 DoF");
+      std::string names;
+      for (int k : stance_legs) names += (names.empty() ? "" : ",") + robot.legs[k].name;
+      res.status = util::Status(util::StatusCode::kNoConvergence,
+                                "sag: singular equilibrium Jacobian (rank " +
+                                    std::to_string(lu.rank()) + "): the stance legs " + names +
+                                    " do not hold the body in all 6 DoF; expected stance feet "
+                                    "that constrain it (3 or more, not in a line)");
       break;
     }
     const Eigen::Matrix<double, 6, 1> delta = lu.solve(-f);
