@@ -2,12 +2,16 @@
 // Exit codes: 0 ok, 1 runtime failure (bad file, no convergence, ...), 2 bad
 // command-line usage.
 
+#include <cstdlib>
 #include <iostream>
 
 #include "cli/commands.h"
 #include "model/util/status.h"
 
 int main(int argc, char** argv) {
+  // FFmpeg's own decoder chatter ("[mjpeg @ 0x..] overread 8") would precede our one-line
+  // errors, which already name the file and frame; the user can still ask for it.
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);  // AV_LOG_QUIET
   CLI::App app{"fgc -- stiffness calibration and feedforward gravity compensation (FGC) for "
                "small legged climbing robots.\nSI units (m, N, rad, s) unless a flag says mm/deg."};
   app.set_version_flag("--version", FGC_VERSION);

@@ -88,8 +88,12 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
   }
 
   src.cap_ = std::make_unique<cv::VideoCapture>();
-  if (!src.cap_->open(path, cv::CAP_FFMPEG))
-    return util::InvalidArgument(path + ": not a video OpenCV can open");
+  if (!src.cap_->open(path, cv::CAP_FFMPEG)) {
+    const bool empty = std::filesystem::file_size(path, ec) == 0 && !ec;
+    return util::InvalidArgument(
+        path + (empty ? ": empty file (0 bytes)" : ": not a video OpenCV can open") +
+        "; expected a video file (mp4, avi, mkv, ...) or a folder of images");
+  }
   src.fps_ = options.fps > 0 ? options.fps : src.cap_->get(cv::CAP_PROP_FPS);
   if (!(src.fps_ > 0) || !std::isfinite(src.fps_))
     return util::InvalidArgument(path + ": the video does not state a frame rate; give one");
