@@ -3,7 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,27 @@ vision::VideoSource OpenSource(const std::string& path, const SourceArgs& a) {
 
 // ---- track -------------------------------------------------------------------
 
+// Per tag seen at all: the frames of [first, last] it was not detected in, as "5-7,12".
+std::map<int, std::string> LostFrames(const std::vector<vision::TagObservation>& rows,
+                                      int64_t first, int64_t last) {
+  std::map<int, std::set<int64_t>> seen;
+  for (const auto& o : rows) seen[o.detection.id].insert(o.frame);
+  std::map<int, std::string> out;
+  for (const auto& [id, frames] : seen) {
+    std::string text;
+    for (int64_t f = first; f <= last; ++f) {
+      if (frames.count(f)) continue;
+      int64_t e = f;
+      while (e + 1 <= last && !frames.count(e + 1)) ++e;
+      text += (text.empty() ? "" : ",") + std::to_string(f) +
+              (e > f ? "-" + std::to_string(e) : std::string());
+      f = e;
+    }
+    if (!text.empty()) out[id] = text;
+  }
+  return out;
+}
+
 struct TrackArgs {
   std::string video, camera, out, groups_out, plot;
   double tag_size_mm = 0;
@@ -108,8 +131,21 @@ int RunTrack(TrackArgs& a) {
         throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
 
   vision::VideoSource src = OpenSource(a.video, a.src);
+  const int64_t first_frame = src.next_index();
   std::vector<vision::TagObservation> rows;
   vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(&src, a.opt, &rows));
+  if (rows.empty())
+    throw util::Error(a.video + ": no " + a.opt.detector.family + " tags detected in any of the " +
+                      std::to_string(sum.stats.frames) + " frames" +
+                      (a.opt.only_ids.empty() ? "" : " (--ids " + a.ids + ")") +
+                      "; expected at least one (check --family, focus and lighting)");
+  const std::map<int, std::string> lost =
+      LostFrames(rows, first_frame, first_frame + sum.stats.frames - 1);
+  for (const auto& [id, ranges] : lost)
+    std::cerr << "warning: " << fs::path(a.video).filename().string() << ": tag " << id
+              << " not detected in frames " << ranges << " ("
+              << sum.stats.frames - sum.frames_per_tag[id] << " of " << sum.stats.frames
+              << " frames)\n";
   util::ThrowIfError(vision::WriteTracksCsv(a.out, rows, a.opt.camera.has_value()));
   nlohmann::json j;
   j["tracks_csv"] = a.out;
@@ -120,6 +156,8 @@ int RunTrack(TrackArgs& a) {
   j["roi_searches"] = sum.stats.roi_detections;
   j["frames_per_s"] = sum.fps();
   for (const auto& [id, n] : sum.frames_per_tag) j["frames_per_tag"][std::to_string(id)] = n;
+  j["lost_frames"] = nlohmann::json::object();
+  for (const auto& [id, ranges] : lost) j["lost_frames"][std::to_string(id)] = ranges;
   if (!groups.empty()) {
     vision::TagGroupOptions go;
     go.layout_frames = a.layout_frames;
