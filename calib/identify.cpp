@@ -402,6 +402,7 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     pe.value = std::exp(x[i]);
     pe.initial = std::exp(x0[i]);
     pe.fixed = !free[i];
+    pe.has_prior = prior_info[i] > 0;
     pe.data_rel_std = used.count(i) ? data_rel_std(i) : kInf;
     if (free[i]) {
       const int a =

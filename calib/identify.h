@@ -62,6 +62,7 @@ struct ParameterEstimate {
   double ci95_low = 0.0, ci95_high = 0.0;  // exp(log v -+ 1.96 std_log); NaN when fixed
   double data_rel_std = 0.0;               // relative std from the data alone (identifiability)
   bool identifiable = false;
+  bool has_prior = false;  // a section/material or joint prior informs it (value may come from it)
   std::optional<double> truth;
   double k_N_per_m = 0.0;  // links: tip stiffness 3 EI / L^3 of the first leg it applies to
 };

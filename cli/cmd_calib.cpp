@@ -1,5 +1,6 @@
 // Subcommands of the calib module: calibrate (stiffness identification from a
 // load-test experiment) and plan-experiment (which cases to film).
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "model/robot_model.h"
+#include "model/util/csv.h"
 #include "model/util/status.h"
 
 namespace fgc::cli {
@@ -26,6 +28,7 @@ struct CalibrateArgs {
   double identifiable_max_rel_std = 0.05;
   std::string body_pose = "per-case";
   bool no_chi2_scale = false;
+  bool allow_unidentifiable = false;
   bool json = false;
 };
 
@@ -65,6 +68,23 @@ int RunCalibrate(const CalibrateArgs& a) {
     truth = std::make_unique<model::RobotModel>(util::ValueOrThrow(model::LoadRobot(truth_path)));
 
   calib::IdentifyResult res = util::ValueOrThrow(calib::Identify(robot, ex, opt, truth.get()));
+  if (!a.allow_unidentifiable) {
+    std::string names;
+    double worst = 0;
+    for (const calib::ParameterEstimate& p : res.parameters)
+      if (!p.fixed && !p.identifiable && !p.has_prior) {
+        names += (names.empty() ? "" : ", ") + p.name;
+        worst = std::max(worst, p.data_rel_std);
+      }
+    if (!names.empty())  // (a parameter with a prior gets its value from the prior: reported)
+      throw util::Error(a.experiment + ": fitted parameters not identifiable from the " +
+                        std::to_string(ex.cases.size() + ex.sag_cases.size()) + " cases: " + names +
+                        " (relative std from the data up to " + util::FormatDouble(worst, 3) +
+                        " > " + util::FormatDouble(opt.identifiable_max_rel_std, 3) +
+                        "); expected loads in several directions and configurations (all "
+                        "parallel?), see fgc plan-experiment; --allow-unidentifiable writes "
+                        "the fit anyway");
+  }
   util::ThrowIfError(model::SaveRobot(res.fitted, a.out));
   if (!a.report.empty()) {
     util::ThrowIfError(calib::WriteReport(res, ex, opt, a.report));
@@ -118,7 +138,18 @@ int RunPlan(const PlanArgs& a) {
     for (std::size_t i = 0; i < v.size(); i += 3)
       opt.directions.emplace_back(v[i], v[i + 1], v[i + 2]);
   }
-  if (util::Status s = opt.Validate(); !s.ok()) throw UsageError("plan-experiment: " + s.message());
+  if (util::Status s = opt.Validate(); !s.ok()) {
+    // Name the flag, not the option field ("num_cases: expected >= 1" -> "--cases: ...").
+    static const std::pair<const char*, const char*> kFlags[] = {
+        {"num_cases", "--cases"},           {"mass_kg", "--mass-kg"},
+        {"sigma_mm", "--sigma-mm"},         {"grid_points", "--grid"},
+        {"joint_range_rad", "--range-deg"}, {"max_displacement_mm", "--max-displacement-mm"},
+        {"directions", "--directions"}};
+    std::string m = s.message();
+    for (const auto& [field, flag] : kFlags)
+      if (m.rfind(std::string(field) + ":", 0) == 0) m = flag + m.substr(std::string(field).size());
+    throw UsageError(m);
+  }
   model::RobotModel robot =
       util::ValueOrThrow(model::LoadRobot(a.robot.empty() ? DefaultRobotPath() : a.robot));
   opt.gravity_mps2 = 9.81;
@@ -220,6 +251,9 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
       "default) or per-frame (each frame's body pose; robust to clamp slip, noisier)");
   c->add_flag("--no-chi2-scale", ca->no_chi2_scale,
               "Do not scale the covariance by max(1, chi2/dof)");
+  c->add_flag("--allow-unidentifiable", ca->allow_unidentifiable,
+              "Write the fit even when fitted parameters without a prior are not identifiable "
+              "from the data (default: fail, exit 1, nothing written)");
   c->add_flag("--json", ca->json, "Print the report JSON to stdout");
   c->callback([ca, &ctx] { ctx.run = [ca] { return RunCalibrate(*ca); }; });
 

@@ -82,7 +82,7 @@ TEST_F(CalibCli, UsageAndRuntimeErrors) {
   EXPECT_NE(out.find("k1"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(P("o.yaml")));
   EXPECT_EQ(RunFgc("plan-experiment --cases 0 --out " + P("p.yaml"), &out), 2);
-  EXPECT_NE(out.find("num_cases"), std::string::npos) << out;
+  EXPECT_NE(out.find("--cases"), std::string::npos) << out;
 }
 
 TEST_F(CalibCli, PlanExperimentWritesALoadableSkeleton) {
