@@ -1,0 +1,841 @@
+// Bad inputs through the built CLI, one TEST per row of docs/reliability.md: each asserts the
+// exit code (2 bad flag, 1 bad input), a one-line error on stderr naming the file and the
+// line/frame/key/flag and what was expected, and that no output file (nor a temp file) is left.
+// Every bad input is generated here in a scratch directory.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../calib/calib_test_helpers.h"
+#include "../cli_runner.h"
+#include "calib/experiment.h"
+#include "vision/camera.h"
+
+namespace fgc {
+namespace {
+
+namespace fs = std::filesystem;
+using cli_test::CliResult;
+using cli_test::ScratchDir;
+
+const std::string kData = FGC_TEST_DATA_DIR;
+const std::string kRobot = kData + "/robots/ef1.yaml";
+constexpr int kTimeoutS = 60;  // a hang fails the test (exit 124) instead of blocking ctest
+
+std::string Q(const std::string& s) { return "'" + s + "'"; }
+
+CliResult Fgc(const std::string& args) { return cli_test::Run(args, kTimeoutS); }
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  while (b < text.size()) {
+    std::size_t e = text.find('\n', b);
+    if (e == std::string::npos) e = text.size();
+    if (e > b) out.push_back(text.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
+// Exit `code`; stderr's first line contains every needle; stderr has one line (exit 1) or the
+// error plus "Run with --help for usage." (exit 2), plus `extra_lines` (e.g. warnings).
+void ExpectError(const CliResult& r, int code, std::initializer_list<std::string> needles,
+                 std::size_t extra_lines = 0) {
+  EXPECT_EQ(r.code, code) << "stderr: " << r.err << "\nstdout: " << r.out;
+  const std::vector<std::string> lines = Lines(r.err);
+  ASSERT_FALSE(lines.empty()) << "no error message; stdout: " << r.out;
+  const std::string& first = lines.front();
+  ::testing::Test::RecordProperty("stderr", first);  // --gtest_output=xml: the messages, for docs
+  EXPECT_EQ(first.rfind("fgc", 0), 0u) << first;
+  for (const std::string& n : needles)
+    EXPECT_NE(first.find(n), std::string::npos) << "'" << n << "' not in: " << first;
+  EXPECT_EQ(lines.size(), (code == 2 ? 2u : 1u) + extra_lines) << r.err;
+  if (code == 2 && lines.size() > 1) {
+    EXPECT_EQ(lines[1], "Run with --help for usage.");
+  }
+}
+
+// Regular files under `dir` (recursively), relative names.
+std::vector<std::string> FilesUnder(const fs::path& dir) {
+  std::vector<std::string> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), dir).string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Nothing was written to `out` (the directory the test reserved for the command's outputs).
+void ExpectNoOutput(const fs::path& out) {
+  const std::vector<std::string> files = FilesUnder(out);
+  std::string list;
+  for (const auto& f : files) list += f + " ";
+  EXPECT_TRUE(files.empty()) << "left behind in " << out << ": " << list;
+}
+
+std::string ReadText(const std::string& p) { return cli_test::ReadFileText(p); }
+void WriteText(const std::string& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
+
+// A test's scratch dir with in/ (inputs) and out/ (reserved for the command's outputs).
+struct Scratch {
+  explicit Scratch(const std::string& name) : dir(name) {
+    fs::create_directories(dir.path() / "in");
+    fs::create_directories(dir.path() / "out");
+  }
+  std::string in(const std::string& f) const { return (dir.path() / "in" / f).string(); }
+  std::string out(const std::string& f = "") const {
+    return f.empty() ? (dir.path() / "out").string() : (dir.path() / "out" / f).string();
+  }
+  ScratchDir dir;
+};
+
+// ef1.yaml with the first occurrence of `from` replaced by `to` (asserts it was there).
+std::string RobotWith(const Scratch& s, const std::string& from, const std::string& to) {
+  std::string y = ReadText(kRobot);
+  const std::size_t at = y.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) y.replace(at, from.size(), to);
+  const std::string p = s.in("robot.yaml");
+  WriteText(p, y);
+  return p;
+}
+
+// 1-based line of the first occurrence of `needle` in `text`.
+int LineOf(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  return at == std::string::npos
+             ? -1
+             : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+// --- video inputs ----------------------------------------------------------------------------
+
+// Renders `scene` (YAML text) with `fgc synth` into in/<name>.
+std::string Synth(const Scratch& s, const std::string& scene, const std::string& name) {
+  WriteText(s.in("scene.yaml"), scene);
+  const CliResult r = Fgc("synth --scene " + Q(s.in("scene.yaml")) + " --out " + Q(s.in(name)) +
+                          " --supersample 2");
+  EXPECT_EQ(r.code, 0) << r.err;
+  return s.in(name);
+}
+
+// 160x120 camera, one 30 mm tag 0 at 200 mm, `frames` frames.
+std::string OneTagScene(int frames) {
+  return "camera: {width: 160, height: 120, hfov_deg: 60}\nfps: 10\nframes: " +
+         std::to_string(frames) + "\ntags:\n  - {id: 0, size_mm: 30, pose: {t_mm: [0, 0, 200]}}\n";
+}
+
+// An MJPG .avi of `frames` textured frames without any tag.
+void WriteTaglessVideo(const std::string& path, int frames) {
+  cv::VideoWriter w(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(96, 80), false);
+  ASSERT_TRUE(w.isOpened());
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> u(0, 255);
+  for (int f = 0; f < frames; ++f) {
+    cv::Mat img(80, 96, CV_8UC1);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x)
+        img.at<uint8_t>(y, x) = static_cast<uint8_t>((x * 2 + y + f * 5 + u(rng) / 8) % 256);
+    w.write(img);
+  }
+}
+
+TEST(Reliability, TrackMissingVideo) {
+  Scratch s("rel_missing_video");
+  const CliResult r = Fgc("track " + Q(s.in("nope.mp4")) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"nope.mp4", "no such file"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackRandomBytesVideo) {
+  Scratch s("rel_random_video");
+  std::string bytes(4096, '\0');
+  std::mt19937 rng(1);
+  for (char& c : bytes) c = static_cast<char>(rng() & 0xff);
+  WriteText(s.in("x.mp4"), bytes);
+  const CliResult r = Fgc("track " + Q(s.in("x.mp4")) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"x.mp4", "not a video OpenCV can open", "expected a video file"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackEmptyVideoFile) {
+  Scratch s("rel_empty_video");
+  WriteText(s.in("empty.avi"), "");
+  const CliResult r = Fgc("track " + Q(s.in("empty.avi")) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"empty.avi", "empty file (0 bytes)", "expected a video file"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackTruncatedVideo) {
+  Scratch s("rel_truncated_video");
+  const std::string v = Synth(s, OneTagScene(12), "clip.avi");
+  const std::string bytes = ReadText(v);
+  WriteText(s.in("cut.avi"), bytes.substr(0, bytes.size() / 2));
+  const CliResult r = Fgc("track " + Q(s.in("cut.avi")) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"cut.avi: frame ", "truncated or corrupt video"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackVideoWithoutTags) {
+  Scratch s("rel_no_tags");
+  WriteTaglessVideo(s.in("blank.avi"), 6);
+  const CliResult r = Fgc("track " + Q(s.in("blank.avi")) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"blank.avi", "no tag36h11 tags detected in any of the 6 frames", "expected"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackTagsLostMidRunWarnsAndMarks) {
+  Scratch s("rel_tags_lost");
+  // Tag 0 in view in frames 0-4, far outside the image from frame 5 on.
+  const std::string v = Synth(s,
+                              "camera: {width: 160, height: 120, hfov_deg: 60}\nfps: 10\nframes: "
+                              "8\ntags:\n  - id: 0\n    size_mm: 30\n    keyframes:\n"
+                              "      - {frame: 0, t_mm: [0, 0, 200]}\n"
+                              "      - {frame: 4, t_mm: [0, 0, 200]}\n"
+                              "      - {frame: 5, t_mm: [3000, 0, 200]}\n"
+                              "      - {frame: 7, t_mm: [3000, 0, 200]}\n",
+                              "lost.avi");
+  const CliResult r = Fgc("track " + Q(v) + " --out " + Q(s.out("t.csv")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  // Warning on stderr naming the video, the tag and the frames; JSON and CSV mark the loss.
+  EXPECT_NE(r.err.find("warning: lost.avi: tag 0 not detected in frames 5-7 (3 of 8 frames)"),
+            std::string::npos)
+      << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames_without_tags"], 3);
+  EXPECT_EQ(j["frames_per_tag"]["0"], 5);
+  EXPECT_EQ(j["lost_frames"]["0"], "5-7");
+  const std::vector<std::string> rows = Lines(ReadText(s.out("t.csv")));
+  ASSERT_EQ(rows.size(), 6u);  // header + frames 0-4
+  EXPECT_EQ(rows.back().rfind("4,", 0), 0u) << rows.back();
+}
+
+TEST(Reliability, TrackFolderWithNonImageFileIgnoresIt) {
+  Scratch s("rel_folder_txt");
+  Synth(s, OneTagScene(3), "frames");
+  WriteText(s.in("frames/notes.txt"), "camera notes, not an image\n");
+  const CliResult r = Fgc("track " + Q(s.in("frames")) + " --out " + Q(s.out("t.csv")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 3);  // notes.txt is not a frame
+}
+
+TEST(Reliability, TrackFolderWithCorruptImage) {
+  Scratch s("rel_folder_corrupt");
+  const std::string dir = Synth(s, OneTagScene(4), "frames");
+  std::vector<std::string> pngs;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".png") pngs.push_back(e.path().filename().string());
+  std::sort(pngs.begin(), pngs.end());
+  ASSERT_EQ(pngs.size(), 4u);
+  WriteText(dir + "/" + pngs[2], "not a png at all");
+  const CliResult r = Fgc("track " + Q(dir) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {pngs[2], "frame 2", "cannot read image"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackEmptyFolder) {
+  Scratch s("rel_folder_empty");
+  fs::create_directories(s.in("frames"));
+  WriteText(s.in("frames/readme.md"), "no images here\n");
+  const CliResult r = Fgc("track " + Q(s.in("frames")) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"frames", "no image"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackFrameRangeBeyondVideo) {
+  Scratch s("rel_range");
+  const std::string v = Synth(s, OneTagScene(4), "clip.avi");
+  const CliResult r = Fgc("track " + Q(v) + " --first-frame 10 --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"clip.avi", "frame 10", "4 frames"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackLastBeforeFirstFrame) {
+  Scratch s("rel_range_flags");
+  const CliResult r = Fgc("track " + Q(s.in("x.avi")) + " --first-frame 5 --last-frame 2 --out " +
+                          Q(s.out("t.csv")));
+  ExpectError(r, 2, {"--last-frame", "must be >= --first-frame"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackCameraMissingKey) {
+  Scratch s("rel_camera_key");
+  const std::string v = Synth(s, OneTagScene(2), "clip.avi");
+  vision::CameraModel cam;
+  cam.width = 160, cam.height = 120, cam.fx = cam.fy = 138.6, cam.cx = 79.5, cam.cy = 59.5;
+  ASSERT_TRUE(vision::SaveCamera(s.in("cam_full.yaml"), cam).ok());
+  // Drop the camera matrix from the file.
+  const std::vector<std::string> lines = Lines(ReadText(s.in("cam_full.yaml")));
+  std::string text;
+  bool skip = false;
+  for (const std::string& l : lines) {
+    if (l.rfind("camera_matrix", 0) == 0)
+      skip = true;
+    else if (!l.empty() && l[0] != ' ')
+      skip = false;
+    if (!skip) text += l + "\n";
+  }
+  ASSERT_NE(text.size(), ReadText(s.in("cam_full.yaml")).size());
+  WriteText(s.in("cam.yaml"), text);
+  const CliResult r = Fgc("track " + Q(v) + " --camera " + Q(s.in("cam.yaml")) +
+                          " --tag-size-mm 30 --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"cam.yaml", "camera_matrix"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackCameraSizeMismatch) {
+  Scratch s("rel_camera_size");
+  const std::string v = Synth(s, OneTagScene(2), "clip.avi");
+  vision::CameraModel cam;
+  cam.width = 640, cam.height = 480, cam.fx = cam.fy = 560, cam.cx = 319.5, cam.cy = 239.5;
+  ASSERT_TRUE(vision::SaveCamera(s.in("cam.yaml"), cam).ok());
+  const CliResult r = Fgc("track " + Q(v) + " --camera " + Q(s.in("cam.yaml")) +
+                          " --tag-size-mm 30 --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"clip.avi", "frames are 160x120 but the camera was calibrated at 640x480"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackBadFlagValue) {
+  Scratch s("rel_track_flag");
+  const CliResult r = Fgc("track x.mp4 --family tag99 --out " + Q(s.out("t.csv")));
+  ExpectError(r, 2, {"--family", "tag99"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, SynthSceneMissingKey) {
+  Scratch s("rel_synth_key");
+  WriteText(s.in("scene.yaml"),
+            "fps: 10\nframes: 2\ntags:\n  - {id: 0, size_mm: 30, pose: {t_mm: [0, 0, 200]}}\n");
+  const CliResult r = Fgc("synth --scene " + Q(s.in("scene.yaml")) + " --out " + Q(s.out("v.avi")));
+  ExpectError(r, 1, {"scene.yaml", "camera"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackCameraFileMissing) {
+  Scratch s("rel_camera_missing");
+  const CliResult r = Fgc("track x.avi --camera " + Q(s.in("cam.yaml")) +
+                          " --tag-size-mm 30 --out " + Q(s.out("t.csv")));
+  ExpectError(r, 1, {"cam.yaml", "no such camera file"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrackCameraWithoutTagSize) {
+  Scratch s("rel_camera_no_size");
+  vision::CameraModel cam;
+  cam.width = 160, cam.height = 120, cam.fx = cam.fy = 138.6, cam.cx = 79.5, cam.cy = 59.5;
+  ASSERT_TRUE(vision::SaveCamera(s.in("cam.yaml"), cam).ok());
+  const CliResult r =
+      Fgc("track x.avi --camera " + Q(s.in("cam.yaml")) + " --out " + Q(s.out("t.csv")));
+  ExpectError(r, 2, {"--tag-size-mm", "needed with --camera"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateCameraVideoWithoutBoard) {
+  Scratch s("rel_board");
+  WriteTaglessVideo(s.in("blank.avi"), 4);
+  WriteText(s.in("board.yaml"),
+            "target_type: aprilgrid\ntagCols: 3\ntagRows: 3\ntagSize: 0.02\ntagSpacing: 0.3\n");
+  const CliResult r = Fgc("calibrate-camera " + Q(s.in("blank.avi")) + " --board " +
+                          Q(s.in("board.yaml")) + " --out " + Q(s.out("cam.yaml")));
+  ExpectError(r, 1, {"blank.avi"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, ScaleCoincidentPoints) {
+  ExpectError(Fgc("scale --points 1,1,1,1 --length-mm 490"), 2, {"--points"});
+}
+
+// --- CSV inputs (analyse track: DLTdv xypts / fgc track CSVs) ---------------------------------
+
+CliResult AnalyseTrack(const Scratch& s, const std::string& csv) {
+  return Fgc("analyse track --no-fgc " + Q(csv) + " --fps 30 --mm-per-px 0.3 --no-plot --out " +
+             Q(s.out()));
+}
+
+TEST(Reliability, CsvEmpty) {
+  Scratch s("rel_csv_empty");
+  WriteText(s.in("empty.csv"), "");
+  ExpectError(AnalyseTrack(s, s.in("empty.csv")), 1,
+              {"empty.csv", "empty file; expected a CSV header line"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CsvHeaderOnly) {
+  Scratch s("rel_csv_header");
+  WriteText(s.in("head.csv"), "pt1_cam1_X,pt1_cam1_Y\n");
+  ExpectError(AnalyseTrack(s, s.in("head.csv")), 1, {"head.csv", "no data rows"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CsvOneRow) {
+  Scratch s("rel_csv_one");
+  WriteText(s.in("one.csv"), "pt1_cam1_X,pt1_cam1_Y\n1255.04,633.41\n");
+  ExpectError(AnalyseTrack(s, s.in("one.csv")), 1,
+              {"one.csv", "no run of at least 2 valid frames (1 frames, 0 of them NaN)",
+               "expected at least 2 consecutive tracked frames"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CsvNanOnly) {
+  Scratch s("rel_csv_nan");
+  WriteText(s.in("nan.csv"), "pt1_cam1_X,pt1_cam1_Y\nNaN,NaN\nNaN,NaN\nNaN,NaN\nNaN,NaN\n");
+  ExpectError(AnalyseTrack(s, s.in("nan.csv")), 1,
+              {"nan.csv", "(4 frames, 4 of them NaN)", "expected at least 2 consecutive"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CsvBadCellInFeet) {
+  Scratch s("rel_csv_cell");
+  WriteText(s.in("feet.csv"), "leg,x_m,y_m,z_m\nRF,0.1,-0.1,0\nLH,abc,0.1,0\nRH,-0.1,-0.1,0\n");
+  const CliResult r = Fgc("distribute --stance RF,LH,RH --feet " + Q(s.in("feet.csv")));
+  ExpectError(r, 1, {"feet.csv:3", "column 'x_m'", "expected a number, got 'abc'"});
+}
+
+TEST(Reliability, CsvMissingColumnQcmd) {
+  Scratch s("rel_csv_column");
+  WriteText(s.in("q.csv"), "leg,q1_rad,q2_rad\nLF,0,0\nRF,0,0\nLH,0,0\nRH,0,0\n");
+  const CliResult r = Fgc("sag --q-cmd " + Q(s.in("q.csv")));
+  ExpectError(r, 1, {"q.csv", "missing column 'q3_rad'", "found: leg, q1_rad, q2_rad"});
+}
+
+TEST(Reliability, CsvHeaderOnlyFeet) {
+  Scratch s("rel_csv_feet_header");
+  WriteText(s.in("feet.csv"), "leg,x_m,y_m,z_m\n");
+  ExpectError(Fgc("distribute --stance RF,LH,RH --feet " + Q(s.in("feet.csv"))), 1,
+              {"feet.csv", "no row for stance leg RF"});
+}
+
+TEST(Reliability, CsvDuplicateLegQcmd) {
+  Scratch s("rel_csv_dup");
+  WriteText(s.in("q.csv"), "leg,q1_rad,q2_rad,q3_rad\nLF,0,0,0\nRF,0,0,0\nLF,0,0,0\n");
+  ExpectError(Fgc("sag --q-cmd " + Q(s.in("q.csv"))), 1,
+              {"q.csv:4", "leg LF given twice (also line 2)"});
+}
+
+TEST(Reliability, CsvBinaryFile) {
+  Scratch s("rel_csv_binary");
+  WriteText(s.in("feet.csv"), std::string("leg,x_m\0\x01\x02", 10));
+  ExpectError(Fgc("distribute --stance RF,LH,RH --feet " + Q(s.in("feet.csv"))), 1,
+              {"feet.csv", "binary data (NUL byte); expected a text CSV file"});
+}
+
+TEST(Reliability, AnalyseTrackBadScale) {
+  Scratch s("rel_scale_flag");
+  WriteText(s.in("t.csv"), "pt1_cam1_X,pt1_cam1_Y\n1,2\n3,4\n");
+  ExpectError(Fgc("analyse track --no-fgc " + Q(s.in("t.csv")) +
+                  " --fps 30 --mm-per-px 490/0 --no-plot --out " + Q(s.out())),
+              2, {"--mm-per-px"});
+  ExpectNoOutput(s.out());
+}
+
+// --- IMU logs (analyse attitude) --------------------------------------------------------------
+
+const std::string kImu = kData + "/samples/imu/XYZ_no_1.csv";
+
+CliResult Attitude(const Scratch& s, const std::string& log) {
+  return Fgc("analyse attitude --no-fgc " + Q(log) + " --no-plot --out " + Q(s.out()));
+}
+
+TEST(Reliability, ImuLogCutMidLine) {
+  Scratch s("rel_imu_cut");
+  std::string text = ReadText(kImu);
+  // Keep the first 300 lines and half of line 301.
+  std::size_t at = 0;
+  for (int i = 0; i < 300; ++i) at = text.find('\n', at) + 1;
+  const std::size_t end = text.find('\n', at);
+  text = text.substr(0, at + (end - at) / 2);
+  WriteText(s.in("cut.csv"), text);
+  ExpectError(Attitude(s, s.in("cut.csv")), 1,
+              {"cut.csv:301", "without a line end (file cut mid-line?)", "expected complete rows"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, ImuLogCutAfterTheUsedColumns) {
+  Scratch s("rel_imu_cut_late");
+  // Cut line 301 inside field 13 (a magnetometer value): the angle columns (9-11, the only
+  // ones besides time and gyro that are read) are complete, the row is not.
+  std::string text = ReadText(kImu);
+  std::size_t at = 0;
+  for (int i = 0; i < 300; ++i) at = text.find('\n', at) + 1;
+  for (int i = 0; i < 13; ++i) at = text.find(',', at) + 1;
+  text = text.substr(0, at + 3);
+  WriteText(s.in("cut.csv"), text);
+  ExpectError(Attitude(s, s.in("cut.csv")), 1,
+              {"cut.csv:301", "without a line end (file cut mid-line?)", "expected complete rows"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, ImuLogUtf16) {
+  Scratch s("rel_imu_utf16");
+  // UTF-16LE with BOM (what some Windows tools save): ASCII-only content is enough to test.
+  const std::string ascii = "time_s,roll_deg,pitch_deg,yaw_deg\n0,0,0,0\n0.01,0,0,0\n";
+  std::string u16 = "\xFF\xFE";
+  for (char c : ascii) u16 += std::string{c, '\0'};
+  WriteText(s.in("u16.csv"), u16);
+  ExpectError(Attitude(s, s.in("u16.csv")), 1, {"u16.csv", "UTF-16", "expected UTF-8"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, ImuLogInvalidUtf8) {
+  Scratch s("rel_imu_latin1");
+  // The Chinese header re-encoded in a legacy code page: bytes that are not UTF-8.
+  std::string text = ReadText(kImu);
+  text = "\xCA\xB1\xBC\xE4" + text.substr(text.find(','));  // GBK for 时间
+  WriteText(s.in("gbk.csv"), text);
+  ExpectError(Attitude(s, s.in("gbk.csv")), 1, {"gbk.csv:1", "not valid UTF-8", "expected"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, ImuLogUnknownLayout) {
+  Scratch s("rel_imu_layout");
+  WriteText(s.in("other.csv"), "a,b,c\n1,2,3\n4,5,6\n");
+  ExpectError(Attitude(s, s.in("other.csv")), 1,
+              {"other.csv", "unknown IMU log layout", "expected", "found: a, b, c"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, ImuLogMissingFile) {
+  Scratch s("rel_imu_missing");
+  const CliResult r = Attitude(s, s.in("gone.csv"));
+  ExpectError(r, 2, {"--no-fgc", "no such file", "gone.csv"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, AttitudeWithoutInputs) {
+  Scratch s("rel_attitude_none");
+  ExpectError(Fgc("analyse attitude --no-plot --out " + Q(s.out())), 2,
+              {"give at least one file with --fgc or --no-fgc"});
+  ExpectNoOutput(s.out());
+}
+
+// --- robot YAML ---------------------------------------------------------------------------------
+
+CliResult LegSolve(const std::string& robot) {
+  return Fgc("leg-solve --robot " + Q(robot) + " --leg RF --target 0.115,-0.090,-0.030");
+}
+
+TEST(Reliability, RobotMissingKey) {
+  Scratch s("rel_robot_key");
+  const std::string p = RobotWith(s, "mass_kg: 0.487\n", "");
+  ExpectError(LegSolve(p), 1, {"robot.yaml", "mass_kg", "missing required key"});
+}
+
+TEST(Reliability, RobotStringForNumber) {
+  Scratch s("rel_robot_type");
+  const std::string p = RobotWith(s, "k_x_N_per_m: 302.7", "k_x_N_per_m: stiff");
+  ExpectError(LegSolve(p), 1,
+              {"robot.yaml", "legs[0].links[1].k_x_N_per_m", "expected a positive number",
+               "got 'stiff'", "line " + std::to_string(LineOf(ReadText(p), "k_x_N_per_m: stiff"))});
+}
+
+TEST(Reliability, RobotNegativeStiffness) {
+  Scratch s("rel_robot_negative");
+  const std::string p = RobotWith(s, "k_z_N_per_m: 401.8", "k_z_N_per_m: -401.8");
+  ExpectError(
+      LegSolve(p), 1,
+      {"robot.yaml", "legs[0].links[0].k_z_N_per_m", "expected a positive number", "-401.8"});
+}
+
+TEST(Reliability, RobotZeroLinkLength) {
+  Scratch s("rel_robot_zero_length");
+  const std::string p = RobotWith(s, "{name: link2, length_m: 0.060", "{name: link2, length_m: 0");
+  ExpectError(LegSolve(p), 1,
+              {"robot.yaml", "legs[0].links[1].length_m", "expected a positive number"});
+}
+
+TEST(Reliability, RobotYamlSyntaxError) {
+  Scratch s("rel_robot_syntax");
+  const std::string p = RobotWith(s, "body_p_com_m: [0.0, 0.0, 0.0]", "body_p_com_m: [0.0, 0.0");
+  const CliResult r = LegSolve(p);
+  ExpectError(r, 1, {"robot.yaml:", "YAML syntax error"});
+  // yaml-cpp reports where it noticed: the broken line or the next one.
+  const int line = LineOf(ReadText(p), "body_p_com_m: [0.0, 0.0");
+  EXPECT_TRUE(r.err.find("robot.yaml:" + std::to_string(line) + ":") != std::string::npos ||
+              r.err.find("robot.yaml:" + std::to_string(line + 1) + ":") != std::string::npos)
+      << r.err;
+}
+
+TEST(Reliability, RobotUnknownKey) {
+  Scratch s("rel_robot_typo");
+  const std::string p = RobotWith(s, "mass_kg: 0.487", "mass_kgs: 0.487");
+  ExpectError(LegSolve(p), 1, {"robot.yaml", "mass_kgs", "unknown key (allowed:"});
+}
+
+TEST(Reliability, RobotBendingModelTypo) {
+  Scratch s("rel_robot_bending");
+  const std::string p = RobotWith(s, "bending_model: paper_atan", "bending_model: paper");
+  ExpectError(
+      LegSolve(p), 1,
+      {"robot.yaml", "bending_model", "expected paper_atan or euler_bernoulli, got 'paper'"});
+}
+
+TEST(Reliability, RobotMissingFile) {
+  Scratch s("rel_robot_missing");
+  ExpectError(LegSolve(s.in("none.yaml")), 1, {"none.yaml"});
+}
+
+TEST(Reliability, RobotBadFileThroughCompensateLeavesNoTable) {
+  Scratch s("rel_robot_compensate");
+  const std::string p = RobotWith(s, "gravity_mps2: 9.8", "gravity_mps2: [9.8]");
+  const CliResult r = Fgc("compensate --robot " + Q(p) + " --out " + Q(s.out("table.csv")));
+  ExpectError(r, 1, {"robot.yaml", "gravity_mps2", "expected"});
+  ExpectNoOutput(s.out());
+}
+
+// --- model commands -----------------------------------------------------------------------------
+
+TEST(Reliability, LegSolveUnreachableTarget) {
+  const CliResult r = Fgc("leg-solve --leg RF --target 0.3,0.3,0.3 --json");
+  ExpectError(r, 1, {"leg-solve", "unreachable"});
+  // The JSON on stdout says so too (no result that looks converged).
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["converged"].get<bool>());
+}
+
+TEST(Reliability, LegSolveUnknownLeg) {
+  ExpectError(Fgc("leg-solve --leg XX --target 0.1,0.1,0"), 2,
+              {"--leg", "unknown leg 'XX'", "robot has LF, RF, LH, RH"});
+}
+
+TEST(Reliability, LegSolveMalformedTarget) {
+  ExpectError(Fgc("leg-solve --leg RF --target 0.1,0.1"), 2, {"--target", "expected 3 numbers"});
+}
+
+TEST(Reliability, SagSingleStanceFoot) {
+  ExpectError(Fgc("sag --nominal --stance LF"), 1,
+              {"sag", "the stance legs LF do not hold the body in all 6 DoF", "expected"});
+}
+
+// --- fgc commands -------------------------------------------------------------------------------
+
+TEST(Reliability, DistributeOneStanceFootCannotCarryWeight) {
+  const CliResult r = Fgc("distribute --stance LF --nominal --json");
+  ExpectError(r, 1, {"fgc distribute: the stance feet LF cannot balance the load in any way"});
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "infeasible");
+}
+
+TEST(Reliability, DistributeBoundsTooTight) {
+  const CliResult r = Fgc("distribute --stance RF,LH,RH --nominal --bound 0.5");
+  ExpectError(
+      r, 1,
+      {"fgc distribute: the force bounds [-0.5 -0.5 -0.5] .. [0.5 0.5 0.5] N cannot balance",
+       "on stance legs RF,LH,RH"});
+}
+
+TEST(Reliability, DistributeNegativeBound) {
+  ExpectError(Fgc("distribute --stance RF,LH,RH --nominal --bound -1"), 2,
+              {"--bound", "expected a positive force"});
+}
+
+TEST(Reliability, CompensateNegativePeriod) {
+  Scratch s("rel_period");
+  ExpectError(Fgc("compensate --period -1 --out " + Q(s.out("t.csv"))), 2,
+              {"--period", "expected a positive time"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CompensateUnknownGait) {
+  Scratch s("rel_gait");
+  ExpectError(Fgc("compensate --gait gallop --out " + Q(s.out("t.csv"))), 2,
+              {"--gait", "expected ambling or trot", "gallop"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CompensateOutDirectoryMissing) {
+  Scratch s("rel_out_missing");
+  const std::string out = s.out("no/such/dir/t.csv");
+  ExpectError(Fgc("compensate --period 8 --out " + Q(out)), 1,
+              {"cannot open output file for writing", out});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CompensateOutDirectoryUnwritable) {
+  // /proc refuses new files even for root (a chmod'ed directory would not stop root).
+  const CliResult r = Fgc("compensate --period 8 --out /proc/fgc_table.csv");
+  ExpectError(r, 1, {"cannot open output file for writing: /proc/fgc_table.csv"});
+  EXPECT_FALSE(fs::exists("/proc/fgc_table.csv"));
+}
+
+TEST(Reliability, CompensateUnknownFormat) {
+  Scratch s("rel_format");
+  ExpectError(Fgc("compensate --format xml --out " + Q(s.out("t.xml"))), 2,
+              {"--format", "expected csv, json or c-header, got 'xml'"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, DistributeUnknownStanceLeg) {
+  ExpectError(Fgc("distribute --stance RF,XX --nominal"), 2,
+              {"--stance", "unknown leg 'XX'", "robot has LF, RF, LH, RH"});
+}
+
+TEST(Reliability, SimulateOutIsAFile) {
+  Scratch s("rel_out_file");
+  WriteText(s.out("res"), "a file, not a directory\n");
+  const CliResult r = Fgc("simulate --period 8 --tick 0.5 --out " + Q(s.out("res")));
+  ExpectError(r, 1, {"cannot create directory", s.out("res")});
+  EXPECT_EQ(FilesUnder(s.out()), std::vector<std::string>{"res"});
+  EXPECT_EQ(ReadText(s.out("res")), "a file, not a directory\n");
+}
+
+TEST(Reliability, SweepUnknownSwingLeg) {
+  Scratch s("rel_swing");
+  ExpectError(Fgc("sweep --swing XX --out " + Q(s.out())), 2, {"--swing", "unknown leg 'XX'"});
+  ExpectNoOutput(s.out());
+}
+
+// --- calibration --------------------------------------------------------------------------------
+
+// Four cases on LF in one configuration, all loaded along +z: the loads are parallel.
+std::string ParallelLoadExperiment(const Scratch& s) {
+  const model::RobotModel truth = calib::testing::Ef1();
+  calib::Experiment ex;
+  ex.source_path = s.in("parallel.yaml");
+  for (int k = 0; k < 4; ++k) {
+    calib::BenchCase c;
+    c.name = "c" + std::to_string(k);
+    c.leg = "LF";
+    c.leg_index = truth.RequireLeg("LF");
+    c.q_cmd_rad = Eigen::Vector3d(0.1, 0.2, -0.3);
+    c.force_N = Eigen::Vector3d(0, 0, 0.5 * (k + 1));
+    ex.cases.push_back(c);
+  }
+  calib::testing::Simulate(truth, 0.01, 7, &ex);
+  EXPECT_TRUE(calib::SaveExperiment(ex, s.in("parallel.yaml")).ok());
+  return s.in("parallel.yaml");
+}
+
+TEST(Reliability, CalibrateParallelLoadsUnidentifiable) {
+  Scratch s("rel_parallel");
+  const std::string ex = ParallelLoadExperiment(s);
+  const CliResult r = Fgc("calibrate --robot " + Q(kRobot) + " --experiment " + Q(ex) + " --out " +
+                          Q(s.out("fitted.yaml")) + " --report " + Q(s.out("report")));
+  ExpectError(r, 1,
+              {"parallel.yaml", "fitted parameters not identifiable from the 4 cases", "EI_",
+               "expected loads in several directions"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateParallelLoadsAllowedWritesFlaggedFit) {
+  Scratch s("rel_parallel_allowed");
+  const std::string ex = ParallelLoadExperiment(s);
+  const CliResult r = Fgc("calibrate --robot " + Q(kRobot) + " --experiment " + Q(ex) + " --out " +
+                          Q(s.out("fitted.yaml")) + " --allow-unidentifiable");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(s.out("fitted.yaml")));
+  EXPECT_NE(r.out.find("UNIDENTIFIABLE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fitted but NOT identifiable from the data"), std::string::npos) << r.out;
+}
+
+TEST(Reliability, CalibrateExperimentWrongType) {
+  Scratch s("rel_exp_type");
+  const std::string ex = ParallelLoadExperiment(s);
+  std::string text = ReadText(ex);
+  const std::size_t at = text.find("q_cmd_rad: [");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 12, "q_cmd_rad: [x, ");
+  WriteText(ex, text);
+  const CliResult r = Fgc("calibrate --experiment " + Q(ex) + " --out " + Q(s.out("fitted.yaml")));
+  ExpectError(
+      r, 1,
+      {"parallel.yaml:" + std::to_string(LineOf(text, "[x, ")), "cases[0].q_cmd_rad", "expected"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateExperimentMissingLoad) {
+  Scratch s("rel_exp_key");
+  WriteText(s.in("e.yaml"),
+            "format_version: 1\ncases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n"
+            "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n");
+  const CliResult r =
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml")));
+  ExpectError(r, 1, {"e.yaml:3", "cases[0].load", "missing"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateUnknownLegInCase) {
+  Scratch s("rel_exp_leg");
+  WriteText(s.in("e.yaml"),
+            "format_version: 1\ncases:\n  - name: p01\n    leg: XX\n    q_cmd_rad: [0, 0, 0]\n"
+            "    load: {force_N: [0, 0, 1]}\n"
+            "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n");
+  const CliResult r =
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml")));
+  ExpectError(r, 1, {"e.yaml", "p01", "XX"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateFootTagMissingInCaseFrames) {
+  Scratch s("rel_exp_video");
+  // Tracks with poses: body tag 0 in frames 0-11, foot tag 10 only in frames 0-5 (lost when
+  // the load went on).
+  std::string csv =
+      "frame,time_s,tag_id,cx_px,cy_px,c0x_px,c0y_px,c1x_px,c1y_px,c2x_px,c2y_px,c3x_px,c3y_px,"
+      "margin,tx_mm,ty_mm,tz_mm,rx_rad,ry_rad,rz_rad,reproj_px\n";
+  for (int f = 0; f < 12; ++f) {
+    const std::string t = std::to_string(f / 10.0);
+    csv +=
+        std::to_string(f) + "," + t + ",0,50,50,45,55,55,55,55,45,45,45,80,-20,0,300,0,0,0,0.1\n";
+    if (f < 6)
+      csv +=
+          std::to_string(f) + "," + t + ",10,90,50,85,55,95,55,95,45,85,45,80,20,0,300,0,0,0,0.1\n";
+  }
+  WriteText(s.in("tracks.csv"), csv);
+  WriteText(s.in("e.yaml"),
+            "format_version: 1\ntags: {family: tag36h11, foot_tag_size_mm: 12, foot_tag_id: 10, "
+            "body_tag_ids: [0], body_R_group_rpy_deg: [0, 0, 0]}\ncases:\n  - name: p01\n"
+            "    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
+            "    video: {tracks: tracks.csv, unloaded_frames: [0, 5], loaded_frames: [6, 11]}\n");
+  const CliResult r =
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml")));
+  ExpectError(r, 1,
+              {"tracks.csv", "case 'p01'", "frames 0-5 / 6-11", "foot tag 10",
+               "not both seen in at least 3 frames"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateMissingExperiment) {
+  Scratch s("rel_exp_missing");
+  ExpectError(
+      Fgc("calibrate --experiment " + Q(s.in("none.yaml")) + " --out " + Q(s.out("fitted.yaml"))),
+      1, {"none.yaml"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateBadLossFlag) {
+  Scratch s("rel_loss");
+  ExpectError(Fgc("calibrate --experiment x.yaml --out " + Q(s.out("o.yaml")) + " --loss foo"), 2,
+              {"--loss", "expected huber, cauchy or none", "foo"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, PlanExperimentZeroCases) {
+  Scratch s("rel_plan");
+  ExpectError(Fgc("plan-experiment --cases 0 --out " + Q(s.out("plan.yaml"))), 2,
+              {"--cases: expected >= 1"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, TrialsManifestMissingKey) {
+  Scratch s("rel_trials");
+  WriteText(s.in("trials.yaml"), "description: x\nconditions:\n  - name: fgc\n    label: FGC\n");
+  const CliResult r =
+      Fgc("analyse trials --manifest " + Q(s.in("trials.yaml")) + " --out " + Q(s.out()));
+  ExpectError(r, 1, {"trials.yaml:3", "'trials'"});
+  ExpectNoOutput(s.out());
+}
+
+}  // namespace
+}  // namespace fgc
