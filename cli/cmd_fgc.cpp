@@ -70,8 +70,13 @@ struct GaitFlags {
     GaitOptions o;
     if (!FromString(gait, &o.type)) throw UsageError("--gait: expected ambling or trot, got '" + gait + "'");
     if (!(period_s > 0) || !std::isfinite(period_s)) throw UsageError("--period: expected a positive time (s)");
-    if (duty < 0 || duty >= 1) throw UsageError("--duty: expected a fraction in (0, 1)");
-    if (step_height_mm < 0) throw UsageError("--step-height-mm: expected >= 0");
+    if (!(duty >= 0 && duty < 1)) throw UsageError("--duty: expected a fraction in (0, 1)");
+    if (!std::isfinite(velocity_mm_s))
+      throw UsageError("--velocity-mm-s: expected a finite speed (mm/s)");
+    if (!(step_length_mm >= 0) || !std::isfinite(step_length_mm))
+      throw UsageError("--step-length-mm: expected a stroke >= 0 mm (0 = from the velocity)");
+    if (!(step_height_mm >= 0) || !std::isfinite(step_height_mm))
+      throw UsageError("--step-height-mm: expected a lift >= 0 mm");
     o.period_s = period_s;
     o.duty_factor = duty;
     o.body_velocity_mps = velocity_mm_s * 1e-3;
@@ -87,6 +92,14 @@ struct GaitFlags {
 
 model::RobotModel LoadRobotOrThrow(const std::string& path) {
   return util::ValueOrThrow(model::LoadRobot(path));
+}
+
+// Work limits of flags that multiply the run time (a typo like --tick 1e-7 must not run for hours
+// or exhaust the memory): UsageError naming the flag when `count` exceeds `max`.
+void CheckCount(const std::string& flag, double count, double max, const std::string& what) {
+  if (count > max)
+    throw UsageError(flag + ": " + what + " = " + util::FormatDouble(count, 3) +
+                     "; expected at most " + util::FormatDouble(max, 3));
 }
 
 std::string AxisName(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
@@ -226,6 +239,9 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
           throw UsageError("--format: expected csv, json or c-header, got '" + *format + "'");
         if (*spp < 1) throw UsageError("--samples-per-phase: expected an integer >= 1");
         if (!(*tick > 0)) throw UsageError("--tick: expected a positive time (s)");
+        CheckCount("--samples-per-phase", *spp, 1e4, "sampling instants per phase");
+        if (*online)
+          CheckCount("--tick", gait->period_s / *tick, 1e5, "ticks per cycle (--period / --tick)");
         CompensationTableOptions to;
         to.compensator.forces = qp->Options();
         to.compensator.enabled = !*no_fgc;
@@ -275,6 +291,8 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
       ctx.run = [=]() {
         if (*spp < 1) throw UsageError("--samples-per-phase: expected an integer >= 1");
         if (!(*tick > 0)) throw UsageError("--tick: expected a positive time (s)");
+        CheckCount("--samples-per-phase", *spp, 1e4, "sampling instants per phase");
+        CheckCount("--tick", gait->period_s / *tick, 1e5, "steps per cycle (--period / --tick)");
         model::RobotModel r = LoadRobotOrThrow(*robot);
         Gait g = gait->Make(r);
         SimulationOptions so;
@@ -346,6 +364,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         std::vector<double> rg = ParseListFlag("--dm-range-mm", *range, 2);
         if (!(rg[0] < rg[1])) throw UsageError("--dm-range-mm: expected MIN < MAX");
         if (*points < 2) throw UsageError("--points: expected an integer >= 2");
+        CheckCount("--points", *points, 1e5, "D_m samples");
         so.dm_min_m = rg[0] * 1e-3;
         so.dm_max_m = rg[1] * 1e-3;
         so.num_points = *points;
