@@ -183,7 +183,10 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     if (it == cache.end()) {
       util::Expected<std::vector<vision::TagObservation>> rows =
           vision::ReadTracksCsv(c.video->tracks_path);
-      if (!rows.ok()) return rows.status();
+      if (!rows.ok())  // name the experiment and case that refer to the tracks
+        return util::Status(
+            rows.status().code(),
+            ex->source_path + ": case '" + c.name + "': video.tracks: " + rows.status().message());
       it = cache.emplace(c.video->tracks_path, TrackData{}).first;
       it->second.rows = std::move(rows).value();
       for (const vision::TagObservation& o : it->second.rows) {
