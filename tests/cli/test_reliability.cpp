@@ -354,6 +354,15 @@ TEST(Reliability, CalibrateCameraVideoWithoutBoard) {
   ExpectNoOutput(s.out());
 }
 
+TEST(Reliability, CalibrateCameraBoardMissingKey) {
+  Scratch s("rel_board_key");
+  WriteText(s.in("board.yaml"), "target_type: aprilgrid\ntagCols: 3\n");
+  const CliResult r = Fgc("calibrate-camera x.avi --board " + Q(s.in("board.yaml")) + " --out " +
+                          Q(s.out("cam.yaml")));
+  ExpectError(r, 1, {"board.yaml", "missing key 'tagRows'"});
+  ExpectNoOutput(s.out());
+}
+
 TEST(Reliability, ScaleCoincidentPoints) {
   ExpectError(Fgc("scale --points 1,1,1,1 --length-mm 490"), 2, {"--points"});
 }
@@ -430,6 +439,42 @@ TEST(Reliability, CsvBinaryFile) {
   WriteText(s.in("feet.csv"), std::string("leg,x_m\0\x01\x02", 10));
   ExpectError(Fgc("distribute --stance RF,LH,RH --feet " + Q(s.in("feet.csv"))), 1,
               {"feet.csv", "binary data (NUL byte); expected a text CSV file"});
+}
+
+// An `fgc track` CSV with tags 1 and 2 in frames 0 and 1.
+std::string TwoTagTracks(const Scratch& s) {
+  std::string csv =
+      "frame,time_s,tag_id,cx_px,cy_px,c0x_px,c0y_px,c1x_px,c1y_px,c2x_px,c2y_px,c3x_px,c3y_px,"
+      "margin\n";
+  for (int f = 0; f < 2; ++f)
+    for (int id = 1; id <= 2; ++id)
+      csv += std::to_string(f) + "," + std::to_string(f / 10.0) + "," + std::to_string(id) +
+             ",1,1,1,1,1,1,1,1,1,1,50\n";
+  WriteText(s.in("tracks.csv"), csv);
+  return s.in("tracks.csv");
+}
+
+TEST(Reliability, AnalyseTrackSeveralTagsWithoutTagId) {
+  Scratch s("rel_track_tags");
+  const std::string t = TwoTagTracks(s);
+  ExpectError(Fgc("analyse track --fgc " + Q(t) + " --no-plot --out " + Q(s.out())), 1,
+              {"tracks.csv", "several tags in the track (1, 2); choose one with --tag-id"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, AnalyseTrackTagNotInTrack) {
+  Scratch s("rel_track_tag7");
+  const std::string t = TwoTagTracks(s);
+  ExpectError(Fgc("analyse track --fgc " + Q(t) + " --tag-id 7 --no-plot --out " + Q(s.out())), 1,
+              {"tracks.csv", "tag 7 not in the track (tags found: 1, 2)"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CsvAnchorsUnknownLeg) {
+  Scratch s("rel_csv_anchor");
+  WriteText(s.in("anchors.csv"), "leg,x_m,y_m,z_m\nZZ,0,0,0\n");
+  ExpectError(Fgc("sag --nominal --anchors " + Q(s.in("anchors.csv"))), 1,
+              {"anchors.csv:2", "unknown leg 'ZZ'"});
 }
 
 TEST(Reliability, AnalyseTrackBadScale) {
@@ -511,6 +556,14 @@ TEST(Reliability, ImuLogMissingFile) {
   Scratch s("rel_imu_missing");
   const CliResult r = Attitude(s, s.in("gone.csv"));
   ExpectError(r, 2, {"--no-fgc", "no such file", "gone.csv"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, ImuLogTimeNotIncreasing) {
+  Scratch s("rel_imu_time");
+  WriteText(s.in("same.csv"), "time_s,roll_deg,pitch_deg,yaw_deg\n0,0,0,0\n0,0,0,0\n0,0,0,0\n");
+  ExpectError(Attitude(s, s.in("same.csv")), 1,
+              {"same.csv", "fewer than 2 samples with increasing time"});
   ExpectNoOutput(s.out());
 }
 
@@ -681,6 +734,57 @@ TEST(Reliability, DistributeUnknownStanceLeg) {
               {"--stance", "unknown leg 'XX'", "robot has LF, RF, LH, RH"});
 }
 
+TEST(Reliability, CompensateNanDuty) {
+  Scratch s("rel_duty");
+  ExpectError(Fgc("compensate --duty nan --out " + Q(s.out("t.csv"))), 2,
+              {"--duty", "expected a fraction"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CompensateNanVelocity) {
+  Scratch s("rel_velocity");
+  ExpectError(Fgc("compensate --velocity-mm-s nan --out " + Q(s.out("t.csv"))), 2,
+              {"--velocity-mm-s", "expected a finite speed"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CompensateNegativeStepLength) {
+  Scratch s("rel_step");
+  ExpectError(Fgc("compensate --step-length-mm -5 --out " + Q(s.out("t.csv"))), 2,
+              {"--step-length-mm", "expected a stroke >= 0 mm"});
+  ExpectNoOutput(s.out());
+}
+
+// Flags that multiply the work are bounded, so a typo fails at once instead of running for
+// hours (--period 8 / --tick 1e-7 = 8e7 ticks > 1e5).
+TEST(Reliability, CompensateOnlineTinyTick) {
+  Scratch s("rel_tick");
+  ExpectError(Fgc("compensate --online --tick 1e-7 --out " + Q(s.out("t.csv"))), 2,
+              {"--tick", "= 8e+07; expected at most 1e+05"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, SimulateTinyTick) {
+  Scratch s("rel_sim_tick");
+  ExpectError(Fgc("simulate --tick 1e-7 --out " + Q(s.out("sim"))), 2,
+              {"--tick", "= 8e+07; expected at most 1e+05"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CompensateHugeSamplesPerPhase) {
+  Scratch s("rel_spp");
+  ExpectError(Fgc("compensate --samples-per-phase 100000000 --out " + Q(s.out("t.csv"))), 2,
+              {"--samples-per-phase", "= 1e+08; expected at most 1e+04"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, SweepHugePoints) {
+  Scratch s("rel_points");
+  ExpectError(Fgc("sweep --points 100000000 --out " + Q(s.out())), 2,
+              {"--points", "= 1e+08; expected at most 1e+05"});
+  ExpectNoOutput(s.out());
+}
+
 TEST(Reliability, SimulateOutIsAFile) {
   Scratch s("rel_out_file");
   WriteText(s.out("res"), "a file, not a directory\n");
@@ -803,6 +907,31 @@ TEST(Reliability, CalibrateFootTagMissingInCaseFrames) {
   ExpectError(r, 1,
               {"tracks.csv", "case 'p01'", "frames 0-5 / 6-11", "foot tag 10",
                "not both seen in at least 3 frames"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateTracksFileMissing) {
+  Scratch s("rel_exp_tracks");
+  WriteText(s.in("e.yaml"),
+            "format_version: 1\ntags: {family: tag36h11, foot_tag_size_mm: 12, foot_tag_id: 10, "
+            "body_tag_ids: [0], body_R_group_rpy_deg: [0, 0, 0]}\ncases:\n  - name: p01\n"
+            "    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
+            "    video: {tracks: gone.csv, unloaded_frames: [0, 5], loaded_frames: [6, 11]}\n");
+  const CliResult r =
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml")));
+  ExpectError(r, 1, {"e.yaml: case 'p01': video.tracks: ", "gone.csv: cannot open file"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CalibrateExperimentRobotMissing) {
+  Scratch s("rel_exp_robot");
+  WriteText(s.in("e.yaml"),
+            "format_version: 1\nrobot: nonexist.yaml\ncases:\n  - name: p01\n    leg: LF\n"
+            "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
+            "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n");
+  const CliResult r =
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml")));
+  ExpectError(r, 1, {"nonexist.yaml", "cannot open robot file"});
   ExpectNoOutput(s.out());
 }
 
