@@ -141,10 +141,10 @@ int RunTrack(TrackArgs& a) {
                       "; expected at least one (check --family, focus and lighting)");
   const std::map<int, std::string> lost =
       LostFrames(rows, first_frame, first_frame + sum.stats.frames - 1);
-  for (const auto& [id, ranges] : lost)
-    std::cerr << "warning: " << fs::path(a.video).filename().string() << ": tag " << id
-              << " not detected in frames " << ranges << " ("
-              << sum.stats.frames - sum.frames_per_tag[id] << " of " << sum.stats.frames
+  for (const auto& [id, ranges] : lost)  // (the JSON has every range; stderr the first ones)
+    std::cerr << "warning: " << a.video << ": tag " << id << " not detected in frames "
+              << (ranges.size() > 80 ? ranges.substr(0, ranges.find(',', 60)) + ",..." : ranges)
+              << " (" << sum.stats.frames - sum.frames_per_tag[id] << " of " << sum.stats.frames
               << " frames)\n";
   util::ThrowIfError(vision::WriteTracksCsv(a.out, rows, a.opt.camera.has_value()));
   nlohmann::json j;

@@ -211,7 +211,7 @@ TEST(Reliability, TrackTagsLostMidRunWarnsAndMarks) {
   const CliResult r = Fgc("track " + Q(v) + " --out " + Q(s.out("t.csv")));
   ASSERT_EQ(r.code, 0) << r.err;
   // Warning on stderr naming the video, the tag and the frames; JSON and CSV mark the loss.
-  EXPECT_NE(r.err.find("warning: lost.avi: tag 0 not detected in frames 5-7 (3 of 8 frames)"),
+  EXPECT_NE(r.err.find("warning: " + v + ": tag 0 not detected in frames 5-7 (3 of 8 frames)"),
             std::string::npos)
       << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
