@@ -2,6 +2,8 @@
 // synthetic tracks whose still runs are known by construction.
 #include "calib/segments.h"
 
+#include "../cli_runner.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -145,15 +147,8 @@ TEST(Segments, CliWritesTheExperimentOrNothing) {
          "  - {name: a, leg: LF, q_cmd_rad: [0, 0, 0], load: {force_N: [0, 0, 1]}}\n"
          "  - {name: b, leg: LF, q_cmd_rad: [0, 0.1, 0], load: {force_N: [1, 0, 0]}}\n";
   auto run = [&](const std::string& args) {
-    const std::string cmd =
-        "cd '" + dir.string() + "' && " + FGC_CLI_PATH + " find-segments " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 512> buf;
-    size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-    const int st = pclose(p);
-    return std::make_pair(WIFEXITED(st) ? WEXITSTATUS(st) : -1, out);
+    const cli_test::CliResult r = cli_test::Run("find-segments " + args, 60, dir.string());
+    return std::make_pair(r.code, r.all());
   };
   const std::string common =
       "--tracks tracks.csv --foot-tag 10 --body-tags 0 --foot-tag-size-mm 12 "

@@ -6,3 +6,6 @@ add_test(NAME tutorial_script
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/tutorial ${CMAKE_CURRENT_BINARY_DIR}/tutorial)
 set_tests_properties(tutorial_script PROPERTIES LABELS slow TIMEOUT 300
   ENVIRONMENT "FGC_TUTORIAL_QUICK=1;FGC_NO_PROGRESS=1;FGC_BIN=$<TARGET_FILE:fgc>")
+# Bad inputs through the built fgc, one test per row of docs/reliability.md.
+fgc_add_test(test_reliability SOURCES test_reliability.cpp
+  LIBS fgc::calib fgc::vision nlohmann_json::nlohmann_json)

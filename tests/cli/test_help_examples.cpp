@@ -3,7 +3,6 @@
 // repository's data/). An example may use another one's outputs (track uses
 // synth's clip.mp4), so failures get a second pass after all others ran.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
@@ -13,25 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "../cli_runner.h"
+
 namespace {
 namespace fs = std::filesystem;
-
-struct ShellRun {
-  int code = -1;
-  std::string out;
-};
-
-ShellRun Shell(const std::string& cmd) {
-  ShellRun r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using fgc::cli_test::CliResult;
+namespace cli_test = fgc::cli_test;
 
 std::vector<std::string> Lines(const std::string& s) {
   std::vector<std::string> v;
@@ -44,7 +30,7 @@ std::vector<std::string> Lines(const std::string& s) {
 std::vector<std::string> Subcommands() {
   std::vector<std::string> names;
   bool in = false;
-  for (const std::string& l : Lines(Shell(std::string(FGC_CLI_PATH) + " --help").out)) {
+  for (const std::string& l : Lines(cli_test::Run("--help").out)) {
     if (l == "Subcommands:") {
       in = true;
       continue;
@@ -75,12 +61,12 @@ TEST(HelpExamples, EverySubcommandHasHelpWithAnExample) {
   const std::vector<std::string> subs = Subcommands();
   ASSERT_GE(subs.size(), 16u) << "root help lists too few subcommands";
   for (const std::string& s : subs) {
-    const ShellRun r = Shell(std::string(FGC_CLI_PATH) + " " + s + " --help");
+    const CliResult r = cli_test::Run(s + " --help");
     EXPECT_EQ(r.code, 0) << s;
     EXPECT_NE(r.out.find("Options:"), std::string::npos) << s;
     EXPECT_FALSE(ExampleLines(r.out).empty()) << s << " --help has no example";
   }
-  const ShellRun root = Shell(std::string(FGC_CLI_PATH) + " --help");
+  const CliResult root = cli_test::Run("--help");
   EXPECT_NE(root.out.find("docs/tutorial.md"), std::string::npos);
   EXPECT_NE(root.out.find("Exit codes"), std::string::npos);
 }
@@ -94,8 +80,7 @@ TEST(HelpExamples, EveryExampleRunsAsWritten) {
   int ran = 0, skipped = 0;
   std::vector<std::string> todo;
   for (const std::string& s : Subcommands())
-    for (const std::string& ex :
-         ExampleLines(Shell(std::string(FGC_CLI_PATH) + " " + s + " --help").out)) {
+    for (const std::string& ex : ExampleLines(cli_test::Run(s + " --help").out)) {
       if (ex.find('<') != std::string::npos) {  // needs a file of the user's own
         ++skipped;
         continue;
@@ -105,15 +90,13 @@ TEST(HelpExamples, EveryExampleRunsAsWritten) {
   for (int pass = 0; pass < 2 && !todo.empty(); ++pass) {
     std::vector<std::string> failed;
     for (const std::string& ex : todo) {
-      const std::string cmd = "cd '" + dir.string() + "' && (FGC_NO_PROGRESS=1 " + FGC_CLI_PATH +
-                              ex.substr(3) + " >/dev/null)";
-      const ShellRun r = Shell(cmd);
+      const CliResult r = cli_test::Run(ex.substr(4) + " >/dev/null", 600, dir.string());
       if (r.code == 0) {
         ++ran;
       } else if (pass == 0) {
         failed.push_back(ex);
       } else {
-        ADD_FAILURE() << ex << "\nexit " << r.code << "\n" << r.out;
+        ADD_FAILURE() << ex << "\nexit " << r.code << "\n" << r.err;
       }
     }
     todo = failed;
