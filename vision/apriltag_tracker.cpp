@@ -251,10 +251,8 @@ util::Status WriteTracksCsv(const std::string& path, const std::vector<TagObserv
   return util::Status::Ok();
 }
 
-util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& path) {
-  auto table = util::ReadCsv(path);
-  if (!table.ok()) return table.status();
-  const auto& T = *table;
+namespace {
+util::Expected<std::vector<TagObservation>> TracksFromTable(const util::CsvTable& T) {
   std::vector<TagObservation> rows;
   try {
     const char* names[] = {"frame",  "time_s", "tag_id", "cx_px",  "cy_px",  "c0x_px", "c0y_px",
@@ -268,10 +266,18 @@ util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& pat
     const bool with_pose = std::all_of(pcol.begin(), pcol.end(), [](int c) { return c >= 0; });
     for (size_t i = 0; i < T.rows.size(); ++i) {
       auto num = [&](int k) { return T.Number(i, col[static_cast<size_t>(k)]); };
+      auto integer = [&](int k, double max) {  // frame and tag_id: integers that fit
+        const double v = num(k);
+        if (v != std::floor(v) || std::abs(v) > max)
+          throw util::Error(T.source + ":" + std::to_string(T.line_numbers[i]) + ": column '" +
+                            names[k] + "': expected an integer, got '" +
+                            T.rows[i][static_cast<size_t>(col[static_cast<size_t>(k)])] + "'");
+        return v;
+      };
       TagObservation o;
-      o.frame = static_cast<int64_t>(num(0));
+      o.frame = static_cast<int64_t>(integer(0, 1e15));
       o.time_s = num(1);
-      o.detection.id = static_cast<int>(num(2));
+      o.detection.id = static_cast<int>(integer(2, 2147483647.0));
       o.detection.centre_px = {num(3), num(4)};
       for (int k = 0; k < 4; ++k)
         o.detection.corners_px[static_cast<size_t>(k)] = {num(5 + 2 * k), num(6 + 2 * k)};
@@ -293,6 +299,20 @@ util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& pat
     return util::InvalidArgument(e.what());
   }
   return rows;
+}
+}  // namespace
+
+util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& path) {
+  auto table = util::ReadCsv(path);
+  if (!table.ok()) return table.status();
+  return TracksFromTable(*table);
+}
+
+util::Expected<std::vector<TagObservation>> ParseTracksCsv(const std::string& text,
+                                                           const std::string& source) {
+  auto table = util::ParseCsv(text, source);
+  if (!table.ok()) return table.status();
+  return TracksFromTable(*table);
 }
 
 }  // namespace fgc::vision

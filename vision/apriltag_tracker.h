@@ -117,5 +117,8 @@ util::Status WriteTracksCsv(const std::string& path, const std::vector<TagObserv
                             bool with_pose);
 // Reads it back (pose columns optional).
 util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& path);
+// Same from the file's text (`source` names it in messages).
+util::Expected<std::vector<TagObservation>> ParseTracksCsv(const std::string& text,
+                                                           const std::string& source);
 
 }  // namespace fgc::vision

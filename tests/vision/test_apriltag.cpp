@@ -132,5 +132,25 @@ TEST(AprilTag, RoiRedetectionMatchesFullFrame) {
   EXPECT_EQ(roi.stats().roi_detections, 9);
 }
 
+// tracks.csv from text (fuzzed in tests/fuzz): frame and tag_id must be integers that
+// fit, not cast with overflow (UBSan); errors name file, line and column.
+TEST(TracksCsv, ParsesTextAndRejectsHugeFrameAndTagId) {
+  const std::string head =
+      "frame,time_s,tag_id,cx_px,cy_px,c0x_px,c0y_px,c1x_px,c1y_px,c2x_px,c2y_px,c3x_px,c3y_px,"
+      "margin\n";
+  auto ok = ParseTracksCsv(head + "4,0.1,7,1,2,3,4,5,6,7,8,9,10,50\n", "t.csv");
+  ASSERT_TRUE(ok.ok()) << ok.status().message();
+  ASSERT_EQ(ok->size(), 1u);
+  EXPECT_EQ((*ok)[0].frame, 4);
+  EXPECT_EQ((*ok)[0].detection.id, 7);
+  EXPECT_FALSE((*ok)[0].has_pose);
+  auto frame = ParseTracksCsv(head + "1e30,0.1,7,1,2,3,4,5,6,7,8,9,10,50\n", "t.csv");
+  ASSERT_FALSE(frame.ok());
+  EXPECT_EQ(frame.status().message(), "t.csv:2: column 'frame': expected an integer, got '1e30'");
+  auto id = ParseTracksCsv(head + "4,0.1,3e9,1,2,3,4,5,6,7,8,9,10,50\n", "t.csv");
+  ASSERT_FALSE(id.ok());
+  EXPECT_EQ(id.status().message(), "t.csv:2: column 'tag_id': expected an integer, got '3e9'");
+}
+
 }  // namespace
 }  // namespace fgc::vision
