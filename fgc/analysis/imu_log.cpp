@@ -9,6 +9,7 @@ namespace fgc::analysis {
 namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kDay_s = 86400.0;
+constexpr double kMaxAngle_deg = 1e6;  // beyond any logged attitude; bounds the unwrap below
 }  // namespace
 
 const char* ToString(ImuLayout layout) {
@@ -157,6 +158,10 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
       std::array<double, 3> a{}, g{};
       for (int k = 0; k < 3; ++k) {
         a[k] = Cell(t, r, ca[k]) * kDegToRad;
+        if (!(std::abs(a[k]) <= kMaxAngle_deg * kDegToRad))
+          throw util::Error(t.source + ":" + std::to_string(t.line_numbers[r]) + ": column '" +
+                            t.header[ca[k]] + "': angle " + t.rows[r][ca[k]] +
+                            " out of range (|angle| <= 1e6 deg)");
         if (!log.gyro_from_angles) g[k] = Cell(t, r, cg[k]) * kDegToRad;
       }
       if (!std::isfinite(ts))
@@ -172,6 +177,7 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
         double v = a[k];
         if (!ang[k].empty()) {
           const double prev = ang[k].back();
+          if (std::abs(v - prev) > 3 * M_PI) v -= 2 * M_PI * std::round((v - prev) / (2 * M_PI));
           while (v - prev > M_PI) v -= 2 * M_PI;
           while (v - prev < -M_PI) v += 2 * M_PI;
         }

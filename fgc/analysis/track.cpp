@@ -1,6 +1,7 @@
 #include "fgc/analysis/track.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <set>
@@ -9,6 +10,8 @@ namespace fgc::analysis {
 
 namespace {
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+// Longest frame span of one tag (over 9 hours at 30 frames/s): bounds the NaN-filled output.
+constexpr long kMaxFrameSpan = 1000000;
 
 std::string LineOf(const util::CsvTable& t, std::size_t r) {
   return t.source + ":" + std::to_string(t.line_numbers[r]);
@@ -64,7 +67,7 @@ util::Expected<Track> ParseFgcTrack(const util::CsvTable& t, const TrackReadOpti
     std::set<int> ids;
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       const double id = Num(t, r, cid);
-      if (!std::isfinite(id) || id != std::floor(id))
+      if (!std::isfinite(id) || id != std::floor(id) || std::abs(id) > INT_MAX)
         throw util::Error(LineOf(t, r) + ": column 'tag_id': expected an integer tag id");
       ids.insert(static_cast<int>(id));
     }
@@ -92,7 +95,7 @@ util::Expected<Track> ParseFgcTrack(const util::CsvTable& t, const TrackReadOpti
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       if (static_cast<int>(Num(t, r, cid)) != tag) continue;
       const double f = Num(t, r, cf);
-      if (!std::isfinite(f) || f != std::floor(f) || f < 0)
+      if (!std::isfinite(f) || f != std::floor(f) || f < 0 || f > 1e15)
         throw util::Error(LineOf(t, r) + ": column 'frame': expected a 0-based frame number");
       Row row;
       row.time = Num(t, r, ct);
@@ -108,6 +111,10 @@ util::Expected<Track> ParseFgcTrack(const util::CsvTable& t, const TrackReadOpti
                           " appears twice for tag " + std::to_string(tag));
     }
     const long first = rows.begin()->first, last = rows.rbegin()->first;
+    if (last - first >= kMaxFrameSpan)
+      return util::InvalidArgument(t.source + ": tag " + std::to_string(tag) + " spans frames " +
+                                   std::to_string(first) + ".." + std::to_string(last) +
+                                   ", more than " + std::to_string(kMaxFrameSpan) + " frames");
     for (long f = first; f <= last; ++f) {
       auto it = rows.find(f);
       tr.frame.push_back(f);

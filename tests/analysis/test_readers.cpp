@@ -178,6 +178,46 @@ TEST(TrackReader, UnknownLayoutAndCutLines) {
   EXPECT_NE(Message(empty.status()).find("no data rows"), std::string::npos);
 }
 
+// Fuzzing (tests/fuzz): huge values must give errors, not hangs or huge allocations.
+TEST(ImuReader, HugeOrInfiniteAnglesAreErrorsNotHangs) {
+  // The unwrap used to loop forever on inf and on angles like 1e300 deg.
+  auto inf = ImuFromText("time_s,roll_deg,pitch_deg,yaw_deg\n0,1,2,3\n0.1,1,2,inf\n");
+  ASSERT_FALSE(inf.ok());
+  EXPECT_NE(Message(inf.status()).find("log.csv:3: column 'yaw_deg': angle inf out of range"),
+            std::string::npos)
+      << Message(inf.status());
+  auto huge = ImuFromText("time_s,roll_deg,pitch_deg,yaw_deg\n0,1e300,2,3\n0.1,1,2,3\n");
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(Message(huge.status()).find("log.csv:2: column 'roll_deg'"), std::string::npos)
+      << Message(huge.status());
+  // Large but allowed jumps unwrap in one step to within 180 deg of the previous sample.
+  auto big = ImuFromText("time_s,roll_deg,pitch_deg,yaw_deg\n0,0,0,0\n0.1,900000.5,0,0\n");
+  ASSERT_TRUE(big.ok()) << Message(big.status());
+  EXPECT_NEAR(big->angle_rad[0][1], 0.5 * M_PI / 180.0, 1e-9);
+}
+
+TEST(TrackReader, HugeFrameNumbersAndTagIdsAreErrors) {
+  TrackReadOptions o;
+  const std::string head = "frame,time_s,tag_id,cx_px,cy_px\n";
+  // Frames 0 and 1e12 used to fill 1e12 NaN frames (and 1e20 overflowed the cast).
+  auto span = TrackFromText(head + "0,0,3,1,1\n1000000000000,1,3,1,1\n", o);
+  ASSERT_FALSE(span.ok());
+  EXPECT_NE(Message(span.status())
+                .find("track.csv: tag 3 spans frames 0..1000000000000, more "
+                      "than 1000000 frames"),
+            std::string::npos)
+      << Message(span.status());
+  auto frame = TrackFromText(head + "1e20,0,3,1,1\n", o);
+  ASSERT_FALSE(frame.ok());
+  EXPECT_NE(Message(frame.status()).find("track.csv:2: column 'frame'"), std::string::npos)
+      << Message(frame.status());
+  auto id = TrackFromText(head + "0,0,1e30,1,1\n", o);
+  ASSERT_FALSE(id.ok());
+  EXPECT_NE(Message(id.status()).find("track.csv:2: column 'tag_id': expected an integer tag id"),
+            std::string::npos)
+      << Message(id.status());
+}
+
 TEST(Readers, MissingFileIsNotFound) {
   auto a = ReadImuLog("/nonexistent/x.csv");
   ASSERT_FALSE(a.ok());
