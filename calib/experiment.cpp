@@ -17,6 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kMaxInt = 2147483647.0;  // ids and frame numbers must fit an int
 
 // Parse errors carry "file:line: key: message".
 struct ParseError {
@@ -76,10 +77,15 @@ class Reader {
   }
   FrameRange Range(const YAML::Node& parent, const YAML::Node& n, const std::string& key) const {
     std::vector<double> v = List(parent, n, key, 2);
-    FrameRange r{static_cast<int>(v[0]), static_cast<int>(v[1])};
-    if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || r.first < 0 || r.last < r.first)
-      Fail(n, key, "expected [first, last] frame indices with 0 <= first <= last");
-    return r;
+    if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 0 || v[1] < v[0] ||
+        v[1] > kMaxInt)
+      Fail(n, key, "expected [first, last] frame indices with 0 <= first <= last <= 2147483647");
+    return FrameRange{static_cast<int>(v[0]), static_cast<int>(v[1])};
+  }
+  // An integer id (tag ids) that fits an int.
+  int Int(const YAML::Node& n, double v, const std::string& key) const {
+    if (v != std::floor(v) || std::abs(v) > kMaxInt) Fail(n, key, "expected an integer id");
+    return static_cast<int>(v);
   }
   const std::string& source() const { return source_; }
 
@@ -172,7 +178,8 @@ SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& k
       std::vector<double> d = rd.List(v, v[name], vk + "." + name, 0);
       std::vector<int> out;
       for (double x : d) {
-        if (x < 0 || x != std::floor(x)) rd.Fail(v[name], vk + "." + name, "expected tag ids >= 0");
+        if (x < 0 || x != std::floor(x) || x > kMaxInt)
+          rd.Fail(v[name], vk + "." + name, "expected tag ids >= 0");
         out.push_back(static_cast<int>(x));
       }
       if (out.empty()) rd.Fail(v[name], vk + "." + name, "expected a non-empty list of tag ids");
@@ -273,9 +280,10 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       tags.tag_size_m = rd.Required(t, "foot_tag_size_mm", "tags.") * 1e-3;
       if (tags.tag_size_m <= 0)
         rd.Fail(t["foot_tag_size_mm"], "tags.foot_tag_size_mm", "expected > 0");
-      tags.foot_tag_id = static_cast<int>(rd.Required(t, "foot_tag_id", "tags."));
+      tags.foot_tag_id =
+          rd.Int(t["foot_tag_id"], rd.Required(t, "foot_tag_id", "tags."), "tags.foot_tag_id");
       for (double id : rd.List(t, t["body_tag_ids"], "tags.body_tag_ids", 0))
-        tags.body_tag_ids.push_back(static_cast<int>(id));
+        tags.body_tag_ids.push_back(rd.Int(t["body_tag_ids"], id, "tags.body_tag_ids"));
       if (tags.body_tag_ids.empty())
         rd.Fail(t, "tags.body_tag_ids", "expected at least one tag id");
       tags.body_tag_size_m = rd.Optional(t, "body_tag_size_mm", "tags.", 0.0) * 1e-3;

@@ -90,6 +90,20 @@ TEST(Experiment, ErrorsNameFileLineAndKey) {
        head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n    video: {tracks: "
               "t.csv, unloaded_frames: [5, 2], loaded_frames: [6, 9]}\n",
        "unloaded_frames: expected [first, last]"},
+      // Found by fuzzing: ids and frames beyond int used to overflow a cast (UBSan).
+      {"huge frames",
+       head + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n    video: {tracks: "
+              "t.csv, unloaded_frames: [0, 1e20], loaded_frames: [6, 9]}\n",
+       "bad.yaml:7: cases[0].video.unloaded_frames: expected [first, last] frame indices with 0 "
+       "<= first <= last <= 2147483647"},
+      {"huge tag id",
+       "format_version: 1\ntags: {foot_tag_size_mm: 10, foot_tag_id: 1e30, body_tag_ids: [1]}\n" +
+           head.substr(18) + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n",
+       "bad.yaml:2: tags.foot_tag_id: expected an integer id"},
+      {"fractional body tag id",
+       "format_version: 1\ntags: {foot_tag_size_mm: 10, foot_tag_id: 1, body_tag_ids: [1, 2.5]}\n" +
+           head.substr(18) + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n",
+       "bad.yaml:2: tags.body_tag_ids: expected an integer id"},
       {"version", "format_version: 2\ncases: []\n", "format_version: expected 1"},
       {"no cases", "format_version: 1\n", "cases: expected a non-empty list"},
       {"not yaml", "format_version: [1\n", "not valid YAML"},
