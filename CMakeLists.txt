@@ -19,6 +19,7 @@ option(FGC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" O
 option(FGC_BUILD_TESTS "Build the test suite" ON)
 option(FGC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(FGC_WERROR "Treat warnings as errors" OFF)
+option(FGC_BUILD_FUZZERS "Build the libFuzzer targets tests/fuzz (clang only)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -32,6 +33,16 @@ endif()
 if(FGC_SANITIZE)
   target_compile_options(fgc_warnings INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(fgc_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(FGC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FGC_BUILD_FUZZERS needs clang (CC=clang CXX=clang++); see scripts/fuzz")
+  endif()
+  # Coverage instrumentation + sanitizers for every project library, so that
+  # libFuzzer sees inside the parsers; the fuzz_* executables add -fsanitize=fuzzer.
+  target_compile_options(fgc_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined -Wno-unknown-warning-option)
   target_link_options(fgc_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -65,4 +76,6 @@ if(FGC_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
   add_subdirectory(tests)
+elseif(FGC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()

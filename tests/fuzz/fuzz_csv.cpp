@@ -1,0 +1,41 @@
+// Fuzz target: strict CSV reader (util::ParseCsv) and the readers that take its
+// table: IMU logs (analysis::ParseImuLog) and body tracks (analysis::ParseTrack).
+// The first input byte picks the CSV and track options; the rest is the file.
+// Also util::ParseDoubleList on the first line (documented to throw util::Error).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fgc/analysis/imu_log.h"
+#include "fgc/analysis/track.h"
+#include "model/util/csv.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  const uint8_t opt = data[0];
+  const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
+
+  fgc::util::CsvReadOptions ro;
+  const char delimiters[4] = {',', ',', ';', '\t'};
+  ro.delimiter = delimiters[opt & 3];
+  ro.has_header = (opt & 4) == 0;
+  ro.skip_empty_lines = (opt & 8) == 0;
+  ro.drop_trailing_empty = (opt & 16) == 0;
+
+  try {
+    (void)fgc::util::ParseDoubleList(text.substr(0, text.find('\n')), "list");
+  } catch (const fgc::util::Error&) {
+  }
+
+  auto table = fgc::util::ParseCsv(text, "fuzz.csv", ro);
+  if (!table.ok()) return 0;
+  (void)fgc::analysis::ParseImuLog(*table);
+
+  fgc::analysis::TrackReadOptions to;
+  to.fps = (opt & 32) ? 0.0 : 30.0;
+  to.tag_id = (opt & 64) ? 3 : -1;
+  to.point = (opt & 128) ? 2 : 1;
+  to.prefer_metric = (opt & 1) == 0;
+  (void)fgc::analysis::ParseTrack(*table, to);
+  return 0;
+}
