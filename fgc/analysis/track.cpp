@@ -4,6 +4,7 @@
 #include <climits>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <set>
 
 namespace fgc::analysis {
@@ -115,18 +116,18 @@ util::Expected<Track> ParseFgcTrack(const util::CsvTable& t, const TrackReadOpti
       return util::InvalidArgument(t.source + ": tag " + std::to_string(tag) + " spans frames " +
                                    std::to_string(first) + ".." + std::to_string(last) +
                                    ", more than " + std::to_string(kMaxFrameSpan) + " frames");
-    for (long f = first; f <= last; ++f) {
-      auto it = rows.find(f);
-      tr.frame.push_back(f);
-      if (it == rows.end()) {  // tag not detected in this frame
-        tr.time_s.push_back(kNan);
-        tr.x_m.push_back(kNan);
-        tr.y_up_m.push_back(kNan);
-      } else {
-        tr.time_s.push_back(it->second.time);
-        tr.x_m.push_back(it->second.x);
-        tr.y_up_m.push_back(it->second.y);
-      }
+    // Frames where the tag was not detected stay NaN.
+    const std::size_t n = static_cast<std::size_t>(last - first + 1);
+    tr.frame.resize(n);
+    std::iota(tr.frame.begin(), tr.frame.end(), first);
+    tr.time_s.assign(n, kNan);
+    tr.x_m.assign(n, kNan);
+    tr.y_up_m.assign(n, kNan);
+    for (const auto& [f, row] : rows) {
+      const std::size_t i = static_cast<std::size_t>(f - first);
+      tr.time_s[i] = row.time;
+      tr.x_m[i] = row.x;
+      tr.y_up_m[i] = row.y;
     }
   } catch (const util::Error& e) {
     return util::InvalidArgument(e.what());
