@@ -283,6 +283,21 @@ cases:
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("q_cmd.LF"), std::string::npos) << s.message();
 
+  // Found by fuzzing: a tag id beyond int used to overflow a cast (UBSan).
+  const std::string huge_id = R"(format_version: 1
+type: sag
+cases:
+  - {name: s1, climbing_angle_deg: 90, stance_legs: [LF], payload_kg: 0.1,
+     video: {tracks: t.csv, unloaded_frames: [0, 1], loaded_frames: [2, 3],
+             surface_tags: [5e9], body_tags: [1], tag_size_mm: 10}}
+)";
+  r = ParseExperimentYaml(huge_id, "bad_sag.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("bad_sag.yaml:6: cases[0].video.surface_tags: expected tag "
+                                      "ids >= 0"),
+            std::string::npos)
+      << r.status().message();
+
   // No measurement -> Identify refuses, naming the case.
   ex = LoadSag(robot);
   auto id = Identify(robot, ex);
