@@ -179,7 +179,7 @@ SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& k
       std::vector<int> out;
       for (double x : d) {
         if (x < 0 || x != std::floor(x) || x > kMaxInt)
-          rd.Fail(v[name], vk + "." + name, "expected tag ids >= 0");
+          rd.Fail(v[name], vk + "." + name, "expected integer tag ids in 0..2147483647");
         out.push_back(static_cast<int>(x));
       }
       if (out.empty()) rd.Fail(v[name], vk + "." + name, "expected a non-empty list of tag ids");
