@@ -1,5 +1,6 @@
 // `fgc find-segments`: steady (unloaded, loaded) segments of a filmed bench
 // test, written into the experiment's video blocks (calib/segments.h).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -29,13 +30,37 @@ int RunFindSegments(SegmentArgs a) {
   if (a.foot_tag < 0) throw UsageError("--foot-tag: required (id of the tag on the foot)");
   a.opt.foot_tag_id = a.foot_tag;
   if (!a.body_tags.empty())
-    for (double v : ParseListFlag("--body-tags", a.body_tags))
+    for (double v : ParseListFlag("--body-tags", a.body_tags)) {
+      if (v != std::floor(v) || v < 0 || v > 1e9)
+        throw UsageError("--body-tags: expected tag ids (integers >= 0), got '" + a.body_tags +
+                         "'");
       a.opt.body_tag_ids.push_back(static_cast<int>(v));
+    }
   if (!(a.opt.still_px > 0)) throw UsageError("--still-px: expected > 0 px");
   if (a.opt.min_frames < 1) throw UsageError("--min-frames: expected >= 1");
   if (a.opt.trim_frames < 0) throw UsageError("--trim-frames: expected >= 0");
 
   calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
+
+  // The tags block calibrate needs for video cases (flags override the file's).
+  calib::TagSetup tags = ex.tags.value_or(calib::TagSetup{});
+  tags.foot_tag_id = a.foot_tag;
+  if (!a.opt.body_tag_ids.empty()) tags.body_tag_ids = a.opt.body_tag_ids;
+  if (a.foot_size_mm > 0) tags.tag_size_m = a.foot_size_mm * 1e-3;
+  if (a.body_size_mm > 0) tags.body_tag_size_m = a.body_size_mm * 1e-3;
+  if (!a.body_rpy.empty()) {
+    const auto rpy = ParseVec3Flag("--body-rpy-deg", a.body_rpy);
+    const double d = M_PI / 180;
+    tags.body_R_group = (Eigen::AngleAxisd(rpy[2] * d, Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(rpy[1] * d, Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(rpy[0] * d, Eigen::Vector3d::UnitX()))
+                            .toRotationMatrix();
+  }
+  if (!(tags.tag_size_m > 0))
+    throw UsageError("--foot-tag-size-mm: required (the experiment has no tags block)");
+  if (tags.body_tag_ids.empty())
+    throw UsageError("--body-tags: required (the experiment has no tags block)");
+  if (a.opt.body_tag_ids.empty()) a.opt.body_tag_ids = tags.body_tag_ids;  // the file's reference
   const auto tracks = util::ValueOrThrow(vision::ReadTracksCsv(a.tracks));
   const calib::SegmentSummary sum = util::ValueOrThrow(calib::FindSteadySegments(tracks, a.opt));
 
@@ -67,24 +92,6 @@ int RunFindSegments(SegmentArgs a) {
   }
   util::ThrowIfError(calib::AssignSegments(sum, fs::absolute(a.tracks).string(), &ex));
 
-  // The tags block calibrate needs for video cases (flags override the file's).
-  calib::TagSetup tags = ex.tags.value_or(calib::TagSetup{});
-  tags.foot_tag_id = a.foot_tag;
-  if (!a.opt.body_tag_ids.empty()) tags.body_tag_ids = a.opt.body_tag_ids;
-  if (a.foot_size_mm > 0) tags.tag_size_m = a.foot_size_mm * 1e-3;
-  if (a.body_size_mm > 0) tags.body_tag_size_m = a.body_size_mm * 1e-3;
-  if (!a.body_rpy.empty()) {
-    const auto rpy = ParseVec3Flag("--body-rpy-deg", a.body_rpy);
-    const double d = M_PI / 180;
-    tags.body_R_group = (Eigen::AngleAxisd(rpy[2] * d, Eigen::Vector3d::UnitZ()) *
-                         Eigen::AngleAxisd(rpy[1] * d, Eigen::Vector3d::UnitY()) *
-                         Eigen::AngleAxisd(rpy[0] * d, Eigen::Vector3d::UnitX()))
-                            .toRotationMatrix();
-  }
-  if (!(tags.tag_size_m > 0))
-    throw UsageError("--foot-tag-size-mm: required (the experiment has no tags block)");
-  if (tags.body_tag_ids.empty())
-    throw UsageError("--body-tags: required (the experiment has no tags block)");
   ex.tags = tags;
   if (!a.camera.empty()) ex.camera_path = fs::absolute(a.camera).string();
   util::ThrowIfError(calib::SaveExperiment(ex, a.out));
