@@ -45,6 +45,29 @@ std::vector<std::string> ParseNamesFlag(const std::string& flag, const std::stri
   }
 }
 
+std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value) {
+  auto id = [&](const std::string& item, const std::string& digits) {
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      throw UsageError(flag + ": expected tag ids like 0,1,4-7, got '" + item + "'");
+    return std::stoi(digits);
+  };
+  std::vector<int> ids;
+  for (const std::string& item : ParseNamesFlag(flag, value)) {
+    const auto dash = item.find('-');
+    if (dash == std::string::npos) {
+      ids.push_back(id(item, item));
+      continue;
+    }
+    const int a = id(item, item.substr(0, dash)), b = id(item, item.substr(dash + 1));
+    if (b < a || b - a > 1000)
+      throw UsageError(flag + ": expected a range FIRST-LAST of at most 1001 ids, got '" + item +
+                       "'");
+    for (int i = a; i <= b; ++i) ids.push_back(i);
+  }
+  return ids;
+}
+
 void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
@@ -61,7 +84,8 @@ bool RunPython(const std::string& script_path, const std::vector<std::string>& a
   // Debian's interpreter has python3-matplotlib; a pyenv/venv python3 first on
   // PATH may not, so prefer /usr/bin/python3 when it exists.
   const char* env = std::getenv("FGC_PYTHON");
-  std::string python = env ? env : (::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
+  std::string python =
+      env ? env : (::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
   std::string cmd = ShellQuote(python) + " " + ShellQuote(script_path);
   for (const std::string& a : args) cmd += " " + ShellQuote(a);
   int rc = std::system(cmd.c_str());

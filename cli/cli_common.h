@@ -22,6 +22,8 @@ std::array<double, 3> ParseVec3Flag(const std::string& flag, const std::string& 
 std::vector<double> ParseListFlag(const std::string& flag, const std::string& value,
                                   std::size_t expected_count = 0);
 std::vector<std::string> ParseNamesFlag(const std::string& flag, const std::string& value);
+// Tag ids "0,1,4-7" (integers >= 0, ranges of at most 1001 ids); UsageError naming the flag.
+std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value);
 
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);

@@ -29,13 +29,7 @@ struct SegmentArgs {
 int RunFindSegments(SegmentArgs a) {
   if (a.foot_tag < 0) throw UsageError("--foot-tag: required (id of the tag on the foot)");
   a.opt.foot_tag_id = a.foot_tag;
-  if (!a.body_tags.empty())
-    for (double v : ParseListFlag("--body-tags", a.body_tags)) {
-      if (v != std::floor(v) || v < 0 || v > 1e9)
-        throw UsageError("--body-tags: expected tag ids (integers >= 0), got '" + a.body_tags +
-                         "'");
-      a.opt.body_tag_ids.push_back(static_cast<int>(v));
-    }
+  if (!a.body_tags.empty()) a.opt.body_tag_ids = ParseIdsFlag("--body-tags", a.body_tags);
   if (!(a.opt.still_px > 0)) throw UsageError("--still-px: expected > 0 px");
   if (a.opt.min_frames < 1) throw UsageError("--min-frames: expected >= 1");
   if (a.opt.trim_frames < 0) throw UsageError("--trim-frames: expected >= 0");

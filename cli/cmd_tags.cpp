@@ -26,29 +26,6 @@ struct TagSheetArgs {
   bool no_labels = false;
 };
 
-// "0,1,4-7" -> ids.
-std::vector<int> ParseIds(const std::string& flag, const std::string& value) {
-  std::vector<int> ids;
-  for (const std::string& item : ParseNamesFlag(flag, value)) {
-    const auto dash = item.find('-', 1);
-    try {
-      std::size_t used = 0;
-      if (dash == std::string::npos) {
-        ids.push_back(std::stoi(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
-      } else {
-        const int a = std::stoi(item.substr(0, dash), &used);
-        const int b = std::stoi(item.substr(dash + 1));
-        if (b < a || b - a > 1000) throw std::invalid_argument(item);
-        for (int i = a; i <= b; ++i) ids.push_back(i);
-      }
-    } catch (const std::exception&) {
-      throw UsageError(flag + ": expected tag ids like 0,1,4-7, got '" + item + "'");
-    }
-  }
-  return ids;
-}
-
 void RunTagSheet(const TagSheetArgs& a) {
   vision::TagSheetOptions o;
   if (a.page == "a4") {
@@ -89,14 +66,14 @@ void RunTagSheet(const TagSheetArgs& a) {
     if (a.ids.empty()) throw UsageError("give --ids (markers) or --grid (calibration board)");
     if (!a.board_out.empty()) throw UsageError("--board-out: only with --grid");
     std::vector<vision::TagRequest> req;
-    for (int id : ParseIds("--ids", a.ids)) req.push_back({id, a.size_mm * 1e-3});
+    for (int id : ParseIdsFlag("--ids", a.ids)) req.push_back({id, a.size_mm * 1e-3});
     for (const std::string& s : a.sizes) {  // ID=MM overrides
       const auto eq = s.find('=');
       std::vector<int> id;
       double mm = 0;
       try {
         if (eq == std::string::npos) throw std::invalid_argument(s);
-        id = ParseIds("--tag-size", s.substr(0, eq));
+        id = ParseIdsFlag("--tag-size", s.substr(0, eq));
         mm = std::stod(s.substr(eq + 1));
       } catch (const std::exception&) {
         throw UsageError("--tag-size: expected ID=MM, e.g. 10=12, got '" + s + "'");

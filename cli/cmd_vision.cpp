@@ -107,8 +107,7 @@ int RunTrack(TrackArgs& a) {
       throw UsageError("--tag-size: expected ID=MM (e.g. 4=30), got '" + s + "'");
     a.opt.tag_size_by_id_m[static_cast<int>(id)] = mm * 1e-3;
   }
-  if (!a.ids.empty())
-    for (double v : ParseListFlag("--ids", a.ids)) a.opt.only_ids.push_back(static_cast<int>(v));
+  if (!a.ids.empty()) a.opt.only_ids = ParseIdsFlag("--ids", a.ids);
   a.opt.roi_redetect = !a.no_roi;
   a.opt.detector.subpixel_refine = !a.no_subpixel;
   a.opt.detector.refine_edges = !a.no_refine_edges;
@@ -215,7 +214,7 @@ void RegisterTrack(CLI::App& app, Context& ctx) {
   sub->add_option("--layout-frames", a->layout_frames,
                   "Frames averaged for group layouts (0 = all)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--ids", a->ids, "Only these tag ids, e.g. 0,1,4");
+  sub->add_option("--ids", a->ids, "Only these tag ids, e.g. 0,1,4 or 0-5");
   sub->add_option("--decimate", a->opt.detector.quad_decimate,
                   "Quad detection decimation factor (>= 1; faster)")
       ->check(CLI::Range(1.0, 8.0))

@@ -315,6 +315,18 @@ TEST(Reliability, TrackBadFlagValue) {
   ExpectNoOutput(s.out());
 }
 
+// Tag-id lists are parsed by one function for every command (cli::ParseIdsFlag).
+TEST(Reliability, TagIdListsMustBeIntegers) {
+  Scratch s("rel_ids");
+  ExpectError(Fgc("track x.mp4 --ids 1.5 --out " + Q(s.out("t.csv"))), 2,
+              {"--ids", "expected tag ids like 0,1,4-7, got '1.5'"});
+  ExpectError(Fgc("tag-sheet --ids 3x-5 --out " + Q(s.out("t.svg"))), 2,
+              {"--ids", "got '3x-5'"});
+  ExpectError(Fgc("tag-sheet --ids 5-2 --out " + Q(s.out("t.svg"))), 2,
+              {"--ids", "expected a range FIRST-LAST"});
+  ExpectNoOutput(s.out());
+}
+
 TEST(Reliability, SynthSceneMissingKey) {
   Scratch s("rel_synth_key");
   WriteText(s.in("scene.yaml"),
