@@ -49,8 +49,10 @@ util::Status SolveEquilibrium(const model::RobotModel& one_leg_robot,
 }
 
 BenchCaseResidual::BenchCaseResidual(const model::RobotModel& robot, const BenchCase& c,
-                                     const Eigen::Matrix3d& W)
+                                     const Eigen::MatrixXd& W)
     : robot_(OneLegRobot(robot, c.leg_index)), case_(c), W_(W) {
+  FGC_CHECK((W.rows() == 3 || W.rows() == 6) && W.cols() == W.rows(),
+            "bench case whitening must be 3x3 or 6x6");
   FGC_CHECK(c.leg_index >= 0 && c.q_cmd_rad.size() == robot.legs[c.leg_index].num_joints(),
             "case '" + c.name + "' not resolved against the robot");
   case_.leg_index = 0;
@@ -66,6 +68,8 @@ util::Expected<BenchPrediction> PredictBenchCase(const model::RobotModel& robot,
   BenchPrediction p;
   const Eigen::Vector3d* forces[2] = {&c.force_N, &c.reference_force_N};
   Eigen::Vector3d* feet[2] = {&p.body_p_foot_loaded_m, &p.body_p_foot_reference_m};
+  Eigen::Matrix3d* rots[2] = {&p.body_R_foot_loaded, &p.body_R_foot_reference};
+  const model::LegModel& leg = robot.legs[c.leg_index];
   for (int i = 0; i < 2; ++i) {
     model::LegState state;
     model::LegStaticsSummary s = solver.SolveForward(c.q_cmd_rad, *forces[i], &state);
@@ -74,20 +78,25 @@ util::Expected<BenchPrediction> PredictBenchCase(const model::RobotModel& robot,
           util::StatusCode::kNoConvergence,
           "case '" + c.name + "': forward statics did not converge: " + s.BriefReport());
     *feet[i] = state.body_p_foot_m;
+    *rots[i] = model::BodyFootRotation<double>(leg, robot.bending, state.q_actual_rad.data(),
+                                               state.deflection_m.data());
     p.iterations += s.iterations;
   }
   p.displacement_m = p.body_p_foot_loaded_m - p.body_p_foot_reference_m;
+  p.rotation_rad =
+      RotationVector<double>(Eigen::Matrix3d(p.body_R_foot_loaded * p.body_R_foot_reference.transpose()));
   return p;
 }
 
 ceres::CostFunction* MakeBenchCaseCost(const model::RobotModel& robot, const BenchCase& c,
-                                       const Eigen::Matrix3d& whitening) {
+                                       const Eigen::MatrixXd& whitening) {
   auto* functor = new detail::BenchCaseResidual(robot, c, whitening);
   const int n = functor->num_parameters();
+  const int m = functor->num_residuals();
   // Stride 16 >= 2 * links + joints of usual legs: one pass of the functor per evaluation.
   auto* cost = new ceres::DynamicAutoDiffCostFunction<detail::BenchCaseResidual, 16>(functor);
   for (int i = 0; i < n; ++i) cost->AddParameterBlock(1);
-  cost->SetNumResiduals(3);
+  cost->SetNumResiduals(m);
   return cost;
 }
 

@@ -380,6 +380,33 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
                     "expected a symmetric positive-definite 3x3 matrix (row-major)");
           bc.measurement_cov_m2 = cov;
         }
+        if (m["rotation_deg"]) {
+          bc.has_rotation = true;
+          bc.measured_rotation_rad =
+              rd.Vec3(m, m["rotation_deg"], key + ".measured.rotation_deg") * kDegToRad;
+          if (bc.measured_rotation_rad.norm() > 3.14159265358979323846 / 2)
+            rd.Fail(m["rotation_deg"], key + ".measured.rotation_deg",
+                    "expected a rotation vector (axis * angle, deg) under 90 deg");
+        }
+        if (m["sigma_deg"] && m["cov_deg2"])
+          rd.Fail(m, key + ".measured", "give sigma_deg or cov_deg2, not both");
+        if ((m["sigma_deg"] || m["cov_deg2"]) && !bc.has_rotation)
+          rd.Fail(m, key + ".measured", "sigma_deg / cov_deg2 given without rotation_deg");
+        if (m["sigma_deg"]) {
+          Eigen::Vector3d s = rd.Vec3(m, m["sigma_deg"], key + ".measured.sigma_deg");
+          if ((s.array() <= 0).any())
+            rd.Fail(m["sigma_deg"], key + ".measured.sigma_deg", "expected 3 sigmas > 0 deg");
+          bc.rotation_cov_rad2 = (s * kDegToRad).array().square().matrix().asDiagonal();
+        } else if (m["cov_deg2"]) {
+          std::vector<double> v = rd.List(m, m["cov_deg2"], key + ".measured.cov_deg2", 9);
+          Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) *
+                                (kDegToRad * kDegToRad);
+          Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (cov + cov.transpose()));
+          if (llt.info() != Eigen::Success || (cov - cov.transpose()).norm() > 1e-9 * cov.norm())
+            rd.Fail(m["cov_deg2"], key + ".measured.cov_deg2",
+                    "expected a symmetric positive-definite 3x3 matrix (row-major)");
+          bc.rotation_cov_rad2 = cov;
+        }
       }
       if (YAML::Node v = c["video"]) {
         if (!v.IsMap())
@@ -585,6 +612,17 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
           for (int k = 0; k < 3; ++k)
             os << (r || k ? ", " : "") << Num(c.measurement_cov_m2(r, k) * 1e6);
         os << "]";
+      }
+      if (c.has_rotation) {
+        const double d = 180.0 / 3.14159265358979323846;
+        os << ", rotation_deg: " << Vec(c.measured_rotation_rad, d);
+        if (c.rotation_cov_rad2.norm() > 0) {
+          os << ", cov_deg2: [";
+          for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k)
+              os << (r || k ? ", " : "") << Num(c.rotation_cov_rad2(r, k) * d * d);
+          os << "]";
+        }
       }
       os << "}\n";
     }

@@ -49,6 +49,13 @@ struct BenchCase {
   Eigen::Vector3d measured_displacement_m = Eigen::Vector3d::Zero();
   // Covariance of the measured displacement (m^2); zero = use the default sigma.
   Eigen::Matrix3d measurement_cov_m2 = Eigen::Matrix3d::Zero();
+  // Optional: rotation of the last link's tip frame, the rotation vector (unit
+  // axis * angle, rad) of dR = R_loaded R_unloaded^T in body axes. It does not
+  // depend on how a tag is mounted on the link (only that it is rigid).
+  bool has_rotation = false;
+  Eigen::Vector3d measured_rotation_rad = Eigen::Vector3d::Zero();
+  // Covariance of the measured rotation (rad^2); zero = default_sigma_deg.
+  Eigen::Matrix3d rotation_cov_rad2 = Eigen::Matrix3d::Zero();
   std::optional<CaseVideo> video;
 };
 
@@ -91,7 +98,8 @@ struct SagCase {
 };
 
 // Tags of a video bench test. The foot tag's centre must sit on the foot
-// point (the model predicts the point, not the foot orientation).
+// point; mounted rigidly on the last link, its orientation change is the
+// link's rotation (measured: rotation_deg).
 struct TagSetup {
   std::string family = "tag36h11";
   double tag_size_m = 0.0;        // foot tag edge (black border), m
@@ -113,7 +121,7 @@ struct Experiment {
   std::string camera_path;          // optional camera intrinsics for the tracks
   double gravity_mps2 = 9.81;       // converts hung masses to forces
   double default_sigma_mm = 0.05;   // per-axis measurement sigma when a case gives none
-  double default_sigma_deg = 0.02;  // per-axis rotation sigma of sag cases without their own
+  double default_sigma_deg = 0.02;  // per-axis rotation sigma (sag and bench rotation rows)
   std::optional<TagSetup> tags;
   std::vector<BenchCase> cases;    // type: bench
   std::vector<SagCase> sag_cases;  // type: sag

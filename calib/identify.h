@@ -6,6 +6,7 @@
 // docs/calibration.md.
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,17 +23,20 @@ const char* ToString(RobustLoss l);
 bool FromString(const std::string& s, RobustLoss* out);
 
 // How joint (servo) stiffness is treated. EF-I's 3e4 N m/rad joints move the
-// foot by ~1e-6 m under bench loads: no mm-level video can identify them.
+// foot by ~1e-6 m under bench loads: no mm-level video can identify them;
+// hobby servos (1-10 N m/rad) move it by millimetres and must be fitted.
 enum class JointTreatment {
-  kFix,  // hold at the input robot's value (default); reported as fixed + unidentifiable
-  kFit,  // fit with a log-normal prior around the input value (joint_prior_rel_sigma)
+  kAuto,  // fit each joint the data identify (no prior), hold the others at the
+          // input value (default); never fails because of a joint
+  kFix,   // hold every joint at the input robot's value
+  kFit,   // fit every joint with a log-normal prior around the input value (joint_prior_rel_sigma)
 };
 const char* ToString(JointTreatment t);
 bool FromString(const std::string& s, JointTreatment* out);
 
 struct IdentifyOptions {
   ParameterScope scope = ParameterScope::kShared;  // one set for all (identical) legs
-  JointTreatment joints = JointTreatment::kFix;
+  JointTreatment joints = JointTreatment::kAuto;
   double joint_prior_rel_sigma = 1.0;  // kFit: 1-sigma of log(k_q) around the input (0 = no prior)
   RobustLoss loss = RobustLoss::kHuber;
   // Robust-loss scale (mm of displacement error): errors above it count
@@ -47,15 +51,28 @@ struct IdentifyOptions {
   // A parameter is identifiable when its standard deviation on the log scale
   // (= relative std) from the data alone is below this.
   double identifiable_max_rel_std = 0.05;
+  // Start Levenberg-Marquardt from the small-load linear solve of the bench
+  // cases (compliances c = 1/k, non-negative least squares); parameters the
+  // linear solve cannot see start at the input value. Off: start at the input.
+  bool linear_start = true;
+  // Linear-start values with a larger relative std than this are not used.
+  double linear_start_max_rel_std = 0.25;
+  // Fit quality: ok when chi^2 / dof <= this (residuals ~2x the stated sigma).
+  double max_chi2_per_dof = 4.0;
+  // When the fit is poor and joints were held, refit with them free and report the drop.
+  bool diagnose = true;
   int max_iterations = 100;           // Levenberg-Marquardt iterations
   double function_tolerance = 1e-12;  // relative cost change to stop
   double parameter_tolerance = 1e-10;
+  util::Status Validate() const;  // names the field and the allowed range
 };
 
 struct ParameterEstimate {
   std::string name, unit;
   double value = 0.0;    // fitted (or held) value
-  double initial = 0.0;  // starting value (input robot)
+  double initial = 0.0;  // input robot's value
+  double start = 0.0;    // where Levenberg-Marquardt started (linear solve or input)
+  bool start_from_data = false;  // `start` came from the linear solve
   bool fixed = false;    // not fitted (held at the input value)
   double std = 0.0;      // first-order std in `unit` (value * std_log); NaN when fixed
   double std_log = 0.0;  // std of log(value)
@@ -72,8 +89,33 @@ struct CaseFit {
   Eigen::Vector3d measured_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d predicted_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_m = Eigen::Vector3d::Zero();  // sqrt(diag(cov))
+  // Rotation rows (rotation vector of dR, body axes, rad) when the case has them.
+  bool has_rotation = false;
+  Eigen::Vector3d measured_rotation_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d predicted_rotation_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_rotation_rad = Eigen::Vector3d::Zero();
   double whitened_norm = 0.0;                         // |W (pred - meas)|, in sigmas
   Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
+};
+
+// Does the model explain the measurements? chi^2 of the whitened residuals
+// (no robust loss) against dof = residuals - fitted parameters.
+struct FitQuality {
+  double chi2 = 0.0;
+  int dof = 0;
+  double chi2_per_dof = 0.0;
+  double p_value = 1.0;  // P(chi^2_dof >= chi2): small = residuals too large for the stated sigma
+  bool ok = true;        // chi2_per_dof <= IdentifyOptions::max_chi2_per_dof
+  struct Component {
+    std::string name;       // case name
+    std::string component;  // dx, dy, dz (displacement), rx, ry, rz (rotation), droll...
+    double whitened = 0.0;  // residual / sigma
+  };
+  std::vector<Component> worst;  // largest |whitened residual| first (up to 5)
+  // Refit with the held joints free (diagnosis of a poor fit): chi2/dof before
+  // and after; NaN when not tried.
+  double chi2_per_dof_joints_free = std::numeric_limits<double>::quiet_NaN();
+  std::string diagnosis;  // one line: the likely cause, or empty
 };
 
 // Fit of one sag case: body pose change [dx, dy, dz (m); droll, dpitch, dyaw (rad)].
@@ -114,6 +156,7 @@ struct IdentifyResult {
   std::vector<std::string> warnings;
   std::vector<CaseFit> cases;
   std::vector<SagCaseFit> sag_cases;
+  FitQuality fit_quality;
   IdentifySummary summary;
 };
 
@@ -125,8 +168,13 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial,
                                         const IdentifyOptions& options = {},
                                         const model::RobotModel* truth = nullptr);
 
-// Whitening matrix of a case: W with W^T W = cov^-1 (cov = the case's, or
-// default_sigma_mm^2 I). 1/m.
-Eigen::Matrix3d CaseWhitening(const Experiment& experiment, const BenchCase& c);
+// Whitening matrix of a case: W with W^T W = cov^-1, 3x3 (displacement, 1/m;
+// cov = the case's, or default_sigma_mm^2 I) or 6x6 block-diagonal when the case
+// has a rotation (rotation rows 1/rad; cov = the case's, or default_sigma_deg^2 I).
+Eigen::MatrixXd CaseWhitening(const Experiment& experiment, const BenchCase& c);
+
+// Regularised upper incomplete gamma Q(a, x) = Gamma(a, x) / Gamma(a); the
+// chi-square survival function is Q(dof / 2, chi2 / 2).
+double RegularizedGammaQ(double a, double x);
 
 }  // namespace fgc::calib

@@ -13,6 +13,10 @@ nlohmann::json Num(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 nlohmann::json Mm(const Eigen::Vector3d& v) { return {v.x() * 1e3, v.y() * 1e3, v.z() * 1e3}; }
+nlohmann::json Deg(const Eigen::Vector3d& v) {
+  const double d = 180.0 / 3.14159265358979323846;
+  return {v.x() * d, v.y() * d, v.z() * d};
+}
 std::string F(double v) { return std::isfinite(v) ? util::FormatDouble(v, 10) : "nan"; }
 
 }  // namespace
@@ -40,6 +44,8 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
     }
     q["fixed"] = p.fixed;
     q["initial"] = p.initial;
+    q["start"] = p.start;
+    q["start_from_data"] = p.start_from_data;
     q["std_log"] = Num(p.std_log);
     q["data_rel_std"] = Num(p.data_rel_std);
     if (p.unit == "N m^2") q["k_N_per_m"] = p.k_N_per_m;
@@ -68,17 +74,37 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
   for (const CaseFit& c : r.cases) {
     const Eigen::Vector3d e = c.predicted_m - c.measured_m;
     max_mm = std::max(max_mm, e.norm() * 1e3);
-    cases.push_back({{"name", c.name},
-                     {"leg", c.leg},
-                     {"force_N", {c.force_N.x(), c.force_N.y(), c.force_N.z()}},
-                     {"measured_mm", Mm(c.measured_m)},
-                     {"predicted_mm", Mm(c.predicted_m)},
-                     {"residual_mm", Mm(e)},
-                     {"residual_norm_mm", e.norm() * 1e3},
-                     {"sigma_mm", Mm(c.sigma_m)},
-                     {"whitened_norm", c.whitened_norm}});
+    nlohmann::json cj = {{"name", c.name},
+                         {"leg", c.leg},
+                         {"force_N", {c.force_N.x(), c.force_N.y(), c.force_N.z()}},
+                         {"measured_mm", Mm(c.measured_m)},
+                         {"predicted_mm", Mm(c.predicted_m)},
+                         {"residual_mm", Mm(e)},
+                         {"residual_norm_mm", e.norm() * 1e3},
+                         {"sigma_mm", Mm(c.sigma_m)},
+                         {"whitened_norm", c.whitened_norm}};
+    if (c.has_rotation) {
+      cj["measured_rotation_deg"] = Deg(c.measured_rotation_rad);
+      cj["predicted_rotation_deg"] = Deg(c.predicted_rotation_rad);
+      cj["residual_rotation_deg"] = Deg(c.predicted_rotation_rad - c.measured_rotation_rad);
+      cj["sigma_deg"] = Deg(c.sigma_rotation_rad);
+    }
+    cases.push_back(cj);
   }
   j["cases"] = cases;
+  const FitQuality& fq = r.fit_quality;
+  nlohmann::json worst = nlohmann::json::array();
+  for (const FitQuality::Component& w : fq.worst)
+    worst.push_back({{"case", w.name}, {"component", w.component}, {"whitened_residual", w.whitened}});
+  j["fit_quality"] = {{"chi2", fq.chi2},
+                      {"dof", fq.dof},
+                      {"chi2_per_dof", fq.chi2_per_dof},
+                      {"p_value", fq.p_value},
+                      {"ok", fq.ok},
+                      {"max_chi2_per_dof", opt.max_chi2_per_dof},
+                      {"worst_cases", worst},
+                      {"chi2_per_dof_joints_free", Num(fq.chi2_per_dof_joints_free)},
+                      {"diagnosis", fq.diagnosis}};
   nlohmann::json sag = nlohmann::json::array();
   for (const SagCaseFit& c : r.sag_cases) {
     auto split = [](const Eigen::Matrix<double, 6, 1>& v, const char* t, const char* rot) {
@@ -128,13 +154,21 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
     util::EnsureDirectory(dir);
     util::WriteFileAtomic(dir + "/report.json", ReportJson(r, ex, opt).dump(2) + "\n");
     std::ostringstream cs;
-    cs << "case,leg,axis,measured_mm,predicted_mm,sigma_mm,force_x_N,force_y_N,force_z_N\n";
-    const char* axes[3] = {"x", "y", "z"};
+    // Displacement rows (axis x, y, z; mm) and, for cases with a rotation, rotation rows
+    // (axis rx, ry, rz) whose values are in degrees (unit column).
+    cs << "case,leg,axis,measured_mm,predicted_mm,sigma_mm,force_x_N,force_y_N,force_z_N,unit\n";
+    const char* axes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+    const double deg = 180.0 / 3.14159265358979323846;
     for (const CaseFit& c : r.cases)
-      for (int a = 0; a < 3; ++a)
-        cs << c.name << "," << c.leg << "," << axes[a] << "," << F(c.measured_m[a] * 1e3) << ","
-           << F(c.predicted_m[a] * 1e3) << "," << F(c.sigma_m[a] * 1e3) << "," << F(c.force_N.x())
-           << "," << F(c.force_N.y()) << "," << F(c.force_N.z()) << "\n";
+      for (int a = 0; a < (c.has_rotation ? 6 : 3); ++a) {
+        const bool rot = a >= 3;
+        const double meas = rot ? c.measured_rotation_rad[a - 3] * deg : c.measured_m[a] * 1e3;
+        const double pred = rot ? c.predicted_rotation_rad[a - 3] * deg : c.predicted_m[a] * 1e3;
+        const double sig = rot ? c.sigma_rotation_rad[a - 3] * deg : c.sigma_m[a] * 1e3;
+        cs << c.name << "," << c.leg << "," << axes[a] << "," << F(meas) << "," << F(pred) << ","
+           << F(sig) << "," << F(c.force_N.x()) << "," << F(c.force_N.y()) << ","
+           << F(c.force_N.z()) << "," << (rot ? "deg" : "mm") << "\n";
+      }
     util::WriteFileAtomic(dir + "/cases.csv", cs.str());
     if (!r.sag_cases.empty()) {
       std::ostringstream ss;

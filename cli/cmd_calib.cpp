@@ -1,6 +1,7 @@
 // Subcommands of the calib module: calibrate (stiffness identification from a
 // load-test experiment) and plan-experiment (which cases to film).
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -21,13 +22,15 @@ namespace {
 
 struct CalibrateArgs {
   std::string robot, experiment, out, report, truth;
-  std::string scope = "shared", joints = "fix", loss = "huber";
+  std::string scope = "shared", joints = "auto", loss = "huber";
   double loss_scale_mm = 0.5;
   double prior_weight = -1.0;
   double joint_prior_rel_sigma = 1.0;
   double identifiable_max_rel_std = 0.05;
+  double max_chi2_per_dof = 4.0;
   std::string body_pose = "per-case";
   bool no_chi2_scale = false;
+  bool no_linear_start = false;
   bool allow_unidentifiable = false;
   bool json = false;
 };
@@ -37,17 +40,22 @@ int RunCalibrate(const CalibrateArgs& a) {
   if (!calib::FromString(a.scope, &opt.scope))
     throw UsageError("--scope: expected shared or per-leg, got '" + a.scope + "'");
   if (!calib::FromString(a.joints, &opt.joints))
-    throw UsageError("--joints: expected fix or fit, got '" + a.joints + "'");
+    throw UsageError("--joints: expected auto, fix or fit, got '" + a.joints + "'");
   if (!calib::FromString(a.loss, &opt.loss))
     throw UsageError("--loss: expected huber, cauchy or none, got '" + a.loss + "'");
   if (!(a.loss_scale_mm > 0)) throw UsageError("--loss-scale-mm: expected > 0 mm");
   if (!(a.joint_prior_rel_sigma >= 0)) throw UsageError("--joint-prior-rel-sigma: expected >= 0");
   if (!(a.identifiable_max_rel_std > 0)) throw UsageError("--identifiable-rel-std: expected > 0");
+  if (!(a.max_chi2_per_dof > 0) || !std::isfinite(a.max_chi2_per_dof))
+    throw UsageError("--max-chi2-per-dof: expected a finite value > 0");
+  if (!std::isfinite(a.prior_weight)) throw UsageError("--prior-weight: expected a finite number");
   opt.loss_scale_mm = a.loss_scale_mm;
   opt.prior_weight = a.prior_weight;
   opt.joint_prior_rel_sigma = a.joint_prior_rel_sigma;
   opt.identifiable_max_rel_std = a.identifiable_max_rel_std;
   opt.scale_covariance_by_chi2 = !a.no_chi2_scale;
+  opt.linear_start = !a.no_linear_start;
+  opt.max_chi2_per_dof = a.max_chi2_per_dof;
 
   calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
   std::string robot_path =
@@ -76,14 +84,22 @@ int RunCalibrate(const CalibrateArgs& a) {
         names += (names.empty() ? "" : ", ") + p.name;
         worst = std::max(worst, p.data_rel_std);
       }
-    if (!names.empty())  // (a parameter with a prior gets its value from the prior: reported)
+    if (!names.empty()) {  // (a parameter with a prior gets its value from the prior: reported)
+      const calib::FitQuality& q = res.fit_quality;
+      // Blame the experiment only when the Jacobian, not the model, is at fault.
+      const std::string cause =
+          q.ok ? "expected loads in several directions and configurations (all parallel?), see "
+                 "fgc plan-experiment"
+               : "the model does not explain the measurements either (chi2/dof " +
+                     util::FormatDouble(q.chi2_per_dof, 3) + " > " +
+                     util::FormatDouble(opt.max_chi2_per_dof, 3) + ")" +
+                     (q.diagnosis.empty() ? std::string() : ": " + q.diagnosis);
       throw util::Error(a.experiment + ": fitted parameters not identifiable from the " +
                         std::to_string(ex.cases.size() + ex.sag_cases.size()) + " cases: " + names +
                         " (relative std from the data up to " + util::FormatDouble(worst, 3) +
-                        " > " + util::FormatDouble(opt.identifiable_max_rel_std, 3) +
-                        "); expected loads in several directions and configurations (all "
-                        "parallel?), see fgc plan-experiment; --allow-unidentifiable writes "
-                        "the fit anyway");
+                        " > " + util::FormatDouble(opt.identifiable_max_rel_std, 3) + "); " +
+                        cause + "; --allow-unidentifiable writes the fit anyway");
+    }
   }
   util::ThrowIfError(model::SaveRobot(res.fitted, a.out));
   if (!a.report.empty()) {
@@ -93,8 +109,11 @@ int RunCalibrate(const CalibrateArgs& a) {
                a.report + "/measured_vs_predicted.png"});
   }
   if (a.json) {
+    if (!res.fit_quality.ok) std::cerr << "fgc calibrate: warning: " << res.warnings.front() << "\n";
     PrintJson(calib::ReportJson(res, ex, opt));
   } else {
+    if (!res.fit_quality.ok)  // the verdict first, before the numbers it qualifies
+      std::cout << "WARNING: " << res.warnings.front() << "\n";
     std::cout << "calibrate: " << res.summary.BriefReport() << "\n";
     for (const calib::ParameterEstimate& p : res.parameters) {
       std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
@@ -231,8 +250,9 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   c->add_option("--scope", ca->scope,
                 "shared (one set of parameters for all identical legs, default) or per-leg");
   c->add_option("--joints", ca->joints,
-                "fix (hold joint stiffness at the robot file's value, default) or fit (log-normal "
-                "prior, --joint-prior-rel-sigma)");
+                "auto (fit each joint stiffness the data identify, hold the others at the robot "
+                "file's value; default), fix (hold all) or fit (all, log-normal prior "
+                "--joint-prior-rel-sigma)");
   c->add_option("--joint-prior-rel-sigma", ca->joint_prior_rel_sigma,
                 "1-sigma of log(joint stiffness) around the file value when --joints fit (default "
                 "1.0; 0 = no prior)");
@@ -249,6 +269,12 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
       "--body-pose", ca->body_pose,
       "Video cases: per-case (body tag pose averaged over both segments of a case; clamped body, "
       "default) or per-frame (each frame's body pose; robust to clamp slip, noisier)");
+  c->add_option("--max-chi2-per-dof", ca->max_chi2_per_dof,
+                "Fit quality: report.json fit_quality.ok is false and a warning is printed when "
+                "chi2/dof exceeds this (default 4)");
+  c->add_flag("--no-linear-start", ca->no_linear_start,
+              "Start the fit at the robot file's values instead of the small-load linear "
+              "compliance solve");
   c->add_flag("--no-chi2-scale", ca->no_chi2_scale,
               "Do not scale the covariance by max(1, chi2/dof)");
   c->add_flag("--allow-unidentifiable", ca->allow_unidentifiable,

@@ -169,17 +169,21 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
   // Per-motion foot velocities (shoulder frame), weighted by f_j', as structure of
   // arrays so the Hessian's dot products vectorize.
   alignas(32) double wx[kMaxMotions], wy[kMaxMotions], wz[kMaxMotions];
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> Js(3, n);
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> Js(3, n), Jr(3, n);
   Js.setZero();
+  Jr.setZero();
   for (int j = 0; j < count; ++j) {
     const Motion& m = motions[j];
     const Eigen::Vector3d vj = m.rotation ? Eigen::Vector3d(m.axis.cross(p - m.origin)) : m.axis;
     const Eigen::Vector3d w = m.d1 * vj;
     wx[j] = w.x(), wy[j] = w.y(), wz[j] = w.z();
     Js.col(m.var) += w;
+    if (m.rotation) Jr.col(m.var) += m.d1 * m.axis;
   }
   out->body_p_foot_m = leg.body_R_shoulder * p + leg.body_p_shoulder_m;
   out->J.noalias() = leg.body_R_shoulder * Js;
+  out->J_rot.noalias() = leg.body_R_shoulder * Jr;
+  out->body_R_foot.noalias() = leg.body_R_shoulder * R;
 
   if (body_force_N == nullptr) {
     out->H.resize(0, 0);

@@ -24,6 +24,23 @@ template <typename T>
 Eigen::Matrix<T, 3, 1> ShoulderFootPosition(const LegModel& leg, BendingModel bending, const T* q,
                                             const T* omega);
 
+// Pose of the chain's last frame (the last link's tip section, where a foot
+// tag mounted rigidly on the link turns with it) in the shoulder frame.
+template <typename T>
+void ShoulderFootPose(const LegModel& leg, BendingModel bending, const T* q, const T* omega,
+                      Eigen::Matrix<T, 3, 3>* shoulder_R_foot,
+                      Eigen::Matrix<T, 3, 1>* shoulder_p_foot_m);
+
+// Orientation of the last link's tip frame in the body frame.
+template <typename T>
+Eigen::Matrix<T, 3, 3> BodyFootRotation(const LegModel& leg, BendingModel bending, const T* q,
+                                        const T* omega) {
+  Eigen::Matrix<T, 3, 3> R;
+  Eigen::Matrix<T, 3, 1> p;
+  ShoulderFootPose(leg, bending, q, omega, &R, &p);
+  return leg.body_R_shoulder.cast<T>() * R;
+}
+
 // Foot position in the body frame.
 template <typename T>
 Eigen::Matrix<T, 3, 1> BodyFootPosition(const LegModel& leg, BendingModel bending, const T* q,
@@ -48,12 +65,17 @@ void ComputeLegJacobians(const LegModel& leg, BendingModel bending, const double
 // Variables x = [omega (num_deflections); q (num_joints)].
 //   body_p_foot_m: foot in the body frame
 //   J:  d foot / dx, body frame (3 x n); columns [J_omega, J_q]
+//   J_rot: angular Jacobian of the last link's tip frame, body axes (3 x n):
+//       a small dx turns the frame by the rotation vector J_rot dx
+//   body_R_foot: orientation of that frame in the body frame
 //   H:  d^2 (F . foot) / dx^2 (n x n, symmetric) for the body-axes force F, i.e. the
 //       derivative of the generalized spring load J^T F with respect to x. Exact
 //       (analytic, via the twists of the elementary rotations/translations of the chain).
 struct LegDerivatives {
   Eigen::Vector3d body_p_foot_m = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> J;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> J_rot;
+  Eigen::Matrix3d body_R_foot = Eigen::Matrix3d::Identity();
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxLegVariables, kMaxLegVariables> H;
 };
 // `omega` may be nullptr (rigid). `body_force_N` nullptr: H is not computed (left empty).

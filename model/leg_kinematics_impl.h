@@ -49,10 +49,13 @@ void RightRotZ(const T& angle, Eigen::Matrix<T, 3, 3>* R) {
 }  // namespace detail
 
 template <typename T>
-Eigen::Matrix<T, 3, 1> ShoulderFootPosition(const LegModel& leg, BendingModel bending, const T* q,
-                                            const T* omega) {
-  Eigen::Matrix<T, 3, 3> R = Eigen::Matrix<T, 3, 3>::Identity();
-  Eigen::Matrix<T, 3, 1> p = Eigen::Matrix<T, 3, 1>::Zero();
+void ShoulderFootPose(const LegModel& leg, BendingModel bending, const T* q, const T* omega,
+                      Eigen::Matrix<T, 3, 3>* shoulder_R_foot,
+                      Eigen::Matrix<T, 3, 1>* shoulder_p_foot_m) {
+  Eigen::Matrix<T, 3, 3>& R = *shoulder_R_foot;
+  Eigen::Matrix<T, 3, 1>& p = *shoulder_p_foot_m;
+  R.setIdentity();
+  p.setZero();
   for (const ChainElement& e : leg.chain) {
     if (e.type == ChainElement::Type::kLinkDeflection) {
       if (omega == nullptr) continue;  // rigid: identity transform
@@ -76,6 +79,14 @@ Eigen::Matrix<T, 3, 1> ShoulderFootPosition(const LegModel& leg, BendingModel be
     }
     if (e.d_m != 0.0) p += R.col(2) * T(e.d_m);
   }
+}
+
+template <typename T>
+Eigen::Matrix<T, 3, 1> ShoulderFootPosition(const LegModel& leg, BendingModel bending, const T* q,
+                                            const T* omega) {
+  Eigen::Matrix<T, 3, 3> R;
+  Eigen::Matrix<T, 3, 1> p;
+  ShoulderFootPose(leg, bending, q, omega, &R, &p);
   return p;
 }
 
