@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <regex>
 
 #include "../cli_runner.h"
 #include "calib/experiment.h"
@@ -65,6 +67,63 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
   EXPECT_TRUE(j["jacobian_singular_values"].is_array());
   EXPECT_EQ(j["cases"].size(), 12u);
   EXPECT_TRUE(fs::exists(P("rep/cases.csv")));
+}
+
+// The soft-servo contract (issue 11), from outside: default options, the rigid
+// EF-I file as start, a soft-servo bench experiment with rotation rows at
+// 0.01 mm / 0.02 deg -> exit 0, all nine identifiable within 3 %; --joints fix
+// on the same file -> fit_quality.ok false and a warning naming the joints. No
+// third-party log line on stderr either way.
+TEST_F(CalibCli, SoftServoContract) {
+  const std::string data = FGC_TEST_DATA_DIR;
+  model::RobotModel truth =
+      util::ValueOrThrow(model::LoadRobot(data + "/robots/soft_servo_example.yaml"));
+  Experiment ex = testing::MakeCases(truth, 30);
+  for (std::size_t k = 0; k < ex.cases.size(); ++k) {  // 20-60 g hung masses, mixed directions
+    BenchCase& c = ex.cases[k];
+    c.mass_kg = 0.02 + 0.04 * ((k * 7) % 11) / 10.0;
+    const Eigen::Vector3d dir(std::sin(2.1 * k), std::cos(1.7 * k + 0.4), std::sin(0.9 * k + 2.0));
+    c.force_N = c.mass_kg * 9.81 * dir.normalized();
+  }
+  std::mt19937 rng(77);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double sd = 0.02 * 3.14159265358979323846 / 180.0;
+  for (BenchCase& c : ex.cases) {
+    BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
+    c.measured_displacement_m = p.displacement_m + 1e-5 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    c.has_measurement = c.has_rotation = true;
+    c.measured_rotation_rad = p.rotation_rad + sd * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    c.measurement_cov_m2 = Eigen::Matrix3d::Identity() * 1e-10;
+    c.rotation_cov_rad2 = Eigen::Matrix3d::Identity() * sd * sd;
+  }
+  ASSERT_TRUE(SaveExperiment(ex, P("soft.yaml")).ok());
+  const std::string base = "calibrate --robot " + data + "/robots/ef1.yaml --experiment " +
+                           P("soft.yaml") + " --truth " + data + "/robots/soft_servo_example.yaml";
+  const cli_test::CliResult ok =
+      cli_test::Run(base + " --out " + P("fit.yaml") + " --report " + P("rep"));
+  ASSERT_EQ(ok.code, 0) << ok.all();
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(P("rep/report.json")));
+  ASSERT_EQ(j["parameters"].size(), 9u);
+  for (const auto& p : j["parameters"]) {
+    EXPECT_TRUE(p["identifiable"].get<bool>()) << p.dump();
+    EXPECT_LT(std::abs(p["value"].get<double>() / p["truth"].get<double>() - 1.0), 0.03) << p.dump();
+  }
+  EXPECT_TRUE(j["fit_quality"]["ok"].get<bool>());
+  for (const char* k : {"chi2", "dof", "chi2_per_dof", "p_value", "ok", "worst_cases"})
+    EXPECT_TRUE(j["fit_quality"].contains(k)) << k;
+  const cli_test::CliResult fix = cli_test::Run(base + " --joints fix --allow-unidentifiable --out " +
+                                                P("fix.yaml") + " --report " + P("rep_fix"));
+  nlohmann::json jf = nlohmann::json::parse(std::ifstream(P("rep_fix/report.json")));
+  EXPECT_FALSE(jf["fit_quality"]["ok"].get<bool>());
+  EXPECT_NE(fix.out.find("WARNING: FIT QUALITY"), std::string::npos) << fix.all();
+  EXPECT_NE(fix.out.find("q1.stiffness"), std::string::npos) << fix.all();
+  EXPECT_NE(fix.out.find("--joints fit"), std::string::npos) << fix.all();
+  const std::regex glog_line("(^|\\n)[IWEF][0-9]{4,8} [0-9:.]+ +[0-9]+ [^ ]+:[0-9]+\\]");
+  for (const cli_test::CliResult* r : {&ok, &fix}) {
+    for (const char* foreign : {"InitGoogleLogging", "ResidualBlock"})
+      EXPECT_EQ(r->err.find(foreign), std::string::npos) << foreign << " in: " << r->err;
+    EXPECT_FALSE(std::regex_search(r->err, glog_line)) << r->err;
+  }
 }
 
 TEST_F(CalibCli, UsageAndRuntimeErrors) {
