@@ -1,5 +1,6 @@
 #include "calib/demo.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -36,8 +37,10 @@ std::string Join(const std::string& dir, const std::string& f) {
 }  // namespace
 
 BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& leg_name, int width,
-                            int height, double hfov_deg) {
+                            int height, double hfov_deg, double foot_tag_size_m,
+                            double foot_tag_turn_deg) {
   BenchRig rig;
+  rig.foot_tag_size_m = foot_tag_size_m;
   const int li = robot.RequireLeg(leg_name);
   const Eigen::Vector3d foot = NominalFoot(robot, li);
   const double s = foot.y() >= 0 ? 1.0 : -1.0;  // camera on the leg's side
@@ -69,24 +72,41 @@ BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& l
     rig.body_T_body_tag.push_back(t);
     rig.body_tag_ids.push_back(k);
   }
+  const model::LegModel& leg = robot.legs[li];
+  const Eigen::VectorXd q0 = leg.q_nominal_rad.size() == leg.num_joints()
+                                 ? leg.q_nominal_rad
+                                 : Eigen::VectorXd::Zero(leg.num_joints());
+  const Eigen::Matrix3d body_R_foot =
+      model::BodyFootRotation<double>(leg, robot.bending, q0.data(), nullptr);
+  const Eigen::Matrix3d body_R_foot_tag =
+      body_R_camera *
+      Eigen::AngleAxisd(foot_tag_turn_deg * kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  rig.foot_R_tag = body_R_foot.transpose() * body_R_foot_tag;
   return rig;
 }
 
-std::vector<vision::TagPlacement> BenchRig::Placements(const Eigen::Vector3d& body_p_foot_m) const {
+std::vector<vision::TagPlacement> BenchRig::Placements(const Eigen::Vector3d& body_p_foot_m,
+                                                       const Eigen::Matrix3d& body_R_foot) const {
   std::vector<vision::TagPlacement> out;
   const Eigen::Isometry3d camera_T_body = body_T_camera.inverse();
   for (std::size_t k = 0; k < body_tag_ids.size(); ++k)
     out.push_back({body_tag_ids[k], body_tag_size_m, camera_T_body * body_T_body_tag[k]});
   Eigen::Isometry3d body_T_foot_tag = Eigen::Isometry3d::Identity();
-  body_T_foot_tag.linear() = body_T_camera.linear();  // faces the camera
+  body_T_foot_tag.linear() = body_R_foot * foot_R_tag;  // rigid on the last link
   body_T_foot_tag.translation() = body_p_foot_m;
   out.push_back({foot_tag_id, foot_tag_size_m, camera_T_body * body_T_foot_tag});
   return out;
 }
 
-bool BenchRig::InView(const Eigen::Vector3d& body_p_foot_m) const {
-  for (const vision::TagPlacement& p : Placements(body_p_foot_m))
+bool BenchRig::InView(const Eigen::Vector3d& body_p_foot_m,
+                      const Eigen::Matrix3d& body_R_foot) const {
+  for (const vision::TagPlacement& p : Placements(body_p_foot_m, body_R_foot)) {
     if (!vision::ComputeTagTruth(camera, p).in_view) return false;
+    // Facing the camera (tag z away from it, as at identity) within 55 deg, so
+    // the foot tag turning with the link stays detectable.
+    const Eigen::Vector3d ray = p.camera_T_tag.translation().normalized();
+    if (p.camera_T_tag.linear().col(2).dot(ray) < std::cos(55.0 * kPi / 180.0)) return false;
+  }
   return true;
 }
 
@@ -101,17 +121,25 @@ util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& ri
     util::Expected<BenchPrediction> p = PredictBenchCase(truth, c);
     if (!p.ok()) return p.status();
     const Eigen::Vector3d mid = 0.5 * (p->body_p_foot_reference_m + p->body_p_foot_loaded_m);
-    if (!rig.InView(p->body_p_foot_reference_m) || !rig.InView(p->body_p_foot_loaded_m))
+    const Eigen::Matrix3d R_mid =
+        Eigen::Quaterniond(p->body_R_foot_reference)
+            .slerp(0.5, Eigen::Quaterniond(p->body_R_foot_loaded))
+            .toRotationMatrix();
+    if (!rig.InView(p->body_p_foot_reference_m, p->body_R_foot_reference) ||
+        !rig.InView(p->body_p_foot_loaded_m, p->body_R_foot_loaded))
       return util::InvalidArgument("case '" + c.name + "': the foot tag leaves the camera view");
     CaseVideo v;
     v.tracks_path = Join(dir, "tracks.csv");
     const int start = static_cast<int>(scene.frames.size());
     v.unloaded = {start, start + F - 1};
     v.loaded = {start + F + T, start + 2 * F + T - 1};
-    for (int f = 0; f < F; ++f) scene.frames.push_back(rig.Placements(p->body_p_foot_reference_m));
-    for (int f = 0; f < T; ++f) scene.frames.push_back(rig.Placements(mid));
-    for (int f = 0; f < F; ++f) scene.frames.push_back(rig.Placements(p->body_p_foot_loaded_m));
-    for (int f = 0; f < T; ++f) scene.frames.push_back(rig.Placements(mid));
+    const auto ref = rig.Placements(p->body_p_foot_reference_m, p->body_R_foot_reference);
+    const auto half = rig.Placements(mid, R_mid);
+    const auto loaded = rig.Placements(p->body_p_foot_loaded_m, p->body_R_foot_loaded);
+    for (int f = 0; f < F; ++f) scene.frames.push_back(ref);
+    for (int f = 0; f < T; ++f) scene.frames.push_back(half);
+    for (int f = 0; f < F; ++f) scene.frames.push_back(loaded);
+    for (int f = 0; f < T; ++f) scene.frames.push_back(half);
     c.video = v;
     c.has_measurement = false;
   }
@@ -169,14 +197,37 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   if (!truth_e.ok()) return truth_e.status();
   const model::RobotModel truth = std::move(truth_e).value();
   model::RobotModel start = truth;
-  for (model::LegModel& leg : start.legs)
-    for (model::Link& l : leg.links) l.k_x_N_per_m = l.k_z_N_per_m = opt.start_link_k_N_per_m;
+  if (opt.start_robot_path.empty()) {
+    for (model::LegModel& leg : start.legs)
+      for (model::Link& l : leg.links) l.k_x_N_per_m = l.k_z_N_per_m = opt.start_link_k_N_per_m;
+  } else {  // the other file's stiffness values on the truth's geometry
+    util::Expected<model::RobotModel> other = model::LoadRobot(opt.start_robot_path);
+    if (!other.ok()) return other.status();
+    if (other->num_legs() != truth.num_legs())
+      return util::InvalidArgument(opt.start_robot_path + ": start robot has " +
+                                   std::to_string(other->num_legs()) + " legs, the truth " +
+                                   std::to_string(truth.num_legs()));
+    for (int l = 0; l < truth.num_legs(); ++l) {
+      model::LegModel& leg = start.legs[l];
+      const model::LegModel& o = other->legs[l];
+      if (o.num_links() != leg.num_links() || o.num_joints() != leg.num_joints())
+        return util::InvalidArgument(opt.start_robot_path + ": leg " + o.name +
+                                     " differs in links/joints from the truth's");
+      for (int i = 0; i < leg.num_links(); ++i) {
+        leg.links[i].k_x_N_per_m = o.links[i].k_x_N_per_m;
+        leg.links[i].k_z_N_per_m = o.links[i].k_z_N_per_m;
+      }
+      for (int j = 0; j < leg.num_joints(); ++j)
+        leg.joints[j].stiffness_Nm_per_rad = o.joints[j].stiffness_Nm_per_rad;
+    }
+  }
   start.source_path = Join(dir, "start_robot.yaml");
   if (util::Status s = model::SaveRobot(start, start.source_path); !s.ok()) return s;
 
   // 1. Plan from the start robot (the user does not know the truth).
   auto t0 = Clock::now();
-  const BenchRig rig = BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg);
+  const BenchRig rig = BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg,
+                                          opt.foot_tag_size_m);
   PlanOptions po;
   po.leg = opt.leg;
   po.num_cases = opt.num_cases;
@@ -188,13 +239,19 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   po.accept = [&](const BenchCase& c) {
     const Eigen::Vector3d f =
         model::BodyFootPosition<double>(truth.legs[li], truth.bending, c.q_cmd_rad.data(), nullptr);
+    const Eigen::Matrix3d R =
+        model::BodyFootRotation<double>(truth.legs[li], truth.bending, c.q_cmd_rad.data(), nullptr);
     for (int a = 0; a < 3; ++a)
       for (double d : {-0.015, 0.015})
-        if (!rig.InView(f + d * Eigen::Vector3d::Unit(a))) return false;
+        if (!rig.InView(f + d * Eigen::Vector3d::Unit(a), R)) return false;
     return true;
   };
+  model::RobotModel plan_robot = start;
+  if (opt.plan_joint_stiffness_Nm_per_rad > 0)
+    for (model::LegModel& leg : plan_robot.legs)
+      for (model::Joint& j : leg.joints) j.stiffness_Nm_per_rad = opt.plan_joint_stiffness_Nm_per_rad;
   log("plan: selecting " + std::to_string(opt.num_cases) + " cases for leg " + opt.leg);
-  util::Expected<ExperimentPlan> plan = PlanExperiment(start, po);
+  util::Expected<ExperimentPlan> plan = PlanExperiment(plan_robot, po);
   if (!plan.ok()) return plan.status();
   Experiment ex = plan->experiment;
   ex.name = "virtual bench test (demo)";
@@ -247,6 +304,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
 
   bool params_ok = true;
   for (const ParameterEstimate& p : sum.fit.parameters) {
+    if (opt.require_all_identifiable && !p.identifiable) params_ok = false;
     if (!p.identifiable || !p.truth) continue;
     const double e = 100.0 * (p.value - *p.truth) / *p.truth;
     sum.parameter_errors_pct[p.name] = e;
@@ -329,6 +387,20 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
       {"time_s", sum.fit.summary.solve_time_s},
       {"rms_residual_mm", sum.fit.summary.rms_residual_mm},
       {"chi2_per_dof", sum.fit.summary.dof > 0 ? sum.fit.summary.chi2 / sum.fit.summary.dof : 0.0}};
+  if (!diag.rotation_noise_rad.empty()) {
+    std::vector<double> v = diag.rotation_noise_rad;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    sum.rotation_noise_deg_per_frame = v[v.size() / 2] * 180.0 / kPi;
+  }
+  j["rotation_noise_deg_per_frame"] = sum.rotation_noise_deg_per_frame;
+  j["fit_quality"] = {{"chi2_per_dof", sum.fit.fit_quality.chi2_per_dof},
+                      {"p_value", sum.fit.fit_quality.p_value},
+                      {"ok", sum.fit.fit_quality.ok}};
+  j["truth_robot"] = opt.truth_robot_path;
+  j["start_robot"] = opt.start_robot_path.empty() ? "truth with link k = " +
+                                                        std::to_string(opt.start_link_k_N_per_m) +
+                                                        " N/m"
+                                                  : opt.start_robot_path;
   double max_body = 0.0;
   for (double m : diag.body_motion_m) max_body = std::max(max_body, m);
   j["max_body_tag_motion_between_segments_mm"] = max_body * 1e3;
@@ -336,6 +408,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
                 {"height", opt.height},
                 {"frames_per_segment", opt.video.frames_per_segment},
                 {"noise_sigma", opt.video.render.noise_sigma},
+                {"foot_tag_size_mm", opt.foot_tag_size_m * 1e3},
                 {"file", opt.video.video_file}};
   j["stage_seconds"] = sum.stage_seconds;
   j["compensation_table"] = {

@@ -29,17 +29,23 @@ struct BenchRig {
   Eigen::Isometry3d body_T_camera = Eigen::Isometry3d::Identity();
   int foot_tag_id = 10;
   double foot_tag_size_m = 0.012;  // black square edge; its centre on the foot point
+  // Mounting of the foot tag, rigid on the last link: body_R_tag = body_R_foot *
+  // foot_R_tag. SideView turns it to face the camera at the nominal pose, turned
+  // by foot_tag_turn_deg about the vertical (a fronto-parallel tag's tilt is ambiguous).
+  Eigen::Matrix3d foot_R_tag = Eigen::Matrix3d::Identity();
   std::vector<int> body_tag_ids;
   double body_tag_size_m = 0.02;
   std::vector<Eigen::Isometry3d> body_T_body_tag;
   // Side view of `leg` (camera beside it, looking across the leg at the body),
   // width x height px, horizontal field of view hfov_deg.
   static BenchRig SideView(const model::RobotModel& robot, const std::string& leg, int width,
-                           int height, double hfov_deg);
-  // All tags of a frame for a foot position (body frame).
-  std::vector<vision::TagPlacement> Placements(const Eigen::Vector3d& body_p_foot_m) const;
+                           int height, double hfov_deg, double foot_tag_size_m = 0.012,
+                           double foot_tag_turn_deg = 20.0);
+  // All tags of a frame for a foot pose (body frame): the foot tag turns with the link.
+  std::vector<vision::TagPlacement> Placements(const Eigen::Vector3d& body_p_foot_m,
+                                               const Eigen::Matrix3d& body_R_foot) const;
   // Every tag of the frame fully in view (with its white border).
-  bool InView(const Eigen::Vector3d& body_p_foot_m) const;
+  bool InView(const Eigen::Vector3d& body_p_foot_m, const Eigen::Matrix3d& body_R_foot) const;
 };
 
 struct BenchVideoOptions {
@@ -65,6 +71,14 @@ util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path,
 
 struct DemoOptions {
   std::string truth_robot_path;  // robot with the true stiffness (default ef1.yaml)
+  // Robot whose stiffness values the fit starts from (geometry: the truth's);
+  // empty = the truth with every link's tip stiffness start_link_k_N_per_m.
+  std::string start_robot_path;
+  // The plan assumes this joint stiffness (N m/rad) when > 0: the user knows the
+  // servos are soft hobby servos but not how soft (a rigid guess sees nothing).
+  double plan_joint_stiffness_Nm_per_rad = 0.0;
+  double foot_tag_size_m = 0.012;   // foot tag edge
+  bool require_all_identifiable = false;  // acceptance: every parameter identifiable
   std::string out_dir = "demo";
   std::string leg = "LF";
   int num_cases = 24;
@@ -93,6 +107,7 @@ struct DemoSummary {
   bool compensation_compared = false;
   std::string compensation_note;
   bool passed = false;  // all identifiable within 5 %, compensation within 0.2 mm
+  double rotation_noise_deg_per_frame = 0.0;  // median per-frame foot tag rotation scatter
   std::map<std::string, double> stage_seconds;
   IdentifyResult fit;
   Experiment experiment;

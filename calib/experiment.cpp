@@ -294,6 +294,11 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       if (t["body_R_group_rpy_deg"])
         tags.body_R_group =
             RpyDegToR(rd.Vec3(t, t["body_R_group_rpy_deg"], "tags.body_R_group_rpy_deg"));
+      if (YAML::Node fr = t["foot_rotation"]) {
+        if (!fr.IsScalar() || (fr.Scalar() != "true" && fr.Scalar() != "false"))
+          rd.Fail(fr, "tags.foot_rotation", "expected true or false");
+        tags.foot_rotation = fr.Scalar() == "true";
+      }
       ex.tags = tags;
     }
 
@@ -533,6 +538,7 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
       os << "  body_group: " << Relative(t.body_group_path, base_dir) << "\n";
     os << "  body_R_group_rpy_deg: [" << Num(ypr[2]) << ", " << Num(ypr[1]) << ", " << Num(ypr[0])
        << "]\n";
+    if (!t.foot_rotation) os << "  foot_rotation: false\n";
   }
   if (!ex.priors.empty()) {
     os << "priors:\n  weight: " << Num(ex.prior_weight) << "\n  links:\n";

@@ -110,6 +110,9 @@ struct TagSetup {
   int foot_tag_id = -1;
   // Orientation of the body tag group's frame (= its first tag's frame) in the body frame.
   Eigen::Matrix3d body_R_group = Eigen::Matrix3d::Identity();
+  // The foot tag is rigid on the last link: its orientation change is measured
+  // as the case's rotation (false: a tag on a passive foot pad, position only).
+  bool foot_rotation = true;
 };
 
 struct Experiment {

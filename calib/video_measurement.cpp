@@ -19,7 +19,12 @@ struct SegmentStats {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cov_of_mean = Eigen::Matrix3d::Zero();
   Eigen::Vector3d body_mean_m = Eigen::Vector3d::Zero();  // body tag translation (camera)
+  Eigen::Matrix3d R_mean = Eigen::Matrix3d::Identity();  // foot tag orientation (group frame)
+  Eigen::Matrix3d rot_cov_of_mean = Eigen::Matrix3d::Zero();  // rad^2, rotation vectors
+  double rot_frame_var = 0.0;  // per-frame rotation variance per axis (rad^2)
+  int rejected = 0;            // outlier frames left out
 };
+
 
 using FrameTags = std::map<int64_t, std::map<int, const vision::TagObservation*>>;
 
@@ -44,6 +49,44 @@ Eigen::Isometry3d MeanPose(const std::vector<Eigen::Isometry3d>& poses) {
 }
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// Rotation vector (axis * angle) of a rotation matrix.
+Eigen::Vector3d RotVec(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+// Frames whose foot pose departs from the segment's median by more than k
+// robust sigmas (1.4826 MAD per component, floored at 1 um / 0.006 deg) in any
+// component: a small tilted tag's pose can flip to the mirror solution of
+// IPPE in single frames, which would dominate a 6-frame covariance. Fewer than
+// three inliers: all frames are kept (the scatter then says how bad it is).
+std::vector<bool> InlierFrames(const std::vector<Eigen::Isometry3d>& T, double k) {
+  const std::size_t n = T.size();
+  std::vector<bool> keep(n, true);
+  if (n < 4 || !(k > 0)) return keep;
+  const Eigen::Matrix3d Rm = MeanPose(T).linear();
+  std::vector<Eigen::Matrix<double, 6, 1>> x(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i].head<3>() = T[i].translation();
+    x[i].tail<3>() = RotVec(T[i].linear() * Rm.transpose());
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  for (int c = 0; c < 6; ++c) {
+    std::vector<double> v(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] = x[i][c];
+    const double med = median(v);
+    for (double& e : v) e = std::abs(e - med);
+    const double sigma = std::max(1.4826 * median(v), c < 3 ? 1e-6 : 1e-4);
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::abs(x[i][c] - med) > k * sigma) keep[i] = false;
+  }
+  if (std::count(keep.begin(), keep.end(), true) < 3) keep.assign(n, true);
+  return keep;
+}
 
 // [t; roll, pitch, yaw] (ZYX, as model::SagResult::rpy_rad) of surface_T_body.
 Vector6d PoseVector(const Eigen::Isometry3d& T) {
@@ -216,7 +259,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     const std::map<int64_t, Eigen::Isometry3d>& group_poses = it->second.group_poses;
     // Frames of a segment where both the body tag and the foot tag are seen.
     auto collect = [&](const FrameRange& r, int body_id, std::vector<Eigen::Isometry3d>* body,
-                       std::vector<Eigen::Vector3d>* foot) {
+                       std::vector<Eigen::Isometry3d>* foot) {
       for (int f = r.first; f <= r.last; ++f) {
         auto fr = frames.find(f);
         if (fr == frames.end()) continue;
@@ -231,7 +274,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
           if (b == fr->second.end()) continue;
           body->push_back(b->second->camera_T_tag);
         }
-        foot->push_back(t->second->camera_T_tag.translation());
+        foot->push_back(t->second->camera_T_tag);
       }
     };
     bool done = false;
@@ -241,7 +284,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         use_group ? std::vector<int>{tags.body_tag_ids[0]} : tags.body_tag_ids;
     for (int body_id : candidates) {
       std::vector<Eigen::Isometry3d> bu, bl;
-      std::vector<Eigen::Vector3d> fu, fl;
+      std::vector<Eigen::Isometry3d> fu, fl;
       collect(c.video->unloaded, body_id, &bu, &fu);
       collect(c.video->loaded, body_id, &bl, &fl);
       if (static_cast<int>(fu.size()) < opt.min_frames ||
@@ -251,17 +294,35 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
       all.insert(all.end(), bl.begin(), bl.end());
       const Eigen::Isometry3d case_body = MeanPose(all);
       auto stats = [&](const std::vector<Eigen::Isometry3d>& body,
-                       const std::vector<Eigen::Vector3d>& foot) {
+                       const std::vector<Eigen::Isometry3d>& foot) {
         SegmentStats st;
         std::vector<Eigen::Vector3d> pts;
+        std::vector<Eigen::Isometry3d> all_frames, group_T_foot;
         for (std::size_t i = 0; i < foot.size(); ++i) {
           const Eigen::Isometry3d& ref =
               opt.body_pose == VideoMeasurementOptions::BodyPose::kPerCase ? case_body : body[i];
-          pts.push_back(ref.inverse() * foot[i]);
+          all_frames.push_back(ref.inverse() * foot[i]);
           st.body_mean_m += body[i].translation();
         }
+        st.body_mean_m /= static_cast<double>(foot.size());
+        const std::vector<bool> keep = InlierFrames(all_frames, opt.outlier_sigmas);
+        for (std::size_t i = 0; i < all_frames.size(); ++i)
+          if (keep[i]) {
+            group_T_foot.push_back(all_frames[i]);
+            pts.push_back(all_frames[i].translation());
+          }
+        st.rejected = static_cast<int>(all_frames.size() - group_T_foot.size());
+        // Orientation: proper rotation mean, scatter as rotation vectors about it.
+        st.R_mean = MeanPose(group_T_foot).linear();
+        Eigen::Matrix3d CR = Eigen::Matrix3d::Zero();
+        for (const Eigen::Isometry3d& T : group_T_foot) {
+          const Eigen::Vector3d v = RotVec(T.linear() * st.R_mean.transpose());
+          CR += v * v.transpose();
+        }
+        CR /= std::max<std::size_t>(1, group_T_foot.size() - 1);
+        st.rot_cov_of_mean = CR * (1.0 / group_T_foot.size() + opt.static_bias_factor);
+        st.rot_frame_var = CR.trace() / 3.0;
         st.n = static_cast<int>(pts.size());
-        st.body_mean_m /= st.n;
         for (const auto& p : pts) st.mean += p;
         st.mean /= st.n;
         Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
@@ -277,12 +338,22 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
       c.measurement_cov_m2 = R * (l.cov_of_mean + u.cov_of_mean) * R.transpose() +
                              Eigen::Matrix3d::Identity() * floor_m * floor_m;
       c.has_measurement = true;
+      if (opt.measure_rotation && tags.foot_rotation) {
+        // dR in the group's axes, then in body axes: rv(B dR B^T) = B rv(dR).
+        c.has_rotation = true;
+        c.measured_rotation_rad = R * RotVec(l.R_mean * u.R_mean.transpose());
+        const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
+        c.rotation_cov_rad2 = R * (l.rot_cov_of_mean + u.rot_cov_of_mean) * R.transpose() +
+                              Eigen::Matrix3d::Identity() * floor_rad * floor_rad;
+      }
       if (diag) {
         diag->case_names.push_back(c.name);
         diag->body_motion_m.push_back(
             (case_body.linear().transpose() * (l.body_mean_m - u.body_mean_m)).norm());
         diag->frames_unloaded.push_back(u.n);
         diag->frames_loaded.push_back(l.n);
+        if (c.has_rotation)
+          diag->rotation_noise_rad.push_back(std::sqrt(0.5 * (u.rot_frame_var + l.rot_frame_var)));
       }
       done = true;
       break;

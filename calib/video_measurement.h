@@ -24,6 +24,14 @@ struct VideoMeasurementOptions {
   double static_bias_factor = 1.0;
   double sigma_floor_deg = 0.0005;  // sag cases: rotation floor, added in quadrature per axis
   bool overwrite = false;           // also re-measure cases that already carry a measurement
+  // Bench cases: also measure the foot tag's rotation (rotation vector of
+  // R_loaded R_unloaded^T, body axes) when the experiment's tags say the foot tag
+  // is rigid on the last link (tags.foot_rotation, default true). The rotation
+  // floor is sigma_floor_deg.
+  bool measure_rotation = true;
+  // Bench cases: frames whose foot pose is further than this many robust
+  // sigmas (MAD) from the segment median are left out (pose flips); 0 = keep all.
+  double outlier_sigmas = 6.0;
   // Body reference: kPerFrame maps each frame's foot through that frame's body
   // pose (robust to a clamp that slips between segments; the body pose noise
   // times the foot's lever arm stays in the result). kPerCase maps every frame
@@ -41,6 +49,9 @@ struct VideoMeasurementDiagnostics {
   std::vector<std::string> case_names;
   std::vector<double> body_motion_m;
   std::vector<int> frames_unloaded, frames_loaded;
+  // Per-frame rotation scatter of the foot tag (rad, rms per axis over both
+  // segments) of the cases with a measured rotation.
+  std::vector<double> rotation_noise_rad;
 };
 
 // True when some case (bench or sag) has a video: block and no measurement.

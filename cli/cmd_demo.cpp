@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <climits>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -23,12 +25,86 @@ namespace fgc::cli {
 namespace {
 
 struct DemoArgs {
-  std::string out = "demo", robot;
+  std::string out = "demo", robot, start_robot;
   int cases = 24, frames = 6, width = 1280, height = 720, seed = 1, supersample = 3;
   double noise = 2.0, mass_kg = 0.1;
+  double foot_tag_mm = 0.0;                 // 0 = chain default
+  double plan_joint_stiffness = -1.0;       // < 0 = chain default
+  int soft_frames = 0;                      // 0 = chain default
   std::string video = "bench.avi";
   bool skip_samples = false;
+  bool skip_soft_servo = false;
 };
+
+// The soft-servo chain (issue 11): truth data/robots/soft_servo_example.yaml,
+// the fit starts from EF-I's file (rigid 3e4 N m/rad servos), the plan assumes
+// 5 N m/rad hobby servos; a larger foot tag and more frames per segment so the
+// foot rotation is measured to a few hundredths of a degree.
+constexpr double kSoftFootTagMm = 20.0;
+constexpr int kSoftFrames = 10;
+constexpr double kSoftPlanJointNmPerRad = 5.0;
+constexpr double kSoftMassKg = 0.05;
+
+bool IsDefaultRobot(const std::string& path) {
+  std::error_code e1, e2;
+  const auto a = std::filesystem::weakly_canonical(path, e1);
+  const auto b = std::filesystem::weakly_canonical(DefaultRobotPath(), e2);
+  return !e1 && !e2 && a == b;
+}
+
+calib::DemoOptions ChainOptions(const DemoArgs& a, const std::string& truth, const std::string& out,
+                                bool soft) {
+  calib::DemoOptions opt;
+  opt.truth_robot_path = truth;
+  opt.out_dir = out;
+  opt.num_cases = a.cases;
+  opt.mass_kg = soft ? kSoftMassKg : a.mass_kg;
+  opt.width = a.width;
+  opt.height = a.height;
+  opt.video.frames_per_segment = soft ? (a.soft_frames > 0 ? a.soft_frames : kSoftFrames) : a.frames;
+  opt.video.render.noise_sigma = a.noise;
+  opt.video.render.seed = static_cast<uint64_t>(a.seed);
+  opt.video.render.supersample = a.supersample;
+  opt.video.video_file = a.video;
+  opt.foot_tag_size_m = (a.foot_tag_mm > 0 ? a.foot_tag_mm : (soft ? kSoftFootTagMm : 12.0)) * 1e-3;
+  if (soft) {
+    opt.start_robot_path = a.start_robot.empty() ? DefaultRobotPath() : a.start_robot;
+    opt.plan_joint_stiffness_Nm_per_rad =
+        a.plan_joint_stiffness >= 0 ? a.plan_joint_stiffness : kSoftPlanJointNmPerRad;
+    opt.require_all_identifiable = true;
+  } else {
+    opt.start_robot_path = a.start_robot;
+    if (a.plan_joint_stiffness > 0) opt.plan_joint_stiffness_Nm_per_rad = a.plan_joint_stiffness;
+  }
+  opt.log = [](const std::string& m) { std::cerr << "demo: " << m << std::endl; };
+  return opt;
+}
+
+// Figures of one chain and its lines on stdout.
+void ReportChain(const std::string& out, const calib::DemoSummary& s) {
+  RunPython(ScriptsDir() + "/plots/calib_fit.py",
+            {out + "/report/cases.csv", out + "/report/report.json",
+             out + "/report/measured_vs_predicted.png"});
+  RunPython(ScriptsDir() + "/plots/calib_compensation.py",
+            {out + "/compensation_compare.csv", out + "/summary.json",
+             out + "/compensation_compare.png"});
+  std::cout << "demo: " << s.fit.summary.BriefReport() << "\n";
+  if (!s.fit.fit_quality.ok) std::cout << "  WARNING: " << s.fit.warnings.front() << "\n";
+  for (const auto& [name, e] : s.parameter_errors_pct)
+    std::cout << "  " << name << ": error " << e << " %"
+              << (s.truth_in_ci95.at(name) ? "" : "  (truth outside 95% CI)") << "\n";
+  for (const calib::ParameterEstimate& p : s.fit.parameters)
+    if (!p.identifiable)
+      std::cout << "  " << p.name << ": not identifiable (held at " << p.value << " " << p.unit
+                << ")\n";
+  if (s.rotation_noise_deg_per_frame > 0)
+    std::cout << "  foot rotation noise per frame: " << s.rotation_noise_deg_per_frame << " deg\n";
+  std::cout << "  compensation max diff (fitted vs true table): " << s.compensation_max_diff_mm
+            << " mm\n";
+  std::cout << "demo: " << (s.passed ? "PASSED" : "FAILED")
+            << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in "
+            << out << "/summary.json\n";
+}
 
 // Path of this executable, so the demo runs the very same subcommands a user would.
 std::string SelfPath() {
@@ -109,42 +185,45 @@ int RunDemoCommand(const DemoArgs& a) {
   if (!(a.noise >= 0)) throw UsageError("--noise: expected >= 0 grey levels");
   if (!(a.mass_kg > 0)) throw UsageError("--mass-kg: expected > 0 kg");
   if (a.supersample < 1) throw UsageError("--supersample: expected >= 1");
-  calib::DemoOptions opt;
-  opt.truth_robot_path = a.robot.empty() ? DefaultRobotPath() : a.robot;
-  opt.out_dir = a.out;
-  opt.num_cases = a.cases;
-  opt.mass_kg = a.mass_kg;
-  opt.width = a.width;
-  opt.height = a.height;
-  opt.video.frames_per_segment = a.frames;
-  opt.video.render.noise_sigma = a.noise;
-  opt.video.render.seed = static_cast<uint64_t>(a.seed);
-  opt.video.render.supersample = a.supersample;
-  opt.video.video_file = a.video;
-  opt.log = [](const std::string& m) { std::cerr << "demo: " << m << std::endl; };
-  calib::DemoSummary s = util::ValueOrThrow(calib::RunDemo(opt));
-  RunPython(ScriptsDir() + "/plots/calib_fit.py",
-            {a.out + "/report/cases.csv", a.out + "/report/report.json",
-             a.out + "/report/measured_vs_predicted.png"});
-  RunPython(ScriptsDir() + "/plots/calib_compensation.py",
-            {a.out + "/compensation_compare.csv", a.out + "/summary.json",
-             a.out + "/compensation_compare.png"});
-  std::cout << "demo: " << s.fit.summary.BriefReport() << "\n";
-  for (const auto& [name, e] : s.parameter_errors_pct)
-    std::cout << "  " << name << ": error " << e << " %"
-              << (s.truth_in_ci95.at(name) ? "" : "  (truth outside 95% CI)") << "\n";
-  for (const calib::ParameterEstimate& p : s.fit.parameters)
-    if (!p.identifiable)
-      std::cout << "  " << p.name << ": not identifiable (held at " << p.value << " " << p.unit
-                << ")\n";
-  std::cout << "  compensation max diff (fitted vs true table): " << s.compensation_max_diff_mm
-            << " mm\n";
-  std::cout << "demo: " << (s.passed ? "PASSED" : "FAILED")
-            << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in "
-            << a.out << "/summary.json\n";
+  if (!(a.foot_tag_mm >= 0) || a.foot_tag_mm > 200)
+    throw UsageError("--foot-tag-mm: expected 0 < mm <= 200 (0 = default)");
+  if (!std::isfinite(a.plan_joint_stiffness))
+    throw UsageError("--plan-joint-stiffness: expected a finite value, N m/rad");
+  if (a.soft_frames < 0 || (a.soft_frames > 0 && a.soft_frames < 3))
+    throw UsageError("--soft-frames: expected >= 3 frames per segment");
+  const std::string truth = a.robot.empty() ? DefaultRobotPath() : a.robot;
+  const bool soft_truth = !IsDefaultRobot(truth);  // another robot: fit it from EF-I's file
+  calib::DemoSummary s = util::ValueOrThrow(calib::RunDemo(ChainOptions(a, truth, a.out, soft_truth)));
+  ReportChain(a.out, s);
+  bool chains_ok = s.passed;
+  // Plain `fgc demo` also runs the soft-servo chain into DIR/soft_servo.
+  nlohmann::json soft_json;
+  if (!soft_truth && !a.skip_soft_servo) {
+    const std::string soft_dir = a.out + "/soft_servo";
+    std::cerr << "demo: soft-servo chain (data/robots/soft_servo_example.yaml from ef1.yaml)"
+              << std::endl;
+    calib::DemoSummary ss = util::ValueOrThrow(calib::RunDemo(
+        ChainOptions(a, DataDir() + "/robots/soft_servo_example.yaml", soft_dir, true)));
+    ReportChain(soft_dir, ss);
+    chains_ok = chains_ok && ss.passed;
+    std::ifstream in(soft_dir + "/summary.json");
+    soft_json = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (soft_json.is_discarded())
+      throw util::Error(soft_dir + "/summary.json: cannot re-read the summary");
+  }
+  const std::string robot_for_products = truth;
   bool products_ok = true;
+  if (!soft_json.is_null()) {
+    const std::string summary_path = a.out + "/summary.json";
+    std::ifstream in(summary_path);
+    nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded()) throw util::Error(summary_path + ": cannot re-read the summary");
+    summary["soft_servo"] = soft_json;
+    summary["acceptance"]["soft_servo_passed"] = soft_json["acceptance"]["passed"];
+    WriteJsonFile(summary_path, summary);
+  }
   if (!a.skip_samples) {
-    nlohmann::json products = RunProductSteps(a.out, opt.truth_robot_path, &products_ok);
+    nlohmann::json products = RunProductSteps(a.out, robot_for_products, &products_ok);
     // Record the other products in summary.json (written by the chain above).
     const std::string summary_path = a.out + "/summary.json";
     std::ifstream in(summary_path);
@@ -157,7 +236,7 @@ int RunDemoCommand(const DemoArgs& a) {
                 << p["step"].get<std::string>() << ": " << a.out << "/"
                 << p["output"].get<std::string>() << "\n";
   }
-  return s.passed && products_ok ? 0 : 1;
+  return chains_ok && products_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -185,6 +264,19 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
   d->add_option("--seed", a->seed, "Noise seed (default 1)");
   d->add_option("--video", a->video,
                 "Video file name in DIR; extension picks the codec (default bench.avi = MJPG)");
+  d->add_option("--start-robot", a->start_robot,
+                "Robot whose stiffness the fit starts from (default: EF-I's file when --robot is "
+                "another robot, else EF-I with every link at 500 N/m)");
+  d->add_option("--foot-tag-mm", a->foot_tag_mm,
+                "Foot tag edge, mm (default 12; 20 for a robot other than EF-I and the "
+                "soft-servo chain)");
+  d->add_option("--plan-joint-stiffness", a->plan_joint_stiffness,
+                "Joint stiffness the plan assumes, N m/rad (default: the start robot's; 5 for a "
+                "robot other than EF-I and the soft-servo chain)");
+  d->add_option("--soft-frames", a->soft_frames,
+                "Frames per segment of the soft-servo chain (default 10)");
+  d->add_flag("--skip-soft-servo", a->skip_soft_servo,
+              "Plain demo: skip the soft-servo chain (DIR/soft_servo)");
   d->add_flag("--skip-samples", a->skip_samples,
               "Only the calibration chain: skip the FGC table/simulation and the analysis of "
               "the bundled real logs");
