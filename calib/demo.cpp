@@ -180,6 +180,18 @@ util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path,
   return vision::WriteTracksCsv(tracks_csv, rows, true);
 }
 
+DemoOptions SoftServoDemoOptions(const std::string& data_dir) {
+  DemoOptions o;
+  o.truth_robot_path = Join(data_dir, "robots/soft_servo_example.yaml");
+  o.start_robot_path = Join(data_dir, "robots/ef1.yaml");
+  o.plan_joint_stiffness_Nm_per_rad = 5.0;
+  o.mass_kg = 0.05;
+  o.foot_tag_size_m = 0.020;
+  o.video.frames_per_segment = 10;
+  o.require_all_identifiable = true;
+  return o;
+}
+
 util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   using Clock = std::chrono::steady_clock;
   DemoSummary sum;

@@ -113,6 +113,13 @@ struct DemoSummary {
   Experiment experiment;
 };
 
+// The soft-servo chain: truth data_dir/robots/soft_servo_example.yaml, the fit
+// starts from data_dir/robots/ef1.yaml (rigid 3e4 N m/rad servos), the plan
+// assumes 5 N m/rad hobby servos, 50 g loads, a 20 mm foot tag and 10 frames
+// per segment (foot rotation to a few hundredths of a degree), every
+// parameter must be identifiable.
+DemoOptions SoftServoDemoOptions(const std::string& data_dir);
+
 // Runs the chain, writing into out_dir: plan.yaml, experiment.yaml (with
 // measurements), bench.avi + ground truth, camera.yaml, tracks.csv,
 // fitted_robot.yaml, report/ (calibrate report), compensation_fitted.csv,

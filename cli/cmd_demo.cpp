@@ -36,15 +36,6 @@ struct DemoArgs {
   bool skip_soft_servo = false;
 };
 
-// The soft-servo chain (issue 11): truth data/robots/soft_servo_example.yaml,
-// the fit starts from EF-I's file (rigid 3e4 N m/rad servos), the plan assumes
-// 5 N m/rad hobby servos; a larger foot tag and more frames per segment so the
-// foot rotation is measured to a few hundredths of a degree.
-constexpr double kSoftFootTagMm = 20.0;
-constexpr int kSoftFrames = 10;
-constexpr double kSoftPlanJointNmPerRad = 5.0;
-constexpr double kSoftMassKg = 0.05;
-
 bool IsDefaultRobot(const std::string& path) {
   std::error_code e1, e2;
   const auto a = std::filesystem::weakly_canonical(path, e1);
@@ -52,30 +43,29 @@ bool IsDefaultRobot(const std::string& path) {
   return !e1 && !e2 && a == b;
 }
 
+// Options of one chain: the EF-I chain from the flags, or the soft-servo chain
+// (calib::SoftServoDemoOptions) with the flags that were given on top.
 calib::DemoOptions ChainOptions(const DemoArgs& a, const std::string& truth, const std::string& out,
                                 bool soft) {
-  calib::DemoOptions opt;
+  calib::DemoOptions opt = soft ? calib::SoftServoDemoOptions(DataDir()) : calib::DemoOptions{};
   opt.truth_robot_path = truth;
   opt.out_dir = out;
   opt.num_cases = a.cases;
-  opt.mass_kg = soft ? kSoftMassKg : a.mass_kg;
+  if (!soft) {
+    opt.mass_kg = a.mass_kg;
+    opt.video.frames_per_segment = a.frames;
+  } else if (a.soft_frames > 0) {
+    opt.video.frames_per_segment = a.soft_frames;
+  }
   opt.width = a.width;
   opt.height = a.height;
-  opt.video.frames_per_segment = soft ? (a.soft_frames > 0 ? a.soft_frames : kSoftFrames) : a.frames;
   opt.video.render.noise_sigma = a.noise;
   opt.video.render.seed = static_cast<uint64_t>(a.seed);
   opt.video.render.supersample = a.supersample;
   opt.video.video_file = a.video;
-  opt.foot_tag_size_m = (a.foot_tag_mm > 0 ? a.foot_tag_mm : (soft ? kSoftFootTagMm : 12.0)) * 1e-3;
-  if (soft) {
-    opt.start_robot_path = a.start_robot.empty() ? DefaultRobotPath() : a.start_robot;
-    opt.plan_joint_stiffness_Nm_per_rad =
-        a.plan_joint_stiffness >= 0 ? a.plan_joint_stiffness : kSoftPlanJointNmPerRad;
-    opt.require_all_identifiable = true;
-  } else {
-    opt.start_robot_path = a.start_robot;
-    if (a.plan_joint_stiffness > 0) opt.plan_joint_stiffness_Nm_per_rad = a.plan_joint_stiffness;
-  }
+  if (a.foot_tag_mm > 0) opt.foot_tag_size_m = a.foot_tag_mm * 1e-3;
+  if (!a.start_robot.empty()) opt.start_robot_path = a.start_robot;
+  if (a.plan_joint_stiffness >= 0) opt.plan_joint_stiffness_Nm_per_rad = a.plan_joint_stiffness;
   opt.log = [](const std::string& m) { std::cerr << "demo: " << m << std::endl; };
   return opt;
 }

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <iostream>
 #include <random>
 
@@ -84,6 +85,88 @@ void BM_MonteCarloDemo(benchmark::State& state) {
   state.counters["worst_compensation_diff_mm"] = worst_comp;
 }
 BENCHMARK(BM_MonteCarloDemo)->Arg(20)->Iterations(1)->Unit(benchmark::kSecond);
+
+// Issue 11: 20 runs of the soft-servo chain (video -> tracks -> fit of all nine
+// parameters from EF-I's file); coverage of the 95 % intervals.
+void BM_MonteCarloSoftServoDemo(benchmark::State& state) {
+  const int repeats = static_cast<int>(state.range(0));
+  int covered = 0, total = 0;
+  double worst_err = 0, worst_comp = 0, chi2_sum = 0;
+  std::map<std::string, int> covered_by;
+  for (auto _ : state) {
+    for (int r = 0; r < repeats; ++r) {
+      DemoOptions o = SoftServoDemoOptions(FGC_TEST_DATA_DIR);
+      o.out_dir =
+          (std::filesystem::temp_directory_path() / ("fgc_mc_soft_" + std::to_string(r))).string();
+      o.video.render.seed = 2000 + 7919 * r;
+      o.video.progress = false;
+      DemoSummary s = util::ValueOrThrow(RunDemo(o));
+      for (const auto& [name, in] : s.truth_in_ci95) {
+        ++total;
+        covered += in ? 1 : 0;
+        covered_by[name] += in ? 1 : 0;
+      }
+      chi2_sum += s.fit.fit_quality.chi2_per_dof;
+      worst_err = std::max(worst_err, s.max_abs_error_pct);
+      worst_comp = std::max(worst_comp, s.compensation_max_diff_mm);
+      std::cerr << "soft repeat " << r << ": max |error| " << s.max_abs_error_pct
+                << " %, comp diff " << s.compensation_max_diff_mm << " mm, chi2/dof "
+                << s.fit.fit_quality.chi2_per_dof << ", rotation noise "
+                << s.rotation_noise_deg_per_frame << " deg/frame, covered " << covered << "/"
+                << total << "\n";
+      std::filesystem::remove_all(o.out_dir);
+    }
+  }
+  for (const auto& [name, n] : covered_by) std::cerr << "  " << name << ": " << n << "/" << repeats << "\n";
+  state.counters["coverage"] = total ? static_cast<double>(covered) / total : 0.0;
+  state.counters["parameter_runs"] = total;
+  state.counters["mean_chi2_per_dof"] = repeats ? chi2_sum / repeats : 0.0;
+  state.counters["worst_abs_error_pct"] = worst_err;
+  state.counters["worst_compensation_diff_mm"] = worst_comp;
+}
+BENCHMARK(BM_MonteCarloSoftServoDemo)->Arg(20)->Iterations(1)->Unit(benchmark::kSecond);
+
+// Issue 11: a 40-case soft-servo fit with rotation rows, linear start included,
+// from EF-I's file (target < 1 s).
+void BM_Fit40CasesSoftServo(benchmark::State& state) {
+  const model::RobotModel truth = util::ValueOrThrow(
+      model::LoadRobot(std::string(FGC_TEST_DATA_DIR) + "/robots/soft_servo_example.yaml"));
+  const model::RobotModel start = util::ValueOrThrow(
+      model::LoadRobot(std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml"));
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Experiment ex;
+  ex.source_path = "bench";
+  ex.default_sigma_mm = 0.01;
+  ex.default_sigma_deg = 0.02;
+  for (int k = 0; k < 40; ++k) {
+    BenchCase c;
+    c.name = "c" + std::to_string(k);
+    c.leg = "LF";
+    c.leg_index = 0;
+    c.q_cmd_rad = Eigen::Vector3d(0.4 * std::sin(1.3 * k), 0.4 * std::cos(0.7 * k + 0.3),
+                                  0.45 * std::sin(0.9 * k + 1.0));
+    c.force_N = 0.05 * 9.81 *
+                Eigen::Vector3d(std::sin(2.1 * k), std::cos(1.7 * k + 0.4), std::sin(0.9 * k + 2.0))
+                    .normalized();
+    const BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
+    c.measured_displacement_m = p.displacement_m + 1e-5 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    c.has_rotation = c.has_measurement = true;
+    c.measured_rotation_rad = p.rotation_rad + 3.5e-4 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    ex.cases.push_back(c);
+  }
+  int iterations = 0, fitted = 0;
+  for (auto _ : state) {
+    IdentifyResult r = util::ValueOrThrow(Identify(start, ex));
+    iterations = r.summary.iterations;
+    fitted = 0;
+    for (const ParameterEstimate& p : r.parameters) fitted += p.fixed ? 0 : 1;
+    benchmark::DoNotOptimize(r.parameters.data());
+  }
+  state.counters["lm_iterations"] = iterations;
+  state.counters["fitted_parameters"] = fitted;
+}
+BENCHMARK(BM_Fit40CasesSoftServo)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 }  // namespace fgc::calib
