@@ -542,7 +542,9 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
          << ", extent_z_mm: " << Num(p.extent_z_m * 1e3) << ", wall_mm: " << Num(p.wall_m * 1e3)
          << "}\n";
   }
-  if (ex.sag_cases.size() > 0) os << "default_sigma_deg: " << Num(ex.default_sigma_deg) << "\n";
+  // Also for bench-only files when not the default (a plan made for a rotation sigma).
+  if (ex.sag_cases.size() > 0 || ex.default_sigma_deg != Experiment{}.default_sigma_deg)
+    os << "default_sigma_deg: " << Num(ex.default_sigma_deg) << "\n";
   os << "cases:\n";
   for (const SagCase& c : ex.sag_cases) {
     const double d = 180.0 / 3.14159265358979323846;

@@ -2,8 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -13,10 +16,44 @@
 
 namespace fgc::calib {
 
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Columns `cols` of S.
+Eigen::MatrixXd Columns(const Eigen::MatrixXd& S, const std::vector<int>& cols) {
+  Eigen::MatrixXd out(S.rows(), cols.size());
+  for (std::size_t c = 0; c < cols.size(); ++c) out.col(c) = S.col(cols[c]);
+  return out;
+}
+
+// sqrt(diag(FI^-1)) = first-order std of each log-parameter; +inf for all
+// when FI is (numerically) singular: some direction is not determined at all.
+Eigen::VectorXd RelStd(const Eigen::MatrixXd& FI, double rel_tol) {
+  if (FI.size() == 0) return Eigen::VectorXd();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(FI, Eigen::EigenvaluesOnly);
+  if (!(es.eigenvalues().minCoeff() > rel_tol * es.eigenvalues().maxCoeff()))
+    return Eigen::VectorXd::Constant(FI.rows(), kInf);
+  return FI.inverse().diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+// FI restricted to rows/columns `idx`.
+Eigen::MatrixXd Sub(const Eigen::MatrixXd& FI, const std::vector<int>& idx) {
+  Eigen::MatrixXd out(idx.size(), idx.size());
+  for (std::size_t a = 0; a < idx.size(); ++a)
+    for (std::size_t b = 0; b < idx.size(); ++b) out(a, b) = FI(idx[a], idx[b]);
+  return out;
+}
+
+}  // namespace
+
 util::Status PlanOptions::Validate() const {
   if (num_cases < 1) return util::InvalidArgument("num_cases: expected >= 1");
   if (!(mass_kg > 0)) return util::InvalidArgument("mass_kg: expected > 0 kg");
   if (!(sigma_mm > 0)) return util::InvalidArgument("sigma_mm: expected > 0 mm");
+  if (!(sigma_deg > 0) || !std::isfinite(sigma_deg))
+    return util::InvalidArgument("sigma_deg: expected a finite value > 0 deg");
   if (grid_points < 1) return util::InvalidArgument("grid_points: expected >= 1");
   if (!(joint_range_rad >= 0)) return util::InvalidArgument("joint_range_rad: expected >= 0");
   if (!(max_displacement_mm > 0)) return util::InvalidArgument("max_displacement_mm: expected > 0");
@@ -27,16 +64,25 @@ util::Status PlanOptions::Validate() const {
 
 std::string PlanSummary::BriefReport() const {
   std::ostringstream os;
-  os << candidates << " candidates (" << rejected << " rejected), smallest singular value "
+  os << candidates << " candidates (" << rejected << " rejected), " << fitted_names.size()
+     << " fitted parameters (" << (rotation ? "displacement + rotation" : "displacement")
+     << " rows), smallest singular value "
      << (singular_values.size() ? singular_values.minCoeff() : 0.0) << ", condition number "
      << condition_number << ", worst predicted relative std "
-     << (predicted_rel_std.size() ? predicted_rel_std.maxCoeff() : 0.0) << ", " << seconds * 1e3
-     << " ms";
+     << (fitted_rel_std.size() ? fitted_rel_std.maxCoeff() : 0.0) << ", " << seconds * 1e3 << " ms";
   return os.str();
 }
 
 util::Status CaseSensitivity(const model::RobotModel& robot, const BenchCase& c, double sigma_m,
                              Eigen::MatrixXd* S, Eigen::Vector3d* displacement_m) {
+  return CaseSensitivity(robot, c, sigma_m, false, 0.0, S, displacement_m);
+}
+
+util::Status CaseSensitivity(const model::RobotModel& robot, const BenchCase& c, double sigma_m,
+                             bool rotation, double sigma_rad, Eigen::MatrixXd* S,
+                             Eigen::Vector3d* displacement_m, Eigen::Vector3d* rotation_rad) {
+  if (!(sigma_m > 0) || (rotation && !(sigma_rad > 0)))
+    return util::InvalidArgument("CaseSensitivity: sigmas must be > 0");
   const model::LegModel& leg = robot.legs.at(c.leg_index);
   const int nl = leg.num_links(), n = leg.num_deflections() + leg.num_joints();
   std::vector<double> x(n);
@@ -48,26 +94,33 @@ util::Status CaseSensitivity(const model::RobotModel& robot, const BenchCase& c,
       x[i] = std::log(leg.joints[i - 2 * nl].stiffness_Nm_per_rad);
     }
   }
+  // Zero measurement: the residual is W times the prediction.
   BenchCase probe = c;
   probe.measured_displacement_m.setZero();
-  std::unique_ptr<ceres::CostFunction> cost(
-      MakeBenchCaseCost(robot, probe, Eigen::Matrix3d::Identity() / sigma_m));
+  probe.has_rotation = rotation;
+  probe.measured_rotation_rad.setZero();
+  const int m = rotation ? 6 : 3;
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(m, m);
+  W.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() / sigma_m;
+  if (rotation) W.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() / sigma_rad;
+  std::unique_ptr<ceres::CostFunction> cost(MakeBenchCaseCost(robot, probe, W));
   std::vector<const double*> pv(n);
-  std::vector<std::vector<double>> jac(n, std::vector<double>(3));
+  std::vector<std::vector<double>> jac(n, std::vector<double>(m));
   std::vector<double*> jp(n);
   for (int i = 0; i < n; ++i) {
     pv[i] = &x[i];
     jp[i] = jac[i].data();
   }
-  double r[3];
-  if (!cost->Evaluate(pv.data(), r, jp.data()) || !std::isfinite(r[0]) || !std::isfinite(r[1]) ||
-      !std::isfinite(r[2]))
+  Eigen::VectorXd r(m);
+  if (!cost->Evaluate(pv.data(), r.data(), jp.data()) || !r.allFinite())
     return util::Status(util::StatusCode::kNoConvergence,
                         "case '" + c.name + "': forward statics failed");
-  S->resize(3, n);
+  S->resize(m, n);
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) (*S)(k, i) = jac[i][k];
-  *displacement_m = Eigen::Vector3d(r[0], r[1], r[2]) * sigma_m;
+    for (int k = 0; k < m; ++k) (*S)(k, i) = jac[i][k];
+  *displacement_m = r.head<3>() * sigma_m;
+  if (rotation_rad)
+    *rotation_rad = rotation ? Eigen::Vector3d(r.tail<3>() * sigma_rad) : Eigen::Vector3d::Zero();
   return util::Status::Ok();
 }
 
@@ -80,7 +133,8 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
     return util::InvalidArgument("leg: unknown leg '" + opt.leg + "' (robot has " +
                                  robot.LegNames() + ")");
   const model::LegModel& leg = robot.legs[li];
-  const int nl = leg.num_links(), nj = leg.num_joints(), p = 2 * nl;
+  const int nl = leg.num_links(), nj = leg.num_joints(), p = 2 * nl, P = p + nj;
+  const double sigma_m = opt.sigma_mm * 1e-3, sigma_rad = opt.sigma_deg * kPi / 180.0;
   std::vector<Eigen::Vector3d> dirs = opt.directions;
   if (dirs.empty())
     for (int a = 0; a < 3; ++a)
@@ -108,8 +162,8 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
 
   struct Candidate {
     BenchCase c;
-    Eigen::MatrixXd S;  // 3 x (2 nl + nj)
-    Eigen::Vector3d d;
+    Eigen::MatrixXd S;  // (3 or 6) x (2 nl + nj): every parameter, fitted or not
+    Eigen::Vector3d d, rot;
   };
   std::vector<Candidate> cands;
   ExperimentPlan plan;
@@ -136,7 +190,9 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
         ++plan.summary.rejected;
         continue;
       }
-      if (!CaseSensitivity(robot, cand.c, opt.sigma_mm * 1e-3, &cand.S, &cand.d).ok() ||
+      if (!CaseSensitivity(robot, cand.c, sigma_m, opt.rotation, sigma_rad, &cand.S, &cand.d,
+                           &cand.rot)
+               .ok() ||
           cand.d.norm() * 1e3 > opt.max_displacement_mm) {
         ++plan.summary.rejected;
         continue;
@@ -145,31 +201,72 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
     }
   }
   progress.Finish();
-  plan.summary.candidates = static_cast<int>(cands.size());
+  PlanSummary& s = plan.summary;
+  s.candidates = static_cast<int>(cands.size());
+  s.rotation = opt.rotation;
   if (cands.empty())
     return util::InvalidArgument(
         "plan-experiment: no feasible candidate (check the grid and max displacement)");
+  const int num_cases = std::min(opt.num_cases, static_cast<int>(cands.size()));
 
-  // Greedy selection on the link columns.
-  Eigen::MatrixXd FI = Eigen::MatrixXd::Zero(p, p);
+  // Which joints the design is for. auto: an average experiment of the planned
+  // size (all candidates' information x num_cases / candidates) decides, with
+  // the rule calibrate applies to the data -- drop the worst-determined joint
+  // until every remaining one is identifiable. The average, not the greedy
+  // selection, decides because the selection depends on the choice; the greedy
+  // plan lands close to the average per parameter (it targets the worst
+  // direction), and the summary reports what the plan itself achieves.
+  s.joint_fitted.assign(nj, opt.joints == JointTreatment::kFit);
+  s.joint_rel_std_all_candidates.assign(nj, std::numeric_limits<double>::quiet_NaN());
+  if (opt.joints == JointTreatment::kAuto) {
+    Eigen::MatrixXd FIc = Eigen::MatrixXd::Zero(P, P);
+    for (const Candidate& c : cands) FIc += c.S.transpose() * c.S;
+    FIc *= static_cast<double>(num_cases) / cands.size();
+    const double max_rel_std = IdentifyOptions{}.identifiable_max_rel_std;
+    s.joint_fitted.assign(nj, true);
+    for (;;) {
+      std::vector<int> idx;
+      for (int i = 0; i < P; ++i)
+        if (i < p || s.joint_fitted[i - p]) idx.push_back(i);
+      const Eigen::VectorXd rs = RelStd(Sub(FIc, idx), 1e-14);
+      int worst = -1;
+      double worst_std = max_rel_std;
+      for (std::size_t a = 0; a < idx.size(); ++a) {
+        if (idx[a] < p) continue;
+        s.joint_rel_std_all_candidates[idx[a] - p] = rs[a];
+        if (!(rs[a] <= worst_std)) worst_std = rs[a], worst = idx[a] - p;
+      }
+      if (worst < 0) break;
+      s.joint_fitted[worst] = false;  // keeps the relative std it had when dropped
+    }
+  }
+  std::vector<int> fit;  // fitted columns: links, then the fitted joints
+  for (int i = 0; i < P; ++i)
+    if (i < p || s.joint_fitted[i - p]) fit.push_back(i);
+  const int pf = static_cast<int>(fit.size());
+
+  // Greedy selection on the fitted columns.
+  std::vector<Eigen::MatrixXd> Sf(cands.size());
+  for (std::size_t c = 0; c < cands.size(); ++c) Sf[c] = Columns(cands[c].S, fit);
+  Eigen::MatrixXd FI = Eigen::MatrixXd::Zero(pf, pf);
   std::vector<bool> taken(cands.size(), false);
+  std::vector<int> chosen;
   auto min_eig = [](const Eigen::MatrixXd& A) {
     return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly)
         .eigenvalues()[0];
   };
-  for (int k = 0; k < opt.num_cases && k < static_cast<int>(cands.size()); ++k) {
+  for (int k = 0; k < num_cases; ++k) {
     const bool full_rank = min_eig(FI) > 1.0;
     int best = -1;
     double best_score = -1e300;
     for (std::size_t c = 0; c < cands.size(); ++c) {
       if (taken[c]) continue;
-      const Eigen::MatrixXd Sl = cands[c].S.leftCols(p);
-      const Eigen::MatrixXd A = FI + Sl.transpose() * Sl;
+      const Eigen::MatrixXd A = FI + Sf[c].transpose() * Sf[c];
       double score;
       if (full_rank) {
         score = min_eig(A);
       } else {
-        score = Eigen::LDLT<Eigen::MatrixXd>(A + Eigen::MatrixXd::Identity(p, p))
+        score = Eigen::LDLT<Eigen::MatrixXd>(A + Eigen::MatrixXd::Identity(pf, pf))
                     .vectorD()
                     .array()
                     .log()
@@ -181,50 +278,42 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
       }
     }
     taken[best] = true;
-    const Eigen::MatrixXd Sl = cands[best].S.leftCols(p);
-    FI += Sl.transpose() * Sl;
+    chosen.push_back(best);
+    FI += Sf[best].transpose() * Sf[best];
     PlannedCase pc;
     pc.config = cands[best].c;
     char name[32];
     std::snprintf(name, sizeof(name), "p%02d", k + 1);
     pc.config.name = name;
     pc.predicted_displacement_m = cands[best].d;
+    pc.predicted_rotation_rad = cands[best].rot;
     pc.min_singular_value_after = std::sqrt(std::max(0.0, min_eig(FI)));
     plan.cases.push_back(pc);
   }
 
-  // Final design quality, and what the joints would look like if fitted too.
-  PlanSummary& s = plan.summary;
-  Eigen::MatrixXd Sall(3 * plan.cases.size(), p + nj);
-  for (std::size_t c = 0; c < plan.cases.size(); ++c) {
-    Eigen::MatrixXd Sc;
-    Eigen::Vector3d d;
-    util::Status st = CaseSensitivity(robot, plan.cases[c].config, opt.sigma_mm * 1e-3, &Sc, &d);
-    FGC_CHECK(st.ok(), st.message());
-    Sall.middleRows(3 * c, 3) = Sc;
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Sall.leftCols(p));
+  // Final design quality on the fitted set, and every joint if fitted too.
+  const int rows = static_cast<int>(cands[0].S.rows());
+  Eigen::MatrixXd Sall(rows * chosen.size(), P);
+  for (std::size_t c = 0; c < chosen.size(); ++c)
+    Sall.middleRows(rows * c, rows) = cands[chosen[c]].S;
+  const Eigen::MatrixXd Sfit = Columns(Sall, fit);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Sfit);
   s.singular_values = svd.singularValues();
   s.condition_number = s.singular_values.minCoeff() > 0
                            ? s.singular_values.maxCoeff() / s.singular_values.minCoeff()
-                           : std::numeric_limits<double>::infinity();
-  const Eigen::MatrixXd FIl = Sall.leftCols(p).transpose() * Sall.leftCols(p);
-  s.predicted_rel_std = Eigen::VectorXd::Constant(p, std::numeric_limits<double>::infinity());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(FIl);
-  if (es.eigenvalues().minCoeff() > 1e-12 * es.eigenvalues().maxCoeff())
-    s.predicted_rel_std = FIl.inverse().diagonal().cwiseSqrt();
+                           : kInf;
+  s.fitted_rel_std = RelStd(Sfit.transpose() * Sfit, 1e-12);
+  s.predicted_rel_std = s.fitted_rel_std.head(p);
   for (int i = 0; i < nl; ++i) {
     s.parameter_names.push_back(leg.links[i].name + ".EI_x");
     s.parameter_names.push_back(leg.links[i].name + ".EI_z");
   }
-  const Eigen::MatrixXd FIall = Sall.transpose() * Sall;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> esa(FIall);
-  const bool all_ok = esa.eigenvalues().minCoeff() > 1e-14 * esa.eigenvalues().maxCoeff();
-  const Eigen::MatrixXd inv_all = all_ok ? Eigen::MatrixXd(FIall.inverse()) : Eigen::MatrixXd();
+  s.fitted_names = s.parameter_names;
+  const Eigen::VectorXd all_rel_std = RelStd(Sall.transpose() * Sall, 1e-14);
   for (int j = 0; j < nj; ++j) {
     s.joint_names.push_back(leg.joints[j].name + ".stiffness");
-    s.joint_rel_std.push_back(all_ok ? std::sqrt(std::max(0.0, inv_all(p + j, p + j)))
-                                     : std::numeric_limits<double>::infinity());
+    s.joint_rel_std.push_back(all_rel_std[p + j]);
+    if (s.joint_fitted[j]) s.fitted_names.push_back(s.joint_names.back());
   }
 
   Experiment& ex = plan.experiment;
@@ -232,6 +321,7 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
   ex.robot_path = robot.source_path;
   ex.gravity_mps2 = opt.gravity_mps2;
   ex.default_sigma_mm = opt.sigma_mm;
+  if (opt.rotation) ex.default_sigma_deg = opt.sigma_deg;
   for (const PlannedCase& pc : plan.cases) ex.cases.push_back(pc.config);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return plan;

@@ -135,9 +135,11 @@ int RunCalibrate(const CalibrateArgs& a) {
 }
 
 struct PlanArgs {
-  std::string robot, out, leg = "LF", directions;
+  std::string robot, out, leg = "LF", directions, joints = "auto";
   int cases = 24, grid = 5;
-  double mass_kg = 0.1, sigma_mm = 0.05, range_deg = 35.0, max_displacement_mm = 20.0;
+  double mass_kg = 0.1, sigma_mm = 0.05, sigma_deg = 0.05, range_deg = 35.0,
+         max_displacement_mm = 20.0;
+  bool no_rotation = false;
   bool json = false;
 };
 
@@ -148,6 +150,10 @@ int RunPlan(const PlanArgs& a) {
   opt.grid_points = a.grid;
   opt.mass_kg = a.mass_kg;
   opt.sigma_mm = a.sigma_mm;
+  opt.sigma_deg = a.sigma_deg;
+  opt.rotation = !a.no_rotation;
+  if (!calib::FromString(a.joints, &opt.joints))
+    throw UsageError("--joints: expected auto, fix or fit, got '" + a.joints + "'");
   opt.joint_range_rad = a.range_deg * 3.14159265358979323846 / 180.0;
   opt.max_displacement_mm = a.max_displacement_mm;
   if (!a.directions.empty()) {
@@ -160,9 +166,13 @@ int RunPlan(const PlanArgs& a) {
   if (util::Status s = opt.Validate(); !s.ok()) {
     // Name the flag, not the option field ("num_cases: expected >= 1" -> "--cases: ...").
     static const std::pair<const char*, const char*> kFlags[] = {
-        {"num_cases", "--cases"},           {"mass_kg", "--mass-kg"},
-        {"sigma_mm", "--sigma-mm"},         {"grid_points", "--grid"},
-        {"joint_range_rad", "--range-deg"}, {"max_displacement_mm", "--max-displacement-mm"},
+        {"num_cases", "--cases"},
+        {"mass_kg", "--mass-kg"},
+        {"sigma_mm", "--sigma-mm"},
+        {"sigma_deg", "--sigma-deg"},
+        {"grid_points", "--grid"},
+        {"joint_range_rad", "--range-deg"},
+        {"max_displacement_mm", "--max-displacement-mm"},
         {"directions", "--directions"}};
     std::string m = s.message();
     for (const auto& [field, flag] : kFlags)
@@ -190,7 +200,20 @@ int RunPlan(const PlanArgs& a) {
   for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
     joints[plan.summary.joint_names[i]] = plan.summary.joint_rel_std[i];
   j["joint_rel_std_if_fitted"] = joints;
+  nlohmann::json fitted = nlohmann::json::object();
+  for (std::size_t i = 0; i < plan.summary.fitted_names.size(); ++i)
+    fitted[plan.summary.fitted_names[i]] = plan.summary.fitted_rel_std[i];
+  j["fitted_parameters"] = fitted;
+  j["rotation"] = opt.rotation;
+  j["joints"] = calib::ToString(opt.joints);
+  if (opt.joints == calib::JointTreatment::kAuto) {  // why auto fitted or held each joint
+    nlohmann::json crit = nlohmann::json::object();
+    for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
+      crit[plan.summary.joint_names[i]] = plan.summary.joint_rel_std_all_candidates[i];
+    j["auto_joint_rel_std"] = crit;
+  }
   nlohmann::json cases = nlohmann::json::array();
+  const double kDeg = 180.0 / 3.14159265358979323846;
   for (const calib::PlannedCase& pc : plan.cases) {
     const Eigen::Vector3d d = pc.predicted_displacement_m * 1e3;
     cases.push_back(
@@ -200,21 +223,32 @@ int RunPlan(const PlanArgs& a) {
                               pc.config.q_cmd_rad.data() + pc.config.q_cmd_rad.size())},
          {"force_N", {pc.config.force_N.x(), pc.config.force_N.y(), pc.config.force_N.z()}},
          {"predicted_displacement_mm", {d.x(), d.y(), d.z()}},
+         {"predicted_rotation_deg",
+          {pc.predicted_rotation_rad.x() * kDeg, pc.predicted_rotation_rad.y() * kDeg,
+           pc.predicted_rotation_rad.z() * kDeg}},
          {"min_singular_value_after", pc.min_singular_value_after}});
   }
   j["cases"] = cases;
   if (a.json) {
     PrintJson(j);
   } else {
-    std::cout << "plan-experiment: " << plan.summary.BriefReport() << "\n";
-    for (std::size_t i = 0; i < plan.summary.parameter_names.size(); ++i)
-      std::cout << "  " << plan.summary.parameter_names[i] << ": predicted relative std "
-                << plan.summary.predicted_rel_std[i] * 100 << " %\n";
-    for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
-      std::cout << "  " << plan.summary.joint_names[i] << ": relative std if fitted "
-                << plan.summary.joint_rel_std[i] * 100 << " %"
-                << (plan.summary.joint_rel_std[i] > 0.05 ? "  (unidentifiable: keep fixed)" : "")
+    const calib::PlanSummary& s = plan.summary;
+    std::cout << "plan-experiment: " << s.BriefReport() << "\n";
+    std::cout << "fitted parameters (--joints " << calib::ToString(opt.joints) << ", "
+              << (opt.rotation ? "displacement + rotation" : "displacement only") << "):\n";
+    for (std::size_t i = 0; i < s.fitted_names.size(); ++i)
+      std::cout << "  " << s.fitted_names[i] << ": predicted relative std "
+                << s.fitted_rel_std[i] * 100 << " %\n";
+    // Held joints: what fitting them too would give (why auto holds them).
+    for (std::size_t i = 0; i < s.joint_names.size(); ++i) {
+      if (s.joint_fitted[i]) continue;
+      std::cout << "  " << s.joint_names[i] << ": held at the robot file's value; relative std if "
+                << "fitted too " << s.joint_rel_std[i] * 100 << " %"
+                << (s.joint_rel_std[i] > calib::IdentifyOptions{}.identifiable_max_rel_std
+                        ? "  (unidentifiable: keep fixed)"
+                        : "")
                 << "\n";
+    }
     std::cout << "wrote " << a.out << " (" << plan.cases.size() << " cases to film)\n";
   }
   return 0;
@@ -286,9 +320,11 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   auto pa = std::make_shared<PlanArgs>();
   CLI::App* p = app.add_subcommand(
       "plan-experiment",
-      "Propose bench-test cases (leg configurations x hung-mass directions) that make every link "
-      "stiffness identifiable: greedy maximisation of the smallest singular value of the scaled "
-      "sensitivity matrix. Writes an experiment YAML skeleton to film and fill in.");
+      "Propose bench-test cases (leg configurations x hung-mass directions) that make every "
+      "stiffness the calibration will fit identifiable (link EI, and the joints --joints asks "
+      "for): greedy maximisation of the smallest singular value of the scaled sensitivity matrix "
+      "(foot displacement and rotation rows). Writes an experiment YAML skeleton to film and "
+      "fill in.");
   p->add_option("--robot", pa->robot,
                 "Robot YAML with nominal stiffness (default data/robots/ef1.yaml)");
   p->add_option("--leg", pa->leg, "Leg on the bench (default LF)");
@@ -296,6 +332,15 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   p->add_option("--mass-kg", pa->mass_kg, "Hung mass per case, kg (default 0.1)");
   p->add_option("--sigma-mm", pa->sigma_mm,
                 "Expected displacement noise per axis, mm (default 0.05)");
+  p->add_option("--sigma-deg", pa->sigma_deg,
+                "Expected foot rotation noise per axis, deg (default 0.05; the plan's "
+                "default_sigma_deg)");
+  p->add_flag("--no-rotation", pa->no_rotation,
+              "Plan for displacements only (the foot rotation will not be measured)");
+  p->add_option("--joints", pa->joints,
+                "Joint stiffnesses the design is for: auto (each joint an average design of "
+                "--cases of the candidates determines within 5 %, the calibrate --joints auto "
+                "rule; default), fit (all) or fix (none: links only)");
   p->add_option("--grid", pa->grid,
                 "Grid points per joint for candidate configurations (default 5)");
   p->add_option("--range-deg", pa->range_deg,

@@ -156,5 +156,62 @@ TEST_F(CalibCli, PlanExperimentWritesALoadableSkeleton) {
   for (const BenchCase& c : ex.cases) EXPECT_FALSE(c.has_measurement);
 }
 
+// plan-experiment over every parameter (issue 11): soft servos -> all nine
+// fitted parameters in the JSON, the rotation sigma carried into the skeleton;
+// --no-rotation reported; bad --sigma-deg / --joints are usage errors naming the flag.
+TEST_F(CalibCli, PlanExperimentSoftServoPlansEveryParameter) {
+  const std::string robot = std::string(FGC_TEST_DATA_DIR) + "/robots/soft_servo_example.yaml";
+  std::string out;
+  ASSERT_EQ(RunFgc("plan-experiment --robot " + robot + " --grid 3 --sigma-deg 0.04 --out " +
+                       P("plan.yaml") + " --json",
+                   &out),
+            0)
+      << out;
+  nlohmann::json j = nlohmann::json::parse(out);
+  ASSERT_TRUE(j["fitted_parameters"].is_object()) << out;
+  EXPECT_EQ(j["fitted_parameters"].size(), 9u) << out;
+  for (const char* name :
+       {"link1.EI_x", "link2.EI_z", "link3.EI_z", "q1.stiffness", "q2.stiffness", "q3.stiffness"}) {
+    ASSERT_TRUE(j["fitted_parameters"].contains(name)) << name;
+    const double r = j["fitted_parameters"][name].get<double>();
+    EXPECT_GT(r, 0.0) << name;
+    EXPECT_LT(r, 0.05) << name;
+  }
+  EXPECT_TRUE(j["rotation"].get<bool>());
+  for (const char* k : {"out", "candidates", "rejected", "condition_number", "singular_values",
+                        "predicted_rel_std", "joint_rel_std_if_fitted", "cases"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["predicted_rel_std"].size(), 6u);
+  EXPECT_EQ(j["cases"].size(), 24u);
+  Experiment ex = util::ValueOrThrow(LoadExperiment(P("plan.yaml")));
+  EXPECT_DOUBLE_EQ(ex.default_sigma_deg, 0.04);
+  EXPECT_EQ(ex.cases.size(), 24u);
+
+  ASSERT_EQ(RunFgc("plan-experiment --robot " + robot + " --grid 3 --no-rotation --joints fix " +
+                       "--out " + P("plan2.yaml") + " --json",
+                   &out),
+            0)
+      << out;
+  j = nlohmann::json::parse(out);
+  EXPECT_FALSE(j["rotation"].get<bool>());
+  EXPECT_EQ(j["fitted_parameters"].size(), 6u) << out;
+  EXPECT_FALSE(j["fitted_parameters"].contains("q1.stiffness"));
+  // Text output: one line per fitted parameter.
+  ASSERT_EQ(RunFgc("plan-experiment --robot " + robot + " --grid 3 --out " + P("plan3.yaml"), &out),
+            0)
+      << out;
+  for (const char* name : {"link1.EI_x", "q3.stiffness"})
+    EXPECT_NE(out.find(std::string(name) + ": predicted relative std"), std::string::npos) << out;
+
+  for (const std::string bad : {"--sigma-deg -1", "--sigma-deg 0", "--joints foo"}) {
+    EXPECT_EQ(
+        RunFgc("plan-experiment --robot " + robot + " " + bad + " --out " + P("bad.yaml"), &out), 2)
+        << bad << ": " << out;
+    EXPECT_NE(out.find(bad.substr(0, bad.find(' ')) + ":"), std::string::npos)
+        << bad << ": " << out;
+    EXPECT_FALSE(fs::exists(P("bad.yaml"))) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace fgc::calib
