@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -92,6 +94,29 @@ class Reader {
  private:
   std::string source_;
 };
+
+bool IsPositiveDefinite(const Eigen::Matrix3d& M) {
+  Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (M + M.transpose()));
+  return llt.info() == Eigen::Success && (M - M.transpose()).norm() <= 1e-9 * M.norm();
+}
+
+// A covariance given as 9 numbers, row-major, times `scale` (to SI): symmetric,
+// and positive definite (or semi-definite when !definite).
+Eigen::Matrix3d Covariance(const Reader& rd, const YAML::Node& m, const std::string& name,
+                           const std::string& path, double scale, bool definite) {
+  std::vector<double> v = rd.List(m, m[name], path + name, 9);
+  Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * scale;
+  const bool symmetric = (cov - cov.transpose()).norm() <= 1e-9 * cov.norm();
+  const bool ok = definite ? IsPositiveDefinite(cov)
+                           : symmetric && Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov)
+                                                  .eigenvalues()
+                                                  .minCoeff() >= -1e-12 * cov.norm();
+  if (!ok)
+    rd.Fail(m[name], path + name,
+            std::string("expected a symmetric positive-") + (definite ? "definite" : "semidefinite") +
+                " 3x3 matrix (row-major)");
+  return cov;
+}
 
 std::string Resolve(const std::string& base_dir, const std::string& p) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
@@ -376,14 +401,16 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
             rd.Fail(m["sigma_mm"], key + ".measured.sigma_mm", "expected 3 sigmas > 0 mm");
           bc.measurement_cov_m2 = (s * 1e-3).array().square().matrix().asDiagonal();
         } else if (m["cov_mm2"]) {
-          std::vector<double> v = rd.List(m, m["cov_mm2"], key + ".measured.cov_mm2", 9);
-          Eigen::Matrix3d cov =
-              Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * 1e-6;
-          Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (cov + cov.transpose()));
-          if (llt.info() != Eigen::Success || (cov - cov.transpose()).norm() > 1e-9 * cov.norm())
-            rd.Fail(m["cov_mm2"], key + ".measured.cov_mm2",
-                    "expected a symmetric positive-definite 3x3 matrix (row-major)");
-          bc.measurement_cov_m2 = cov;
+          bc.measurement_cov_m2 = Covariance(rd, m, "cov_mm2", key + ".measured.", 1e-6, true);
+        }
+        if (m["cov_static_mm2"]) {
+          if (!m["cov_mm2"]) rd.Fail(m, key + ".measured", "cov_static_mm2 needs cov_mm2");
+          bc.measurement_static_cov_m2 =
+              Covariance(rd, m, "cov_static_mm2", key + ".measured.", 1e-6, false);
+          if (!IsPositiveDefinite(bc.measurement_cov_m2 - bc.measurement_static_cov_m2))
+            rd.Fail(m["cov_static_mm2"], key + ".measured.cov_static_mm2",
+                    "expected the static-bias part of cov_mm2 (cov_mm2 - cov_static_mm2 "
+                    "positive definite)");
         }
         if (m["rotation_deg"]) {
           bc.has_rotation = true;
@@ -403,14 +430,17 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
             rd.Fail(m["sigma_deg"], key + ".measured.sigma_deg", "expected 3 sigmas > 0 deg");
           bc.rotation_cov_rad2 = (s * kDegToRad).array().square().matrix().asDiagonal();
         } else if (m["cov_deg2"]) {
-          std::vector<double> v = rd.List(m, m["cov_deg2"], key + ".measured.cov_deg2", 9);
-          Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) *
-                                (kDegToRad * kDegToRad);
-          Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (cov + cov.transpose()));
-          if (llt.info() != Eigen::Success || (cov - cov.transpose()).norm() > 1e-9 * cov.norm())
-            rd.Fail(m["cov_deg2"], key + ".measured.cov_deg2",
-                    "expected a symmetric positive-definite 3x3 matrix (row-major)");
-          bc.rotation_cov_rad2 = cov;
+          bc.rotation_cov_rad2 =
+              Covariance(rd, m, "cov_deg2", key + ".measured.", kDegToRad * kDegToRad, true);
+        }
+        if (m["cov_static_deg2"]) {
+          if (!m["cov_deg2"]) rd.Fail(m, key + ".measured", "cov_static_deg2 needs cov_deg2");
+          bc.rotation_static_cov_rad2 = Covariance(rd, m, "cov_static_deg2", key + ".measured.",
+                                                   kDegToRad * kDegToRad, false);
+          if (!IsPositiveDefinite(bc.rotation_cov_rad2 - bc.rotation_static_cov_rad2))
+            rd.Fail(m["cov_static_deg2"], key + ".measured.cov_static_deg2",
+                    "expected the static-bias part of cov_deg2 (cov_deg2 - cov_static_deg2 "
+                    "positive definite)");
         }
       }
       if (YAML::Node v = c["video"]) {
@@ -505,6 +535,13 @@ std::string Relative(const std::string& p, const std::string& base_dir) {
   return ec || rel.empty() ? p : rel.string();
 }
 std::string Num(double v) { return util::FormatDouble(v, 10); }
+// 9 numbers, row-major, times scale.
+std::string Matrix9(const Eigen::Matrix3d& M, double scale) {
+  std::string out = "[";
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) out += (r || k ? ", " : "") + Num(M(r, k) * scale);
+  return out + "]";
+}
 std::string Vec(const Eigen::Vector3d& v, double scale) {
   // + 0.0 turns -0 into 0 in the file.
   return "[" + Num(v.x() * scale + 0.0) + ", " + Num(v.y() * scale + 0.0) + ", " +
@@ -615,21 +652,17 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
     if (c.has_measurement) {
       os << "    measured: {displacement_mm: " << Vec(c.measured_displacement_m, 1e3);
       if (c.measurement_cov_m2.norm() > 0) {
-        os << ", cov_mm2: [";
-        for (int r = 0; r < 3; ++r)
-          for (int k = 0; k < 3; ++k)
-            os << (r || k ? ", " : "") << Num(c.measurement_cov_m2(r, k) * 1e6);
-        os << "]";
+        os << ", cov_mm2: " << Matrix9(c.measurement_cov_m2, 1e6);
+        if (c.measurement_static_cov_m2.norm() > 0)
+          os << ", cov_static_mm2: " << Matrix9(c.measurement_static_cov_m2, 1e6);
       }
       if (c.has_rotation) {
         const double d = 180.0 / 3.14159265358979323846;
         os << ", rotation_deg: " << Vec(c.measured_rotation_rad, d);
         if (c.rotation_cov_rad2.norm() > 0) {
-          os << ", cov_deg2: [";
-          for (int r = 0; r < 3; ++r)
-            for (int k = 0; k < 3; ++k)
-              os << (r || k ? ", " : "") << Num(c.rotation_cov_rad2(r, k) * d * d);
-          os << "]";
+          os << ", cov_deg2: " << Matrix9(c.rotation_cov_rad2, d * d);
+          if (c.rotation_static_cov_rad2.norm() > 0)
+            os << ", cov_static_deg2: " << Matrix9(c.rotation_static_cov_rad2, d * d);
         }
       }
       os << "}\n";

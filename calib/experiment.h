@@ -56,6 +56,11 @@ struct BenchCase {
   Eigen::Vector3d measured_rotation_rad = Eigen::Vector3d::Zero();
   // Covariance of the measured rotation (rad^2); zero = default_sigma_deg.
   Eigen::Matrix3d rotation_cov_rad2 = Eigen::Matrix3d::Zero();
+  // The static tag-bias parts of the two covariances above (included in them;
+  // zero = none given). The fit may rescale them from its residuals
+  // (IdentifyOptions::estimate_static_bias); video measurements fill them.
+  Eigen::Matrix3d measurement_static_cov_m2 = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d rotation_static_cov_rad2 = Eigen::Matrix3d::Zero();
   std::optional<CaseVideo> video;
 };
 

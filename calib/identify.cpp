@@ -669,14 +669,10 @@ std::string Fmt(double v, int digits = 3) {
   return os.str();
 }
 
-}  // namespace
-
-util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const Experiment& ex,
-                                        const IdentifyOptions& opt,
-                                        const model::RobotModel* truth) {
+util::Expected<IdentifyResult> IdentifyOnce(const model::RobotModel& initial, const Experiment& ex,
+                                            const IdentifyOptions& opt,
+                                            const model::RobotModel* truth) {
   const auto t0 = std::chrono::steady_clock::now();
-  QuietCeresLogging();
-  if (util::Status s = CheckInputs(initial, ex, opt); !s.ok()) return s;
   Setup st;
   if (util::Status s = BuildSetup(initial, ex, opt, &st); !s.ok()) return s;
   const int P = st.P();
@@ -946,6 +942,108 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
   res.summary.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+// ---- Static-bias scale (variance components) --------------------------------
+// Case covariance = N + lambda S (N: frame noise + floor, S: the static part the
+// measurement stated, lambda = 1 as stated). Given the residuals e_i of a fit,
+// lambda solves sum_i e_i^T (N_i + lambda S_i)^-1 e_i = dof share of the rows
+// (decreasing in lambda: bisection on log lambda).
+double SolveStaticScale(const std::vector<Eigen::Vector3d>& e, const std::vector<Eigen::Matrix3d>& N,
+                        const std::vector<Eigen::Matrix3d>& S, double dof_share, double max_scale) {
+  auto g = [&](double lambda) {
+    double chi2 = 0.0;
+    for (std::size_t i = 0; i < e.size(); ++i)
+      chi2 += e[i].dot((N[i] + lambda * S[i]).ldlt().solve(e[i]));
+    return chi2 - dof_share;
+  };
+  const double lo_scale = 1e-3;
+  if (g(lo_scale) <= 0) return 0.0;  // even without a static part the residuals are small
+  if (g(max_scale) >= 0) return max_scale;
+  double lo = std::log(lo_scale), hi = std::log(max_scale);
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (g(std::exp(mid)) > 0 ? lo : hi) = mid;
+  }
+  return std::exp(0.5 * (lo + hi));
+}
+
+}  // namespace
+
+util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const Experiment& ex,
+                                        const IdentifyOptions& opt,
+                                        const model::RobotModel* truth) {
+  QuietCeresLogging();
+  if (util::Status s = CheckInputs(initial, ex, opt); !s.ok()) return s;
+  if (!(opt.max_static_bias_scale > 0) || opt.static_bias_iterations < 1)
+    return util::InvalidArgument(
+        "max_static_bias_scale, static_bias_iterations: expected > 0 and >= 1");
+  bool any_static = false;
+  for (const BenchCase& c : ex.cases)
+    any_static = any_static || c.measurement_static_cov_m2.norm() > 0 ||
+                 (c.has_rotation && c.rotation_static_cov_rad2.norm() > 0);
+  if (!opt.estimate_static_bias || !any_static) return IdentifyOnce(initial, ex, opt, truth);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Experiment w = ex;
+  double lambda_d = 1.0, lambda_r = 1.0;
+  util::Expected<IdentifyResult> res = IdentifyOnce(initial, w, opt, truth);
+  for (int it = 0; it < opt.static_bias_iterations && res.ok(); ++it) {
+    // Residuals per kind, noise and static parts (the stated covariances).
+    std::vector<Eigen::Vector3d> ed, er;
+    std::vector<Eigen::Matrix3d> Nd, Sd, Nr, Sr;
+    for (std::size_t k = 0; k < ex.cases.size(); ++k) {
+      const BenchCase& c = ex.cases[k];
+      const CaseFit& f = res->cases[k];
+      const Eigen::MatrixXd W = CaseWhitening(ex, c);
+      const Eigen::MatrixXd cov = (W.transpose() * W).inverse();
+      ed.push_back(f.predicted_m - f.measured_m);
+      Sd.push_back(c.measurement_static_cov_m2);
+      Nd.push_back(cov.topLeftCorner<3, 3>() - c.measurement_static_cov_m2);
+      if (c.has_rotation) {
+        er.push_back(f.predicted_rotation_rad - f.measured_rotation_rad);
+        Sr.push_back(c.rotation_static_cov_rad2);
+        Nr.push_back(cov.bottomRightCorner<3, 3>() - c.rotation_static_cov_rad2);
+      }
+    }
+    const int rows = 3 * static_cast<int>(ed.size() + er.size()) + 6 * static_cast<int>(ex.sag_cases.size());
+    const double dof = res->summary.dof;
+    const double new_d =
+        SolveStaticScale(ed, Nd, Sd, dof * 3.0 * ed.size() / rows, opt.max_static_bias_scale);
+    const double new_r = er.empty() ? 1.0
+                                    : SolveStaticScale(er, Nr, Sr, dof * 3.0 * er.size() / rows,
+                                                       opt.max_static_bias_scale);
+    const bool settled = std::abs(new_d - lambda_d) <= 0.02 * std::max(lambda_d, 0.05) &&
+                         std::abs(new_r - lambda_r) <= 0.02 * std::max(lambda_r, 0.05);
+    lambda_d = new_d;
+    lambda_r = new_r;
+    if (settled && it > 0) break;
+    for (std::size_t k = 0; k < ex.cases.size(); ++k) {
+      const BenchCase& c = ex.cases[k];
+      BenchCase& cw = w.cases[k];
+      if (c.measurement_cov_m2.norm() > 0)
+        cw.measurement_cov_m2 =
+            c.measurement_cov_m2 + (lambda_d - 1.0) * c.measurement_static_cov_m2;
+      if (c.has_rotation && c.rotation_cov_rad2.norm() > 0)
+        cw.rotation_cov_rad2 = c.rotation_cov_rad2 + (lambda_r - 1.0) * c.rotation_static_cov_rad2;
+    }
+    res = IdentifyOnce(initial, w, opt, truth);
+  }
+  if (!res.ok()) return res;
+  IdentifyResult out = std::move(res).value();
+  out.summary.static_bias_estimated = true;
+  out.summary.static_bias_scale_displacement = lambda_d;
+  out.summary.static_bias_scale_rotation = lambda_r;
+  for (double l : {lambda_d, lambda_r})
+    if (l >= opt.max_static_bias_scale) {
+      out.warnings.push_back(
+          "static tag-bias scale at its cap " + Fmt(opt.max_static_bias_scale) +
+          ": the residuals are larger than the tag noise explains (see fit_quality)");
+      break;
+    }
+  out.summary.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
 }
 
 }  // namespace fgc::calib

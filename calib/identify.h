@@ -61,6 +61,15 @@ struct IdentifyOptions {
   double max_chi2_per_dof = 4.0;
   // When the fit is poor and joints were held, refit with them free and report the drop.
   bool diagnose = true;
+  // Cases whose covariance has a static tag-bias part (video measurements:
+  // BenchCase::measurement_static_cov_m2 / rotation_static_cov_rad2): rescale
+  // that part by factors estimated from the residuals, one for the
+  // displacement rows and one for the rotation rows, such that each kind's
+  // chi^2 equals its share of the dof (method of moments; refit, up to
+  // static_bias_iterations times). The factors stay within [0, max_static_bias_scale].
+  bool estimate_static_bias = true;
+  double max_static_bias_scale = 4.0;
+  int static_bias_iterations = 4;
   int max_iterations = 100;           // Levenberg-Marquardt iterations
   double function_tolerance = 1e-12;  // relative cost change to stop
   double parameter_tolerance = 1e-10;
@@ -142,6 +151,11 @@ struct IdentifySummary {
   int dof = 0;                                  // residuals - fitted parameters
   double covariance_scale = 1.0;
   double rms_residual_mm = 0.0;  // bench displacements and sag translations
+  // Estimated static-bias scale factors (1 = as the measurement stated them;
+  // estimated = some case carried a static part and the estimation was on).
+  bool static_bias_estimated = false;
+  double static_bias_scale_displacement = 1.0;
+  double static_bias_scale_rotation = 1.0;
   double solve_time_s = 0.0;
   std::string message;
   std::string BriefReport() const;

@@ -131,6 +131,9 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
                               {"dof", s.dof},
                               {"chi2_per_dof", s.dof > 0 ? s.chi2 / s.dof : 0.0},
                               {"covariance_scale", s.covariance_scale}};
+  j["static_bias_scale"] = {{"estimated", s.static_bias_estimated},
+                            {"displacement", s.static_bias_scale_displacement},
+                            {"rotation", s.static_bias_scale_rotation}};
   j["solver"] = {{"converged", s.converged},       {"iterations", s.iterations},
                  {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost},
                  {"time_s", s.solve_time_s},       {"message", s.message}};

@@ -110,6 +110,10 @@ util::Status AssignSegments(const SegmentSummary& sum, const std::string& tracks
     ex->cases[i].has_measurement = false;  // measured from the tracks by calibrate
     ex->cases[i].measured_displacement_m.setZero();
     ex->cases[i].measurement_cov_m2.setZero();
+    ex->cases[i].measurement_static_cov_m2.setZero();
+    ex->cases[i].has_rotation = false;
+    ex->cases[i].rotation_cov_rad2.setZero();
+    ex->cases[i].rotation_static_cov_rad2.setZero();
   }
   return {};
 }

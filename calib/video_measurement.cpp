@@ -22,6 +22,8 @@ struct SegmentStats {
   Eigen::Matrix3d R_mean = Eigen::Matrix3d::Identity();  // foot tag orientation (group frame)
   Eigen::Matrix3d rot_cov_of_mean = Eigen::Matrix3d::Zero();  // rad^2, rotation vectors
   double rot_frame_var = 0.0;  // per-frame rotation variance per axis (rad^2)
+  Eigen::Matrix3d static_cov = Eigen::Matrix3d::Zero();      // static-bias parts of the
+  Eigen::Matrix3d rot_static_cov = Eigen::Matrix3d::Zero();  // covariances above
   int rejected = 0;            // outlier frames left out
 };
 
@@ -321,6 +323,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         }
         CR /= std::max<std::size_t>(1, group_T_foot.size() - 1);
         st.rot_cov_of_mean = CR * (1.0 / group_T_foot.size() + opt.static_bias_factor);
+        st.rot_static_cov = CR * opt.static_bias_factor;
         st.rot_frame_var = CR.trace() / 3.0;
         st.n = static_cast<int>(pts.size());
         for (const auto& p : pts) st.mean += p;
@@ -329,6 +332,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         for (const auto& p : pts) C += (p - st.mean) * (p - st.mean).transpose();
         C /= std::max(1, st.n - 1);
         st.cov_of_mean = C * (1.0 / st.n + opt.static_bias_factor);
+        st.static_cov = C * opt.static_bias_factor;
         return st;
       };
       const SegmentStats u = stats(bu, fu), l = stats(bl, fl);
@@ -337,6 +341,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
       const double floor_m = opt.sigma_floor_mm * 1e-3;
       c.measurement_cov_m2 = R * (l.cov_of_mean + u.cov_of_mean) * R.transpose() +
                              Eigen::Matrix3d::Identity() * floor_m * floor_m;
+      c.measurement_static_cov_m2 = R * (l.static_cov + u.static_cov) * R.transpose();
       c.has_measurement = true;
       if (opt.measure_rotation && tags.foot_rotation) {
         // dR in the group's axes, then in body axes: rv(B dR B^T) = B rv(dR).
@@ -345,6 +350,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
         c.rotation_cov_rad2 = R * (l.rot_cov_of_mean + u.rot_cov_of_mean) * R.transpose() +
                               Eigen::Matrix3d::Identity() * floor_rad * floor_rad;
+        c.rotation_static_cov_rad2 = R * (l.rot_static_cov + u.rot_static_cov) * R.transpose();
       }
       if (diag) {
         diag->case_names.push_back(c.name);

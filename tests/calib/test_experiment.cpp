@@ -145,5 +145,52 @@ TEST(Experiment, RoundTripsThroughYaml) {
   EXPECT_NEAR(b.priors[0].I_x_m4(), a.priors[0].I_x_m4(), 1e-24);
 }
 
+// Foot rotation rows and static-bias parts: parsed in their units, written back
+// unchanged, and the inconsistent forms rejected with file:line and the key.
+TEST(Experiment, RotationAndStaticBiasParts) {
+  const std::string head =
+      "format_version: 1\ncases:\n  - name: r\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n"
+      "    load: {force_N: [0, 0, 1]}\n";
+  const std::string good =
+      head +
+      "    measured: {displacement_mm: [1, 2, 3], cov_mm2: [4, 0, 0, 0, 4, 0, 0, 0, 4], "
+      "cov_static_mm2: [1, 0, 0, 0, 1, 0, 0, 0, 1], rotation_deg: [0.5, -0.25, 2], "
+      "cov_deg2: [0.01, 0, 0, 0, 0.04, 0, 0, 0, 0.09], cov_static_deg2: [0.005, 0, 0, 0, 0, 0, 0, 0, 0]}\n";
+  Experiment a = util::ValueOrThrow(ParseExperimentYaml(good, "rot.yaml"));
+  const BenchCase& c = a.cases[0];
+  const double rad = M_PI / 180.0;
+  EXPECT_TRUE(c.has_rotation);
+  EXPECT_NEAR(c.measured_rotation_rad.z(), 2 * rad, 1e-15);
+  EXPECT_NEAR(c.rotation_cov_rad2(1, 1), 0.04 * rad * rad, 1e-18);     // (0.2 deg)^2
+  EXPECT_NEAR(c.rotation_static_cov_rad2(0, 0), 0.005 * rad * rad, 1e-18);
+  EXPECT_NEAR(c.measurement_static_cov_m2(2, 2), 1e-6, 1e-18);          // 1 mm^2
+  Experiment b = util::ValueOrThrow(ParseExperimentYaml(ExperimentToYaml(a), "rt.yaml"));
+  const BenchCase& d = b.cases[0];
+  EXPECT_TRUE(d.has_rotation);
+  EXPECT_NEAR((d.measured_rotation_rad - c.measured_rotation_rad).norm(), 0, 1e-12);
+  EXPECT_NEAR((d.rotation_cov_rad2 - c.rotation_cov_rad2).norm(), 0, 1e-15);
+  EXPECT_NEAR((d.rotation_static_cov_rad2 - c.rotation_static_cov_rad2).norm(), 0, 1e-15);
+  EXPECT_NEAR((d.measurement_static_cov_m2 - c.measurement_static_cov_m2).norm(), 0, 1e-15);
+  struct Bad {
+    std::string measured, needle;
+  };
+  for (const Bad& bad : std::vector<Bad>{
+           {"{displacement_mm: [1, 2, 3], sigma_deg: [1, 1, 1]}", "without rotation_deg"},
+           {"{displacement_mm: [1, 2, 3], rotation_deg: [100, 0, 0]}", "under 90 deg"},
+           {"{displacement_mm: [1, 2, 3], rotation_deg: [1, 0, 0], sigma_deg: [1, 0, 1]}",
+            "sigma_deg"},
+           {"{displacement_mm: [1, 2, 3], cov_mm2: [1, 0, 0, 0, 1, 0, 0, 0, 1], cov_static_mm2: [2, "
+            "0, 0, 0, 1, 0, 0, 0, 1]}",
+            "cov_static_mm2"},
+           {"{displacement_mm: [1, 2, 3], cov_static_mm2: [1, 0, 0, 0, 1, 0, 0, 0, 1]}",
+            "needs cov_mm2"}}) {
+    util::Expected<Experiment> e =
+        ParseExperimentYaml(head + "    measured: " + bad.measured + "\n", "bad.yaml");
+    ASSERT_FALSE(e.ok()) << bad.measured;
+    EXPECT_NE(e.status().message().find("bad.yaml:"), std::string::npos) << e.status().message();
+    EXPECT_NE(e.status().message().find(bad.needle), std::string::npos) << e.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace fgc::calib

@@ -258,6 +258,43 @@ TEST(SoftServoFit, AutoHoldsRigidJoints) {
   EXPECT_TRUE(r.fit_quality.ok);
 }
 
+// The static tag-bias scale is estimated from the residuals: cases whose true
+// noise is N + 2.5 S (displacement) and N_r + 0.4 S_r (rotation), stated as
+// N + S: the fit recovers 2.5 and 0.4, and chi2/dof comes out near 1.
+TEST(StaticBias, VarianceComponentsRecoverTheScale) {
+  const model::RobotModel truth = SoftServo();
+  Experiment ex = RandomCases(truth, 60, 61);
+  std::mt19937 rng(62);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Matrix3d Nd = Eigen::Vector3d(1.0, 0.8, 2.0).cwiseAbs2().asDiagonal() * 1e-10;
+  const Eigen::Matrix3d Sd = Eigen::Vector3d(1.5, 1.0, 3.0).cwiseAbs2().asDiagonal() * 1e-10;
+  const double rad = 3.14159265358979323846 / 180.0;
+  const Eigen::Matrix3d Nr = Eigen::Vector3d(0.01, 0.02, 0.01).cwiseAbs2().asDiagonal() * rad * rad;
+  const Eigen::Matrix3d Sr = Eigen::Vector3d(0.03, 0.02, 0.03).cwiseAbs2().asDiagonal() * rad * rad;
+  const Eigen::Matrix3d Ld = Eigen::LLT<Eigen::Matrix3d>(Nd + 2.5 * Sd).matrixL();
+  const Eigen::Matrix3d Lr = Eigen::LLT<Eigen::Matrix3d>(Nr + 0.4 * Sr).matrixL();
+  for (BenchCase& c : ex.cases) {
+    BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
+    c.measured_displacement_m = p.displacement_m + Ld * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    c.measured_rotation_rad = p.rotation_rad + Lr * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    c.has_measurement = c.has_rotation = true;
+    c.measurement_cov_m2 = Nd + Sd;
+    c.measurement_static_cov_m2 = Sd;
+    c.rotation_cov_rad2 = Nr + Sr;
+    c.rotation_static_cov_rad2 = Sr;
+  }
+  IdentifyResult r = util::ValueOrThrow(Identify(Ef1(), ex, IdentifyOptions{}, &truth));
+  EXPECT_TRUE(r.summary.static_bias_estimated);
+  EXPECT_NEAR(r.summary.static_bias_scale_displacement, 2.5, 0.6);
+  EXPECT_NEAR(r.summary.static_bias_scale_rotation, 0.4, 0.2);
+  EXPECT_NEAR(r.fit_quality.chi2_per_dof, 1.0, 0.1);
+  IdentifyOptions off;
+  off.estimate_static_bias = false;
+  IdentifyResult r0 = util::ValueOrThrow(Identify(Ef1(), ex, off, &truth));
+  EXPECT_FALSE(r0.summary.static_bias_estimated);
+  EXPECT_DOUBLE_EQ(r0.summary.static_bias_scale_displacement, 1.0);
+}
+
 // chi-square survival function against tabulated values (Abramowitz & Stegun
 // table 26.8 / any chi2 table): P(chi2_1 >= 3.841) = 0.05, P(chi2_10 >= 18.307)
 // = 0.05, P(chi2_2 >= x) = exp(-x/2) exactly.
