@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "model/leg_ik.h"
@@ -25,6 +26,19 @@ constexpr double kMaxInt = 2147483647.0;  // ids and frame numbers must fit an i
 struct ParseError {
   std::string message;
 };
+
+// Levenshtein distance (for "did you mean").
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
 
 class Reader {
  public:
@@ -89,6 +103,31 @@ class Reader {
     if (v != std::floor(v) || std::abs(v) > kMaxInt) Fail(n, key, "expected an integer id");
     return static_cast<int>(v);
   }
+  // Every key of `map` must be in `allowed`: a typo would otherwise silently
+  // change the result. The error names the nearest valid key.
+  void Keys(const YAML::Node& map, const std::string& path,
+            std::initializer_list<const char*> allowed) const {
+    if (!map || !map.IsMap()) return;
+    for (const auto& kv : map) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || k == a;
+      if (ok) continue;
+      std::string best;
+      std::size_t best_d = std::string::npos;
+      for (const char* a : allowed) {
+        const std::size_t d = EditDistance(k, a);
+        if (d < best_d) best_d = d, best = a;
+      }
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      Fail(kv.first, path + k,
+           "unknown key" +
+               (best_d <= std::max<std::size_t>(2, best.size() / 3) ? " (did you mean " + best + "?)"
+                                                                    : std::string()) +
+               "; expected one of: " + list);
+    }
+  }
   const std::string& source() const { return source_; }
 
  private:
@@ -136,6 +175,7 @@ void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, do
                Eigen::Vector3d* force, double* mass) {
   if (!n.IsMap())
     rd.Fail(n, key, "expected {force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}");
+  rd.Keys(n, key + ".", {"force_N", "mass_kg", "direction_body"});
   if (n["force_N"]) {
     if (n["mass_kg"]) rd.Fail(n, key, "give either force_N or mass_kg, not both");
     *force = rd.Vec3(n, n["force_N"], key + ".force_N");
@@ -153,6 +193,9 @@ void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, do
 // One `type: sag` case (format: docs/calibration.md, "Sag test").
 SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& key,
                      const std::string& base_dir) {
+  rd.Keys(c, key + ".",
+          {"name", "type", "climbing_angle_deg", "climbing_angle_rad", "stance_legs", "q_cmd_rad",
+           "q_cmd_deg", "payload_kg", "reference_payload_kg", "video", "measured"});
   SagCase sc;
   sc.source_line = c.Mark().line + 1;
   sc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : key;
@@ -195,6 +238,9 @@ SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& k
       rd.Fail(v, vk,
               "expected {tracks, unloaded_frames, loaded_frames, surface_tags, body_tags, "
               "tag_size_mm}");
+    rd.Keys(v, vk + ".",
+            {"tracks", "unloaded_frames", "loaded_frames", "surface_tags", "body_tags",
+             "tag_size_mm"});
     SagVideo sv;
     sv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], vk + ".tracks"));
     sv.unloaded = rd.Range(v, v["unloaded_frames"], vk + ".unloaded_frames");
@@ -225,6 +271,7 @@ SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& k
     if (!m.IsMap())
       rd.Fail(m, key + ".measured",
               "expected {translation_mm: [dx, dy, dz], rotation_deg: [droll, dpitch, dyaw]}");
+    rd.Keys(m, key + ".measured.", {"translation_mm", "rotation_deg", "sigma_mm", "sigma_deg"});
     sc.has_measurement = true;
     sc.measured_pose_change.head<3>() =
         rd.Vec3(m, m["translation_mm"], key + ".measured.translation_mm") * 1e-3;
@@ -274,6 +321,9 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
     Experiment ex;
     ex.source_path = source;
     if (!root.IsMap()) rd.Fail(root, "(top level)", "expected a map with format_version, cases");
+    rd.Keys(root, "",
+            {"format_version", "name", "type", "robot", "truth_robot", "camera", "gravity_mps2",
+             "default_sigma_mm", "default_sigma_deg", "tags", "priors", "cases"});
     double version = rd.Required(root, "format_version", "");
     if (version != 1) rd.Fail(root["format_version"], "format_version", "expected 1");
     if (root["name"]) ex.name = rd.String(root, root["name"], "name");
@@ -300,6 +350,9 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
 
     if (YAML::Node t = root["tags"]) {
       if (!t.IsMap()) rd.Fail(t, "tags", "expected a map");
+      rd.Keys(t, "tags.",
+              {"family", "foot_tag_size_mm", "foot_tag_id", "body_tag_ids", "body_tag_size_mm",
+               "body_group", "body_R_group_rpy_deg", "foot_rotation"});
       TagSetup tags;
       if (t["family"]) tags.family = rd.String(t, t["family"], "tags.family");
       tags.tag_size_m = rd.Required(t, "foot_tag_size_mm", "tags.") * 1e-3;
@@ -329,6 +382,7 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
 
     if (YAML::Node p = root["priors"]) {
       if (!p.IsMap()) rd.Fail(p, "priors", "expected a map with weight, links");
+      rd.Keys(p, "priors.", {"weight", "links"});
       ex.prior_weight = rd.Optional(p, "weight", "priors.", 1.0);
       if (ex.prior_weight < 0) rd.Fail(p["weight"], "priors.weight", "expected >= 0");
       YAML::Node links = p["links"];
@@ -336,6 +390,8 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       for (std::size_t i = 0; i < links.size(); ++i) {
         const std::string key = "priors.links[" + std::to_string(i) + "].";
         YAML::Node l = links[i];
+        if (!l.IsMap()) rd.Fail(l, key.substr(0, key.size() - 1), "expected a map");
+        rd.Keys(l, key, {"link", "E_GPa", "E_rel_sigma", "extent_x_mm", "extent_z_mm", "wall_mm"});
         Experiment::SectionPrior sp;
         sp.link = rd.String(l, l["link"], key + "link");
         sp.E_Pa = rd.Optional(l, "E_GPa", key, 2.3) * 1e9;
@@ -365,6 +421,9 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       }
       if (type != "bench")
         rd.Fail(c["type"], key + ".type", "expected 'bench' or 'sag', got '" + type + "'");
+      rd.Keys(c, key + ".",
+              {"name", "type", "leg", "q_cmd_rad", "q_cmd_deg", "foot_target_mm", "load",
+               "reference_load", "measured", "video"});
       BenchCase bc;
       bc.source_line = c.Mark().line + 1;
       bc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : "case" + std::to_string(i + 1);
@@ -390,6 +449,9 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       if (YAML::Node m = c["measured"]) {
         if (!m.IsMap())
           rd.Fail(m, key + ".measured", "expected {displacement_mm: [dx, dy, dz], sigma_mm: [..]}");
+        rd.Keys(m, key + ".measured.",
+                {"displacement_mm", "sigma_mm", "cov_mm2", "cov_static_mm2", "rotation_deg",
+                 "sigma_deg", "cov_deg2", "cov_static_deg2"});
         bc.has_measurement = true;
         bc.measured_displacement_m =
             rd.Vec3(m, m["displacement_mm"], key + ".measured.displacement_mm") * 1e-3;
@@ -447,6 +509,7 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
         if (!v.IsMap())
           rd.Fail(v, key + ".video",
                   "expected {tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}");
+        rd.Keys(v, key + ".video.", {"tracks", "unloaded_frames", "loaded_frames"});
         CaseVideo cv;
         cv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], key + ".video.tracks"));
         cv.unloaded = rd.Range(v, v["unloaded_frames"], key + ".video.unloaded_frames");
@@ -455,6 +518,18 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
       }
       ex.cases.push_back(std::move(bc));
     }
+    // Case names are how reports, segments and videos refer to cases; a repeated
+    // name (e.g. a YAML alias of one case) would also weight that case twice.
+    std::map<std::string, int> first_line;
+    auto unique = [&](const std::string& name, int line) {
+      auto [it, inserted] = first_line.emplace(name, line);
+      if (!inserted)
+        throw ParseError{source + ":" + std::to_string(line) + ": cases: duplicate case name '" +
+                         name + "' (first at line " + std::to_string(it->second) +
+                         "); expected unique names"};
+    };
+    for (const BenchCase& c : ex.cases) unique(c.name, c.source_line);
+    for (const SagCase& c : ex.sag_cases) unique(c.name, c.source_line);
     return ex;
   } catch (const ParseError& e) {
     return util::InvalidArgument(e.message);

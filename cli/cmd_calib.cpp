@@ -31,6 +31,7 @@ struct CalibrateArgs {
   std::string body_pose = "per-case";
   bool no_chi2_scale = false;
   bool no_linear_start = false;
+  bool fixed_static_bias = false;
   bool allow_unidentifiable = false;
   bool json = false;
 };
@@ -55,6 +56,7 @@ int RunCalibrate(const CalibrateArgs& a) {
   opt.identifiable_max_rel_std = a.identifiable_max_rel_std;
   opt.scale_covariance_by_chi2 = !a.no_chi2_scale;
   opt.linear_start = !a.no_linear_start;
+  opt.estimate_static_bias = !a.fixed_static_bias;
   opt.max_chi2_per_dof = a.max_chi2_per_dof;
 
   calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
@@ -306,6 +308,9 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   c->add_option("--max-chi2-per-dof", ca->max_chi2_per_dof,
                 "Fit quality: report.json fit_quality.ok is false and a warning is printed when "
                 "chi2/dof exceeds this (default 4)");
+  c->add_flag("--fixed-static-bias", ca->fixed_static_bias,
+              "Keep the static tag-bias part of video covariances as measured (b = 1) instead of "
+              "scaling it by factors estimated from the residuals");
   c->add_flag("--no-linear-start", ca->no_linear_start,
               "Start the fit at the robot file's values instead of the small-load linear "
               "compliance solve");

@@ -870,6 +870,49 @@ TEST(Reliability, CalibrateExperimentWrongType) {
   ExpectNoOutput(s.out());
 }
 
+// Issue 12 item 3: a typo in an experiment key is an error naming file:line and the nearest
+// valid key (before: silently ignored, e.g. gravity 9.81 instead of the intended value).
+TEST(Reliability, CalibrateExperimentUnknownKeys) {
+  Scratch s("rel_exp_unknown");
+  const std::string head = "format_version: 1\n";
+  const std::string c =
+      "cases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
+      "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n";
+  struct Typo {
+    std::string text, line, key, suggestion;
+  };
+  const std::vector<Typo> typos = {
+      {head + "gravty_mps2: 3\n" + c, "e.yaml:2", "gravty_mps2", "did you mean gravity_mps2?"},
+      {head + c + "    refrence_load: {force_N: [0, 0, 0]}\n", "e.yaml:8", "cases[0].refrence_load",
+       "did you mean reference_load?"},
+      {head + c + "    lod_typo: 1\n", "e.yaml:8", "cases[0].lod_typo", "unknown key"},
+      {head + "cases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, "
+              "0, 1]}\n    measured: {displacement_mm: [0, 0, 1], sigmamm: [1, 1, 1]}\n",
+       "e.yaml:7", "cases[0].measured.sigmamm", "did you mean sigma_mm?"},
+  };
+  for (const Typo& t : typos) {
+    WriteText(s.in("e.yaml"), t.text);
+    const CliResult r =
+        Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml")));
+    ExpectError(r, 1, {t.line, t.key, t.suggestion});
+    ExpectNoOutput(s.out());
+  }
+}
+
+// Issue 12 item 3: 200 YAML aliases of one case were 201 cases, silently weighted.
+TEST(Reliability, CalibrateExperimentDuplicateCaseNames) {
+  Scratch s("rel_exp_dup");
+  std::string text =
+      "format_version: 1\ncases:\n  - &c {name: p01, leg: LF, q_cmd_rad: [0, 0, 0], load: {force_N: "
+      "[0, 0, 1]}, measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}}\n";
+  for (int k = 0; k < 200; ++k) text += "  - *c\n";
+  WriteText(s.in("e.yaml"), text);
+  const CliResult r =
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml")));
+  ExpectError(r, 1, {"e.yaml:3", "duplicate case name 'p01'", "expected unique names"});
+  ExpectNoOutput(s.out());
+}
+
 TEST(Reliability, CalibrateExperimentMissingLoad) {
   Scratch s("rel_exp_key");
   WriteText(s.in("e.yaml"),
