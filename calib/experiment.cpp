@@ -14,6 +14,7 @@
 #include "model/leg_ik.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/yaml_keys.h"
 
 namespace fgc::calib {
 namespace {
@@ -26,19 +27,6 @@ constexpr double kMaxInt = 2147483647.0;  // ids and frame numbers must fit an i
 struct ParseError {
   std::string message;
 };
-
-// Levenshtein distance (for "did you mean").
-std::size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 class Reader {
  public:
@@ -108,24 +96,11 @@ class Reader {
   void Keys(const YAML::Node& map, const std::string& path,
             std::initializer_list<const char*> allowed) const {
     if (!map || !map.IsMap()) return;
+    const std::vector<std::string> names(allowed.begin(), allowed.end());
     for (const auto& kv : map) {
       const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || k == a;
-      if (ok) continue;
-      std::string best;
-      std::size_t best_d = std::string::npos;
-      for (const char* a : allowed) {
-        const std::size_t d = EditDistance(k, a);
-        if (d < best_d) best_d = d, best = a;
-      }
-      std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      Fail(kv.first, path + k,
-           "unknown key" +
-               (best_d <= std::max<std::size_t>(2, best.size() / 3) ? " (did you mean " + best + "?)"
-                                                                    : std::string()) +
-               "; expected one of: " + list);
+      const std::string m = util::UnknownKeyMessage(k, names);
+      if (!m.empty()) Fail(kv.first, path + k, m);
     }
   }
   const std::string& source() const { return source_; }

@@ -6,6 +6,7 @@ add_library(fgc_model
   util/csv.cpp
   util/atomic_file.cpp
   util/progress.cpp
+  util/yaml_keys.cpp
   robot_model.cpp
   leg_kinematics.cpp
   leg_ik.cpp

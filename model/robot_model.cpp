@@ -15,6 +15,7 @@
 #include "model/leg_kinematics.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/yaml_keys.h"
 
 namespace fgc::model {
 namespace {
@@ -59,11 +60,9 @@ class Reader {
                  const std::set<std::string>& allowed) const {
     for (const auto& kv : map) {
       const std::string key = kv.first.as<std::string>();
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(Join(path, key), "unknown key (allowed: " + list + ")", kv.first);
-      }
+      const std::string m =
+          util::UnknownKeyMessage(key, std::vector<std::string>(allowed.begin(), allowed.end()));
+      if (!m.empty()) Fail(Join(path, key), m, kv.first);
     }
   }
 

@@ -11,6 +11,7 @@
 
 #include "model/util/atomic_file.h"
 #include "model/util/progress.h"
+#include "model/util/yaml_keys.h"
 #include "vision/apriltag_detector.h"
 
 namespace fgc::vision {
@@ -92,6 +93,21 @@ util::Expected<CalibrationBoard> LoadBoard(const std::string& path) {
       return n[key];
     };
     const std::string type = need("target_type").as<std::string>();
+    // Kalibr's keys for the type, plus startId / family (AprilGrid extensions).
+    const std::vector<std::string> keys =
+        type == "aprilgrid"
+            ? std::vector<std::string>{"target_type", "tagCols", "tagRows", "tagSize",
+                                       "tagSpacing", "startId", "family"}
+            : std::vector<std::string>{"target_type", "targetCols", "targetRows",
+                                       "rowSpacingMeters", "colSpacingMeters"};
+    if (n.IsMap())
+      for (const auto& kv : n) {
+        const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+        const std::string m = util::UnknownKeyMessage(k, keys);
+        if (!m.empty())
+          throw util::Error(path + ":" + std::to_string(kv.first.Mark().line + 1) + ": " + k +
+                            ": " + m);
+      }
     if (type == "aprilgrid") {
       b.type = CalibrationBoard::Type::kAprilGrid;
       b.tag_cols = need("tagCols").as<int>();

@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/yaml_keys.h"
 
 namespace fgc::vision {
 
@@ -89,6 +90,19 @@ util::Expected<CameraModel> LoadCamera(const std::string& path) {
   CameraModel c;
   cv::Mat K, D;
   try {
+    // The keys this file format has, plus those OpenCV's calibration sample
+    // writes beside them (read past, not used).
+    static const std::vector<std::string> kKeys = {
+        "image_width", "image_height", "camera_matrix", "distortion_coefficients", "rms",
+        "calibration_time", "nr_of_frames", "nframes", "flags", "fisheye_model",
+        "avg_reprojection_error", "per_view_reprojection_errors", "extrinsic_parameters",
+        "image_points", "grid_points", "board_width", "board_height", "square_size"};
+    const cv::FileNode root = fs.root();
+    for (cv::FileNodeIterator it = root.begin(); it != root.end(); ++it) {
+      const std::string k = (*it).name();
+      const std::string m = util::UnknownKeyMessage(k, kKeys);
+      if (!m.empty()) return util::InvalidArgument(path + ": " + k + ": " + m);
+    }
     fs["camera_matrix"] >> K;
     fs["distortion_coefficients"] >> D;
     if (fs["image_width"].empty() || fs["image_height"].empty())

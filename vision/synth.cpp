@@ -16,6 +16,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/yaml_keys.h"
 #include "model/util/csv.h"
 #include "model/util/progress.h"
 #include "vision/apriltag_detector.h"
@@ -457,6 +458,19 @@ double Num(const YAML::Node& n, const std::string& where) {
   }
 }
 
+// Unknown keys are errors naming the key path, the line and the nearest valid key.
+void CheckKeys(const YAML::Node& map, const std::string& where,
+               const std::vector<std::string>& allowed) {
+  if (!map || !map.IsMap()) return;
+  for (const auto& kv : map) {
+    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+    const std::string m = util::UnknownKeyMessage(k, allowed);
+    if (!m.empty())
+      throw SceneError("line " + std::to_string(kv.first.Mark().line + 1) + ": " + where + k +
+                       ": " + m);
+  }
+}
+
 Eigen::Isometry3d PoseNode(const YAML::Node& n, const std::string& where) {
   if (!n || !n.IsMap())
     throw SceneError(where + ": expected {t_mm: [x, y, z], r_rad: [rx, ry, rz]}");
@@ -481,6 +495,21 @@ util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
   const fs::path dir = fs::path(path).parent_path();
   try {
     if (!root.IsMap()) throw SceneError("expected a map with keys camera, fps, frames, tags");
+    CheckKeys(root, "",
+              {"camera_file", "camera", "fps", "family", "board", "frames", "tags", "poses_csv"});
+    CheckKeys(root["camera"], "camera.",
+              {"width", "height", "hfov_deg", "fx", "fy", "cx", "cy", "distortion"});
+    CheckKeys(root["board"], "board.", {"file", "views", "distance_mm", "tilt_deg"});
+    if (const YAML::Node tl = root["tags"]; tl && tl.IsSequence())
+      for (std::size_t i = 0; i < tl.size(); ++i) {
+        const std::string w = "tags[" + std::to_string(i) + "].";
+        CheckKeys(tl[i], w, {"id", "size_mm", "keyframes", "pose", "sine"});
+        CheckKeys(tl[i]["pose"], w + "pose.", {"t_mm", "r_rad"});
+        CheckKeys(tl[i]["sine"], w + "sine.", {"amplitude_mm", "period_s"});
+        if (const YAML::Node k = tl[i]["keyframes"]; k && k.IsSequence())
+          for (std::size_t j = 0; j < k.size(); ++j)
+            CheckKeys(k[j], w + "keyframes[" + std::to_string(j) + "].", {"frame", "t_mm", "r_rad"});
+      }
     if (root["camera_file"]) {
       fs::path cp = root["camera_file"].as<std::string>();
       if (cp.is_relative()) cp = dir / cp;

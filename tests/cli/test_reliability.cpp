@@ -375,6 +375,35 @@ TEST(Reliability, CalibrateCameraBoardMissingKey) {
   ExpectNoOutput(s.out());
 }
 
+// Issue 12 item 3: misspelt keys in board, camera and scene files are errors naming the key and
+// the nearest valid one (they were silently ignored).
+TEST(Reliability, BoardCameraSceneUnknownKeys) {
+  Scratch s("rel_unknown_vision");
+  WriteText(s.in("board.yaml"),
+            "target_type: aprilgrid\ntagCols: 3\ntagRows: 3\ntagSize: 0.02\ntagSpacing: 0.3\n"
+            "tagSpacng: 0.5\n");
+  ExpectError(Fgc("calibrate-camera x.avi --board " + Q(s.in("board.yaml")) + " --out " +
+                  Q(s.out("cam.yaml"))),
+              1, {"board.yaml:6", "tagSpacng", "did you mean tagSpacing?"});
+  ExpectNoOutput(s.out());
+  WriteTaglessVideo(s.in("blank.avi"), 3);
+  WriteText(s.in("cam.yaml"),
+            "%YAML:1.0\n---\nimage_width: 64\nimage_height: 48\ncamera_matrix: !!opencv-matrix\n"
+            "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 50., 0., 32., 0., 50., 24., 0., 0., 1. ]\n"
+            "distortion_coeficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+            "   data: [ 0., 0., 0., 0., 0. ]\n");
+  ExpectError(Fgc("track " + Q(s.in("blank.avi")) + " --camera " + Q(s.in("cam.yaml")) +
+                  " --tag-size-mm 20 --out " + Q(s.out("t.csv"))),
+              1, {"cam.yaml", "distortion_coeficients", "did you mean distortion_coefficients?"});
+  ExpectNoOutput(s.out());
+  WriteText(s.in("scene.yaml"),
+            "camera: {width: 320, height: 240, hfov_deg: 60}\nfps: 10\nframes: 2\ntags:\n"
+            "  - {id: 1, size_mm: 40, pose: {t_mm: [0, 0, 300], r_rd: [0, 0, 0]}}\n");
+  ExpectError(Fgc("synth --scene " + Q(s.in("scene.yaml")) + " --out " + Q(s.out("v.avi"))), 1,
+              {"scene.yaml", "line 5", "tags[0].pose.r_rd", "did you mean r_rad?"});
+  ExpectNoOutput(s.out());
+}
+
 TEST(Reliability, ScaleCoincidentPoints) {
   ExpectError(Fgc("scale --points 1,1,1,1 --length-mm 490"), 2, {"--points"});
 }
