@@ -145,9 +145,23 @@ int RunTrack(TrackArgs& a) {
               << (ranges.size() > 80 ? ranges.substr(0, ranges.find(',', 60)) + ",..." : ranges)
               << " (" << sum.stats.frames - sum.frames_per_tag[id] << " of " << sum.stats.frames
               << " frames)\n";
+  // Variable frame rate (phones): time_s is each frame's container timestamp; say so.
+  const double mean_dt = sum.stats.frames > 1 ? 1.0 / src.fps() : 0.0;
+  const bool variable_rate =
+      mean_dt > 0 && src.max_frame_interval_s() - src.min_frame_interval_s() > 0.01 * mean_dt;
+  if (variable_rate)
+    std::cerr << "warning: " << a.video << ": variable frame rate (frame intervals "
+              << util::FormatDouble(src.min_frame_interval_s() * 1e3, 4) << "-"
+              << util::FormatDouble(src.max_frame_interval_s() * 1e3, 4) << " ms, nominal "
+              << util::FormatDouble(mean_dt * 1e3, 4) << " ms): time_s is "
+              << (src.timestamps_from_container() ? "each frame's container timestamp"
+                                                  : "frame / fps (the timestamps were unusable)")
+              << "\n";
   util::ThrowIfError(vision::WriteTracksCsv(a.out, rows, a.opt.camera.has_value()));
   nlohmann::json j;
   j["tracks_csv"] = a.out;
+  j["time_source"] = src.timestamps_from_container() ? "container timestamps" : "frame / fps";
+  j["variable_frame_rate"] = variable_rate;
   j["frames"] = sum.stats.frames;
   j["observations"] = sum.stats.observations;
   j["frames_without_tags"] = sum.frames_without_tags;

@@ -118,6 +118,10 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
                          std::to_string(src.announced_count_) + " frames)");
   }
   src.first_frame_pending_ = true;
+  // Each frame's own time where the container has timestamps (variable-rate
+  // video); a given --fps means "assume this constant rate".
+  src.use_pts_ = !(options.fps > 0);
+  src.pending_time_s_ = src.cap_->get(cv::CAP_PROP_POS_MSEC) * 1e-3;
   src.width_ = src.pending_.cols;
   src.height_ = src.pending_.rows;
   return src;
@@ -158,14 +162,23 @@ util::Status VideoSource::Read(Frame* frame) {
     return util::Status::Ok();
   }
   cv::Mat img;
+  double pts_s = 0;
   if (first_frame_pending_) {
     img = pending_;
     pending_.release();
     first_frame_pending_ = false;
+    pts_s = pending_time_s_;
   } else if (!cap_->read(img) || img.empty()) {
     // A stream that ends before the frames it announced (or before the
     // requested last frame) is truncated or corrupt, not a clean end.
-    const bool short_of_announced = announced_count_ > 0 && i < announced_count_;
+    // Variable-rate streams announce duration x mean rate frames, an estimate:
+    // for them the stream is complete when its timestamps reached the duration.
+    const bool reached_duration =
+        use_pts_ && last_time_s_ >= 0 &&
+        last_time_s_ + 1.5 * std::max(max_dt_, 1.0 / fps_) >=
+            0.98 * static_cast<double>(announced_count_) / fps_;
+    const bool short_of_announced =
+        announced_count_ > 0 && i < announced_count_ && !(reached_duration && max_dt_ > 1.01 * min_dt_);
     const bool short_of_range = options_.last_frame >= 0 && i <= options_.last_frame;
     if (short_of_announced || short_of_range)
       return util::IoError(
@@ -175,10 +188,30 @@ util::Status VideoSource::Read(Frame* frame) {
                           : std::string()) +
           ") -- truncated or corrupt video");
     return util::NotFound("end of video");
+  } else {
+    pts_s = cap_->get(cv::CAP_PROP_POS_MSEC) * 1e-3;
   }
+  frame->time_s = FrameTime(i, pts_s);
   ToRequested(img, options_.grey, &frame->image);
   ++next_index_;
   return util::Status::Ok();
+}
+
+double VideoSource::FrameTime(int64_t index, double pts_s) {
+  double t = static_cast<double>(index) / fps_;
+  if (use_pts_) {
+    if (std::isfinite(pts_s) && pts_s >= 0 && pts_s > last_time_s_)
+      t = pts_s;
+    else
+      use_pts_ = false;  // unusable timestamps: a constant rate for the rest (and said so)
+  }
+  if (last_time_s_ >= 0) {
+    const double dt = t - last_time_s_;
+    min_dt_ = min_dt_ > 0 ? std::min(min_dt_, dt) : dt;
+    max_dt_ = std::max(max_dt_, dt);
+  }
+  last_time_s_ = t;
+  return t;
 }
 
 }  // namespace fgc::vision

@@ -6,7 +6,7 @@
 //   if (!src.ok()) { ... src.status().message() ... }
 //   vision::Frame f;
 //   while (true) {
-//     util::Status s = src->Read(&f);          // f.index is 0-based, f.time_s = index / fps
+//     util::Status s = src->Read(&f);          // f.index is 0-based, f.time_s its time (s)
 //     if (s.code() == util::StatusCode::kNotFound) break;   // clean end of the range
 //     if (!s.ok()) { error: the message names the file and the frame }
 //     ... use f.image (BGR or grey, as decoded) ...
@@ -49,7 +49,12 @@ struct VideoSourceOptions {
 struct Frame {
   cv::Mat image;       // decoded frame (CV_8UC3 BGR, or CV_8UC1 if options.grey)
   int64_t index = -1;  // 0-based index in the whole video / folder (not in the range)
-  double time_s = 0;   // index / fps
+  // Time of the frame [s]: the container's timestamp (presentation time from
+  // the start of the stream) for video files read at their own rate, so
+  // variable-frame-rate video (phones) gets each frame's own time; index / fps
+  // for image folders, for an fps override, and where the stream gives no
+  // usable timestamps.
+  double time_s = 0;
 };
 
 class VideoSource {
@@ -76,6 +81,12 @@ class VideoSource {
   int64_t range_frame_count() const;
   // Index of the frame the next Read() returns.
   int64_t next_index() const { return next_index_; }
+  // True when time_s comes from the container's timestamps (see Frame::time_s).
+  bool timestamps_from_container() const { return use_pts_; }
+  // Smallest and largest interval between consecutive frames read so far [s]
+  // (0 before two frames), to tell variable-rate video.
+  double min_frame_interval_s() const { return min_dt_; }
+  double max_frame_interval_s() const { return max_dt_; }
   // Image files of a folder source, sorted (empty for videos).
   const std::vector<std::string>& image_files() const { return files_; }
 
@@ -93,6 +104,12 @@ class VideoSource {
   int64_t announced_count_ = 0;
   int64_t next_index_ = 0;
   bool first_frame_pending_ = false;  // Open() already decoded the first frame of the range
+  bool use_pts_ = false;               // time_s from CAP_PROP_POS_MSEC
+  double pending_time_s_ = 0;          // timestamp of the pending first frame
+  double last_time_s_ = -1;            // of the previous frame read (-1: none)
+  double min_dt_ = 0, max_dt_ = 0;
+  // Frame time: the container's timestamp when usable (finite, increasing), else index / fps.
+  double FrameTime(int64_t index, double pts_s);
   cv::Mat pending_;
 };
 

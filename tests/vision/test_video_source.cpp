@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -63,6 +64,37 @@ TEST(VideoSource, ReadsVideoWithIndexTimeAndRange) {
   }
   EXPECT_EQ(s.code(), util::StatusCode::kNotFound);
   EXPECT_EQ(got, (std::vector<int64_t>{3, 4, 5, 6, 7}));
+  fs::remove_all(dir);
+}
+
+// Variable frame rate (issue 12 item 12): 30 frames at 30 fps then 15 frames
+// at 15 fps (ffmpeg setpts). Frame 30 is at 1.0 s, frame 40 at 1 + 10/15 s; the
+// old index / mean-fps time put frame 30 at 30 / 22.5 = 1.33 s. The stream's
+// announced frame count (duration x mean rate) is an estimate: no
+// "truncated" error at its clean end.
+TEST(VideoSource, VariableFrameRateUsesContainerTimestamps) {
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) GTEST_SKIP() << "no ffmpeg";
+  const std::string dir = TempDir("vfr");
+  const std::string path = dir + "/vfr.mkv";
+  const std::string cmd =
+      "ffmpeg -loglevel error -nostdin -f lavfi -i testsrc=size=64x48:rate=30 -frames:v 45 -vf "
+      "\"setpts='if(lt(N,30),N/30/TB,(30+(N-30)*2)/30/TB)'\" -fps_mode vfr -c:v ffv1 -y '" +
+      path + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  util::Expected<VideoSource> src = VideoSource::Open(path);
+  ASSERT_TRUE(src.ok()) << src.status().message();
+  Frame f;
+  std::vector<double> t;
+  util::Status s;
+  while ((s = src->Read(&f)).ok()) t.push_back(f.time_s);
+  EXPECT_EQ(s.code(), util::StatusCode::kNotFound) << s.message();
+  ASSERT_EQ(t.size(), 45u);
+  EXPECT_TRUE(src->timestamps_from_container());
+  EXPECT_NEAR(t[29], 29.0 / 30.0, 2e-3);
+  EXPECT_NEAR(t[30], 1.0, 2e-3);
+  EXPECT_NEAR(t[40], 1.0 + 20.0 / 30.0, 2e-3);
+  EXPECT_NEAR(src->min_frame_interval_s(), 1.0 / 30.0, 2e-3);
+  EXPECT_NEAR(src->max_frame_interval_s(), 2.0 / 30.0, 2e-3);
   fs::remove_all(dir);
 }
 
