@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -62,6 +63,22 @@ inline CliResult Run(const std::string& args, int timeout_s = 0, const std::stri
   r.err = ReadFileText(err_path);
   std::remove(err_path);
   return r;
+}
+
+// The first line of `err` written in a third-party log format, or "" (issue 12 item 13: no
+// glog lines from Ceres, no apriltag debug_print "file.c:457:func(): WRN:", no OpenCV
+// "[ WARN:" / "[ERROR:" lines, no GStreamer "(gst-...)" / "GStreamer-" warnings, no FFmpeg
+// "[mjpeg @ 0x...]" chatter).
+inline std::string ForeignLogLine(const std::string& err) {
+  static const std::regex kForeign(
+      "^([IWEF][0-9]{4,8} [0-9:.]+ +[0-9]+ [^ ]+:[0-9]+\\]|WARNING: Logging before "
+      "InitGoogleLogging|[A-Za-z_0-9]+\\.c:[0-9]+:[A-Za-z_0-9]+\\(\\): |\\[ ?(WARN|ERROR|INFO):|"
+      "\\(gst-|\\(.*:[0-9]+\\): GStreamer-|GStreamer-|\\[[a-z0-9_]+ @ 0x[0-9a-f]+\\])");
+  std::istringstream in(err);
+  std::string line;
+  while (std::getline(in, line))
+    if (std::regex_search(line, kForeign)) return line;
+  return "";
 }
 
 // A unique, empty directory under the system temp dir; removed (recursively) on destruction.

@@ -1,9 +1,13 @@
 #include "vision/apriltag_detector.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <mutex>
 
 #include <opencv2/imgproc.hpp>
 
@@ -19,6 +23,55 @@ extern "C" {
 }
 
 #include "model/util/status.h"
+
+namespace fgc::vision {
+namespace {
+
+// Debian's apriltag library is built with its debug_print enabled: it writes
+// "apriltag.c:457:homography_compute2(): WRN: Matrix is singular." to stderr for
+// degenerate quads (harmless, the quad is dropped), which would interleave with
+// our one-line messages. What the library writes to stderr during a detection
+// goes to a scratch file instead; FGC_THIRD_PARTY_LOGS=1 keeps it on stderr.
+// One detection at a time per process (the mutex), as fd 2 is process-wide.
+class ScopedStderrToScratch {
+ public:
+  ScopedStderrToScratch() {
+    static const bool keep = std::getenv("FGC_THIRD_PARTY_LOGS") != nullptr;
+    static const int scratch = [] {
+      std::FILE* f = std::tmpfile();  // lives for the process (unlinked already)
+      return f ? fileno(f) : -1;
+    }();
+    if (keep || scratch < 0) return;
+    lock_ = std::unique_lock<std::mutex>(Mutex());
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    if (saved_ < 0 || ::dup2(scratch, 2) < 0) return;
+    scratch_ = scratch;
+  }
+  ~ScopedStderrToScratch() {
+    if (scratch_ < 0) {
+      if (saved_ >= 0) ::close(saved_);
+      return;
+    }
+    std::fflush(stderr);
+    ::dup2(saved_, 2);
+    ::close(saved_);
+    if (::ftruncate(scratch_, 0) == 0) ::lseek(scratch_, 0, SEEK_SET);
+  }
+  ScopedStderrToScratch(const ScopedStderrToScratch&) = delete;
+  ScopedStderrToScratch& operator=(const ScopedStderrToScratch&) = delete;
+
+ private:
+  static std::mutex& Mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::unique_lock<std::mutex> lock_;
+  int saved_ = -1, scratch_ = -1;
+};
+
+}  // namespace
+}  // namespace fgc::vision
 
 namespace fgc::vision {
 namespace {
@@ -218,7 +271,11 @@ std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey,
   // reads it. Built here because image_u8_* helpers are not exported by the
   // Debian build.
   image_u8_t im = {sub.cols, sub.rows, static_cast<int32_t>(sub.step[0]), sub.data};
-  zarray_t* dets = apriltag_detector_detect(td_, &im);
+  zarray_t* dets = nullptr;
+  {
+    const ScopedStderrToScratch quiet;
+    dets = apriltag_detector_detect(td_, &im);
+  }
   for (int i = 0; i < zarray_size(dets); ++i) {
     apriltag_detection_t* det;
     zarray_get(dets, i, &det);

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <regex>
 
 #include "../cli_runner.h"
 #include "calib/experiment.h"
@@ -118,11 +117,10 @@ TEST_F(CalibCli, SoftServoContract) {
   EXPECT_NE(fix.out.find("WARNING: FIT QUALITY"), std::string::npos) << fix.all();
   EXPECT_NE(fix.out.find("q1.stiffness"), std::string::npos) << fix.all();
   EXPECT_NE(fix.out.find("--joints fit"), std::string::npos) << fix.all();
-  const std::regex glog_line("(^|\\n)[IWEF][0-9]{4,8} [0-9:.]+ +[0-9]+ [^ ]+:[0-9]+\\]");
   for (const cli_test::CliResult* r : {&ok, &fix}) {
     for (const char* foreign : {"InitGoogleLogging", "ResidualBlock"})
       EXPECT_EQ(r->err.find(foreign), std::string::npos) << foreign << " in: " << r->err;
-    EXPECT_FALSE(std::regex_search(r->err, glog_line)) << r->err;
+    EXPECT_EQ(cli_test::ForeignLogLine(r->err), "") << r->err;
   }
 }
 

@@ -61,9 +61,29 @@ void ExpectError(const CliResult& r, int code, std::initializer_list<std::string
   for (const std::string& n : needles)
     EXPECT_NE(first.find(n), std::string::npos) << "'" << n << "' not in: " << first;
   EXPECT_EQ(lines.size(), (code == 2 ? 2u : 1u) + extra_lines) << r.err;
+  EXPECT_EQ(cli_test::ForeignLogLine(r.err), "") << r.err;
   if (code == 2 && lines.size() > 1) {
     EXPECT_EQ(lines[1], "Run with --help for usage.");
   }
+}
+
+// The stderr scan every reliability run goes through (ExpectError) knows the third-party formats
+// seen on this machine, and not ours.
+TEST(Reliability, ForeignLogFormatsAreRecognised) {
+  for (const char* foreign :
+       {"W1215 18:30:00.123456 12345 residual_block.cc:129] Error in evaluating the ResidualBlock",
+        "E20261215 18:30:00.123456 12345 covariance.cc:10] x",
+        "WARNING: Logging before InitGoogleLogging() is written to STDERR",
+        "apriltag.c:457:homography_compute2(): WRN: Matrix is singular.",
+        "[ WARN:0@0.012] global cap_gstreamer.cpp:2785 open OpenCV | GStreamer warning",
+        "[ERROR:0@0.1] global cap.cpp:597 open VIDEOIO(FFMPEG)",
+        "(fgc:1234): GStreamer-CRITICAL **: 18:30:00.1: gst_element_set_state",
+        "[mjpeg @ 0x55d5c1c0a1c0] unable to decode APP fields"})
+    EXPECT_EQ(cli_test::ForeignLogLine(std::string("fgc: error: x\n") + foreign + "\n"), foreign);
+  for (const char* ours : {"fgc: error: e.yaml:3: cases[0].load: missing (required)",
+                           "warning: clip.avi: tag 3 not detected in frames 5-7 (3 of 8 frames)",
+                           "Run with --help for usage.", "demo: [2/7] compensation table (CSV)"})
+    EXPECT_EQ(cli_test::ForeignLogLine(ours), "") << ours;
 }
 
 // Regular files under `dir` (recursively), relative names.
