@@ -365,8 +365,45 @@ LegStaticsSummary LegStaticsSolver::Solve(Mode mode, const Eigen::Vector3d& body
     ws_.lu.topRows<3>().setIdentity();
     if (GaussSolve(ws_.A.data(), m, ws_.lu.data(), 3)) ws_.dforce_dfoot = ws_.lu.bottomRows<3>();
   }
+  if (ok) {
+    // A converged equilibrium outside the model's validity is not a result:
+    // soft joints turned past their limits, links bent beyond small deflections.
+    char buf[240];
+    for (int j = 0; j < nq && sum.valid; ++j) {
+      const Joint& jt = leg_->joints[j];
+      const double tol = 1e-9;
+      for (const double q : {state->q_cmd_rad[j], state->q_actual_rad[j]}) {
+        if (q >= jt.lower_rad - tol && q <= jt.upper_rad + tol) continue;
+        std::snprintf(buf, sizeof buf,
+                      "leg %s: joint %s: %s angle %.4g rad outside its limits [%.4g, %.4g] rad "
+                      "(joints[].lower_rad/upper_rad of the robot file): not a physical "
+                      "equilibrium (joint too soft for the load?)",
+                      leg_->name.c_str(), jt.name.c_str(),
+                      q == state->q_cmd_rad[j] ? "commanded" : "deflected", q, jt.lower_rad,
+                      jt.upper_rad);
+        sum.valid = false;
+        break;
+      }
+    }
+    for (int l = 0; l < leg_->num_links() && sum.valid; ++l) {
+      const double L = leg_->links[l].length_m;
+      const double w = std::hypot(state->deflection_m[2 * l], state->deflection_m[2 * l + 1]);
+      if (!(w > options_.max_deflection_ratio * L)) continue;
+      std::snprintf(buf, sizeof buf,
+                    "leg %s: link %s: tip deflection %.4g mm is %.3g x its length %.4g mm (the "
+                    "model holds up to %.3g x): not a small-deflection equilibrium (link too "
+                    "soft for the load?)",
+                    leg_->name.c_str(), leg_->links[l].name.c_str(), w * 1e3, w / L, L * 1e3,
+                    options_.max_deflection_ratio);
+      sum.valid = false;
+    }
+    if (!sum.valid) {
+      ok = false;
+      sum.status = util::Status(util::StatusCode::kInfeasible, buf);
+    }
+  }
   sum.converged = ok;
-  if (!ok) {
+  if (!ok && sum.valid) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "leg %s: statics did not converge (%d iterations, position residual %.3g m, "

@@ -21,6 +21,13 @@ struct LegStaticsOptions {
   double tolerance_m = 1e-11;  // converged when the position residual (m) is below
   double tolerance_N = 1e-9;   // and the spring-balance residual (N, N m) is below
   int max_iterations = 30;     // Newton iterations
+  // Model validity (a converged equilibrium outside it is reported as not
+  // converged, kInfeasible, naming the leg, joint or link and the value):
+  // joint angles (command and actual) within the robot file's limits
+  // (joints[].lower_rad/upper_rad, default +-pi), and every link's tip
+  // deflection |(wx, wz)| at most this fraction of its length (the cantilever
+  // model is a small-deflection model; EF-I's deflections are < 0.1). inf = off.
+  double max_deflection_ratio = 0.5;
 };
 
 struct LegStaticsSummary {
@@ -28,6 +35,7 @@ struct LegStaticsSummary {
   int iterations = 0;
   double residual_m = 0.0;        // |foot(omega, q_t) - target|
   double balance_residual = 0.0;  // |K x - J^T F| (inf-norm)
+  bool valid = true;  // false: the equilibrium lies outside the model's validity (see options)
   util::Status status;
   std::string BriefReport() const;
 };

@@ -221,7 +221,31 @@ util::Expected<SagResult> SolveSag(const RobotModel& robot, const SagProblem& pr
     char buf[160];
     std::snprintf(buf, sizeof buf, "sag: no convergence after %d iterations (residual %.3g)",
                   res.iterations, res.residual);
-    res.status = util::Status(util::StatusCode::kNoConvergence, buf);
+    // Steps rejected because a leg left the model's validity: say which and why.
+    res.status = leg_failure.code() == util::StatusCode::kInfeasible
+                     ? util::Status(util::StatusCode::kInfeasible,
+                                    std::string(buf) + "; no equilibrium within the model's "
+                                                       "validity: " + leg_failure.message())
+                     : util::Status(util::StatusCode::kNoConvergence, buf);
+  }
+  if (res.converged) {
+    // The body cannot move further than a leg reaches: beyond it the "equilibrium" is numerical.
+    double reach = std::numeric_limits<double>::infinity();
+    for (int k : stance_legs) {
+      double r = 0.0;
+      for (const Link& l : robot.legs[k].links) r += l.length_m;
+      reach = std::min(reach, r);
+    }
+    if (res.nominal_p_body_m.norm() > reach || res.com_offset_m.norm() > reach) {
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    "sag: the body moved %.4g mm (CoM %.4g mm), more than a stance leg reaches "
+                    "(%.4g mm): outside the model's validity (payload too heavy or legs too "
+                    "soft?)",
+                    res.nominal_p_body_m.norm() * 1e3, res.com_offset_m.norm() * 1e3, reach * 1e3);
+      res.converged = false;
+      res.status = util::Status(util::StatusCode::kInfeasible, buf);
+    }
   }
   if (!res.converged) return res.status;
   return res;

@@ -90,10 +90,12 @@ util::Expected<CameraModel> LoadCamera(const std::string& path) {
   CameraModel c;
   cv::Mat K, D;
   try {
-    // The keys this file format has, plus those OpenCV's calibration sample
+    // The keys this file format has (SaveCamera; SaveCalibration adds the
+    // uncertainties and per-view errors), plus those OpenCV's calibration sample
     // writes beside them (read past, not used).
     static const std::vector<std::string> kKeys = {
         "image_width", "image_height", "camera_matrix", "distortion_coefficients", "rms",
+        "std_fx_px", "std_fy_px", "std_cx_px", "std_cy_px", "per_view_errors", "view_frames",
         "calibration_time", "nr_of_frames", "nframes", "flags", "fisheye_model",
         "avg_reprojection_error", "per_view_reprojection_errors", "extrinsic_parameters",
         "image_points", "grid_points", "board_width", "board_height", "square_size"};

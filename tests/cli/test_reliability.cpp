@@ -641,6 +641,25 @@ CliResult LegSolve(const std::string& robot) {
   return Fgc("leg-solve --robot " + Q(robot) + " --leg RF --target 0.115,-0.090,-0.030");
 }
 
+// Issue 12 item 5: soft joints / links give "equilibria" far outside the model (14 rad commands,
+// metres of deflection, the body beyond the legs' reach) that used to exit 0.
+TEST(Reliability, SoftRobotOutsideModelValidity) {
+  Scratch s("rel_validity");
+  std::string y = ReadText(kRobot);
+  for (std::size_t at; (at = y.find("stiffness_Nm_per_rad: 3.0e4")) != std::string::npos;)
+    y.replace(at, 27, "stiffness_Nm_per_rad: 0.01");
+  WriteText(s.in("soft.yaml"), y);
+  ExpectError(Fgc("leg-solve --robot " + Q(s.in("soft.yaml")) +
+                  " --leg RF --target 0.115,-0.090,-0.030 --force 0,0,-2.3608"),
+              1, {"leg RF: joint q", "outside its limits", "not a physical equilibrium"});
+  ExpectError(Fgc("compensate --robot " + Q(s.in("soft.yaml")) +
+                  " --gait ambling --period 8 --format csv --out " + Q(s.out("c.csv"))),
+              1, {"joint q", "outside its limits"});
+  ExpectNoOutput(s.out());
+  ExpectError(Fgc("sag --nominal --payload-kg 20"), 1,
+              {"sag:", "no equilibrium within the model's validity", "tip deflection"});
+}
+
 TEST(Reliability, RobotMissingKey) {
   Scratch s("rel_robot_key");
   const std::string p = RobotWith(s, "mass_kg: 0.487\n", "");

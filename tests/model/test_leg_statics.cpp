@@ -272,6 +272,43 @@ TEST(LegStatics, WarmStartAndIndependentCopies) {
   EXPECT_LE(near.iterations, cold.iterations);
 }
 
+// Model validity (issue 12 item 5): a soft joint turned past its limit, or a link bent
+// past the small-deflection range, is not a converged equilibrium. A 0.01 N m/rad hip under
+// 2 N with a ~0.1 m lever turns by ~20 rad; 0.5 N/m links under 1 N bend by ~2 m.
+TEST(LegStatics, EquilibriaOutsideTheModelsValidityAreNotConverged) {
+  RobotModel soft = LoadEf1();
+  for (Joint& j : soft.legs[1].joints) j.stiffness_Nm_per_rad = 0.01;
+  LegStaticsSolver s(soft, 1);
+  LegState st;
+  LegStaticsSummary sum =
+      s.SolveInverse(Eigen::Vector3d(0.115, -0.090, -0.030), Eigen::Vector3d(0, 0, -2.3608), &st);
+  EXPECT_FALSE(sum.converged);
+  EXPECT_FALSE(sum.valid);
+  EXPECT_EQ(sum.status.code(), util::StatusCode::kInfeasible);
+  EXPECT_NE(sum.status.message().find("leg RF: joint q"), std::string::npos) << sum.status.message();
+  EXPECT_NE(sum.status.message().find("outside its limits"), std::string::npos);
+  EXPECT_TRUE(st.q_cmd_rad.allFinite());
+
+  RobotModel floppy = LoadEf1();
+  for (Link& l : floppy.legs[0].links) l.k_x_N_per_m = l.k_z_N_per_m = 0.5;
+  LegStaticsSolver f(floppy, 0);
+  sum = f.SolveForward(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -1.0), &st);
+  EXPECT_FALSE(sum.converged);
+  EXPECT_FALSE(sum.valid);
+  EXPECT_NE(sum.status.message().find("tip deflection"), std::string::npos) << sum.status.message();
+  // The same robot under a load it can carry stays valid: 2 mN -> a few mm on 60 mm links.
+  sum = f.SolveForward(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -0.002), &st);
+  EXPECT_TRUE(sum.converged) << sum.BriefReport();
+  EXPECT_TRUE(sum.valid);
+  // The limit is an option: off (inf), the far equilibrium is reported as converged.
+  LegStaticsOptions off;
+  off.max_deflection_ratio = kInf;
+  LegStaticsSolver g(floppy, 0, off);
+  st = LegState{};
+  sum = g.SolveForward(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, -0.05), &st);
+  EXPECT_TRUE(sum.valid);
+}
+
 TEST(LegStatics, FailuresAreStatusesNeverNaN) {
   RobotModel r = LoadEf1();
   LegStaticsSolver solver(r, 0);
