@@ -129,6 +129,21 @@ class Reader {
     return n.Scalar();
   }
 
+  // Robot, leg, link and joint names end up in generated C headers, CSV columns and file
+  // names: 1-32 letters, digits, '_' or '-' (docs/robot-format.md), nothing else.
+  std::string Name(const YAML::Node& n, const std::string& path) const {
+    const std::string s = String(n, path);
+    if (!IsValidName(s)) {
+      // Show what was given, cut: the message must stay one line of sensible length.
+      const std::string shown = s.size() > 40 ? s.substr(0, 40) + "..." : s;
+      Fail(path,
+           "expected a name of 1-" + std::to_string(kMaxNameLength) +
+               " letters, digits, '_' or '-', got '" + shown + "'",
+           n);
+    }
+    return s;
+  }
+
   std::vector<double> List(const YAML::Node& n, const std::string& path, int expected) const {
     if (!n.IsSequence())
       Fail(path, "expected a list of " + std::to_string(expected) + " numbers, got " + Text(n), n);
@@ -160,7 +175,7 @@ Link ParseLink(const Reader& r, const YAML::Node& n, const std::string& path) {
   r.RequireMap(n, path);
   r.CheckKeys(n, path, {"name", "length_m", "k_x_N_per_m", "k_z_N_per_m"});
   Link l;
-  l.name = r.String(r.Required(n, path, "name"), path + ".name");
+  l.name = r.Name(r.Required(n, path, "name"), path + ".name");
   l.length_m = r.Positive(r.Required(n, path, "length_m"), path + ".length_m");
   l.k_x_N_per_m = r.Positive(r.Required(n, path, "k_x_N_per_m"), path + ".k_x_N_per_m", true);
   l.k_z_N_per_m = r.Positive(r.Required(n, path, "k_z_N_per_m"), path + ".k_z_N_per_m", true);
@@ -171,7 +186,7 @@ Joint ParseJoint(const Reader& r, const YAML::Node& n, const std::string& path) 
   r.RequireMap(n, path);
   r.CheckKeys(n, path, {"name", "stiffness_Nm_per_rad", "lower_rad", "upper_rad"});
   Joint j;
-  j.name = r.String(r.Required(n, path, "name"), path + ".name");
+  j.name = r.Name(r.Required(n, path, "name"), path + ".name");
   j.stiffness_Nm_per_rad =
       r.Positive(r.Required(n, path, "stiffness_Nm_per_rad"), path + ".stiffness_Nm_per_rad", true);
   if (n["lower_rad"]) j.lower_rad = r.Finite(n["lower_rad"], path + ".lower_rad");
@@ -242,7 +257,7 @@ LegModel ParseLeg(const Reader& r, const YAML::Node& n, const std::string& path)
               {"name", "body_p_shoulder_m", "body_R_shoulder", "q_nominal_rad", "closed_form_ik",
                "links", "joints", "ankle_stiffness_Nm_per_rad", "chain"});
   LegModel leg;
-  leg.name = r.String(r.Required(n, path, "name"), path + ".name");
+  leg.name = r.Name(r.Required(n, path, "name"), path + ".name");
   leg.body_p_shoulder_m =
       r.Vec3(r.Required(n, path, "body_p_shoulder_m"), path + ".body_p_shoulder_m");
   if (YAML::Node rn = n["body_R_shoulder"]) {
@@ -346,7 +361,7 @@ RobotModel ParseRoot(const Reader& r, const YAML::Node& root) {
            "unsupported version " + Reader::Text(v) + " (this build reads " +
                std::to_string(kFormatVersion) + ")",
            v);
-  robot.name = r.String(r.Required(root, "", "name"), "name");
+  robot.name = r.Name(r.Required(root, "", "name"), "name");
   robot.mass_kg = r.Positive(r.Required(root, "", "mass_kg"), "mass_kg");
   if (root["gravity_mps2"]) robot.gravity_mps2 = r.Positive(root["gravity_mps2"], "gravity_mps2");
   if (root["body_p_com_m"]) robot.body_p_com_m = r.Vec3(root["body_p_com_m"], "body_p_com_m");
@@ -396,6 +411,15 @@ std::string Str(const std::string& s) {
 }
 
 }  // namespace
+
+bool IsValidName(const std::string& name) {
+  if (name.empty() || name.size() > static_cast<std::size_t>(kMaxNameLength)) return false;
+  for (const char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+          c == '-'))
+      return false;
+  return true;
+}
 
 const char* ToString(BendingModel m) {
   switch (m) {

@@ -101,6 +101,12 @@ struct RobotModel {
   std::string LegNames() const;  // "LF, RF, LH, RH"
 };
 
+// Robot, leg, link and joint names: 1-32 characters, each a letter, digit, '_' or '-'
+// (the loader rejects others; writers still quote/escape, a RobotModel built in code may hold
+// anything).
+constexpr int kMaxNameLength = 32;
+bool IsValidName(const std::string& name);
+
 // Loads and validates a robot YAML file (format: docs/robot-format.md).
 // Errors name the file and the key path, e.g. "ef1.yaml: legs[2].links[0].length_m:
 // expected a positive number, got -0.06".

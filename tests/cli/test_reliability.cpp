@@ -978,5 +978,34 @@ TEST(Reliability, TrialsManifestMissingKey) {
   ExpectNoOutput(s.out());
 }
 
+// --- hostile names, outputs over inputs, terminal escapes (issue 12, hardening round 2) ---------
+
+TEST(Reliability, RobotNamesMustBeIdentifiers) {
+  // Names end up in the C header, CSV columns and messages: the loader takes 1-32 of
+  // [A-Za-z0-9_-] and names the key and its line for anything else.
+  struct Case {
+    std::string from, to, key;
+  };
+  const std::vector<Case> cases = {
+      {"  - name: LF\n", "  - name: 'LF\", \"X\"}; int pwned = 1; static const char* q[] = {\"'\n",
+       "legs[0].name"},
+      {"name: EF-I\n", "name: '*/ #include \"/etc/passwd\" /*'\n", "name"},
+      {"{name: link2,", "{name: 'link,2',", "legs[0].links[1].name"},
+      {"{name: q3,", "{name: q 3,", "legs[0].joints[2].name"},
+      {"  - name: RF\n", "  - name: " + std::string(33, 'R') + "\n", "legs[1].name"},
+  };
+  for (const Case& c : cases) {
+    Scratch s("rel_names");
+    const std::string robot = RobotWith(s, c.from, c.to);
+    const int line = LineOf(ReadText(robot), c.to);
+    const CliResult r =
+        Fgc("compensate --robot " + Q(robot) + " --format c-header --out " + Q(s.out("table.h")));
+    ExpectError(r, 1,
+                {"robot.yaml: " + c.key + ": expected a name of 1-32 letters, digits, '_' or '-'",
+                 "(line " + std::to_string(line) + ")"});
+    ExpectNoOutput(s.out());
+  }
+}
+
 }  // namespace
 }  // namespace fgc

@@ -221,6 +221,16 @@ TEST(RobotModel, ErrorsNameFileAndKeyPath) {
   EXPECT_EQ(ErrorOf(ReplaceNth(base, "k_x_N_per_m: 218.6", "k_x_N_per_m: .inf")), "");
 }
 
+TEST(RobotModel, NamesAreIdentifiers) {
+  EXPECT_TRUE(model::IsValidName("EF-I"));
+  EXPECT_TRUE(model::IsValidName("q_2"));
+  EXPECT_TRUE(model::IsValidName(std::string(32, 'a')));
+  EXPECT_FALSE(model::IsValidName(std::string(33, 'a')));
+  EXPECT_FALSE(model::IsValidName(""));
+  for (const char* bad : {"L F", "LF\"", "a,b", "*/", "a.b", "x\n", "\xc3\xa9"})
+    EXPECT_FALSE(model::IsValidName(bad)) << bad;
+}
+
 TEST(RobotModel, MissingFile) {
   auto r = LoadRobot("/nonexistent/robot.yaml");
   ASSERT_FALSE(r.ok());
