@@ -5,6 +5,7 @@
 
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/json_text.h"
 
 namespace fgc::calib {
 namespace {
@@ -152,7 +153,7 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
                          const std::string& dir) {
   try {
     util::EnsureDirectory(dir);
-    util::WriteFileAtomic(dir + "/report.json", ReportJson(r, ex, opt).dump(2) + "\n");
+    util::WriteFileAtomic(dir + "/report.json", util::JsonText(ReportJson(r, ex, opt)));
     std::ostringstream cs;
     // Displacement rows (axis x, y, z; mm) and, for cases with a rotation, rotation rows
     // (axis rx, ry, rz) whose values are in degrees (unit column).
@@ -165,9 +166,9 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
         const double meas = rot ? c.measured_rotation_rad[a - 3] * deg : c.measured_m[a] * 1e3;
         const double pred = rot ? c.predicted_rotation_rad[a - 3] * deg : c.predicted_m[a] * 1e3;
         const double sig = rot ? c.sigma_rotation_rad[a - 3] * deg : c.sigma_m[a] * 1e3;
-        cs << c.name << "," << c.leg << "," << axes[a] << "," << F(meas) << "," << F(pred) << ","
-           << F(sig) << "," << F(c.force_N.x()) << "," << F(c.force_N.y()) << ","
-           << F(c.force_N.z()) << "," << (rot ? "deg" : "mm") << "\n";
+        cs << util::CsvField(c.name) << "," << util::CsvField(c.leg) << "," << axes[a] << ","
+           << F(meas) << "," << F(pred) << "," << F(sig) << "," << F(c.force_N.x()) << ","
+           << F(c.force_N.y()) << "," << F(c.force_N.z()) << "," << (rot ? "deg" : "mm") << "\n";
       }
     util::WriteFileAtomic(dir + "/cases.csv", cs.str());
     if (!r.sag_cases.empty()) {
@@ -178,7 +179,7 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
       for (const SagCaseFit& c : r.sag_cases)
         for (int a = 0; a < 6; ++a) {
           const double f = a < 3 ? 1e3 : 180.0 / 3.14159265358979323846;
-          ss << c.name << "," << q[a] << "," << (a < 3 ? "mm" : "deg") << ","
+          ss << util::CsvField(c.name) << "," << q[a] << "," << (a < 3 ? "mm" : "deg") << ","
              << F(c.measured[a] * f) << "," << F(c.predicted[a] * f) << "," << F(c.sigma[a] * f)
              << "," << F(c.climbing_angle_rad * 180.0 / 3.14159265358979323846) << ","
              << F(c.payload_kg) << "," << F(c.reference_payload_kg) << "\n";
@@ -188,17 +189,18 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
     std::ostringstream ps;
     ps << "name,value,unit,std,ci95_low,ci95_high,identifiable,fixed,truth,error_pct\n";
     for (const ParameterEstimate& p : r.parameters)
-      ps << p.name << "," << F(p.value) << "," << p.unit << "," << F(p.std) << "," << F(p.ci95_low)
-         << "," << F(p.ci95_high) << "," << (p.identifiable ? 1 : 0) << "," << (p.fixed ? 1 : 0)
-         << "," << (p.truth ? F(*p.truth) : "nan") << ","
+      ps << util::CsvField(p.name) << "," << F(p.value) << "," << util::CsvField(p.unit) << ","
+         << F(p.std) << "," << F(p.ci95_low) << "," << F(p.ci95_high) << ","
+         << (p.identifiable ? 1 : 0) << "," << (p.fixed ? 1 : 0) << ","
+         << (p.truth ? F(*p.truth) : "nan") << ","
          << (p.truth ? F(100.0 * (p.value - *p.truth) / *p.truth) : "nan") << "\n";
     util::WriteFileAtomic(dir + "/parameters.csv", ps.str());
     std::ostringstream cc;
     cc << "name";
-    for (const std::string& n : r.free_names) cc << "," << n;
+    for (const std::string& n : r.free_names) cc << "," << util::CsvField(n);
     cc << "\n";
     for (int a = 0; a < r.correlation.rows(); ++a) {
-      cc << r.free_names[a];
+      cc << util::CsvField(r.free_names[a]);
       for (int b = 0; b < r.correlation.cols(); ++b) cc << "," << F(r.correlation(a, b));
       cc << "\n";
     }
@@ -208,7 +210,7 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
     for (std::size_t d = 0; d < r.directions.size(); ++d) {
       const SensitivityDirection& s = r.directions[d];
       sv << d << "," << F(s.singular_value) << "," << F(s.rel_std) << ","
-         << (s.components.empty() ? "" : s.components[0].first) << ","
+         << util::CsvField(s.components.empty() ? "" : s.components[0].first) << ","
          << (s.components.empty() ? "nan" : F(s.components[0].second)) << "\n";
     }
     util::WriteFileAtomic(dir + "/singular_values.csv", sv.str());

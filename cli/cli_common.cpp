@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/json_text.h"
 
 namespace fgc::cli {
 
@@ -68,10 +69,10 @@ std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value)
   return ids;
 }
 
-void PrintJson(const nlohmann::json& j) { std::cout << j.dump(2) << std::endl; }
+void PrintJson(const nlohmann::json& j) { std::cout << util::JsonText(j) << std::flush; }
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
-  util::WriteFileAtomic(path, j.dump(2) + "\n");
+  util::WriteFileAtomic(path, util::JsonText(j));
 }
 
 std::string ShellQuote(const std::string& s) {

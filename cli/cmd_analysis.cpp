@@ -140,8 +140,8 @@ int RunAttitude(const AttitudeArgs& a) {
            {"end_s", ce.end_s},
            {"max_deg", {ce.max_rad[0] / kDeg, ce.max_rad[1] / kDeg, ce.max_rad[2] / kDeg}},
            {"min_deg", {ce.min_rad[0] / kDeg, ce.min_rad[1] / kDeg, ce.min_rad[2] / kDeg}}});
-      cycles << in.name << "," << in.group << "," << c << "," << FormatDouble(ce.start_s) << ","
-             << FormatDouble(ce.end_s);
+      cycles << util::CsvField(in.name) << "," << util::CsvField(in.group) << "," << c << ","
+             << FormatDouble(ce.start_s) << "," << FormatDouble(ce.end_s);
       for (int ax = 0; ax < 3; ++ax)
         cycles << "," << FormatDouble(ce.max_rad[ax] / kDeg) << ","
                << FormatDouble(ce.min_rad[ax] / kDeg);
@@ -152,9 +152,10 @@ int RunAttitude(const AttitudeArgs& a) {
     files[in.name] = f;
     for (std::size_t i = 0; i < s.grid.n; ++i) {
       const double t = s.grid.Time(i);
-      series << in.name << "," << in.group << "," << FormatDouble(t, 10) << ","
-             << FormatDouble(t - s.onset_s, 10) << "," << FormatDouble(s.zeroed_rad[0][i] / kDeg, 7)
-             << "," << FormatDouble(s.zeroed_rad[1][i] / kDeg, 7) << ","
+      series << util::CsvField(in.name) << "," << util::CsvField(in.group) << ","
+             << FormatDouble(t, 10) << "," << FormatDouble(t - s.onset_s, 10) << ","
+             << FormatDouble(s.zeroed_rad[0][i] / kDeg, 7) << ","
+             << FormatDouble(s.zeroed_rad[1][i] / kDeg, 7) << ","
              << FormatDouble(s.zeroed_rad[2][i] / kDeg, 7) << ","
              << FormatDouble(s.gyro_norm_rad_s[i] / kDeg, 7) << "," << s.CycleOf(i) << "\n";
     }
@@ -295,11 +296,12 @@ int RunTrack(const TrackArgs& a) {
     if (tracks[k].tag_id >= 0) f["tag_id"] = tracks[k].tag_id;
     files[in.name] = f;
     for (std::size_t i = 0; i < s.time_s.size(); ++i)
-      series << in.name << "," << in.group << "," << s.frame[i] << ","
-             << FormatDouble(s.time_s[i], 10) << "," << FormatDouble(s.x_m[i] * 1e3, 8) << ","
-             << FormatDouble(s.y_up_m[i] * 1e3, 8) << "," << FormatDouble(s.forward_m[i] * 1e3, 8)
-             << "," << FormatDouble(s.vertical_detrended_m[i] * 1e3, 8) << ","
-             << s.CycleOf(i, o.period_s) << "\n";
+      series << util::CsvField(in.name) << "," << util::CsvField(in.group) << "," << s.frame[i]
+             << "," << FormatDouble(s.time_s[i], 10) << "," << FormatDouble(s.x_m[i] * 1e3, 8)
+             << "," << FormatDouble(s.y_up_m[i] * 1e3, 8) << ","
+             << FormatDouble(s.forward_m[i] * 1e3, 8) << ","
+             << FormatDouble(s.vertical_detrended_m[i] * 1e3, 8) << "," << s.CycleOf(i, o.period_s)
+             << "\n";
   }
   for (const char* g : {"fgc", "no_fgc"}) {
     std::vector<const an::DisplacementSummary*> members;
@@ -328,7 +330,7 @@ int RunTrack(const TrackArgs& a) {
                  {"vertical_p2p_mm", p2p / n * 1e3}};
     const an::DisplacementBands b = an::ComputeBands(members, o.period_s, step);
     for (std::size_t k = 0; k < b.phase_s.size() && b.cycles > 0; ++k)
-      bands << g << "," << FormatDouble(b.phase_s[k], 8) << ","
+      bands << util::CsvField(g) << "," << FormatDouble(b.phase_s[k], 8) << ","
             << FormatDouble(b.forward_mean_m[k] * 1e3, 8) << ","
             << FormatDouble(b.forward_std_m[k] * 1e3, 8) << ","
             << FormatDouble(b.vertical_mean_m[k] * 1e3, 8) << ","

@@ -72,8 +72,8 @@ int RunFindSegments(SegmentArgs a) {
       const auto& g = sum.segments[i];
       const size_t c = i / 2;
       s << i << "," << (i % 2 ? "loaded" : "unloaded") << ","
-        << (c < ex.cases.size() ? ex.cases[c].name : std::string("-")) << "," << g.frames.first
-        << "," << g.frames.last << "," << g.frames.count() << ","
+        << util::CsvField(c < ex.cases.size() ? ex.cases[c].name : std::string("-")) << ","
+        << g.frames.first << "," << g.frames.last << "," << g.frames.count() << ","
         << util::FormatDouble(g.mean_px.x(), 6) << "," << util::FormatDouble(g.mean_px.y(), 6)
         << "," << util::FormatDouble(g.max_step_px, 4) << "\n";
     }

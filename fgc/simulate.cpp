@@ -30,7 +30,8 @@ std::string SimulationResult::Csv() const {
   os << "t_s,phase,stance,roll_nofgc_deg,pitch_nofgc_deg,com_dz_nofgc_mm,roll_fgc_deg,"
         "pitch_fgc_deg,com_dz_fgc_mm\n";
   for (const SimulationRow& r : rows) {
-    os << util::FormatDouble(r.t_s) << "," << r.phase << ",\"" << r.stance << "\"";
+    os << util::FormatDouble(r.t_s) << "," << r.phase << ","
+       << util::CsvField(r.stance, /*always_quote=*/true);
     for (int k = 0; k < 2; ++k) {
       os << "," << util::FormatDouble(r.rpy_rad[k](0) * kRadToDeg) << ","
          << util::FormatDouble(r.rpy_rad[k](1) * kRadToDeg) << ","

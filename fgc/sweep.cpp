@@ -49,8 +49,9 @@ std::string SweepCsv(const std::vector<SweepRow>& rows) {
   std::ostringstream os;
   os << "s,D_m_mm,leg,dz_mm,fz_N\n";
   for (const SweepRow& r : rows) {
-    os << util::FormatDouble(r.s) << "," << util::FormatDouble(r.dm_m * 1e3) << "," << r.leg << ","
-       << util::FormatDouble(r.dz_m * 1e3) << "," << util::FormatDouble(r.fz_N) << "\n";
+    os << util::FormatDouble(r.s) << "," << util::FormatDouble(r.dm_m * 1e3) << ","
+       << util::CsvField(r.leg) << "," << util::FormatDouble(r.dz_m * 1e3) << ","
+       << util::FormatDouble(r.fz_N) << "\n";
   }
   return os.str();
 }

@@ -220,16 +220,16 @@ util::Status WriteGroupCsv(const std::string& path, const GroupTrackResult& resu
     };
     size_t j = 0;
     for (const auto& g : result.group_poses) {
-      os << g.frame << ',' << FormatDouble(g.time_s) << ',' << g.group << ",camera_T_group,-1,"
-         << g.n_tags;
+      os << g.frame << ',' << FormatDouble(g.time_s) << ',' << util::CsvField(g.group)
+         << ",camera_T_group,-1," << g.n_tags;
       pose(g.camera_T_group);
       os << ',' << FormatDouble(g.reproj_px, 6) << '\n';
       // Relative poses of this frame and group follow their group pose.
       while (j < result.relative_poses.size() && result.relative_poses[j].frame == g.frame &&
              result.relative_poses[j].group == g.group) {
         const auto& r = result.relative_poses[j++];
-        os << r.frame << ',' << FormatDouble(r.time_s) << ',' << r.group << ",group_T_tag,"
-           << r.tag_id << ',' << g.n_tags;
+        os << r.frame << ',' << FormatDouble(r.time_s) << ',' << util::CsvField(r.group)
+           << ",group_T_tag," << r.tag_id << ',' << g.n_tags;
         pose(r.group_T_tag);
         os << ',' << FormatDouble(g.reproj_px, 6) << '\n';
       }

@@ -62,6 +62,35 @@ PlacedBitmap Place(const std::string& family, const TagSheetItem& t) {
   return p;
 }
 
+// Text for an SVG element: & < > " ' as entities; control bytes (not allowed in XML 1.0) '?'.
+// The title holds the family name; a layout built in code can hold anything.
+std::string XmlText(const std::string& s) {
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c < 0x20 || c == 0x7f ? '?' : static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
 std::string Label(const TagSheetItem& t) {
   return "id " + std::to_string(t.id) + "  " + Mm(t.size_m) + " mm";
 }
@@ -184,7 +213,7 @@ std::string TagSheetSvg(const TagSheetLayout& l) {
     << "<!-- fgc tag-sheet: lengths in mm; print at actual size (100 %) -->\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     << "<text x=\"" << Mm(l.title_origin_m.x()) << "\" y=\"" << Mm(l.title_origin_m.y())
-    << "\" font-family=\"sans-serif\" font-size=\"3\">" << l.title << "</text>\n";
+    << "\" font-family=\"sans-serif\" font-size=\"3\">" << XmlText(l.title) << "</text>\n";
   for (const TagSheetItem& t : l.items) {
     const PlacedBitmap pb = Place(l.family, t);
     const cv::Mat& bm = pb.bitmap;
@@ -208,7 +237,7 @@ std::string TagSheetSvg(const TagSheetLayout& l) {
       s << "<text x=\"" << Mm(t.page_centre_m.x()) << "\" y=\""
         << Mm(y0 + bm.rows * cell + kLabelHeight_m + 0.0008)
         << "\" text-anchor=\"middle\" font-family=\"sans-serif\" font-size=\"" << Mm(kLabelHeight_m)
-        << "\">" << Label(t) << "</text>\n";
+        << "\">" << XmlText(Label(t)) << "</text>\n";
   }
   if (l.ruler_m > 0) {
     const Eigen::Vector2d o = l.ruler_origin_m;

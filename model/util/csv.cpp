@@ -85,6 +85,15 @@ std::vector<std::string> SplitNames(const std::string& s) {
   return out;
 }
 
+std::string CsvField(const std::string& s, bool always_quote) {
+  const bool blank_end =
+      !s.empty() && (s.front() == ' ' || s.front() == '\t' || s.back() == ' ' || s.back() == '\t');
+  if (!always_quote && s.find_first_of(",\"\r\n") == std::string::npos && !blank_end) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 std::string FormatDouble(double v, int significant_digits) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

@@ -57,6 +57,12 @@ std::vector<double> ParseDoubleList(const std::string& s, const std::string& wha
 // Comma-separated list of names, trimmed; empty items rejected.
 std::vector<std::string> SplitNames(const std::string& s);
 
+// One CSV field as RFC 4180 writes it: in double quotes (a quote doubled) when it holds a comma,
+// a quote, a line break or blanks at either end (or always_quote); otherwise unchanged. Every
+// writer puts text that does not come from the toolkit itself (file, leg, case, parameter and group
+// names) through it, so a hostile name cannot shift the columns.
+std::string CsvField(const std::string& s, bool always_quote = false);
+
 // Formats a double for CSV/JSON-like text output with enough digits to round-trip.
 std::string FormatDouble(double v, int significant_digits = 12);
 

@@ -18,6 +18,7 @@
 
 #include "../calib/calib_test_helpers.h"
 #include "../cli_runner.h"
+#include "../rfc4180.h"
 #include "calib/experiment.h"
 #include "vision/camera.h"
 
@@ -980,6 +981,15 @@ TEST(Reliability, TrialsManifestMissingKey) {
 
 // --- hostile names, outputs over inputs, terminal escapes (issue 12, hardening round 2) ---------
 
+// Every record of the CSV at `path` has the header's number of fields; returns the records.
+std::vector<std::vector<std::string>> ExpectRectangularCsv(const std::string& path) {
+  const auto rows = test_csv::Rfc4180Records(ReadText(path));
+  EXPECT_GE(rows.size(), 2u) << path;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    EXPECT_EQ(rows[i].size(), rows[0].size()) << path << " record " << i;
+  return rows;
+}
+
 TEST(Reliability, RobotNamesMustBeIdentifiers) {
   // Names end up in the C header, CSV columns and messages: the loader takes 1-32 of
   // [A-Za-z0-9_-] and names the key and its line for anything else.
@@ -1005,6 +1015,40 @@ TEST(Reliability, RobotNamesMustBeIdentifiers) {
                  "(line " + std::to_string(line) + ")"});
     ExpectNoOutput(s.out());
   }
+}
+
+TEST(Reliability, WeirdInputFileNameKeepsCsvColumns) {
+  // The file name is a column of the analysis CSVs: quoted (RFC 4180), never a column shift.
+  Scratch s("rel_weird_name");
+  const std::string name = "we,ird\"name.csv";
+  fs::copy_file(kData + "/samples/dltdv/data_10xypts.csv", s.in(name));
+  CliResult r = Fgc("analyse track --fgc " + Q(s.in(name)) + " --fps 60 --no-plot --out " +
+                    Q(s.out("track")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto rows = ExpectRectangularCsv(s.out("track/track_series.csv"));
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_EQ(rows[0].size(), 9u);
+  EXPECT_EQ(rows[1][0], name);
+  EXPECT_EQ(nlohmann::json::parse(ReadText(s.out("track/track.json")))["files"].count(name), 1u);
+
+  fs::copy_file(kData + "/samples/imu/XYZ_no_1.csv", s.in("imu " + name));
+  r = Fgc("analyse attitude --no-fgc " + Q(s.in("imu " + name)) + " --no-plot --out " +
+          Q(s.out("attitude")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"attitude/attitude_series.csv", "attitude/attitude_cycles.csv"}) {
+    rows = ExpectRectangularCsv(s.out(f));
+    ASSERT_GE(rows.size(), 2u) << f;
+    EXPECT_EQ(rows[1][0], "imu " + name) << f;
+  }
+
+  // A file name that is not UTF-8 (Latin-1 e): the JSON key gets U+FFFD instead of the dump
+  // failing (was: exit 1, "[json.exception.type_error.316] invalid UTF-8 byte").
+  fs::copy_file(kData + "/samples/dltdv/data_10xypts.csv", s.in("caf\xe9.csv"));
+  r = Fgc("analyse track --fgc " + Q(s.in("caf\xe9.csv")) + " --fps 60 --no-plot --out " +
+          Q(s.out("latin1")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadText(s.out("latin1/track.json")));
+  EXPECT_EQ(j["files"].count("caf\xef\xbf\xbd.csv"), 1u) << j["files"].dump();
 }
 
 }  // namespace

@@ -4,16 +4,26 @@
 // table at the sampling instants, and no heap allocation in Update().
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <new>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 
+#include "../rfc4180.h"
 #include "fgc/compensation_table.h"
 #include "fgc/compensator.h"
-#include "fgc/simulate.h"
 #include "fgc/gait.h"
+#include "fgc/simulate.h"
 #include "model/robot_model.h"
 
 // Counting replacement of the global allocation functions (whole binary).
@@ -215,4 +225,128 @@ TEST(Simulation, FgcRemovesPredictedTiltWhenBalanceIsExact) {
   EXPECT_LT(res.roll_p2p_rad[1], 0.05 * deg);  // FGC: flat
   EXPECT_LT(res.pitch_p2p_rad[1], 0.05 * deg);
   EXPECT_LT(res.com_z_p2p_m[1], 1e-4);
+}
+
+namespace {
+
+// Output of /bin/sh `cmd` (stdout and stderr); *code = its exit status.
+std::string Shell(const std::string& cmd, int* code) {
+  std::string out;
+  if (FILE* p = ::popen((cmd + " 2>&1").c_str(), "r")) {
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    const int st = ::pclose(p);
+    *code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  } else {
+    *code = -1;
+  }
+  return out;
+}
+
+std::string Hex(const std::string& s) {
+  std::string out;
+  char b[4];
+  for (unsigned char c : s) {
+    std::snprintf(b, sizeof b, "%02x", c);
+    out += b;
+  }
+  return out;
+}
+
+// Identifiers of C source text outside string/char literals and numbers (after `cc -E`, which
+// already dropped the comments).
+std::set<std::string> Identifiers(const std::string& c) {
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < c.size();) {
+    const char ch = c[i];
+    if (ch == '"' || ch == '\'') {
+      for (++i; i < c.size() && c[i] != ch; ++i)
+        if (c[i] == '\\') ++i;
+      ++i;
+    } else if (std::isdigit(static_cast<unsigned char>(ch)) ||
+               (ch == '.' && i + 1 < c.size() &&
+                std::isdigit(static_cast<unsigned char>(c[i + 1])))) {
+      while (i < c.size() &&
+             (std::isalnum(static_cast<unsigned char>(c[i])) || c[i] == '.' ||
+              ((c[i] == '-' || c[i] == '+') && (c[i - 1] == 'e' || c[i - 1] == 'E'))))
+        ++i;
+    } else if (std::isalpha(static_cast<unsigned char>(ch)) || ch == '_') {
+      std::size_t e = i;
+      while (e < c.size() && (std::isalnum(static_cast<unsigned char>(c[e])) || c[e] == '_')) ++e;
+      ids.insert(c.substr(i, e - i));
+      i = e;
+    } else {
+      ++i;
+    }
+  }
+  return ids;
+}
+
+}  // namespace
+
+TEST(Compensation, HostileNamesBuiltInCodeGiveAHarmlessHeaderCsvAndJson) {
+  // The loader refuses such names (tests/cli: Reliability.RobotNamesMustBeIdentifiers); a
+  // RobotModel built in code does not pass the loader, so the writers escape/quote anyway.
+  model::RobotModel r = Robot();
+  r.name = "*/ #include \"/etc/passwd\" /*";
+  const std::vector<std::string> names = {
+      "LF\", \"X\"}; int pwned = 1; static const char* q[] = {\"",
+      "RF\\",                                             // a backslash before the closing quote
+      "LH??/\n#define FGC_NUM_LEGS 99\n/* 7",             // trigraph, line break, directive
+      "RH\x1b[2J \xc3\xa9 */ int pwned2; /*,\"x\"\r\n"};  // ESC, UTF-8, comment end, CSV specials
+  for (int i = 0; i < r.num_legs(); ++i) r.legs[i].name = names[i];
+  const CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, MakeGait(r, 0.003), {}));
+
+  // CSV: every record 23 fields, the leg column is the name.
+  const auto rows = test_csv::Rfc4180Records(CompensationTableCsv(t));
+  ASSERT_EQ(rows.size(), 1u + 8 * 4);
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    ASSERT_EQ(rows[k].size(), rows[0].size()) << "record " << k;
+    EXPECT_EQ(rows[k][3], names[(k - 1) % 4]) << "record " << k;
+  }
+  // JSON: the names round-trip.
+  const nlohmann::json j = nlohmann::json::parse(CompensationTableJson(t));
+  EXPECT_EQ(j["robot"], r.name);
+  EXPECT_EQ(j["legs"].get<std::vector<std::string>>(), names);
+
+  // C header: compiles, declares only its own arrays, and holds the names exactly.
+  const std::string header = CompensationTableCHeader(t);
+  int code = 0;
+  Shell("cc --version", &code);
+  if (code != 0) GTEST_SKIP() << "no C compiler (cc) to compile the header with";
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("fgc_header_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "table.h") << header;
+  std::ofstream(dir / "main.c") << "#include <stdio.h>\n#include \"table.h\"\n"
+                                   "int main(void) {\n  printf(\"%d\\n\", FGC_NUM_LEGS);\n"
+                                   "  for (int i = 0; i < FGC_NUM_LEGS; ++i) {\n"
+                                   "    for (const char* p = fgc_leg_names[i]; *p; ++p) "
+                                   "printf(\"%02x\", (unsigned char)*p);\n"
+                                   "    printf(\"\\n\");\n  }\n  return (int)(fgc_t_s[0] + "
+                                   "fgc_stance[0][0] + fgc_dq_rad[0][0][0]);\n}\n";
+  const std::string d = "'" + dir.string() + "'";
+  std::string out = Shell("cc -fsyntax-only -Wall -Werror " + d + "/main.c", &code);
+  EXPECT_EQ(code, 0) << out << "\n" << header;
+  out = Shell("cc -E -P -x c " + d + "/table.h", &code);
+  ASSERT_EQ(code, 0) << out;
+  const std::set<std::string> allowed = {"static",  "const",      "char",
+                                         "float",   "unsigned",   "fgc_leg_names",
+                                         "fgc_t_s", "fgc_stance", "fgc_dq_rad"};
+  for (const std::string& id : Identifiers(out))
+    EXPECT_TRUE(allowed.count(id)) << "the header declares or uses '" << id << "':\n" << out;
+  out = Shell("cc -std=c99 -o " + d + "/main " + d + "/main.c && " + d + "/main", &code);
+  std::string expected = "4\n";
+  for (const std::string& n : names) expected += Hex(n) + "\n";
+  EXPECT_EQ(out, expected);
+  fs::remove_all(dir);
+}
+
+TEST(Compensation, SweepCsvQuotesLegNames) {
+  const auto rows =
+      test_csv::Rfc4180Records(SweepCsv({{1, 0, "a,\"b\"", 0, 0}, {1, 0, "c", 0, 0}}));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].size(), rows[0].size());
+  EXPECT_EQ(rows[1][2], "a,\"b\"");
+  EXPECT_EQ(rows[2][2], "c");
 }

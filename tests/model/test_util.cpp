@@ -53,6 +53,19 @@ TEST(Csv, DoubleLists) {
   EXPECT_THROW(ParseDoubleList("1,x,3", "--t", 3), Error);
 }
 
+TEST(Csv, FieldsAreQuotedAsRfc4180) {
+  EXPECT_EQ(CsvField("LF"), "LF");
+  EXPECT_EQ(CsvField(""), "");
+  EXPECT_EQ(CsvField("we,ird\"name.csv"), "\"we,ird\"\"name.csv\"");
+  EXPECT_EQ(CsvField("two\nlines"), "\"two\nlines\"");
+  EXPECT_EQ(CsvField(" padded"), "\" padded\"");
+  EXPECT_EQ(CsvField("LF,RF", /*always_quote=*/true), "\"LF,RF\"");
+  EXPECT_EQ(CsvField("LF", /*always_quote=*/true), "\"LF\"");
+  // Our reader gives the field back.
+  EXPECT_EQ(SplitCsvLine("1," + CsvField("a,\"b\"") + ",2"),
+            (std::vector<std::string>{"1", "a,\"b\"", "2"}));
+}
+
 TEST(AtomicFile, NothingLeftWithoutCommit) {
   fs::path dir = fs::temp_directory_path() / "fgc_atomic_test";
   fs::create_directories(dir);
