@@ -1,5 +1,6 @@
 #include "cli/cli_common.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -67,6 +68,26 @@ std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value)
     for (int i = a; i <= b; ++i) ids.push_back(i);
   }
   return ids;
+}
+
+void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
+                              const std::vector<PathArg>& outputs) {
+  // stat() follows symlinks and resolves ., .. and relative paths, so (st_dev, st_ino) is the
+  // identity of the file (or folder) itself, whatever path or hard link names it.
+  for (const PathArg& in : inputs) {
+    struct stat si {};
+    if (in.path.empty() || ::stat(in.path.c_str(), &si) != 0) continue;
+    for (const PathArg& out : outputs) {
+      struct stat so {};
+      if (out.path.empty() || ::stat(out.path.c_str(), &so) != 0) continue;
+      if (si.st_dev == so.st_dev && si.st_ino == so.st_ino)
+        throw UsageError(out.what + ": " + out.path +
+                         (out.path == in.path
+                              ? " is also the input " + in.what
+                              : " is the same file as the input " + in.what + " " + in.path) +
+                         "; writing it would destroy the input, expected another output path");
+    }
+  }
 }
 
 void PrintJson(const nlohmann::json& j) { std::cout << util::JsonText(j) << std::flush; }

@@ -25,6 +25,21 @@ std::vector<std::string> ParseNamesFlag(const std::string& flag, const std::stri
 // Tag ids "0,1,4-7" (integers >= 0, ranges of at most 1001 ids); UsageError naming the flag.
 std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value);
 
+// A file or folder named on the command line (or by an input file), and what named it, for
+// messages: "--out", "video" (a positional), "robot (the experiment's robot:)". An empty
+// path (flag not given) is skipped.
+struct PathArg {
+  std::string what;
+  std::string path;
+};
+// UsageError (exit 2) naming both when an output is the same file or folder as an input, so
+// writing it would destroy the input: the same path, a ./ or ../ variant, a symlink (either way)
+// or a hard link (stat(): same st_dev and st_ino). Call it before anything is written. Only path
+// identity: an output *inside* an input folder is not checked. Inputs that do not exist are
+// skipped (their own error follows).
+void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
+                              const std::vector<PathArg>& outputs);
+
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);
 // JSON to a file, atomically.

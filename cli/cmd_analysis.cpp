@@ -55,6 +55,20 @@ std::vector<Input> CollectInputs(const std::vector<std::string>& fgc,
   return in;
 }
 
+// UsageError when --out DIR, or a file the command writes into it, is one of the inputs.
+void CheckOutDir(const std::vector<PathArg>& inputs, const std::string& dir,
+                 const std::vector<std::string>& files) {
+  std::vector<PathArg> outputs = {{"--out", dir}};
+  for (const std::string& f : files) outputs.push_back({"--out", dir + "/" + f});
+  CheckOutputsAreNotInputs(inputs, outputs);
+}
+
+std::vector<PathArg> InputPaths(const std::vector<Input>& inputs) {
+  std::vector<PathArg> out;
+  for (const Input& in : inputs) out.push_back({in.group == "fgc" ? "--fgc" : "--no-fgc", in.path});
+  return out;
+}
+
 json AxisJson(const an::AxisStats& a) {
   return {{"mean_max_deg", a.mean_max_rad / kDeg},
           {"mean_min_deg", a.mean_min_rad / kDeg},
@@ -90,6 +104,9 @@ int RunAttitude(const AttitudeArgs& a) {
   o.rest_exclude_s = a.rest_exclude_s;
   if (auto st = o.Validate(); !st.ok()) throw UsageError("attitude options: " + st.message());
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  CheckOutDir(InputPaths(inputs), a.out,
+              {"attitude_series.csv", "attitude_cycles.csv", "attitude.json", "attitude_time.png",
+               "attitude_violin.png"});
   util::EnsureDirectory(a.out);
 
   std::vector<an::AttitudeSummary> results;
@@ -250,6 +267,8 @@ int RunTrack(const TrackArgs& a) {
   if (auto st = o.Validate(); !st.ok())
     throw UsageError("--period/--spread-percentiles: " + st.message());
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  CheckOutDir(InputPaths(inputs), a.out,
+              {"track_series.csv", "track_bands.csv", "track.json", "track_displacement.png"});
   // --fps is only needed by files without a time column (DLTdv xypts).
   if (!(a.fps > 0))
     for (const Input& in : inputs) {
@@ -353,6 +372,7 @@ int RunTrack(const TrackArgs& a) {
 
 // ---------------------------------------------------------------- trials
 int RunTrials(const std::string& manifest, const std::string& out, bool no_plot) {
+  CheckOutDir({{"--manifest", manifest}}, out, {"trials.json", "trials.png"});
   const an::TrialManifest m = util::ValueOrThrow(an::ReadTrialManifest(manifest));
   const an::TrialSummary s = an::SummariseTrials(m);
   util::EnsureDirectory(out);

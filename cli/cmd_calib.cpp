@@ -60,6 +60,26 @@ int RunCalibrate(const CalibrateArgs& a) {
   calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
   std::string robot_path =
       a.robot.empty() ? (ex.robot_path.empty() ? DefaultRobotPath() : ex.robot_path) : a.robot;
+  std::string truth_path = a.truth.empty() ? ex.truth_robot_path : a.truth;
+  {  // every file the fit reads vs every file it writes
+    std::vector<PathArg> in = {
+        {"--experiment", a.experiment},
+        {a.robot.empty() ? "robot (the experiment's robot:)" : "--robot", robot_path},
+        {a.truth.empty() ? "truth (the experiment's truth_robot:)" : "--truth", truth_path},
+        {"camera (the experiment's camera:)", ex.camera_path}};
+    if (ex.tags)
+      in.push_back({"body tag group (the experiment's tags:)", ex.tags->body_group_path});
+    for (const calib::BenchCase& c : ex.cases)
+      if (c.video) in.push_back({"tracks of case '" + c.name + "'", c.video->tracks_path});
+    for (const calib::SagCase& c : ex.sag_cases)
+      if (c.video) in.push_back({"tracks of sag case '" + c.name + "'", c.video->tracks_path});
+    std::vector<PathArg> out = {{"--out", a.out}, {"--report", a.report}};
+    if (!a.report.empty())
+      for (const char* f : {"report.json", "cases.csv", "sag_cases.csv", "parameters.csv",
+                            "correlation.csv", "singular_values.csv", "measured_vs_predicted.png"})
+        out.push_back({"--report", a.report + "/" + f});
+    CheckOutputsAreNotInputs(in, out);
+  }
   model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
   util::ThrowIfError(calib::ResolveExperiment(robot, &ex));
   if (calib::NeedsVideoMeasurement(ex)) {
@@ -71,7 +91,6 @@ int RunCalibrate(const CalibrateArgs& a) {
     util::ThrowIfError(calib::MeasureFromTracks(vm, &ex));
   }
   std::unique_ptr<model::RobotModel> truth;
-  std::string truth_path = a.truth.empty() ? ex.truth_robot_path : a.truth;
   if (!truth_path.empty())
     truth = std::make_unique<model::RobotModel>(util::ValueOrThrow(model::LoadRobot(truth_path)));
 
@@ -179,8 +198,9 @@ int RunPlan(const PlanArgs& a) {
       if (m.rfind(std::string(field) + ":", 0) == 0) m = flag + m.substr(std::string(field).size());
     throw UsageError(m);
   }
-  model::RobotModel robot =
-      util::ValueOrThrow(model::LoadRobot(a.robot.empty() ? DefaultRobotPath() : a.robot));
+  const std::string robot_path = a.robot.empty() ? DefaultRobotPath() : a.robot;
+  CheckOutputsAreNotInputs({{"--robot", robot_path}}, {{"--out", a.out}});
+  model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
   opt.gravity_mps2 = 9.81;
   calib::ExperimentPlan plan = util::ValueOrThrow(calib::PlanExperiment(robot, opt));
   util::ThrowIfError(calib::SaveExperiment(plan.experiment, a.out));

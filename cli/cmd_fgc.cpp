@@ -248,6 +248,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         to.samples_per_phase = *spp;
         to.online = *online;
         to.tick_s = *tick;
+        CheckOutputsAreNotInputs({{"--robot", *robot}}, {{"--out", *out}});
         model::RobotModel r = LoadRobotOrThrow(*robot);
         Gait g = gait->Make(r);
         CompensationTable table = util::ValueOrThrow(BuildCompensationTable(r, g, to));
@@ -293,6 +294,10 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         if (!(*tick > 0)) throw UsageError("--tick: expected a positive time (s)");
         CheckCount("--samples-per-phase", *spp, 1e4, "sampling instants per phase");
         CheckCount("--tick", gait->period_s / *tick, 1e5, "steps per cycle (--period / --tick)");
+        CheckOutputsAreNotInputs({{"--robot", *robot}}, {{"--out", *out},
+                                                         {"--out", *out + "/fgc_simulate.csv"},
+                                                         {"--out", *out + "/fgc_simulate.json"},
+                                                         {"--out", *out + "/fgc_simulate.png"}});
         model::RobotModel r = LoadRobotOrThrow(*robot);
         Gait g = gait->Make(r);
         SimulationOptions so;
@@ -369,6 +374,9 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         so.dm_max_m = rg[1] * 1e-3;
         so.num_points = *points;
         so.swing_leg = *swing;
+        CheckOutputsAreNotInputs({{"--robot", *robot}}, {{"--out", *out},
+                                                         {"--out", *out + "/fgc_sweep.csv"},
+                                                         {"--out", *out + "/fgc_sweep.png"}});
         model::RobotModel r = LoadRobotOrThrow(*robot);
         if (r.LegIndex(*swing) < 0)
           throw UsageError("--swing: unknown leg '" + *swing + "' (robot has " + r.LegNames() + ")");

@@ -110,6 +110,9 @@ int RunTrackPoints(PointsArgs a) {
   if (a.fps < 0) throw UsageError("--fps: must be > 0 (or 0 = from the file)");
   if (a.trail_frames < 0) throw UsageError("--trail-frames: must be >= 0");
   if (!a.overlay.empty()) FourccFor(a.overlay);  // reject a bad name before the work
+  CheckOutputsAreNotInputs(
+      {{"video", a.video}},
+      {{"--out", a.out}, {"--overlay", a.overlay}, {"--diag", a.diag}, {"--plot", a.plot}});
   {
     util::Status st = vision::PointTracker::Check(a.opt, seeds, a.first, a.last);
     if (!st.ok())

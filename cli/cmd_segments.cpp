@@ -34,6 +34,14 @@ int RunFindSegments(SegmentArgs a) {
   if (a.opt.min_frames < 1) throw UsageError("--min-frames: expected >= 1");
   if (a.opt.trim_frames < 0) throw UsageError("--trim-frames: expected >= 0");
 
+  const std::string csv_path =
+      a.csv.empty()
+          ? (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_segments.csv"))
+                .string()
+          : a.csv;
+  CheckOutputsAreNotInputs(
+      {{"--experiment", a.experiment}, {"--tracks", a.tracks}, {"--camera", a.camera}},
+      {{"--out", a.out}, {"--segments-csv", csv_path}, {"--plot", a.plot}});
   calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
 
   // The tags block calibrate needs for video cases (flags override the file's).
@@ -60,11 +68,6 @@ int RunFindSegments(SegmentArgs a) {
 
   // Per-frame diagnostics (and the figure) are written even when the count is
   // wrong: they are what the user needs to see why.
-  const std::string csv_path =
-      a.csv.empty()
-          ? (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_segments.csv"))
-                .string()
-          : a.csv;
   {
     std::ostringstream s;
     s << "segment,role,case,first_frame,last_frame,frames,mean_x_px,mean_y_px,max_step_px\n";

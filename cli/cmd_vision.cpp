@@ -124,6 +124,11 @@ int RunTrack(TrackArgs& a) {
   }
   if (!groups.empty() && a.camera.empty())
     throw UsageError("--group: needs --camera (group poses need intrinsics)");
+  const std::string gout = groups.empty()         ? ""
+                           : a.groups_out.empty() ? Beside(a.out, "_groups.csv")
+                                                  : a.groups_out;
+  CheckOutputsAreNotInputs({{"video", a.video}, {"--camera", a.camera}},
+                           {{"--out", a.out}, {"--groups-out", gout}, {"--plot", a.plot}});
   for (const auto& g : groups)
     for (int id : g.tag_ids)
       if (!(a.opt.TagSize(id) > 0))
@@ -165,7 +170,6 @@ int RunTrack(TrackArgs& a) {
       if (!s.ok()) throw util::Error(a.video + ": " + s.message());
     }
     auto res = ValueOrThrow(vision::ComputeGroupPoses(rows, *a.opt.camera, a.opt, groups, go));
-    const std::string gout = a.groups_out.empty() ? Beside(a.out, "_groups.csv") : a.groups_out;
     util::ThrowIfError(vision::WriteGroupCsv(gout, res));
     j["groups_csv"] = gout;
     j["group_poses"] = res.group_poses.size();
@@ -251,6 +255,7 @@ struct SynthArgs {
 int RunSynth(SynthArgs& a) {
   vision::SynthScene scene = ValueOrThrow(vision::LoadSynthScene(a.scene));
   const std::string truth = a.truth.empty() ? Beside(a.out, "_truth.csv") : a.truth;
+  CheckOutputsAreNotInputs({{"--scene", a.scene}}, {{"--out", a.out}, {"--truth", truth}});
   util::Status s = a.opt.render.Validate();
   if (!s.ok()) throw UsageError(s.message());
   vision::SynthSummary sum = ValueOrThrow(vision::WriteSynthVideo(scene, a.opt, a.out, truth));
@@ -321,6 +326,7 @@ struct CalibArgs {
 };
 
 int RunCalibrate(CalibArgs& a) {
+  CheckOutputsAreNotInputs({{"video", a.input}, {"--board", a.board}}, {{"--out", a.out}});
   vision::CalibrationBoard board = ValueOrThrow(vision::LoadBoard(a.board));
   a.opt.fix_k3 = !a.k3;
   vision::VideoSource src = OpenSource(a.input, a.src);
@@ -384,6 +390,7 @@ struct ScaleArgs {
 };
 
 int RunScale(ScaleArgs& a) {
+  CheckOutputsAreNotInputs({{"video", a.video}}, {{"--tracks-out", a.tracks_out}});
   vision::PlanarScale scale;
   std::vector<vision::TagObservation> rows;
   if (!a.points.empty()) {

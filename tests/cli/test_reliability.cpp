@@ -1051,5 +1051,64 @@ TEST(Reliability, WeirdInputFileNameKeepsCsvColumns) {
   EXPECT_EQ(j["files"].count("caf\xef\xbf\xbd.csv"), 1u) << j["files"].dump();
 }
 
+// `command` (with {} for the output path) must refuse each of `outputs` (all naming `input`):
+// exit 2 naming `flag`, the input byte-identical afterwards, no file added beside it.
+void ExpectOutputOverInputRefused(const std::string& command, const std::string& flag,
+                                  const std::string& input, const std::vector<std::string>& outputs,
+                                  const std::string& cwd) {
+  const std::string before = ReadText(input);
+  ASSERT_FALSE(before.empty()) << input;
+  const std::vector<std::string> files_before = FilesUnder(fs::path(input).parent_path());
+  for (const std::string& out : outputs) {
+    std::string args = command;
+    args.replace(args.find("{}"), 2, Q(out));
+    const CliResult r = cli_test::Run(args, kTimeoutS, cwd);
+    ExpectError(r, 2, {flag + ": " + out, "writing it would destroy the input"});
+    EXPECT_EQ(ReadText(input), before) << "input changed by --out " << out;
+    EXPECT_EQ(FilesUnder(fs::path(input).parent_path()), files_before) << out;
+  }
+}
+
+// The same file as `in/<name>` under four other names: itself, ./name (relative to in/), a
+// symlink and a hard link (made here, in in/).
+std::vector<std::string> SameFileNames(const Scratch& s, const std::string& name) {
+  const std::string ext = fs::path(name).extension().string();
+  fs::create_symlink(s.in(name), s.in("symlink" + ext));
+  fs::create_hard_link(s.in(name), s.in("hardlink" + ext));
+  return {s.in(name), "./" + name, s.in("symlink" + ext), s.in("hardlink" + ext)};
+}
+
+TEST(Reliability, TrackOutIsTheInputVideo) {
+  Scratch s("rel_out_video");
+  const std::string v = Synth(s, OneTagScene(4), "clip.avi");
+  fs::remove(s.in("clip_truth.csv"));
+  fs::remove(s.in("scene.yaml"));
+  const std::vector<std::string> outs = SameFileNames(s, "clip.avi");
+  ExpectOutputOverInputRefused("track clip.avi --out {}", "--out", v, outs, s.in(""));
+  ExpectOutputOverInputRefused("track clip.avi --out t.csv --plot {}", "--plot", v, {outs[1]},
+                               s.in(""));
+}
+
+TEST(Reliability, CompensateOutIsTheRobot) {
+  Scratch s("rel_out_robot");
+  fs::copy_file(kRobot, s.in("robot.yaml"));
+  ExpectOutputOverInputRefused("compensate --robot robot.yaml --period 8 --out {}", "--out",
+                               s.in("robot.yaml"), SameFileNames(s, "robot.yaml"), s.in(""));
+}
+
+TEST(Reliability, CalibrateOutIsTheExperiment) {
+  Scratch s("rel_out_experiment");
+  const std::string ex = ParallelLoadExperiment(s);  // in/parallel.yaml
+  fs::copy_file(kRobot, s.in("robot.yaml"));
+  // --allow-unidentifiable: without the check the fit is written, over the input.
+  const std::vector<std::string> outs = SameFileNames(s, "parallel.yaml");
+  ExpectOutputOverInputRefused(
+      "calibrate --robot robot.yaml --experiment parallel.yaml --allow-unidentifiable --out {}",
+      "--out", ex, outs, s.in(""));
+  ExpectOutputOverInputRefused(
+      "calibrate --robot robot.yaml --experiment parallel.yaml --allow-unidentifiable --out {}",
+      "--out", s.in("robot.yaml"), {"./robot.yaml"}, s.in(""));
+}
+
 }  // namespace
 }  // namespace fgc
