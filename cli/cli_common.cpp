@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <mutex>
 
 #include "cli/commands.h"
 #include "model/util/atomic_file.h"
@@ -88,6 +89,116 @@ void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
                          "; writing it would destroy the input, expected another output path");
     }
   }
+}
+
+std::string TerminalSafe(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  auto hex = [&out](unsigned char c) {
+    static const char* const kDigits = "0123456789abcdef";
+    out += "\\x";
+    out += kDigits[c >> 4];
+    out += kDigits[c & 0xf];
+  };
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c < 0x80) {
+      if (c < 0x20 || c == 0x7f)
+        hex(c);
+      else
+        out += static_cast<char>(c);
+      ++i;
+      continue;
+    }
+    // Length of a well-formed UTF-8 sequence and the range of its second byte (no overlongs,
+    // no surrogates, nothing above U+10FFFF).
+    std::size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xbf;
+    if (c >= 0xc2 && c <= 0xdf) {
+      len = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      len = 3;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      len = 4;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
+    }
+    bool ok = len > 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      const auto b = static_cast<unsigned char>(text[i + k]);
+      ok = k == 1 ? b >= lo && b <= hi : (b & 0xc0) == 0x80;
+    }
+    const bool c1 = ok && c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0;
+    if (!ok) {
+      hex(c);
+      ++i;
+    } else if (c1) {
+      hex(c);
+      hex(static_cast<unsigned char>(text[i + 1]));
+      i += 2;
+    } else {
+      out.append(text, i, len);
+      i += len;
+    }
+  }
+  return out;
+}
+
+// Collects what std::cerr gets and hands it on, through TerminalSafe, at each line end and each
+// flush (std::cerr flushes after every <<, so a UTF-8 character is only split when the program
+// itself cut it). Locked: std::cerr may be written from several threads (library logging).
+class TerminalSafeStderr::Buffer : public std::streambuf {
+ public:
+  explicit Buffer(std::streambuf* sink) : sink_(sink) {}
+  ~Buffer() override { Emit(); }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (traits_type::eq_int_type(ch, traits_type::eof())) return traits_type::not_eof(ch);
+    const char c = traits_type::to_char_type(ch);
+    return xsputn(&c, 1) == 1 ? ch : traits_type::eof();
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (std::streamsize i = 0; i < n; ++i) {
+      if (s[i] != '\n') {
+        pending_ += s[i];
+        continue;
+      }
+      Emit();
+      if (traits_type::eq_int_type(sink_->sputc('\n'), traits_type::eof())) return i;
+    }
+    return n;
+  }
+  int sync() override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    Emit();
+    return sink_->pubsync();
+  }
+
+ private:
+  void Emit() {  // (mutex_ held, or the destructor)
+    if (pending_.empty()) return;
+    const std::string safe = TerminalSafe(pending_);
+    pending_.clear();
+    sink_->sputn(safe.data(), static_cast<std::streamsize>(safe.size()));
+  }
+  std::streambuf* sink_;
+  std::string pending_;
+  std::mutex mutex_;
+};
+
+TerminalSafeStderr::TerminalSafeStderr()
+    : buffer_(std::make_unique<Buffer>(std::cerr.rdbuf())), original_(std::cerr.rdbuf()) {
+  std::cerr.rdbuf(buffer_.get());
+}
+
+TerminalSafeStderr::~TerminalSafeStderr() {
+  std::cerr.flush();
+  std::cerr.rdbuf(original_);
 }
 
 void PrintJson(const nlohmann::json& j) { std::cout << util::JsonText(j) << std::flush; }

@@ -3,6 +3,8 @@
 // with errors that name the flag, JSON output.
 
 #include <array>
+#include <memory>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,28 @@ void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
 void PrintJson(const nlohmann::json& j);
 // JSON to a file, atomically.
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);
+
+// Text that is safe to show on a terminal: control bytes (< 0x20, line ends included, and 0x7f),
+// UTF-8-encoded C1 controls (U+0080..U+009F) and bytes that are not valid UTF-8 become \xNN, so
+// an escape sequence from a data file (ESC [2J, an OSC title) is shown, not executed. Valid
+// printable UTF-8 stays as is.
+std::string TerminalSafe(const std::string& text);
+
+// While alive, everything written to std::cerr passes through TerminalSafe line by line (the
+// line ends themselves kept): errors, warnings and reports that quote file contents. main()
+// makes one; the destructor writes what is pending and restores std::cerr.
+class TerminalSafeStderr {
+ public:
+  TerminalSafeStderr();
+  ~TerminalSafeStderr();
+  TerminalSafeStderr(const TerminalSafeStderr&) = delete;
+  TerminalSafeStderr& operator=(const TerminalSafeStderr&) = delete;
+
+ private:
+  class Buffer;
+  std::unique_ptr<Buffer> buffer_;
+  std::streambuf* original_ = nullptr;
+};
 
 // Quotes one argument for /bin/sh (single quotes; embedded ' handled).
 std::string ShellQuote(const std::string& s);

@@ -132,7 +132,7 @@ int RunCalibrate(const CalibrateArgs& a) {
     PrintJson(calib::ReportJson(res, ex, opt));
   } else {
     if (!res.fit_quality.ok)  // the verdict first, before the numbers it qualifies
-      std::cout << "WARNING: " << res.warnings.front() << "\n";
+      std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
     std::cout << "calibrate: " << res.summary.BriefReport() << "\n";
     for (const calib::ParameterEstimate& p : res.parameters) {
       std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
@@ -146,7 +146,8 @@ int RunCalibrate(const CalibrateArgs& a) {
                   << " %)";
       std::cout << "\n";
     }
-    for (const std::string& w : res.warnings) std::cout << "  warning: " << w << "\n";
+    // (warnings quote case names from the experiment file: no raw control bytes to the terminal)
+    for (const std::string& w : res.warnings) std::cout << "  warning: " << TerminalSafe(w) << "\n";
     std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
               << "\n";
   }

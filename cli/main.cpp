@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "model/util/status.h"
 
@@ -89,9 +90,18 @@ void AddHelpFooters(CLI::App& app) {
       "Bundled data: $FGC_DATA_DIR, default the source tree's data/.");
 }
 
+// The one error line: text from data files is quoted (no raw control bytes, one line).
+int PrintError(const std::string& what, bool usage) {
+  std::cerr << "fgc: error: " << fgc::cli::TerminalSafe(what) << "\n"
+            << (usage ? "Run with --help for usage.\n" : "");
+  return usage ? 2 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Every line on stderr (errors, warnings, reports quoting file contents) is terminal-safe.
+  const fgc::cli::TerminalSafeStderr safe_stderr;
   // FFmpeg's own decoder chatter ("[mjpeg @ 0x..] overread 8") would precede our one-line
   // errors, which already name the file and frame; the user can still ask for it.
   ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);  // AV_LOG_QUIET
@@ -120,11 +130,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "fgc: error: " << e.what() << "\nRun with --help for usage.\n";
-    return 2;
+    return PrintError(e.what(), /*usage=*/true);
   } catch (const fgc::cli::UsageError& e) {
-    std::cerr << "fgc: error: " << e.what() << "\nRun with --help for usage.\n";
-    return 2;
+    return PrintError(e.what(), /*usage=*/true);
   }
   if (!ctx.run) {
     std::cerr << "fgc: error: no command given\n";
@@ -133,10 +141,8 @@ int main(int argc, char** argv) {
   try {
     return ctx.run();
   } catch (const fgc::cli::UsageError& e) {
-    std::cerr << "fgc: error: " << e.what() << "\nRun with --help for usage.\n";
-    return 2;
+    return PrintError(e.what(), /*usage=*/true);
   } catch (const std::exception& e) {
-    std::cerr << "fgc: error: " << e.what() << "\n";
-    return 1;
+    return PrintError(e.what(), /*usage=*/false);
   }
 }

@@ -1110,5 +1110,35 @@ TEST(Reliability, CalibrateOutIsTheExperiment) {
       "--out", s.in("robot.yaml"), {"./robot.yaml"}, s.in(""));
 }
 
+TEST(Reliability, TerminalEscapesInDataAreQuoted) {
+  // A CSV cell with an OSC title sequence and "clear screen": the error shows \x1b, the terminal
+  // never gets the raw bytes. Printable UTF-8 (the file name) stays as is.
+  Scratch s("rel_escapes");
+  const std::string feet = s.in(
+      "f\xc3\xbc\xc3\x9f"
+      "e.csv");  // füße.csv
+  WriteText(feet,
+            "leg,x_m,y_m,z_m\nRF,0.1,-0.1,0\nLH,\x1b]0;pwn\x07\x1b[2J,0.1,0\nRH,-0.1,-0.1,0\n");
+  const CliResult r = Fgc("distribute --stance RF,LH,RH --feet " + Q(feet));
+  ExpectError(r, 1, {feet + ":3", "column 'x_m'", "got '\\x1b]0;pwn\\x07\\x1b[2J'"});
+  // A UTF-8-encoded C1 control (U+009B, CSI) and a byte that is not UTF-8 (Latin-1 e in a
+  // file name) are quoted too.
+  WriteText(feet,
+            "leg,x_m,y_m,z_m\nRF,\xc2\x9b"
+            "2J,-0.1,0\n");
+  const CliResult c1 = Fgc("distribute --stance RF --feet " + Q(feet));
+  ExpectError(c1, 1, {"got '\\xc2\\x9b2J'"});
+  const CliResult latin1 = Fgc("distribute --stance RF --feet " + Q(s.in("caf\xe9.csv")));
+  ExpectError(latin1, 1, {s.in("caf\\xe9.csv")});
+  for (const CliResult* x : {&r, &c1, &latin1})
+    for (std::size_t i = 0; i < x->err.size(); ++i) {
+      const auto c = static_cast<unsigned char>(x->err[i]);
+      EXPECT_FALSE(
+          (c < 0x20 && c != '\n') || c == 0x7f || c == 0xe9 ||
+          (c == 0xc2 && i + 1 < x->err.size() && static_cast<unsigned char>(x->err[i + 1]) < 0xa0))
+          << "raw control byte " << static_cast<int>(c) << " on stderr: " << x->err;
+    }
+}
+
 }  // namespace
 }  // namespace fgc
