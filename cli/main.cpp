@@ -90,6 +90,20 @@ void AddHelpFooters(CLI::App& app) {
       "Bundled data: $FGC_DATA_DIR, default the source tree's data/.");
 }
 
+// An empty value (`--out ""`, `--robot "$UNSET"`) is never what was meant: a UsageError naming
+// the flag, before anything runs (it used to reach the writers as the path "").
+void RejectEmptyValues(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_items_expected_max() == 0) continue;  // not given, or a flag
+    for (const std::string& v : o->results())
+      if (v.empty())
+        throw fgc::cli::UsageError(o->get_name() +
+                                   ": got an empty value (an unset shell variable?); expected a "
+                                   "file name or value");
+  }
+  for (const CLI::App* sub : app.get_subcommands()) RejectEmptyValues(*sub);
+}
+
 // The one error line: text from data files is quoted (no raw control bytes, one line).
 int PrintError(const std::string& what, bool usage) {
   std::cerr << "fgc: error: " << fgc::cli::TerminalSafe(what) << "\n"
@@ -139,6 +153,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    RejectEmptyValues(app);
     return ctx.run();
   } catch (const fgc::cli::UsageError& e) {
     return PrintError(e.what(), /*usage=*/true);

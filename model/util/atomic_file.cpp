@@ -24,13 +24,15 @@ void CommitTempFile(const std::string& temp_path, const std::string& path) {
   std::error_code ec;
   std::filesystem::rename(temp_path, path, ec);
   if (ec) {
-    std::filesystem::remove(temp_path, ec);
+    std::error_code cleanup;  // (its own code: the rename's reason must survive the cleanup)
+    std::filesystem::remove(temp_path, cleanup);
     throw Error("cannot move output into place: " + path + ": " + ec.message());
   }
 }
 
 AtomicFileWriter::AtomicFileWriter(std::string path, bool binary)
     : path_(std::move(path)), temp_path_(TempPathFor(path_)) {
+  if (path_.empty()) throw Error("cannot write an output file with an empty name");
   out_.open(temp_path_, binary ? std::ios::out | std::ios::binary | std::ios::trunc
                                : std::ios::out | std::ios::trunc);
   if (!out_) throw Error("cannot open output file for writing: " + path_);

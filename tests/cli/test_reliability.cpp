@@ -1140,5 +1140,28 @@ TEST(Reliability, TerminalEscapesInDataAreQuoted) {
     }
 }
 
+TEST(Reliability, OutIsAnExistingFolder) {
+  // The rename's own reason, not the errno of the temp file's cleanup ("Success").
+  Scratch s("rel_out_folder");
+  const CliResult r = Fgc("compensate --period 8 --out " + Q(s.out()));
+  ExpectError(r, 1, {"cannot move output into place: " + s.out() + ": Is a directory"});
+  EXPECT_EQ(r.err.find("Success"), std::string::npos) << r.err;
+  ExpectNoOutput(s.out());
+  EXPECT_EQ(FilesUnder(s.dir.path()), std::vector<std::string>{}) << "temporary left behind";
+}
+
+TEST(Reliability, EmptyFlagValue) {
+  Scratch s("rel_out_empty");
+  for (const std::string& args : {"compensate --period 8 --out ''", "track '' --out t.csv",
+                                  "compensate --robot '' --out t.csv"}) {
+    const CliResult r = cli_test::Run(args, kTimeoutS, s.out());
+    ExpectError(r, 2, {"got an empty value", "expected a file name or value"});
+    ExpectNoOutput(s.out());
+    EXPECT_EQ(FilesUnder(s.dir.path()), std::vector<std::string>{}) << args;
+  }
+  EXPECT_NE(Fgc("compensate --period 8 --out ''").err.find("--out: got an empty value"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace fgc
