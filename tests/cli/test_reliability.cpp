@@ -1152,8 +1152,8 @@ TEST(Reliability, OutIsAnExistingFolder) {
 
 TEST(Reliability, EmptyFlagValue) {
   Scratch s("rel_out_empty");
-  for (const std::string& args : {"compensate --period 8 --out ''", "track '' --out t.csv",
-                                  "compensate --robot '' --out t.csv"}) {
+  for (const char* args : {"compensate --period 8 --out ''", "track '' --out t.csv",
+                           "compensate --robot '' --out t.csv"}) {
     const CliResult r = cli_test::Run(args, kTimeoutS, s.out());
     ExpectError(r, 2, {"got an empty value", "expected a file name or value"});
     ExpectNoOutput(s.out());

@@ -292,7 +292,7 @@ TEST(Compensation, HostileNamesBuiltInCodeGiveAHarmlessHeaderCsvAndJson) {
   const std::vector<std::string> names = {
       "LF\", \"X\"}; int pwned = 1; static const char* q[] = {\"",
       "RF\\",                                             // a backslash before the closing quote
-      "LH??/\n#define FGC_NUM_LEGS 99\n/* 7",             // trigraph, line break, directive
+      "LH?\?/\n#define FGC_NUM_LEGS 99\n/* 7",            // trigraph, line break, directive
       "RH\x1b[2J \xc3\xa9 */ int pwned2; /*,\"x\"\r\n"};  // ESC, UTF-8, comment end, CSV specials
   for (int i = 0; i < r.num_legs(); ++i) r.legs[i].name = names[i];
   const CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, MakeGait(r, 0.003), {}));
