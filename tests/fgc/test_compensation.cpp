@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 
+#include "../cli_runner.h"
 #include "../rfc4180.h"
 #include "fgc/compensation_table.h"
 #include "fgc/compensator.h"
@@ -314,9 +315,8 @@ TEST(Compensation, HostileNamesBuiltInCodeGiveAHarmlessHeaderCsvAndJson) {
   int code = 0;
   Shell("cc --version", &code);
   if (code != 0) GTEST_SKIP() << "no C compiler (cc) to compile the header with";
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("fgc_header_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const cli_test::ScratchDir scratch("header");  // removed at scope exit, also on failure
+  const std::filesystem::path& dir = scratch.path();
   std::ofstream(dir / "table.h") << header;
   std::ofstream(dir / "main.c") << "#include <stdio.h>\n#include \"table.h\"\n"
                                    "int main(void) {\n  printf(\"%d\\n\", FGC_NUM_LEGS);\n"
@@ -339,7 +339,6 @@ TEST(Compensation, HostileNamesBuiltInCodeGiveAHarmlessHeaderCsvAndJson) {
   std::string expected = "4\n";
   for (const std::string& n : names) expected += Hex(n) + "\n";
   EXPECT_EQ(out, expected);
-  fs::remove_all(dir);
 }
 
 TEST(Compensation, SweepCsvQuotesLegNames) {
