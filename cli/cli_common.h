@@ -3,6 +3,8 @@
 // with errors that name the flag, JSON output.
 
 #include <array>
+#include <memory>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -25,10 +27,47 @@ std::vector<std::string> ParseNamesFlag(const std::string& flag, const std::stri
 // Tag ids "0,1,4-7" (integers >= 0, ranges of at most 1001 ids); UsageError naming the flag.
 std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value);
 
+// A file or folder named on the command line (or by an input file), and what named it, for
+// messages: "--out", "video" (a positional), "robot (the experiment's robot:)". An empty
+// path (flag not given) is skipped.
+struct PathArg {
+  std::string what;
+  std::string path;
+};
+// UsageError (exit 2) naming both when an output is the same file or folder as an input, so
+// writing it would destroy the input: the same path, a ./ or ../ variant, a symlink (either way)
+// or a hard link (stat(): same st_dev and st_ino). Call it before anything is written. Only path
+// identity: an output *inside* an input folder is not checked. Inputs that do not exist are
+// skipped (their own error follows).
+void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
+                              const std::vector<PathArg>& outputs);
+
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);
 // JSON to a file, atomically.
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);
+
+// Text that is safe to show on a terminal: control bytes (< 0x20, line ends included, and 0x7f),
+// UTF-8-encoded C1 controls (U+0080..U+009F) and bytes that are not valid UTF-8 become \xNN, so
+// an escape sequence from a data file (ESC [2J, an OSC title) is shown, not executed. Valid
+// printable UTF-8 stays as is.
+std::string TerminalSafe(const std::string& text);
+
+// While alive, everything written to std::cerr passes through TerminalSafe line by line (the
+// line ends themselves kept): errors, warnings and reports that quote file contents. main()
+// makes one; the destructor writes what is pending and restores std::cerr.
+class TerminalSafeStderr {
+ public:
+  TerminalSafeStderr();
+  ~TerminalSafeStderr();
+  TerminalSafeStderr(const TerminalSafeStderr&) = delete;
+  TerminalSafeStderr& operator=(const TerminalSafeStderr&) = delete;
+
+ private:
+  class Buffer;
+  std::unique_ptr<Buffer> buffer_;
+  std::streambuf* original_ = nullptr;
+};
 
 // Quotes one argument for /bin/sh (single quotes; embedded ' handled).
 std::string ShellQuote(const std::string& s);

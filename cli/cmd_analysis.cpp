@@ -55,6 +55,20 @@ std::vector<Input> CollectInputs(const std::vector<std::string>& fgc,
   return in;
 }
 
+// UsageError when --out DIR, or a file the command writes into it, is one of the inputs.
+void CheckOutDir(const std::vector<PathArg>& inputs, const std::string& dir,
+                 const std::vector<std::string>& files) {
+  std::vector<PathArg> outputs = {{"--out", dir}};
+  for (const std::string& f : files) outputs.push_back({"--out", dir + "/" + f});
+  CheckOutputsAreNotInputs(inputs, outputs);
+}
+
+std::vector<PathArg> InputPaths(const std::vector<Input>& inputs) {
+  std::vector<PathArg> out;
+  for (const Input& in : inputs) out.push_back({in.group == "fgc" ? "--fgc" : "--no-fgc", in.path});
+  return out;
+}
+
 json AxisJson(const an::AxisStats& a) {
   return {{"mean_max_deg", a.mean_max_rad / kDeg},
           {"mean_min_deg", a.mean_min_rad / kDeg},
@@ -90,6 +104,9 @@ int RunAttitude(const AttitudeArgs& a) {
   o.rest_exclude_s = a.rest_exclude_s;
   if (auto st = o.Validate(); !st.ok()) throw UsageError("attitude options: " + st.message());
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  CheckOutDir(InputPaths(inputs), a.out,
+              {"attitude_series.csv", "attitude_cycles.csv", "attitude.json", "attitude_time.png",
+               "attitude_violin.png"});
   util::EnsureDirectory(a.out);
 
   std::vector<an::AttitudeSummary> results;
@@ -140,8 +157,8 @@ int RunAttitude(const AttitudeArgs& a) {
            {"end_s", ce.end_s},
            {"max_deg", {ce.max_rad[0] / kDeg, ce.max_rad[1] / kDeg, ce.max_rad[2] / kDeg}},
            {"min_deg", {ce.min_rad[0] / kDeg, ce.min_rad[1] / kDeg, ce.min_rad[2] / kDeg}}});
-      cycles << in.name << "," << in.group << "," << c << "," << FormatDouble(ce.start_s) << ","
-             << FormatDouble(ce.end_s);
+      cycles << util::CsvField(in.name) << "," << util::CsvField(in.group) << "," << c << ","
+             << FormatDouble(ce.start_s) << "," << FormatDouble(ce.end_s);
       for (int ax = 0; ax < 3; ++ax)
         cycles << "," << FormatDouble(ce.max_rad[ax] / kDeg) << ","
                << FormatDouble(ce.min_rad[ax] / kDeg);
@@ -152,9 +169,10 @@ int RunAttitude(const AttitudeArgs& a) {
     files[in.name] = f;
     for (std::size_t i = 0; i < s.grid.n; ++i) {
       const double t = s.grid.Time(i);
-      series << in.name << "," << in.group << "," << FormatDouble(t, 10) << ","
-             << FormatDouble(t - s.onset_s, 10) << "," << FormatDouble(s.zeroed_rad[0][i] / kDeg, 7)
-             << "," << FormatDouble(s.zeroed_rad[1][i] / kDeg, 7) << ","
+      series << util::CsvField(in.name) << "," << util::CsvField(in.group) << ","
+             << FormatDouble(t, 10) << "," << FormatDouble(t - s.onset_s, 10) << ","
+             << FormatDouble(s.zeroed_rad[0][i] / kDeg, 7) << ","
+             << FormatDouble(s.zeroed_rad[1][i] / kDeg, 7) << ","
              << FormatDouble(s.zeroed_rad[2][i] / kDeg, 7) << ","
              << FormatDouble(s.gyro_norm_rad_s[i] / kDeg, 7) << "," << s.CycleOf(i) << "\n";
     }
@@ -249,6 +267,8 @@ int RunTrack(const TrackArgs& a) {
   if (auto st = o.Validate(); !st.ok())
     throw UsageError("--period/--spread-percentiles: " + st.message());
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  CheckOutDir(InputPaths(inputs), a.out,
+              {"track_series.csv", "track_bands.csv", "track.json", "track_displacement.png"});
   // --fps is only needed by files without a time column (DLTdv xypts).
   if (!(a.fps > 0))
     for (const Input& in : inputs) {
@@ -295,11 +315,12 @@ int RunTrack(const TrackArgs& a) {
     if (tracks[k].tag_id >= 0) f["tag_id"] = tracks[k].tag_id;
     files[in.name] = f;
     for (std::size_t i = 0; i < s.time_s.size(); ++i)
-      series << in.name << "," << in.group << "," << s.frame[i] << ","
-             << FormatDouble(s.time_s[i], 10) << "," << FormatDouble(s.x_m[i] * 1e3, 8) << ","
-             << FormatDouble(s.y_up_m[i] * 1e3, 8) << "," << FormatDouble(s.forward_m[i] * 1e3, 8)
-             << "," << FormatDouble(s.vertical_detrended_m[i] * 1e3, 8) << ","
-             << s.CycleOf(i, o.period_s) << "\n";
+      series << util::CsvField(in.name) << "," << util::CsvField(in.group) << "," << s.frame[i]
+             << "," << FormatDouble(s.time_s[i], 10) << "," << FormatDouble(s.x_m[i] * 1e3, 8)
+             << "," << FormatDouble(s.y_up_m[i] * 1e3, 8) << ","
+             << FormatDouble(s.forward_m[i] * 1e3, 8) << ","
+             << FormatDouble(s.vertical_detrended_m[i] * 1e3, 8) << "," << s.CycleOf(i, o.period_s)
+             << "\n";
   }
   for (const char* g : {"fgc", "no_fgc"}) {
     std::vector<const an::DisplacementSummary*> members;
@@ -328,7 +349,7 @@ int RunTrack(const TrackArgs& a) {
                  {"vertical_p2p_mm", p2p / n * 1e3}};
     const an::DisplacementBands b = an::ComputeBands(members, o.period_s, step);
     for (std::size_t k = 0; k < b.phase_s.size() && b.cycles > 0; ++k)
-      bands << g << "," << FormatDouble(b.phase_s[k], 8) << ","
+      bands << util::CsvField(g) << "," << FormatDouble(b.phase_s[k], 8) << ","
             << FormatDouble(b.forward_mean_m[k] * 1e3, 8) << ","
             << FormatDouble(b.forward_std_m[k] * 1e3, 8) << ","
             << FormatDouble(b.vertical_mean_m[k] * 1e3, 8) << ","
@@ -351,6 +372,7 @@ int RunTrack(const TrackArgs& a) {
 
 // ---------------------------------------------------------------- trials
 int RunTrials(const std::string& manifest, const std::string& out, bool no_plot) {
+  CheckOutDir({{"--manifest", manifest}}, out, {"trials.json", "trials.png"});
   const an::TrialManifest m = util::ValueOrThrow(an::ReadTrialManifest(manifest));
   const an::TrialSummary s = an::SummariseTrials(m);
   util::EnsureDirectory(out);

@@ -18,6 +18,7 @@
 
 #include "../calib/calib_test_helpers.h"
 #include "../cli_runner.h"
+#include "../rfc4180.h"
 #include "calib/experiment.h"
 #include "vision/camera.h"
 
@@ -1087,6 +1088,190 @@ TEST(Reliability, TrialsManifestMissingKey) {
       Fgc("analyse trials --manifest " + Q(s.in("trials.yaml")) + " --out " + Q(s.out()));
   ExpectError(r, 1, {"trials.yaml:3", "'trials'"});
   ExpectNoOutput(s.out());
+}
+
+// --- hostile names, outputs over inputs, terminal escapes (issue 12, hardening round 2) ---------
+
+// Every record of the CSV at `path` has the header's number of fields; returns the records.
+std::vector<std::vector<std::string>> ExpectRectangularCsv(const std::string& path) {
+  const auto rows = test_csv::Rfc4180Records(ReadText(path));
+  EXPECT_GE(rows.size(), 2u) << path;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    EXPECT_EQ(rows[i].size(), rows[0].size()) << path << " record " << i;
+  return rows;
+}
+
+TEST(Reliability, RobotNamesMustBeIdentifiers) {
+  // Names end up in the C header, CSV columns and messages: the loader takes 1-32 of
+  // [A-Za-z0-9_-] and names the key and its line for anything else.
+  struct Case {
+    std::string from, to, key;
+  };
+  const std::vector<Case> cases = {
+      {"  - name: LF\n", "  - name: 'LF\", \"X\"}; int pwned = 1; static const char* q[] = {\"'\n",
+       "legs[0].name"},
+      {"name: EF-I\n", "name: '*/ #include \"/etc/passwd\" /*'\n", "name"},
+      {"{name: link2,", "{name: 'link,2',", "legs[0].links[1].name"},
+      {"{name: q3,", "{name: q 3,", "legs[0].joints[2].name"},
+      {"  - name: RF\n", "  - name: " + std::string(33, 'R') + "\n", "legs[1].name"},
+  };
+  for (const Case& c : cases) {
+    Scratch s("rel_names");
+    const std::string robot = RobotWith(s, c.from, c.to);
+    const int line = LineOf(ReadText(robot), c.to);
+    const CliResult r =
+        Fgc("compensate --robot " + Q(robot) + " --format c-header --out " + Q(s.out("table.h")));
+    ExpectError(r, 1,
+                {"robot.yaml: " + c.key + ": expected a name of 1-32 letters, digits, '_' or '-'",
+                 "(line " + std::to_string(line) + ")"});
+    ExpectNoOutput(s.out());
+  }
+}
+
+TEST(Reliability, WeirdInputFileNameKeepsCsvColumns) {
+  // The file name is a column of the analysis CSVs: quoted (RFC 4180), never a column shift.
+  Scratch s("rel_weird_name");
+  const std::string name = "we,ird\"name.csv";
+  fs::copy_file(kData + "/samples/dltdv/data_10xypts.csv", s.in(name));
+  CliResult r = Fgc("analyse track --fgc " + Q(s.in(name)) + " --fps 60 --no-plot --out " +
+                    Q(s.out("track")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto rows = ExpectRectangularCsv(s.out("track/track_series.csv"));
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_EQ(rows[0].size(), 9u);
+  EXPECT_EQ(rows[1][0], name);
+  EXPECT_EQ(nlohmann::json::parse(ReadText(s.out("track/track.json")))["files"].count(name), 1u);
+
+  fs::copy_file(kData + "/samples/imu/XYZ_no_1.csv", s.in("imu " + name));
+  r = Fgc("analyse attitude --no-fgc " + Q(s.in("imu " + name)) + " --no-plot --out " +
+          Q(s.out("attitude")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"attitude/attitude_series.csv", "attitude/attitude_cycles.csv"}) {
+    rows = ExpectRectangularCsv(s.out(f));
+    ASSERT_GE(rows.size(), 2u) << f;
+    EXPECT_EQ(rows[1][0], "imu " + name) << f;
+  }
+
+  // A file name that is not UTF-8 (Latin-1 e): the JSON key gets U+FFFD instead of the dump
+  // failing (was: exit 1, "[json.exception.type_error.316] invalid UTF-8 byte").
+  fs::copy_file(kData + "/samples/dltdv/data_10xypts.csv", s.in("caf\xe9.csv"));
+  r = Fgc("analyse track --fgc " + Q(s.in("caf\xe9.csv")) + " --fps 60 --no-plot --out " +
+          Q(s.out("latin1")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(ReadText(s.out("latin1/track.json")));
+  EXPECT_EQ(j["files"].count("caf\xef\xbf\xbd.csv"), 1u) << j["files"].dump();
+}
+
+// `command` (with {} for the output path) must refuse each of `outputs` (all naming `input`):
+// exit 2 naming `flag`, the input byte-identical afterwards, no file added beside it.
+void ExpectOutputOverInputRefused(const std::string& command, const std::string& flag,
+                                  const std::string& input, const std::vector<std::string>& outputs,
+                                  const std::string& cwd) {
+  const std::string before = ReadText(input);
+  ASSERT_FALSE(before.empty()) << input;
+  const std::vector<std::string> files_before = FilesUnder(fs::path(input).parent_path());
+  for (const std::string& out : outputs) {
+    std::string args = command;
+    args.replace(args.find("{}"), 2, Q(out));
+    const CliResult r = cli_test::Run(args, kTimeoutS, cwd);
+    ExpectError(r, 2, {flag + ": " + out, "writing it would destroy the input"});
+    EXPECT_EQ(ReadText(input), before) << "input changed by --out " << out;
+    EXPECT_EQ(FilesUnder(fs::path(input).parent_path()), files_before) << out;
+  }
+}
+
+// The same file as `in/<name>` under four other names: itself, ./name (relative to in/), a
+// symlink and a hard link (made here, in in/).
+std::vector<std::string> SameFileNames(const Scratch& s, const std::string& name) {
+  const std::string ext = fs::path(name).extension().string();
+  fs::create_symlink(s.in(name), s.in("symlink" + ext));
+  fs::create_hard_link(s.in(name), s.in("hardlink" + ext));
+  return {s.in(name), "./" + name, s.in("symlink" + ext), s.in("hardlink" + ext)};
+}
+
+TEST(Reliability, TrackOutIsTheInputVideo) {
+  Scratch s("rel_out_video");
+  const std::string v = Synth(s, OneTagScene(4), "clip.avi");
+  fs::remove(s.in("clip_truth.csv"));
+  fs::remove(s.in("scene.yaml"));
+  const std::vector<std::string> outs = SameFileNames(s, "clip.avi");
+  ExpectOutputOverInputRefused("track clip.avi --out {}", "--out", v, outs, s.in(""));
+  ExpectOutputOverInputRefused("track clip.avi --out t.csv --plot {}", "--plot", v, {outs[1]},
+                               s.in(""));
+}
+
+TEST(Reliability, CompensateOutIsTheRobot) {
+  Scratch s("rel_out_robot");
+  fs::copy_file(kRobot, s.in("robot.yaml"));
+  ExpectOutputOverInputRefused("compensate --robot robot.yaml --period 8 --out {}", "--out",
+                               s.in("robot.yaml"), SameFileNames(s, "robot.yaml"), s.in(""));
+}
+
+TEST(Reliability, CalibrateOutIsTheExperiment) {
+  Scratch s("rel_out_experiment");
+  const std::string ex = ParallelLoadExperiment(s);  // in/parallel.yaml
+  fs::copy_file(kRobot, s.in("robot.yaml"));
+  // --allow-unidentifiable: without the check the fit is written, over the input.
+  const std::vector<std::string> outs = SameFileNames(s, "parallel.yaml");
+  ExpectOutputOverInputRefused(
+      "calibrate --robot robot.yaml --experiment parallel.yaml --allow-unidentifiable --out {}",
+      "--out", ex, outs, s.in(""));
+  ExpectOutputOverInputRefused(
+      "calibrate --robot robot.yaml --experiment parallel.yaml --allow-unidentifiable --out {}",
+      "--out", s.in("robot.yaml"), {"./robot.yaml"}, s.in(""));
+}
+
+TEST(Reliability, TerminalEscapesInDataAreQuoted) {
+  // A CSV cell with an OSC title sequence and "clear screen": the error shows \x1b, the terminal
+  // never gets the raw bytes. Printable UTF-8 (the file name) stays as is.
+  Scratch s("rel_escapes");
+  const std::string feet = s.in(
+      "f\xc3\xbc\xc3\x9f"
+      "e.csv");  // füße.csv
+  WriteText(feet,
+            "leg,x_m,y_m,z_m\nRF,0.1,-0.1,0\nLH,\x1b]0;pwn\x07\x1b[2J,0.1,0\nRH,-0.1,-0.1,0\n");
+  const CliResult r = Fgc("distribute --stance RF,LH,RH --feet " + Q(feet));
+  ExpectError(r, 1, {feet + ":3", "column 'x_m'", "got '\\x1b]0;pwn\\x07\\x1b[2J'"});
+  // A UTF-8-encoded C1 control (U+009B, CSI) and a byte that is not UTF-8 (Latin-1 e in a
+  // file name) are quoted too.
+  WriteText(feet,
+            "leg,x_m,y_m,z_m\nRF,\xc2\x9b"
+            "2J,-0.1,0\n");
+  const CliResult c1 = Fgc("distribute --stance RF --feet " + Q(feet));
+  ExpectError(c1, 1, {"got '\\xc2\\x9b2J'"});
+  const CliResult latin1 = Fgc("distribute --stance RF --feet " + Q(s.in("caf\xe9.csv")));
+  ExpectError(latin1, 1, {s.in("caf\\xe9.csv")});
+  for (const CliResult* x : {&r, &c1, &latin1})
+    for (std::size_t i = 0; i < x->err.size(); ++i) {
+      const auto c = static_cast<unsigned char>(x->err[i]);
+      EXPECT_FALSE(
+          (c < 0x20 && c != '\n') || c == 0x7f || c == 0xe9 ||
+          (c == 0xc2 && i + 1 < x->err.size() && static_cast<unsigned char>(x->err[i + 1]) < 0xa0))
+          << "raw control byte " << static_cast<int>(c) << " on stderr: " << x->err;
+    }
+}
+
+TEST(Reliability, OutIsAnExistingFolder) {
+  // The rename's own reason, not the errno of the temp file's cleanup ("Success").
+  Scratch s("rel_out_folder");
+  const CliResult r = Fgc("compensate --period 8 --out " + Q(s.out()));
+  ExpectError(r, 1, {"cannot move output into place: " + s.out() + ": Is a directory"});
+  EXPECT_EQ(r.err.find("Success"), std::string::npos) << r.err;
+  ExpectNoOutput(s.out());
+  EXPECT_EQ(FilesUnder(s.dir.path()), std::vector<std::string>{}) << "temporary left behind";
+}
+
+TEST(Reliability, EmptyFlagValue) {
+  Scratch s("rel_out_empty");
+  for (const char* args : {"compensate --period 8 --out ''", "track '' --out t.csv",
+                           "compensate --robot '' --out t.csv"}) {
+    const CliResult r = cli_test::Run(args, kTimeoutS, s.out());
+    ExpectError(r, 2, {"got an empty value", "expected a file name or value"});
+    ExpectNoOutput(s.out());
+    EXPECT_EQ(FilesUnder(s.dir.path()), std::vector<std::string>{}) << args;
+  }
+  EXPECT_NE(Fgc("compensate --period 8 --out ''").err.find("--out: got an empty value"),
+            std::string::npos);
 }
 
 }  // namespace
