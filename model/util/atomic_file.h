@@ -5,6 +5,9 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include "model/util/status.h"
 
 namespace fgc::util {
 
@@ -34,8 +37,73 @@ void WriteFileAtomic(const std::string& path, const std::string& contents);
 
 // Temp path next to `path` for tools that write files themselves (OpenCV
 // VideoWriter, FileStorage, matplotlib): write there, then CommitTempFile.
+// The name is registered as a temporary of this process (see RemoveRegisteredTemps).
 std::string TempPathFor(const std::string& path);
 void CommitTempFile(const std::string& temp_path, const std::string& path);
+
+// Temporaries of this process: every TempPathFor name and every OutputSet staging folder is
+// registered until it is committed or removed. RemoveRegisteredTemps() deletes all of them
+// (files and folders, recursively); the CLI's SIGINT/SIGTERM handling calls it before exiting.
+// Commits hold the registry's lock, so an interrupt waits for a commit in progress to finish.
+void RegisterTemp(const std::string& path);
+void UnregisterTemp(const std::string& path);
+void RemoveRegisteredTemps();
+
+// All outputs of one command, committed together: a failed run leaves none of them (neither
+// the final names nor temporaries). Each output is staged beside its destination (same folder,
+// so the final rename cannot cross file systems); File()/Folder() check at once that the
+// destination can be written, so a late failure is rare. Commit() renames everything into
+// place; the destructor without Commit() removes every staged temporary.
+//   util::OutputSet outs;
+//   const std::string csv = outs.File(a.out), dir = outs.Folder(a.report);  // checks now
+//   ... write csv and into dir ...
+//   outs.Commit();
+class OutputSet {
+ public:
+  OutputSet() = default;
+  ~OutputSet();
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
+
+  // Stages the file `path` and returns the temporary to write instead ("<dir>/.<stem>.tmp.<pid>
+  // <ext>", same extension, created empty now). Throws util::Error "cannot open output file for
+  // writing: <path>: <reason>" when it cannot be created (missing or unwritable folder, `path`
+  // is a folder, the same path staged twice).
+  std::string File(const std::string& path);
+  // Stages the folder `dir` and returns a staging folder beside it to write into (created now,
+  // with `dir`'s missing parents). Commit moves the staged files into `dir` (created; files of
+  // the same name replaced, other files kept) or, with `replace`, puts the staging folder in
+  // place of `dir` (the old folder is removed). Throws util::Error "cannot create directory:
+  // <dir>: <reason>" when `dir` exists and is not a folder or its parent is not writable.
+  std::string Folder(const std::string& dir, bool replace = false);
+  // Drops a staged output (e.g. a figure that was not made): it is removed and not committed.
+  void Discard(const std::string& path);
+  // `text` with every staged temporary path replaced by its destination (for messages).
+  std::string Destinations(std::string text) const;
+  // Throws util::Error with Destinations(s.message()) when !s.ok().
+  void ThrowIfError(const Status& s) const;
+  // Runs `write()`; a util::Error from it is rethrown with Destinations(message), so errors name
+  // the outputs, not their temporaries.
+  template <class F>
+  void Writing(F&& write) const {
+    try {
+      write();
+    } catch (const Error& e) {
+      throw Error(Destinations(e.what()));
+    }
+  }
+  // Renames every staged output into place; throws util::Error (and removes the rest) if one
+  // cannot be moved.
+  void Commit();
+
+ private:
+  struct Entry {
+    std::string path, temp;
+    bool folder = false, replace = false;
+  };
+  std::vector<Entry> entries_;
+  bool committed_ = false;
+};
 
 // Creates a directory and its parents; throws util::Error naming it on failure.
 void EnsureDirectory(const std::string& dir);
