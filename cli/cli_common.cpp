@@ -1,9 +1,20 @@
 #include "cli/cli_common.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
+#include <chrono>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <mutex>
+#include <thread>
 
 #include "cli/commands.h"
 #include "model/util/atomic_file.h"
@@ -80,21 +91,198 @@ std::string ShellQuote(const std::string& s) {
   return q + "'";
 }
 
-bool RunPython(const std::string& script_path, const std::vector<std::string>& args) {
+// ---- interrupts and child processes -------------------------------------------------------
+
+namespace {
+
+std::atomic<int> g_interrupt{0};  // the signal the watcher took, 0 = none
+std::mutex g_child_mutex;         // spawning vs. the watcher stopping the child
+pid_t g_child = 0;                // the running child (under g_child_mutex)
+sigset_t g_handled;               // the signals the watcher takes
+sigset_t g_original_mask;         // restored in children
+bool g_installed = false;
+
+const char* SignalName(int sig) {
+  switch (sig) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    default:
+      return "a signal";
+  }
+}
+
+bool IsInterruptSignal(int sig) { return sig == SIGINT || sig == SIGTERM || sig == SIGHUP; }
+
+// Stops `pid` (SIGTERM, SIGKILL after 5 s) and reaps it.
+void StopChild(pid_t pid) {
+  ::kill(pid, SIGTERM);
+  for (int i = 0; i < 500; ++i) {
+    const pid_t r = ::waitpid(pid, nullptr, WNOHANG);
+    if (r == pid || (r < 0 && errno != EINTR)) return;  // reaped (here or by RunProcess)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+}
+
+[[noreturn]] void WatchSignals() {
+  int sig = 0;
+  while (::sigwait(&g_handled, &sig) != 0 || sig == 0) {
+  }
+  g_interrupt = sig;
+  {
+    std::lock_guard<std::mutex> lock(g_child_mutex);  // no new child after this
+    if (g_child > 0) StopChild(g_child);
+  }
+  util::RemoveRegisteredTemps();  // waits for a commit in progress
+  const std::string msg =
+      std::string("fgc: interrupted by ") + SignalName(sig) + "; unfinished outputs removed\n";
+  (void)!::write(2, msg.data(), msg.size());
+  ::_exit(128 + sig);
+}
+
+// The watcher is exiting the process: never return (and write nothing more).
+[[noreturn]] void AwaitInterruptExit() {
+  for (;;) ::pause();
+}
+
+}  // namespace
+
+Interrupted::Interrupted(int signal)
+    : std::runtime_error(std::string("interrupted by ") + SignalName(signal)), signal_(signal) {}
+
+void InstallInterruptHandling() {
+  if (g_installed) return;
+  g_installed = true;
+  sigemptyset(&g_handled);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    // A signal ignored by whoever started us (nohup, `cmd &` in a script) stays ignored.
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaddset(&g_handled, sig);
+  }
+  ::pthread_sigmask(SIG_BLOCK, &g_handled, &g_original_mask);
+  std::thread(WatchSignals).detach();  // threads made later inherit the blocked mask
+}
+
+ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string& log_path) {
+  ProcessResult res;
+  std::vector<char*> cargv;
+  for (const std::string& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  int pipe_fd[2] = {-1, -1};
+  if (log_path.empty() && ::pipe2(pipe_fd, O_CLOEXEC) != 0)
+    throw util::Error(argv[0] + ": cannot create a pipe: " + std::strerror(errno));
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (log_path.empty()) {
+    posix_spawn_file_actions_adddup2(&fa, pipe_fd[1], 1);
+    posix_spawn_file_actions_adddup2(&fa, pipe_fd[1], 2);
+  } else {
+    posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  }
+  posix_spawnattr_t at;
+  posix_spawnattr_init(&at);
+  if (g_installed) {  // the child gets the signal mask fgc started with
+    posix_spawnattr_setsigmask(&at, &g_original_mask);
+    posix_spawnattr_setsigdefault(&at, &g_handled);
+    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  }
+  pid_t pid = 0;
+  int err = 0;
+  {
+    std::lock_guard<std::mutex> lock(g_child_mutex);
+    if (g_interrupt) AwaitInterruptExit();
+    err = ::posix_spawnp(&pid, cargv[0], &fa, &at, cargv.data(), ::environ);
+    if (err == 0) g_child = pid;
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&at);
+  if (pipe_fd[1] >= 0) ::close(pipe_fd[1]);
+  if (err != 0) {
+    if (pipe_fd[0] >= 0) ::close(pipe_fd[0]);
+    throw util::Error("cannot run " + argv[0] + ": " + std::strerror(err));
+  }
+  if (pipe_fd[0] >= 0) {
+    char buf[4096];
+    for (;;) {
+      const ssize_t n = ::read(pipe_fd[0], buf, sizeof buf);
+      if (n > 0) res.output.append(buf, static_cast<std::size_t>(n));
+      if (n == 0 || (n < 0 && errno != EINTR)) break;
+    }
+    ::close(pipe_fd[0]);
+  }
+  int status = 0;
+  pid_t r;
+  while ((r = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  }
+  {
+    std::lock_guard<std::mutex> lock(g_child_mutex);
+    g_child = 0;
+  }
+  if (g_interrupt || r != pid) AwaitInterruptExit();  // (the watcher reaped it)
+  if (WIFEXITED(status)) res.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) res.signal = WTERMSIG(status);
+  if (IsInterruptSignal(res.signal)) throw Interrupted(res.signal);
+  if (res.exit_code > 128 && IsInterruptSignal(res.exit_code - 128))
+    throw Interrupted(res.exit_code - 128);
+  return res;
+}
+
+namespace {
+
+// The last non-empty line of a script's output, printable, at most 300 characters.
+std::string LastLine(const std::string& text) {
+  std::size_t end = text.size();
+  while (end > 0) {
+    const std::size_t begin = text.rfind('\n', end - 1);
+    const std::size_t b = begin == std::string::npos ? 0 : begin + 1;
+    std::string line = text.substr(b, end - b);
+    std::string clean;
+    for (char c : line) clean += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? ' ' : c;
+    const auto first = clean.find_first_not_of(' ');
+    if (first != std::string::npos) {
+      clean = clean.substr(first, clean.find_last_not_of(' ') - first + 1);
+      return clean.size() > 300 ? clean.substr(0, 300) + "..." : clean;
+    }
+    if (b == 0) break;
+    end = b - 1;
+  }
+  return "";
+}
+
+}  // namespace
+
+void RunPython(const std::string& script_path, const std::vector<std::string>& args,
+               const std::string& figure, const std::string& hint) {
   // Debian's interpreter has python3-matplotlib; a pyenv/venv python3 first on
   // PATH may not, so prefer /usr/bin/python3 when it exists.
   const char* env = std::getenv("FGC_PYTHON");
   std::string python =
       env ? env : (::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
-  std::string cmd = ShellQuote(python) + " " + ShellQuote(script_path);
-  for (const std::string& a : args) cmd += " " + ShellQuote(a);
-  int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    std::cerr << "warning: figure script failed (" << script_path
-              << "); the CSV/JSON data were written\n";
-    return false;
+  std::vector<std::string> argv = {python, script_path};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const std::string script = std::filesystem::path(script_path).filename().string();
+  ProcessResult r;
+  try {
+    r = RunProcess(argv);
+  } catch (const util::Error& e) {
+    throw util::Error("figure " + figure + ": " + e.what() + hint);
   }
-  return true;
+  const char* verbose = std::getenv("FGC_VERBOSE");
+  if (verbose && std::string(verbose) == "1") std::cerr << r.output << std::flush;
+  if (r.exit_code == 0) return;
+  std::string why = LastLine(r.output);
+  if (why.empty())
+    why = r.signal ? "killed by signal " + std::to_string(r.signal)
+                   : "exit status " + std::to_string(r.exit_code);
+  throw util::Error("figure " + figure + ": " + script + " failed: " + why +
+                    " (FGC_VERBOSE=1 shows its output)" + hint);
 }
 
 }  // namespace fgc::cli

@@ -3,6 +3,7 @@
 // with errors that name the flag, JSON output.
 
 #include <array>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,43 @@ void WriteJsonFile(const std::string& path, const nlohmann::json& j);
 // Quotes one argument for /bin/sh (single quotes; embedded ' handled).
 std::string ShellQuote(const std::string& s);
 
-// Runs python3 on a plotting script (for PNG figures). Returns false (and
-// prints a warning) when python3/matplotlib is unavailable; figures are
-// optional products, the CSV/JSON beside them are the data.
-bool RunPython(const std::string& script_path, const std::vector<std::string>& args);
+// ---- interrupts and child processes ----
+// SIGINT, SIGTERM and SIGHUP (those not ignored when fgc started) are taken by a watcher
+// thread: it stops the running child process (RunProcess), removes every registered temporary
+// (util::RemoveRegisteredTemps: staged outputs, TempPathFor files), prints
+// "fgc: interrupted by SIGINT; unfinished outputs removed" and exits 128 + signal (130, 143,
+// 129). Call first thing in main(), before any thread exists.
+void InstallInterruptHandling();
+
+// A child stopped by SIGINT/SIGTERM/SIGHUP (or exiting 130/143/129): the run stops; main()
+// exits 128 + signal() after the stack unwound (staged outputs removed).
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(int signal);
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
+
+struct ProcessResult {
+  int exit_code = -1;  // when it exited
+  int signal = 0;      // when a signal ended it
+  std::string output;  // stdout + stderr, when captured
+};
+
+// Runs argv (argv[0] looked up in PATH) and waits for it. Its stdout and stderr go to
+// `log_path` when given, else they are captured into the result. Throws Interrupted when the
+// child was stopped by SIGINT/SIGTERM/SIGHUP or exited 128 + one of them; util::Error when it
+// cannot be started.
+ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string& log_path = "");
+
+// Runs python3 ($FGC_PYTHON, else /usr/bin/python3, else python3 on PATH) on a plotting
+// script that makes `figure` (the name shown in messages). Its output is captured and shown
+// only with FGC_VERBOSE=1. Throws util::Error "figure <figure>: <script> failed: <last line of
+// its output>" + `hint` when the script fails (missing matplotlib, unwritable file, ...), and
+// Interrupted as RunProcess.
+void RunPython(const std::string& script_path, const std::vector<std::string>& args,
+               const std::string& figure, const std::string& hint = "");
 
 }  // namespace fgc::cli

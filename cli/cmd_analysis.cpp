@@ -66,8 +66,14 @@ json Ratio(double num, double den) {
   return num / den;
 }
 
-void RunFigure(const std::string& script, const std::vector<std::string>& args, bool plot) {
-  if (plot) RunPython(ScriptsDir() + "/plots/" + script, args);
+// The figures (`pngs`, e.g. "{a,b}.png") of `script` in the staged folder `dir` of --out `out`.
+void RunFigure(const std::string& script, const std::string& pngs, const std::string& dir,
+               const std::string& out, const util::OutputSet& outputs, bool plot) {
+  if (plot)
+    outputs.Writing([&] {
+      RunPython(ScriptsDir() + "/plots/" + script, {dir}, out + "/" + pngs,
+                "; nothing written (--no-plot skips the figures)");
+    });
 }
 
 // ---------------------------------------------------------------- attitude
@@ -90,7 +96,8 @@ int RunAttitude(const AttitudeArgs& a) {
   o.rest_exclude_s = a.rest_exclude_s;
   if (auto st = o.Validate(); !st.ok()) throw UsageError("attitude options: " + st.message());
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
-  util::EnsureDirectory(a.out);
+  util::OutputSet outputs;  // --out's files are committed together at the end
+  const std::string dir = outputs.Folder(a.out);
 
   std::vector<an::AttitudeSummary> results;
   std::vector<json> log_info;
@@ -197,12 +204,14 @@ int RunAttitude(const AttitudeArgs& a) {
                  {"rest_exclude_s", o.rest_exclude_s},
                  {"reference", "docs/analysis.md"}};
   json out = {{"method", method}, {"files", files}, {"groups", groups}, {"ratios", ratios}};
-  const std::string dir = a.out;
-  util::WriteFileAtomic(dir + "/attitude_series.csv", series.str());
-  util::WriteFileAtomic(dir + "/attitude_cycles.csv", cycles.str());
-  WriteJsonFile(dir + "/attitude.json", out);
-  RunFigure("analysis_attitude.py", {dir}, !a.no_plot);
-  PrintJson({{"groups", groups}, {"ratios", ratios}, {"out", dir}});
+  outputs.Writing([&] {
+    util::WriteFileAtomic(dir + "/attitude_series.csv", series.str());
+    util::WriteFileAtomic(dir + "/attitude_cycles.csv", cycles.str());
+    WriteJsonFile(dir + "/attitude.json", out);
+  });
+  RunFigure("analysis_attitude.py", "attitude_{time,violin}.png", dir, a.out, outputs, !a.no_plot);
+  outputs.Commit();
+  PrintJson({{"groups", groups}, {"ratios", ratios}, {"out", a.out}});
   return 0;
 }
 
@@ -258,7 +267,8 @@ int RunTrack(const TrackArgs& a) {
         throw UsageError("--fps: required for DLTdv/xypts tracks (" + in.path +
                          " has no time column); give the camera frame rate in frames/s");
     }
-  util::EnsureDirectory(a.out);
+  util::OutputSet outputs;  // --out's files are committed together at the end
+  const std::string dir = outputs.Folder(a.out);
   std::vector<an::DisplacementSummary> results;
   std::vector<an::Track> tracks;
   util::Progress progress("track", inputs.size(), "files");
@@ -341,10 +351,13 @@ int RunTrack(const TrackArgs& a) {
                  {"vertical", "positive up (image y negated)"},
                  {"reference", "docs/analysis.md"}};
   json out = {{"method", method}, {"files", files}, {"groups", groups}};
-  util::WriteFileAtomic(a.out + "/track_series.csv", series.str());
-  util::WriteFileAtomic(a.out + "/track_bands.csv", bands.str());
-  WriteJsonFile(a.out + "/track.json", out);
-  RunFigure("analysis_track.py", {a.out}, !a.no_plot);
+  outputs.Writing([&] {
+    util::WriteFileAtomic(dir + "/track_series.csv", series.str());
+    util::WriteFileAtomic(dir + "/track_bands.csv", bands.str());
+    WriteJsonFile(dir + "/track.json", out);
+  });
+  RunFigure("analysis_track.py", "track_displacement.png", dir, a.out, outputs, !a.no_plot);
+  outputs.Commit();
   PrintJson({{"groups", groups}, {"out", a.out}});
   return 0;
 }
@@ -353,7 +366,8 @@ int RunTrack(const TrackArgs& a) {
 int RunTrials(const std::string& manifest, const std::string& out, bool no_plot) {
   const an::TrialManifest m = util::ValueOrThrow(an::ReadTrialManifest(manifest));
   const an::TrialSummary s = an::SummariseTrials(m);
-  util::EnsureDirectory(out);
+  util::OutputSet outputs;  // --out's files are committed together at the end
+  const std::string dir = outputs.Folder(out);
   json conds = json::object();
   json order = json::array();
   for (const an::ConditionRate& r : s.conditions) {
@@ -370,9 +384,10 @@ int RunTrials(const std::string& manifest, const std::string& out, bool no_plot)
             {"conditions", conds},
             {"order", order},
             {"fisher_exact_p", std::isnan(s.fisher_p) ? json(nullptr) : json(s.fisher_p)}};
-  WriteJsonFile(out + "/trials.json", j);
+  outputs.Writing([&] { WriteJsonFile(dir + "/trials.json", j); });
   std::cerr << s.BriefReport() << "\n";
-  if (!no_plot) RunPython(ScriptsDir() + "/plots/analysis_trials.py", {out});
+  RunFigure("analysis_trials.py", "trials.png", dir, out, outputs, !no_plot);
+  outputs.Commit();
   PrintJson(j);
   return 0;
 }

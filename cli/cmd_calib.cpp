@@ -14,6 +14,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "model/robot_model.h"
+#include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/status.h"
 
@@ -58,6 +59,10 @@ int RunCalibrate(const CalibrateArgs& a) {
   opt.linear_start = !a.no_linear_start;
   opt.estimate_static_bias = !a.fixed_static_bias;
   opt.max_chi2_per_dof = a.max_chi2_per_dof;
+  // The fitted robot and the report folder are committed together at the end (checked now).
+  util::OutputSet outputs;
+  const std::string out_tmp = outputs.File(a.out);
+  const std::string report_dir = a.report.empty() ? "" : outputs.Folder(a.report);
 
   calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
   std::string robot_path =
@@ -103,13 +108,17 @@ int RunCalibrate(const CalibrateArgs& a) {
                         cause + "; --allow-unidentifiable writes the fit anyway");
     }
   }
-  util::ThrowIfError(model::SaveRobot(res.fitted, a.out));
+  outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp));
   if (!a.report.empty()) {
-    util::ThrowIfError(calib::WriteReport(res, ex, opt, a.report));
-    RunPython(ScriptsDir() + "/plots/calib_fit.py",
-              {a.report + "/cases.csv", a.report + "/report.json",
-               a.report + "/measured_vs_predicted.png"});
+    outputs.ThrowIfError(calib::WriteReport(res, ex, opt, report_dir));
+    outputs.Writing([&] {
+      RunPython(ScriptsDir() + "/plots/calib_fit.py",
+                {report_dir + "/cases.csv", report_dir + "/report.json",
+                 report_dir + "/measured_vs_predicted.png"},
+                a.report + "/measured_vs_predicted.png", "; nothing written");
+    });
   }
+  outputs.Commit();
   if (a.json) {
     if (!res.fit_quality.ok) std::cerr << "fgc calibrate: warning: " << res.warnings.front() << "\n";
     PrintJson(calib::ReportJson(res, ex, opt));

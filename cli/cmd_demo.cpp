@@ -70,14 +70,23 @@ calib::DemoOptions ChainOptions(const DemoArgs& a, const std::string& truth, con
   return opt;
 }
 
-// Figures of one chain and its lines on stdout.
-void ReportChain(const std::string& out, const calib::DemoSummary& s) {
-  RunPython(ScriptsDir() + "/plots/calib_fit.py",
-            {out + "/report/cases.csv", out + "/report/report.json",
-             out + "/report/measured_vs_predicted.png"});
-  RunPython(ScriptsDir() + "/plots/calib_compensation.py",
-            {out + "/compensation_compare.csv", out + "/summary.json",
-             out + "/compensation_compare.png"});
+// Figures of one chain (written in `out`, shown as `shown`) and its lines on stdout. False when
+// a figure failed (one line on stderr).
+bool ReportChain(const std::string& out, const std::string& shown, const calib::DemoSummary& s) {
+  bool figures_ok = true;
+  auto figure = [&](const std::string& script, std::vector<std::string> args) {
+    try {
+      const std::string png = args.back();
+      RunPython(ScriptsDir() + "/plots/" + script, args, shown + png.substr(out.size()));
+    } catch (const util::Error& e) {
+      std::cerr << "demo: " << e.what() << "\n";
+      figures_ok = false;
+    }
+  };
+  figure("calib_fit.py", {out + "/report/cases.csv", out + "/report/report.json",
+                          out + "/report/measured_vs_predicted.png"});
+  figure("calib_compensation.py", {out + "/compensation_compare.csv", out + "/summary.json",
+                                   out + "/compensation_compare.png"});
   std::cout << "demo: " << s.fit.summary.BriefReport() << "\n";
   if (!s.fit.fit_quality.ok) std::cout << "  WARNING: " << s.fit.warnings.front() << "\n";
   for (const auto& [name, e] : s.parameter_errors_pct)
@@ -93,7 +102,8 @@ void ReportChain(const std::string& out, const calib::DemoSummary& s) {
             << " mm\n";
   std::cout << "demo: " << (s.passed ? "PASSED" : "FAILED")
             << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in "
-            << out << "/summary.json\n";
+            << shown << "/summary.json\n";
+  return figures_ok;
 }
 
 // Path of this executable, so the demo runs the very same subcommands a user would.
@@ -111,8 +121,10 @@ struct Step {
   std::string output;             // main product, relative to DIR
 };
 
-// The remaining jobs of the toolkit on the bundled defaults, run as subcommands.
-nlohmann::json RunProductSteps(const std::string& out, const std::string& robot, bool* all_ok) {
+// The remaining jobs of the toolkit on the bundled defaults, run as subcommands (into `out`,
+// shown as `shown`). A step interrupted by SIGINT/SIGTERM throws Interrupted.
+nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
+                               const std::string& robot, bool* all_ok) {
   const std::string s = DataDir() + "/samples";
   util::EnsureDirectory(out + "/fgc");
   util::EnsureDirectory(out + "/samples");
@@ -152,17 +164,16 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& robot,
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const Step& st = steps[k];
     std::cerr << "demo: [" << k + 1 << "/" << steps.size() << "] " << st.name << std::endl;
-    std::string cmd = ShellQuote(self);
-    for (const std::string& arg : st.args) cmd += " " + ShellQuote(arg);
-    const std::string log = out + "/logs/" + std::to_string(k + 1) + "_" + st.args[0] + ".log";
-    cmd += " > " + ShellQuote(log) + " 2>&1";
-    const int rc = std::system(cmd.c_str());
-    const bool ok = rc == 0;
+    std::vector<std::string> argv = {self};
+    argv.insert(argv.end(), st.args.begin(), st.args.end());
+    const std::string log_name = "/logs/" + std::to_string(k + 1) + "_" + st.args[0] + ".log";
+    const bool ok = RunProcess(argv, out + log_name).exit_code == 0;
     if (!ok) {
       *all_ok = false;
-      std::cerr << "demo: step failed (" << st.name << "), see " << log << "\n";
+      std::cerr << "demo: step failed (" << st.name << "), see " << shown + log_name << "\n";
     }
-    products.push_back({{"step", st.name}, {"ok", ok}, {"output", st.output}, {"log", log}});
+    products.push_back(
+        {{"step", st.name}, {"ok", ok}, {"output", st.output}, {"log", shown + log_name}});
   }
   return products;
 }
@@ -183,18 +194,33 @@ int RunDemoCommand(const DemoArgs& a) {
     throw UsageError("--soft-frames: expected >= 3 frames per segment");
   const std::string truth = a.robot.empty() ? DefaultRobotPath() : a.robot;
   const bool soft_truth = !IsDefaultRobot(truth);  // another robot: fit it from EF-I's file
-  calib::DemoSummary s = util::ValueOrThrow(calib::RunDemo(ChainOptions(a, truth, a.out, soft_truth)));
-  ReportChain(a.out, s);
+  // Everything goes into a staging folder beside DIR, swapped in at the end: an interrupted or
+  // failed run leaves DIR as it was (an earlier demo's summary.json never sits beside a new
+  // plan). A DIR holding other files (no summary.json) gets the new files merged in instead.
+  std::error_code ec;
+  const bool replace = !std::filesystem::exists(a.out, ec) ||
+                       (std::filesystem::is_directory(a.out, ec) &&
+                        (std::filesystem::is_empty(a.out, ec) ||
+                         std::filesystem::exists(a.out + "/summary.json", ec)));
+  util::OutputSet outputs;
+  const std::string dir = outputs.Folder(a.out, replace);
+  calib::DemoSummary s;  // (errors name DIR, not the staging folder)
+  outputs.Writing(
+      [&] { s = util::ValueOrThrow(calib::RunDemo(ChainOptions(a, truth, dir, soft_truth))); });
+  bool figures_ok = ReportChain(dir, a.out, s);
   bool chains_ok = s.passed;
   // Plain `fgc demo` also runs the soft-servo chain into DIR/soft_servo.
   nlohmann::json soft_json;
   if (!soft_truth && !a.skip_soft_servo) {
-    const std::string soft_dir = a.out + "/soft_servo";
+    const std::string soft_dir = dir + "/soft_servo";
     std::cerr << "demo: soft-servo chain (data/robots/soft_servo_example.yaml from ef1.yaml)"
               << std::endl;
-    calib::DemoSummary ss = util::ValueOrThrow(calib::RunDemo(
-        ChainOptions(a, DataDir() + "/robots/soft_servo_example.yaml", soft_dir, true)));
-    ReportChain(soft_dir, ss);
+    calib::DemoSummary ss;
+    outputs.Writing([&] {
+      ss = util::ValueOrThrow(calib::RunDemo(
+          ChainOptions(a, DataDir() + "/robots/soft_servo_example.yaml", soft_dir, true)));
+    });
+    figures_ok = ReportChain(soft_dir, a.out + "/soft_servo", ss) && figures_ok;
     chains_ok = chains_ok && ss.passed;
     std::ifstream in(soft_dir + "/summary.json");
     soft_json = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -204,7 +230,7 @@ int RunDemoCommand(const DemoArgs& a) {
   const std::string robot_for_products = truth;
   bool products_ok = true;
   if (!soft_json.is_null()) {
-    const std::string summary_path = a.out + "/summary.json";
+    const std::string summary_path = dir + "/summary.json";
     std::ifstream in(summary_path);
     nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
     if (summary.is_discarded()) throw util::Error(summary_path + ": cannot re-read the summary");
@@ -213,20 +239,22 @@ int RunDemoCommand(const DemoArgs& a) {
     WriteJsonFile(summary_path, summary);
   }
   if (!a.skip_samples) {
-    nlohmann::json products = RunProductSteps(a.out, robot_for_products, &products_ok);
+    nlohmann::json products = RunProductSteps(dir, a.out, robot_for_products, &products_ok);
     // Record the other products in summary.json (written by the chain above).
-    const std::string summary_path = a.out + "/summary.json";
+    const std::string summary_path = dir + "/summary.json";
     std::ifstream in(summary_path);
     nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
     if (summary.is_discarded()) throw util::Error(summary_path + ": cannot re-read the summary");
     summary["products"] = products;
     WriteJsonFile(summary_path, summary);
+    outputs.Commit();
     for (const auto& p : products)
       std::cout << "  " << (p["ok"].get<bool>() ? "ok    " : "FAILED") << " "
                 << p["step"].get<std::string>() << ": " << a.out << "/"
                 << p["output"].get<std::string>() << "\n";
   }
-  return chains_ok && products_ok ? 0 : 1;
+  outputs.Commit();  // (after the products, if any)
+  return chains_ok && products_ok && figures_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -240,7 +268,9 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
       "stiffness, and compare the FGC compensation table of the fitted robot with the true one. "
       "Writes DIR/summary.json (parameter_errors_pct, compensation_max_diff_mm), figures, tables, "
       "fitted YAML. Exit 0 when the acceptance holds.");
-  d->add_option("--out", a->out, "Output folder (default demo)");
+  d->add_option("--out", a->out,
+                "Output folder (default demo), written at the end: an earlier demo's folder (one "
+                "with summary.json) is replaced, another folder gets the files added");
   d->add_option("--robot", a->robot,
                 "Robot with the TRUE stiffness (default data/robots/ef1.yaml)");
   d->add_option("--cases", a->cases, "Bench cases to plan and film (default 24)");

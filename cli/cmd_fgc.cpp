@@ -271,11 +271,13 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         "model, with and without FGC (stance feet anchored at the gait's desired positions). "
         "Writes DIR/fgc_simulate.csv (t_s,phase,stance,roll_nofgc_deg,pitch_nofgc_deg,"
         "com_dz_nofgc_mm,roll_fgc_deg,pitch_fgc_deg,com_dz_fgc_mm), fgc_simulate.json "
-        "(peak-to-peak summary) and fgc_simulate.png.");
+        "(peak-to-peak summary) and fgc_simulate.png (all or nothing: a failed figure fails the "
+        "run; --no-plot skips it).");
     auto robot = std::make_shared<std::string>(DefaultRobotPath());
     auto out = std::make_shared<std::string>();
     auto spp = std::make_shared<int>(1);
     auto no_fgc = std::make_shared<bool>(false);
+    auto no_plot = std::make_shared<bool>(false);
     auto tick = std::make_shared<double>(0.05);
     auto gait = std::make_shared<GaitFlags>();
     auto qp = std::make_shared<QpFlags>();
@@ -286,6 +288,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
                 "predict only the uncompensated robot (FGC columns repeat the No-FGC values)");
     c->add_option("--tick", *tick, "prediction step (s, default 0.05)");
     c->add_option("--out", *out, "output directory")->required();
+    c->add_flag("--no-plot", *no_plot, "no figure (no python3/matplotlib needed)");
     qp->Add(c);
     c->callback([=, &ctx]() {
       ctx.run = [=]() {
@@ -293,6 +296,8 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         if (!(*tick > 0)) throw UsageError("--tick: expected a positive time (s)");
         CheckCount("--samples-per-phase", *spp, 1e4, "sampling instants per phase");
         CheckCount("--tick", gait->period_s / *tick, 1e5, "steps per cycle (--period / --tick)");
+        util::OutputSet outputs;  // DIR's files are committed together at the end
+        const std::string dir = outputs.Folder(*out);
         model::RobotModel r = LoadRobotOrThrow(*robot);
         Gait g = gait->Make(r);
         SimulationOptions so;
@@ -309,9 +314,8 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
           res.pitch_p2p_rad[1] = res.pitch_p2p_rad[0];
           res.com_z_p2p_m[1] = res.com_z_p2p_m[0];
         }
-        util::EnsureDirectory(*out);
-        const std::string csv = *out + "/fgc_simulate.csv";
-        util::WriteFileAtomic(csv, res.Csv());
+        const std::string csv = dir + "/fgc_simulate.csv";
+        outputs.Writing([&] { util::WriteFileAtomic(csv, res.Csv()); });
         nlohmann::json j;
         j["robot"] = r.name;
         j["gait"] = g.options().type == GaitType::kAmbling ? "ambling" : "trot";
@@ -324,9 +328,15 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         j["fgc"] = {{"roll_p2p_deg", res.roll_p2p_rad[1] * k},
                     {"pitch_p2p_deg", res.pitch_p2p_rad[1] * k},
                     {"com_z_p2p_mm", res.com_z_p2p_m[1] * 1e3}};
-        WriteJsonFile(*out + "/fgc_simulate.json", j);
-        RunPython(ScriptsDir() + "/plots/fgc_simulate.py", {csv, *out + "/fgc_simulate.png"});
-        std::cout << res.BriefReport() << "\nwrote " << *out << "/fgc_simulate.{csv,json,png}\n";
+        outputs.Writing([&] {
+          WriteJsonFile(dir + "/fgc_simulate.json", j);
+          if (!*no_plot)
+            RunPython(ScriptsDir() + "/plots/fgc_simulate.py", {csv, dir + "/fgc_simulate.png"},
+                      *out + "/fgc_simulate.png", "; nothing written (--no-plot skips the figure)");
+        });
+        outputs.Commit();
+        std::cout << res.BriefReport() << "\nwrote " << *out << "/fgc_simulate.{csv,json"
+                  << (*no_plot ? "" : ",png") << "}\n";
         return 0;
       };
     });
@@ -339,13 +349,15 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         "Analogue of the paper's Fig. comp(b): z-compensation of the stance legs (rigid FK of "
         "q_cmd minus target z, mm, + = towards the body) vs D_m (CoM x relative to the stance "
         "diagonal's midpoint, mm) for several s. Writes DIR/fgc_sweep.csv "
-        "(s,D_m_mm,leg,dz_mm,fz_N) and fgc_sweep.png.");
+        "(s,D_m_mm,leg,dz_mm,fz_N) and fgc_sweep.png (all or nothing: a failed figure fails the "
+        "run; --no-plot skips it).");
     auto robot = std::make_shared<std::string>(DefaultRobotPath());
     auto out = std::make_shared<std::string>();
     auto s_values = std::make_shared<std::string>("1,10,100,500");
     auto range = std::make_shared<std::string>("-30,30");
     auto points = std::make_shared<int>(61);
     auto swing = std::make_shared<std::string>("LF");
+    auto no_plot = std::make_shared<bool>(false);
     auto qp = std::make_shared<QpFlags>();
     c->add_option("--robot", *robot, "robot file (default bundled EF-I)");
     c->add_option("--s-values", *s_values, "comma list of s (default 1,10,100,500)");
@@ -353,6 +365,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     c->add_option("--points", *points, "D_m samples (>= 2, default 61)");
     c->add_option("--swing", *swing, "swing leg (default LF)");
     c->add_option("--out", *out, "output directory")->required();
+    c->add_flag("--no-plot", *no_plot, "no figure (no python3/matplotlib needed)");
     qp->Add(c);
     c->callback([=, &ctx]() {
       ctx.run = [=]() {
@@ -372,12 +385,19 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         model::RobotModel r = LoadRobotOrThrow(*robot);
         if (r.LegIndex(*swing) < 0)
           throw UsageError("--swing: unknown leg '" + *swing + "' (robot has " + r.LegNames() + ")");
+        util::OutputSet outputs;  // DIR's files are committed together at the end
+        const std::string dir = outputs.Folder(*out);
         std::vector<SweepRow> rows = util::ValueOrThrow(SweepCompensation(r, so));
-        util::EnsureDirectory(*out);
-        const std::string csv = *out + "/fgc_sweep.csv";
-        util::WriteFileAtomic(csv, SweepCsv(rows));
-        RunPython(ScriptsDir() + "/plots/fgc_sweep.py", {csv, *out + "/fgc_sweep.png"});
-        std::cout << "wrote " << *out << "/fgc_sweep.{csv,png} (" << rows.size() << " rows)\n";
+        const std::string csv = dir + "/fgc_sweep.csv";
+        outputs.Writing([&] {
+          util::WriteFileAtomic(csv, SweepCsv(rows));
+          if (!*no_plot)
+            RunPython(ScriptsDir() + "/plots/fgc_sweep.py", {csv, dir + "/fgc_sweep.png"},
+                      *out + "/fgc_sweep.png", "; nothing written (--no-plot skips the figure)");
+        });
+        outputs.Commit();
+        std::cout << "wrote " << *out << "/fgc_sweep." << (*no_plot ? "csv" : "{csv,png}") << " ("
+                  << rows.size() << " rows)\n";
         return 0;
       };
     });

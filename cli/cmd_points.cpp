@@ -70,14 +70,16 @@ int FourccFor(const std::string& path) {
                    "'");
 }
 
-void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double fps) {
+// Writes the overlay video to `path` (the staged temporary of --overlay).
+void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double fps,
+                  const std::string& path) {
   vision::VideoSourceOptions vo;
   vo.fps = a.fps;
   vo.first_frame = tracks.first_frame;
   vo.last_frame = tracks.first_frame + tracks.num_frames() - 1;
   vision::VideoSource src = util::ValueOrThrow(vision::VideoSource::Open(a.video, vo));
-  const std::string tmp = util::TempPathFor(a.overlay);
-  cv::VideoWriter writer(tmp, FourccFor(a.overlay), fps, cv::Size(src.width(), src.height()), true);
+  cv::VideoWriter writer(path, FourccFor(a.overlay), fps, cv::Size(src.width(), src.height()),
+                         true);
   if (!writer.isOpened())
     throw util::Error(a.overlay + ": cannot open the overlay video for writing");
   vision::PointOverlayOptions oo;
@@ -88,18 +90,13 @@ void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double
   while (true) {
     util::Status st = src.Read(&f);
     if (st.code() == util::StatusCode::kNotFound) break;
-    if (!st.ok()) {
-      writer.release();
-      std::remove(tmp.c_str());
-      throw util::Error(st.message());
-    }
+    if (!st.ok()) throw util::Error(st.message());  // (the OutputSet removes the file)
     vision::DrawPointOverlay(tracks, f.index, oo, &f.image);
     writer.write(f.image);
     progress.Update(++done);
   }
   progress.Finish();
   writer.release();
-  util::CommitTempFile(tmp, a.overlay);
 }
 
 int RunTrackPoints(PointsArgs a) {
@@ -115,6 +112,12 @@ int RunTrackPoints(PointsArgs a) {
     if (!st.ok())
       throw UsageError(st.message() + " (check --seed, --first, --last and the tuning flags)");
   }
+  // The xypts CSV, --diag, --overlay and --plot are committed together at the end (checked now).
+  util::OutputSet outputs;
+  const std::string out_tmp = outputs.File(a.out);
+  const std::string diag_tmp = a.diag.empty() ? "" : outputs.File(a.diag);
+  const std::string overlay_tmp = a.overlay.empty() ? "" : outputs.File(a.overlay);
+  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
   vision::VideoSourceOptions vo;
   vo.fps = a.fps;
   vo.first_frame = a.first;
@@ -146,10 +149,10 @@ int RunTrackPoints(PointsArgs a) {
   progress.Finish();
   util::Expected<vision::PointTracks> tracks = tracker.Finish();
   if (!tracks.ok()) throw util::Error(a.video + ": " + tracks.status().message());
-  util::ThrowIfError(vision::WriteXyptsCsv(a.out, *tracks, a.rows == "all"));
+  outputs.ThrowIfError(vision::WriteXyptsCsv(out_tmp, *tracks, a.rows == "all"));
 
   if (!a.diag.empty()) {
-    util::AtomicFileWriter w(a.diag);
+    util::AtomicFileWriter w(diag_tmp);
     w.stream() << "frame,time_s,point,x_px,y_px,state,corr,fb_error_px\n";
     for (int p = 0; p < static_cast<int>(tracks->samples.size()); ++p) {
       for (int64_t k = 0; k < tracks->num_frames(); ++k) {
@@ -161,19 +164,17 @@ int RunTrackPoints(PointsArgs a) {
                    << util::FormatDouble(s.fb_error_px) << '\n';
       }
     }
-    w.Commit();
+    outputs.Writing([&] { w.Commit(); });
   }
-  if (!a.overlay.empty()) WriteOverlay(a, *tracks, src.fps());
-  if (!a.plot.empty()) {
-    // matplotlib writes the temp file; renamed only when the script succeeded.
-    const std::string tmp = util::TempPathFor(a.plot);
-    if (RunPython(ScriptsDir() + "/plots/points_track.py",
-                  {a.out, tmp, util::FormatDouble(src.fps()),
-                   a.rows == "all" ? "0" : std::to_string(tracks->first_frame)}))
-      util::CommitTempFile(tmp, a.plot);
-    else
-      std::remove(tmp.c_str());
-  }
+  if (!a.overlay.empty()) WriteOverlay(a, *tracks, src.fps(), overlay_tmp);
+  if (!a.plot.empty())
+    outputs.Writing([&] {
+      RunPython(ScriptsDir() + "/plots/points_track.py",
+                {out_tmp, plot_tmp, util::FormatDouble(src.fps()),
+                 a.rows == "all" ? "0" : std::to_string(tracks->first_frame)},
+                a.plot, "; nothing written");
+    });
+  outputs.Commit();
 
   const vision::PointTrackSummary& sum = tracks->summary;
   nlohmann::json j;

@@ -79,10 +79,13 @@ int RunFindSegments(SegmentArgs a) {
     }
     util::WriteFileAtomic(csv_path, s.str());
   }
-  if (!a.plot.empty()) {
-    std::vector<std::string> args = {a.tracks, csv_path, a.plot, std::to_string(a.foot_tag)};
+  if (!a.plot.empty()) {  // (a failed figure: exit 1, no experiment YAML)
+    util::OutputSet plot;
+    const std::string tmp = plot.File(a.plot);
+    std::vector<std::string> args = {a.tracks, csv_path, tmp, std::to_string(a.foot_tag)};
     if (!a.opt.body_tag_ids.empty()) args.push_back(std::to_string(a.opt.body_tag_ids.front()));
-    RunPython(ScriptsDir() + "/plots/calib_segments.py", args);
+    plot.Writing([&] { RunPython(ScriptsDir() + "/plots/calib_segments.py", args, a.plot); });
+    plot.Commit();
   }
   util::ThrowIfError(calib::AssignSegments(sum, fs::absolute(a.tracks).string(), &ex));
 

@@ -11,6 +11,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/status.h"
 #include "vision/apriltag_tracker.h"
@@ -129,6 +130,13 @@ int RunTrack(TrackArgs& a) {
       if (!(a.opt.TagSize(id) > 0))
         throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
 
+  // The tracks CSV, the groups CSV and the plot are committed together at the end (checked now).
+  util::OutputSet outputs;
+  const std::string out_tmp = outputs.File(a.out);
+  const std::string gout = a.groups_out.empty() ? Beside(a.out, "_groups.csv") : a.groups_out;
+  const std::string gout_tmp = groups.empty() ? "" : outputs.File(gout);
+  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
+
   vision::VideoSource src = OpenSource(a.video, a.src);
   const int64_t first_frame = src.next_index();
   std::vector<vision::TagObservation> rows;
@@ -145,7 +153,7 @@ int RunTrack(TrackArgs& a) {
               << (ranges.size() > 80 ? ranges.substr(0, ranges.find(',', 60)) + ",..." : ranges)
               << " (" << sum.stats.frames - sum.frames_per_tag[id] << " of " << sum.stats.frames
               << " frames)\n";
-  util::ThrowIfError(vision::WriteTracksCsv(a.out, rows, a.opt.camera.has_value()));
+  outputs.ThrowIfError(vision::WriteTracksCsv(out_tmp, rows, a.opt.camera.has_value()));
   nlohmann::json j;
   j["tracks_csv"] = a.out;
   j["frames"] = sum.stats.frames;
@@ -165,14 +173,20 @@ int RunTrack(TrackArgs& a) {
       if (!s.ok()) throw util::Error(a.video + ": " + s.message());
     }
     auto res = ValueOrThrow(vision::ComputeGroupPoses(rows, *a.opt.camera, a.opt, groups, go));
-    const std::string gout = a.groups_out.empty() ? Beside(a.out, "_groups.csv") : a.groups_out;
-    util::ThrowIfError(vision::WriteGroupCsv(gout, res));
+    outputs.ThrowIfError(vision::WriteGroupCsv(gout_tmp, res));
     j["groups_csv"] = gout;
     j["group_poses"] = res.group_poses.size();
     j["relative_poses"] = res.relative_poses.size();
   }
-  if (!a.plot.empty() && RunPython(ScriptsDir() + "/plots/vision_tracks.py", {a.out, a.plot}))
+  if (!a.plot.empty()) {
+    outputs.Writing([&] {
+      RunPython(ScriptsDir() + "/plots/vision_tracks.py",
+                {out_tmp, plot_tmp, fs::path(a.out).filename().string()}, a.plot,
+                "; nothing written");
+    });
     j["plot"] = a.plot;
+  }
+  outputs.Commit();
   PrintJson(j);
   return 0;
 }

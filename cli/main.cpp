@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "model/util/status.h"
 
@@ -84,14 +85,18 @@ void AddHelpFooters(CLI::App& app) {
       "load test -> track -> find-segments -> calibrate -> compensate --format c-header / "
       "simulate.\n"
       "Every subcommand: fgc <subcommand> --help (flags with units, defaults, an example).\n"
-      "Exit codes: 0 ok; 1 bad input or failed run (the message names the file, line, frame or "
-      "key and what was expected; no complete-looking output is left); 2 bad command line.\n"
+      "Exit codes: 0 ok; 1 bad input or failed run, including a figure that could not be made "
+      "(the message names the file, line, frame or key and what was expected; no "
+      "complete-looking output is left); 2 bad command line; 130 / 143 interrupted by SIGINT "
+      "(Ctrl-C) / SIGTERM (unfinished outputs removed).\n"
       "Bundled data: $FGC_DATA_DIR, default the source tree's data/.");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ctrl-C / SIGTERM: stop a running child, remove unfinished outputs, exit 130 / 143.
+  fgc::cli::InstallInterruptHandling();
   // FFmpeg's own decoder chatter ("[mjpeg @ 0x..] overread 8") would precede our one-line
   // errors, which already name the file and frame; the user can still ask for it.
   ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);  // AV_LOG_QUIET
@@ -132,6 +137,9 @@ int main(int argc, char** argv) {
   }
   try {
     return ctx.run();
+  } catch (const fgc::cli::Interrupted& e) {  // a child got the signal (staged outputs removed)
+    std::cerr << "fgc: " << e.what() << "; unfinished outputs removed\n";
+    return 128 + e.signal();
   } catch (const fgc::cli::UsageError& e) {
     std::cerr << "fgc: error: " << e.what() << "\nRun with --help for usage.\n";
     return 2;

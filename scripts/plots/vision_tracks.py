@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Figure of `fgc track` output: per tag, centre displacement from its first
 observation [px] over time, and (if the CSV has poses) the translation
-displacement [mm]. Usage: vision_tracks.py tracks.csv out.png"""
+displacement [mm]. Usage: vision_tracks.py tracks.csv out.png [title]"""
 import csv
 import sys
 
@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def main():
     path, out = sys.argv[1], sys.argv[2]
+    title = sys.argv[3] if len(sys.argv) > 3 else path.split("/")[-1]  # fgc passes the CSV's name
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
@@ -41,7 +42,7 @@ def main():
         axes[1][0].legend(fontsize=7, ncol=4)
         axes[1][0].grid(alpha=0.3)
     axes[-1][0].set_xlabel("time [s]")
-    fig.suptitle(path.split("/")[-1])
+    fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
 
