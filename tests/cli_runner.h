@@ -2,22 +2,33 @@
 // Shared helpers for the tests that run the built `fgc` (FGC_CLI_PATH):
 //   cli_test::Run("leg-solve --leg RF ...") -> exit code, stdout and stderr captured separately;
 //   cli_test::ScratchDir dir("name")        -> a fresh unique temp dir, removed at scope exit.
+//   cli_test::Background bg({"synth", ...}) -> fgc started without a shell (own process group,
+//                                              extra environment, file-size limit), to signal
+//                                              it while it runs (interrupt tests).
 // The arguments are one /bin/sh string (callers quote paths with spaces themselves).
 // $FGC_CLI_OVERRIDE points the tests at another build of fgc.
 //
 // Namespace fgc::cli_test (not fgc::testing: that would shadow gtest's ::testing inside fgc::*).
 
+#include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <thread>
+#include <utility>
+#include <vector>
 
 namespace fgc::cli_test {
 
@@ -63,6 +74,104 @@ inline CliResult Run(const std::string& args, int timeout_s = 0, const std::stri
   std::remove(err_path);
   return r;
 }
+
+// `fgc <args>` run directly (fork + exec, no shell: a shell would start it with SIGINT ignored
+// when backgrounded), stdin /dev/null, stdout and stderr to temporary files. Options: its own
+// process group (so Signal(sig, /*group=*/true) is what Ctrl-C does: fgc and its children get
+// the signal), extra environment variables, a file-size limit in bytes (RLIMIT_FSIZE with
+// SIGXFSZ ignored: writes beyond it fail with EFBIG, standing in for a full disk).
+class Background {
+ public:
+  struct Options {
+    std::vector<std::pair<std::string, std::string>> env;
+    bool own_group = true;
+    long long file_size_limit = -1;
+  };
+  explicit Background(const std::vector<std::string>& args) : Background(args, Options()) {}
+  Background(const std::vector<std::string>& args, const Options& o) {
+    char out_tmpl[] = "/tmp/fgc_bg_stdout_XXXXXX", err_tmpl[] = "/tmp/fgc_bg_stderr_XXXXXX";
+    const int out_fd = ::mkstemp(out_tmpl), err_fd = ::mkstemp(err_tmpl);
+    out_path_ = out_tmpl;
+    err_path_ = err_tmpl;
+    std::vector<std::string> argv = {CliPath()};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> cargv;
+    for (std::string& a : argv) cargv.push_back(a.data());
+    cargv.push_back(nullptr);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      if (o.own_group) ::setpgid(0, 0);
+      for (const auto& [k, v] : o.env) ::setenv(k.c_str(), v.c_str(), 1);
+      if (o.file_size_limit >= 0) {
+        ::signal(SIGXFSZ, SIG_IGN);
+        const rlim_t lim = static_cast<rlim_t>(o.file_size_limit);
+        const struct rlimit rl = {lim, lim};
+        ::setrlimit(RLIMIT_FSIZE, &rl);
+      }
+      const int in_fd = ::open("/dev/null", O_RDONLY);
+      ::dup2(in_fd, 0);
+      ::dup2(out_fd, 1);
+      ::dup2(err_fd, 2);
+      ::execv(cargv[0], cargv.data());
+      ::_exit(127);
+    }
+    if (o.own_group && pid_ > 0) ::setpgid(pid_, pid_);  // (no race with the first Signal)
+    ::close(out_fd);
+    ::close(err_fd);
+  }
+  ~Background() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    std::remove(out_path_.c_str());
+    std::remove(err_path_.c_str());
+  }
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+
+  pid_t pid() const { return pid_; }
+  std::string err() const { return ReadFileText(err_path_); }
+  // Polls `ready` every 20 ms until it holds or `timeout_s` passed (or fgc ended); its value.
+  bool WaitFor(const std::function<bool()>& ready, double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (!ready()) {
+      if (std::chrono::steady_clock::now() > end || Ended()) return ready();
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
+  // Sends `sig` to fgc, or with `group` to its whole process group (fgc and its children).
+  void Signal(int sig, bool group) {
+    if (pid_ > 0 && !reaped_) ::kill(group ? -pid_ : pid_, sig);
+  }
+  // Waits for the end (SIGKILL after `timeout_s`: code 124); code -1 when a signal ended it.
+  CliResult Wait(int timeout_s = 60) {
+    CliResult r;
+    WaitFor([] { return false; }, timeout_s);  // until fgc ends or the timeout
+    if (!reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status_, 0);
+      reaped_ = true;
+      r.code = 124;
+    } else {
+      r.code = WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
+    }
+    r.out = ReadFileText(out_path_);
+    r.err = ReadFileText(err_path_);
+    return r;
+  }
+
+ private:
+  bool Ended() {
+    if (!reaped_ && ::waitpid(pid_, &status_, WNOHANG) == pid_) reaped_ = true;
+    return reaped_;
+  }
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool reaped_ = false;
+  std::string out_path_, err_path_;
+};
 
 // A unique, empty directory under the system temp dir; removed (recursively) on destruction.
 class ScratchDir {

@@ -12,8 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../calib/calib_test_helpers.h"
@@ -1048,6 +1050,298 @@ TEST(Reliability, TrialsManifestMissingKey) {
       Fgc("analyse trials --manifest " + Q(s.in("trials.yaml")) + " --out " + Q(s.out()));
   ExpectError(r, 1, {"trials.yaml:3", "'trials'"});
   ExpectNoOutput(s.out());
+}
+
+// --- all-or-nothing outputs, interrupts, failed figures --------------------------------------
+
+// Every entry under `dir` (files and folders, hidden ones too), relative names.
+std::vector<std::string> EntriesUnder(const fs::path& dir) {
+  std::vector<std::string> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    out.push_back(fs::relative(e.path(), dir).string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += x + " ";
+  return s;
+}
+
+// Sets an environment variable for the fgc runs of one scope (restores the old value).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// An executable /bin/sh script standing in for python3 (FGC_PYTHON): it gets the plot script and
+// its arguments.
+std::string FakePython(const Scratch& s, const std::string& name, const std::string& body) {
+  const std::string p = s.in(name);
+  WriteText(p, "#!/bin/sh\n" + body);
+  fs::permissions(p, fs::perms::owner_all);
+  return p;
+}
+
+// A 25-line Python traceback on stderr, exit 1 (what a missing matplotlib prints).
+std::string FailingPython(const Scratch& s) {
+  std::string body = "echo 'Traceback (most recent call last):' >&2\n";
+  for (int i = 0; i < 23; ++i)
+    body += "echo '  File \"plot.py\", line " + std::to_string(i) + "' >&2\n";
+  body += "echo \"ModuleNotFoundError: No module named 'matplotlib'\" >&2\nexit 1\n";
+  return FakePython(s, "failing_python.sh", body);
+}
+
+// Writes its pid to $FGC_TEST_MARKER, then sleeps (a figure step that takes a while).
+std::string SleepingPython(const Scratch& s) {
+  return FakePython(s, "sleeping_python.sh",
+                    "echo $$ > \"$FGC_TEST_MARKER.tmp\"\n"
+                    "mv \"$FGC_TEST_MARKER.tmp\" \"$FGC_TEST_MARKER\"\n"
+                    "exec sleep 30\n");
+}
+
+// A 320x240 clip of tags 0 and 1 side by side, and the camera that sees them (for poses).
+std::string TwoTagClip(const Scratch& s) {
+  vision::CameraModel cam;
+  cam.width = 320, cam.height = 240, cam.fx = cam.fy = 280, cam.cx = 159.5, cam.cy = 119.5;
+  EXPECT_TRUE(vision::SaveCamera(s.in("cam.yaml"), cam).ok());
+  return Synth(s,
+               "camera: {width: 320, height: 240, fx: 280, fy: 280, cx: 159.5, cy: 119.5}\n"
+               "fps: 10\nframes: 3\ntags:\n"
+               "  - {id: 0, size_mm: 30, pose: {t_mm: [-25, 0, 150]}}\n"
+               "  - {id: 1, size_mm: 30, pose: {t_mm: [25, 0, 150]}}\n",
+               "clip.avi");
+}
+
+// Issue 12 item 7: commands with several outputs commit them together (util::OutputSet); each
+// destination is checked before the work, so a bad one fails at once with nothing written.
+TEST(Reliability, CalibrateReportIsAFileLeavesNoFit) {
+  Scratch s("rel_report_file");
+  const std::string ex = ParallelLoadExperiment(s);
+  WriteText(s.out("rep"), "a file, not a folder\n");
+  const CliResult r =
+      Fgc("calibrate --robot " + Q(kRobot) + " --experiment " + Q(ex) + " --out " +
+          Q(s.out("fitted.yaml")) + " --report " + Q(s.out("rep")) + " --allow-unidentifiable");
+  ExpectError(r, 1, {"cannot create directory: " + s.out("rep"), "Not a directory"});
+  EXPECT_EQ(EntriesUnder(s.out()), std::vector<std::string>{"rep"});  // no fitted.yaml, no temp
+  EXPECT_EQ(ReadText(s.out("rep")), "a file, not a folder\n");
+}
+
+TEST(Reliability, TrackGroupsOutUnwritableLeavesNoTracks) {
+  Scratch s("rel_groups_out");
+  const std::string v = TwoTagClip(s);
+  const CliResult r = Fgc("track " + Q(v) + " --camera " + Q(s.in("cam.yaml")) +
+                          " --tag-size-mm 30 --group body=0,1 --out " + Q(s.out("t.csv")) +
+                          " --groups-out /proc/fgc_groups.csv");
+  ExpectError(r, 1, {"cannot open output file for writing: /proc/fgc_groups.csv"});
+  EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+  EXPECT_FALSE(fs::exists("/proc/fgc_groups.csv"));
+}
+
+TEST(Reliability, TrackPointsOverlayUnwritableLeavesNoCsv) {
+  Scratch s("rel_overlay_out");
+  const std::string v = TwoTagClip(s);
+  const CliResult r = Fgc("track-points " + Q(v) + " --seed 0:159:119 --out " + Q(s.out("xy.csv")) +
+                          " --overlay /proc/fgc_overlay.avi");
+  ExpectError(r, 1, {"cannot open output file for writing: /proc/fgc_overlay.avi"});
+  EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+}
+
+TEST(Reliability, TagSheetPngUnwritableLeavesNoSvg) {
+  Scratch s("rel_png_out");
+  const CliResult r =
+      Fgc("tag-sheet --ids 0,1 --out " + Q(s.out("t.svg")) + " --png /proc/fgc_tags.png");
+  ExpectError(r, 1, {"cannot open output file for writing: /proc/fgc_tags.png"});
+  EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+}
+
+// A file-size limit (RLIMIT_FSIZE, SIGXFSZ ignored) stands in for a full disk: the 17 kB CSV
+// and the JSON fit under 40 kB, the ~100 kB figure does not (matplotlib's savefig fails; without
+// matplotlib the figure fails anyway); under 8 kB the CSV itself cannot be written.
+TEST(Reliability, SimulateDiskFullLeavesNothing) {
+  Scratch s("rel_disk_full");
+  for (const long long limit : {40000LL, 8000LL}) {
+    SCOPED_TRACE("file size limit " + std::to_string(limit));
+    cli_test::Background::Options o;
+    o.file_size_limit = limit;
+    cli_test::Background bg({"simulate", "--period", "8", "--out", s.out("sim")}, o);
+    const CliResult r = bg.Wait(kTimeoutS);
+    ExpectError(r, 1, {s.out("sim") + "/fgc_simulate."});
+    EXPECT_EQ(r.err.find(".tmp."), std::string::npos) << "names a temporary: " << r.err;
+    EXPECT_EQ(r.out.find("wrote"), std::string::npos) << r.out;
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+  }
+}
+
+// Issue 12 item 9: SIGINT / SIGTERM stop the run (and a running child), remove unfinished
+// outputs and exit 130 / 143.
+TEST(Reliability, SynthInterruptedLeavesNoTemporaries) {
+  Scratch s("rel_synth_int");
+  WriteText(s.in("long.yaml"),
+            "camera: {width: 1280, height: 720, hfov_deg: 60}\nfps: 10\nframes: 2000\ntags:\n"
+            "  - {id: 0, size_mm: 30, pose: {t_mm: [0, 0, 200]}}\n");
+  for (const int sig : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
+    cli_test::Background bg(
+        {"synth", "--scene", s.in("long.yaml"), "--out", s.out("s_INT.avi"), "--supersample", "4"});
+    // Wait until the hidden temporary video exists, then interrupt.
+    ASSERT_TRUE(bg.WaitFor([&] { return !EntriesUnder(s.out()).empty(); }, 30));
+    bg.Signal(sig, /*group=*/false);
+    const CliResult r = bg.Wait(kTimeoutS);
+    EXPECT_EQ(r.code, 128 + sig) << r.err;
+    EXPECT_NE(
+        r.err.find(std::string("fgc: interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM")),
+        std::string::npos)
+        << r.err;
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+  }
+}
+
+// `fgc demo` writes into a staging folder beside --out and swaps it in at the end: interrupted
+// in the chain (synth/track) or in a figure step (FGC_PYTHON sleeps), an earlier demo's folder
+// is left exactly as it was, with no staging folder beside it.
+TEST(Reliability, DemoInterruptedKeepsTheOldFolder) {
+  Scratch s("rel_demo_int");
+  const std::string old_summary = "{\"acceptance\": {\"passed\": true}}\n";
+  fs::create_directories(s.out("demo"));
+  WriteText(s.out("demo/summary.json"), old_summary);
+  WriteText(s.out("demo/plan.yaml"), "# the old plan\n");
+  const std::string marker = s.in("figure_started");
+  const std::vector<std::string> demo = {"demo",
+                                         "--skip-samples",
+                                         "--skip-soft-servo",
+                                         "--cases",
+                                         "6",
+                                         "--frames",
+                                         "3",
+                                         "--width",
+                                         "960",
+                                         "--height",
+                                         "540",
+                                         "--supersample",
+                                         "1",
+                                         "--out",
+                                         s.out("demo")};
+  for (const bool in_figure : {false, true}) {
+    SCOPED_TRACE(in_figure ? "interrupted in a figure step" : "interrupted in the chain");
+    cli_test::Background::Options o;
+    o.env = {{"FGC_PYTHON", SleepingPython(s)}, {"FGC_TEST_MARKER", marker}};
+    cli_test::Background bg(demo, o);
+    ASSERT_TRUE(bg.WaitFor(
+        [&] {
+          return in_figure ? fs::exists(marker)
+                           : bg.err().find("demo: track:") != std::string::npos;
+        },
+        kTimeoutS))
+        << bg.err();
+    bg.Signal(SIGINT, /*group=*/true);  // Ctrl-C: fgc and the figure script get it
+    const CliResult r = bg.Wait(kTimeoutS);
+    EXPECT_EQ(r.code, 130) << r.err;
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "demo demo/plan.yaml demo/summary.json ");
+    EXPECT_EQ(ReadText(s.out("demo/summary.json")), old_summary);
+    EXPECT_EQ(ReadText(s.out("demo/plan.yaml")), "# the old plan\n");
+    fs::remove(marker);
+  }
+}
+
+// A figure script interrupted: Ctrl-C (fgc and the script get SIGINT), SIGTERM to fgc alone
+// (fgc stops the script), and the script alone killed by SIGINT. Each: exit 130 / 143, nothing
+// written, the script no longer runs.
+TEST(Reliability, FigureScriptInterrupted) {
+  Scratch s("rel_figure_int");
+  const std::string v = TwoTagClip(s);
+  const std::string marker = s.in("figure_started");
+  struct Case {
+    const char* name;
+    int sig;
+    bool group;
+  };
+  for (const Case& c : {Case{"Ctrl-C", SIGINT, true}, Case{"SIGTERM to fgc", SIGTERM, false},
+                        Case{"SIGINT to the script", SIGINT, false}}) {
+    SCOPED_TRACE(c.name);
+    const bool script_only = std::string(c.name) == "SIGINT to the script";
+    cli_test::Background::Options o;
+    o.env = {{"FGC_PYTHON", SleepingPython(s)}, {"FGC_TEST_MARKER", marker}};
+    cli_test::Background bg({"track", v, "--out", s.out("t.csv"), "--plot", s.out("t.png")}, o);
+    ASSERT_TRUE(bg.WaitFor([&] { return fs::exists(marker); }, kTimeoutS)) << bg.err();
+    const pid_t script = std::stoi(ReadText(marker));
+    if (script_only)
+      ::kill(script, SIGINT);
+    else
+      bg.Signal(c.sig, c.group);
+    const CliResult r = bg.Wait(kTimeoutS);
+    EXPECT_EQ(r.code, 128 + c.sig) << r.err;
+    EXPECT_EQ(Lines(r.err).size(), 1u) << r.err;
+    EXPECT_EQ(r.out, "");  // (no JSON: the run did not finish)
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+    // The script is gone (not even a zombie once fgc, its parent, has exited).
+    bool gone = false;
+    for (int i = 0; i < 100 && !gone; ++i) {
+      const std::string stat = ReadText("/proc/" + std::to_string(script) + "/stat");
+      gone = stat.empty() || stat.find(") Z") != std::string::npos;
+      if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    EXPECT_TRUE(gone) << "figure script " << script << " still runs";
+    fs::remove(marker);
+  }
+}
+
+// Issue 12 item 10: a figure that fails is one line naming the figure and the reason (the last
+// line of the script's output), exit 1, nothing written; FGC_VERBOSE=1 shows the whole output;
+// simulate/sweep --no-plot need no python.
+TEST(Reliability, FigureScriptFailsWithOneLine) {
+  Scratch s("rel_figure_fail");
+  const std::string v = TwoTagClip(s);
+  ScopedEnv python("FGC_PYTHON", FailingPython(s));
+  const std::string reason = "ModuleNotFoundError: No module named 'matplotlib'";
+  {
+    const CliResult r = Fgc("simulate --period 8 --out " + Q(s.out("sim")));
+    ExpectError(r, 1, {"figure " + s.out("sim") + "/fgc_simulate.png", reason, "--no-plot"});
+    EXPECT_EQ(r.out.find("wrote"), std::string::npos) << r.out;
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+  }
+  {
+    const CliResult r = Fgc("sweep --points 3 --out " + Q(s.out("sweep")));
+    ExpectError(r, 1, {"figure " + s.out("sweep") + "/fgc_sweep.png", reason});
+    EXPECT_EQ(r.out.find("wrote"), std::string::npos) << r.out;
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+  }
+  {
+    const CliResult r =
+        Fgc("track " + Q(v) + " --out " + Q(s.out("t.csv")) + " --plot " + Q(s.out("t.png")));
+    ExpectError(r, 1, {"figure " + s.out("t.png"), "vision_tracks.py failed", reason});
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+  }
+  {
+    ScopedEnv verbose("FGC_VERBOSE", "1");
+    const CliResult r = Fgc("simulate --period 8 --out " + Q(s.out("sim")));
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("Traceback (most recent call last):"), std::string::npos) << r.err;
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+  }
+  {
+    const CliResult r = Fgc("simulate --period 8 --no-plot --out " + Q(s.out("sim")));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_NE(r.out.find("wrote " + s.out("sim") + "/fgc_simulate.{csv,json}\n"), std::string::npos)
+        << r.out;
+    EXPECT_EQ(Join(EntriesUnder(s.out())), "sim sim/fgc_simulate.csv sim/fgc_simulate.json ");
+  }
 }
 
 }  // namespace
