@@ -90,17 +90,24 @@ util::Expected<CameraModel> LoadCamera(const std::string& path) {
   CameraModel c;
   cv::Mat K, D;
   try {
-    // The keys this file format has, plus those OpenCV's calibration sample
-    // writes beside them (read past, not used).
+    // The keys this file format has, plus those OpenCV's calibration sample and fgc
+    // calibrate-camera (SaveCalibration) write beside them (read past, not used).
     static const std::vector<std::string> kKeys = {
         "image_width", "image_height", "camera_matrix", "distortion_coefficients", "rms",
         "calibration_time", "nr_of_frames", "nframes", "flags", "fisheye_model",
         "avg_reprojection_error", "per_view_reprojection_errors", "extrinsic_parameters",
         "image_points", "grid_points", "board_width", "board_height", "square_size"};
+    static const std::vector<std::string> kAllKeys = [] {
+      std::vector<std::string> k = kKeys;
+      for (const char* fgc_key :
+           {"std_fx_px", "std_fy_px", "std_cx_px", "std_cy_px", "per_view_errors", "view_frames"})
+        k.push_back(fgc_key);
+      return k;
+    }();
     const cv::FileNode root = fs.root();
     for (cv::FileNodeIterator it = root.begin(); it != root.end(); ++it) {
       const std::string k = (*it).name();
-      const std::string m = util::UnknownKeyMessage(k, kKeys);
+      const std::string m = util::UnknownKeyMessage(k, kAllKeys);
       if (!m.empty()) return util::InvalidArgument(path + ": " + k + ": " + m);
     }
     fs["camera_matrix"] >> K;
