@@ -522,6 +522,22 @@ util::Expected<Experiment> LoadExperiment(const std::string& path) {
   return ParseExperimentYaml(ss.str(), path, base.empty() ? "." : base);
 }
 
+namespace {
+// Command angles inside the joints' limits (degrees typed into a rad field give 100 rad).
+util::Status CheckJointLimits(const model::LegModel& leg, const Eigen::VectorXd& q,
+                              const std::string& where) {
+  for (int j = 0; j < q.size() && j < leg.num_joints(); ++j) {
+    const model::Joint& jt = leg.joints[j];
+    if (q[j] >= jt.lower_rad && q[j] <= jt.upper_rad) continue;
+    return util::InvalidArgument(
+        where + ": joint " + jt.name + " of leg " + leg.name + ": " + util::FormatDouble(q[j], 6) +
+        " rad is outside its limits [" + util::FormatDouble(jt.lower_rad, 4) + ", " +
+        util::FormatDouble(jt.upper_rad, 4) + "] rad (degrees given as q_cmd_rad? use q_cmd_deg)");
+  }
+  return util::Status::Ok();
+}
+}  // namespace
+
 util::Status ResolveExperiment(const model::RobotModel& robot, Experiment* ex) {
   for (BenchCase& c : ex->cases) {
     const std::string where =
@@ -543,6 +559,8 @@ util::Status ResolveExperiment(const model::RobotModel& robot, Experiment* ex) {
       return util::InvalidArgument(where + ": q_cmd: expected " + std::to_string(leg.num_joints()) +
                                    " joint angles for leg " + leg.name + ", got " +
                                    std::to_string(c.q_cmd_rad.size()));
+    if (util::Status st = CheckJointLimits(leg, c.q_cmd_rad, where + ": q_cmd"); !st.ok())
+      return st;
   }
   for (SagCase& c : ex->sag_cases) {
     const std::string where =
@@ -571,6 +589,8 @@ util::Status ResolveExperiment(const model::RobotModel& robot, Experiment* ex) {
         return util::InvalidArgument(where + ": q_cmd." + name + ": expected " +
                                      std::to_string(robot.legs[l].num_joints()) +
                                      " joint angles, got " + std::to_string(q.size()));
+      if (util::Status st = CheckJointLimits(robot.legs[l], q, where + ": q_cmd." + name); !st.ok())
+        return st;
       c.q_cmd_rad[l] = q;
     }
   }

@@ -35,7 +35,10 @@ struct QpFlags {
   }
   ForceDistributionOptions Options() const {
     if (!(s > 0) || !std::isfinite(s)) throw UsageError("--s: expected a positive number");
-    if (!(alpha >= 0) || !std::isfinite(alpha)) throw UsageError("--alpha: expected >= 0");
+    // alpha = 0 leaves the distribution over redundant stance feet undetermined (a
+    // singular Hessian): the QP would fail later as "non_convex".
+    if (!(alpha > 0) || !std::isfinite(alpha) || alpha > 1e12)
+      throw UsageError("--alpha: expected 0 < alpha <= 1e12 (regularisation weight)");
     if (!(bound_N > 0)) throw UsageError("--bound: expected a positive force (N)");
     if (!std::isfinite(angle_deg)) throw UsageError("--angle-deg: expected a finite angle");
     ForceDistributionOptions o;

@@ -104,7 +104,9 @@ int RunTrackPoints(PointsArgs a) {
   for (const std::string& s : a.seeds) seeds.push_back(ParseSeed(s));
   if (a.rows != "all" && a.rows != "range")
     throw UsageError("--rows: expected 'all' or 'range', got '" + a.rows + "'");
-  if (a.fps < 0) throw UsageError("--fps: must be > 0 (or 0 = from the file)");
+  if (a.fps != 0 && !(a.fps >= vision::kMinFps && a.fps <= vision::kMaxFps))
+    throw UsageError("--fps: expected 0 (from the file) or 0.001..1e6 frames/s, got " +
+                     util::FormatDouble(a.fps));
   if (a.trail_frames < 0) throw UsageError("--trail-frames: must be >= 0");
   if (!a.overlay.empty()) FourccFor(a.overlay);  // reject a bad name before the work
   CheckOutputsAreNotInputs(

@@ -58,6 +58,9 @@ vision::VideoSource OpenSource(const std::string& path, const SourceArgs& a) {
   o.last_frame = a.last;
   o.grey = true;
   if (a.last >= 0 && a.last < a.first) throw UsageError("--last-frame: must be >= --first-frame");
+  if (a.fps != 0 && !(a.fps >= vision::kMinFps && a.fps <= vision::kMaxFps))
+    throw UsageError("--fps: expected 0 (from the video) or 0.001..1e6 frames/s, got " +
+                     util::FormatDouble(a.fps));
   return ValueOrThrow(vision::VideoSource::Open(path, o));
 }
 

@@ -53,8 +53,9 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
   if (options.last_frame >= 0 && options.last_frame < options.first_frame)
     return util::InvalidArgument(path + ": last frame " + std::to_string(options.last_frame) +
                                  " is before first frame " + std::to_string(options.first_frame));
-  if (options.fps < 0 || !std::isfinite(options.fps))
-    return util::InvalidArgument(path + ": frame rate must be > 0");
+  if (options.fps != 0 && !(options.fps >= kMinFps && options.fps <= kMaxFps))
+    return util::InvalidArgument(path + ": frame rate " + std::to_string(options.fps) +
+                                 ": expected 0 (from the file) or 0.001..1e6 frames/s");
   std::error_code ec;
   if (!fs::exists(path, ec)) return util::NotFound(path + ": no such file or folder");
 
@@ -95,8 +96,9 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
         "; expected a video file (mp4, avi, mkv, ...) or a folder of images");
   }
   src.fps_ = options.fps > 0 ? options.fps : src.cap_->get(cv::CAP_PROP_FPS);
-  if (!(src.fps_ > 0) || !std::isfinite(src.fps_))
-    return util::InvalidArgument(path + ": the video does not state a frame rate; give one");
+  if (!(src.fps_ >= kMinFps && src.fps_ <= kMaxFps))
+    return util::InvalidArgument(path + ": the video does not state a usable frame rate (" +
+                                 std::to_string(src.fps_) + "); give one with --fps");
   double n = src.cap_->get(cv::CAP_PROP_FRAME_COUNT);
   src.announced_count_ = (n > 0 && std::isfinite(n)) ? static_cast<int64_t>(std::llround(n)) : 0;
   // Skip to the first frame by decoding (seeking by frame number is not exact

@@ -32,6 +32,11 @@
 
 namespace fgc::vision {
 
+// Frame rates the toolkit accepts [frames/s] (given or from the file): beyond
+// them times become meaningless (1e-320 fps gave time_s = inf).
+inline constexpr double kMinFps = 1e-3;
+inline constexpr double kMaxFps = 1e6;
+
 struct VideoSourceOptions {
   // Frame rate [frames/s]. 0 = take it from the file; image folders (which have
   // none) then use default_image_fps. A value > 0 overrides the file's rate.

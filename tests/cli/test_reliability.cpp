@@ -663,6 +663,26 @@ TEST(Reliability, SoftRobotOutsideModelValidity) {
               {"sag:", "no equilibrium within the model's validity", "tip deflection"});
 }
 
+// Issue 12 item 6: values that pass a loose check and fail deep inside (or not at all).
+TEST(Reliability, OutOfRangeValuesNameTheFlagOrKey) {
+  Scratch s("rel_ranges");
+  // Degrees typed into a rad field: 100 rad is outside the joint limits (+-pi by default).
+  WriteText(s.in("e.yaml"),
+            "format_version: 1\ncases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [100, 0, 0]\n"
+            "    load: {force_N: [0, 0, 1]}\n"
+            "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n");
+  ExpectError(
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml"))), 1,
+      {"e.yaml:3", "case 'p01'", "joint q1 of leg LF", "100 rad is outside its limits",
+       "q_cmd_deg"});
+  ExpectNoOutput(s.out());
+  WriteTaglessVideo(s.in("blank.avi"), 3);
+  ExpectError(Fgc("track " + Q(s.in("blank.avi")) + " --fps 1e-320 --out " + Q(s.out("t.csv"))), 2,
+              {"--fps", "0.001..1e6"});
+  ExpectNoOutput(s.out());
+  ExpectError(Fgc("distribute --stance LF,RF,LH --nominal --alpha 0"), 2, {"--alpha", "0 < alpha"});
+}
+
 TEST(Reliability, RobotMissingKey) {
   Scratch s("rel_robot_key");
   const std::string p = RobotWith(s, "mass_kg: 0.487\n", "");
