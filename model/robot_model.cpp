@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +20,8 @@
 
 namespace fgc::model {
 namespace {
+
+constexpr double kMinStiffness = 1e-9;  // N/m and N m/rad
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kFormatVersion = 1;
@@ -105,6 +108,18 @@ class Reader {
     return v;
   }
 
+  // A stiffness: positive, .inf allowed (rigid), and not so small that its
+  // compliance overflows the statics (1e-300 N/m gave a silent 0-iteration failure).
+  double Stiffness(const YAML::Node& n, const std::string& path) const {
+    const double v = Positive(n, path, true);
+    if (v < kMinStiffness)
+      Fail(path,
+           "expected a stiffness >= 1e-9 (N/m or N m/rad; physical values are 1..1e5), got " +
+               Text(n),
+           n);
+    return v;
+  }
+
   double NonNegative(const YAML::Node& n, const std::string& path) const {
     double v = Number(n, path, "a non-negative number");
     if (!(v >= 0.0) || std::isinf(v))
@@ -176,8 +191,8 @@ Link ParseLink(const Reader& r, const YAML::Node& n, const std::string& path) {
   Link l;
   l.name = r.Name(r.Required(n, path, "name"), path + ".name");
   l.length_m = r.Positive(r.Required(n, path, "length_m"), path + ".length_m");
-  l.k_x_N_per_m = r.Positive(r.Required(n, path, "k_x_N_per_m"), path + ".k_x_N_per_m", true);
-  l.k_z_N_per_m = r.Positive(r.Required(n, path, "k_z_N_per_m"), path + ".k_z_N_per_m", true);
+  l.k_x_N_per_m = r.Stiffness(r.Required(n, path, "k_x_N_per_m"), path + ".k_x_N_per_m");
+  l.k_z_N_per_m = r.Stiffness(r.Required(n, path, "k_z_N_per_m"), path + ".k_z_N_per_m");
   return l;
 }
 
@@ -187,7 +202,7 @@ Joint ParseJoint(const Reader& r, const YAML::Node& n, const std::string& path) 
   Joint j;
   j.name = r.Name(r.Required(n, path, "name"), path + ".name");
   j.stiffness_Nm_per_rad =
-      r.Positive(r.Required(n, path, "stiffness_Nm_per_rad"), path + ".stiffness_Nm_per_rad", true);
+      r.Stiffness(r.Required(n, path, "stiffness_Nm_per_rad"), path + ".stiffness_Nm_per_rad");
   if (n["lower_rad"]) j.lower_rad = r.Finite(n["lower_rad"], path + ".lower_rad");
   if (n["upper_rad"]) j.upper_rad = r.Finite(n["upper_rad"], path + ".upper_rad");
   if (!(j.lower_rad < j.upper_rad)) r.Fail(path, "lower_rad must be below upper_rad", n);
@@ -463,7 +478,12 @@ std::string RobotModel::LegNames() const {
 util::Expected<RobotModel> ParseRobotYaml(const std::string& yaml_text, const std::string& source) {
   Reader r(source);
   try {
-    YAML::Node root = YAML::Load(yaml_text);
+    // Classic-Mac line ends (CR only) read as one line to yaml-cpp: accept them.
+    const bool cr_only = yaml_text.find('\r') != std::string::npos &&
+                         yaml_text.find('\n') == std::string::npos;
+    std::string text = yaml_text;
+    if (cr_only) std::replace(text.begin(), text.end(), '\r', '\n');
+    YAML::Node root = YAML::Load(text);
     if (!root.IsDefined() || root.IsNull()) r.Fail("", "empty robot file");
     RobotModel robot = ParseRoot(r, root);
     robot.source_path = source;

@@ -683,6 +683,21 @@ TEST(Reliability, OutOfRangeValuesNameTheFlagOrKey) {
   ExpectError(Fgc("distribute --stance LF,RF,LH --nominal --alpha 0"), 2, {"--alpha", "0 < alpha"});
 }
 
+// Issue 12 item 14: a CR-only robot file was "empty robot file"; 1e-300 N/m links gave
+// "did not converge (0 iterations, position residual 0 m)".
+TEST(Reliability, RobotCrLineEndsAndTinyStiffness) {
+  Scratch s("rel_robot_cr");
+  std::string y = ReadText(kRobot);
+  std::replace(y.begin(), y.end(), '\n', '\r');
+  WriteText(s.in("cr.yaml"), y);
+  const CliResult ok = LegSolve(s.in("cr.yaml"));
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  const std::string p = RobotWith(s, "k_x_N_per_m: 218.6", "k_x_N_per_m: 1e-300");
+  ExpectError(LegSolve(p), 1,
+              {"robot.yaml: legs[0].links[0].k_x_N_per_m", "expected a stiffness >= 1e-9",
+               "'1e-300'", "(line " + std::to_string(LineOf(ReadText(p), "1e-300")) + ")"});
+}
+
 TEST(Reliability, RobotMissingKey) {
   Scratch s("rel_robot_key");
   const std::string p = RobotWith(s, "mass_kg: 0.487\n", "");
