@@ -1,6 +1,7 @@
 #include "vision/synth.h"
 
 #include "vision/calibration.h"
+#include "vision/video_source.h"
 
 #include <algorithm>
 #include <chrono>
@@ -392,13 +393,11 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
     writer.release();
     // Check the file reads back with as many frames as written, so a codec
     // that silently produces an unreadable file is caught here.
-    cv::VideoCapture cap(temp, cv::CAP_FFMPEG);
-    const double n = cap.isOpened() ? cap.get(cv::CAP_PROP_FRAME_COUNT) : -1;
-    if (std::llround(n) != static_cast<long long>(scene.frames.size())) {
+    if (util::Status rb = CheckVideoReadsBack(
+            temp, static_cast<int64_t>(scene.frames.size()), video_path, codec);
+        !rb.ok()) {
       cleanup();
-      return util::IoError(video_path + ": the " + codec + " video does not read back (" +
-                           std::to_string(n) + " frames of " + std::to_string(scene.frames.size()) +
-                           ")");
+      return rb;
     }
   }
   sum.frames = static_cast<int64_t>(scene.frames.size());

@@ -34,6 +34,17 @@ void ToRequested(const cv::Mat& in, bool grey, cv::Mat* out) {
 
 }  // namespace
 
+util::Status CheckVideoReadsBack(const std::string& path, int64_t frames,
+                                 const std::string& shown_path, const std::string& codec) {
+  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
+  const double n = cap.isOpened() ? cap.get(cv::CAP_PROP_FRAME_COUNT) : -1;
+  if (std::llround(n) == static_cast<long long>(frames)) return util::Status::Ok();
+  return util::IoError(shown_path + ": the " + codec + " video does not read back (" +
+                       (n < 0 ? std::string("it does not open")
+                              : std::to_string(std::llround(n)) + " frames") +
+                       "; " + std::to_string(frames) + " written; disk full?)");
+}
+
 std::vector<std::string> ListImageFiles(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;

@@ -37,6 +37,12 @@ namespace fgc::vision {
 inline constexpr double kMinFps = 1e-3;
 inline constexpr double kMaxFps = 1e6;
 
+// A video just written at `path` opens and announces `frames` frames; else an
+// IoError naming `shown_path` (a codec or a full disk can leave a file that does
+// not play, e.g. an mp4 without its "moov atom").
+util::Status CheckVideoReadsBack(const std::string& path, int64_t frames,
+                                 const std::string& shown_path, const std::string& codec);
+
 struct VideoSourceOptions {
   // Frame rate [frames/s]. 0 = take it from the file; image folders (which have
   // none) then use default_image_fps. A value > 0 overrides the file's rate.

@@ -1447,6 +1447,25 @@ TEST(Reliability, SimulateDiskFullLeavesNothing) {
   }
 }
 
+// Issue 12 item 8: an overlay cut short by a full disk (a file-size limit stands in) was an
+// unplayable mp4 ("moov atom not found") published with exit 0; the written video is now read
+// back, and the run fails with nothing left.
+TEST(Reliability, TrackPointsOverlayOnAFullDiskFails) {
+  Scratch s("rel_overlay_full");
+  WriteText(s.in("sc.yaml"),
+            "camera: {width: 320, height: 240, hfov_deg: 60}\nfps: 10\nframes: 60\ntags:\n"
+            "  - {id: 0, size_mm: 40, pose: {t_mm: [0, 0, 300]}}\n");
+  ASSERT_EQ(Fgc("synth --scene " + Q(s.in("sc.yaml")) + " --out " + Q(s.in("clip.avi"))).code, 0);
+  cli_test::Background::Options o;
+  o.file_size_limit = 30000;  // the xypts CSV (~1.3 kB) fits, the overlay does not
+  cli_test::Background bg({"track-points", s.in("clip.avi"), "--seed", "0:159:119", "--out",
+                           s.out("xy.csv"), "--overlay", s.out("ov.mp4")},
+                          o);
+  const CliResult r = bg.Wait(kTimeoutS);
+  ExpectError(r, 1, {s.out("ov.mp4"), "does not read back"});
+  EXPECT_EQ(Join(EntriesUnder(s.out())), "");
+}
+
 // Issue 12 item 9: SIGINT / SIGTERM stop the run (and a running child), remove unfinished
 // outputs and exit 130 / 143.
 TEST(Reliability, SynthInterruptedLeavesNoTemporaries) {
