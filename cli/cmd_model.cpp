@@ -236,8 +236,8 @@ void RegisterSag(CLI::App& app, Context& ctx) {
       if (q_cmd->empty() == !*nominal)
         throw UsageError("--q-cmd/--nominal: give exactly one of --q-cmd FILE or --nominal");
       if (!std::isfinite(*angle)) throw UsageError("--angle-deg: expected a finite angle (deg)");
-      if (!(*payload >= 0) || !std::isfinite(*payload))
-        throw UsageError("--payload-kg: expected a mass >= 0 (kg)");
+      if (!(*payload >= 0) || !(*payload <= 1000))
+        throw UsageError("--payload-kg: expected a mass in 0..1000 kg");
       model::RobotModel r = LoadRobotForCli(*robot, *bending);
       model::SagProblem prob;
       prob.stance.assign(r.num_legs(), stance->empty());

@@ -377,7 +377,16 @@ RobotModel ParseRoot(const Reader& r, const YAML::Node& root) {
            v);
   robot.name = r.Name(r.Required(root, "", "name"), "name");
   robot.mass_kg = r.Positive(r.Required(root, "", "mass_kg"), "mass_kg");
-  if (root["gravity_mps2"]) robot.gravity_mps2 = r.Positive(root["gravity_mps2"], "gravity_mps2");
+  if (robot.mass_kg > 1000)
+    r.Fail("mass_kg", "expected a body mass in (0, 1000] kg, got " + r.Text(root["mass_kg"]),
+           root["mass_kg"]);
+  if (root["gravity_mps2"]) {
+    robot.gravity_mps2 = r.Positive(root["gravity_mps2"], "gravity_mps2");
+    if (robot.gravity_mps2 > 1000)
+      r.Fail("gravity_mps2", "expected a gravity in (0, 1000] m/s^2, got " +
+                                 r.Text(root["gravity_mps2"]),
+             root["gravity_mps2"]);
+  }
   if (root["body_p_com_m"]) robot.body_p_com_m = r.Vec3(root["body_p_com_m"], "body_p_com_m");
   if (root["body_size_m"]) {
     robot.body_size_m = r.Vec3(root["body_size_m"], "body_size_m");

@@ -142,7 +142,11 @@ util::Expected<SagResult> SolveSag(const RobotModel& robot, const SagProblem& pr
   auto residual_of = [&]() { return f.cwiseAbs().maxCoeff(); };
 
   if (!evaluate(R, t)) {
-    res.status = leg_failure;
+    res.status = !leg_failure.ok()
+                     ? leg_failure
+                     : util::Status(util::StatusCode::kInfeasible,
+                                    "sag: the force balance is not finite at the nominal pose "
+                                    "(payload or mass too large?)");
     return res.status;
   }
   double merit = merit_of();

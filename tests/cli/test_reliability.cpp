@@ -698,6 +698,24 @@ TEST(Reliability, RobotCrLineEndsAndTinyStiffness) {
                "'1e-300'", "(line " + std::to_string(LineOf(ReadText(p), "1e-300")) + ")"});
 }
 
+// Issue 12 item 6: huge finite values failed as an internal "force QP: invalid_input" or crashed
+// the message path ("Expected constructed from an ok Status without value").
+TEST(Reliability, HugeFiniteValuesAreRangeErrors) {
+  Scratch s("rel_huge");
+  ExpectError(Fgc("sag --nominal --payload-kg 1e308"), 2, {"--payload-kg", "0..1000 kg"});
+  ExpectError(Fgc("compensate --period 1e300 --format csv --out " + Q(s.out("c.csv"))), 2,
+              {"--period", "(0, 10000] s"});
+  ExpectError(Fgc("simulate --velocity-mm-s 1e300 --no-plot --out " + Q(s.out("sim"))), 2,
+              {"--velocity-mm-s", "-10000..10000 mm/s"});
+  ExpectError(Fgc("compensate --robot " + Q(RobotWith(s, "mass_kg: 0.487", "mass_kg: 1e307")) +
+                  " --format csv --out " + Q(s.out("c.csv"))),
+              1, {"robot.yaml: mass_kg", "(0, 1000] kg", "'1e307'"});
+  ExpectError(Fgc("compensate --robot " + Q(RobotWith(s, "gravity_mps2: 9.8", "gravity_mps2: 1e307")) +
+                  " --format csv --out " + Q(s.out("c.csv"))),
+              1, {"robot.yaml: gravity_mps2", "(0, 1000] m/s^2"});
+  ExpectNoOutput(s.out());
+}
+
 TEST(Reliability, RobotMissingKey) {
   Scratch s("rel_robot_key");
   const std::string p = RobotWith(s, "mass_kg: 0.487\n", "");
