@@ -73,16 +73,17 @@ struct GaitFlags {
     GaitOptions o;
     if (!FromString(gait, &o.type)) throw UsageError("--gait: expected ambling or trot, got '" + gait + "'");
     if (!(period_s > 0) || !(period_s <= 1e4))
-      throw UsageError("--period: expected a gait cycle in (0, 10000] s");
+      throw UsageError("--period: expected a positive time (s), at most 10000 s");
     if (!(duty >= 0 && duty < 1)) throw UsageError("--duty: expected a fraction in (0, 1)");
     // Bounds far beyond any legged robot, so absurd values are flag errors and not
     // an internal "force QP: invalid_input" or an unreachable foot 1e296 m away.
     if (!(std::abs(velocity_mm_s) <= 1e4))
-      throw UsageError("--velocity-mm-s: expected a speed in -10000..10000 mm/s");
+      throw UsageError("--velocity-mm-s: expected a finite speed (mm/s) within +-10000 mm/s");
     if (!(step_length_mm >= 0) || !(step_length_mm <= 1e4))
-      throw UsageError("--step-length-mm: expected a stroke in 0..10000 mm (0 = from the velocity)");
+      throw UsageError(
+          "--step-length-mm: expected a stroke >= 0 mm, at most 10000 mm (0 = from the velocity)");
     if (!(step_height_mm >= 0) || !(step_height_mm <= 1e4))
-      throw UsageError("--step-height-mm: expected a lift in 0..10000 mm");
+      throw UsageError("--step-height-mm: expected a lift >= 0 mm, at most 10000 mm");
     o.period_s = period_s;
     o.duty_factor = duty;
     o.body_velocity_mps = velocity_mm_s * 1e-3;

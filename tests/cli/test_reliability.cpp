@@ -704,9 +704,9 @@ TEST(Reliability, HugeFiniteValuesAreRangeErrors) {
   Scratch s("rel_huge");
   ExpectError(Fgc("sag --nominal --payload-kg 1e308"), 2, {"--payload-kg", "0..1000 kg"});
   ExpectError(Fgc("compensate --period 1e300 --format csv --out " + Q(s.out("c.csv"))), 2,
-              {"--period", "(0, 10000] s"});
+              {"--period", "expected a positive time (s), at most 10000 s"});
   ExpectError(Fgc("simulate --velocity-mm-s 1e300 --no-plot --out " + Q(s.out("sim"))), 2,
-              {"--velocity-mm-s", "-10000..10000 mm/s"});
+              {"--velocity-mm-s", "within +-10000 mm/s"});
   ExpectError(Fgc("compensate --robot " + Q(RobotWith(s, "mass_kg: 0.487", "mass_kg: 1e307")) +
                   " --format csv --out " + Q(s.out("c.csv"))),
               1, {"robot.yaml: mass_kg", "(0, 1000] kg", "'1e307'"});
