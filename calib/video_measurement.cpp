@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "calib/bench_prediction.h"
 #include "vision/apriltag_tracker.h"
 #include "vision/camera.h"
 #include "vision/tag_groups.h"
@@ -52,12 +53,6 @@ Eigen::Isometry3d MeanPose(const std::vector<Eigen::Isometry3d>& poses) {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-// Rotation vector (axis * angle) of a rotation matrix.
-Eigen::Vector3d RotVec(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
-
 // Frames whose foot pose departs from the segment's median by more than k
 // robust sigmas (1.4826 MAD per component, floored at 1 um / 0.006 deg) in any
 // component: a small tilted tag's pose can flip to the mirror solution of
@@ -71,7 +66,7 @@ std::vector<bool> InlierFrames(const std::vector<Eigen::Isometry3d>& T, double k
   std::vector<Eigen::Matrix<double, 6, 1>> x(n);
   for (std::size_t i = 0; i < n; ++i) {
     x[i].head<3>() = T[i].translation();
-    x[i].tail<3>() = RotVec(T[i].linear() * Rm.transpose());
+    x[i].tail<3>() = RotationVector<double>(Eigen::Matrix3d(T[i].linear() * Rm.transpose()));
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -318,7 +313,8 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         st.R_mean = MeanPose(group_T_foot).linear();
         Eigen::Matrix3d CR = Eigen::Matrix3d::Zero();
         for (const Eigen::Isometry3d& T : group_T_foot) {
-          const Eigen::Vector3d v = RotVec(T.linear() * st.R_mean.transpose());
+          const Eigen::Vector3d v =
+              RotationVector<double>(Eigen::Matrix3d(T.linear() * st.R_mean.transpose()));
           CR += v * v.transpose();
         }
         CR /= std::max<std::size_t>(1, group_T_foot.size() - 1);
@@ -346,7 +342,8 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
       if (opt.measure_rotation && tags.foot_rotation) {
         // dR in the group's axes, then in body axes: rv(B dR B^T) = B rv(dR).
         c.has_rotation = true;
-        c.measured_rotation_rad = R * RotVec(l.R_mean * u.R_mean.transpose());
+        c.measured_rotation_rad =
+            R * RotationVector<double>(Eigen::Matrix3d(l.R_mean * u.R_mean.transpose()));
         const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
         c.rotation_cov_rad2 = R * (l.rot_cov_of_mean + u.rot_cov_of_mean) * R.transpose() +
                               Eigen::Matrix3d::Identity() * floor_rad * floor_rad;
