@@ -47,9 +47,10 @@ inline void ConstSinCos(double a, double* s, double* c) {
 
 // sin/cos of the bending rotation phi(w), without atan for the paper model:
 // cos(atan u) = 1/sqrt(1+u^2), sin(atan u) = u/sqrt(1+u^2).
-inline void BendSinCos(BendingModel bending, double w, double L, double* s, double* c) {
+inline void BendSinCos(BendingModel bending, double w, double L, double sign, double* s,
+                       double* c) {
   if (bending == BendingModel::kEulerBernoulli) {
-    const double a = 1.5 * w / L;
+    const double a = 1.5 * sign * w / L;
     *s = std::sin(a), *c = std::cos(a);
     return;
   }
@@ -75,9 +76,10 @@ inline void RotZ(double s, double c, Eigen::Matrix3d* R) {
 }
 
 // phi'(w), phi''(w) of the bending rotation.
-void BendDerivatives(BendingModel bending, double w, double L, double* d1, double* d2) {
+void BendDerivatives(BendingModel bending, double w, double L, double sign, double* d1,
+                     double* d2) {
   if (bending == BendingModel::kEulerBernoulli) {
-    *d1 = 1.5 / L;
+    *d1 = 1.5 * sign / L;
     *d2 = 0.0;
     return;
   }
@@ -104,6 +106,7 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
   for (const ChainElement& e : leg.chain) {
     if (e.type == ChainElement::Type::kLinkDeflection) {
       const double L = leg.links[e.link].length_m;
+      const double sgn_x = leg.links[e.link].slope_sign_x, sgn_z = leg.links[e.link].slope_sign_z;
       const int ix = 2 * e.link, iz = 2 * e.link + 1;
       const double wx = omega ? omega[ix] : 0.0;
       const double wz = omega ? omega[iz] : 0.0;
@@ -112,9 +115,9 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       m1.axis = R.col(0);
       m1.origin = p;
       m1.var = ix + 1;
-      BendDerivatives(bending, wz, L, &m1.d1, &m1.d2);
+      BendDerivatives(bending, wz, L, sgn_z, &m1.d1, &m1.d2);
       double sn, cs;
-      BendSinCos(bending, wz, L, &sn, &cs);
+      BendSinCos(bending, wz, L, sgn_z, &sn, &cs);
       RotX(sn, cs, &R);
       Motion& m2 = motions[count++];  // TransX(wx)
       m2.rotation = false;
@@ -128,8 +131,8 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       m3.axis = R.col(2);
       m3.origin = p;
       m3.var = ix;
-      BendDerivatives(bending, wx, L, &m3.d1, &m3.d2);
-      BendSinCos(bending, wx, L, &sn, &cs);
+      BendDerivatives(bending, wx, L, sgn_x, &m3.d1, &m3.d2);
+      BendSinCos(bending, wx, L, sgn_x, &sn, &cs);
       RotZ(sn, cs, &R);
       Motion& m4 = motions[count++];  // TransZ(wz)
       m4.rotation = false;

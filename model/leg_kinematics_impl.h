@@ -12,11 +12,12 @@
 namespace fgc::model {
 namespace detail {
 
-// Tip-section rotation of a link of length L deflected by w (see BendingModel).
+// Tip-section rotation of a link of length L deflected by w (see BendingModel);
+// slope_sign (Link::slope_sign_x/z) orients it in the euler_bernoulli model only.
 template <typename T>
-T BendAngle(BendingModel bending, const T& w, double length_m) {
+T BendAngle(BendingModel bending, const T& w, double length_m, double slope_sign) {
   using std::atan;
-  if (bending == BendingModel::kEulerBernoulli) return w * T(1.5 / length_m);
+  if (bending == BendingModel::kEulerBernoulli) return w * T(1.5 * slope_sign / length_m);
   return atan(w / T(length_m));
 }
 
@@ -59,13 +60,14 @@ void ShoulderFootPose(const LegModel& leg, BendingModel bending, const T* q, con
   for (const ChainElement& e : leg.chain) {
     if (e.type == ChainElement::Type::kLinkDeflection) {
       if (omega == nullptr) continue;  // rigid: identity transform
-      const double L = leg.links[e.link].length_m;
+      const Link& link = leg.links[e.link];
+      const double L = link.length_m;
       const T& wx = omega[2 * e.link];
       const T& wz = omega[2 * e.link + 1];
       // RotX(phi(wz)) TransX(wx) RotZ(phi(wx)) TransZ(wz)
-      detail::RightRotX(detail::BendAngle(bending, wz, L), &R);
+      detail::RightRotX(detail::BendAngle(bending, wz, L, link.slope_sign_z), &R);
       p += R.col(0) * wx;
-      detail::RightRotZ(detail::BendAngle(bending, wx, L), &R);
+      detail::RightRotZ(detail::BendAngle(bending, wx, L, link.slope_sign_x), &R);
       p += R.col(2) * wz;
       continue;
     }

@@ -19,6 +19,34 @@
 #include "model/util/yaml_keys.h"
 
 namespace fgc::model {
+
+void OrientLinkSlopes(LegModel* leg) {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), root = Eigen::Vector3d::Zero();
+  auto rot_x = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); };
+  auto rot_z = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
+  for (const ChainElement& e : leg->chain) {
+    if (e.type == ChainElement::Type::kLinkDeflection) {
+      // Rigid pose: the deflection frame is the current frame.
+      const Eigen::Vector3d b = R.transpose() * (p - root);
+      Link& link = leg->links[e.link];
+      link.slope_sign_x = link.slope_sign_z = 1.0;
+      if (std::abs(b.y()) > 0.7 * b.norm() && b.norm() > 0) {
+        const double s = b.y() > 0 ? 1.0 : -1.0;
+        link.slope_sign_x = -s;
+        link.slope_sign_z = s;
+      }
+      root = p;
+      continue;
+    }
+    R = R * rot_x(e.alpha_rad);
+    p += R.col(0) * e.a_m;
+    R = R * rot_z(e.theta_rad);  // joint angle 0: the beam is fixed in the joint's frame
+    p += R.col(2) * e.d_m;
+    if (e.type == ChainElement::Type::kJoint) root = p;
+  }
+}
+
 namespace {
 
 constexpr double kMinStiffness = 1e-9;  // N/m and N m/rad
@@ -352,6 +380,7 @@ LegModel ParseLeg(const Reader& r, const YAML::Node& n, const std::string& path)
                  ") has no 'type: deflection' element",
              chain);
 
+  OrientLinkSlopes(&leg);
   if (YAML::Node cf = n["closed_form_ik"]) {
     const std::string fp = path + ".closed_form_ik";
     std::vector<double> s = r.List(cf, fp, 6);

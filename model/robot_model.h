@@ -44,6 +44,13 @@ struct Link {
   // Tip stiffness per bending direction, K = 3 EI / L^3 (N/m), positive.
   double k_x_N_per_m = 0.0;
   double k_z_N_per_m = 0.0;
+  // Sign of the tip-section rotation per bending direction in the
+  // euler_bernoulli model (+1 or -1): the tip section turns WITH its deflection
+  // (a cantilever's slope points the way its tip moves). Set by the loader
+  // from the chain (OrientLinkSlopes). The paper's deflection transform turns
+  // both directions by +phi, so for every link one direction's slope has the
+  // opposite sign of its deflection; paper_atan keeps that (reproduction).
+  double slope_sign_x = 1.0, slope_sign_z = 1.0;
   // Flexural rigidity (N m^2), consistent with k: EI = k L^3 / 3.
   double EI_x_Nm2() const { return k_x_N_per_m * length_m * length_m * length_m / 3.0; }
   double EI_z_Nm2() const { return k_z_N_per_m * length_m * length_m * length_m / 3.0; }
@@ -81,6 +88,13 @@ struct LegModel {
   int num_links() const { return static_cast<int>(links.size()); }
   int num_deflections() const { return 2 * num_links(); }  // per link [wx, wz]
 };
+
+// Sets every link's slope_sign_x/z from the chain: the beam runs from the
+// previous joint or deflection element to the link's deflection element; when it
+// lies along +-y of the deflection frame (the two deflection directions x and z
+// are across it), x-bending turns about z by -sign(y) phi and z-bending about x
+// by +sign(y) phi. Other layouts keep +1 (the paper's). The loader calls it.
+void OrientLinkSlopes(LegModel* leg);
 
 struct RobotModel {
   std::string name;

@@ -108,6 +108,94 @@ TEST(LegStatics, SingleLinkMatchesCantileverFormula) {
   }
 }
 
+// A beam of length L across the deflection frame (along +y or -y of it, the
+// chain's RotZ(theta_in) after a = L), then a rigid stub of length e along the
+// beam: a foot force F across the beam loads its tip with F and a moment F e.
+RobotModel BeamWithStub(double L, double e, double k, double theta_in, const std::string& bending) {
+  const std::string yaml =
+      "format_version: 1\nname: beam\nmass_kg: 0.1\nbending_model: " + bending +
+      "\nlegs:\n  - name: A\n    body_p_shoulder_m: [0, 0, 0]\n    links:\n"
+      "      - {name: beam, length_m: " + Num(L) + ", k_x_N_per_m: " + Num(k) +
+      ", k_z_N_per_m: " + Num(k) + "}\n"
+      "    joints:\n      - {name: base, stiffness_Nm_per_rad: .inf}\n"
+      "    chain:\n      - {type: joint, joint: 0}\n"
+      "      - {type: fixed, a_m: " + Num(L) + ", theta_rad: " + Num(theta_in) + "}\n"
+      "      - {type: deflection, link: 0}\n"
+      "      - {type: fixed, theta_rad: " + Num(-theta_in) + "}\n"
+      "      - {type: fixed, a_m: " + Num(e) + "}\n";
+  auto r = ParseRobotYaml(yaml, "beam.yaml");
+  if (!r.ok()) throw std::runtime_error(r.status().ToString());
+  return std::move(r).value();
+}
+
+// Textbook cantilever (Euler-Bernoulli, any strength-of-materials table): tip
+// force F -> deflection F L^3 / 3EI, slope F L^2 / 2EI towards the force; tip
+// moment M -> deflection M L^2 / 2EI. Both bending directions, both beam
+// orientations. The single-mode model (theta = 1.5 w / L) reproduces the
+// deflection under force + moment exactly, and the slope under a tip force.
+TEST(LegStatics, EulerBernoulliMatchesTheTextbookCantilever) {
+  const double L = 0.06, EI = 0.01, k = 3.0 * EI / (L * L * L), f = 1e-3;
+  const double half_pi = 1.5707963267948966;
+  for (double theta_in : {half_pi, -half_pi}) {
+    for (int axis : {1, 2}) {  // force along shoulder y (x-bending) or z (z-bending)
+      const int defl = axis == 1 ? 0 : 1;
+      const Eigen::Vector3d F = f * Eigen::Vector3d::Unit(axis);
+      const std::string what = "theta_in " + Num(theta_in) + " force axis " + std::to_string(axis);
+      {  // tip force only: deflection and slope
+        RobotModel r = BeamWithStub(L, 0.0, k, theta_in, "euler_bernoulli");
+        LegStaticsSolver solver(r, 0);
+        LegState st;
+        ASSERT_TRUE(solver.SolveForward(Eigen::VectorXd::Zero(1), F, &st).converged) << what;
+        const double w = f * L * L * L / (3.0 * EI), slope = f * L * L / (2.0 * EI);
+        EXPECT_NEAR(std::abs(st.deflection_m[defl]), w, 1e-4 * w) << what;
+        const double q0 = 0.0;
+        const Eigen::Matrix3d R0 = BodyFootRotation<double>(r.legs[0], r.bending, &q0, nullptr);
+        const Eigen::Matrix3d R1 =
+            BodyFootRotation<double>(r.legs[0], r.bending, &q0, st.deflection_m.data());
+        // The beam (shoulder +x) turns towards the force by the textbook slope.
+        const Eigen::Vector3d beam = (R1 * R0.transpose()) * Eigen::Vector3d::UnitX();
+        EXPECT_NEAR(beam.dot(F.normalized()), std::sin(slope), 1e-4 * slope) << what;
+      }
+      {  // force at the end of a stub e: tip force F and moment F e
+        const double e = 0.03;
+        RobotModel r = BeamWithStub(L, e, k, theta_in, "euler_bernoulli");
+        LegStaticsSolver solver(r, 0);
+        LegState st;
+        ASSERT_TRUE(solver.SolveForward(Eigen::VectorXd::Zero(1), F, &st).converged) << what;
+        const double w = f * L * L * L / (3.0 * EI) + f * e * L * L / (2.0 * EI);
+        EXPECT_NEAR(std::abs(st.deflection_m[defl]), w, 1e-4 * w) << what;
+        EXPECT_GT(st.body_p_foot_m[axis], 0.0) << what;  // the foot moves with the force
+      }
+    }
+  }
+}
+
+// The paper's deflection transform (paper_atan) turns both directions by
+// +atan(w / L) about the frame's z and x; with a beam along +-y one of the two
+// slopes then points against its deflection, so a tip moment M = F e reduces
+// that deflection: w = F L^3 / 3EI (1 -+ e / L). Pinned here so a change of the
+// paper's formulation is deliberate (euler_bernoulli orients both, see above).
+TEST(LegStatics, PaperAtanKeepsThePapersSlopeSigns) {
+  const double L = 0.06, EI = 0.01, k = 3.0 * EI / (L * L * L), f = 1e-4, e = 0.03;
+  const double half_pi = 1.5707963267948966;
+  for (double theta_in : {half_pi, -half_pi}) {
+    RobotModel r = BeamWithStub(L, e, k, theta_in, "paper_atan");
+    LegStaticsSolver solver(r, 0);
+    for (int axis : {1, 2}) {
+      LegState st;
+      ASSERT_TRUE(
+          solver.SolveForward(Eigen::VectorXd::Zero(1), f * Eigen::Vector3d::Unit(axis), &st)
+              .converged);
+      // Beam along -y of the deflection frame (theta_in = +90 deg): x-bending
+      // consistent, z-bending not; along +y the other way round.
+      const bool consistent = (theta_in > 0) == (axis == 1);
+      const double w = f * L * L * L / (3.0 * EI) * (1.0 + (consistent ? 1.0 : -1.0) * e / L);
+      EXPECT_NEAR(std::abs(st.deflection_m[axis == 1 ? 0 : 1]), w, 2e-3 * w)
+          << "theta_in " << theta_in << " axis " << axis;
+    }
+  }
+}
+
 TEST(LegStatics, InfiniteStiffnessIsRigidFk) {
   RobotModel r = LoadEf1();
   for (LegModel& leg : r.legs) {
