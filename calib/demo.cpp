@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <sstream>
 
 #include "calib/bench_prediction.h"
@@ -238,8 +239,20 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
 
   // 1. Plan from the start robot (the user does not know the truth).
   auto t0 = Clock::now();
-  const BenchRig rig = BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg,
-                                          opt.foot_tag_size_m);
+  BenchRig rig = BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg,
+                                    opt.foot_tag_size_m);
+  if (opt.rig_jitter_seed != 0) {
+    std::mt19937_64 rng(opt.rig_jitter_seed);
+    std::normal_distribution<double> nd(0.0, 1.0);
+    Eigen::Vector3d dt, dr;
+    for (int a = 0; a < 3; ++a) dt[a] = nd(rng) * opt.rig_jitter_mm * 1e-3;
+    for (int a = 0; a < 3; ++a) dr[a] = nd(rng) * opt.rig_jitter_deg * kPi / 180.0;
+    rig.body_T_camera.translation() += dt;
+    rig.body_T_camera.linear() =
+        Eigen::Matrix3d(Eigen::AngleAxisd(dr.norm(), dr.norm() > 0 ? Eigen::Vector3d(dr.normalized())
+                                                                    : Eigen::Vector3d::UnitX())) *
+        rig.body_T_camera.linear();
+  }
   PlanOptions po;
   po.leg = opt.leg;
   po.num_cases = opt.num_cases;

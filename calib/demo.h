@@ -88,6 +88,15 @@ struct DemoOptions {
   double start_link_k_N_per_m = 500.0;
   int width = 1280, height = 720;
   double hfov_deg = 60.0;
+  // A repeat of the experiment does not put the camera at the same place to a
+  // pixel, so the tags' sub-pixel phases -- and with them the static corner bias
+  // of tag localisation -- differ between repeats. rig_jitter_seed != 0 moves
+  // the camera by N(0, rig_jitter_mm) per axis and turns it by
+  // N(0, rig_jitter_deg) per axis before planning (Monte Carlo over the whole
+  // measurement error, not only the sensor noise); 0 = the nominal rig.
+  uint64_t rig_jitter_seed = 0;
+  double rig_jitter_mm = 1.0;
+  double rig_jitter_deg = 0.3;
   double joint_range_rad = 0.45;  // planning grid around the nominal angles
   int grid_points = 5;
   BenchVideoOptions video;

@@ -55,10 +55,23 @@ void BM_Fit30Cases(benchmark::State& state) {
 }
 BENCHMARK(BM_Fit30Cases)->Unit(benchmark::kMillisecond)->Iterations(5);
 
+
+// Normalised errors z = log(value / truth) / std_log of the fitted parameters:
+// rms z ~ 1 when the intervals are right (< 1: too wide, > 1: too narrow).
+void AddZ(const IdentifyResult& fit, double* z2_sum, int* n) {
+  for (const ParameterEstimate& p : fit.parameters)
+    if (!p.fixed && p.truth && p.std_log > 0) {
+      const double z = std::log(p.value / *p.truth) / p.std_log;
+      *z2_sum += z * z;
+      ++*n;
+    }
+}
+
 void BM_MonteCarloDemo(benchmark::State& state) {
   const int repeats = static_cast<int>(state.range(0));
   int covered = 0, total = 0;
-  double worst_err = 0, worst_comp = 0;
+  double worst_err = 0, worst_comp = 0, z2 = 0;
+  int nz = 0;
   for (auto _ : state) {
     for (int r = 0; r < repeats; ++r) {
       DemoOptions o;
@@ -66,12 +79,14 @@ void BM_MonteCarloDemo(benchmark::State& state) {
       o.out_dir =
           (std::filesystem::temp_directory_path() / ("fgc_mc_" + std::to_string(r))).string();
       o.video.render.seed = 1000 + 7919 * r;
+      o.rig_jitter_seed = 1 + r;  // fresh static tag bias per repeat, not only fresh noise
       o.video.progress = false;
       DemoSummary s = util::ValueOrThrow(RunDemo(o));
       for (const auto& [name, in] : s.truth_in_ci95) {
         ++total;
         covered += in ? 1 : 0;
       }
+      AddZ(s.fit, &z2, &nz);
       worst_err = std::max(worst_err, s.max_abs_error_pct);
       worst_comp = std::max(worst_comp, s.compensation_max_diff_mm);
       std::cerr << "repeat " << r << ": max |error| " << s.max_abs_error_pct << " %, comp diff "
@@ -81,6 +96,7 @@ void BM_MonteCarloDemo(benchmark::State& state) {
   }
   state.counters["coverage"] = total ? static_cast<double>(covered) / total : 0.0;
   state.counters["parameter_runs"] = total;
+  state.counters["rms_z"] = nz ? std::sqrt(z2 / nz) : 0.0;
   state.counters["worst_abs_error_pct"] = worst_err;
   state.counters["worst_compensation_diff_mm"] = worst_comp;
 }
@@ -91,7 +107,8 @@ BENCHMARK(BM_MonteCarloDemo)->Arg(20)->Iterations(1)->Unit(benchmark::kSecond);
 void BM_MonteCarloSoftServoDemo(benchmark::State& state) {
   const int repeats = static_cast<int>(state.range(0));
   int covered = 0, total = 0;
-  double worst_err = 0, worst_comp = 0, chi2_sum = 0;
+  double worst_err = 0, worst_comp = 0, chi2_sum = 0, z2 = 0;
+  int nz = 0;
   std::map<std::string, int> covered_by;
   for (auto _ : state) {
     for (int r = 0; r < repeats; ++r) {
@@ -99,6 +116,7 @@ void BM_MonteCarloSoftServoDemo(benchmark::State& state) {
       o.out_dir =
           (std::filesystem::temp_directory_path() / ("fgc_mc_soft_" + std::to_string(r))).string();
       o.video.render.seed = 2000 + 7919 * r;
+      o.rig_jitter_seed = 101 + r;
       o.video.progress = false;
       DemoSummary s = util::ValueOrThrow(RunDemo(o));
       for (const auto& [name, in] : s.truth_in_ci95) {
@@ -107,6 +125,7 @@ void BM_MonteCarloSoftServoDemo(benchmark::State& state) {
         covered_by[name] += in ? 1 : 0;
       }
       chi2_sum += s.fit.fit_quality.chi2_per_dof;
+      AddZ(s.fit, &z2, &nz);
       worst_err = std::max(worst_err, s.max_abs_error_pct);
       worst_comp = std::max(worst_comp, s.compensation_max_diff_mm);
       std::cerr << "soft repeat " << r << ": max |error| " << s.max_abs_error_pct
@@ -120,6 +139,7 @@ void BM_MonteCarloSoftServoDemo(benchmark::State& state) {
   for (const auto& [name, n] : covered_by) std::cerr << "  " << name << ": " << n << "/" << repeats << "\n";
   state.counters["coverage"] = total ? static_cast<double>(covered) / total : 0.0;
   state.counters["parameter_runs"] = total;
+  state.counters["rms_z"] = nz ? std::sqrt(z2 / nz) : 0.0;
   state.counters["mean_chi2_per_dof"] = repeats ? chi2_sum / repeats : 0.0;
   state.counters["worst_abs_error_pct"] = worst_err;
   state.counters["worst_compensation_diff_mm"] = worst_comp;
