@@ -4,6 +4,7 @@
 add_library(fgc_model
   util/status.cpp
   util/csv.cpp
+  util/input_file.cpp
   util/atomic_file.cpp
   util/progress.cpp
   util/yaml_keys.cpp

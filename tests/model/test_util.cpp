@@ -1,12 +1,17 @@
 // Tests of model/util: CSV parsing errors, atomic output, status values.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/input_file.h"
 #include "model/util/status.h"
 
 namespace fs = std::filesystem;
@@ -97,4 +102,250 @@ TEST(Expected, ValueAndError) {
   Expected<int> b = NotFound("nope");
   EXPECT_FALSE(b.ok());
   EXPECT_THROW(b.value(), std::logic_error);
+}
+
+// ---- streaming CSV reader and up-front input checks (issue 12 item 11) ----------------------
+
+namespace {
+
+// A fresh scratch folder, removed at scope exit.
+struct TempDir {
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string File(const std::string& name, const std::string& text) const {
+    const std::string p = (path / name).string();
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  fs::path path;
+};
+
+// Sets an environment variable for the scope of the object.
+struct ScopedEnv {
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+  const char* name_;
+};
+
+bool Contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(CsvReader, StreamsRowsAndStopsAtTheFirstBadCell) {
+  TempDir d("fgc_csvreader_cells");
+  const std::string p = d.File("t.csv", "x,y\n1,2\n\n3,abc\n" + std::string("\0\0\0", 3));
+  auto r = CsvReader::Open(p);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->header(), (std::vector<std::string>{"x", "y"}));
+  const int cy = r->Require("y");
+  CsvRow row;
+  ASSERT_TRUE(r->Next(&row));
+  EXPECT_EQ(row.line(), 2);
+  EXPECT_DOUBLE_EQ(row.Number(cy), 2.0);
+  ASSERT_TRUE(r->Next(&row));  // the empty line 3 is skipped
+  EXPECT_EQ(row.line(), 4);
+  try {
+    row.Number(cy);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), p + ":4: column 'y': expected a number, got 'abc'");
+  }
+  // The NUL bytes after it are only seen when that line is read.
+  EXPECT_FALSE(r->Next(&row));
+  EXPECT_EQ(r->status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(r->status().message(), p + ":5: binary data (NUL byte); expected a text CSV file");
+  EXPECT_THROW(r->Require("z"), Error);
+}
+
+TEST(CsvReader, ShortRowsQuotedCellsAndUnterminatedLastLine) {
+  auto r = CsvReader::FromString("a,b,c\n\"1,5\",\"say \"\"hi\"\"\", 3 \n4,5", "q.csv");
+  ASSERT_TRUE(r.ok());
+  CsvRow row;
+  ASSERT_TRUE(r->Next(&row));
+  ASSERT_EQ(row.size(), 3u);
+  EXPECT_EQ(row[0], "1,5");
+  EXPECT_EQ(row[1], "say \"hi\"");
+  EXPECT_DOUBLE_EQ(row.Number(2), 3.0);
+  EXPECT_FALSE(row.unterminated());
+  ASSERT_TRUE(r->Next(&row));
+  EXPECT_TRUE(row.unterminated());
+  EXPECT_EQ(row.fields_on_line(), 2u);
+  try {
+    row.Number(2);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_TRUE(Contains(e.what(), "q.csv:3: column 'c' missing: the row has only 2 fields"))
+        << e.what();
+  }
+  EXPECT_FALSE(r->Next(&row));
+  EXPECT_TRUE(r->status().ok());
+  // A long bad cell is cut in the message.
+  auto longcell = CsvReader::FromString("x\n" + std::string(500, 'z') + "\n", "l.csv");
+  ASSERT_TRUE(longcell->Next(&row));
+  try {
+    row.Number(0);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_LT(std::string(e.what()).size(), 150u) << e.what();
+    EXPECT_TRUE(Contains(e.what(), "zzz...'")) << e.what();
+  }
+}
+
+TEST(CsvReader, LineEndsLfCrlfAndCrAloneAlsoAcrossTheBuffer) {
+  // Rows of 10 bytes + CRLF; the 256 KiB read buffer ends between some CR and its LF.
+  std::string text = "a,b\r\n";
+  const int rows = 60000;  // 720 kB: several buffer refills
+  for (int i = 0; i < rows; ++i) {
+    char line[32];
+    std::snprintf(line, sizeof line, "%04d,%05d\r\n", i % 10000, i % 100000);
+    text += line;
+  }
+  TempDir d("fgc_csvreader_crlf");
+  for (int shift = 0; shift < 3; ++shift) {  // move the CRLFs against the buffer end
+    const std::string p = d.File("c.csv", std::string(static_cast<std::size_t>(shift), ' ') + text);
+    auto r = CsvReader::Open(p);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    CsvRow row;
+    int n = 0;
+    while (r->Next(&row)) {
+      ASSERT_EQ(row.size(), 2u) << "line " << row.line();
+      ASSERT_EQ(row.line(), n + 2);  // no empty line from a split CRLF
+      ++n;
+    }
+    EXPECT_TRUE(r->status().ok()) << r->status().message();
+    EXPECT_EQ(n, rows);
+  }
+  auto cr = CsvReader::FromString("a,b\r1,2\r3,4\r", "cr.csv");
+  CsvRow row;
+  ASSERT_TRUE(cr->Next(&row));
+  EXPECT_EQ(row.line(), 2);
+  ASSERT_TRUE(cr->Next(&row));
+  EXPECT_EQ(row.cell(1), "4");
+  EXPECT_FALSE(cr->Next(&row));
+}
+
+TEST(CsvReader, LineLengthLimitNamesTheLine) {
+  TempDir d("fgc_csvreader_long");
+  // 2 MiB without a line end (what /dev/zero-like or binary data looks like, minus the NULs).
+  const std::string p = d.File("long.csv", "x\n1\n" + std::string(2 << 20, '7'));
+  auto r = CsvReader::Open(p);
+  ASSERT_TRUE(r.ok());
+  CsvRow row;
+  ASSERT_TRUE(r->Next(&row));
+  EXPECT_FALSE(r->Next(&row));
+  EXPECT_EQ(r->status().message(),
+            p + ":3: line longer than 1 MiB (1048576 bytes) without a line end; expected a text "
+                "CSV file with lines up to 1 MiB");
+  // A smaller limit from the options; the header line counts too.
+  CsvReadOptions o;
+  o.max_line_bytes = 8;
+  auto h = CsvReader::FromString("abcdefghij\n1\n", "h.csv", o);
+  ASSERT_FALSE(h.ok());
+  EXPECT_TRUE(Contains(h.status().message(), "h.csv:1: line longer than 8 bytes")) << h.status().message();
+}
+
+TEST(CsvReader, NulAndUtf8AreCheckedPerLine) {
+  auto nul = ParseCsv(std::string("a\n1\n2\0\n", 7), "n.csv");
+  ASSERT_FALSE(nul.ok());
+  EXPECT_EQ(nul.status().message(), "n.csv:3: binary data (NUL byte); expected a text CSV file");
+  auto bad = ParseCsv("a\n1\n\xC3\x28\n", "u.csv");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_TRUE(Contains(bad.status().message(), "u.csv:3: invalid byte 0xC3; the file is not valid UTF-8"))
+      << bad.status().message();
+  auto u16 = ParseCsv(std::string("\xFF\xFE" "a\0\n\0", 6), "w.csv");
+  ASSERT_FALSE(u16.ok());
+  EXPECT_TRUE(Contains(u16.status().message(), "w.csv: UTF-16 text (byte-order mark FF FE)"));
+  EXPECT_EQ(detail::FindInvalidUtf8("ok\nok\n\xFF"), "3: invalid byte 0xFF");
+}
+
+TEST(CsvReader, EstimatesTheRowsLeftToReserveOnce) {
+  std::string text = "x\n";
+  for (int i = 0; i < 100000; ++i) text += "1234.5678\n";  // 10 bytes a row
+  TempDir d("fgc_csvreader_estimate");
+  auto r = CsvReader::Open(d.File("e.csv", text));
+  ASSERT_TRUE(r.ok());
+  CsvRow row;
+  std::vector<double> v;
+  std::size_t reallocations = 0;
+  while (r->Next(&row)) {
+    const std::size_t cap = v.capacity();
+    ReserveForRows(v, *r);
+    reallocations += v.capacity() != cap;
+    v.push_back(row.Number(0));
+    if (v.size() == 1000) {
+      EXPECT_NEAR(static_cast<double>(r->EstimatedRowsLeft()), 99000.0, 1000.0);
+    }
+  }
+  EXPECT_EQ(v.size(), 100000u);
+  EXPECT_LE(v.capacity(), 103000u);  // not doubled to 131072
+  EXPECT_LE(reallocations, 3u);
+}
+
+TEST(InputFile, NonRegularFilesAreRejectedNamingThem) {
+  auto zero = CsvReader::Open("/dev/zero");
+  ASSERT_FALSE(zero.ok());
+  EXPECT_EQ(zero.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(zero.status().message(),
+            "/dev/zero: not a regular file (a character device); expected a CSV file");
+  auto urandom = ReadCsv("/dev/urandom");
+  ASSERT_FALSE(urandom.ok());
+  EXPECT_TRUE(Contains(urandom.status().message(), "/dev/urandom: not a regular file"));
+  TempDir d("fgc_inputfile");
+  auto dir = ReadYamlFile(d.path.string(), "a robot file (YAML)");
+  ASSERT_FALSE(dir.ok());
+  EXPECT_EQ(dir.status().message(),
+            d.path.string() + ": not a regular file (a directory); expected a robot file (YAML)");
+  // A FIFO is rejected without opening it for reading (that would block until a writer came).
+  const std::string fifo = (d.path / "pipe.csv").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  auto pipe = CsvReader::Open(fifo);
+  ASSERT_FALSE(pipe.ok());
+  EXPECT_TRUE(Contains(pipe.status().message(), "pipe.csv: not a regular file (a FIFO (named pipe))"))
+      << pipe.status().message();
+  EXPECT_FALSE(CheckInputFile(fifo, 100, "x").ok());
+  auto missing = CheckInputFile((d.path / "none.yaml").string(), 100, "a robot file (YAML)");
+  EXPECT_EQ(missing.code(), StatusCode::kNotFound);
+  EXPECT_TRUE(Contains(missing.message(), "none.yaml: cannot open file (no such file); expected a robot file"))
+      << missing.message();
+  EXPECT_EQ(ReadYamlFile((d.path / "none.yaml").string(), "a robot file", "gone").status().message(),
+            "gone");
+}
+
+TEST(InputFile, SizeLimitsAndTheirOverride) {
+  TempDir d("fgc_inputfile_size");
+  const std::string p = d.File("t.csv", "x\n" + std::string(100, '1') + "\n");  // 103 bytes
+  CsvReadOptions o;
+  o.max_file_bytes = 100;
+  o.what = "a track CSV";
+  auto r = CsvReader::Open(p, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(),
+            p + ": 103 bytes is over the 100 bytes limit for a track CSV; expected a "
+                "smaller file (FGC_MAX_INPUT_BYTES=<bytes> raises the limit)");
+  EXPECT_TRUE(ReadCsv(p).ok());
+  {
+    ScopedEnv env("FGC_MAX_INPUT_BYTES", "50");
+    EXPECT_EQ(MaxInputBytes(kMaxYamlBytes), 50u);
+    auto t = ReadCsv(p);
+    ASSERT_FALSE(t.ok());
+    EXPECT_TRUE(Contains(t.status().message(), "is over the 50 bytes limit")) << t.status().message();
+    EXPECT_FALSE(ReadYamlFile(p, "a robot file").ok());
+  }
+  {
+    ScopedEnv env("FGC_MAX_INPUT_BYTES", "12k");
+    auto t = ReadCsv(p);
+    ASSERT_FALSE(t.ok());
+    EXPECT_EQ(t.status().message(),
+              "FGC_MAX_INPUT_BYTES: expected a whole number of bytes > 0, got '12k'");
+  }
+  EXPECT_EQ(MaxInputBytes(kMaxCsvStreamBytes), 2u << 30);
+  EXPECT_EQ(DescribeBytes(kMaxCsvStreamBytes), "2 GiB");
+  EXPECT_EQ(DescribeBytes(kMaxYamlBytes), "16 MiB");
+  EXPECT_EQ(DescribeBytes(3 * kMiB / 2), "1.5 MiB");
 }
