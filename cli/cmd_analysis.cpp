@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "cli/cli_common.h"
@@ -278,11 +279,11 @@ int RunTrack(const TrackArgs& a) {
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
   CheckOutDir(InputPaths(inputs), a.out,
               {"track_series.csv", "track_bands.csv", "track.json", "track_displacement.png"});
-  // --fps is only needed by files without a time column (DLTdv xypts).
+  // --fps is only needed by files without a time column (DLTdv xypts): their header says.
   if (!(a.fps > 0))
     for (const Input& in : inputs) {
-      auto table = util::ValueOrThrow(util::ReadCsv(in.path));
-      auto format = an::DetectTrackFormat(table);
+      auto reader = util::ValueOrThrow(util::CsvReader::Open(in.path, an::TrackCsvOptions()));
+      auto format = an::DetectTrackFormat(reader);
       if (format.ok() && *format == an::TrackFormat::kXypts)
         throw UsageError("--fps: required for DLTdv/xypts tracks (" + in.path +
                          " has no time column); give the camera frame rate in frames/s");
@@ -290,17 +291,23 @@ int RunTrack(const TrackArgs& a) {
   util::OutputSet outputs;  // --out's files are committed together at the end
   const std::string dir = outputs.Folder(a.out);
   std::vector<an::DisplacementSummary> results;
-  std::vector<an::Track> tracks;
+  struct TrackInfo {  // what the JSON needs of a track (its arrays move into the summary)
+    an::TrackFormat format;
+    bool metric_from_file;
+    std::size_t frames;
+    int tag_id;
+  };
+  std::vector<TrackInfo> tracks;
   util::Progress progress("track", inputs.size(), "files");
   for (const Input& in : inputs) {
-    tracks.push_back(util::ValueOrThrow(an::ReadTrack(in.path, ro)));
-    results.push_back(util::ValueOrThrow(an::AnalyseDisplacement(tracks.back(), o)));
+    an::Track track = util::ValueOrThrow(an::ReadTrack(in.path, ro));
+    tracks.push_back({track.format, track.metric_from_file, track.size(), track.tag_id});
+    results.push_back(util::ValueOrThrow(an::AnalyseDisplacement(std::move(track), o)));
     progress.Update(results.size());
   }
   progress.Finish();
   json files = json::object(), groups = json::object();
-  std::ostringstream series, bands;
-  series << "file,group,frame,time_s,x_mm,y_up_mm,forward_mm,vertical_detrended_mm,cycle\n";
+  std::ostringstream bands;
   bands << "group,phase_s,forward_mean_mm,forward_std_mm,vertical_mean_mm,vertical_std_mm,"
            "cycles\n";
   for (std::size_t k = 0; k < inputs.size(); ++k) {
@@ -319,19 +326,39 @@ int RunTrack(const TrackArgs& a) {
               {"cycles", s.cycles},
               {"valid_frames", s.valid_frames},
               {"run_start_frame", s.run_start_frame},
-              {"frames", tracks[k].frame.size()},
+              {"frames", tracks[k].frames},
               {"direction", s.direction < 0 ? "-x" : "+x"},
               {"warnings", s.warnings}};
     if (tracks[k].tag_id >= 0) f["tag_id"] = tracks[k].tag_id;
     files[in.name] = f;
-    for (std::size_t i = 0; i < s.time_s.size(); ++i)
-      series << util::CsvField(in.name) << "," << util::CsvField(in.group) << "," << s.frame[i]
-             << "," << FormatDouble(s.time_s[i], 10) << "," << FormatDouble(s.x_m[i] * 1e3, 8)
-             << "," << FormatDouble(s.y_up_m[i] * 1e3, 8) << ","
-             << FormatDouble(s.forward_m[i] * 1e3, 8) << ","
-             << FormatDouble(s.vertical_detrended_m[i] * 1e3, 8) << "," << s.CycleOf(i, o.period_s)
-             << "\n";
   }
+  // The series (one row per frame of every run) goes straight to its file: 10 M frames would
+  // be a gigabyte as one string.
+  auto write_series = [&] {
+    util::AtomicFileWriter w(dir + "/track_series.csv", /*binary=*/true);
+    std::ostream& series = w.stream();
+    series << "file,group,frame,time_s,x_mm,y_up_mm,forward_mm,vertical_detrended_mm,cycle\n";
+    std::size_t total = 0, done = 0;
+    for (const an::DisplacementSummary& s : results) total += s.time_s.size();
+    std::unique_ptr<util::Progress> bar;  // a long series takes seconds to format
+    if (total > 1'000'000)
+      bar = std::make_unique<util::Progress>("write track_series.csv", total, "rows");
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      const an::DisplacementSummary& s = results[k];
+      const std::string lead =
+          util::CsvField(inputs[k].name) + "," + util::CsvField(inputs[k].group) + ",";
+      for (std::size_t i = 0; i < s.time_s.size(); ++i, ++done) {
+        if (bar && done % 65536 == 0) bar->Update(done);
+        series << lead << s.Frame(i) << "," << FormatDouble(s.time_s[i], 10) << ","
+               << FormatDouble(s.x_m[i] * 1e3, 8) << "," << FormatDouble(s.y_up_m[i] * 1e3, 8)
+               << "," << FormatDouble(s.Forward(i) * 1e3, 8) << ","
+               << FormatDouble(s.VerticalDetrended(i) * 1e3, 8) << ","
+               << s.CycleOf(i, o.period_s) << "\n";
+      }
+    }
+    if (bar) bar->Update(total);
+    w.Commit();
+  };
   for (const char* g : {"fgc", "no_fgc"}) {
     std::vector<const an::DisplacementSummary*> members;
     json names = json::array();
@@ -373,7 +400,7 @@ int RunTrack(const TrackArgs& a) {
                  {"reference", "docs/analysis.md"}};
   json out = {{"method", method}, {"files", files}, {"groups", groups}};
   outputs.Writing([&] {
-    util::WriteFileAtomic(dir + "/track_series.csv", series.str());
+    write_series();
     util::WriteFileAtomic(dir + "/track_bands.csv", bands.str());
     WriteJsonFile(dir + "/track.json", out);
   });

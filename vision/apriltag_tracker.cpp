@@ -1,6 +1,7 @@
 #include "vision/apriltag_tracker.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -252,7 +253,8 @@ util::Status WriteTracksCsv(const std::string& path, const std::vector<TagObserv
 }
 
 namespace {
-util::Expected<std::vector<TagObservation>> TracksFromTable(const util::CsvTable& T) {
+// Rows parsed as they are read: memory is the observations, never the file's text.
+util::Expected<std::vector<TagObservation>> TracksFromReader(util::CsvReader& T) {
   std::vector<TagObservation> rows;
   try {
     const char* names[] = {"frame",  "time_s", "tag_id", "cx_px",  "cy_px",  "c0x_px", "c0y_px",
@@ -264,14 +266,14 @@ util::Expected<std::vector<TagObservation>> TracksFromTable(const util::CsvTable
     std::vector<int> pcol;
     for (const char* n : pose_names) pcol.push_back(T.Find(n));
     const bool with_pose = std::all_of(pcol.begin(), pcol.end(), [](int c) { return c >= 0; });
-    for (size_t i = 0; i < T.rows.size(); ++i) {
-      auto num = [&](int k) { return T.Number(i, col[static_cast<size_t>(k)]); };
+    util::CsvRow row;
+    while (T.Next(&row)) {
+      auto num = [&](int k) { return row.Number(col[static_cast<size_t>(k)]); };
       auto integer = [&](int k, double max) {  // frame and tag_id: integers that fit
         const double v = num(k);
         if (v != std::floor(v) || std::abs(v) > max)
-          throw util::Error(T.source + ":" + std::to_string(T.line_numbers[i]) + ": column '" +
-                            names[k] + "': expected an integer, got '" +
-                            T.rows[i][static_cast<size_t>(col[static_cast<size_t>(k)])] + "'");
+          throw util::Error(row.where() + ": column '" + names[k] + "': expected an integer, got '" +
+                            row.cell(static_cast<size_t>(col[static_cast<size_t>(k)])) + "'");
         return v;
       };
       TagObservation o;
@@ -285,7 +287,7 @@ util::Expected<std::vector<TagObservation>> TracksFromTable(const util::CsvTable
       if (with_pose) {
         double p[7];
         for (int k = 0; k < 7; ++k)
-          p[k] = T.Number(i, pcol[static_cast<size_t>(k)], /*allow_nan=*/true);
+          p[k] = row.Number(pcol[static_cast<size_t>(k)], /*allow_nan=*/true);
         if (std::isfinite(p[0])) {
           o.has_pose = true;
           o.camera_T_tag =
@@ -293,26 +295,36 @@ util::Expected<std::vector<TagObservation>> TracksFromTable(const util::CsvTable
           o.reproj_px = p[6];
         }
       }
+      util::ReserveForRows(rows, T);
       rows.push_back(o);
     }
   } catch (const util::Error& e) {
     return util::InvalidArgument(e.what());
   }
+  if (!T.status().ok()) return T.status();
   return rows;
+}
+
+util::CsvReadOptions TracksCsvOptions() {
+  util::CsvReadOptions ro;
+  ro.what = "an `fgc track` CSV";
+  return ro;
 }
 }  // namespace
 
 util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& path) {
-  auto table = util::ReadCsv(path);
-  if (!table.ok()) return table.status();
-  return TracksFromTable(*table);
+  util::CsvReadOptions ro = TracksCsvOptions();
+  ro.progress_label = "read " + std::filesystem::path(path).filename().string();
+  auto reader = util::CsvReader::Open(path, ro);
+  if (!reader.ok()) return reader.status();
+  return TracksFromReader(*reader);
 }
 
 util::Expected<std::vector<TagObservation>> ParseTracksCsv(const std::string& text,
                                                            const std::string& source) {
-  auto table = util::ParseCsv(text, source);
-  if (!table.ok()) return table.status();
-  return TracksFromTable(*table);
+  auto reader = util::CsvReader::FromString(text, source, TracksCsvOptions());
+  if (!reader.ok()) return reader.status();
+  return TracksFromReader(*reader);
 }
 
 }  // namespace fgc::vision

@@ -115,7 +115,9 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
 // margin[, tx_mm, ty_mm, tz_mm, rx_rad, ry_rad, rz_rad, reproj_px]. Atomic.
 util::Status WriteTracksCsv(const std::string& path, const std::vector<TagObservation>& rows,
                             bool with_pose);
-// Reads it back (pose columns optional).
+// Reads it back (pose columns optional) as a stream (util::CsvReader: up-front file checks,
+// size limit 2 GiB, progress bar over 8 MB); the first bad cell fails at once naming
+// file:line and the column.
 util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& path);
 // Same from the file's text (`source` names it in messages).
 util::Expected<std::vector<TagObservation>> ParseTracksCsv(const std::string& text,

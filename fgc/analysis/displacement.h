@@ -33,15 +33,23 @@ struct DisplacementSummary {
   double vertical_p2p_m = 0;
   Line vertical_line;  // LS line of y_up over the analysed samples (time from run start)
   std::vector<std::string> warnings;
-  // The run, time from its start: position, forward travel (x - x0) * direction,
-  // detrended vertical (over the whole run, with the cycles' line).
-  std::vector<long> frame;
-  std::vector<double> time_s, x_m, y_up_m, forward_m, vertical_detrended_m;
+  // The run (sample i is frame run_start_frame + i), time from its start, and the position.
+  // Three doubles per frame; forward travel and the detrended vertical are computed from them.
+  std::vector<double> time_s, x_m, y_up_m;
+  long Frame(std::size_t i) const { return run_start_frame + static_cast<long>(i); }
+  // Forward travel (x - x0) * direction.
+  double Forward(std::size_t i) const { return (x_m[i] - x_m[0]) * direction; }
+  // Vertical minus the cycles' line (over the whole run).
+  double VerticalDetrended(std::size_t i) const {
+    return y_up_m[i] - vertical_line.At(time_s[i]);
+  }
   int CycleOf(std::size_t i, double period_s) const;  // -1 outside the complete cycles
   std::string BriefReport() const;
 };
 
-util::Expected<DisplacementSummary> AnalyseDisplacement(const Track& track,
+// Takes the track by value: move a big one in (std::move), and its arrays become the
+// summary's (the run cut out in place), so a 10 M-frame track is not held twice.
+util::Expected<DisplacementSummary> AnalyseDisplacement(Track track,
                                                         const DisplacementOptions& options);
 
 // Mean +- std bands per cycle phase, pooled over all complete cycles of the given

@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <initializer_list>
-#include <iterator>
 
 namespace fgc::analysis {
 
@@ -63,43 +62,33 @@ bool ParseTimeOfDay(const std::string& cell, double* seconds) {
 
 namespace {
 
-int FindAny(const util::CsvTable& t, std::initializer_list<const char*> keys) {
+int FindAny(const std::vector<std::string>& header, std::initializer_list<const char*> keys) {
   for (const char* k : keys)
-    for (std::size_t i = 0; i < t.header.size(); ++i)
-      if (detail::NormalizeHeader(t.header[i]) == k) return static_cast<int>(i);
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (detail::NormalizeHeader(header[i]) == k) return static_cast<int>(i);
   return -1;
 }
 
-int FindExact(const util::CsvTable& t, const char* name) {
-  for (std::size_t i = 0; i < t.header.size(); ++i)
-    if (detail::NormalizeHeader(t.header[i]) == detail::NormalizeHeader(name) &&
-        util::Trim(t.header[i]).find('(') == std::string::npos)
+int FindExact(const std::vector<std::string>& header, const char* name) {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (detail::NormalizeHeader(header[i]) == detail::NormalizeHeader(name) &&
+        util::Trim(header[i]).find('(') == std::string::npos)
       return static_cast<int>(i);
   return -1;
 }
 
-// A number cell; a row shorter than the header says the file was cut mid-line.
-double Cell(const util::CsvTable& t, std::size_t row, int col) {
-  if (static_cast<std::size_t>(col) >= t.rows[row].size())
-    throw util::Error(t.source + ":" + std::to_string(t.line_numbers[row]) + ": column '" +
-                      t.header[col] + "' missing: the row has only " +
-                      std::to_string(t.rows[row].size()) +
-                      " fields (file cut mid-line?); expected " + std::to_string(t.header.size()) +
-                      " fields as in the header");
-  return t.Number(row, col);
-}
-
 }  // namespace
 
-util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
+util::Expected<ImuLog> ParseImuLog(util::CsvReader& t) {
+  const std::vector<std::string>& header = t.header();
   ImuLog log;
-  log.source = t.source;
+  log.source = t.source();
   int ct = -1;
   std::array<int, 3> ca{-1, -1, -1}, cg{-1, -1, -1};
   bool time_of_day = true;
   // Plain layout first: its names are exact.
-  const int pt = FindExact(t, "time_s"), pr = FindExact(t, "roll_deg"),
-            pp = FindExact(t, "pitch_deg"), py = FindExact(t, "yaw_deg");
+  const int pt = FindExact(header, "time_s"), pr = FindExact(header, "roll_deg"),
+            pp = FindExact(header, "pitch_deg"), py = FindExact(header, "yaw_deg");
   if (pt >= 0 && pr >= 0 && pp >= 0 && py >= 0) {
     log.layout = ImuLayout::kPlainAngles;
     log.gyro_from_angles = true;
@@ -107,47 +96,55 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
     ca = {pr, pp, py};
     time_of_day = false;
   } else {
-    ct = FindAny(t, {"时间", "time"});
-    if (ct < 0) ct = FindAny(t, {"片上时间", "chiptime"});
+    ct = FindAny(header, {"时间", "time"});
+    if (ct < 0) ct = FindAny(header, {"片上时间", "chiptime"});
     const char* axes[3] = {"x", "y", "z"};
     for (int a = 0; a < 3; ++a) {
       const std::string x = axes[a];
       const std::string g1 = "角速度" + x, g2 = "angularvelocity" + x, g3 = "as" + x,
                         g4 = "gyro" + x, g5 = "gyroscope" + x, a1 = "角度" + x, a2 = "angle" + x;
-      cg[a] = FindAny(t, {g1.c_str(), g2.c_str(), g3.c_str(), g4.c_str(), g5.c_str()});
-      ca[a] = FindAny(t, {a1.c_str(), a2.c_str()});
+      cg[a] = FindAny(header, {g1.c_str(), g2.c_str(), g3.c_str(), g4.c_str(), g5.c_str()});
+      ca[a] = FindAny(header, {a1.c_str(), a2.c_str()});
     }
     const bool complete =
         ct >= 0 && cg[0] >= 0 && cg[1] >= 0 && cg[2] >= 0 && ca[0] >= 0 && ca[1] >= 0 && ca[2] >= 0;
     if (!complete)
       return util::InvalidArgument(
-          t.source +
+          t.source() +
           ": unknown IMU log layout; expected a WitMotion log (时间/Time, 角速度X(°/s)/Angular "
           "velocity X(°/s) for X, Y, Z, 角度X(°)/Angle X(°) for X, Y, Z) or a plain CSV with "
           "columns time_s, roll_deg, pitch_deg, yaw_deg (found: " +
           t.HeaderList() + ")");
-    log.layout = detail::NormalizeHeader(t.header[ca[0]]).rfind("angle", 0) == 0
+    log.layout = detail::NormalizeHeader(header[ca[0]]).rfind("angle", 0) == 0
                      ? ImuLayout::kWitMotionEnglish
                      : ImuLayout::kWitMotionChinese;
   }
-  if (t.rows.empty()) return util::InvalidArgument(t.source + ": no data rows after the header");
 
   std::vector<double> time;
   std::array<std::vector<double>, 3> ang, gyr;
+  std::size_t rows = 0;
   try {
     double prev_raw = std::nan(""), offset = 0;
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    util::CsvRow row;
+    while (t.Next(&row)) {
+      ++rows;
+      // A last line without a line end and with fewer fields than the header was cut while the
+      // logger wrote it; its last field may be a truncated number, so do not use it.
+      if (row.unterminated() && row.fields_on_line() < header.size())
+        throw util::Error(row.where() + ": the last line stops after " +
+                          std::to_string(row.fields_on_line()) + " of " +
+                          std::to_string(header.size()) +
+                          " fields without a line end (file cut mid-line?); expected complete "
+                          "rows");
       double ts = 0;
-      if (static_cast<std::size_t>(ct) >= t.rows[r].size())
-        throw util::Error(t.source + ":" + std::to_string(t.line_numbers[r]) +
-                          ": time column missing (file cut mid-line?)");
+      if (static_cast<std::size_t>(ct) >= row.size())
+        throw util::Error(row.where() + ": time column missing (file cut mid-line?)");
       if (time_of_day) {
-        const std::string& cell = t.rows[r][ct];
+        const std::string cell = row.cell(static_cast<std::size_t>(ct));
         if (!ParseTimeOfDay(cell, &ts)) {
           if (!util::ParseDouble(cell, &ts))  // a numeric time column (seconds)
-            throw util::Error(t.source + ":" + std::to_string(t.line_numbers[r]) + ": column '" +
-                              t.header[ct] + "': expected a time of day HH:MM:SS.mmm, got '" +
-                              cell + "'");
+            throw util::Error(row.where() + ": column '" + header[ct] +
+                              "': expected a time of day HH:MM:SS.mmm, got '" + cell + "'");
         }
         // Time of day runs over midnight: a backwards jump of more than half a day.
         if (!std::isnan(prev_raw) && ts < prev_raw - kDay_s / 2) {
@@ -157,24 +154,23 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
         prev_raw = ts;
         ts += offset;
       } else {
-        ts = Cell(t, r, ct);
+        ts = row.Number(ct);
       }
       std::array<double, 3> a{}, g{};
       for (int k = 0; k < 3; ++k) {
-        a[k] = Cell(t, r, ca[k]) * kDegToRad;
+        a[k] = row.Number(ca[k]) * kDegToRad;
         if (!(std::abs(a[k]) <= kMaxAngle_deg * kDegToRad))
-          throw util::Error(t.source + ":" + std::to_string(t.line_numbers[r]) + ": column '" +
-                            t.header[ca[k]] + "': angle " + t.rows[r][ca[k]] +
+          throw util::Error(row.where() + ": column '" + header[ca[k]] + "': angle " +
+                            row.cell(static_cast<std::size_t>(ca[k])) +
                             " out of range (|angle| <= 1e6 deg)");
-        if (!log.gyro_from_angles) g[k] = Cell(t, r, cg[k]) * kDegToRad;
+        if (!log.gyro_from_angles) g[k] = row.Number(cg[k]) * kDegToRad;
       }
-      if (!std::isfinite(ts))
-        throw util::Error(t.source + ":" + std::to_string(t.line_numbers[r]) +
-                          ": time is not finite");
+      if (!std::isfinite(ts)) throw util::Error(row.where() + ": time is not finite");
       if (!time.empty() && !(ts > time.back())) {  // repeated PC stamp: keep the first
         ++log.dropped_samples;
         continue;
       }
+      util::ReserveForRows(time, t);
       time.push_back(ts);
       for (int k = 0; k < 3; ++k) {
         // Unwrap: the logger reports angles in (-180, 180].
@@ -185,6 +181,8 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
           while (v - prev > M_PI) v -= 2 * M_PI;
           while (v - prev < -M_PI) v += 2 * M_PI;
         }
+        util::ReserveForRows(ang[k], t);
+        util::ReserveForRows(gyr[k], t);
         ang[k].push_back(v);
         gyr[k].push_back(g[k]);
       }
@@ -192,8 +190,10 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
   } catch (const util::Error& e) {
     return util::InvalidArgument(e.what());
   }
+  if (!t.status().ok()) return t.status();
+  if (rows == 0) return util::InvalidArgument(t.source() + ": no data rows after the header");
   if (time.size() < 2)
-    return util::InvalidArgument(t.source + ": fewer than 2 samples with increasing time");
+    return util::InvalidArgument(t.source() + ": fewer than 2 samples with increasing time");
   if (time_of_day) {
     const double t0 = time.front();
     for (double& x : time) x -= t0;
@@ -212,27 +212,19 @@ util::Expected<ImuLog> ParseImuLog(const util::CsvTable& t) {
   return log;
 }
 
+util::Expected<ImuLog> ParseImuLogText(const std::string& text, const std::string& source) {
+  auto reader = util::CsvReader::FromString(text, source);
+  if (!reader.ok()) return reader.status();
+  return ParseImuLog(*reader);
+}
+
 util::Expected<ImuLog> ReadImuLog(const std::string& path) {
-  auto table = util::ReadCsv(path);
-  if (!table.ok()) return table.status();
-  // A last line without a line end and with fewer fields than the header was cut while the
-  // logger wrote it; its last field may be a truncated number, so do not use it.
-  if (!table->rows.empty()) {
-    std::ifstream f(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (!text.empty() && text.back() != '\n') {
-      const std::size_t nl = text.rfind('\n');
-      const std::size_t fields =
-          util::SplitCsvLine(text.substr(nl == std::string::npos ? 0 : nl + 1)).size();
-      if (fields < table->header.size())
-        return util::InvalidArgument(
-            path + ":" + std::to_string(table->line_numbers.back()) +
-            ": the last line stops after " + std::to_string(fields) + " of " +
-            std::to_string(table->header.size()) +
-            " fields without a line end (file cut mid-line?); expected complete rows");
-    }
-  }
-  return ParseImuLog(*table);
+  util::CsvReadOptions ro;
+  ro.what = "an IMU log (CSV)";
+  ro.progress_label = "read " + std::filesystem::path(path).filename().string();
+  auto reader = util::CsvReader::Open(path, ro);
+  if (!reader.ok()) return reader.status();
+  return ParseImuLog(*reader);
 }
 
 }  // namespace fgc::analysis

@@ -34,10 +34,16 @@ struct ImuLog {
   int midnight_wraps = 0;
 };
 
-// Reads and detects the layout. Unknown layout -> InvalidArgument listing the
-// columns found; a malformed or truncated row -> error naming file:line:column.
+// Reads and detects the layout. The file is read as a stream (util::CsvReader: memory is the
+// parsed samples, 7 doubles per row; a progress bar for files over 8 MB) after the up-front
+// checks (missing, not a regular file, over 2 GiB: util::CheckInputFile). Unknown layout ->
+// InvalidArgument listing the columns found; the first malformed or truncated row -> error
+// naming file:line and the column, at once. A last line cut without a line end (fewer fields
+// than the header) is an error, not a sample.
 util::Expected<ImuLog> ReadImuLog(const std::string& path);
-util::Expected<ImuLog> ParseImuLog(const util::CsvTable& table);
+// The same from an open reader (its header read), and from text (`source` names it in messages).
+util::Expected<ImuLog> ParseImuLog(util::CsvReader& reader);
+util::Expected<ImuLog> ParseImuLogText(const std::string& text, const std::string& source);
 
 // "HH:MM:SS.mmm" (optionally preceded by a date and a space) -> seconds since
 // midnight; false if malformed.

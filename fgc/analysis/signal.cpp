@@ -74,7 +74,9 @@ Line FitLine(const std::vector<double>& t, const std::vector<double>& v) {
   return FitLine(t.data(), v.data(), t.size());
 }
 
-double Percentile(std::vector<double> v, double p) {
+double Percentile(std::vector<double> v, double p) { return PercentileInPlace(v, p); }
+
+double PercentileInPlace(std::vector<double>& v, double p) {
   FGC_CHECK(!v.empty(), "percentile of an empty set");
   FGC_CHECK(p >= 0 && p <= 100, "percentile outside [0, 100]");
   const double pos = p / 100.0 * static_cast<double>(v.size() - 1);

@@ -39,6 +39,8 @@ Line FitLine(const std::vector<double>& t, const std::vector<double>& v);
 // Percentile with linear interpolation between order statistics (numpy's default
 // "linear" method): p in [0, 100]. Precondition: v non-empty.
 double Percentile(std::vector<double> v, double p);
+// The same without a copy: reorders v (any order it is left in gives the same results).
+double PercentileInPlace(std::vector<double>& v, double p);
 
 // Unbiased, variance-normalised autocorrelation
 //   r(k) = [sum_{i<n-k} x_i x_{i+k} / (n-k)] / [sum_i x_i^2 / n],  k = k_min..k_max

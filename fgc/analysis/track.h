@@ -38,19 +38,32 @@ struct Track {
   TrackFormat format = TrackFormat::kXypts;
   bool metric_from_file = false;  // positions from tx_mm/ty_mm rather than pixels * scale
   int tag_id = -1;                // the tag used (fgc track files)
-  // One entry per frame from the first to the last frame in the file; missing frames
-  // and undigitized points are NaN in x/y.
-  std::vector<long> frame;
+  // One entry per frame from first_frame to the last frame in the file (entry i is frame
+  // first_frame + i); missing frames and undigitized points are NaN in x/y. Three doubles per
+  // frame: a 10 M-frame xypts track is 240 MB.
+  long first_frame = 0;
   std::vector<double> time_s;
   std::vector<double> x_m;     // horizontal image axis (right), metres
   std::vector<double> y_up_m;  // vertical, positive UP, metres
+  std::size_t size() const { return time_s.size(); }
+  long Frame(std::size_t i) const { return first_frame + static_cast<long>(i); }
   bool Valid(std::size_t i) const;
 };
 
-// Which layout a table has; InvalidArgument listing the columns found if neither.
-util::Expected<TrackFormat> DetectTrackFormat(const util::CsvTable& table);
+// Which layout a header has; InvalidArgument listing the columns found if neither.
+util::Expected<TrackFormat> DetectTrackFormat(const util::CsvReader& reader);
 
+// Reads a track as a stream (util::CsvReader) after the up-front checks (missing, not a regular
+// file, over 2 GiB); a progress bar for files over 8 MB. The first bad cell fails at once,
+// naming file:line and the column. xypts: memory is the three doubles per frame; `fgc track`
+// files: the rows of the chosen tag (at most 1 M frames, checked as they are read).
 util::Expected<Track> ReadTrack(const std::string& path, const TrackReadOptions& options = {});
-util::Expected<Track> ParseTrack(const util::CsvTable& table, const TrackReadOptions& options = {});
+// The same from an open reader (header read; drop_trailing_empty should be false: an empty
+// trailing cell is a missing value), and from text (`source` names it in messages).
+util::Expected<Track> ParseTrack(util::CsvReader& reader, const TrackReadOptions& options = {});
+util::Expected<Track> ParseTrackText(const std::string& text, const std::string& source,
+                                     const TrackReadOptions& options = {});
+// The CSV options tracks are read with.
+util::CsvReadOptions TrackCsvOptions();
 
 }  // namespace fgc::analysis

@@ -26,8 +26,7 @@ static void BM_ParseAndAnalyse100sWitMotionText(benchmark::State& state) {
   s.gait_s = 92.0;
   const std::string text = an::testing::MakeWitMotionEnglish(an::testing::MakeImuLog(s), 3600.0);
   for (auto _ : state) {
-    auto table = fgc::util::ParseCsv(text, "bench.csv");
-    auto log = an::ParseImuLog(*table);
+    auto log = an::ParseImuLogText(text, "bench.csv");
     auto r = an::AnalyseAttitude(*log, an::AttitudeOptions{});
     benchmark::DoNotOptimize(r);
   }

@@ -14,11 +14,10 @@ namespace fgc::analysis {
 namespace {
 
 Track SynthTrackParsed(const testing::SynthTrack& s) {
-  auto t = util::ParseCsv(testing::MakeXypts(s), "synth.csv", {',', true, true, false});
   TrackReadOptions o;
   o.fps = s.fps;
   o.m_per_px = s.mm_per_px * 1e-3;
-  return util::ValueOrThrow(ParseTrack(*t, o));
+  return util::ValueOrThrow(ParseTrackText(testing::MakeXypts(s), "synth.csv", o));
 }
 
 TEST(DisplacementSynthetic, SpeedSpreadAndRun) {
@@ -38,7 +37,7 @@ TEST(DisplacementSynthetic, SpeedSpreadAndRun) {
   // which tilts the detrended extremes by ~0.01 mm.
   EXPECT_NEAR(r->vertical_p2p_m * 1e3, 2 * s.amp_mm, 0.02);
   EXPECT_NEAR(r->vertical_line.slope * 1e3, s.trend_mm_s, 1e-3);  // y up: trend kept positive
-  EXPECT_GT(r->forward_m.back(), 0.0);
+  EXPECT_GT(r->Forward(r->x_m.size() - 1), 0.0);
 
   DisplacementOptions wide = o;
   wide.spread_low_percent = 0;

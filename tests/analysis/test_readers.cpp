@@ -15,17 +15,11 @@ namespace fgc::analysis {
 namespace {
 
 util::Expected<ImuLog> ImuFromText(const std::string& text) {
-  auto t = util::ParseCsv(text, "log.csv");
-  if (!t.ok()) return t.status();
-  return ParseImuLog(*t);
+  return ParseImuLogText(text, "log.csv");
 }
 
 util::Expected<Track> TrackFromText(const std::string& text, const TrackReadOptions& o) {
-  util::CsvReadOptions ro;
-  ro.drop_trailing_empty = false;
-  auto t = util::ParseCsv(text, "track.csv", ro);
-  if (!t.ok()) return t.status();
-  return ParseTrack(*t, o);
+  return ParseTrackText(text, "track.csv", o);
 }
 
 std::string Message(const util::Status& s) { return s.message(); }
@@ -124,7 +118,7 @@ TEST(TrackReader, XyptsNeedsFpsAndFlipsY) {
   o.m_per_px = 1e-3;
   auto t = TrackFromText("pt1_cam1_X,pt1_cam1_Y\n1,2\nNaN,NaN\n3,4\n", o);
   ASSERT_TRUE(t.ok()) << Message(t.status());
-  ASSERT_EQ(t->frame.size(), 3u);
+  ASSERT_EQ(t->size(), 3u);
   EXPECT_FALSE(t->Valid(1));
   EXPECT_NEAR(t->y_up_m[2], -4e-3, 1e-15);
   EXPECT_NEAR(t->time_s[2], 2.0 / 60.0, 1e-15);
@@ -149,7 +143,7 @@ TEST(TrackReader, FgcTrackUsesTagAndMetricColumns) {
   auto t = TrackFromText(text, o);
   ASSERT_TRUE(t.ok()) << Message(t.status());
   EXPECT_TRUE(t->metric_from_file);
-  ASSERT_EQ(t->frame.size(), 4u);  // frames 0..3, frame 2 missing -> NaN
+  ASSERT_EQ(t->size(), 4u);  // frames 0..3, frame 2 missing -> NaN
   EXPECT_FALSE(t->Valid(2));
   EXPECT_NEAR(t->x_m[1], 0.011, 1e-15);
   EXPECT_NEAR(t->y_up_m[3], -0.023, 1e-15);
@@ -203,7 +197,7 @@ TEST(TrackReader, HugeFrameNumbersAndTagIdsAreErrors) {
   auto span = TrackFromText(head + "0,0,3,1,1\n1000000000000,1,3,1,1\n", o);
   ASSERT_FALSE(span.ok());
   EXPECT_NE(Message(span.status())
-                .find("track.csv: tag 3 spans frames 0..1000000000000, more "
+                .find("track.csv:3: tag 3 spans frames 0..1000000000000, more "
                       "than 1000000 frames"),
             std::string::npos)
       << Message(span.status());

@@ -1,5 +1,5 @@
-// Fuzz target: strict CSV reader (util::ParseCsv) and the readers that take its
-// table: IMU logs (analysis::ParseImuLog) and body tracks (analysis::ParseTrack).
+// Fuzz target: strict CSV reader (util::ParseCsv, util::CsvReader) and the readers that
+// stream it: IMU logs (analysis::ParseImuLog) and body tracks (analysis::ParseTrack).
 // The first input byte picks the CSV and track options; the rest is the file.
 // Also util::ParseDoubleList on the first line (documented to throw util::Error).
 #include <cstddef>
@@ -29,13 +29,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   auto table = fgc::util::ParseCsv(text, "fuzz.csv", ro);
   if (!table.ok()) return 0;
-  (void)fgc::analysis::ParseImuLog(*table);
+  if (auto imu = fgc::util::CsvReader::FromString(text, "fuzz.csv", ro); imu.ok())
+    (void)fgc::analysis::ParseImuLog(*imu);
 
   fgc::analysis::TrackReadOptions to;
   to.fps = (opt & 32) ? 0.0 : 30.0;
   to.tag_id = (opt & 64) ? 3 : -1;
   to.point = (opt & 128) ? 2 : 1;
   to.prefer_metric = (opt & 1) == 0;
-  (void)fgc::analysis::ParseTrack(*table, to);
+  if (auto track = fgc::util::CsvReader::FromString(text, "fuzz.csv", ro); track.ok())
+    (void)fgc::analysis::ParseTrack(*track, to);
   return 0;
 }
