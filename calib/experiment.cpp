@@ -14,6 +14,7 @@
 #include "model/leg_ik.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/input_file.h"
 #include "model/util/yaml_keys.h"
 
 namespace fgc::calib {
@@ -514,12 +515,11 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
 }
 
 util::Expected<Experiment> LoadExperiment(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return util::NotFound(path + ": cannot open experiment file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  auto text = util::ReadYamlFile(path, "an experiment file (YAML)",
+                                 path + ": cannot open experiment file");
+  if (!text.ok()) return text.status();
   std::string base = fs::path(path).parent_path().string();
-  return ParseExperimentYaml(ss.str(), path, base.empty() ? "." : base);
+  return ParseExperimentYaml(*text, path, base.empty() ? "." : base);
 }
 
 namespace {

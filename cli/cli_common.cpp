@@ -20,6 +20,7 @@
 #include "cli/commands.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/input_file.h"
 #include "model/util/json_text.h"
 
 namespace fgc::cli {
@@ -79,6 +80,22 @@ std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value)
     for (int i = a; i <= b; ++i) ids.push_back(i);
   }
   return ids;
+}
+
+CLI::Validator InputFile(InputKind kind, const std::string& what) {
+  const std::uint64_t limit = kind == InputKind::kYaml       ? util::kMaxYamlBytes
+                              : kind == InputKind::kCsvTable ? util::kMaxCsvTableBytes
+                                                             : util::kMaxCsvStreamBytes;
+  return CLI::Validator(
+      [limit, what](std::string& path) -> std::string {
+        try {
+          const util::Status s = util::CheckInputFile(path, util::MaxInputBytes(limit), what);
+          return s.ok() || s.code() == util::StatusCode::kNotFound ? std::string() : s.message();
+        } catch (const util::Error& e) {
+          return e.what();
+        }
+      },
+      "", "input file");
 }
 
 void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,

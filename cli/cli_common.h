@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 namespace fgc::cli {
@@ -42,6 +43,15 @@ struct PathArg {
 // skipped (their own error follows).
 void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
                               const std::vector<PathArg>& outputs);
+
+// CLI11 check for a flag (or positional) that names a CSV or YAML input: a path that exists but
+// is not a regular file (/dev/zero, /dev/urandom, a folder, a FIFO) or is over the input's size
+// limit (util::kMaxCsvStreamBytes, kMaxCsvTableBytes or kMaxYamlBytes; FGC_MAX_INPUT_BYTES
+// replaces them) is a usage error (exit 2) while the flags are parsed, before anything is read:
+// "--robot: /dev/zero: not a regular file (a character device); expected a robot file (YAML)".
+// A missing file passes: the command reports it in its own words.
+enum class InputKind { kCsvStream, kCsvTable, kYaml };
+CLI::Validator InputFile(InputKind kind, const std::string& what);
 
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);

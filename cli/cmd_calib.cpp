@@ -301,10 +301,12 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
                          "robot YAML and, with --report, report.json + CSV + figure.");
   c->add_option("--robot", ca->robot,
                 "Nominal robot YAML (start values; default: the experiment's robot:, else "
-                "data/robots/ef1.yaml)");
+                "data/robots/ef1.yaml)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   c->add_option("--experiment", ca->experiment,
                 "Experiment YAML (cases, loads, measured displacements or tracks)")
-      ->required();
+      ->required()
+      ->check(InputFile(InputKind::kYaml, "an experiment file (YAML)"));
   c->add_option("--out", ca->out, "Fitted robot YAML to write (same format as ef1.yaml)")
       ->required();
   c->add_option("--report", ca->report,
@@ -361,7 +363,8 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
       "(foot displacement and rotation rows). Writes an experiment YAML skeleton to film and "
       "fill in.");
   p->add_option("--robot", pa->robot,
-                "Robot YAML with nominal stiffness (default data/robots/ef1.yaml)");
+                "Robot YAML with nominal stiffness (default data/robots/ef1.yaml)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   p->add_option("--leg", pa->leg, "Leg on the bench (default LF)");
   p->add_option("--cases", pa->cases, "Number of cases to select (default 24)");
   p->add_option("--mass-kg", pa->mass_kg, "Hung mass per case, kg (default 0.1)");

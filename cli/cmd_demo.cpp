@@ -272,7 +272,8 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
                 "Output folder (default demo), written at the end: an earlier demo's folder (one "
                 "with summary.json) is replaced, another folder gets the files added");
   d->add_option("--robot", a->robot,
-                "Robot with the TRUE stiffness (default data/robots/ef1.yaml)");
+                "Robot with the TRUE stiffness (default data/robots/ef1.yaml)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   d->add_option("--cases", a->cases, "Bench cases to plan and film (default 24)");
   d->add_option("--frames", a->frames,
                 "Frames per steady segment, unloaded and loaded (default 6)");
@@ -286,7 +287,8 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
                 "Video file name in DIR; extension picks the codec (default bench.avi = MJPG)");
   d->add_option("--start-robot", a->start_robot,
                 "Robot whose stiffness the fit starts from (default: EF-I's file when --robot is "
-                "another robot, else EF-I with every link at 500 N/m)");
+                "another robot, else EF-I with every link at 500 N/m)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   d->add_option("--foot-tag-mm", a->foot_tag_mm,
                 "Foot tag edge, mm (default 12; 20 for a robot other than EF-I and the "
                 "soft-servo chain)");

@@ -126,9 +126,11 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto nominal = std::make_shared<bool>(false);
     auto json = std::make_shared<bool>(false);
     auto qp = std::make_shared<QpFlags>();
-    c->add_option("--robot", *robot, "robot file (default bundled EF-I)");
+    c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     c->add_option("--stance", *stance, "stance legs, e.g. RF,LH,RH")->required();
-    c->add_option("--feet", *feet, "CSV with header leg,x_m,y_m,z_m (body frame, m)");
+    c->add_option("--feet", *feet, "CSV with header leg,x_m,y_m,z_m (body frame, m)")
+      ->check(InputFile(InputKind::kCsvTable, "a CSV file"));
     c->add_flag("--nominal", *nominal, "use the nominal feet (rigid FK at q_nominal)");
     c->add_flag("--json", *json,
                 "print JSON: forces_N {leg: [fx,fy,fz]}, wrench_residual (|A f + F_c|, N / N m), "
@@ -230,7 +232,8 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto tick = std::make_shared<double>(0.05);
     auto gait = std::make_shared<GaitFlags>();
     auto qp = std::make_shared<QpFlags>();
-    c->add_option("--robot", *robot, "robot file (default bundled EF-I)");
+    c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     gait->Add(c);
     c->add_option("--samples-per-phase", *spp, "sampling instants per gait phase (>= 1, default 1)");
     c->add_flag("--no-fgc", *no_fgc, "basic controller: same pipeline, all offsets zero");
@@ -289,7 +292,8 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto tick = std::make_shared<double>(0.05);
     auto gait = std::make_shared<GaitFlags>();
     auto qp = std::make_shared<QpFlags>();
-    c->add_option("--robot", *robot, "robot file (default bundled EF-I)");
+    c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     gait->Add(c);
     c->add_option("--samples-per-phase", *spp, "FGC sampling instants per phase (default 1)");
     c->add_flag("--no-fgc", *no_fgc,
@@ -371,7 +375,8 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto swing = std::make_shared<std::string>("LF");
     auto no_plot = std::make_shared<bool>(false);
     auto qp = std::make_shared<QpFlags>();
-    c->add_option("--robot", *robot, "robot file (default bundled EF-I)");
+    c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     c->add_option("--s-values", *s_values, "comma list of s (default 1,10,100,500)");
     c->add_option("--dm-range-mm", *range, "D_m range MIN,MAX (mm, default -30,30)");
     c->add_option("--points", *points, "D_m samples (>= 2, default 61)");

@@ -125,7 +125,8 @@ void RegisterLegSolve(CLI::App& app, Context& ctx) {
   auto force = std::make_shared<std::string>("0,0,0");
   auto bending = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  c->add_option("--robot", *robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)");
+  c->add_option("--robot", *robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   c->add_option("--leg", *leg, "leg name, e.g. RF")->required();
   c->add_option("--target", *target, "target foot position X,Y,Z (m, body frame)")->required();
   c->add_option("--force", *force,
@@ -212,10 +213,12 @@ void RegisterSag(CLI::App& app, Context& ctx) {
   auto anchors = std::make_shared<std::string>();
   auto bending = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  c->add_option("--robot", *robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)");
+  c->add_option("--robot", *robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)")
+      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   c->add_option("--q-cmd", *q_cmd,
                 "CSV of command angles, header leg,q1_rad,q2_rad,q3_rad (one column per joint in "
-                "chain order, rad), one row per leg");
+                "chain order, rad), one row per leg")
+      ->check(InputFile(InputKind::kCsvTable, "a CSV file"));
   c->add_flag("--nominal", *nominal, "use each leg's q_nominal_rad as command angles");
   c->add_option("--stance", *stance, "stance legs, e.g. RF,LH,RH (default: all legs)");
   c->add_option("--angle-deg", *angle,
@@ -223,7 +226,8 @@ void RegisterSag(CLI::App& app, Context& ctx) {
   c->add_option("--payload-kg", *payload, "extra mass at the CoM (kg, default 0)");
   c->add_option("--anchors", *anchors,
                 "CSV leg,x_m,y_m,z_m: stance foot anchors in the nominal body frame (m); default "
-                "the rigid FK of the command angles");
+                "the rigid FK of the command angles")
+      ->check(InputFile(InputKind::kCsvTable, "a CSV file"));
   c->add_option("--bending", *bending,
                 "override the robot file's bending model: paper_atan | euler_bernoulli");
   c->add_flag("--json", *json,

@@ -113,8 +113,10 @@ void RegisterSegmentCommands(CLI::App& app, Context& ctx) {
       "mean_x_px, mean_y_px, max_step_px).");
   sub->add_option("--experiment", a->experiment,
                   "Experiment YAML with the cases in filming order (e.g. from plan-experiment)")
-      ->required();
-  sub->add_option("--tracks", a->tracks, "`fgc track --camera` CSV of the film")->required();
+      ->required()
+      ->check(InputFile(InputKind::kYaml, "an experiment file (YAML)"));
+  sub->add_option("--tracks", a->tracks, "`fgc track --camera` CSV of the film")->required()
+      ->check(InputFile(InputKind::kCsvStream, "an `fgc track` CSV"));
   sub->add_option("--out", a->out, "Experiment YAML to write")->required();
   sub->add_option("--foot-tag", a->foot_tag, "Id of the tag on the foot")->required();
   sub->add_option("--body-tags", a->body_tags,
@@ -125,7 +127,8 @@ void RegisterSegmentCommands(CLI::App& app, Context& ctx) {
       "--body-rpy-deg", a->body_rpy,
       "Orientation of the body tags in the body frame, roll,pitch,yaw [deg] (R = Rz Ry Rx)");
   sub->add_option("--camera", a->camera,
-                  "Camera YAML the tracks were made with (recorded in the experiment)");
+                  "Camera YAML the tracks were made with (recorded in the experiment)")
+      ->check(InputFile(InputKind::kYaml, "a camera file (YAML)"));
   sub->add_option("--still-px", a->opt.still_px, "Max frame-to-frame motion of a still foot [px]")
       ->capture_default_str();
   sub->add_option("--min-frames", a->opt.min_frames,

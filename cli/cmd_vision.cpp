@@ -236,7 +236,8 @@ void RegisterTrack(CLI::App& app, Context& ctx) {
   sub->add_option("--tag-size", a->tag_sizes,
                   "Per-tag size override ID=MM (repeatable), e.g. --tag-size 4=30");
   sub->add_option("--camera", a->camera,
-                  "Camera YAML (fgc calibrate-camera / OpenCV FileStorage): enables poses");
+                  "Camera YAML (fgc calibrate-camera / OpenCV FileStorage): enables poses")
+      ->check(InputFile(InputKind::kYaml, "a camera file (YAML)"));
   sub->add_option("--group", a->groups,
                   "Rigid group NAME=ID,ID,... (repeatable), e.g. --group body=0,1,2: one pose per "
                   "frame from all its "
@@ -315,7 +316,8 @@ void RegisterSynth(CLI::App& app, Context& ctx) {
                          "tx_mm..rz_rad camera_T_tag, in_view), same conventions as fgc track.");
   sub->add_option("--scene", a->scene,
                   "Scene YAML (camera, fps, frames, tags with pose/keyframes/sine, poses_csv)")
-      ->required();
+      ->required()
+      ->check(InputFile(InputKind::kYaml, "a scene file (YAML)"));
   sub->add_option("--out", a->out,
                   "Output video: .mp4 (H.264 avc1), .avi (MJPG), .mkv (FFV1, lossless), or a "
                   "folder (PNG frames)")
@@ -392,7 +394,8 @@ void RegisterCalibrate(CLI::App& app, Context& ctx) {
       "and per-view errors.");
   sub->add_option("input", a->input, "Video or folder of images of the board")->required();
   sub->add_option("--board", a->board, "Board YAML (target_type: aprilgrid | checkerboard)")
-      ->required();
+      ->required()
+      ->check(InputFile(InputKind::kYaml, "a board file (YAML)"));
   sub->add_option("--out", a->out, "Output camera YAML")->required();
   sub->add_option("--step", a->opt.frame_step, "Use every N-th frame")
       ->check(CLI::PositiveNumber)

@@ -14,6 +14,7 @@
 
 #include "model/leg_ik.h"
 #include "model/leg_kinematics.h"
+#include "model/util/input_file.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/yaml_keys.h"
@@ -506,12 +507,10 @@ util::Expected<RobotModel> ParseRobotYaml(const std::string& yaml_text, const st
 }
 
 util::Expected<RobotModel> LoadRobot(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return util::NotFound(path + ": cannot open robot file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return util::IoError(path + ": read error");
-  return ParseRobotYaml(ss.str(), path);
+  // Not a regular file (/dev/zero, a folder, a FIFO) or over 16 MiB: rejected before reading.
+  auto text = util::ReadYamlFile(path, "a robot file (YAML)", path + ": cannot open robot file");
+  if (!text.ok()) return text.status();
+  return ParseRobotYaml(*text, path);
 }
 
 std::string RobotToYaml(const RobotModel& robot) {

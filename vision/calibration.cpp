@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/input_file.h"
 #include "model/util/progress.h"
 #include "model/util/yaml_keys.h"
 #include "vision/apriltag_detector.h"
@@ -84,10 +85,11 @@ PatternPlacement CalibrationBoard::ChessboardPattern(
 }
 
 util::Expected<CalibrationBoard> LoadBoard(const std::string& path) {
-  if (!std::filesystem::exists(path)) return util::NotFound(path + ": no such board file");
+  auto text = util::ReadYamlFile(path, "a board file (YAML)", path + ": no such board file");
+  if (!text.ok()) return text.status();
   CalibrationBoard b;
   try {
-    YAML::Node n = YAML::LoadFile(path);
+    YAML::Node n = YAML::Load(*text);
     auto need = [&](const char* key) {
       if (!n[key]) throw util::Error(path + ": missing key '" + std::string(key) + "'");
       return n[key];

@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/input_file.h"
 #include "model/util/yaml_keys.h"
 
 namespace fgc::vision {
@@ -79,7 +80,10 @@ CameraModel CameraModel::FromFov(int width, int height, double hfov_deg) {
 }
 
 util::Expected<CameraModel> LoadCamera(const std::string& path) {
-  if (!std::filesystem::exists(path)) return util::NotFound(path + ": no such camera file");
+  // OpenCV reads the file itself: check it first (not a regular file, over 16 MiB).
+  if (auto st = util::CheckYamlFile(path, "a camera file (YAML)", path + ": no such camera file");
+      !st.ok())
+    return st;
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ))

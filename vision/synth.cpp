@@ -17,6 +17,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/input_file.h"
 #include "model/util/yaml_keys.h"
 #include "model/util/csv.h"
 #include "model/util/progress.h"
@@ -482,10 +483,11 @@ Eigen::Isometry3d PoseNode(const YAML::Node& n, const std::string& where) {
 }  // namespace
 
 util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
-  if (!fs::exists(path)) return util::NotFound(path + ": no such scene file");
+  auto text = util::ReadYamlFile(path, "a scene file (YAML)", path + ": no such scene file");
+  if (!text.ok()) return text.status();
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(*text);
   } catch (const YAML::Exception& e) {
     return util::InvalidArgument(path + ": YAML error at line " + std::to_string(e.mark.line + 1) +
                                  ": " + e.msg);

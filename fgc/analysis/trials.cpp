@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "model/util/input_file.h"
+
 namespace fgc::analysis {
 
 namespace {
@@ -77,11 +79,10 @@ util::Expected<TrialManifest> ParseTrialManifest(const std::string& text,
 }
 
 util::Expected<TrialManifest> ReadTrialManifest(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) return util::NotFound(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return ParseTrialManifest(ss.str(), path);
+  auto text =
+      util::ReadYamlFile(path, "a trial manifest (YAML)", path + ": cannot open file");
+  if (!text.ok()) return text.status();
+  return ParseTrialManifest(*text, path);
 }
 
 double FisherExactTwoSided(int a, int b, int c, int d) {
