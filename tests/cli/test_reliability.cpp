@@ -3,8 +3,10 @@
 // line/frame/key/flag and what was expected, and that no output file (nor a temp file) is left.
 // Every bad input is generated here in a scratch directory.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -1637,6 +1639,167 @@ TEST(Reliability, FigureScriptFailsWithOneLine) {
     EXPECT_NE(r.out.find("wrote " + s.out("sim") + "/fgc_simulate.{csv,json}\n"), std::string::npos)
         << r.out;
     EXPECT_EQ(Join(EntriesUnder(s.out())), "sim sim/fgc_simulate.csv sim/fgc_simulate.json ");
+  }
+}
+
+// --- input files that are not files, too big, or garbage (issue 12 item 11) --------------------
+// Every CSV and YAML input is checked before it is read (util::CheckInputFile): /dev/zero as a
+// robot or CSV used to run out of memory (std::bad_alloc after 10-19 s, without the file's
+// name), and CSVs are read as a stream, so the first bad line fails at once.
+
+// Runs `args`; the wall time in seconds goes to *seconds.
+CliResult FgcTimed(const std::string& args, double* seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CliResult r = Fgc(args);
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+TEST(Reliability, DevZeroAndUrandomAsInputsAreRejectedAtOnce) {
+  Scratch s("rel_dev_inputs");
+  for (const std::string dev : {"/dev/zero", "/dev/urandom"}) {
+    const std::string chr = dev + ": not a regular file (a character device); expected ";
+    struct Case {
+      std::string args, flag, what;
+    };
+    const std::vector<Case> cases = {
+        {"analyse track --no-fgc " + dev + " --fps 30 --no-plot --out " + Q(s.out("t")),
+         "--no-fgc", "a track CSV"},
+        {"analyse attitude --fgc " + dev + " --no-plot --out " + Q(s.out("a")), "--fgc",
+         "an IMU log (CSV)"},
+        {"leg-solve --robot " + dev + " --leg RF --target 0.115,-0.090,-0.030", "--robot",
+         "a robot file (YAML)"},
+        {"distribute --stance RF,LH,RH --feet " + dev, "--feet", "a CSV file"},
+        {"calibrate --experiment " + dev + " --out " + Q(s.out("fit.yaml")), "--experiment",
+         "an experiment file (YAML)"},
+        {"analyse trials --manifest " + dev + " --no-plot --out " + Q(s.out("tr")), "--manifest",
+         "a trial manifest (YAML)"},
+        {"synth --scene " + dev + " --out " + Q(s.out("v.avi")), "--scene", "a scene file"},
+    };
+    for (const Case& c : cases) {
+      SCOPED_TRACE(c.args);
+      double seconds = 0;
+      const CliResult r = FgcTimed(c.args, &seconds);
+      ExpectError(r, 2, {c.flag + ": " + chr + c.what});
+      EXPECT_LT(seconds, 5.0);  // was 10-19 s, then std::bad_alloc
+    }
+  }
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, DirectoryAndFifoAsInputs) {
+  Scratch s("rel_dir_fifo");
+  const std::string dir = s.in("logs");
+  fs::create_directories(dir);
+  ExpectError(Fgc("analyse attitude --no-fgc " + Q(dir) + " --no-plot --out " + Q(s.out())), 2,
+              {"--no-fgc: " + dir + ": not a regular file (a directory); expected an IMU log"});
+  ExpectError(LegSolve(dir), 2, {dir + ": not a regular file (a directory)"});
+  // A FIFO nobody writes to: opening it for reading would block for ever.
+  const std::string fifo = s.in("robot.yaml");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  double seconds = 0;
+  const CliResult r = FgcTimed("leg-solve --robot " + Q(fifo) +
+                                   " --leg RF --target 0.115,-0.090,-0.030",
+                               &seconds);
+  ExpectError(r, 2, {"--robot: " + fifo + ": not a regular file (a FIFO (named pipe))"});
+  EXPECT_LT(seconds, 5.0);
+  ExpectNoOutput(s.out());
+}
+
+// A file named inside another input (the experiment's robot:, a case's video.tracks) is checked
+// by its loader: exit 1, naming the file.
+TEST(Reliability, NonRegularFileNamedByAnExperiment) {
+  Scratch s("rel_exp_dev");
+  WriteText(s.in("e.yaml"),
+            "format_version: 1\nrobot: /dev/zero\ncases:\n  - name: p01\n    leg: LF\n"
+            "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
+            "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n");
+  ExpectError(Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " +
+                  Q(s.out("fitted.yaml"))),
+              1, {"/dev/zero: not a regular file (a character device); expected a robot file"});
+  WriteText(s.in("t.yaml"),
+            "format_version: 1\ntags: {family: tag36h11, foot_tag_size_mm: 12, foot_tag_id: 10, "
+            "body_tag_ids: [0], body_R_group_rpy_deg: [0, 0, 0]}\ncases:\n  - name: p01\n"
+            "    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
+            "    video: {tracks: /dev/urandom, unloaded_frames: [0, 5], loaded_frames: [6, 11]}\n");
+  ExpectError(Fgc("calibrate --experiment " + Q(s.in("t.yaml")) + " --out " +
+                  Q(s.out("fitted.yaml"))),
+              1, {"/dev/urandom: not a regular file (a character device); expected an `fgc track` CSV"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, CsvLineLongerThanTheLimit) {
+  Scratch s("rel_csv_long_line");
+  // 2 MiB without a line end on line 2 (binary junk, or a file with another line end).
+  WriteText(s.in("long.csv"), "pt1_cam1_X,pt1_cam1_Y\n" + std::string(2 << 20, '1'));
+  ExpectError(AnalyseTrack(s, s.in("long.csv")), 1,
+              {"long.csv:2: line longer than 1 MiB (1048576 bytes) without a line end",
+               "expected a text CSV file with lines up to 1 MiB"});
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, LargeGarbageCsvFailsAtTheFirstBadLine) {
+  Scratch s("rel_csv_garbage");
+  // 50 MB: a valid header, a bad cell on line 2, then text garbage (base64-like lines). The whole
+  // file used to be read and split into string cells first (100 MB: 15 s, 1.5 GB).
+  std::mt19937 rng(11);
+  const char* const kChars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/,";
+  std::string text = "pt1_cam1_X,pt1_cam1_Y\n1255.04,garbage!\n";
+  text.reserve(50u << 20);
+  while (text.size() < (50u << 20)) {
+    for (int i = 0; i < 99; ++i) text += kChars[rng() % 65];
+    text += '\n';
+  }
+  WriteText(s.in("garbage.csv"), text);
+  double seconds = 0;
+  CliResult r = FgcTimed("analyse track --no-fgc " + Q(s.in("garbage.csv")) +
+                             " --fps 30 --no-plot --out " + Q(s.out()),
+                         &seconds);
+  ExpectError(r, 1, {"garbage.csv:2: column 'pt1_cam1_Y': expected a number, got 'garbage!'"});
+  EXPECT_LT(seconds, 3.0);
+  // Binary garbage after a valid line 2: the error names line 3 (the first line read that is not
+  // UTF-8 text), not a byte of the whole file.
+  std::string bin = "pt1_cam1_X,pt1_cam1_Y\n1255.04,633.41\n";
+  for (int i = 0; i < (4 << 20); ++i) bin += static_cast<char>(rng() & 0xff);
+  WriteText(s.in("binary.csv"), bin);
+  r = FgcTimed("analyse track --no-fgc " + Q(s.in("binary.csv")) + " --fps 30 --no-plot --out " +
+                   Q(s.out()),
+               &seconds);
+  ExpectError(r, 1, {"binary.csv:3: "});
+  EXPECT_TRUE(r.err.find("NUL byte") != std::string::npos ||
+              r.err.find("not valid UTF-8") != std::string::npos)
+      << r.err;
+  ExpectNoOutput(s.out());
+}
+
+TEST(Reliability, InputSizeLimits) {
+  Scratch s("rel_size_limit");
+  std::string csv = "pt1_cam1_X,pt1_cam1_Y\n";
+  for (int i = 0; i < 400; ++i)
+    csv += std::to_string(1000 + i) + ".25," + std::to_string(600 + i % 7) + ".5\n";  // 6 kB
+  WriteText(s.in("t.csv"), csv);
+  const std::string size = std::to_string(csv.size());
+  {
+    // FGC_MAX_INPUT_BYTES replaces the limits (2 GiB for CSV streams, 16 MiB for YAML), so the
+    // check can be tested without a 2 GiB file.
+    ScopedEnv limit("FGC_MAX_INPUT_BYTES", "4096");
+    ExpectError(AnalyseTrack(s, s.in("t.csv")), 2,
+                {"--no-fgc: " + s.in("t.csv") + ": ", " (" + size + " bytes) is over the 4 KiB "
+                 "limit for a track CSV", "FGC_MAX_INPUT_BYTES=<bytes> raises the limit"});
+    // The bundled robot (7 kB) is not a flag: its loader says it (exit 1).
+    ExpectError(Fgc("leg-solve --leg RF --target 0.115,-0.090,-0.030"), 1,
+                {"ef1.yaml: ", "is over the 4 KiB limit for a robot file (YAML)"});
+    ExpectError(LegSolve(kRobot), 2, {"--robot: " + kRobot + ": ", "over the 4 KiB limit"});
+  }
+  {
+    ScopedEnv limit("FGC_MAX_INPUT_BYTES", "8192");
+    const CliResult ok = AnalyseTrack(s, s.in("t.csv"));
+    EXPECT_EQ(ok.code, 0) << ok.err;
+  }
+  {
+    ScopedEnv limit("FGC_MAX_INPUT_BYTES", "2GB");
+    ExpectError(AnalyseTrack(s, s.in("t.csv")), 2,
+                {"FGC_MAX_INPUT_BYTES: expected a whole number of bytes > 0, got '2GB'"});
   }
 }
 
