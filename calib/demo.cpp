@@ -310,6 +310,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   t0 = Clock::now();
   VideoMeasurementOptions vm;
   vm.body_pose = VideoMeasurementOptions::BodyPose::kPerCase;
+  vm.measure_rotation = opt.measure_rotation;
   VideoMeasurementDiagnostics diag;
   ex.source_path = Join(dir, "experiment.yaml");
   if (util::Status s = MeasureFromTracks(vm, &ex, &diag); !s.ok()) return s;

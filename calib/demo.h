@@ -100,6 +100,7 @@ struct DemoOptions {
   double joint_range_rad = 0.45;  // planning grid around the nominal angles
   int grid_points = 5;
   BenchVideoOptions video;
+  bool measure_rotation = true;  // use the foot tag's rotation (VideoMeasurementOptions)
   IdentifyOptions identify;
   // FGC tables of the fitted and the true robot (ambling gait).
   double gait_period_s = 8.0;

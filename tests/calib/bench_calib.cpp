@@ -80,6 +80,8 @@ void BM_MonteCarloDemo(benchmark::State& state) {
           (std::filesystem::temp_directory_path() / ("fgc_mc_" + std::to_string(r))).string();
       o.video.render.seed = 1000 + 7919 * r;
       o.rig_jitter_seed = 1 + r;  // fresh static tag bias per repeat, not only fresh noise
+      if (state.range(1) == 1) o.measure_rotation = false;
+      if (state.range(1) == 2) o.video.frames_per_segment = 12;
       o.video.progress = false;
       DemoSummary s = util::ValueOrThrow(RunDemo(o));
       for (const auto& [name, in] : s.truth_in_ci95) {
@@ -100,7 +102,7 @@ void BM_MonteCarloDemo(benchmark::State& state) {
   state.counters["worst_abs_error_pct"] = worst_err;
   state.counters["worst_compensation_diff_mm"] = worst_comp;
 }
-BENCHMARK(BM_MonteCarloDemo)->Arg(20)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_MonteCarloDemo)->Args({20, 0})->Args({6, 1})->Args({6, 2})->Iterations(1)->Unit(benchmark::kSecond);
 
 // Issue 11: 20 runs of the soft-servo chain (video -> tracks -> fit of all nine
 // parameters from EF-I's file); coverage of the 95 % intervals.
