@@ -6,6 +6,7 @@ add_library(fgc_analysis
   attitude.cpp
   displacement.cpp
   trials.cpp
+  phase_attitude.cpp
 )
 add_library(fgc::analysis ALIAS fgc_analysis)
 target_link_libraries(fgc_analysis PUBLIC fgc::model PRIVATE fgc_warnings)

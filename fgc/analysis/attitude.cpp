@@ -146,9 +146,11 @@ util::Expected<AttitudeSummary> AnalyseAttitude(const ImuLog& log, const Attitud
   }
   s.yaw_line = FitLine(tc, yc);
   for (int a = 0; a < 3; ++a) s.zeroed_rad[a].resize(n);
+  const double rest_roll = o.zero_rest ? s.rest_rad[kRoll] : 0.0;
+  const double rest_pitch = o.zero_rest ? s.rest_rad[kPitch] : 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    s.zeroed_rad[kRoll][i] = ang[kRoll][i] - s.rest_rad[kRoll];
-    s.zeroed_rad[kPitch][i] = ang[kPitch][i] - s.rest_rad[kPitch];
+    s.zeroed_rad[kRoll][i] = ang[kRoll][i] - rest_roll;
+    s.zeroed_rad[kPitch][i] = ang[kPitch][i] - rest_pitch;
     s.zeroed_rad[kYaw][i] = ang[kYaw][i] - s.yaw_line.At(s.grid.Time(i));
   }
   // 6. Per-cycle extremes.

@@ -32,6 +32,10 @@ struct AttitudeOptions {
   double period_min_s = 6.0;                  // autocorrelation search window, s
   double period_max_s = 10.0;
   double rest_exclude_s = 0.5;  // rest mean excludes this much time just before onset, s
+  // Step 5 for roll/pitch: subtract the rest attitude (default). false: keep them as logged
+  // (rest_rad is still reported), e.g. to see an IMU mounting offset of a log that was not
+  // zeroed (the walking fit's synthetic check, calib/walk_fit.h).
+  bool zero_rest = true;
   util::Status Validate() const;
 };
 

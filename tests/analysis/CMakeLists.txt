@@ -6,3 +6,4 @@ fgc_add_test(test_analysis_displacement SOURCES test_displacement_trials.cpp LIB
 fgc_add_test(test_analysis_real SOURCES test_real_logs.cpp LIBS fgc::analysis)
 fgc_add_test(test_analysis_cli SOURCES test_analysis_cli.cpp LIBS nlohmann_json::nlohmann_json)
 fgc_add_benchmark(bench_analysis SOURCES bench_analysis.cpp LIBS fgc::analysis)
+fgc_add_test(test_analysis_phase SOURCES test_phase_attitude.cpp LIBS fgc::analysis)
