@@ -11,6 +11,8 @@ add_library(fgc_calib
   video_measurement.cpp
   demo.cpp
   segments.cpp
+  walk_fit.cpp
+  walk_report.cpp
 )
 add_library(fgc::calib ALIAS fgc_calib)
-target_link_libraries(fgc_calib PUBLIC fgc::model fgc::fgc fgc::vision Ceres::ceres PRIVATE fgc_warnings)
+target_link_libraries(fgc_calib PUBLIC fgc::model fgc::fgc fgc::analysis fgc::vision Ceres::ceres PRIVATE fgc_warnings)

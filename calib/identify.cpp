@@ -151,11 +151,7 @@ double RegularizedGammaQ(double a, double x) {
   return std::clamp(std::exp(log_prefix) * h, 0.0, 1.0);
 }
 
-namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
+namespace detail {
 // Ceres logs through glog: without InitGoogleLogging every warning is preceded
 // by "Logging before InitGoogleLogging", and "Error in evaluating the
 // ResidualBlock" lines appear when a trial step fails (handled: the step is
@@ -171,6 +167,13 @@ void QuietCeresLogging() {
     }
   });
 }
+
+}  // namespace detail
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Log-normal prior on one log-parameter: r = (x - mu) / sigma.
 struct LogPrior {
@@ -973,7 +976,7 @@ double SolveStaticScale(const std::vector<Eigen::Vector3d>& e, const std::vector
 util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const Experiment& ex,
                                         const IdentifyOptions& opt,
                                         const model::RobotModel* truth) {
-  QuietCeresLogging();
+  detail::QuietCeresLogging();
   if (util::Status s = CheckInputs(initial, ex, opt); !s.ok()) return s;
   if (!(opt.max_static_bias_scale > 0) || opt.static_bias_iterations < 1)
     return util::InvalidArgument(

@@ -91,6 +91,7 @@ struct ParameterEstimate {
   bool has_prior = false;  // a section/material or joint prior informs it (value may come from it)
   std::optional<double> truth;
   double k_N_per_m = 0.0;  // links: tip stiffness 3 EI / L^3 of the first leg it applies to
+  std::string note;        // how to read std/ci95 when not the usual marginal (walking fit)
 };
 
 struct CaseFit {
@@ -190,5 +191,10 @@ Eigen::MatrixXd CaseWhitening(const Experiment& experiment, const BenchCase& c);
 // Regularised upper incomplete gamma Q(a, x) = Gamma(a, x) / Gamma(a); the
 // chi-square survival function is Q(dof / 2, chi2 / 2).
 double RegularizedGammaQ(double a, double x);
+
+namespace detail {
+// Sets glog up once, quietly, unless the host program did (Ceres logs through glog).
+void QuietCeresLogging();
+}  // namespace detail
 
 }  // namespace fgc::calib

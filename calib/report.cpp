@@ -22,36 +22,67 @@ std::string F(double v) { return std::isfinite(v) ? util::FormatDouble(v, 10) : 
 
 }  // namespace
 
+nlohmann::json ParameterJson(const ParameterEstimate& p) {
+  nlohmann::json q;
+  q["name"] = p.name;
+  q["value"] = p.value;
+  q["unit"] = p.unit;
+  q["std"] = Num(p.std);
+  q["ci95_low"] = Num(p.ci95_low);
+  q["ci95_high"] = Num(p.ci95_high);
+  q["identifiable"] = p.identifiable;
+  if (p.truth) {
+    q["truth"] = *p.truth;
+    q["error_pct"] = 100.0 * (p.value - *p.truth) / *p.truth;
+    q["truth_in_ci95"] = !p.fixed && std::isfinite(p.ci95_low) && *p.truth >= p.ci95_low &&
+                         *p.truth <= p.ci95_high;
+  }
+  q["fixed"] = p.fixed;
+  q["initial"] = p.initial;
+  q["start"] = p.start;
+  q["start_from_data"] = p.start_from_data;
+  q["std_log"] = Num(p.std_log);
+  q["data_rel_std"] = Num(p.data_rel_std);
+  q["has_prior"] = p.has_prior;
+  if (p.unit == "N m^2") q["k_N_per_m"] = p.k_N_per_m;
+  if (!p.note.empty()) q["note"] = p.note;
+  return q;
+}
+
+nlohmann::json FitQualityJson(const FitQuality& fq, double max_chi2_per_dof) {
+  nlohmann::json worst = nlohmann::json::array();
+  for (const FitQuality::Component& w : fq.worst)
+    worst.push_back({{"case", w.name}, {"component", w.component}, {"whitened_residual", w.whitened}});
+  return {{"chi2", fq.chi2},
+          {"dof", fq.dof},
+          {"chi2_per_dof", fq.chi2_per_dof},
+          {"p_value", fq.p_value},
+          {"ok", fq.ok},
+          {"max_chi2_per_dof", max_chi2_per_dof},
+          {"worst_cases", worst},
+          {"chi2_per_dof_joints_free", Num(fq.chi2_per_dof_joints_free)},
+          {"diagnosis", fq.diagnosis}};
+}
+
+std::string ParametersCsv(const std::vector<ParameterEstimate>& parameters) {
+  std::ostringstream ps;
+  ps << "name,value,unit,std,ci95_low,ci95_high,identifiable,fixed,truth,error_pct\n";
+  for (const ParameterEstimate& p : parameters)
+    ps << util::CsvField(p.name) << "," << F(p.value) << "," << util::CsvField(p.unit) << ","
+       << F(p.std) << "," << F(p.ci95_low) << "," << F(p.ci95_high) << ","
+       << (p.identifiable ? 1 : 0) << "," << (p.fixed ? 1 : 0) << ","
+       << (p.truth ? F(*p.truth) : "nan") << ","
+       << (p.truth ? F(100.0 * (p.value - *p.truth) / *p.truth) : "nan") << "\n";
+  return ps.str();
+}
+
 nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
                           const IdentifyOptions& opt) {
   nlohmann::json j;
   j["experiment"] = ex.source_path;
   j["robot_name"] = r.fitted.name;
   nlohmann::json params = nlohmann::json::array();
-  for (const ParameterEstimate& p : r.parameters) {
-    nlohmann::json q;
-    q["name"] = p.name;
-    q["value"] = p.value;
-    q["unit"] = p.unit;
-    q["std"] = Num(p.std);
-    q["ci95_low"] = Num(p.ci95_low);
-    q["ci95_high"] = Num(p.ci95_high);
-    q["identifiable"] = p.identifiable;
-    if (p.truth) {
-      q["truth"] = *p.truth;
-      q["error_pct"] = 100.0 * (p.value - *p.truth) / *p.truth;
-      q["truth_in_ci95"] = !p.fixed && std::isfinite(p.ci95_low) && *p.truth >= p.ci95_low &&
-                           *p.truth <= p.ci95_high;
-    }
-    q["fixed"] = p.fixed;
-    q["initial"] = p.initial;
-    q["start"] = p.start;
-    q["start_from_data"] = p.start_from_data;
-    q["std_log"] = Num(p.std_log);
-    q["data_rel_std"] = Num(p.data_rel_std);
-    if (p.unit == "N m^2") q["k_N_per_m"] = p.k_N_per_m;
-    params.push_back(q);
-  }
+  for (const ParameterEstimate& p : r.parameters) params.push_back(ParameterJson(p));
   j["parameters"] = params;
   j["correlation"] = {{"names", r.free_names}, {"matrix", nlohmann::json::array()}};
   for (int a = 0; a < r.correlation.rows(); ++a) {
@@ -93,19 +124,7 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
     cases.push_back(cj);
   }
   j["cases"] = cases;
-  const FitQuality& fq = r.fit_quality;
-  nlohmann::json worst = nlohmann::json::array();
-  for (const FitQuality::Component& w : fq.worst)
-    worst.push_back({{"case", w.name}, {"component", w.component}, {"whitened_residual", w.whitened}});
-  j["fit_quality"] = {{"chi2", fq.chi2},
-                      {"dof", fq.dof},
-                      {"chi2_per_dof", fq.chi2_per_dof},
-                      {"p_value", fq.p_value},
-                      {"ok", fq.ok},
-                      {"max_chi2_per_dof", opt.max_chi2_per_dof},
-                      {"worst_cases", worst},
-                      {"chi2_per_dof_joints_free", Num(fq.chi2_per_dof_joints_free)},
-                      {"diagnosis", fq.diagnosis}};
+  j["fit_quality"] = FitQualityJson(r.fit_quality, opt.max_chi2_per_dof);
   nlohmann::json sag = nlohmann::json::array();
   for (const SagCaseFit& c : r.sag_cases) {
     auto split = [](const Eigen::Matrix<double, 6, 1>& v, const char* t, const char* rot) {
@@ -189,15 +208,7 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
         }
       util::WriteFileAtomic(dir + "/sag_cases.csv", ss.str());
     }
-    std::ostringstream ps;
-    ps << "name,value,unit,std,ci95_low,ci95_high,identifiable,fixed,truth,error_pct\n";
-    for (const ParameterEstimate& p : r.parameters)
-      ps << util::CsvField(p.name) << "," << F(p.value) << "," << util::CsvField(p.unit) << ","
-         << F(p.std) << "," << F(p.ci95_low) << "," << F(p.ci95_high) << ","
-         << (p.identifiable ? 1 : 0) << "," << (p.fixed ? 1 : 0) << ","
-         << (p.truth ? F(*p.truth) : "nan") << ","
-         << (p.truth ? F(100.0 * (p.value - *p.truth) / *p.truth) : "nan") << "\n";
-    util::WriteFileAtomic(dir + "/parameters.csv", ps.str());
+    util::WriteFileAtomic(dir + "/parameters.csv", ParametersCsv(r.parameters));
     std::ostringstream cc;
     cc << "name";
     for (const std::string& n : r.free_names) cc << "," << util::CsvField(n);

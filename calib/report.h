@@ -5,11 +5,22 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "calib/experiment.h"
 #include "calib/identify.h"
 
 namespace fgc::calib {
+
+// One `parameters` entry (name, value, unit, std, ci95_low, ci95_high, identifiable,
+// truth/error_pct/truth_in_ci95 when known, fixed, initial, start, start_from_data,
+// std_log, data_rel_std, has_prior, k_N_per_m for links): shared by every fit's report.
+nlohmann::json ParameterJson(const ParameterEstimate& p);
+// `fit_quality`: chi2, dof, chi2_per_dof, p_value, ok, max_chi2_per_dof, worst_cases
+// [{case, component, whitened_residual}], chi2_per_dof_joints_free, diagnosis.
+nlohmann::json FitQualityJson(const FitQuality& q, double max_chi2_per_dof);
+// parameters.csv: name,value,unit,std,ci95_low,ci95_high,identifiable,fixed,truth,error_pct.
+std::string ParametersCsv(const std::vector<ParameterEstimate>& parameters);
 
 nlohmann::json ReportJson(const IdentifyResult& result, const Experiment& experiment,
                           const IdentifyOptions& options);

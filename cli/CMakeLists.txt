@@ -12,6 +12,7 @@ add_executable(fgc
   cmd_demo.cpp
   cmd_tags.cpp
   cmd_segments.cpp
+  cmd_walk.cpp
 )
 target_link_libraries(fgc PRIVATE fgc::model fgc::fgc fgc::analysis fgc::vision fgc::calib
   CLI11::CLI11 nlohmann_json::nlohmann_json fgc_warnings)

@@ -30,5 +30,6 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx);     // calibrate, plan-
 void RegisterDemoCommands(CLI::App& app, Context& ctx);      // demo, bench
 void RegisterTagCommands(CLI::App& app, Context& ctx);       // tag-sheet
 void RegisterSegmentCommands(CLI::App& app, Context& ctx);   // find-segments
+void RegisterWalkCommands(CLI::App& app, Context& ctx);      // calibrate-walk, validate
 
 }  // namespace fgc::cli

@@ -53,6 +53,13 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Examples() 
       {"calibrate",
        {"fgc calibrate --experiment data/experiments/ef1_lf_bench_virtual.yaml --out fitted.yaml "
         "--report report"}},
+      {"calibrate-walk",
+       {"fgc calibrate-walk --imu data/samples/imu/XYZ_no_1.csv --no-fgc --gait ambling --period "
+        "8.04 --fit-mount-yaw --out walk_fitted.yaml --report walk_report"}},
+      {"validate",
+       {"fgc validate --robot walk_fitted.yaml --table-robot data/robots/ef1.yaml --imu "
+        "data/samples/imu/XYZ_forwardNew_2.csv --fgc --period 8.04 --walk-report "
+        "walk_report/report.json --json"}},
       {"demo", {"fgc demo --out demo"}},
       {"find-segments",
        {"fgc find-segments --experiment demo/plan.yaml --tracks demo/tracks.csv --foot-tag 10 "
@@ -138,6 +145,7 @@ int main(int argc, char** argv) {
   fgc::cli::RegisterDemoCommands(app, ctx);
   fgc::cli::RegisterTagCommands(app, ctx);
   fgc::cli::RegisterSegmentCommands(app, ctx);
+  fgc::cli::RegisterWalkCommands(app, ctx);
   AddHelpFooters(app);
   try {
     app.parse(argc, argv);
