@@ -4,6 +4,12 @@
 //                        counters: coverage of the 95 % intervals over
 //                        parameter-runs (target >= 0.90), worst |error| %,
 //                        worst compensation difference (mm).
+//  BM_MonteCarloWalk  -- issue 17: synthetic walking logs (EF-I links x0.8/1.25/1.0,
+//                        IMU noise 0.2 deg, random mounting offsets/yaw and start
+//                        phase, fresh seeds) fitted back with calibrate-walk's fit;
+//                        counters: coverage of the 95 % intervals of the fitted
+//                        stiffness combinations and of the nuisance parameters,
+//                        mean chi2/dof, seconds per fit.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -15,6 +21,9 @@
 #include "calib/bench_prediction.h"
 #include "calib/demo.h"
 #include "calib/identify.h"
+#include "calib/walk_fit.h"
+#include "fgc/analysis/attitude.h"
+#include "fgc/compensator.h"
 
 namespace fgc::calib {
 namespace {
@@ -167,6 +176,84 @@ void BM_Fit40CasesSoftServo(benchmark::State& state) {
   state.counters["fitted_parameters"] = fitted;
 }
 BENCHMARK(BM_Fit40CasesSoftServo)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+
+// Issue 17 item 4: Monte-Carlo coverage of the walking-log fit.
+void BM_MonteCarloWalk(benchmark::State& state) {
+  const int repeats = static_cast<int>(state.range(0));
+  const double deg = 3.14159265358979323846 / 180.0;
+  const model::RobotModel start = Ef1();
+  model::RobotModel truth = start;
+  const double f[3] = {0.8, 1.25, 1.0};
+  for (auto& leg : truth.legs)
+    for (int k = 0; k < 3; ++k) leg.links[k].k_x_N_per_m *= f[k], leg.links[k].k_z_N_per_m *= f[k];
+  GaitOptions go;
+  go.period_s = 8.0;
+  std::vector<std::string> names;
+  for (const auto& l : start.legs) names.push_back(l.name);
+  const Gait gait = util::ValueOrThrow(Gait::Create(go, names, NominalFeet(start)));
+  const WalkModel wm = util::ValueOrThrow(WalkModel::Create(start, gait));
+  int comb_in = 0, comb_total = 0, nu_in = 0, nu_total = 0;
+  double chi2_sum = 0, time_sum = 0;
+  for (auto _ : state) {
+    for (int r = 0; r < repeats; ++r) {
+      std::mt19937 rng(2000 + 7919 * r);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      SyntheticWalkOptions so;
+      so.cycles = 4;
+      so.noise_rad = 0.2 * deg;
+      so.mount_roll_rad = 1.0 * deg * u(rng);
+      so.mount_pitch_rad = 1.0 * deg * u(rng);
+      so.mount_yaw_rad = 30.0 * deg * u(rng);
+      so.start_phase_s = 0.2 + 0.2 * u(rng);
+      so.seed = 100 + r;
+      SyntheticWalkTruth info;
+      const analysis::ImuLog log = util::ValueOrThrow(SimulateWalkingLog(wm, truth, so, &info));
+      analysis::AttitudeOptions ao;
+      ao.period_s = 8.0;
+      ao.zero_rest = false;
+      WalkLog wl;
+      wl.name = "mc.csv";
+      wl.phases = util::ValueOrThrow(
+          analysis::FoldAttitude(util::ValueOrThrow(analysis::AnalyseAttitude(log, ao))));
+      WalkFitOptions opt;
+      opt.fit_mount_yaw = true;
+      const WalkFitResult fit = util::ValueOrThrow(FitWalk(start, wm, {wl}, opt, nullptr, &truth));
+      int ci = 0, ct = 0;
+      for (const StiffnessCombination& c : fit.combinations) {
+        if (!c.fitted) continue;
+        ++ct;
+        ci += std::abs(c.shift_log - c.truth_shift_log) <= 1.96 * c.shift_log_std ? 1 : 0;
+      }
+      const std::pair<std::string, double> nuisance[4] = {
+          {"mc.csv.roll_offset", so.mount_roll_rad / deg},
+          {"mc.csv.pitch_offset", so.mount_pitch_rad / deg},
+          {"mc.csv.phase_shift", info.PhaseShift(wl.phases.onset_s, wl.phases.cycles)},
+          {"imu_mount_yaw", so.mount_yaw_rad / deg}};
+      int ni = 0;
+      for (const auto& [name, value] : nuisance)
+        for (const ParameterEstimate& p : fit.parameters)
+          if (p.name == name) {
+            // (the mounting yaw is an angle: compare modulo 360 deg)
+            const double d = name == "imu_mount_yaw" ? std::remainder(value - p.value, 360.0)
+                                                     : value - p.value;
+            ni += std::abs(d) <= 1.96 * p.std ? 1 : 0;
+          }
+      comb_in += ci, comb_total += ct, nu_in += ni, nu_total += 4;
+      chi2_sum += fit.fit_quality.chi2_per_dof;
+      time_sum += fit.summary.solve_time_s;
+      std::cerr << "walk repeat " << r << ": " << ct << " combinations fitted, " << ci
+                << " cover the truth; nuisance " << ni << "/4; chi2/dof "
+                << fit.fit_quality.chi2_per_dof << "\n";
+    }
+  }
+  state.counters["coverage_combinations"] = comb_total ? double(comb_in) / comb_total : 0.0;
+  state.counters["combinations_fitted"] = comb_total;
+  state.counters["coverage_nuisance"] = nu_total ? double(nu_in) / nu_total : 0.0;
+  state.counters["mean_chi2_per_dof"] = chi2_sum / std::max(1, repeats);
+  state.counters["seconds_per_fit"] = time_sum / std::max(1, repeats);
+}
+BENCHMARK(BM_MonteCarloWalk)->Arg(10)->Arg(40)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace fgc::calib
