@@ -1257,6 +1257,8 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
       FitOffsets(st3, log, f, x[lay.psi()], &tmp);
       nu_full.off[2] = tmp.off[2];
       nu_full.drift = tmp.drift;
+      lf.yaw_offset_rad = tmp.off[2];
+      lf.yaw_drift_rad_s = log.phases.yaw_drift_rad_s + tmp.drift;
     }
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo, plo = lo, phi = hi;
     Eigen::Vector3d esq = Eigen::Vector3d::Zero(), ssq = Eigen::Vector3d::Zero();
@@ -1357,6 +1359,18 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
           << " deg";
         if (lf.correlation[0] < 0.5 || lf.correlation[1] < 0.5)
           d << " (the phase pattern itself differs: IMU axes, swing order, gait timing, slip)";
+      }
+      if (with_prior) {
+        double pchi2 = 0, worst = 0;
+        std::string worst_name;
+        for (int i = 0; i < P; ++i) {
+          const double z = (log_theta[i] - st.prior_mu[i]) * st.prior_inv_sigma[i];
+          pchi2 += z * z;
+          if (std::abs(z) > std::abs(worst)) worst = z, worst_name = st.params[i].name;
+        }
+        d << "; prior (" << prior->source << "): residual chi2 " << Fmt(pchi2) << " over " << P
+          << " parameters, largest " << worst_name << " " << Fmt(worst) << " sigma"
+          << (pchi2 > P ? " (the logs pull against the bench values)" : "");
       }
       q.diagnosis = d.str();
       std::ostringstream w;

@@ -212,7 +212,9 @@ struct WalkLogFit {
   bool fgc = false;
   double period_s = 0;
   double roll_offset_rad = 0, pitch_offset_rad = 0, phase_shift_s = 0;
-  double yaw_offset_rad = 0, yaw_drift_rad_s = 0;  // total drift (analysis line + fitted correction)
+  // Yaw offset and total drift (analysis line + correction): fitted with fit_yaw, else the
+  // closed-form least-squares values at the fit (report only, they do not enter chi2).
+  double yaw_offset_rad = 0, yaw_drift_rad_s = 0;
   std::vector<WalkBinFit> bins;
   Eigen::Vector3d phase_rms_rad = Eigen::Vector3d::Zero();   // rms over bins of predicted - measured
   Eigen::Vector3d measured_p2p_rad = Eigen::Vector3d::Zero();  // max - min of the bin means

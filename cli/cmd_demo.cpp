@@ -2,7 +2,8 @@
 // EF-I -> synthetic video -> AprilTag tracking -> stiffness fit -> FGC tables
 // of the fitted vs the true robot). See docs/calibration.md. Then the other
 // jobs of the toolkit on the bundled defaults: the FGC table (C header) and the
-// predicted attitude of EF-I, and the paper's analysis of the bundled real logs.
+// predicted attitude of EF-I, the paper's analysis of the bundled real logs, and
+// the stiffness from the bundled No FGC walking log validated on the FGC log.
 #include <unistd.h>
 
 #include <climits>
@@ -128,6 +129,7 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
   const std::string s = DataDir() + "/samples";
   util::EnsureDirectory(out + "/fgc");
   util::EnsureDirectory(out + "/samples");
+  util::EnsureDirectory(out + "/walk");
   const std::vector<Step> steps = {
       {"compensation table (C header)",
        {"compensate", "--robot", robot, "--gait", "ambling", "--period", "8", "--format",
@@ -152,6 +154,18 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
       {"trial success rates",
        {"analyse", "trials", "--manifest", s + "/trials.yaml", "--out", out + "/samples/trials"},
        "samples/trials/trials.json"},
+      // The walking logs are EF-I's: the walking fit always uses EF-I's file.
+      {"stiffness from the bundled No FGC walking log (calibrate-walk)",
+       {"calibrate-walk", "--robot", DefaultRobotPath(), "--imu", s + "/imu/XYZ_no_1.csv",
+        "--no-fgc", "--gait", "ambling", "--period", "8.04", "--fit-mount-yaw", "--out",
+        out + "/walk/fitted_walk.yaml", "--report", out + "/walk/calibrate"},
+       "walk/calibrate/report.json"},
+      {"prediction of the bundled FGC log by the walking fit (validate)",
+       {"validate", "--robot", out + "/walk/fitted_walk.yaml", "--table-robot",
+        DefaultRobotPath(), "--imu", s + "/imu/XYZ_forwardNew_2.csv", "--fgc", "--period",
+        "8.04", "--walk-report", out + "/walk/calibrate/report.json", "--out",
+        out + "/walk/validate_fgc"},
+       "walk/validate_fgc/validate.json"},
       {"markerless tracking of the bundled real clip",
        {"track-points", s + "/video/ef1_fgc_underside.mp4", "--first", "72", "--seed",
         "72:366:178", "--seed", "72:81.7:79.7", "--out", out + "/samples/markerless_xypts.csv",

@@ -271,8 +271,13 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
   }
   if (!res.fit_quality.ok) std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
   std::cout << "calibrate-walk: " << res.summary.BriefReport() << "\n";
+  int hidden = 0;
   for (const calib::StiffnessCombination& c : res.combinations) {
-    if (!c.fitted && !c.identifiable) continue;
+    // Fitted without a prior, or identifiable; the rest is counted (report.json lists all).
+    if (!c.identifiable && !(c.fitted && !res.summary.prior)) {
+      ++hidden;
+      continue;
+    }
     std::cout << "  combination (singular value " << c.singular_value << ", log std " << c.log_std
               << (c.identifiable ? "" : ", NOT identifiable") << "): factor " << std::exp(c.shift_log);
     if (std::isfinite(c.shift_log_std))
@@ -283,6 +288,10 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
       std::cout << (k ? " +" : "") << " " << c.components[k].second << "*log(" << c.components[k].first << ")";
     std::cout << "\n";
   }
+  if (hidden > 0)
+    std::cout << "  (" << hidden << " more stiffness directions not identifiable"
+              << (res.summary.prior ? ": their values come from the prior" : ": held at the start")
+              << "; see report.json stiffness_combinations)\n";
   for (const calib::ParameterEstimate& p : res.parameters) {
     std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
     if (p.fixed)

@@ -194,7 +194,14 @@ TEST(WalkFit, RecoversSyntheticTruthWithinIntervals) {
                 << c.truth_shift_log << " main " << c.components[0].first << "\n";
     for (const ParameterEstimate& p : r.parameters)
       std::cout << p.name << " " << p.value << " [" << p.ci95_low << ", " << p.ci95_high << "]\n";
-    std::cout << r.summary.BriefReport() << " chi2/dof " << r.fit_quality.chi2_per_dof << "\n";
+    std::cout << r.summary.BriefReport() << " chi2/dof " << r.fit_quality.chi2_per_dof
+              << " truth phase shift " << info.PhaseShift(wl.phases.onset_s, wl.phases.cycles)
+              << " onset " << wl.phases.onset_s << "\n";
+    for (int k = 0; k < 3; ++k) {
+      for (int q = 0; q < 3; ++q)
+        std::cout << r.combinations[k].components[q].second << "*" << r.combinations[k].components[q].first << " ";
+      std::cout << "\n";
+    }
   }
   auto within = [&](const std::string& name, double truth_value) {
     const ParameterEstimate& p = Param(r, name);
