@@ -26,7 +26,29 @@ struct SegmentStats {
   Eigen::Matrix3d static_cov = Eigen::Matrix3d::Zero();      // static-bias parts of the
   Eigen::Matrix3d rot_static_cov = Eigen::Matrix3d::Zero();  // covariances above
   int rejected = 0;            // outlier frames left out
+  Eigen::Matrix3d C_frame = Eigen::Matrix3d::Zero();   // frame-to-frame covariance (m^2)
+  Eigen::Matrix3d CR_frame = Eigen::Matrix3d::Zero();  // same of the rotation vectors (rad^2)
 };
+
+// A measured bench case whose covariances wait for the pooled frame scatter.
+struct PendingCase {
+  BenchCase* c = nullptr;
+  std::string tracks;
+  Eigen::Matrix3d body_R_group = Eigen::Matrix3d::Identity();
+  SegmentStats u, l;
+};
+
+// Frame-to-frame covariance of a segment shrunk towards the pool of its video:
+// a 3x3 scatter from a handful of frames has its smallest eigenvalue far too
+// small (6 frames: 5 degrees of freedom), which would give that case a huge
+// weight in that direction and intervals far too narrow. The pool (all
+// segments of the video, same camera and tags) acts as prior_dof extra frames.
+Eigen::Matrix3d Shrunk(const Eigen::Matrix3d& C, int n, const Eigen::Matrix3d& pool,
+                       double prior_dof) {
+  const double own = std::max(0, n - 1);
+  if (own + prior_dof <= 0) return C;
+  return (own * C + prior_dof * pool) / (own + prior_dof);
+}
 
 
 using FrameTags = std::map<int64_t, std::map<int, const vision::TagObservation*>>;
@@ -216,6 +238,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     std::map<int64_t, Eigen::Isometry3d> group_poses;  // camera_T_group per frame
   };
   std::map<std::string, TrackData> cache;
+  std::vector<PendingCase> pending;
   for (BenchCase& c : ex->cases) {
     if (!c.video || (c.has_measurement && !opt.overwrite)) continue;
     const std::string where = c.video->tracks_path + ": case '" + c.name + "'";
@@ -321,6 +344,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         st.rot_cov_of_mean = CR * (1.0 / group_T_foot.size() + opt.static_bias_factor);
         st.rot_static_cov = CR * opt.static_bias_factor;
         st.rot_frame_var = CR.trace() / 3.0;
+        st.CR_frame = CR;
         st.n = static_cast<int>(pts.size());
         for (const auto& p : pts) st.mean += p;
         st.mean /= st.n;
@@ -329,6 +353,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         C /= std::max(1, st.n - 1);
         st.cov_of_mean = C * (1.0 / st.n + opt.static_bias_factor);
         st.static_cov = C * opt.static_bias_factor;
+        st.C_frame = C;
         return st;
       };
       const SegmentStats u = stats(bu, fu), l = stats(bl, fl);
@@ -339,6 +364,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
                              Eigen::Matrix3d::Identity() * floor_m * floor_m;
       c.measurement_static_cov_m2 = R * (l.static_cov + u.static_cov) * R.transpose();
       c.has_measurement = true;
+      pending.push_back({&c, c.video->tracks_path, R, u, l});
       if (opt.measure_rotation && tags.foot_rotation) {
         // dR in the group's axes, then in body axes: rv(B dR B^T) = B rv(dR).
         c.has_rotation = true;
@@ -370,6 +396,45 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
           (use_group ? " and the body tag group were" : " and one body tag were") +
           " not both seen in at least " + std::to_string(opt.min_frames) +
           " frames of each segment");
+  }
+  if (opt.covariance_prior_dof <= 0) return util::Status::Ok();
+  // Pool the frame scatter per video, then rebuild each case's covariances from
+  // the shrunk segment scatters (same formulas as above).
+  std::map<std::string, std::pair<Eigen::Matrix3d, Eigen::Matrix3d>> pool;  // C, CR
+  std::map<std::string, double> pool_dof;
+  for (const PendingCase& p : pending)
+    for (const SegmentStats* st : {&p.u, &p.l}) {
+      auto& [C, CR] = pool.try_emplace(p.tracks, Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero())
+                          .first->second;
+      const double dof = std::max(0, st->n - 1);
+      C += dof * st->C_frame;
+      CR += dof * st->CR_frame;
+      pool_dof[p.tracks] += dof;
+    }
+  const double b = opt.static_bias_factor;
+  const double floor_m = opt.sigma_floor_mm * 1e-3;
+  const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
+  for (const PendingCase& p : pending) {
+    const double dof = pool_dof[p.tracks];
+    if (dof <= 0) continue;
+    const Eigen::Matrix3d C_pool = pool[p.tracks].first / dof;
+    const Eigen::Matrix3d CR_pool = pool[p.tracks].second / dof;
+    const double nu = opt.covariance_prior_dof;
+    const Eigen::Matrix3d Cu = Shrunk(p.u.C_frame, p.u.n, C_pool, nu);
+    const Eigen::Matrix3d Cl = Shrunk(p.l.C_frame, p.l.n, C_pool, nu);
+    const Eigen::Matrix3d& R = p.body_R_group;
+    BenchCase& c = *p.c;
+    c.measurement_cov_m2 = R * (Cu * (1.0 / p.u.n + b) + Cl * (1.0 / p.l.n + b)) * R.transpose() +
+                           Eigen::Matrix3d::Identity() * floor_m * floor_m;
+    c.measurement_static_cov_m2 = R * ((Cu + Cl) * b) * R.transpose();
+    if (c.has_rotation) {
+      const Eigen::Matrix3d CRu = Shrunk(p.u.CR_frame, p.u.n, CR_pool, nu);
+      const Eigen::Matrix3d CRl = Shrunk(p.l.CR_frame, p.l.n, CR_pool, nu);
+      c.rotation_cov_rad2 =
+          R * (CRu * (1.0 / p.u.n + b) + CRl * (1.0 / p.l.n + b)) * R.transpose() +
+          Eigen::Matrix3d::Identity() * floor_rad * floor_rad;
+      c.rotation_static_cov_rad2 = R * ((CRu + CRl) * b) * R.transpose();
+    }
   }
   return util::Status::Ok();
 }

@@ -22,6 +22,11 @@ struct VideoMeasurementOptions {
   // C (1/n + static_bias_factor), C = frame-to-frame covariance: the static
   // bias is taken as large as one frame's scatter (factor 1).
   double static_bias_factor = 1.0;
+  // Bench cases: each segment's frame-to-frame covariance is shrunk towards the
+  // pooled covariance of all segments of its video, which counts as this many
+  // extra frames (a 3x3 scatter of 6 frames is far too small in its weakest
+  // direction, so those cases would get far too much weight). 0 = per segment only.
+  double covariance_prior_dof = 20.0;
   double sigma_floor_deg = 0.0005;  // sag cases: rotation floor, added in quadrature per axis
   bool overwrite = false;           // also re-measure cases that already carry a measurement
   // Bench cases: also measure the foot tag's rotation (rotation vector of

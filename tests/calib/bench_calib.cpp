@@ -111,7 +111,7 @@ void BM_MonteCarloDemo(benchmark::State& state) {
   state.counters["worst_abs_error_pct"] = worst_err;
   state.counters["worst_compensation_diff_mm"] = worst_comp;
 }
-BENCHMARK(BM_MonteCarloDemo)->Args({20, 0})->Args({6, 1})->Args({6, 2})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_MonteCarloDemo)->Args({20, 0})->Args({6, 0})->Args({6, 1})->Args({6, 2})->Iterations(1)->Unit(benchmark::kSecond);
 
 // Issue 11: 20 runs of the soft-servo chain (video -> tracks -> fit of all nine
 // parameters from EF-I's file); coverage of the 95 % intervals.

@@ -72,7 +72,9 @@ TEST_F(WalkCli, CalibrateWalkReportContractAndValidateJsonShape) {
   for (const char* group : {"phase_rms_deg", "p2p_error_deg"})
     for (const char* axis : {"roll", "pitch"}) {
       ASSERT_TRUE(f[group][axis].is_number()) << group << "." << axis << " in " << f.dump();
-      if (std::string(group) == "phase_rms_deg") EXPECT_GT(f[group][axis].get<double>(), 0.0);
+      if (std::string(group) == "phase_rms_deg") {
+        EXPECT_GT(f[group][axis].get<double>(), 0.0);
+      }
     }
   EXPECT_EQ(v["mount_yaw_source"], P("rep/report.json"));
   EXPECT_TRUE(fs::exists(P("val/validate.json")));
