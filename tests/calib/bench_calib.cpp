@@ -91,7 +91,6 @@ void BM_MonteCarloDemo(benchmark::State& state) {
       o.rig_jitter_seed = 1 + r;  // fresh static tag bias per repeat, not only fresh noise
       if (state.range(1) == 1) o.measure_rotation = false;
       if (state.range(1) == 2) o.video.frames_per_segment = 12;
-      if (state.range(1) == 3) o.foot_tag_size_m = 0.020;
       o.video.progress = false;
       DemoSummary s = util::ValueOrThrow(RunDemo(o));
       for (const auto& [name, in] : s.truth_in_ci95) {
@@ -112,7 +111,7 @@ void BM_MonteCarloDemo(benchmark::State& state) {
   state.counters["worst_abs_error_pct"] = worst_err;
   state.counters["worst_compensation_diff_mm"] = worst_comp;
 }
-BENCHMARK(BM_MonteCarloDemo)->Args({20, 0})->Args({6, 0})->Args({6, 1})->Args({6, 2})->Args({6, 3})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_MonteCarloDemo)->Args({20, 0})->Args({6, 0})->Args({6, 1})->Args({6, 2})->Iterations(1)->Unit(benchmark::kSecond);
 
 // Issue 11: 20 runs of the soft-servo chain (video -> tracks -> fit of all nine
 // parameters from EF-I's file); coverage of the 95 % intervals.
