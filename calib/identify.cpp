@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "calib/bench_prediction.h"
+#include "calib/linear_algebra.h"
 #include "calib/sag_prediction.h"
 #include "model/leg_kinematics.h"
 
@@ -185,17 +186,8 @@ struct LogPrior {
   }
 };
 
-// Inverse of a symmetric PSD matrix; false when numerically singular.
 bool SymInverse(const Eigen::MatrixXd& A, Eigen::MatrixXd* inv) {
-  if (A.rows() == 0) {
-    inv->resize(0, 0);
-    return true;
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
-  const Eigen::VectorXd ev = es.eigenvalues();
-  if (ev.minCoeff() <= ev.maxCoeff() * 1e-14 || ev.maxCoeff() <= 0) return false;
-  *inv = es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-  return true;
+  return SymmetricInverse(A, 1e-14, inv);
 }
 
 // One measurement: a case's cost over some log-parameters and its whitening.

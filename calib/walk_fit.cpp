@@ -20,6 +20,7 @@
 #include <random>
 #include <sstream>
 
+#include "calib/linear_algebra.h"
 #include "model/leg_ik.h"
 #include "model/robot_sag.h"
 #include "model/util/csv.h"
@@ -816,15 +817,7 @@ Eigen::MatrixXd ProjectOutNuisance(const Eigen::MatrixXd& S, const Eigen::Matrix
 }
 
 bool SymInverse(const Eigen::MatrixXd& A, Eigen::MatrixXd* inv) {
-  if (A.rows() == 0) {
-    inv->resize(0, 0);
-    return true;
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A);
-  const Eigen::VectorXd ev = es.eigenvalues();
-  if (ev.minCoeff() <= ev.maxCoeff() * 1e-13 || ev.maxCoeff() <= 0) return false;
-  *inv = es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-  return true;
+  return SymmetricInverse(A, 1e-13, inv);
 }
 
 struct Directions {
