@@ -4,11 +4,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "../cli_runner.h"
 
 namespace fs = std::filesystem;
@@ -43,6 +48,42 @@ json Load(const fs::path& p) {
   return json::parse(f);
 }
 
+const json& Reference() {
+  static const json ref = [] {
+    std::ifstream f(std::string(FGC_SOURCE_DIR) + "/tests/analysis/reference/reference.json");
+    return json::parse(f);
+  }();
+  return ref;
+}
+
+// Every number, string and array of `ref` (tests/analysis/reference/reference.json,
+// the independent numpy implementation; README.md there) is in `got` with the same
+// value (numbers within 1e-6 absolute or relative: the CLI writes them rounded),
+// so swapped groups, inverted ratios or a wrong unit fail. Keys in `skip` are not
+// part of the CLI's JSON.
+void ExpectMatchesReference(const json& got, const json& ref, const std::string& where,
+                            const std::vector<std::string>& skip = {}) {
+  if (ref.is_object()) {
+    ASSERT_TRUE(got.is_object()) << where;
+    for (auto it = ref.begin(); it != ref.end(); ++it) {
+      if (std::find(skip.begin(), skip.end(), it.key()) != skip.end()) continue;
+      ASSERT_TRUE(got.contains(it.key())) << where << "." << it.key();
+      ExpectMatchesReference(got[it.key()], it.value(), where + "." + it.key(), skip);
+    }
+  } else if (ref.is_array()) {
+    ASSERT_TRUE(got.is_array()) << where;
+    ASSERT_EQ(got.size(), ref.size()) << where;
+    for (std::size_t i = 0; i < ref.size(); ++i)
+      ExpectMatchesReference(got[i], ref[i], where + "[" + std::to_string(i) + "]", skip);
+  } else if (ref.is_number()) {
+    ASSERT_TRUE(got.is_number()) << where;
+    const double g = got.get<double>(), r = ref.get<double>();
+    EXPECT_LE(std::abs(g - r), 1e-6 * std::max(1.0, std::abs(r))) << where << ": " << g << " vs " << r;
+  } else {
+    EXPECT_EQ(got, ref) << where;
+  }
+}
+
 void ExpectAxes(const json& j, const std::string& where) {
   for (const char* ax : {"roll", "pitch", "yaw"})
     for (const char* k : {"mean_max_deg", "mean_min_deg", "mean_p2p_deg"})
@@ -75,6 +116,10 @@ TEST(AnalysisCli, AttitudeJsonContract) {
   }
   for (const char* k : {"roll_p2p", "pitch_p2p", "yaw_p2p", "roll_max", "pitch_max"})
     EXPECT_TRUE(j["ratios"][k].is_number()) << k;
+  ExpectMatchesReference(j["files"], Reference()["attitude"]["files"], "attitude.files",
+                         {"cycle_max_deg", "cycle_min_deg"});
+  ExpectMatchesReference(j["groups"], Reference()["attitude"]["groups"], "attitude.groups");
+  ExpectMatchesReference(j["ratios"], Reference()["attitude"]["ratios"], "attitude.ratios");
   EXPECT_TRUE(fs::exists(out / "attitude_series.csv"));
   EXPECT_TRUE(fs::exists(out / "attitude_cycles.csv"));
   fs::remove_all(out);
@@ -101,6 +146,8 @@ TEST(AnalysisCli, TrackJsonContractAndFpsRequired) {
   for (const char* g : {"fgc", "no_fgc"})
     for (const char* k : {"speed_mm_s", "vertical_spread_mm", "vertical_p2p_mm"})
       EXPECT_TRUE(j["groups"][g][k].is_number()) << g << " " << k;
+  ExpectMatchesReference(j["files"], Reference()["track"]["files"], "track.files");
+  ExpectMatchesReference(j["groups"], Reference()["track"]["groups"], "track.groups");
   EXPECT_TRUE(fs::exists(out / "track_bands.csv"));
   const CliRun bad_scale = Exec("analyse track " + files + " --fps 60 --mm-per-px 490/0 --out '" +
                                 out.string() + "' --no-plot");

@@ -2,7 +2,9 @@
 // a detachment spike (expected values from the formulas in synthetic.h).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "fgc/analysis/attitude.h"
 #include "fgc/analysis/signal.h"
@@ -42,6 +44,116 @@ TEST(AttitudeSynthetic, KnownPeriodRestAndExtremes) {
   // mismatch leaves a partial cosine in the fit, worth ~1e-3 deg/s of slope.
   EXPECT_NEAR(r->yaw_line.slope / kDeg, s.drift_deg_s, 3e-3);
   EXPECT_TRUE(r->warnings.empty());
+}
+
+// Boundaries on an exactly representable grid (8 Hz, dt = 0.125 s, so every
+// time below is exact in binary): onset at 5.0 s, the last moving sample at
+// 29.0 s = onset + 3 T with T = 8 s (the last cycle ends exactly on the gait
+// end: it counts), rest exclusion 0.5 s (the rest mean uses t < 4.5 s only; the
+// excluded samples 4.5-4.875 s hold a different attitude), and a 3 deg roll
+// spike on the 29.0 s sample, which belongs to no cycle (cycles are [start,
+// end)). Roll = 0.5 + 2 sin(2 pi phi) deg, pitch = -0.3 + 3 cos(2 pi phi) deg,
+// phi = (t - 5) / 8: sampled at 64 per period the extremes fall on samples
+// (roll at 16 and 48, pitch at 0 = the cycle's first sample, and 32), so the
+// zeroed per-cycle extremes are exactly +-2 and +-3 deg. Values by hand.
+ImuLog BoundaryLog() {
+  const double d = kDeg;
+  ImuLog log;
+  log.source = "boundary";
+  for (int i = 0; i <= 320; ++i) {  // 0 .. 40 s
+    const double t = 0.125 * i;
+    double r = 0.5, p = -0.3, gx = 0.3;
+    if (t >= 4.5 && t < 5.0) r = 3.0, p = 2.0;  // inside the rest exclusion
+    if (t >= 5.0 && t <= 29.0) {
+      const double phi = (t - 5.0) / 8.0;
+      r = 0.5 + 2.0 * std::sin(2 * M_PI * phi);
+      p = -0.3 + 3.0 * std::cos(2 * M_PI * phi);
+      gx = 20.0;
+    }
+    if (t == 29.0) r = 0.5 + 3.0;  // spike on the gait end sample (above the +2 deg maxima)
+    log.time_s.push_back(t);
+    log.angle_rad[0].push_back(r * d);
+    log.angle_rad[1].push_back(p * d);
+    log.angle_rad[2].push_back(0.0);
+    log.gyro_rad_s[0].push_back(gx * d);
+    log.gyro_rad_s[1].push_back(0.0);
+    log.gyro_rad_s[2].push_back(0.0);
+  }
+  return log;
+}
+
+void ExpectBoundaryResult(const AttitudeSummary& r) {
+  EXPECT_EQ(r.onset_s, 5.0);
+  EXPECT_EQ(r.end_s, 29.0);
+  EXPECT_EQ(r.end_reason, EndReason::kGyroQuiet);
+  EXPECT_EQ(r.cycles, 3);  // 5 + 3 * 8 == 29: the last cycle fits exactly
+  EXPECT_NEAR(r.rest_rad[kRoll] / kDeg, 0.5, 1e-12);
+  EXPECT_NEAR(r.rest_rad[kPitch] / kDeg, -0.3, 1e-12);
+  ASSERT_EQ(r.cycle.size(), 3u);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(r.cycle[c].start_s, 5.0 + 8.0 * c);
+    EXPECT_EQ(r.cycle[c].end_s, 13.0 + 8.0 * c);
+    EXPECT_NEAR(r.cycle[c].max_rad[kRoll] / kDeg, 2.0, 1e-12) << c;
+    EXPECT_NEAR(r.cycle[c].min_rad[kRoll] / kDeg, -2.0, 1e-12) << c;
+    EXPECT_NEAR(r.cycle[c].max_rad[kPitch] / kDeg, 3.0, 1e-12) << c;
+    EXPECT_NEAR(r.cycle[c].min_rad[kPitch] / kDeg, -3.0, 1e-12) << c;
+  }
+  EXPECT_NEAR(r.axes[kRoll].mean_p2p_rad() / kDeg, 4.0, 1e-12);
+  EXPECT_NEAR(r.axes[kPitch].mean_p2p_rad() / kDeg, 6.0, 1e-12);
+  // CycleOf: [start, end): the 13.0 s sample (index 104) opens cycle 1, the
+  // 29.0 s sample (232) is outside the cycles.
+  EXPECT_EQ(r.CycleOf(40), 0);
+  EXPECT_EQ(r.CycleOf(103), 0);
+  EXPECT_EQ(r.CycleOf(104), 1);
+  EXPECT_EQ(r.CycleOf(231), 2);
+  EXPECT_EQ(r.CycleOf(232), -1);
+  EXPECT_EQ(r.CycleOf(39), -1);
+}
+
+TEST(AttitudeSynthetic, RestWindowAndCyclesOnTheBoundaryGivenPeriod) {
+  AttitudeOptions o;
+  o.sample_rate_hz = 8.0;
+  o.period_s = 8.0;
+  auto r = AnalyseAttitude(BoundaryLog(), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectBoundaryResult(*r);
+}
+
+// The same log with the period detected: the ACF over the 5-29 s segment peaks
+// at lag 64 = exactly 8 s (unbiased ACF of a sampled sine; the one spike sample
+// lowers other lags as much as this one), inside the [6, 10] s window.
+TEST(AttitudeSynthetic, RestWindowAndCyclesOnTheBoundaryDetectedPeriod) {
+  AttitudeOptions o;
+  o.sample_rate_hz = 8.0;
+  auto r = AnalyseAttitude(BoundaryLog(), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->period_detected);
+  EXPECT_EQ(r->period_s, 8.0);
+  ExpectBoundaryResult(*r);
+}
+
+// DetectPeriod's window is inclusive of lags ceil(min / dt) .. floor(max / dt)
+// and a maximum on either end is an error: a sine of period 6.25 s (lag 50) is
+// found with the window [6, 10] s (lags 48-80) and [6.125, 10] s (49-80), and is
+// an edge maximum with [6.25, 10] s (lag 50 is the window's first lag).
+TEST(AttitudeSynthetic, DetectPeriodWindowEdges) {
+  std::array<std::vector<double>, 3> seg;
+  for (int i = 0; i < 400; ++i)
+    for (int a = 0; a < 3; ++a) seg[a].push_back(std::sin(2 * M_PI * (i / 50.0) + a));
+  for (double lo : {6.0, 6.125}) {
+    auto p = DetectPeriod(seg, 0.125, lo, 10.0);
+    ASSERT_TRUE(p.ok()) << lo << " " << p.status().ToString();
+    EXPECT_EQ(*p, 6.25) << lo;
+  }
+  EXPECT_FALSE(DetectPeriod(seg, 0.125, 6.25, 10.0).ok());
+  // Upper edge: period 10 s (lag 80) with max 10 s is an edge maximum; with 10.125 s it is found.
+  std::array<std::vector<double>, 3> slow;
+  for (int i = 0; i < 400; ++i)
+    for (int a = 0; a < 3; ++a) slow[a].push_back(std::sin(2 * M_PI * (i / 80.0) + a));
+  EXPECT_FALSE(DetectPeriod(slow, 0.125, 6.0, 10.0).ok());
+  auto q = DetectPeriod(slow, 0.125, 6.0, 10.125);
+  ASSERT_TRUE(q.ok()) << q.status().ToString();
+  EXPECT_EQ(*q, 10.0);
 }
 
 TEST(AttitudeSynthetic, DetachmentSpikeEndsTheSegment) {

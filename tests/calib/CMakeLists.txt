@@ -9,3 +9,4 @@ fgc_add_test(test_sag_experiment SOURCES test_sag_experiment.cpp LIBS fgc::calib
 fgc_add_test(test_sag_video SOURCES test_sag_video.cpp LIBS fgc::calib)
 fgc_add_test(test_segments SOURCES test_segments.cpp LIBS fgc::calib)
 fgc_add_test(test_soft_servo SOURCES test_soft_servo.cpp LIBS fgc::calib)
+fgc_add_test(test_reference_chain SOURCES test_reference_chain.cpp LIBS fgc::calib)

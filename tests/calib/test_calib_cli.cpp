@@ -41,15 +41,27 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
   Experiment ex = testing::MakeCases(truth, 12);
   testing::Simulate(truth, 0.02, 5, &ex);
   ASSERT_TRUE(SaveExperiment(ex, P("ex.yaml")).ok());
+  // Start from a robot whose link stiffness is 0.6x / 1.6x the truth's (a fit
+  // that does nothing, or writes the start back, fails below).
+  model::RobotModel start = truth;
+  for (auto& leg : start.legs)
+    for (auto& l : leg.links) l.k_x_N_per_m *= 0.6, l.k_z_N_per_m *= 1.6;
+  ASSERT_TRUE(model::SaveRobot(start, P("start.yaml")).ok());
   std::string out;
   const std::string robot = std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml";
-  ASSERT_EQ(RunFgc("calibrate --robot " + robot + " --experiment " + P("ex.yaml") + " --out " +
-                       P("fit.yaml") + " --report " + P("rep") + " --truth " + robot,
+  ASSERT_EQ(RunFgc("calibrate --robot " + P("start.yaml") + " --experiment " + P("ex.yaml") +
+                       " --out " + P("fit.yaml") + " --report " + P("rep") + " --truth " + robot,
                    &out),
             0)
       << out;
   model::RobotModel fitted = util::ValueOrThrow(model::LoadRobot(P("fit.yaml")));
-  EXPECT_NEAR(fitted.legs[0].links[2].k_z_N_per_m / 973.5, 1.0, 0.05);
+  // EF-I's tip stiffness (facts section 3, data/robots/ef1.yaml), every leg.
+  const double kx[3] = {218.6, 302.7, 881.4}, kz[3] = {401.8, 516.2, 973.5};
+  for (const auto& leg : fitted.legs)
+    for (int l = 0; l < 3; ++l) {
+      EXPECT_NEAR(leg.links[l].k_x_N_per_m / kx[l], 1.0, 0.05) << leg.name << " link " << l;
+      EXPECT_NEAR(leg.links[l].k_z_N_per_m / kz[l], 1.0, 0.05) << leg.name << " link " << l;
+    }
   nlohmann::json j = nlohmann::json::parse(std::ifstream(P("rep/report.json")));
   ASSERT_TRUE(j["parameters"].is_array());
   ASSERT_EQ(j["parameters"].size(), 9u);  // 3 links x 2 directions + 3 joints
@@ -57,6 +69,14 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
     for (const char* k :
          {"name", "value", "unit", "std", "ci95_low", "ci95_high", "identifiable", "truth"})
       EXPECT_TRUE(p.contains(k)) << k;
+    const std::string name = p["name"].get<std::string>();
+    if (name.rfind("link", 0) == 0) {  // fitted from the perturbed start
+      EXPECT_TRUE(p["identifiable"].get<bool>()) << name;
+      EXPECT_NEAR(p["value"].get<double>() / p["truth"].get<double>(), 1.0, 0.05) << name;
+      EXPECT_NEAR(p["initial"].get<double>() / p["truth"].get<double>(),
+                  name.find("EI_x") != std::string::npos ? 0.6 : 1.6, 1e-6)
+          << name;
+    }
     if (p["identifiable"].get<bool>()) {
       EXPECT_LE(p["ci95_low"].get<double>(), p["value"].get<double>());
       EXPECT_GE(p["ci95_high"].get<double>(), p["value"].get<double>());

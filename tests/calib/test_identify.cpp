@@ -4,6 +4,8 @@
 // identifiability flags for the (rigid) joints.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <memory>
 
 #include "calib/identify.h"
@@ -162,6 +164,26 @@ TEST(Identify, HuberLossResistsAnOutlierCase) {
     worst_n = std::max(worst_n, std::abs(rn.parameters[i].value / *rn.parameters[i].truth - 1));
   }
   EXPECT_LT(worst_h, 0.5 * worst_n) << "huber " << worst_h << " plain " << worst_n;
+  // Absolute: the Huber fit stays within what the noise allows. The same data
+  // without the outlier, fitted the same way, gives each parameter's noise-only
+  // std (rc). Huber still lets the outlier case pull with a bounded force: its
+  // residual counts as if it were loss_scale = 0.1 mm = 5 sigma off, one case of
+  // 24, so the estimate lies within 6 noise-only std of the truth (measured:
+  // up to 4.8, link1.EI_x), and its worst error below 3 % (measured 1.9 %; the
+  // plain fit's is 24 %).
+  Experiment clean = MakeCases(truth, 24);
+  Simulate(truth, 0.02, 7, &clean);
+  IdentifyResult rc = util::ValueOrThrow(Identify(WithLinkK(truth, 500), clean, huber, &truth));
+  for (std::size_t i = 0; i < rh.parameters.size(); ++i) {
+    const ParameterEstimate& p = rh.parameters[i];
+    if (p.fixed) continue;
+    ASSERT_EQ(rc.parameters[i].name, p.name);
+    std::cout << p.name << " huber " << std::log(p.value / *p.truth) << " clean std_log "
+              << rc.parameters[i].std_log << "\n";
+    EXPECT_LT(std::abs(std::log(p.value / *p.truth)), 6 * rc.parameters[i].std_log) << p.name;
+  }
+  EXPECT_LT(worst_h, 0.03) << "huber " << worst_h;
+  std::cout << "huber worst " << worst_h << " plain worst " << worst_n << "\n";
 }
 
 TEST(Identify, PerLegScopeFlagsUntestedLegs) {

@@ -170,19 +170,24 @@ TEST(SagExperiment, RecoversIdentifiableStiffnessFromPerturbedStart) {
   IdentifyResult res = util::ValueOrThrow(Identify(start, ex, opt, &truth));
   EXPECT_TRUE(res.summary.converged) << res.summary.BriefReport();
   EXPECT_LT(res.summary.rms_residual_mm, 1e-3);  // noise-free: the fit reproduces the sag
-  int identifiable = 0;
+  // All six link EI are identifiable (data relative std 0.4-3.6 %) and, the data
+  // being noise-free, recovered to the solver's precision (measured ~1e-9
+  // relative); the joints (3e4 N m/rad) stay held.
+  int identifiable_links = 0;
   for (const ParameterEstimate& p : res.parameters) {
     std::cout << p.name << " fit " << p.value << " truth " << *p.truth << " err "
               << 100 * (p.value / *p.truth - 1) << " % rel std " << p.data_rel_std
               << (p.identifiable ? " identifiable" : " NOT identifiable") << "\n";
-    if (!p.identifiable) continue;
-    ++identifiable;
-    EXPECT_NEAR(p.value / *p.truth, 1.0, 0.03) << p.name;
+    if (p.name.rfind("link", 0) != 0) continue;
+    EXPECT_TRUE(p.identifiable) << p.name << " rel std " << p.data_rel_std;
+    EXPECT_LT(p.data_rel_std, 0.05) << p.name;
+    identifiable_links += p.identifiable ? 1 : 0;
+    EXPECT_NEAR(p.value / *p.truth, 1.0, 1e-6) << p.name;
   }
   for (const SensitivityDirection& d : res.directions)
     std::cout << "sv " << d.singular_value << " log-std " << d.rel_std << "\n";
   for (const std::string& w : res.warnings) std::cout << "warning: " << w << "\n";
-  EXPECT_GE(identifiable, 1);
+  EXPECT_EQ(identifiable_links, 6);
   // Honesty: any parameter not flagged identifiable has a warning naming it.
   for (const ParameterEstimate& p : res.parameters) {
     if (p.identifiable) continue;

@@ -281,3 +281,57 @@ TEST(BoxQp, EqualsCeresBoundedLeastSquaresOnForceProblems) {
   EXPECT_GT(with_active, 0);
   EXPECT_GT(compared, 15);
 }
+
+// Hand-derived optima with known multipliers (issue 18: the multiplier sign and
+// the objective's 0.5 were pinned only by the KKT and Ceres comparisons).
+//  (a) H = diag(2, 4, 1), g = (-10, 8, 0.5), box [0, 1]^3: separable, the
+//      unconstrained minimiser -g_j / H_jj = (5, -2, -0.5) clips to x = (1, 0, 0);
+//      y = H x + g = (-8, 8, 0.5): x1 at its upper bound (y < 0 pushes down),
+//      x2 and x3 at their lower bounds (y > 0 pushes up); objective
+//      0.5 * 2 * 1 - 10 = -9.
+//  (b) H = [[2, 1], [1, 2]], g = (-4, 0), box [-1, 1]^2: unconstrained
+//      (8/3, -4/3) is outside; with x1 = 1 at its upper bound, x2 minimises
+//      x2^2 + x2 -> x2 = -1/2 (free, y2 = 0); y1 = 2 - 1/2 - 4 = -5/2;
+//      objective 0.5 (2 - 1 + 0.5) - 4 = -3.25.
+TEST(BoxQp, HandDerivedOptimaWithKnownMultipliers) {
+  BoxQpSolver solver;
+  {
+    Eigen::MatrixXd H = Eigen::Vector3d(2, 4, 1).asDiagonal();
+    Eigen::VectorXd g = Eigen::Vector3d(-10, 8, 0.5);
+    Eigen::VectorXd lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Ones();
+    QpVector x;
+    const BoxQpSummary s = solver.Solve(H, g, lo, hi, &x);
+    ASSERT_TRUE(s.converged) << s.BriefReport();
+    EXPECT_LT((x - Eigen::Vector3d(1, 0, 0)).norm(), 1e-14);
+    EXPECT_LT((solver.multipliers() - Eigen::Vector3d(-8, 8, 0.5)).norm(), 1e-13);
+    EXPECT_EQ(solver.bound_state(0), BoundState::kUpper);
+    EXPECT_EQ(solver.bound_state(1), BoundState::kLower);
+    EXPECT_EQ(solver.bound_state(2), BoundState::kLower);
+    EXPECT_EQ(s.num_upper, 1);
+    EXPECT_EQ(s.num_lower, 2);
+    EXPECT_NEAR(s.objective, -9.0, 1e-13);
+    EXPECT_LT(s.kkt.Max(), 1e-13);
+  }
+  {
+    Eigen::MatrixXd H(2, 2);
+    H << 2, 1, 1, 2;
+    Eigen::VectorXd g = Eigen::Vector2d(-4, 0);
+    Eigen::VectorXd lo = Eigen::Vector2d::Constant(-1), hi = Eigen::Vector2d::Constant(1);
+    QpVector x;
+    const BoxQpSummary s = solver.Solve(H, g, lo, hi, &x);
+    ASSERT_TRUE(s.converged) << s.BriefReport();
+    EXPECT_LT((x - Eigen::Vector2d(1, -0.5)).norm(), 1e-14);
+    EXPECT_LT((solver.multipliers() - Eigen::Vector2d(-2.5, 0)).norm(), 1e-13);
+    EXPECT_EQ(solver.bound_state(0), BoundState::kUpper);
+    EXPECT_EQ(solver.bound_state(1), BoundState::kFree);
+    EXPECT_NEAR(s.objective, -3.25, 1e-13);
+  }
+  // A wrong multiplier sign is visible in the independent KKT evaluation.
+  {
+    Eigen::MatrixXd H = Eigen::Vector3d(2, 4, 1).asDiagonal();
+    Eigen::VectorXd g = Eigen::Vector3d(-10, 8, 0.5), x = Eigen::Vector3d(1, 0, 0);
+    Eigen::VectorXd lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Ones();
+    EXPECT_LT(EvaluateBoxQpKkt(H, g, lo, hi, x, Eigen::Vector3d(-8, 8, 0.5)).Max(), 1e-14);
+    EXPECT_GT(EvaluateBoxQpKkt(H, g, lo, hi, x, Eigen::Vector3d(8, -8, -0.5)).Max(), 1.0);
+  }
+}

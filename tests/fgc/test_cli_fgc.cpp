@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "../cli_runner.h"
+#include "sweep_reference.h"
 
 namespace fs = std::filesystem;
 
@@ -145,6 +146,24 @@ TEST(CliFgc, SimulateAndSweepWriteTheirFiles) {
   std::string csv = ReadAll(d / "fgc_sweep.csv");
   EXPECT_EQ(csv.rfind("s,D_m_mm,leg,dz_mm,fz_N\n", 0), 0u);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 5 * 3);
+  // The numbers: every row against the independent reference (sweep_reference.h,
+  // tests/fgc/reference/sweep.py); the CSV has 12 significant digits.
+  {
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);  // header
+    for (const fgc::testing::SweepReferenceRow& ref : fgc::testing::kSweepReference) {
+      ASSERT_TRUE(std::getline(in, line));
+      std::istringstream ls(line);
+      std::string f[5];
+      for (std::string& v : f) std::getline(ls, v, ',');
+      EXPECT_EQ(std::stod(f[0]), ref.s) << line;
+      EXPECT_NEAR(std::stod(f[1]), ref.dm_mm, 1e-9) << line;
+      EXPECT_EQ(f[2], ref.leg) << line;
+      EXPECT_NEAR(std::stod(f[3]), ref.dz_mm, 1e-7) << line;
+      EXPECT_NEAR(std::stod(f[4]), ref.fz_N, 1e-8) << line;
+    }
+  }
   EXPECT_EQ(Cli("sweep --dm-range-mm 5,-5 --out " + d.string()).code, 2);
   fs::remove_all(d);
 }

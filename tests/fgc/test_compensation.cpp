@@ -26,6 +26,7 @@
 #include "fgc/gait.h"
 #include "fgc/simulate.h"
 #include "model/robot_model.h"
+#include "sweep_reference.h"
 
 // Counting replacement of the global allocation functions (whole binary).
 // GCC's mismatched-new-delete heuristic does not know these are the pair.
@@ -348,4 +349,25 @@ TEST(Compensation, SweepCsvQuotesLegNames) {
   EXPECT_EQ(rows[1].size(), rows[0].size());
   EXPECT_EQ(rows[1][2], "a,\"b\"");
   EXPECT_EQ(rows[2][2], "c");
+}
+
+// SweepCompensation against an independent computation (tests/fgc/sweep_reference.h,
+// from tests/fgc/reference/sweep.py): every row's D_m, leg, dz and fz. Tolerances:
+// the reference is exact to ~1e-10 mm / 1e-10 N as printed; the C++ inverse
+// statics stops at 1e-11 m.
+TEST(Compensation, SweepMatchesIndependentComputation) {
+  SweepOptions o;
+  o.s_values = {10.0, 500.0};
+  o.num_points = 5;
+  const std::vector<SweepRow> rows = util::ValueOrThrow(SweepCompensation(Robot(), o));
+  const std::size_t n = sizeof(fgc::testing::kSweepReference) / sizeof(fgc::testing::kSweepReference[0]);
+  ASSERT_EQ(rows.size(), n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const fgc::testing::SweepReferenceRow& ref = fgc::testing::kSweepReference[k];
+    EXPECT_EQ(rows[k].s, ref.s) << k;
+    EXPECT_NEAR(rows[k].dm_m * 1e3, ref.dm_mm, 1e-12) << k;
+    EXPECT_EQ(rows[k].leg, ref.leg) << k;
+    EXPECT_NEAR(rows[k].dz_m * 1e3, ref.dz_mm, 1e-7) << k << " " << ref.leg;
+    EXPECT_NEAR(rows[k].fz_N, ref.fz_N, 1e-8) << k << " " << ref.leg;
+  }
 }

@@ -55,6 +55,28 @@ void ExpectBalanced(const RobotModel& r, const SagProblem& p, const SagResult& s
   EXPECT_LT(moment.cwiseAbs().maxCoeff(), 1e-9) << moment.transpose();
 }
 
+// Each stance leg re-solved on its own by forward statics (SolveForward: joint
+// commands and the reported foot force in, deflected foot out; a different
+// Newton problem than the sag's SolveFootForce): its deflected foot, carried by
+// the reported body pose, lands on the anchor, and its deflections are the
+// reported ones. With ExpectBalanced this makes the reported pose a true
+// equilibrium of the whole robot, so the sag's size is pinned, not only bounded.
+void ExpectLegsReSolve(const RobotModel& r, const SagProblem& p, const SagResult& s) {
+  for (int i = 0; i < r.num_legs(); ++i) {
+    if (!p.stance[i]) continue;
+    LegStaticsSolver solver(r, i);
+    LegState st;
+    const LegStaticsSummary sum = solver.SolveForward(p.q_cmd_rad[i], s.foot_forces_N[i], &st);
+    ASSERT_TRUE(sum.converged) << r.legs[i].name << " " << sum.BriefReport();
+    const Eigen::Vector3d anchor =
+        BodyFootPosition<double>(r.legs[i], r.bending, p.q_cmd_rad[i].data(), nullptr);
+    EXPECT_LT((s.nominal_R_body * st.body_p_foot_m + s.nominal_p_body_m - anchor).norm(), 1e-10)
+        << r.legs[i].name;
+    EXPECT_LT((st.deflection_m - s.legs[i].deflection_m).norm(), 1e-10) << r.legs[i].name;
+    EXPECT_LT((st.q_actual_rad - s.legs[i].q_actual_rad).norm(), 1e-10) << r.legs[i].name;
+  }
+}
+
 // EF-I is centrally symmetric (LF <-> RH, RF <-> LH by a half turn about z; paper:
 // "central symmetric distribution of its four legs"). With the paper's deflection
 // pseudo-joints the legs are not mirror images (the axial wx comes with a z rotation
@@ -78,6 +100,7 @@ TEST(RobotSag, SymmetricStanceOnCeilingHasNoTilt) {
   EXPECT_LT((s.foot_forces_N[2] - half.cwiseProduct(s.foot_forces_N[1])).norm(), 1e-9);
   for (int i = 0; i < 4; ++i) EXPECT_LT(s.foot_forces_N[i].z(), 0.0);  // the surface pulls
   ExpectBalanced(r, p, s, 180);
+  ExpectLegsReSolve(r, p, s);
 }
 
 // A mirror-symmetric variant: rigid links, compliant joints (comp.m of facts
@@ -98,6 +121,7 @@ TEST(RobotSag, MirrorSymmetricRobotGivesZeroRollOrPitch) {
     for (int i = 0; i < 4; ++i)
       EXPECT_NEAR(s.foot_forces_N[i].z(), std::cos(angle / kDeg) * r.mass_kg * 9.8 / 4, 1e-9);
     ExpectBalanced(r, p, s, angle);
+    ExpectLegsReSolve(r, p, s);
 
     r.body_p_com_m = Eigen::Vector3d(0.015, 0, 0);  // left-right symmetric only
     s = Solve(r, p, angle);
@@ -105,6 +129,7 @@ TEST(RobotSag, MirrorSymmetricRobotGivesZeroRollOrPitch) {
     EXPECT_GT(std::abs(s.rpy_rad.y()), 1e-3) << angle;
     EXPECT_NEAR(s.com_offset_m.y(), 0.0, 1e-12);
     ExpectBalanced(r, p, s, angle);
+    ExpectLegsReSolve(r, p, s);
 
     r.body_p_com_m = Eigen::Vector3d(0, 0.01, 0);  // fore-aft symmetric only
     s = Solve(r, p, angle);
@@ -112,6 +137,7 @@ TEST(RobotSag, MirrorSymmetricRobotGivesZeroRollOrPitch) {
     EXPECT_GT(std::abs(s.rpy_rad.x()), 1e-3) << angle;
     EXPECT_NEAR(s.com_offset_m.x(), 0.0, 1e-12);
     ExpectBalanced(r, p, s, angle);
+    ExpectLegsReSolve(r, p, s);
   }
 }
 
@@ -121,6 +147,7 @@ TEST(RobotSag, ThreeLegCeilingStanceSagsMillimetresAndDegrees) {
   SagResult s = Solve(r, p, 180);
   ASSERT_TRUE(s.converged) << s.BriefReport();
   ExpectBalanced(r, p, s, 180);
+  ExpectLegsReSolve(r, p, s);
   // facts section 6 (comp.m, rigid links, other geometry): a few degrees, ~8 mm.
   EXPECT_GT(s.com_offset_m.z(), 2e-3) << s.BriefReport();
   EXPECT_LT(s.com_offset_m.z(), 40e-3) << s.BriefReport();
@@ -159,10 +186,12 @@ TEST(RobotSag, WallAndPayload) {
   SagResult s = Solve(r, p, 90);       // gravity along -x
   EXPECT_LT(s.com_offset_m.x(), 0.0);  // slides down the wall
   ExpectBalanced(r, p, s, 90);
+  ExpectLegsReSolve(r, p, s);
   p.payload_kg = 0.2;
   SagResult heavy = Solve(r, p, 90);
   EXPECT_LT(heavy.com_offset_m.x(), s.com_offset_m.x());
   ExpectBalanced(r, p, heavy, 90);
+  ExpectLegsReSolve(r, p, heavy);
 }
 
 TEST(RobotSag, ExplicitAnchorsAndCommands) {
