@@ -135,6 +135,11 @@ TEST(Identify, NoisyFitIsWithinItsIntervalsAndChi2IsSane) {
       covered += (*p.truth >= p.ci95_low && *p.truth <= p.ci95_high) ? 1 : 0;
       EXPECT_LT(std::abs(std::log(p.value / *p.truth)), 5 * p.std_log) << p.name;
       EXPECT_LT(p.std_log, 0.05) << p.name;
+      // The interval is the documented one (docs/calibration.md): exp(log v -+ 1.96
+      // std_log) on the log scale (1.96: the normal 97.5 % quantile); std = v std_log.
+      EXPECT_NEAR(p.ci95_low / p.value, std::exp(-1.96 * p.std_log), 1e-12) << p.name;
+      EXPECT_NEAR(p.ci95_high / p.value, std::exp(1.96 * p.std_log), 1e-12) << p.name;
+      EXPECT_NEAR(p.std / p.value, p.std_log, 1e-12) << p.name;
     }
     // Correlation matrix: unit diagonal, symmetric.
     for (int a = 0; a < r.correlation.rows(); ++a) {

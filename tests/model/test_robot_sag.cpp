@@ -148,6 +148,10 @@ TEST(RobotSag, ThreeLegCeilingStanceSagsMillimetresAndDegrees) {
   ASSERT_TRUE(s.converged) << s.BriefReport();
   ExpectBalanced(r, p, s, 180);
   ExpectLegsReSolve(r, p, s);
+  // The two checks above pin the reported sag (balance of the body with its own
+  // gravity and cross products; every leg's equilibrium through SolveForward, whose
+  // statics tests/calib/test_reference_chain.cpp anchors against an independent
+  // implementation). The bounds below only guard the order of magnitude.
   // facts section 6 (comp.m, rigid links, other geometry): a few degrees, ~8 mm.
   EXPECT_GT(s.com_offset_m.z(), 2e-3) << s.BriefReport();
   EXPECT_LT(s.com_offset_m.z(), 40e-3) << s.BriefReport();
