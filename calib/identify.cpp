@@ -24,6 +24,7 @@
 
 #include "calib/bench_prediction.h"
 #include "calib/linear_algebra.h"
+#include "calib/solver_options.h"
 #include "calib/sag_prediction.h"
 #include "model/leg_kinematics.h"
 
@@ -590,14 +591,8 @@ SolveOutcome SolveStage(const Setup& st, const std::vector<bool>& free,
   for (int i = 0; i < st.P(); ++i)
     if (st.used[i] && !free[i]) problem.SetParameterBlockConstant(&x[i]);
 
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = opt.max_iterations;
-  so.function_tolerance = opt.function_tolerance;
-  so.parameter_tolerance = opt.parameter_tolerance;
-  so.gradient_tolerance = 1e-14;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so =
+      SmallDenseSolverOptions(opt.max_iterations, opt.function_tolerance, opt.parameter_tolerance);
   ceres::Solve(so, &problem, &out.summary);
 
   std::vector<int> free_idx;

@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "calib/linear_algebra.h"
+#include "calib/solver_options.h"
 #include "model/leg_ik.h"
 #include "model/robot_sag.h"
 #include "model/util/csv.h"
@@ -898,14 +899,8 @@ SolveOutcome SolveStage(const Setup& st, const CurveSource& src, const Layout& l
     out.nothing_free = true;  // pure prediction: nothing to fit
     return out;
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = o.function_tolerance;
-  so.parameter_tolerance = o.parameter_tolerance;
-  so.gradient_tolerance = 1e-14;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so =
+      SmallDenseSolverOptions(o.max_iterations, o.function_tolerance, o.parameter_tolerance);
   ceres::Solve(so, &problem, &out.summary);
   out.x = x;
   return out;
