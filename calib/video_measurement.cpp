@@ -18,13 +18,9 @@ namespace {
 struct SegmentStats {
   int n = 0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d cov_of_mean = Eigen::Matrix3d::Zero();
   Eigen::Vector3d body_mean_m = Eigen::Vector3d::Zero();  // body tag translation (camera)
   Eigen::Matrix3d R_mean = Eigen::Matrix3d::Identity();  // foot tag orientation (group frame)
-  Eigen::Matrix3d rot_cov_of_mean = Eigen::Matrix3d::Zero();  // rad^2, rotation vectors
   double rot_frame_var = 0.0;  // per-frame rotation variance per axis (rad^2)
-  Eigen::Matrix3d static_cov = Eigen::Matrix3d::Zero();      // static-bias parts of the
-  Eigen::Matrix3d rot_static_cov = Eigen::Matrix3d::Zero();  // covariances above
   int rejected = 0;            // outlier frames left out
   Eigen::Matrix3d C_frame = Eigen::Matrix3d::Zero();   // frame-to-frame covariance (m^2)
   Eigen::Matrix3d CR_frame = Eigen::Matrix3d::Zero();  // same of the rotation vectors (rad^2)
@@ -341,8 +337,6 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
           CR += v * v.transpose();
         }
         CR /= std::max<std::size_t>(1, group_T_foot.size() - 1);
-        st.rot_cov_of_mean = CR * (1.0 / group_T_foot.size() + opt.static_bias_factor);
-        st.rot_static_cov = CR * opt.static_bias_factor;
         st.rot_frame_var = CR.trace() / 3.0;
         st.CR_frame = CR;
         st.n = static_cast<int>(pts.size());
@@ -351,29 +345,19 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
         for (const auto& p : pts) C += (p - st.mean) * (p - st.mean).transpose();
         C /= std::max(1, st.n - 1);
-        st.cov_of_mean = C * (1.0 / st.n + opt.static_bias_factor);
-        st.static_cov = C * opt.static_bias_factor;
         st.C_frame = C;
         return st;
       };
       const SegmentStats u = stats(bu, fu), l = stats(bl, fl);
       const Eigen::Matrix3d& R = tags.body_R_group;
       c.measured_displacement_m = R * (l.mean - u.mean);
-      const double floor_m = opt.sigma_floor_mm * 1e-3;
-      c.measurement_cov_m2 = R * (l.cov_of_mean + u.cov_of_mean) * R.transpose() +
-                             Eigen::Matrix3d::Identity() * floor_m * floor_m;
-      c.measurement_static_cov_m2 = R * (l.static_cov + u.static_cov) * R.transpose();
-      c.has_measurement = true;
+      c.has_measurement = true;  // covariances below, from the pooled frame scatter
       pending.push_back({&c, c.video->tracks_path, R, u, l});
       if (opt.measure_rotation && tags.foot_rotation) {
         // dR in the group's axes, then in body axes: rv(B dR B^T) = B rv(dR).
         c.has_rotation = true;
         c.measured_rotation_rad =
             R * RotationVector<double>(Eigen::Matrix3d(l.R_mean * u.R_mean.transpose()));
-        const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
-        c.rotation_cov_rad2 = R * (l.rot_cov_of_mean + u.rot_cov_of_mean) * R.transpose() +
-                              Eigen::Matrix3d::Identity() * floor_rad * floor_rad;
-        c.rotation_static_cov_rad2 = R * (l.rot_static_cov + u.rot_static_cov) * R.transpose();
       }
       if (diag) {
         diag->case_names.push_back(c.name);
@@ -397,9 +381,9 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
           " not both seen in at least " + std::to_string(opt.min_frames) +
           " frames of each segment");
   }
-  if (opt.covariance_prior_dof <= 0) return util::Status::Ok();
-  // Pool the frame scatter per video, then rebuild each case's covariances from
-  // the shrunk segment scatters (same formulas as above).
+  // Covariances of the measured cases: per segment C (1/n + b) with C the frame
+  // scatter shrunk towards its video's pool (covariance_prior_dof 0: C itself),
+  // static part C b, plus the floors.
   std::map<std::string, std::pair<Eigen::Matrix3d, Eigen::Matrix3d>> pool;  // C, CR
   std::map<std::string, double> pool_dof;
   for (const PendingCase& p : pending)
@@ -415,11 +399,12 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
   const double floor_m = opt.sigma_floor_mm * 1e-3;
   const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
   for (const PendingCase& p : pending) {
-    const double dof = pool_dof[p.tracks];
-    if (dof <= 0) continue;
-    const Eigen::Matrix3d C_pool = pool[p.tracks].first / dof;
-    const Eigen::Matrix3d CR_pool = pool[p.tracks].second / dof;
-    const double nu = opt.covariance_prior_dof;
+    const double dof = pool_dof[p.tracks];  // 0 only when every segment has one frame
+    const Eigen::Matrix3d C_pool = dof > 0 ? Eigen::Matrix3d(pool[p.tracks].first / dof)
+                                           : Eigen::Matrix3d::Zero();
+    const Eigen::Matrix3d CR_pool = dof > 0 ? Eigen::Matrix3d(pool[p.tracks].second / dof)
+                                            : Eigen::Matrix3d::Zero();
+    const double nu = dof > 0 ? std::max(0.0, opt.covariance_prior_dof) : 0.0;
     const Eigen::Matrix3d Cu = Shrunk(p.u.C_frame, p.u.n, C_pool, nu);
     const Eigen::Matrix3d Cl = Shrunk(p.l.C_frame, p.l.n, C_pool, nu);
     const Eigen::Matrix3d& R = p.body_R_group;
