@@ -83,8 +83,8 @@ util::Expected<BenchPrediction> PredictBenchCase(const model::RobotModel& robot,
     p.iterations += s.iterations;
   }
   p.displacement_m = p.body_p_foot_loaded_m - p.body_p_foot_reference_m;
-  p.rotation_rad =
-      RotationVector<double>(Eigen::Matrix3d(p.body_R_foot_loaded * p.body_R_foot_reference.transpose()));
+  p.rotation_rad = RotationVector<double>(
+      Eigen::Matrix3d(p.body_R_foot_loaded * p.body_R_foot_reference.transpose()));
   return p;
 }
 

@@ -80,8 +80,8 @@ BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& l
   const Eigen::Matrix3d body_R_foot =
       model::BodyFootRotation<double>(leg, robot.bending, q0.data(), nullptr);
   const Eigen::Matrix3d body_R_foot_tag =
-      body_R_camera *
-      Eigen::AngleAxisd(foot_tag_turn_deg * kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      body_R_camera * Eigen::AngleAxisd(foot_tag_turn_deg * kPi / 180.0, Eigen::Vector3d::UnitY())
+                          .toRotationMatrix();
   rig.foot_R_tag = body_R_foot.transpose() * body_R_foot_tag;
   return rig;
 }
@@ -122,10 +122,9 @@ util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& ri
     util::Expected<BenchPrediction> p = PredictBenchCase(truth, c);
     if (!p.ok()) return p.status();
     const Eigen::Vector3d mid = 0.5 * (p->body_p_foot_reference_m + p->body_p_foot_loaded_m);
-    const Eigen::Matrix3d R_mid =
-        Eigen::Quaterniond(p->body_R_foot_reference)
-            .slerp(0.5, Eigen::Quaterniond(p->body_R_foot_loaded))
-            .toRotationMatrix();
+    const Eigen::Matrix3d R_mid = Eigen::Quaterniond(p->body_R_foot_reference)
+                                      .slerp(0.5, Eigen::Quaterniond(p->body_R_foot_loaded))
+                                      .toRotationMatrix();
     if (!rig.InView(p->body_p_foot_reference_m, p->body_R_foot_reference) ||
         !rig.InView(p->body_p_foot_loaded_m, p->body_R_foot_loaded))
       return util::InvalidArgument("case '" + c.name + "': the foot tag leaves the camera view");
@@ -239,8 +238,8 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
 
   // 1. Plan from the start robot (the user does not know the truth).
   auto t0 = Clock::now();
-  BenchRig rig = BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg,
-                                    opt.foot_tag_size_m);
+  BenchRig rig =
+      BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg, opt.foot_tag_size_m);
   if (opt.rig_jitter_seed != 0) {
     std::mt19937_64 rng(opt.rig_jitter_seed);
     std::normal_distribution<double> nd(0.0, 1.0);
@@ -248,10 +247,10 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     for (int a = 0; a < 3; ++a) dt[a] = nd(rng) * opt.rig_jitter_mm * 1e-3;
     for (int a = 0; a < 3; ++a) dr[a] = nd(rng) * opt.rig_jitter_deg * kPi / 180.0;
     rig.body_T_camera.translation() += dt;
-    rig.body_T_camera.linear() =
-        Eigen::Matrix3d(Eigen::AngleAxisd(dr.norm(), dr.norm() > 0 ? Eigen::Vector3d(dr.normalized())
-                                                                    : Eigen::Vector3d::UnitX())) *
-        rig.body_T_camera.linear();
+    rig.body_T_camera.linear() = Eigen::Matrix3d(Eigen::AngleAxisd(
+                                     dr.norm(), dr.norm() > 0 ? Eigen::Vector3d(dr.normalized())
+                                                              : Eigen::Vector3d::UnitX())) *
+                                 rig.body_T_camera.linear();
   }
   PlanOptions po;
   po.leg = opt.leg;
@@ -274,7 +273,8 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   model::RobotModel plan_robot = start;
   if (opt.plan_joint_stiffness_Nm_per_rad > 0)
     for (model::LegModel& leg : plan_robot.legs)
-      for (model::Joint& j : leg.joints) j.stiffness_Nm_per_rad = opt.plan_joint_stiffness_Nm_per_rad;
+      for (model::Joint& j : leg.joints)
+        j.stiffness_Nm_per_rad = opt.plan_joint_stiffness_Nm_per_rad;
   log("plan: selecting " + std::to_string(opt.num_cases) + " cases for leg " + opt.leg);
   util::Expected<ExperimentPlan> plan = PlanExperiment(plan_robot, po);
   if (!plan.ok()) return plan.status();
@@ -423,10 +423,10 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
                       {"p_value", sum.fit.fit_quality.p_value},
                       {"ok", sum.fit.fit_quality.ok}};
   j["truth_robot"] = opt.truth_robot_path;
-  j["start_robot"] = opt.start_robot_path.empty() ? "truth with link k = " +
-                                                        std::to_string(opt.start_link_k_N_per_m) +
-                                                        " N/m"
-                                                  : opt.start_robot_path;
+  j["start_robot"] =
+      opt.start_robot_path.empty()
+          ? "truth with link k = " + std::to_string(opt.start_link_k_N_per_m) + " N/m"
+          : opt.start_robot_path;
   double max_body = 0.0;
   for (double m : diag.body_motion_m) max_body = std::max(max_body, m);
   j["max_body_tag_motion_between_segments_mm"] = max_body * 1e3;

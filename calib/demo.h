@@ -77,7 +77,7 @@ struct DemoOptions {
   // The plan assumes this joint stiffness (N m/rad) when > 0: the user knows the
   // servos are soft hobby servos but not how soft (a rigid guess sees nothing).
   double plan_joint_stiffness_Nm_per_rad = 0.0;
-  double foot_tag_size_m = 0.012;   // foot tag edge
+  double foot_tag_size_m = 0.012;         // foot tag edge
   bool require_all_identifiable = false;  // acceptance: every parameter identifiable
   std::string out_dir = "demo";
   std::string leg = "LF";

@@ -122,14 +122,15 @@ Eigen::Matrix3d Covariance(const Reader& rd, const YAML::Node& m, const std::str
   std::vector<double> v = rd.List(m, m[name], path + name, 9);
   Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * scale;
   const bool symmetric = (cov - cov.transpose()).norm() <= 1e-9 * cov.norm();
-  const bool ok = definite ? IsPositiveDefinite(cov)
-                           : symmetric && Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov)
-                                                  .eigenvalues()
-                                                  .minCoeff() >= -1e-12 * cov.norm();
+  const bool ok =
+      definite ? IsPositiveDefinite(cov)
+               : symmetric &&
+                     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues().minCoeff() >=
+                         -1e-12 * cov.norm();
   if (!ok)
     rd.Fail(m[name], path + name,
-            std::string("expected a symmetric positive-") + (definite ? "definite" : "semidefinite") +
-                " 3x3 matrix (row-major)");
+            std::string("expected a symmetric positive-") +
+                (definite ? "definite" : "semidefinite") + " 3x3 matrix (row-major)");
   return cov;
 }
 
@@ -214,9 +215,9 @@ SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& k
       rd.Fail(v, vk,
               "expected {tracks, unloaded_frames, loaded_frames, surface_tags, body_tags, "
               "tag_size_mm}");
-    rd.Keys(v, vk + ".",
-            {"tracks", "unloaded_frames", "loaded_frames", "surface_tags", "body_tags",
-             "tag_size_mm"});
+    rd.Keys(
+        v, vk + ".",
+        {"tracks", "unloaded_frames", "loaded_frames", "surface_tags", "body_tags", "tag_size_mm"});
     SagVideo sv;
     sv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], vk + ".tracks"));
     sv.unloaded = rd.Range(v, v["unloaded_frames"], vk + ".unloaded_frames");
@@ -515,8 +516,8 @@ util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const st
 }
 
 util::Expected<Experiment> LoadExperiment(const std::string& path) {
-  auto text = util::ReadYamlFile(path, "an experiment file (YAML)",
-                                 path + ": cannot open experiment file");
+  auto text =
+      util::ReadYamlFile(path, "an experiment file (YAML)", path + ": cannot open experiment file");
   if (!text.ok()) return text.status();
   std::string base = fs::path(path).parent_path().string();
   return ParseExperimentYaml(*text, path, base.empty() ? "." : base);

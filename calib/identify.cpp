@@ -24,8 +24,8 @@
 
 #include "calib/bench_prediction.h"
 #include "calib/linear_algebra.h"
-#include "calib/solver_options.h"
 #include "calib/sag_prediction.h"
+#include "calib/solver_options.h"
 #include "model/leg_kinematics.h"
 
 namespace fgc::calib {
@@ -84,8 +84,7 @@ util::Status IdentifyOptions::Validate() const {
     return util::InvalidArgument("identifiable_max_rel_std: expected a finite value > 0");
   if (!(linear_start_max_rel_std > 0))
     return util::InvalidArgument("linear_start_max_rel_std: expected > 0");
-  if (!(max_chi2_per_dof > 0))
-    return util::InvalidArgument("max_chi2_per_dof: expected > 0");
+  if (!(max_chi2_per_dof > 0)) return util::InvalidArgument("max_chi2_per_dof: expected > 0");
   if (max_iterations < 1) return util::InvalidArgument("max_iterations: expected >= 1");
   if (!(function_tolerance > 0) || !(parameter_tolerance > 0))
     return util::InvalidArgument("function_tolerance, parameter_tolerance: expected > 0");
@@ -114,7 +113,8 @@ Eigen::MatrixXd CaseWhitening(const Experiment& ex, const BenchCase& c) {
   if (!c.has_rotation) return whiten(cov);
   Eigen::Matrix3d rcov = c.rotation_cov_rad2;
   if (rcov.norm() == 0.0)
-    rcov = Eigen::Matrix3d::Identity() * std::pow(ex.default_sigma_deg * 3.14159265358979323846 / 180.0, 2);
+    rcov = Eigen::Matrix3d::Identity() *
+           std::pow(ex.default_sigma_deg * 3.14159265358979323846 / 180.0, 2);
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(6, 6);
   W.topLeftCorner<3, 3>() = whiten(cov);
   W.bottomRightCorner<3, 3>() = whiten(rcov);
@@ -194,12 +194,12 @@ bool SymInverse(const Eigen::MatrixXd& A, Eigen::MatrixXd* inv) {
 // One measurement: a case's cost over some log-parameters and its whitening.
 struct Block {
   bool sag = false;
-  int index = 0;                          // into ex.cases or ex.sag_cases
-  std::vector<int> params;                // parameter index of each cost parameter block
-  Eigen::MatrixXd W;                      // whitening (rows x rows)
+  int index = 0;            // into ex.cases or ex.sag_cases
+  std::vector<int> params;  // parameter index of each cost parameter block
+  Eigen::MatrixXd W;        // whitening (rows x rows)
   std::shared_ptr<ceres::CostFunction> cost;
-  double loss_scale = 0.0;                // robust-loss scale, whitened units
-  int row0 = 0;                           // first row in the stacked residual vector
+  double loss_scale = 0.0;  // robust-loss scale, whitened units
+  int row0 = 0;             // first row in the stacked residual vector
   int rows() const { return static_cast<int>(W.rows()); }
 };
 
@@ -210,8 +210,8 @@ struct Setup {
   std::vector<StiffnessParameter> params;
   std::vector<double> x_file;  // log of the input robot's values
   std::vector<Block> blocks;
-  std::vector<bool> used;      // some block depends on the parameter
-  int rows = 0;                // measurement residuals
+  std::vector<bool> used;  // some block depends on the parameter
+  int rows = 0;            // measurement residuals
   // Link section priors (log-normal): per parameter (mu, 1/sigma) pairs.
   std::vector<std::vector<std::pair<double, double>>> link_priors;
   int P() const { return static_cast<int>(params.size()); }
@@ -579,7 +579,8 @@ SolveOutcome SolveStage(const Setup& st, const std::vector<bool>& free,
   for (int i = 0; i < st.P(); ++i) {
     if (!free[i]) continue;
     for (const auto& [mu, inv_sigma] : st.link_priors[i]) {
-      priors.emplace_back(new ceres::AutoDiffCostFunction<LogPrior, 1, 1>(new LogPrior{mu, inv_sigma}));
+      priors.emplace_back(
+          new ceres::AutoDiffCostFunction<LogPrior, 1, 1>(new LogPrior{mu, inv_sigma}));
       problem.AddResidualBlock(priors.back().get(), nullptr, &x[i]);
     }
     if (joint_prior[i]) {
@@ -908,9 +909,8 @@ util::Expected<IdentifyResult> IdentifyOnce(const model::RobotModel& initial, co
           }
           if (q.chi2_per_dof_joints_free <= opt.max_chi2_per_dof) {
             d << "joints held at " << Fmt(std::exp(st.x_file[held[0]])) << " N m/rad (" << names
-              << ") but the data show joint compliance: chi2/dof " << Fmt(q.chi2_per_dof)
-              << " -> " << Fmt(q.chi2_per_dof_joints_free) << " with --joints fit (" << values
-              << " N m/rad)";
+              << ") but the data show joint compliance: chi2/dof " << Fmt(q.chi2_per_dof) << " -> "
+              << Fmt(q.chi2_per_dof_joints_free) << " with --joints fit (" << values << " N m/rad)";
           } else {
             d << "freeing the held joints (" << names << ") does not explain the data either"
               << " (chi2/dof " << Fmt(q.chi2_per_dof) << " -> " << Fmt(q.chi2_per_dof_joints_free)
@@ -939,7 +939,8 @@ util::Expected<IdentifyResult> IdentifyOnce(const model::RobotModel& initial, co
 // measurement stated, lambda = 1 as stated). Given the residuals e_i of a fit,
 // lambda solves sum_i e_i^T (N_i + lambda S_i)^-1 e_i = dof share of the rows
 // (decreasing in lambda: bisection on log lambda).
-double SolveStaticScale(const std::vector<Eigen::Vector3d>& e, const std::vector<Eigen::Matrix3d>& N,
+double SolveStaticScale(const std::vector<Eigen::Vector3d>& e,
+                        const std::vector<Eigen::Matrix3d>& N,
                         const std::vector<Eigen::Matrix3d>& S, double dof_share, double max_scale) {
   auto g = [&](double lambda) {
     double chi2 = 0.0;
@@ -996,7 +997,8 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
         Nr.push_back(cov.bottomRightCorner<3, 3>() - c.rotation_static_cov_rad2);
       }
     }
-    const int rows = 3 * static_cast<int>(ed.size() + er.size()) + 6 * static_cast<int>(ex.sag_cases.size());
+    const int rows =
+        3 * static_cast<int>(ed.size() + er.size()) + 6 * static_cast<int>(ex.sag_cases.size());
     const double dof = res->summary.dof;
     const double new_d =
         SolveStaticScale(ed, Nd, Sd, dof * 3.0 * ed.size() / rows, opt.max_static_bias_scale);

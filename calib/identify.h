@@ -78,13 +78,13 @@ struct IdentifyOptions {
 
 struct ParameterEstimate {
   std::string name, unit;
-  double value = 0.0;    // fitted (or held) value
-  double initial = 0.0;  // input robot's value
-  double start = 0.0;    // where Levenberg-Marquardt started (linear solve or input)
+  double value = 0.0;            // fitted (or held) value
+  double initial = 0.0;          // input robot's value
+  double start = 0.0;            // where Levenberg-Marquardt started (linear solve or input)
   bool start_from_data = false;  // `start` came from the linear solve
-  bool fixed = false;    // not fitted (held at the input value)
-  double std = 0.0;      // first-order std in `unit` (value * std_log); NaN when fixed
-  double std_log = 0.0;  // std of log(value)
+  bool fixed = false;            // not fitted (held at the input value)
+  double std = 0.0;              // first-order std in `unit` (value * std_log); NaN when fixed
+  double std_log = 0.0;          // std of log(value)
   double ci95_low = 0.0, ci95_high = 0.0;  // exp(log v -+ 1.96 std_log); NaN when fixed
   double data_rel_std = 0.0;               // relative std from the data alone (identifiability)
   bool identifiable = false;
@@ -104,7 +104,7 @@ struct CaseFit {
   Eigen::Vector3d measured_rotation_rad = Eigen::Vector3d::Zero();
   Eigen::Vector3d predicted_rotation_rad = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_rotation_rad = Eigen::Vector3d::Zero();
-  double whitened_norm = 0.0;                         // |W (pred - meas)|, in sigmas
+  double whitened_norm = 0.0;  // |W (pred - meas)|, in sigmas
   Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
 };
 

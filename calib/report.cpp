@@ -34,8 +34,8 @@ nlohmann::json ParameterJson(const ParameterEstimate& p) {
   if (p.truth) {
     q["truth"] = *p.truth;
     q["error_pct"] = 100.0 * (p.value - *p.truth) / *p.truth;
-    q["truth_in_ci95"] = !p.fixed && std::isfinite(p.ci95_low) && *p.truth >= p.ci95_low &&
-                         *p.truth <= p.ci95_high;
+    q["truth_in_ci95"] =
+        !p.fixed && std::isfinite(p.ci95_low) && *p.truth >= p.ci95_low && *p.truth <= p.ci95_high;
   }
   q["fixed"] = p.fixed;
   q["initial"] = p.initial;
@@ -52,7 +52,8 @@ nlohmann::json ParameterJson(const ParameterEstimate& p) {
 nlohmann::json FitQualityJson(const FitQuality& fq, double max_chi2_per_dof) {
   nlohmann::json worst = nlohmann::json::array();
   for (const FitQuality::Component& w : fq.worst)
-    worst.push_back({{"case", w.name}, {"component", w.component}, {"whitened_residual", w.whitened}});
+    worst.push_back(
+        {{"case", w.name}, {"component", w.component}, {"whitened_residual", w.whitened}});
   return {{"chi2", fq.chi2},
           {"dof", fq.dof},
           {"chi2_per_dof", fq.chi2_per_dof},

@@ -19,7 +19,7 @@ struct SegmentStats {
   int n = 0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d body_mean_m = Eigen::Vector3d::Zero();  // body tag translation (camera)
-  Eigen::Matrix3d R_mean = Eigen::Matrix3d::Identity();  // foot tag orientation (group frame)
+  Eigen::Matrix3d R_mean = Eigen::Matrix3d::Identity();   // foot tag orientation (group frame)
   double rot_frame_var = 0.0;  // per-frame rotation variance per axis (rad^2)
   int rejected = 0;            // outlier frames left out
   Eigen::Matrix3d C_frame = Eigen::Matrix3d::Zero();   // frame-to-frame covariance (m^2)
@@ -45,7 +45,6 @@ Eigen::Matrix3d Shrunk(const Eigen::Matrix3d& C, int n, const Eigen::Matrix3d& p
   if (own + prior_dof <= 0) return C;
   return (own * C + prior_dof * pool) / (own + prior_dof);
 }
-
 
 using FrameTags = std::map<int64_t, std::map<int, const vision::TagObservation*>>;
 
@@ -400,10 +399,10 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
   const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
   for (const PendingCase& p : pending) {
     const double dof = pool_dof[p.tracks];  // 0 only when every segment has one frame
-    const Eigen::Matrix3d C_pool = dof > 0 ? Eigen::Matrix3d(pool[p.tracks].first / dof)
-                                           : Eigen::Matrix3d::Zero();
-    const Eigen::Matrix3d CR_pool = dof > 0 ? Eigen::Matrix3d(pool[p.tracks].second / dof)
-                                            : Eigen::Matrix3d::Zero();
+    const Eigen::Matrix3d C_pool =
+        dof > 0 ? Eigen::Matrix3d(pool[p.tracks].first / dof) : Eigen::Matrix3d::Zero();
+    const Eigen::Matrix3d CR_pool =
+        dof > 0 ? Eigen::Matrix3d(pool[p.tracks].second / dof) : Eigen::Matrix3d::Zero();
     const double nu = dof > 0 ? std::max(0.0, opt.covariance_prior_dof) : 0.0;
     const Eigen::Matrix3d Cu = Shrunk(p.u.C_frame, p.u.n, C_pool, nu);
     const Eigen::Matrix3d Cl = Shrunk(p.l.C_frame, p.l.n, C_pool, nu);

@@ -171,8 +171,8 @@ util::Expected<WalkModel> WalkModel::Create(const model::RobotModel& robot, cons
   to.compensator.enabled = true;
   util::Expected<CompensationTable> table = BuildCompensationTable(trobot, gait, to);
   if (!table.ok())
-    return util::Status(table.status().code(),
-                        "walk model: FGC table of " + trobot.name + ": " + table.status().message());
+    return util::Status(table.status().code(), "walk model: FGC table of " + trobot.name + ": " +
+                                                   table.status().message());
   m.table_ = std::move(table).value();
   const double T = gait.period_s();
   const int n = robot.num_legs();
@@ -257,9 +257,9 @@ util::Expected<AttitudeCurve> WalkModel::Predict(const model::RobotModel& robot,
     pb.nominal_body_p_anchor_m = kn.anchors_m;
     util::Expected<model::SagResult> r = model::SolveSag(robot, pb, so);
     if (!r.ok())
-      return util::Status(r.status().code(), "walk model: sag at t = " +
-                                                 util::FormatDouble(kn.t_s, 6) +
-                                                 " s: " + r.status().message());
+      return util::Status(r.status().code(),
+                          "walk model: sag at t = " + util::FormatDouble(kn.t_s, 6) +
+                              " s: " + r.status().message());
     AttitudeCurve::Segment& g = c.segments[kn.segment];
     g.t_s.push_back(kn.t_s);
     g.rpy_rad.push_back(r->rpy_rad);
@@ -284,7 +284,8 @@ util::Status WalkFitOptions::Validate() const {
     return util::InvalidArgument("max_chi2_per_dof: expected a finite value > 0");
   if (!(fd_log_step > 0 && fd_log_step < 0.5))
     return util::InvalidArgument("fd_log_step: expected 0 < step < 0.5");
-  if (!std::isfinite(mount_yaw_rad)) return util::InvalidArgument("mount_yaw_rad: expected a finite angle");
+  if (!std::isfinite(mount_yaw_rad))
+    return util::InvalidArgument("mount_yaw_rad: expected a finite angle");
   if (max_iterations < 1) return util::InvalidArgument("max_iterations: expected >= 1");
   if (!(function_tolerance > 0) || !(parameter_tolerance > 0))
     return util::InvalidArgument("function_tolerance, parameter_tolerance: expected > 0");
@@ -317,7 +318,7 @@ struct Setup {
   const WalkFitOptions* opt = nullptr;
   const WalkPrior* prior = nullptr;
   std::vector<StiffnessParameter> params;
-  Eigen::VectorXd log_file, log_start;  // initial robot's values; the fit's start
+  Eigen::VectorXd log_file, log_start;        // initial robot's values; the fit's start
   Eigen::VectorXd prior_mu, prior_inv_sigma;  // inv_sigma 0 = no prior on it
   bool need[2] = {false, false};
   int axes = 2;
@@ -402,7 +403,8 @@ class CurveSource {
 };
 
 // Model window of a bin in the model's gait time (before the shift).
-std::pair<double, double> BinWindow(const Setup& st, const WalkLog& log, const analysis::PhaseBin& b) {
+std::pair<double, double> BinWindow(const Setup& st, const WalkLog& log,
+                                    const analysis::PhaseBin& b) {
   const double scale = st.model->gait().period_s() / log.phases.period_s;
   return {b.window_start_s * scale, b.window_end_s * scale};
 }
@@ -515,7 +517,8 @@ class WalkBinCost : public ceres::CostFunction {
     }
     if (jac[blk])
       for (int a = 0; a < lay_.axes; ++a)
-        for (int q = 0; q < lay_.axes; ++q) jac[blk][a * lay_.axes + q] = a == q ? 1.0 / sig[a] : 0.0;
+        for (int q = 0; q < lay_.axes; ++q)
+          jac[blk][a * lay_.axes + q] = a == q ? 1.0 / sig[a] : 0.0;
     ++blk;
     if (jac[blk])
       for (int a = 0; a < lay_.axes; ++a) jac[blk][a] = e.d_shift[a] / sig[a];
@@ -668,7 +671,8 @@ double FitOffsets(const Setup& st, const WalkLog& log, const AttitudeCurve& f, d
     nu->off[a] = off;
     for (int b = 0; b < B; ++b) {
       const analysis::PhaseBin& pb = log.phases.bins[b];
-      const double r = (rot[b][a] + off + drift * pb.mean_time_s - pb.mean_rad[a]) / pb.sigma_rad[a];
+      const double r =
+          (rot[b][a] + off + drift * pb.mean_time_s - pb.mean_rad[a]) / pb.sigma_rad[a];
       cost += r * r;
     }
   }
@@ -796,7 +800,8 @@ bool StiffnessJacobian(const Setup& st, const CurveSource& src, const Layout& la
       const Nuisance nu = NuisanceOf(lay, x, l);
       for (const analysis::PhaseBin& b : log.phases.bins) {
         auto [a0, b0] = BinWindow(st, log, b);
-        const Eigen::Vector3d v = Rotate(d[log.fgc ? 1 : 0].Mean(a0 + nu.shift, b0 + nu.shift), psi);
+        const Eigen::Vector3d v =
+            Rotate(d[log.fgc ? 1 : 0].Mean(a0 + nu.shift, b0 + nu.shift), psi);
         for (int a = 0; a < lay.axes; ++a) (*S)(row + a, i) = v[a] / b.sigma_rad[a];
         row += lay.axes;
       }
@@ -915,16 +920,16 @@ double NearTransition(const Setup& st, const WalkLog& log, const analysis::Phase
   auto [a0, b0] = BinWindow(st, log, b);
   const double c = 0.5 * (a0 + b0) + nu.shift;
   double best = kInf;
-  for (double t : st.model->Breakpoints(log.fgc)) best = std::min(best, std::abs(WrapCentred(c - t, T)));
+  for (double t : st.model->Breakpoints(log.fgc))
+    best = std::min(best, std::abs(WrapCentred(c - t, T)));
   return best <= window_s ? 1.0 : 0.0;
 }
 
 }  // namespace
 
 util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const WalkModel& model,
-                                      const std::vector<WalkLog>& logs,
-                                      const WalkFitOptions& opt, const WalkPrior* prior,
-                                      const model::RobotModel* truth) {
+                                      const std::vector<WalkLog>& logs, const WalkFitOptions& opt,
+                                      const WalkPrior* prior, const model::RobotModel* truth) {
   const auto t0 = std::chrono::steady_clock::now();
   detail::QuietCeresLogging();
   if (util::Status s = CheckInputs(initial, model, logs, opt, prior); !s.ok()) return s;
@@ -973,7 +978,8 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
   int k_fit = 0;
   if (opt.fit_stiffness) {
     const Evaluation ev0 = EvaluateAll(st, start_src, lay0, x0);
-    if (!ev0.ok) return util::Status(util::StatusCode::kNoConvergence, "walk fit: start evaluation failed");
+    if (!ev0.ok)
+      return util::Status(util::StatusCode::kNoConvergence, "walk fit: start evaluation failed");
     Eigen::MatrixXd S;
     if (!StiffnessJacobian(st, start_src, lay0, x0, st.log_start, &S))
       return util::Status(util::StatusCode::kNoConvergence,
@@ -1019,7 +1025,8 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
     x[lay.psi()] = x0[lay0.psi()];
     sol = SolveStage(st, *src, lay, x);
     if (!sol.usable())
-      return util::Status(util::StatusCode::kNoConvergence, "walk fit failed: " + sol.summary.message);
+      return util::Status(util::StatusCode::kNoConvergence,
+                          "walk fit failed: " + sol.summary.message);
     x = sol.x;
     log_theta = src->LogTheta(lay.m > 0 ? &x[0] : nullptr);
     ev = EvaluateAll(st, *src, lay, x);
@@ -1090,15 +1097,18 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
   }
   Eigen::MatrixXd cov;
   const bool cov_ok = SymInverse(info, &cov);
-  if (cov_ok) cov *= scale;
+  if (cov_ok)
+    cov *= scale;
   else
     warnings.push_back(
         "covariance: the Jacobian at the solution is rank deficient (a nuisance parameter the "
         "log does not determine?); standard deviations are reported as infinite");
   auto cov_of = [&](int layout_index_a, int layout_index_b) {
     if (!cov_ok) return kInf;
-    const int a = static_cast<int>(std::find(fidx.begin(), fidx.end(), layout_index_a) - fidx.begin());
-    const int b = static_cast<int>(std::find(fidx.begin(), fidx.end(), layout_index_b) - fidx.begin());
+    const int a =
+        static_cast<int>(std::find(fidx.begin(), fidx.end(), layout_index_a) - fidx.begin());
+    const int b =
+        static_cast<int>(std::find(fidx.begin(), fidx.end(), layout_index_b) - fidx.begin());
     if (a >= F || b >= F) return kNaN;
     return cov(a, b);
   };
@@ -1115,8 +1125,8 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
   res.summary.covariance_scale = scale;
 
   // Data-only information on log theta (nuisance marginalised), for identifiability.
-  Eigen::MatrixXd FI = S_perp.size() ? Eigen::MatrixXd(S_perp.transpose() * S_perp)
-                                     : Eigen::MatrixXd::Zero(P, P);
+  Eigen::MatrixXd FI =
+      S_perp.size() ? Eigen::MatrixXd(S_perp.transpose() * S_perp) : Eigen::MatrixXd::Zero(P, P);
   // Stiffness parameters.
   for (int i = 0; i < P; ++i) {
     const StiffnessParameter& p = st.params[i];
@@ -1148,9 +1158,10 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
     pe.identifiable = !pe.fixed && std::isfinite(pe.data_rel_std) &&
                       pe.data_rel_std <= opt.identifiable_max_rel_std;
     if (!pe.fixed && !with_prior)
-      pe.note = "std and ci95 are conditional: the parameter moves only along the fitted "
-                "stiffness combinations (the other directions are held at the start robot's "
-                "values); identifiable = the logs alone determine it";
+      pe.note =
+          "std and ci95 are conditional: the parameter moves only along the fitted "
+          "stiffness combinations (the other directions are held at the start robot's "
+          "values); identifiable = the logs alone determine it";
     if (truth) pe.truth = ParameterValue(*truth, p);
     if (p.kind != StiffnessParameter::Kind::kJoint) {
       const model::Link& link = res.fitted.legs[0].links[p.index];
@@ -1177,8 +1188,9 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
         c.has_truth = true;
       }
       for (int i = 0; i < P; ++i) c.components.emplace_back(st.params[i].name, v[i]);
-      std::sort(c.components.begin(), c.components.end(),
-                [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
+      std::sort(c.components.begin(), c.components.end(), [](const auto& a, const auto& b) {
+        return std::abs(a.second) > std::abs(b.second);
+      });
       res.combinations.push_back(c);
     }
 
@@ -1282,7 +1294,8 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
     lf.predicted_p2p_rad = phi - plo;
     for (int a = 0; a < 3; ++a) {
       const double cov_pm = spm[a] / n - spp[a] / n * sm[a] / n;
-      const double vp = sp2[a] / n - std::pow(spp[a] / n, 2), vm = sm2[a] / n - std::pow(sm[a] / n, 2);
+      const double vp = sp2[a] / n - std::pow(spp[a] / n, 2),
+                   vm = sm2[a] / n - std::pow(sm[a] / n, 2);
       lf.correlation[a] = vp > 0 && vm > 0 ? cov_pm / std::sqrt(vp * vm) : kNaN;
       sq[a] += esq[a];
     }
@@ -1318,8 +1331,9 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
         row += st.axes;
       }
     }
-    std::sort(all.begin(), all.end(),
-              [](const auto& a, const auto& b) { return std::abs(a.whitened) > std::abs(b.whitened); });
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+      return std::abs(a.whitened) > std::abs(b.whitened);
+    });
     all.resize(std::min<std::size_t>(5, all.size()));
     q.worst = all;
     if (!q.ok) {
@@ -1329,7 +1343,8 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
         << Fmt(res.phase_rms_rad[0] / kDeg) << " / pitch " << Fmt(res.phase_rms_rad[1] / kDeg)
         << " deg against a scatter (bin sigma) of ";
       double sr = 0, spt = 0;
-      for (const WalkLogFit& lf : res.logs) sr += lf.scatter_rms_rad[0], spt += lf.scatter_rms_rad[1];
+      for (const WalkLogFit& lf : res.logs)
+        sr += lf.scatter_rms_rad[0], spt += lf.scatter_rms_rad[1];
       d << Fmt(sr / res.logs.size() / kDeg) << " / " << Fmt(spt / res.logs.size() / kDeg) << " deg";
       const double share = q.chi2 > 0 ? chi2_near / q.chi2 : 0.0;
       const double frac = bins_all ? static_cast<double>(bins_near) / bins_all : 0.0;
@@ -1376,25 +1391,26 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
                          "are permuted against the log's (check the swing order and the onset)");
   }
   if (opt.fit_stiffness && !with_prior && lay.m == 0)
-    warnings.push_back("no stiffness combination is identifiable from these logs (log-scale std "
-                       "of the best direction " +
-                       Fmt(res.combinations.empty() ? kInf : res.combinations[0].log_std) + " > " +
-                       Fmt(opt.identifiable_max_rel_std) +
-                       "); the fitted robot keeps the start stiffness");
+    warnings.push_back(
+        "no stiffness combination is identifiable from these logs (log-scale std "
+        "of the best direction " +
+        Fmt(res.combinations.empty() ? kInf : res.combinations[0].log_std) + " > " +
+        Fmt(opt.identifiable_max_rel_std) + "); the fitted robot keeps the start stiffness");
   {
     std::ostringstream os;
     int n = 0;
     for (const StiffnessCombination& c : res.combinations)
       if (!c.identifiable) {
-        os << (n++ ? "; " : "") << Fmt(c.components[0].second, 2) << "*log(" << c.components[0].first
-           << ")" << (c.components.size() > 1 ? " + ..." : "") << " (log std " << Fmt(c.log_std, 2)
-           << ")";
+        os << (n++ ? "; " : "") << Fmt(c.components[0].second, 2) << "*log("
+           << c.components[0].first << ")" << (c.components.size() > 1 ? " + ..." : "")
+           << " (log std " << Fmt(c.log_std, 2) << ")";
       }
     if (n > 0)
-      warnings.push_back(std::to_string(n) + " of " + std::to_string(res.combinations.size()) +
-                         " stiffness directions are not identifiable from the logs" +
-                         (with_prior ? " (their values come from the prior)" : " (held at the start)") +
-                         ": " + os.str());
+      warnings.push_back(
+          std::to_string(n) + " of " + std::to_string(res.combinations.size()) +
+          " stiffness directions are not identifiable from the logs" +
+          (with_prior ? " (their values come from the prior)" : " (held at the start)") + ": " +
+          os.str());
   }
   res.warnings = std::move(warnings);
   res.summary.model_evaluations = evaluations;
@@ -1489,7 +1505,8 @@ util::Expected<analysis::ImuLog> SimulateWalkingLog(const WalkModel& model,
   }
   for (long i = 0; i < n; ++i) {
     log.time_s.push_back(i * dt);
-    const Eigen::Vector3d g = (clean[std::min(i + 1, n - 1)] - clean[std::max(i - 1, 0L)]) / (2 * dt);
+    const Eigen::Vector3d g =
+        (clean[std::min(i + 1, n - 1)] - clean[std::max(i - 1, 0L)]) / (2 * dt);
     for (int a = 0; a < 3; ++a) {
       log.angle_rad[a].push_back(clean[i][a] + o.noise_rad * unit(rng));
       const double drift = a == 2 ? o.yaw_drift_rad_s : 0.0;

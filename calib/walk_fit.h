@@ -79,7 +79,7 @@ struct WalkModelOptions {
 struct AttitudeCurve {
   struct Segment {
     double start_s = 0, end_s = 0;
-    std::vector<double> t_s;               // knots, t_s.front() = start, t_s.back() = end (left limit)
+    std::vector<double> t_s;  // knots, t_s.front() = start, t_s.back() = end (left limit)
     std::vector<Eigen::Vector3d> rpy_rad;  // model attitude at the knots
   };
   double period_s = 0;
@@ -155,10 +155,10 @@ struct WalkFitOptions {
   // the model's misfit on real logs (several deg), so outlying phases do not
   // decide the stiffness alone.
   double loss_scale_deg = 1.0;
-  bool fit_stiffness = true;   // false: stiffness held (validation of a fitted robot)
-  bool fit_yaw = false;        // also fit the yaw bins (yaw_offset, yaw_drift per log)
-  bool fit_mount_yaw = false;  // fit the IMU mounting yaw psi (shared by all logs)
-  double mount_yaw_rad = 0.0;  // psi when held; the start of its fit (the search covers 360 deg)
+  bool fit_stiffness = true;    // false: stiffness held (validation of a fitted robot)
+  bool fit_yaw = false;         // also fit the yaw bins (yaw_offset, yaw_drift per log)
+  bool fit_mount_yaw = false;   // fit the IMU mounting yaw psi (shared by all logs)
+  double mount_yaw_rad = 0.0;   // psi when held; the start of its fit (the search covers 360 deg)
   bool fit_phase_shift = true;  // false: phase_shift held at 0 (the onset is gait time 0)
   bool fit_offsets = true;      // false: attitude offsets (and yaw drift) held at 0
   // Start search before Levenberg-Marquardt: phase shift over the whole cycle
@@ -181,9 +181,9 @@ struct WalkFitOptions {
 
 // Log-normal prior on the stiffness (shared scope), e.g. from a bench fit.
 struct WalkPrior {
-  model::RobotModel robot;               // prior values (the fit starts from them)
+  model::RobotModel robot;                // prior values (the fit starts from them)
   std::map<std::string, double> std_log;  // per parameter name; others prior_rel_sigma
-  std::string source;                    // file, for the report
+  std::string source;                     // file, for the report
 };
 
 struct StiffnessCombination {
@@ -203,7 +203,7 @@ struct WalkBinFit {
   double phase_centre_s = 0;
   Eigen::Vector3d measured_rad = Eigen::Vector3d::Zero();   // roll, pitch, yaw
   Eigen::Vector3d predicted_rad = Eigen::Vector3d::Zero();  // with the nuisance applied
-  Eigen::Vector3d model_rad = Eigen::Vector3d::Zero();      // model alone (bin average, no nuisance)
+  Eigen::Vector3d model_rad = Eigen::Vector3d::Zero();  // model alone (bin average, no nuisance)
   Eigen::Vector3d sigma_rad = Eigen::Vector3d::Zero();
 };
 
@@ -216,7 +216,7 @@ struct WalkLogFit {
   // closed-form least-squares values at the fit (report only, they do not enter chi2).
   double yaw_offset_rad = 0, yaw_drift_rad_s = 0;
   std::vector<WalkBinFit> bins;
-  Eigen::Vector3d phase_rms_rad = Eigen::Vector3d::Zero();   // rms over bins of predicted - measured
+  Eigen::Vector3d phase_rms_rad = Eigen::Vector3d::Zero();  // rms over bins of predicted - measured
   Eigen::Vector3d measured_p2p_rad = Eigen::Vector3d::Zero();  // max - min of the bin means
   Eigen::Vector3d predicted_p2p_rad = Eigen::Vector3d::Zero();
   Eigen::Vector3d correlation = Eigen::Vector3d::Zero();  // of predicted and measured bins per axis
@@ -279,15 +279,15 @@ util::Status WalkResiduals(const model::RobotModel& robot, const WalkModel& mode
 
 struct SyntheticWalkOptions {
   bool fgc = false;
-  double rest_s = 5.0;       // at rest before walking (attitude 0: the model's nominal pose)
-  int cycles = 4;            // complete cycles (the walk lasts cycles + 0.6 periods)
+  double rest_s = 5.0;  // at rest before walking (attitude 0: the model's nominal pose)
+  int cycles = 4;       // complete cycles (the walk lasts cycles + 0.6 periods)
   double rest_after_s = 2.0;
   double sample_rate_hz = 100.0;
   // The IMU output is the mean attitude over each sample interval (an output
   // filter; a step of the model becomes a one-sample ramp) plus white noise.
   double noise_rad = 0.05 * 3.14159265358979323846 / 180.0;
   double gyro_noise_rad_s = 0.3 * 3.14159265358979323846 / 180.0;
-  double start_phase_s = 0.3;  // gait time when the walk starts (inside RF's swing)
+  double start_phase_s = 0.3;   // gait time when the walk starts (inside RF's swing)
   double clock_jitter_s = 0.0;  // per-cycle random offset of the gait clock (std, s)
   // IMU mounting: offsets added to every logged roll/pitch (rest included), yaw turns them.
   double mount_roll_rad = 0.0, mount_pitch_rad = 0.0, mount_yaw_rad = 0.0;
@@ -296,8 +296,8 @@ struct SyntheticWalkOptions {
 };
 
 struct SyntheticWalkTruth {
-  double walk_start_s = 0;                // log time of the first gait sample
-  std::vector<double> clock_offset_s;     // per cycle (jitter)
+  double walk_start_s = 0;             // log time of the first gait sample
+  std::vector<double> clock_offset_s;  // per cycle (jitter)
   // The phase shift a fit of this log should find, given its detected onset:
   // start_phase + mean clock offset of the analysed cycles + onset - walk_start... see .cpp.
   double PhaseShift(double detected_onset_s, int cycles) const;

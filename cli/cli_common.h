@@ -4,8 +4,8 @@
 
 #include <array>
 #include <memory>
-#include <streambuf>
 #include <stdexcept>
+#include <streambuf>
 #include <string>
 #include <vector>
 

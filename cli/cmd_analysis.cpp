@@ -352,8 +352,8 @@ int RunTrack(const TrackArgs& a) {
         series << lead << s.Frame(i) << "," << FormatDouble(s.time_s[i], 10) << ","
                << FormatDouble(s.x_m[i] * 1e3, 8) << "," << FormatDouble(s.y_up_m[i] * 1e3, 8)
                << "," << FormatDouble(s.Forward(i) * 1e3, 8) << ","
-               << FormatDouble(s.VerticalDetrended(i) * 1e3, 8) << ","
-               << s.CycleOf(i, o.period_s) << "\n";
+               << FormatDouble(s.VerticalDetrended(i) * 1e3, 8) << "," << s.CycleOf(i, o.period_s)
+               << "\n";
       }
     }
     if (bar) bar->Update(total);
@@ -456,9 +456,11 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
       "Roll/pitch/yaw statistics per gait cycle from IMU logs (WitMotion CSV with Chinese or "
       "English header, or plain time_s,roll_deg,pitch_deg,yaw_deg). Writes DIR/attitude.json, "
       "attitude_series.csv, attitude_cycles.csv, attitude_time.png, attitude_violin.png.");
-  a->add_option("--fgc", att->fgc, "IMU logs recorded with FGC")->expected(1, -1)
+  a->add_option("--fgc", att->fgc, "IMU logs recorded with FGC")
+      ->expected(1, -1)
       ->check(InputFile(InputKind::kCsvStream, "an IMU log (CSV)"));
-  a->add_option("--no-fgc", att->no_fgc, "IMU logs recorded without FGC")->expected(1, -1)
+  a->add_option("--no-fgc", att->no_fgc, "IMU logs recorded without FGC")
+      ->expected(1, -1)
       ->check(InputFile(InputKind::kCsvStream, "an IMU log (CSV)"));
   a->add_option("--out", att->out, "output directory")->required();
   a->add_option(
@@ -486,9 +488,11 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
       "`fgc track-points`, or `fgc track` CSV: its tx_mm/ty_mm are used when present). Vertical is "
       "reported positive up. Writes DIR/track.json, track_series.csv, track_bands.csv, "
       "track_displacement.png.");
-  t->add_option("--fgc", trk->fgc, "tracks recorded with FGC")->expected(1, -1)
+  t->add_option("--fgc", trk->fgc, "tracks recorded with FGC")
+      ->expected(1, -1)
       ->check(InputFile(InputKind::kCsvStream, "a track CSV (DLTdv xypts or `fgc track`)"));
-  t->add_option("--no-fgc", trk->no_fgc, "tracks recorded without FGC")->expected(1, -1)
+  t->add_option("--no-fgc", trk->no_fgc, "tracks recorded without FGC")
+      ->expected(1, -1)
       ->check(InputFile(InputKind::kCsvStream, "a track CSV (DLTdv xypts or `fgc track`)"));
   t->add_option("--fps", trk->fps,
                 "camera frame rate, frames/s (required for DLTdv/xypts files; `fgc track` files "

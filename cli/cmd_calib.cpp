@@ -139,7 +139,8 @@ int RunCalibrate(const CalibrateArgs& a) {
   }
   outputs.Commit();
   if (a.json) {
-    if (!res.fit_quality.ok) std::cerr << "fgc calibrate: warning: " << res.warnings.front() << "\n";
+    if (!res.fit_quality.ok)
+      std::cerr << "fgc calibrate: warning: " << res.warnings.front() << "\n";
     PrintJson(calib::ReportJson(res, ex, opt));
   } else {
     if (!res.fit_quality.ok)  // the verdict first, before the numbers it qualifies

@@ -29,9 +29,9 @@ struct DemoArgs {
   std::string out = "demo", robot, start_robot;
   int cases = 24, frames = 6, width = 1280, height = 720, seed = 1, supersample = 3;
   double noise = 2.0, mass_kg = 0.1;
-  double foot_tag_mm = 0.0;                 // 0 = chain default
-  double plan_joint_stiffness = -1.0;       // < 0 = chain default
-  int soft_frames = 0;                      // 0 = chain default
+  double foot_tag_mm = 0.0;            // 0 = chain default
+  double plan_joint_stiffness = -1.0;  // < 0 = chain default
+  int soft_frames = 0;                 // 0 = chain default
   std::string video = "bench.avi";
   bool skip_samples = false;
   bool skip_soft_servo = false;
@@ -161,15 +161,14 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
         out + "/walk/fitted_walk.yaml", "--report", out + "/walk/calibrate"},
        "walk/calibrate/report.json"},
       {"prediction of the bundled FGC log by the walking fit (validate)",
-       {"validate", "--robot", out + "/walk/fitted_walk.yaml", "--table-robot",
-        DefaultRobotPath(), "--imu", s + "/imu/XYZ_forwardNew_2.csv", "--fgc", "--period",
-        "8.04", "--walk-report", out + "/walk/calibrate/report.json", "--out",
-        out + "/walk/validate_fgc"},
+       {"validate", "--robot", out + "/walk/fitted_walk.yaml", "--table-robot", DefaultRobotPath(),
+        "--imu", s + "/imu/XYZ_forwardNew_2.csv", "--fgc", "--period", "8.04", "--walk-report",
+        out + "/walk/calibrate/report.json", "--out", out + "/walk/validate_fgc"},
        "walk/validate_fgc/validate.json"},
       {"markerless tracking of the bundled real clip",
-       {"track-points", s + "/video/ef1_fgc_underside.mp4", "--first", "72", "--seed",
-        "72:366:178", "--seed", "72:81.7:79.7", "--out", out + "/samples/markerless_xypts.csv",
-        "--overlay", out + "/samples/markerless_overlay.mp4"},
+       {"track-points", s + "/video/ef1_fgc_underside.mp4", "--first", "72", "--seed", "72:366:178",
+        "--seed", "72:81.7:79.7", "--out", out + "/samples/markerless_xypts.csv", "--overlay",
+        out + "/samples/markerless_overlay.mp4"},
        "samples/markerless_xypts.csv"},
   };
   const std::string self = SelfPath();
@@ -285,8 +284,7 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
   d->add_option("--out", a->out,
                 "Output folder (default demo), written at the end: an earlier demo's folder (one "
                 "with summary.json) is replaced, another folder gets the files added");
-  d->add_option("--robot", a->robot,
-                "Robot with the TRUE stiffness (default data/robots/ef1.yaml)")
+  d->add_option("--robot", a->robot, "Robot with the TRUE stiffness (default data/robots/ef1.yaml)")
       ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   d->add_option("--cases", a->cases, "Bench cases to plan and film (default 24)");
   d->add_option("--frames", a->frames,

@@ -49,10 +49,10 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto json = std::make_shared<bool>(false);
     auto qp = std::make_shared<QpFlags>();
     c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
-      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
+        ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     c->add_option("--stance", *stance, "stance legs, e.g. RF,LH,RH")->required();
     c->add_option("--feet", *feet, "CSV with header leg,x_m,y_m,z_m (body frame, m)")
-      ->check(InputFile(InputKind::kCsvTable, "a CSV file"));
+        ->check(InputFile(InputKind::kCsvTable, "a CSV file"));
     c->add_flag("--nominal", *nominal, "use the nominal feet (rigid FK at q_nominal)");
     c->add_flag("--json", *json,
                 "print JSON: forces_N {leg: [fx,fy,fz]}, wrench_residual (|A f + F_c|, N / N m), "
@@ -67,7 +67,9 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         StanceSet st;
         for (const std::string& name : ParseNamesFlag("--stance", *stance)) {
           const int i = r.LegIndex(name);
-          if (i < 0) throw UsageError("--stance: unknown leg '" + name + "' (robot has " + r.LegNames() + ")");
+          if (i < 0)
+            throw UsageError("--stance: unknown leg '" + name + "' (robot has " + r.LegNames() +
+                             ")");
           st.Set(i);
         }
         LegVectors p = ZeroLegVectors();
@@ -105,15 +107,16 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
             for (int a = 0; a < 3; ++a) {
               if (sum.active[i][a] == BoundState::kFree) continue;
               const bool lower = sum.active[i][a] == BoundState::kLower;
-              active.push_back({{"leg", r.legs[i].name}, {"axis", AxisName(a)},
+              active.push_back({{"leg", r.legs[i].name},
+                                {"axis", AxisName(a)},
                                 {"bound", lower ? "lower" : "upper"},
                                 {"value_N", lower ? opt.lower_N(a) : opt.upper_N(a)}});
             }
           }
           j["forces_N"] = forces;
           j["wrench_residual"] = sum.wrench_residual_norm;
-          j["wrench_residual_vector"] = std::vector<double>(sum.wrench_residual.data(),
-                                                            sum.wrench_residual.data() + 6);
+          j["wrench_residual_vector"] =
+              std::vector<double>(sum.wrench_residual.data(), sum.wrench_residual.data() + 6);
           j["kkt_residual"] = sum.kkt_residual;
           j["active_bounds"] = active;
           j["qp_iterations"] = sum.qp.iterations;
@@ -155,9 +158,10 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto gait = std::make_shared<GaitFlags>();
     auto qp = std::make_shared<QpFlags>();
     c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
-      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
+        ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     gait->Add(c);
-    c->add_option("--samples-per-phase", *spp, "sampling instants per gait phase (>= 1, default 1)");
+    c->add_option("--samples-per-phase", *spp,
+                  "sampling instants per gait phase (>= 1, default 1)");
     c->add_flag("--no-fgc", *no_fgc, "basic controller: same pipeline, all offsets zero");
     c->add_option("--out", *out, "output file")->required();
     c->add_option("--format", *format, "csv|json|c-header (default csv)");
@@ -215,7 +219,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto gait = std::make_shared<GaitFlags>();
     auto qp = std::make_shared<QpFlags>();
     c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
-      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
+        ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     gait->Add(c);
     c->add_option("--samples-per-phase", *spp, "FGC sampling instants per phase (default 1)");
     c->add_flag("--no-fgc", *no_fgc,
@@ -298,7 +302,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
     auto no_plot = std::make_shared<bool>(false);
     auto qp = std::make_shared<QpFlags>();
     c->add_option("--robot", *robot, "robot file (default bundled EF-I)")
-      ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
+        ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
     c->add_option("--s-values", *s_values, "comma list of s (default 1,10,100,500)");
     c->add_option("--dm-range-mm", *range, "D_m range MIN,MAX (mm, default -30,30)");
     c->add_option("--points", *points, "D_m samples (>= 2, default 61)");
@@ -326,7 +330,8 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
                                                          {"--out", *out + "/fgc_sweep.png"}});
         model::RobotModel r = LoadRobotOrThrow(*robot);
         if (r.LegIndex(*swing) < 0)
-          throw UsageError("--swing: unknown leg '" + *swing + "' (robot has " + r.LegNames() + ")");
+          throw UsageError("--swing: unknown leg '" + *swing + "' (robot has " + r.LegNames() +
+                           ")");
         util::OutputSet outputs;  // DIR's files are committed together at the end
         const std::string dir = outputs.Folder(*out);
         std::vector<SweepRow> rows = util::ValueOrThrow(SweepCompensation(r, so));

@@ -98,8 +98,9 @@ void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double
   progress.Finish();
   writer.release();
   // A nearly full disk leaves an unplayable mp4 ("moov atom not found") without an error.
-  util::ThrowIfError(vision::CheckVideoReadsBack(path, static_cast<int64_t>(done), a.overlay,
-                                                 a.overlay.substr(a.overlay.find_last_of('.') + 1)));
+  util::ThrowIfError(
+      vision::CheckVideoReadsBack(path, static_cast<int64_t>(done), a.overlay,
+                                  a.overlay.substr(a.overlay.find_last_of('.') + 1)));
 }
 
 int RunTrackPoints(PointsArgs a) {

@@ -115,7 +115,8 @@ void RegisterSegmentCommands(CLI::App& app, Context& ctx) {
                   "Experiment YAML with the cases in filming order (e.g. from plan-experiment)")
       ->required()
       ->check(InputFile(InputKind::kYaml, "an experiment file (YAML)"));
-  sub->add_option("--tracks", a->tracks, "`fgc track --camera` CSV of the film")->required()
+  sub->add_option("--tracks", a->tracks, "`fgc track --camera` CSV of the film")
+      ->required()
       ->check(InputFile(InputKind::kCsvStream, "an `fgc track` CSV"));
   sub->add_option("--out", a->out, "Experiment YAML to write")->required();
   sub->add_option("--foot-tag", a->foot_tag, "Id of the tag on the foot")->required();

@@ -52,7 +52,8 @@ struct WalkArgs {
                   "IMU log(s): WitMotion CSV or time_s,roll_deg,pitch_deg,yaw_deg "
                   "(docs/analysis.md); all recorded in the condition --fgc/--no-fgc")
         ->required();
-    c->add_flag("--fgc", fgc, "the logs were recorded with FGC (the model applies the table's offsets)");
+    c->add_flag("--fgc", fgc,
+                "the logs were recorded with FGC (the model applies the table's offsets)");
     c->add_flag("--no-fgc", no_fgc, "the logs were recorded without FGC (default)");
     gait.Add(c);
     period_option = c->get_option("--period");
@@ -142,7 +143,8 @@ Loaded Load(const WalkArgs& a, const calib::WalkFitOptions& fo) {
   Loaded L;
   const std::string robot_path = a.robot.empty() ? DefaultRobotPath() : a.robot;
   L.robot = util::ValueOrThrow(model::LoadRobot(robot_path));
-  L.table_robot = a.table_robot.empty() ? L.robot : util::ValueOrThrow(model::LoadRobot(a.table_robot));
+  L.table_robot =
+      a.table_robot.empty() ? L.robot : util::ValueOrThrow(model::LoadRobot(a.table_robot));
   an::AttitudeOptions ao;
   ao.period_s = a.period_option->count() > 0 ? a.gait.period_s : 0.0;
   ao.zero_rest = !a.no_rest_zeroing;
@@ -154,8 +156,10 @@ Loaded Load(const WalkArgs& a, const calib::WalkFitOptions& fo) {
     const an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(a.imu[k]));
     const an::AttitudeSummary s = util::ValueOrThrow(an::AnalyseAttitude(log, ao));
     an::PhaseAttitude f = util::ValueOrThrow(an::FoldAttitude(s, po));
-    for (const std::string& w : s.warnings) std::cerr << "warning: " << a.imu[k] << ": " << w << "\n";
-    for (const std::string& w : f.warnings) std::cerr << "warning: " << a.imu[k] << ": " << w << "\n";
+    for (const std::string& w : s.warnings)
+      std::cerr << "warning: " << a.imu[k] << ": " << w << "\n";
+    for (const std::string& w : f.warnings)
+      std::cerr << "warning: " << a.imu[k] << ": " << w << "\n";
     std::cerr << s.BriefReport() << "\n";
     period_sum += s.period_s;
     L.period_detected = L.period_detected || s.period_detected;
@@ -197,7 +201,8 @@ std::map<std::string, double> ReadPriorReport(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw util::Error(path + ": cannot open the prior report");
   json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") || !j["parameters"].is_array())
+  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") ||
+      !j["parameters"].is_array())
     throw util::Error(path + ": not a calibration report (expected JSON with a parameters list)");
   std::map<std::string, double> out;
   for (const json& p : j["parameters"])
@@ -265,7 +270,8 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
   }
   outputs.Commit();
   if (a.json) {
-    if (!res.fit_quality.ok) std::cerr << "fgc calibrate-walk: warning: " << res.warnings.front() << "\n";
+    if (!res.fit_quality.ok)
+      std::cerr << "fgc calibrate-walk: warning: " << res.warnings.front() << "\n";
     PrintJson(calib::WalkReportJson(res, fo, in));
     return res.summary.converged ? 0 : 1;
   }
@@ -279,13 +285,15 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
       continue;
     }
     std::cout << "  combination (singular value " << c.singular_value << ", log std " << c.log_std
-              << (c.identifiable ? "" : ", NOT identifiable") << "): factor " << std::exp(c.shift_log);
+              << (c.identifiable ? "" : ", NOT identifiable") << "): factor "
+              << std::exp(c.shift_log);
     if (std::isfinite(c.shift_log_std))
       std::cout << " (95% " << std::exp(c.shift_log - 1.96 * c.shift_log_std) << " .. "
                 << std::exp(c.shift_log + 1.96 * c.shift_log_std) << ")";
     std::cout << " along";
     for (std::size_t k = 0; k < 3 && k < c.components.size(); ++k)
-      std::cout << (k ? " +" : "") << " " << c.components[k].second << "*log(" << c.components[k].first << ")";
+      std::cout << (k ? " +" : "") << " " << c.components[k].second << "*log("
+                << c.components[k].first << ")";
     std::cout << "\n";
   }
   if (hidden > 0)
@@ -299,7 +307,8 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
     else
       std::cout << "  (95% " << p.ci95_low << " .. " << p.ci95_high
                 << (p.note.empty() ? ")" : ", conditional)");
-    if (!p.fixed && !p.identifiable && p.unit.rfind("N m", 0) == 0) std::cout << "  not identifiable alone";
+    if (!p.fixed && !p.identifiable && p.unit.rfind("N m", 0) == 0)
+      std::cout << "  not identifiable alone";
     std::cout << "\n";
   }
   std::cout << "  phase rms roll " << res.phase_rms_rad[0] * kRadToDeg << " pitch "
@@ -307,7 +316,8 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
             << (res.fit_quality.ok ? " (ok)" : " (NOT ok)") << "\n";
   for (std::size_t k = res.fit_quality.ok ? 0 : 1; k < res.warnings.size(); ++k)
     std::cout << "  warning: " << TerminalSafe(res.warnings[k]) << "\n";
-  std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json") << "\n";
+  std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
+            << "\n";
   return res.summary.converged ? 0 : 1;
 }
 
@@ -320,8 +330,10 @@ double MountYawFromReport(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw util::Error(path + ": cannot open the calibrate-walk report");
   json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") || !j["parameters"].is_array())
-    throw util::Error(path + ": not a calibrate-walk report (expected JSON with a parameters list)");
+  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") ||
+      !j["parameters"].is_array())
+    throw util::Error(path +
+                      ": not a calibrate-walk report (expected JSON with a parameters list)");
   for (const json& p : j["parameters"])
     if (p.is_object() && p.value("name", "") == "imu_mount_yaw" && p.contains("value") &&
         p["value"].is_number())
@@ -335,8 +347,8 @@ int RunValidate(const ValidateArgs& a) {
     throw UsageError("--nuisance: expected fit or zero, got '" + a.nuisance + "'");
   if (a.robot.empty()) throw UsageError("--robot: required (the fitted robot to validate)");
   {
-    std::vector<PathArg> in = {{"--robot", a.robot}, {"--table-robot", a.table_robot},
-                               {"--walk-report", a.walk_report}};
+    std::vector<PathArg> in = {
+        {"--robot", a.robot}, {"--table-robot", a.table_robot}, {"--walk-report", a.walk_report}};
     for (const std::string& p : a.imu) in.push_back({"--imu", p});
     std::vector<PathArg> out = {{"--out", a.out}};
     if (!a.out.empty())
@@ -362,19 +374,20 @@ int RunValidate(const ValidateArgs& a) {
   calib::WalkFitResult res = util::ValueOrThrow(calib::FitWalk(L.robot, *L.model, L.logs, fo));
   json files = json::object();
   for (const calib::WalkLogFit& l : res.logs) files[l.name] = calib::WalkLogJson(l);
-  json j = {{"files", files},
-            {"robot", a.robot},
-            {"table_robot", a.table_robot.empty() ? a.robot : a.table_robot},
-            {"condition", a.fgc ? "fgc" : "no_fgc"},
-            {"period_s", L.period_s},
-            {"nuisance", a.nuisance},
-            {"mount_yaw_deg", res.parameters.back().value},
-            {"mount_yaw_source", a.fit_mount_yaw ? "fitted" : mount_source},
-            {"phase_rms_deg",
-             {{"roll", res.phase_rms_rad[0] * kRadToDeg}, {"pitch", res.phase_rms_rad[1] * kRadToDeg}}},
-            {"fit_quality", calib::FitQualityJson(res.fit_quality, fo.max_chi2_per_dof)},
-            {"options", {{"fit_yaw", fo.fit_yaw}}},
-            {"warnings", res.warnings}};
+  json j = {
+      {"files", files},
+      {"robot", a.robot},
+      {"table_robot", a.table_robot.empty() ? a.robot : a.table_robot},
+      {"condition", a.fgc ? "fgc" : "no_fgc"},
+      {"period_s", L.period_s},
+      {"nuisance", a.nuisance},
+      {"mount_yaw_deg", res.parameters.back().value},
+      {"mount_yaw_source", a.fit_mount_yaw ? "fitted" : mount_source},
+      {"phase_rms_deg",
+       {{"roll", res.phase_rms_rad[0] * kRadToDeg}, {"pitch", res.phase_rms_rad[1] * kRadToDeg}}},
+      {"fit_quality", calib::FitQualityJson(res.fit_quality, fo.max_chi2_per_dof)},
+      {"options", {{"fit_yaw", fo.fit_yaw}}},
+      {"warnings", res.warnings}};
   if (!a.out.empty()) {
     outputs.Writing([&] {
       WriteJsonFile(dir + "/validate.json", j);
@@ -385,8 +398,9 @@ int RunValidate(const ValidateArgs& a) {
       util::WriteFileAtomic(dir + "/phase_attitude.csv", an::PhaseAttitudeCsv(names, folds));
     });
     if (!a.no_plot)
-      Figure(outputs, dir, a.out, "validate.json", "validate.png",
-             "validate " + std::filesystem::path(a.robot).filename().string() + " (stiffness held)");
+      Figure(
+          outputs, dir, a.out, "validate.json", "validate.png",
+          "validate " + std::filesystem::path(a.robot).filename().string() + " (stiffness held)");
   }
   outputs.Commit();
   if (a.json) {
@@ -403,8 +417,9 @@ int RunValidate(const ValidateArgs& a) {
               << " / " << (l.predicted_p2p_rad[1] - l.measured_p2p_rad[1]) * kRadToDeg
               << "); phase shift " << l.phase_shift_s << " s\n";
   }
-  std::cout << "chi2/dof " << res.fit_quality.chi2_per_dof << " (" << (res.fit_quality.ok ? "ok" : "NOT ok")
-            << "); mount yaw " << res.parameters.back().value << " deg ("
+  std::cout << "chi2/dof " << res.fit_quality.chi2_per_dof << " ("
+            << (res.fit_quality.ok ? "ok" : "NOT ok") << "); mount yaw "
+            << res.parameters.back().value << " deg ("
             << (a.fit_mount_yaw ? "fitted" : mount_source) << ")\n";
   if (!res.fit_quality.ok) std::cout << "  " << TerminalSafe(res.fit_quality.diagnosis) << "\n";
   if (!a.out.empty()) std::cout << "wrote " << a.out << "/validate.json\n";

@@ -21,10 +21,10 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-void RegisterModelCommands(CLI::App& app, Context& ctx);     // leg-solve, sag
-void RegisterFgcCommands(CLI::App& app, Context& ctx);       // distribute, compensate, simulate, sweep
-void RegisterVisionCommands(CLI::App& app, Context& ctx);    // track, calibrate-camera, synth, scale
-void RegisterPointsCommands(CLI::App& app, Context& ctx);    // track-points (markerless)
+void RegisterModelCommands(CLI::App& app, Context& ctx);  // leg-solve, sag
+void RegisterFgcCommands(CLI::App& app, Context& ctx);    // distribute, compensate, simulate, sweep
+void RegisterVisionCommands(CLI::App& app, Context& ctx);  // track, calibrate-camera, synth, scale
+void RegisterPointsCommands(CLI::App& app, Context& ctx);  // track-points (markerless)
 void RegisterAnalysisCommands(CLI::App& app, Context& ctx);  // analyse ...
 void RegisterCalibCommands(CLI::App& app, Context& ctx);     // calibrate, plan-experiment
 void RegisterDemoCommands(CLI::App& app, Context& ctx);      // demo, bench

@@ -59,8 +59,7 @@ struct GaitFlags {
   void Add(CLI::App* c, bool gait_choice = true) {
     if (gait_choice) c->add_option("--gait", gait, "ambling|trot (default ambling)");
     c->add_option("--period", period_s, "gait cycle T (s, default 8)");
-    c->add_option("--duty", duty,
-                  "duty factor (0..1); default ambling 0.8125 (EF-I), trot 0.5");
+    c->add_option("--duty", duty, "duty factor (0..1); default ambling 0.8125 (EF-I), trot 0.5");
     c->add_option("--velocity-mm-s", velocity_mm_s, "body velocity along +x (mm/s, default 3)");
     c->add_option("--step-length-mm", step_length_mm,
                   "stance stroke (mm); > 0 overrides the velocity");
@@ -68,7 +67,8 @@ struct GaitFlags {
   }
   Gait Make(const model::RobotModel& robot) const {
     GaitOptions o;
-    if (!FromString(gait, &o.type)) throw UsageError("--gait: expected ambling or trot, got '" + gait + "'");
+    if (!FromString(gait, &o.type))
+      throw UsageError("--gait: expected ambling or trot, got '" + gait + "'");
     if (!(period_s > 0) || !(period_s <= 1e4))
       throw UsageError("--period: expected a positive time (s), at most 10000 s");
     if (!(duty >= 0 && duty < 1)) throw UsageError("--duty: expected a fraction in (0, 1)");

@@ -8,11 +8,16 @@ namespace fgc {
 
 const char* ToString(BoxQpStatus status) {
   switch (status) {
-    case BoxQpStatus::kSolved: return "solved";
-    case BoxQpStatus::kEmptyBox: return "empty_box";
-    case BoxQpStatus::kNonConvex: return "non_convex";
-    case BoxQpStatus::kMaxIterations: return "max_iterations";
-    case BoxQpStatus::kInvalidInput: return "invalid_input";
+    case BoxQpStatus::kSolved:
+      return "solved";
+    case BoxQpStatus::kEmptyBox:
+      return "empty_box";
+    case BoxQpStatus::kNonConvex:
+      return "non_convex";
+    case BoxQpStatus::kMaxIterations:
+      return "max_iterations";
+    case BoxQpStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -34,17 +39,16 @@ BoxQpKkt EvaluateBoxQpKkt(const Eigen::Ref<const Eigen::MatrixXd>& H,
     k.stationarity = std::max(k.stationarity, std::abs(grad - y(j)));
     k.complementarity = std::max(k.complementarity, std::max(y(j), 0.0) * (x(j) - lo(j)) +
                                                         std::max(-y(j), 0.0) * (hi(j) - x(j)));
-    k.primal_infeasibility =
-        std::max({k.primal_infeasibility, lo(j) - x(j), x(j) - hi(j)});
+    k.primal_infeasibility = std::max({k.primal_infeasibility, lo(j) - x(j), x(j) - hi(j)});
   }
   return k;
 }
 
 std::string BoxQpSummary::BriefReport() const {
   std::ostringstream os;
-  os << "BoxQp: " << ToString(status) << ", iterations " << iterations << ", active "
-     << num_lower << " lower / " << num_upper << " upper, objective " << objective
-     << ", KKT residual " << kkt.Max();
+  os << "BoxQp: " << ToString(status) << ", iterations " << iterations << ", active " << num_lower
+     << " lower / " << num_upper << " upper, objective " << objective << ", KKT residual "
+     << kkt.Max();
   return os.str();
 }
 

@@ -105,9 +105,9 @@ class BoxQpSolver {
   BoundState state_[kMaxQpVariables] = {};
   int free_[kMaxQpVariables] = {};
   int num_free_ = 0;
-  QpMatrix L_;       // Cholesky factor of H restricted to the free set
-  QpVector rhs_;     // reduced right-hand side, then the subproblem minimiser
-  QpVector y_;       // multipliers / gradient
+  QpMatrix L_;    // Cholesky factor of H restricted to the free set
+  QpVector rhs_;  // reduced right-hand side, then the subproblem minimiser
+  QpVector y_;    // multipliers / gradient
 };
 
 }  // namespace fgc

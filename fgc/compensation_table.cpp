@@ -27,8 +27,7 @@ int CompensationTable::SampleAt(double t_s) const {
 util::Expected<CompensationTable> BuildCompensationTable(const model::RobotModel& robot,
                                                          const Gait& gait,
                                                          const CompensationTableOptions& options) {
-  if (options.samples_per_phase < 1)
-    return util::InvalidArgument("samples_per_phase must be >= 1");
+  if (options.samples_per_phase < 1) return util::InvalidArgument("samples_per_phase must be >= 1");
   if (options.online && !(options.tick_s > 0.0))
     return util::InvalidArgument("tick_s must be > 0 (s)");
   if (gait.num_legs() != robot.num_legs())

@@ -44,7 +44,7 @@ struct CompensationTable {
   GaitType gait = GaitType::kAmbling;
   double period_s = 0.0;
   bool fgc_enabled = true;
-  bool online = false;  // rows are control ticks of an online replay
+  bool online = false;               // rows are control ticks of an online replay
   std::vector<TableSample> samples;  // increasing t_s in [0, period)
   // One line per sample whose stance set cannot balance the load exactly
   // (the QP compromise was used), e.g. two-foot trot phases off the CoM.

@@ -8,9 +8,9 @@ namespace fgc {
 
 std::string CompensatorSummary::BriefReport() const {
   std::ostringstream os;
-  os << "Compensator: " << (status.ok() ? "ok" : status.ToString()) << "; "
-     << forces.BriefReport() << "; statics iterations " << statics_iterations
-     << ", max residual " << max_statics_residual_m << " m" << (balanced ? "" : " (UNBALANCED)");
+  os << "Compensator: " << (status.ok() ? "ok" : status.ToString()) << "; " << forces.BriefReport()
+     << "; statics iterations " << statics_iterations << ", max residual " << max_statics_residual_m
+     << " m" << (balanced ? "" : " (UNBALANCED)");
   return os.str();
 }
 
@@ -54,8 +54,10 @@ void OnlineCompensator::Reset() {
   for (int i = 0; i < robot_->num_legs(); ++i) {
     state_valid_[i] = false;
     const model::LegModel& leg = robot_->legs[i];
-    if (leg.q_nominal_rad.size() == leg.num_joints()) q_ik_[i] = leg.q_nominal_rad;
-    else q_ik_[i].setZero();
+    if (leg.q_nominal_rad.size() == leg.num_joints())
+      q_ik_[i] = leg.q_nominal_rad;
+    else
+      q_ik_[i].setZero();
   }
   distributor_ = ForceDistributor(*robot_, options_.forces);
 }
@@ -83,7 +85,8 @@ CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
     c.stance = stance.Has(i);
     c.body_p_target_m = body_p_foot_m[i];
     c.force_N = c.stance ? forces_[i] : Eigen::Vector3d::Zero();
-    util::Status ik = model::SolveRigidIk(robot_->legs[i], body_p_foot_m[i], options_.ik, &q_ik_[i]);
+    util::Status ik =
+        model::SolveRigidIk(robot_->legs[i], body_p_foot_m[i], options_.ik, &q_ik_[i]);
     if (!ik.ok()) {
       if (sum.status.ok()) sum.status = ik;
       q_ik_[i] = c.q_rigid_rad;  // keep the last good guess
@@ -108,10 +111,11 @@ CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
     if (!ls.converged) {
       state_valid_[i] = false;
       if (sum.status.ok())
-        sum.status = ls.status.ok() ? util::Status(util::StatusCode::kNoConvergence,
-                                                   "leg " + robot_->legs[i].name +
-                                                       ": inverse statics did not converge")
-                                    : ls.status;
+        sum.status =
+            ls.status.ok()
+                ? util::Status(util::StatusCode::kNoConvergence,
+                               "leg " + robot_->legs[i].name + ": inverse statics did not converge")
+                : ls.status;
       c.q_cmd_rad = c.q_rigid_rad;
       c.dq_rad.setZero();
       continue;

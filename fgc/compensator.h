@@ -44,7 +44,7 @@ struct LegCommand {
   JointVector q_rigid_rad;  // rigid IK of the target (paper's q_t)
   JointVector q_cmd_rad;    // command sent to the servos (q_rigid + dq)
   JointVector dq_rad;       // compensation q_cmd - q_rigid (0 for swing / No FGC)
-  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();  // surface on foot, body axes
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();          // surface on foot, body axes
   Eigen::Vector3d body_p_target_m = Eigen::Vector3d::Zero();  // desired foot
 };
 
@@ -52,7 +52,7 @@ struct CompensatorSummary {
   util::Status status;  // first failure (QP infeasible, IK unreachable, statics)
   bool converged = false;
   ForceDistributionSummary forces;
-  bool balanced = true;  // forces.status.ok(): the load is balanced within tolerance
+  bool balanced = true;        // forces.status.ok(): the load is balanced within tolerance
   int statics_iterations = 0;  // summed over the stance legs
   double max_statics_residual_m = 0.0;
   std::string BriefReport() const;

@@ -27,14 +27,13 @@ std::string ForceDistributionOptions::Validate() const {
 
 std::string ForceDistributionSummary::BriefReport() const {
   std::ostringstream os;
-  os << "ForceDistribution: " << (status.ok() ? "ok" : status.ToString()) << ", "
-     << num_variables << " variables, QP " << ToString(qp.status) << " in " << qp.iterations
+  os << "ForceDistribution: " << (status.ok() ? "ok" : status.ToString()) << ", " << num_variables
+     << " variables, QP " << ToString(qp.status) << " in " << qp.iterations
      << " iterations, |A f + F_c| " << wrench_residual_norm << ", KKT " << kkt_residual;
   return os.str();
 }
 
-ForceDistributor::ForceDistributor(const model::RobotModel& robot,
-                                   ForceDistributionOptions options)
+ForceDistributor::ForceDistributor(const model::RobotModel& robot, ForceDistributionOptions options)
     : robot_(&robot), options_(options), qp_(options.qp), feasibility_qp_(options.qp) {
   const std::string err = options_.Validate();
   FGC_CHECK(err.empty(), "ForceDistributionOptions: " + err);
@@ -81,19 +80,20 @@ ForceDistributionSummary ForceDistributor::Solve(const StanceSet& stance,
   for (int j = 0; j < n; ++j) H_(j, j) += 2.0 * options_.alpha * options_.W_diagonal(j % 3);
   g_.noalias() = 2.0 * A_.transpose() * (options_.S * Fc);
 
-  if (!options_.warm_start || !have_last_ || last_stance_ != stance || x_.size() != n) x_.resize(0);  // cold start
+  if (!options_.warm_start || !have_last_ || last_stance_ != stance || x_.size() != n)
+    x_.resize(0);  // cold start
   sum.qp = qp_.Solve(H_, g_, lo_, hi_, &x_);
   sum.kkt_residual = sum.qp.kkt.Max();
   if (!sum.qp.converged) {
     have_last_ = false;
-    sum.status = util::Status(
-        sum.qp.status == BoxQpStatus::kNonConvex ? util::StatusCode::kInvalidArgument
-        : sum.qp.status == BoxQpStatus::kEmptyBox ? util::StatusCode::kInfeasible
-                                                  : util::StatusCode::kNoConvergence,
-        std::string("force QP: ") + ToString(sum.qp.status) +
-            (sum.qp.status == BoxQpStatus::kNonConvex
-                 ? " (S, W, alpha give a Hessian that is not positive definite)"
-                 : ""));
+    sum.status =
+        util::Status(sum.qp.status == BoxQpStatus::kNonConvex  ? util::StatusCode::kInvalidArgument
+                     : sum.qp.status == BoxQpStatus::kEmptyBox ? util::StatusCode::kInfeasible
+                                                               : util::StatusCode::kNoConvergence,
+                     std::string("force QP: ") + ToString(sum.qp.status) +
+                         (sum.qp.status == BoxQpStatus::kNonConvex
+                              ? " (S, W, alpha give a Hessian that is not positive definite)"
+                              : ""));
     return sum;
   }
   have_last_ = true;
@@ -153,8 +153,8 @@ ForceDistributionSummary ForceDistributor::Solve(const StanceSet& stance,
         os << "the force bounds [" << options_.lower_N.transpose() << "] .. ["
            << options_.upper_N.transpose() << "] N cannot balance the load " << weight_N_.norm()
            << " N on stance legs " << StanceNames(*robot_, stance)
-           << ": smallest reachable wrench residual " << sum.min_wrench_residual
-           << " > tolerance " << options_.wrench_tolerance;
+           << ": smallest reachable wrench residual " << sum.min_wrench_residual << " > tolerance "
+           << options_.wrench_tolerance;
       }
       sum.status = util::Status(util::StatusCode::kInfeasible, os.str());
       sum.balance_impossible = geometric;

@@ -51,8 +51,8 @@ struct ForceDistributionOptions {
 };
 
 struct ForceDistributionSummary {
-  util::Status status;           // kInfeasible: the box cannot carry the load
-  bool converged = false;        // QP solved (the forces are its optimum)
+  util::Status status;     // kInfeasible: the box cannot carry the load
+  bool converged = false;  // QP solved (the forces are its optimum)
   BoxQpSummary qp;
   int num_variables = 0;
   Eigen::Matrix<double, 6, 1> wrench_residual = Eigen::Matrix<double, 6, 1>::Zero();  // A f + F_c

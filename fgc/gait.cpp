@@ -22,9 +22,7 @@ std::string StanceSet::ToString(const std::vector<std::string>& leg_names) const
   return s;
 }
 
-const char* ToString(GaitType type) {
-  return type == GaitType::kAmbling ? "ambling" : "trot";
-}
+const char* ToString(GaitType type) { return type == GaitType::kAmbling ? "ambling" : "trot"; }
 
 bool FromString(const std::string& s, GaitType* type) {
   if (s == "ambling" || s == "amble") {
@@ -90,9 +88,9 @@ util::Expected<Gait> Gait::Create(const GaitOptions& options,
       return util::InvalidArgument("gait: ambling order must list every leg once");
     // One swing at a time: the swing must fit into its 1/n of the cycle.
     if ((1.0 - g.duty_) > 1.0 / n + kTimeEps)
-      return util::InvalidArgument("gait: ambling needs duty_factor >= 1 - 1/legs = " +
-                                   std::to_string(1.0 - 1.0 / n) + ", got " +
-                                   std::to_string(g.duty_));
+      return util::InvalidArgument(
+          "gait: ambling needs duty_factor >= 1 - 1/legs = " + std::to_string(1.0 - 1.0 / n) +
+          ", got " + std::to_string(g.duty_));
     for (int k = 0; k < n; ++k) {
       if (assigned[order[k]]) return util::InvalidArgument("gait: order lists a leg twice");
       assigned[order[k]] = true;

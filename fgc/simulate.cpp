@@ -75,8 +75,8 @@ util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, co
     std::vector<Eigen::VectorXd> q_rigid(n);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d foot = gait.Foot(i, t);
-      util::Status st = model::SolveRigidIk(robot.legs[i], foot, options.table.compensator.ik,
-                                            &q_ik[i]);
+      util::Status st =
+          model::SolveRigidIk(robot.legs[i], foot, options.table.compensator.ik, &q_ik[i]);
       if (!st.ok())
         return util::Status(st.code(), "t = " + std::to_string(t) + " s, leg " +
                                            robot.legs[i].name + ": " + st.message());

@@ -44,7 +44,7 @@ util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, co
                                               const SimulationOptions& options);
 
 struct SweepOptions {
-  CompensatorOptions compensator;   // s is overridden per curve
+  CompensatorOptions compensator;  // s is overridden per curve
   std::vector<double> s_values = {1.0, 10.0, 100.0, 500.0};
   double dm_min_m = -0.03, dm_max_m = 0.03;  // D_m range (m)
   int num_points = 61;

@@ -23,8 +23,10 @@ class StanceSet {
   }
   bool Has(int leg) const { return (bits_ >> leg) & 1u; }
   void Set(int leg, bool stance = true) {
-    if (stance) bits_ |= (1u << leg);
-    else bits_ &= ~(1u << leg);
+    if (stance)
+      bits_ |= (1u << leg);
+    else
+      bits_ &= ~(1u << leg);
   }
   int Count() const { return __builtin_popcount(bits_); }
   std::uint32_t bits() const { return bits_; }

@@ -24,8 +24,8 @@ util::Expected<std::vector<SweepRow>> SweepCompensation(const model::RobotModel&
     co.enabled = true;
     OnlineCompensator comp(robot, co);
     for (int p = 0; p < options.num_points; ++p) {
-      const double dm = options.dm_min_m +
-                        (options.dm_max_m - options.dm_min_m) * p / (options.num_points - 1);
+      const double dm =
+          options.dm_min_m + (options.dm_max_m - options.dm_min_m) * p / (options.num_points - 1);
       LegVectors feet = ZeroLegVectors();
       for (int i = 0; i < n; ++i) feet[i] = nominal[i] - Eigen::Vector3d(dm, 0, 0);
       CompensatorSummary sum = comp.Update(stance, feet);
@@ -36,8 +36,8 @@ util::Expected<std::vector<SweepRow>> SweepCompensation(const model::RobotModel&
       for (int i = 0; i < n; ++i) {
         if (!stance.Has(i)) continue;
         const LegCommand& c = comp.command(i);
-        const Eigen::Vector3d cmd = model::BodyFootPosition<double>(
-            robot.legs[i], robot.bending, c.q_cmd_rad.data(), nullptr);
+        const Eigen::Vector3d cmd = model::BodyFootPosition<double>(robot.legs[i], robot.bending,
+                                                                    c.q_cmd_rad.data(), nullptr);
         rows.push_back({s, dm, robot.legs[i].name, cmd.z() - feet[i].z(), c.force_N.z()});
       }
     }

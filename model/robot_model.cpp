@@ -14,9 +14,9 @@
 
 #include "model/leg_ik.h"
 #include "model/leg_kinematics.h"
-#include "model/util/input_file.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/input_file.h"
 #include "model/util/yaml_keys.h"
 
 namespace fgc::model {
@@ -24,8 +24,12 @@ namespace fgc::model {
 void OrientLinkSlopes(LegModel* leg) {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), root = Eigen::Vector3d::Zero();
-  auto rot_x = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix(); };
-  auto rot_z = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
+  auto rot_x = [](double a) {
+    return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  };
+  auto rot_z = [](double a) {
+    return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  };
   for (const ChainElement& e : leg->chain) {
     if (e.type == ChainElement::Type::kLinkDeflection) {
       // Rigid pose: the deflection frame is the current frame.
@@ -413,8 +417,8 @@ RobotModel ParseRoot(const Reader& r, const YAML::Node& root) {
   if (root["gravity_mps2"]) {
     robot.gravity_mps2 = r.Positive(root["gravity_mps2"], "gravity_mps2");
     if (robot.gravity_mps2 > 1000)
-      r.Fail("gravity_mps2", "expected a gravity in (0, 1000] m/s^2, got " +
-                                 r.Text(root["gravity_mps2"]),
+      r.Fail("gravity_mps2",
+             "expected a gravity in (0, 1000] m/s^2, got " + r.Text(root["gravity_mps2"]),
              root["gravity_mps2"]);
   }
   if (root["body_p_com_m"]) robot.body_p_com_m = r.Vec3(root["body_p_com_m"], "body_p_com_m");
@@ -518,8 +522,8 @@ util::Expected<RobotModel> ParseRobotYaml(const std::string& yaml_text, const st
   Reader r(source);
   try {
     // Classic-Mac line ends (CR only) read as one line to yaml-cpp: accept them.
-    const bool cr_only = yaml_text.find('\r') != std::string::npos &&
-                         yaml_text.find('\n') == std::string::npos;
+    const bool cr_only =
+        yaml_text.find('\r') != std::string::npos && yaml_text.find('\n') == std::string::npos;
     std::string text = yaml_text;
     if (cr_only) std::replace(text.begin(), text.end(), '\r', '\n');
     YAML::Node root = YAML::Load(text);

@@ -226,11 +226,13 @@ util::Expected<SagResult> SolveSag(const RobotModel& robot, const SagProblem& pr
     std::snprintf(buf, sizeof buf, "sag: no convergence after %d iterations (residual %.3g)",
                   res.iterations, res.residual);
     // Steps rejected because a leg left the model's validity: say which and why.
-    res.status = leg_failure.code() == util::StatusCode::kInfeasible
-                     ? util::Status(util::StatusCode::kInfeasible,
-                                    std::string(buf) + "; no equilibrium within the model's "
-                                                       "validity: " + leg_failure.message())
-                     : util::Status(util::StatusCode::kNoConvergence, buf);
+    res.status =
+        leg_failure.code() == util::StatusCode::kInfeasible
+            ? util::Status(util::StatusCode::kInfeasible, std::string(buf) +
+                                                              "; no equilibrium within the model's "
+                                                              "validity: " +
+                                                              leg_failure.message())
+            : util::Status(util::StatusCode::kNoConvergence, buf);
   }
   if (res.converged) {
     // The body cannot move further than a leg reaches: beyond it the "equilibrium" is numerical.

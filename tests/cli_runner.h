@@ -22,8 +22,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <functional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <system_error>

@@ -1,9 +1,9 @@
 #include "vision/apriltag_tracker.h"
 
 #include <algorithm>
-#include <filesystem>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -272,7 +272,8 @@ util::Expected<std::vector<TagObservation>> TracksFromReader(util::CsvReader& T)
       auto integer = [&](int k, double max) {  // frame and tag_id: integers that fit
         const double v = num(k);
         if (v != std::floor(v) || std::abs(v) > max)
-          throw util::Error(row.where() + ": column '" + names[k] + "': expected an integer, got '" +
+          throw util::Error(row.where() + ": column '" + names[k] +
+                            "': expected an integer, got '" +
                             row.cell(static_cast<size_t>(col[static_cast<size_t>(k)])) + "'");
         return v;
       };

@@ -99,7 +99,7 @@ util::Expected<CalibrationBoard> LoadBoard(const std::string& path) {
     const std::vector<std::string> keys =
         type == "aprilgrid"
             ? std::vector<std::string>{"target_type", "tagCols", "tagRows", "tagSize",
-                                       "tagSpacing", "startId", "family"}
+                                       "tagSpacing",  "startId", "family"}
             : std::vector<std::string>{"target_type", "targetCols", "targetRows",
                                        "rowSpacingMeters", "colSpacingMeters"};
     if (n.IsMap())

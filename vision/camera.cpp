@@ -96,11 +96,24 @@ util::Expected<CameraModel> LoadCamera(const std::string& path) {
   try {
     // The keys this file format has, plus those OpenCV's calibration sample and fgc
     // calibrate-camera (SaveCalibration) write beside them (read past, not used).
-    static const std::vector<std::string> kKeys = {
-        "image_width", "image_height", "camera_matrix", "distortion_coefficients", "rms",
-        "calibration_time", "nr_of_frames", "nframes", "flags", "fisheye_model",
-        "avg_reprojection_error", "per_view_reprojection_errors", "extrinsic_parameters",
-        "image_points", "grid_points", "board_width", "board_height", "square_size"};
+    static const std::vector<std::string> kKeys = {"image_width",
+                                                   "image_height",
+                                                   "camera_matrix",
+                                                   "distortion_coefficients",
+                                                   "rms",
+                                                   "calibration_time",
+                                                   "nr_of_frames",
+                                                   "nframes",
+                                                   "flags",
+                                                   "fisheye_model",
+                                                   "avg_reprojection_error",
+                                                   "per_view_reprojection_errors",
+                                                   "extrinsic_parameters",
+                                                   "image_points",
+                                                   "grid_points",
+                                                   "board_width",
+                                                   "board_height",
+                                                   "square_size"};
     static const std::vector<std::string> kAllKeys = [] {
       std::vector<std::string> k = kKeys;
       for (const char* fgc_key :

@@ -17,10 +17,10 @@
 #include <opencv2/videoio.hpp>
 
 #include "model/util/atomic_file.h"
-#include "model/util/input_file.h"
-#include "model/util/yaml_keys.h"
 #include "model/util/csv.h"
+#include "model/util/input_file.h"
 #include "model/util/progress.h"
+#include "model/util/yaml_keys.h"
 #include "vision/apriltag_detector.h"
 #include "vision/pose.h"
 
@@ -394,8 +394,8 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
     writer.release();
     // Check the file reads back with as many frames as written, so a codec
     // that silently produces an unreadable file is caught here.
-    if (util::Status rb = CheckVideoReadsBack(
-            temp, static_cast<int64_t>(scene.frames.size()), video_path, codec);
+    if (util::Status rb =
+            CheckVideoReadsBack(temp, static_cast<int64_t>(scene.frames.size()), video_path, codec);
         !rb.ok()) {
       cleanup();
       return rb;
@@ -509,7 +509,8 @@ util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
         CheckKeys(tl[i]["sine"], w + "sine.", {"amplitude_mm", "period_s"});
         if (const YAML::Node k = tl[i]["keyframes"]; k && k.IsSequence())
           for (std::size_t j = 0; j < k.size(); ++j)
-            CheckKeys(k[j], w + "keyframes[" + std::to_string(j) + "].", {"frame", "t_mm", "r_rad"});
+            CheckKeys(k[j], w + "keyframes[" + std::to_string(j) + "].",
+                      {"frame", "t_mm", "r_rad"});
       }
     if (root["camera_file"]) {
       fs::path cp = root["camera_file"].as<std::string>();

@@ -39,10 +39,10 @@ util::Status CheckVideoReadsBack(const std::string& path, int64_t frames,
   cv::VideoCapture cap(path, cv::CAP_FFMPEG);
   const double n = cap.isOpened() ? cap.get(cv::CAP_PROP_FRAME_COUNT) : -1;
   if (std::llround(n) == static_cast<long long>(frames)) return util::Status::Ok();
-  return util::IoError(shown_path + ": the " + codec + " video does not read back (" +
-                       (n < 0 ? std::string("it does not open")
-                              : std::to_string(std::llround(n)) + " frames") +
-                       "; " + std::to_string(frames) + " written; disk full?)");
+  return util::IoError(
+      shown_path + ": the " + codec + " video does not read back (" +
+      (n < 0 ? std::string("it does not open") : std::to_string(std::llround(n)) + " frames") +
+      "; " + std::to_string(frames) + " written; disk full?)");
 }
 
 std::vector<std::string> ListImageFiles(const std::string& dir) {
@@ -186,12 +186,11 @@ util::Status VideoSource::Read(Frame* frame) {
     // requested last frame) is truncated or corrupt, not a clean end.
     // Variable-rate streams announce duration x mean rate frames, an estimate:
     // for them the stream is complete when its timestamps reached the duration.
-    const bool reached_duration =
-        use_pts_ && last_time_s_ >= 0 &&
-        last_time_s_ + 1.5 * std::max(max_dt_, 1.0 / fps_) >=
-            0.98 * static_cast<double>(announced_count_) / fps_;
-    const bool short_of_announced =
-        announced_count_ > 0 && i < announced_count_ && !(reached_duration && max_dt_ > 1.01 * min_dt_);
+    const bool reached_duration = use_pts_ && last_time_s_ >= 0 &&
+                                  last_time_s_ + 1.5 * std::max(max_dt_, 1.0 / fps_) >=
+                                      0.98 * static_cast<double>(announced_count_) / fps_;
+    const bool short_of_announced = announced_count_ > 0 && i < announced_count_ &&
+                                    !(reached_duration && max_dt_ > 1.01 * min_dt_);
     const bool short_of_range = options_.last_frame >= 0 && i <= options_.last_frame;
     if (short_of_announced || short_of_range)
       return util::IoError(

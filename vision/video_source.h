@@ -115,9 +115,9 @@ class VideoSource {
   int64_t announced_count_ = 0;
   int64_t next_index_ = 0;
   bool first_frame_pending_ = false;  // Open() already decoded the first frame of the range
-  bool use_pts_ = false;               // time_s from CAP_PROP_POS_MSEC
-  double pending_time_s_ = 0;          // timestamp of the pending first frame
-  double last_time_s_ = -1;            // of the previous frame read (-1: none)
+  bool use_pts_ = false;              // time_s from CAP_PROP_POS_MSEC
+  double pending_time_s_ = 0;         // timestamp of the pending first frame
+  double last_time_s_ = -1;           // of the previous frame read (-1: none)
   double min_dt_ = 0, max_dt_ = 0;
   // Frame time: the container's timestamp when usable (finite, increasing), else index / fps.
   double FrameTime(int64_t index, double pts_s);

@@ -40,9 +40,7 @@ struct DisplacementSummary {
   // Forward travel (x - x0) * direction.
   double Forward(std::size_t i) const { return (x_m[i] - x_m[0]) * direction; }
   // Vertical minus the cycles' line (over the whole run).
-  double VerticalDetrended(std::size_t i) const {
-    return y_up_m[i] - vertical_line.At(time_s[i]);
-  }
+  double VerticalDetrended(std::size_t i) const { return y_up_m[i] - vertical_line.At(time_s[i]); }
   int CycleOf(std::size_t i, double period_s) const;  // -1 outside the complete cycles
   std::string BriefReport() const;
 };

@@ -9,7 +9,8 @@
 namespace fgc::analysis {
 
 util::Status PhaseFoldOptions::Validate() const {
-  if (bins < 4 || bins > 100000) return util::InvalidArgument("bins: expected 4..100000 phase bins");
+  if (bins < 4 || bins > 100000)
+    return util::InvalidArgument("bins: expected 4..100000 phase bins");
   if (!(sigma_floor_rad >= 0) || !std::isfinite(sigma_floor_rad))
     return util::InvalidArgument("sigma_floor_rad: expected a finite value >= 0");
   if (!(prior_dof >= 0) || !std::isfinite(prior_dof))
@@ -75,9 +76,10 @@ util::Expected<PhaseAttitude> FoldAttitude(const AttitudeSummary& s, const Phase
     if (count[b] == 0)
       return util::InvalidArgument(
           s.source + ": phase bin " + std::to_string(b) + " [" + util::FormatDouble(pb.start_s, 4) +
-          ", " + util::FormatDouble(pb.end_s, 4) + ") s holds no sample; expected fewer bins than " +
-          "samples per cycle (" + std::to_string(B) + " bins of " + util::FormatDouble(w, 4) +
-          " s at " + util::FormatDouble(s.grid.dt_s, 4) + " s sampling)");
+          ", " + util::FormatDouble(pb.end_s, 4) +
+          ") s holds no sample; expected fewer bins than " + "samples per cycle (" +
+          std::to_string(B) + " bins of " + util::FormatDouble(w, 4) + " s at " +
+          util::FormatDouble(s.grid.dt_s, 4) + " s sampling)");
     pb.mean_time_s = tsum[b] / count[b];
     for (int a = 0; a < 3; ++a) {
       const double m = sum[b][a] / count[b];
@@ -113,7 +115,8 @@ util::Expected<PhaseAttitude> FoldAttitude(const AttitudeSummary& s, const Phase
   }
   int multi = 0;
   for (const PhaseBin& pb : f.bins) multi += pb.cycles >= 2 ? 1 : 0;
-  for (int a = 0; a < 3; ++a) f.pooled_sem_rad[a] = multi ? std::sqrt(pooled_var[a] / multi) : std::nan("");
+  for (int a = 0; a < 3; ++a)
+    f.pooled_sem_rad[a] = multi ? std::sqrt(pooled_var[a] / multi) : std::nan("");
   const double floor2 = o.sigma_floor_rad * o.sigma_floor_rad;
   bool one_cycle = false;
   for (PhaseBin& pb : f.bins)
@@ -121,7 +124,8 @@ util::Expected<PhaseAttitude> FoldAttitude(const AttitudeSummary& s, const Phase
       if (pb.cycles >= 2 && multi > 0) {
         const double k = pb.cycles - 1.0;
         const double pooled2 = f.pooled_sem_rad[a] * f.pooled_sem_rad[a];
-        const double var = (k * pb.sem_rad[a] * pb.sem_rad[a] + o.prior_dof * pooled2) / (k + o.prior_dof);
+        const double var =
+            (k * pb.sem_rad[a] * pb.sem_rad[a] + o.prior_dof * pooled2) / (k + o.prior_dof);
         pb.sigma_rad[a] = std::sqrt(var + floor2);
       } else {
         one_cycle = true;
@@ -141,9 +145,12 @@ std::string PhaseAttitudeCsv(const std::vector<std::string>& names,
   std::ostringstream os;
   os << "file,bin,phase_start_s,phase_end_s,phase_centre_s,samples,cycles";
   for (int a = 0; a < 3; ++a)
-    for (const char* q : {"mean", "spread", "sem", "sigma"}) os << "," << AxisName(a) << "_" << q << "_deg";
+    for (const char* q : {"mean", "spread", "sem", "sigma"})
+      os << "," << AxisName(a) << "_" << q << "_deg";
   os << ",mean_time_s\n";
-  auto deg = [](double v) { return std::isfinite(v) ? util::FormatDouble(v / kDeg, 8) : std::string("nan"); };
+  auto deg = [](double v) {
+    return std::isfinite(v) ? util::FormatDouble(v / kDeg, 8) : std::string("nan");
+  };
   for (std::size_t k = 0; k < folds.size(); ++k)
     for (std::size_t b = 0; b < folds[k]->bins.size(); ++b) {
       const PhaseBin& pb = folds[k]->bins[b];
@@ -151,15 +158,17 @@ std::string PhaseAttitudeCsv(const std::vector<std::string>& names,
          << util::FormatDouble(pb.end_s, 10) << "," << util::FormatDouble(pb.centre_s(), 10) << ","
          << pb.samples << "," << pb.cycles;
       for (int a = 0; a < 3; ++a)
-        os << "," << deg(pb.mean_rad[a]) << "," << deg(pb.spread_rad[a]) << "," << deg(pb.sem_rad[a])
-           << "," << deg(pb.sigma_rad[a]);
+        os << "," << deg(pb.mean_rad[a]) << "," << deg(pb.spread_rad[a]) << ","
+           << deg(pb.sem_rad[a]) << "," << deg(pb.sigma_rad[a]);
       os << "," << util::FormatDouble(pb.mean_time_s, 10) << "\n";
     }
   return os.str();
 }
 
 nlohmann::json PhaseAttitudeJson(const PhaseAttitude& f) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto num = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   auto deg3 = [&](const std::array<double, 3>& v) {
     return nlohmann::json::array({num(v[0] / kDeg), num(v[1] / kDeg), num(v[2] / kDeg)});
   };

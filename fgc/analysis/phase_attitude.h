@@ -35,10 +35,11 @@
 namespace fgc::analysis {
 
 struct PhaseFoldOptions {
-  int bins = 64;                              // bins over the cycle (>= 4); T / bins wide
-  double sigma_floor_rad = 0.02 * kDeg;       // added in quadrature to every bin sigma (IMU: 0.01 deg resolution)
-  double prior_dof = 2.0;                     // nu0 of step 3 (>= 0; 0 = per-bin sigma only)
-  util::Status Validate() const;              // names the field and the allowed range
+  int bins = 64;  // bins over the cycle (>= 4); T / bins wide
+  double sigma_floor_rad =
+      0.02 * kDeg;         // added in quadrature to every bin sigma (IMU: 0.01 deg resolution)
+  double prior_dof = 2.0;  // nu0 of step 3 (>= 0; 0 = per-bin sigma only)
+  util::Status Validate() const;  // names the field and the allowed range
 };
 
 struct PhaseBin {
@@ -47,7 +48,7 @@ struct PhaseBin {
   int samples = 0;  // grid samples (all cycles)
   int cycles = 0;   // cycles contributing samples
   std::array<double, 3> mean_rad{}, spread_rad{}, sem_rad{}, sigma_rad{};  // roll, pitch, yaw
-  double mean_time_s = 0;  // yaw-drift regressor (step 4)
+  double mean_time_s = 0;                       // yaw-drift regressor (step 4)
   double window_start_s = 0, window_end_s = 0;  // step 5
 };
 
@@ -55,8 +56,8 @@ struct PhaseAttitude {
   std::string source;
   double period_s = 0, onset_s = 0;
   int cycles = 0;
-  double cycles_centre_s = 0;       // centre of the analysed cycles (log time)
-  double yaw_drift_rad_s = 0;       // the analysis' yaw line slope (removed from the yaw)
+  double cycles_centre_s = 0;              // centre of the analysed cycles (log time)
+  double yaw_drift_rad_s = 0;              // the analysis' yaw line slope (removed from the yaw)
   std::array<double, 3> pooled_sem_rad{};  // sqrt(mean over bins of sem^2)
   std::vector<PhaseBin> bins;
   std::vector<std::string> warnings;

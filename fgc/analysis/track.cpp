@@ -100,8 +100,8 @@ util::Expected<Track> ParseFgcTrack(util::CsvReader& t, const TrackReadOptions& 
                    last = std::max(rows.rbegin()->first, fl);
         if (last - first >= kMaxFrameSpan)
           throw util::Error(row.where() + ": tag " + std::to_string(tag) + " spans frames " +
-                            std::to_string(first) + ".." + std::to_string(last) +
-                            ", more than " + std::to_string(kMaxFrameSpan) + " frames");
+                            std::to_string(first) + ".." + std::to_string(last) + ", more than " +
+                            std::to_string(kMaxFrameSpan) + " frames");
       }
       if (!rows.emplace(fl, r).second)
         throw util::Error(row.where() + ": frame " + std::to_string(fl) +

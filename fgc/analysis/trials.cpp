@@ -79,8 +79,7 @@ util::Expected<TrialManifest> ParseTrialManifest(const std::string& text,
 }
 
 util::Expected<TrialManifest> ReadTrialManifest(const std::string& path) {
-  auto text =
-      util::ReadYamlFile(path, "a trial manifest (YAML)", path + ": cannot open file");
+  auto text = util::ReadYamlFile(path, "a trial manifest (YAML)", path + ": cannot open file");
   if (!text.ok()) return text.status();
   return ParseTrialManifest(*text, path);
 }

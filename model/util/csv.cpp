@@ -103,8 +103,8 @@ std::string FormatDouble(double v, int significant_digits) {
   // std::to_chars with a precision writes what printf("%.*g") writes (C locale), several times
   // faster: a 10 M-row series CSV is 50 M numbers.
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general,
-                               significant_digits);
+  const auto r =
+      std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, significant_digits);
   return std::string(buf, r.ptr);
 }
 
@@ -122,8 +122,7 @@ std::string CsvTable::HeaderList() const {
 
 int CsvTable::Require(const std::string& name) const {
   int i = Find(name);
-  if (i < 0)
-    throw Error(source + ": missing column '" + name + "' (found: " + HeaderList() + ")");
+  if (i < 0) throw Error(source + ": missing column '" + name + "' (found: " + HeaderList() + ")");
   return i;
 }
 
@@ -191,7 +190,8 @@ namespace detail {
 std::string FindInvalidUtf8(const std::string& text) {
   const std::size_t at = InvalidUtf8At(text.data(), text.size());
   if (at == text.size()) return {};
-  const long line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  const long line =
+      1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
   return std::to_string(line) + ": invalid byte " + Hex(static_cast<unsigned char>(text[at]));
 }
 
@@ -234,8 +234,7 @@ double CsvRow::Number(int col, bool allow_nan) const {
   const double v = c.empty() ? 0.0 : std::strtod(p, &end);
   if (c.empty() || end != p + c.size() || (errno == ERANGE && std::isinf(v)) ||
       (!allow_nan && std::isnan(v)))
-    throw Error(where() + ": column '" + name() + "': expected a number, got '" + Excerpt(c) +
-                "'");
+    throw Error(where() + ": column '" + name() + "': expected a number, got '" + Excerpt(c) + "'");
   return v;
 }
 
@@ -425,7 +424,8 @@ Status CsvReader::ReadHeader() {
   std::size_t at = pos_;
   if (end_ - at >= 3 && std::memcmp(buf_.data() + at, "\xEF\xBB\xBF", 3) == 0) at += 3;
   if (end_ - at >= 2) {
-    const auto b0 = static_cast<unsigned char>(buf_[at]), b1 = static_cast<unsigned char>(buf_[at + 1]);
+    const auto b0 = static_cast<unsigned char>(buf_[at]),
+               b1 = static_cast<unsigned char>(buf_[at + 1]);
     if ((b0 == 0xFF && b1 == 0xFE) || (b0 == 0xFE && b1 == 0xFF)) {
       Fail(InvalidArgument(source_ + ": UTF-16 text (byte-order mark " +
                            std::string(b0 == 0xFF ? "FF FE" : "FE FF") +
@@ -541,8 +541,7 @@ std::string CsvReader::HeaderList() const {
 
 int CsvReader::Require(const std::string& name) const {
   const int i = Find(name);
-  if (i < 0)
-    throw Error(source_ + ": missing column '" + name + "' (found: " + HeaderList() + ")");
+  if (i < 0) throw Error(source_ + ": missing column '" + name + "' (found: " + HeaderList() + ")");
   return i;
 }
 

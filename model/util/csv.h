@@ -19,10 +19,10 @@
 namespace fgc::util {
 
 struct CsvTable {
-  std::string source;                     // file name (for messages)
-  std::vector<std::string> header;        // trimmed, BOM removed
+  std::string source;                          // file name (for messages)
+  std::vector<std::string> header;             // trimmed, BOM removed
   std::vector<std::vector<std::string>> rows;  // trimmed cells
-  std::vector<int> line_numbers;          // 1-based source line of each row
+  std::vector<int> line_numbers;               // 1-based source line of each row
 
   // Index of a header column, or -1.
   int Find(const std::string& name) const;
@@ -129,7 +129,7 @@ class CsvReader {
   const Status& status() const { return status_; }
   long line() const { return line_; }  // lines read so far (1-based number of the last one)
 
-  std::uint64_t size_bytes() const { return size_; }  // file size (text size for FromString)
+  std::uint64_t size_bytes() const { return size_; }      // file size (text size for FromString)
   std::uint64_t bytes_read() const { return consumed_; }  // up to the end of the last line
   // Data rows still to come, estimated from the mean length of the rows read so far (0 before
   // the first row): lets a reader reserve its vectors once instead of doubling them.

@@ -31,8 +31,8 @@ Status CheckStat(const std::string& path, const struct stat& st, std::uint64_t m
   if (size > max_bytes)
     return InvalidArgument(path + ": " + DescribeBytes(size) +
                            (size >= 1024 ? " (" + std::to_string(size) + " bytes)" : "") +
-                           " is over the " + DescribeBytes(max_bytes) + " limit for " +
-                           what + "; expected a smaller file (FGC_MAX_INPUT_BYTES=<bytes> " +
+                           " is over the " + DescribeBytes(max_bytes) + " limit for " + what +
+                           "; expected a smaller file (FGC_MAX_INPUT_BYTES=<bytes> " +
                            "raises the limit)");
   return Status::Ok();
 }
@@ -88,8 +88,8 @@ Expected<int> OpenInputFile(const std::string& path, std::uint64_t max_bytes,
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return OpenError(path, errno, what);
   struct stat st {};
-  Status s = ::fstat(fd, &st) == 0 ? CheckStat(path, st, max_bytes, what)
-                                   : OpenError(path, errno, what);
+  Status s =
+      ::fstat(fd, &st) == 0 ? CheckStat(path, st, max_bytes, what) : OpenError(path, errno, what);
   if (s.ok()) {
     const int flags = ::fcntl(fd, F_GETFL);
     if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
@@ -122,8 +122,8 @@ Expected<std::string> ReadInputFile(const std::string& path, std::uint64_t max_b
     text.append(buf, static_cast<std::size_t>(n));
     if (text.size() > max_bytes) {
       ::close(*fd);
-      return InvalidArgument(path + ": grew past the " + DescribeBytes(max_bytes) +
-                             " limit for " + what + " while it was read; expected a smaller file");
+      return InvalidArgument(path + ": grew past the " + DescribeBytes(max_bytes) + " limit for " +
+                             what + " while it was read; expected a smaller file");
     }
   }
   ::close(*fd);
@@ -132,7 +132,8 @@ Expected<std::string> ReadInputFile(const std::string& path, std::uint64_t max_b
 
 namespace {
 Status WithMissingMessage(Status s, const std::string& missing_message) {
-  if (s.code() == StatusCode::kNotFound && !missing_message.empty()) return NotFound(missing_message);
+  if (s.code() == StatusCode::kNotFound && !missing_message.empty())
+    return NotFound(missing_message);
   return s;
 }
 }  // namespace

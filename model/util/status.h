@@ -38,7 +38,9 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-inline Status InvalidArgument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
+inline Status InvalidArgument(std::string m) {
+  return {StatusCode::kInvalidArgument, std::move(m)};
+}
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
 inline Status IoError(std::string m) { return {StatusCode::kIoError, std::move(m)}; }
 
@@ -46,16 +48,26 @@ inline Status IoError(std::string m) { return {StatusCode::kIoError, std::move(m
 template <typename T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : value_(std::move(value)) {}  // NOLINT: implicit by design
+  Expected(T value) : value_(std::move(value)) {}         // NOLINT: implicit by design
   Expected(Status status) : status_(std::move(status)) {  // NOLINT
-    if (status_.ok()) throw std::logic_error("Expected constructed from an ok Status without value");
+    if (status_.ok())
+      throw std::logic_error("Expected constructed from an ok Status without value");
   }
   bool ok() const { return value_.has_value(); }
   explicit operator bool() const { return ok(); }
   const Status& status() const { return status_; }
-  T& value() & { Require(); return *value_; }
-  const T& value() const& { Require(); return *value_; }
-  T&& value() && { Require(); return std::move(*value_); }
+  T& value() & {
+    Require();
+    return *value_;
+  }
+  const T& value() const& {
+    Require();
+    return *value_;
+  }
+  T&& value() && {
+    Require();
+    return std::move(*value_);
+  }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
@@ -90,9 +102,9 @@ inline void ThrowIfError(const Status& s) {
 
 // Precondition check for programmer errors: throws std::logic_error with the
 // location so tests can see it and the CLI reports it loudly.
-#define FGC_CHECK(cond, msg)                                                              \
-  do {                                                                                    \
-    if (!(cond))                                                                          \
-      throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) +     \
-                             ": check failed: " #cond ": " + std::string(msg));           \
+#define FGC_CHECK(cond, msg)                                                          \
+  do {                                                                                \
+    if (!(cond))                                                                      \
+      throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
+                             ": check failed: " #cond ": " + std::string(msg));       \
   } while (0)

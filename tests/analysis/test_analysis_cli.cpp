@@ -78,7 +78,8 @@ void ExpectMatchesReference(const json& got, const json& ref, const std::string&
   } else if (ref.is_number()) {
     ASSERT_TRUE(got.is_number()) << where;
     const double g = got.get<double>(), r = ref.get<double>();
-    EXPECT_LE(std::abs(g - r), 1e-6 * std::max(1.0, std::abs(r))) << where << ": " << g << " vs " << r;
+    EXPECT_LE(std::abs(g - r), 1e-6 * std::max(1.0, std::abs(r)))
+        << where << ": " << g << " vs " << r;
   } else {
     EXPECT_EQ(got, ref) << where;
   }

@@ -53,12 +53,13 @@ TEST(PhaseAttitude, FoldsKnownWaveformWithOnsetAndPeriod) {
     EXPECT_NEAR(pb.window_start_s, pb.start_s, 0.5 * s.dt_s + 1e-9);
     EXPECT_NEAR(pb.window_end_s, pb.end_s, 0.5 * s.dt_s + 1e-9);
     // Roll: rest-zeroed box average of A sin over the window (midpoint rule: A w^2 dt^2 / 24).
-    EXPECT_NEAR(pb.mean_rad[kRoll] / kDeg, SinMean(s.a_deg, 8.0, pb.window_start_s, pb.window_end_s),
-                2e-5)
+    EXPECT_NEAR(pb.mean_rad[kRoll] / kDeg,
+                SinMean(s.a_deg, 8.0, pb.window_start_s, pb.window_end_s), 2e-5)
         << "bin " << b;
     // Pitch: B cos(4 pi phi), half-period sine shifted by T/8.
     const double w = 4 * M_PI / 8.0;
-    const double pitch = s.b_deg * (std::sin(w * pb.window_end_s) - std::sin(w * pb.window_start_s)) /
+    const double pitch = s.b_deg *
+                         (std::sin(w * pb.window_end_s) - std::sin(w * pb.window_start_s)) /
                          (w * (pb.window_end_s - pb.window_start_s));
     EXPECT_NEAR(pb.mean_rad[kPitch] / kDeg, pitch, 5e-5) << "bin " << b;  // B w^2 dt^2 / 24 = 3e-5
     // Identical cycles (T = 800 samples): no cycle-to-cycle scatter, sigma = the floor.
@@ -66,7 +67,8 @@ TEST(PhaseAttitude, FoldsKnownWaveformWithOnsetAndPeriod) {
     EXPECT_NEAR(pb.sigma_rad[kRoll], o.sigma_floor_rad, 1e-12);
     // Spread: the waveform's variation within the bin only (small, > 0 where it is steep).
     EXPECT_LT(pb.spread_rad[kRoll] / kDeg, 0.2);
-    // Drift regressor: mean of t - centre over the bin's samples; cycles symmetric about the centre.
+    // Drift regressor: mean of t - centre over the bin's samples; cycles symmetric about the
+    // centre.
     EXPECT_NEAR(pb.mean_time_s, pb.centre_s() - 4.0 + 0.0, 0.01);
   }
   EXPECT_EQ(samples, 3 * 800);
@@ -117,7 +119,8 @@ TEST(PhaseAttitude, TooManyBinsAndBadOptionsAreErrors) {
   o.bins = 2000;  // 4 ms bins at 10 ms sampling
   auto f = FoldAttitude(a, o);
   ASSERT_FALSE(f.ok());
-  EXPECT_NE(f.status().message().find("holds no sample"), std::string::npos) << f.status().message();
+  EXPECT_NE(f.status().message().find("holds no sample"), std::string::npos)
+      << f.status().message();
   o.bins = 2;
   EXPECT_NE(FoldAttitude(a, o).status().message().find("bins:"), std::string::npos);
   o = PhaseFoldOptions{};
@@ -133,7 +136,10 @@ TEST(PhaseAttitude, CsvAndJsonCarryEveryBin) {
   const PhaseAttitude f = util::ValueOrThrow(FoldAttitude(a, o));
   const std::string csv = PhaseAttitudeCsv({"x.csv"}, {&f});
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 17);
-  EXPECT_EQ(csv.rfind("file,bin,phase_start_s,phase_end_s,phase_centre_s,samples,cycles,roll_mean_deg", 0), 0u);
+  EXPECT_EQ(
+      csv.rfind("file,bin,phase_start_s,phase_end_s,phase_centre_s,samples,cycles,roll_mean_deg",
+                0),
+      0u);
   const nlohmann::json j = PhaseAttitudeJson(f);
   EXPECT_EQ(j["bins"].size(), 16u);
   EXPECT_EQ(j["cycles"], 3);

@@ -14,8 +14,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <iostream>
+#include <map>
 #include <random>
 
 #include "calib/bench_prediction.h"
@@ -64,7 +64,6 @@ void BM_Fit30Cases(benchmark::State& state) {
 }
 BENCHMARK(BM_Fit30Cases)->Unit(benchmark::kMillisecond)->Iterations(5);
 
-
 // Normalised errors z = log(value / truth) / std_log of the fitted parameters:
 // rms z ~ 1 when the intervals are right (< 1: too wide, > 1: too narrow).
 void AddZ(const IdentifyResult& fit, double* z2_sum, int* n) {
@@ -111,7 +110,13 @@ void BM_MonteCarloDemo(benchmark::State& state) {
   state.counters["worst_abs_error_pct"] = worst_err;
   state.counters["worst_compensation_diff_mm"] = worst_comp;
 }
-BENCHMARK(BM_MonteCarloDemo)->Args({20, 0})->Args({6, 0})->Args({6, 1})->Args({6, 2})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_MonteCarloDemo)
+    ->Args({20, 0})
+    ->Args({6, 0})
+    ->Args({6, 1})
+    ->Args({6, 2})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 // Issue 11: 20 runs of the soft-servo chain (video -> tracks -> fit of all nine
 // parameters from EF-I's file); coverage of the 95 % intervals.
@@ -147,7 +152,8 @@ void BM_MonteCarloSoftServoDemo(benchmark::State& state) {
       std::filesystem::remove_all(o.out_dir);
     }
   }
-  for (const auto& [name, n] : covered_by) std::cerr << "  " << name << ": " << n << "/" << repeats << "\n";
+  for (const auto& [name, n] : covered_by)
+    std::cerr << "  " << name << ": " << n << "/" << repeats << "\n";
   state.counters["coverage"] = total ? static_cast<double>(covered) / total : 0.0;
   state.counters["parameter_runs"] = total;
   state.counters["rms_z"] = nz ? std::sqrt(z2 / nz) : 0.0;
@@ -162,8 +168,8 @@ BENCHMARK(BM_MonteCarloSoftServoDemo)->Arg(20)->Iterations(1)->Unit(benchmark::k
 void BM_Fit40CasesSoftServo(benchmark::State& state) {
   const model::RobotModel truth = util::ValueOrThrow(
       model::LoadRobot(std::string(FGC_TEST_DATA_DIR) + "/robots/soft_servo_example.yaml"));
-  const model::RobotModel start = util::ValueOrThrow(
-      model::LoadRobot(std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml"));
+  const model::RobotModel start =
+      util::ValueOrThrow(model::LoadRobot(std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml"));
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
   Experiment ex;
@@ -198,7 +204,6 @@ void BM_Fit40CasesSoftServo(benchmark::State& state) {
   state.counters["fitted_parameters"] = fitted;
 }
 BENCHMARK(BM_Fit40CasesSoftServo)->Unit(benchmark::kMillisecond)->Iterations(5);
-
 
 // Issue 17 item 4: Monte-Carlo coverage of the walking-log fit.
 void BM_MonteCarloWalk(benchmark::State& state) {
@@ -257,8 +262,8 @@ void BM_MonteCarloWalk(benchmark::State& state) {
         for (const ParameterEstimate& p : fit.parameters)
           if (p.name == name) {
             // (the mounting yaw is an angle: compare modulo 360 deg)
-            const double d = name == "imu_mount_yaw" ? std::remainder(value - p.value, 360.0)
-                                                     : value - p.value;
+            const double d =
+                name == "imu_mount_yaw" ? std::remainder(value - p.value, 360.0) : value - p.value;
             ni += std::abs(d) <= 1.96 * p.std ? 1 : 0;
           }
       comb_in += ci, comb_total += ct, nu_in += ni, nu_total += 4;

@@ -125,13 +125,15 @@ TEST_F(CalibCli, SoftServoContract) {
   ASSERT_EQ(j["parameters"].size(), 9u);
   for (const auto& p : j["parameters"]) {
     EXPECT_TRUE(p["identifiable"].get<bool>()) << p.dump();
-    EXPECT_LT(std::abs(p["value"].get<double>() / p["truth"].get<double>() - 1.0), 0.03) << p.dump();
+    EXPECT_LT(std::abs(p["value"].get<double>() / p["truth"].get<double>() - 1.0), 0.03)
+        << p.dump();
   }
   EXPECT_TRUE(j["fit_quality"]["ok"].get<bool>());
   for (const char* k : {"chi2", "dof", "chi2_per_dof", "p_value", "ok", "worst_cases"})
     EXPECT_TRUE(j["fit_quality"].contains(k)) << k;
-  const cli_test::CliResult fix = cli_test::Run(base + " --joints fix --allow-unidentifiable --out " +
-                                                P("fix.yaml") + " --report " + P("rep_fix"));
+  const cli_test::CliResult fix =
+      cli_test::Run(base + " --joints fix --allow-unidentifiable --out " + P("fix.yaml") +
+                    " --report " + P("rep_fix"));
   nlohmann::json jf = nlohmann::json::parse(std::ifstream(P("rep_fix/report.json")));
   EXPECT_FALSE(jf["fit_quality"]["ok"].get<bool>());
   EXPECT_NE(fix.out.find("WARNING: FIT QUALITY"), std::string::npos) << fix.all();

@@ -155,15 +155,16 @@ TEST(Experiment, RotationAndStaticBiasParts) {
       head +
       "    measured: {displacement_mm: [1, 2, 3], cov_mm2: [4, 0, 0, 0, 4, 0, 0, 0, 4], "
       "cov_static_mm2: [1, 0, 0, 0, 1, 0, 0, 0, 1], rotation_deg: [0.5, -0.25, 2], "
-      "cov_deg2: [0.01, 0, 0, 0, 0.04, 0, 0, 0, 0.09], cov_static_deg2: [0.005, 0, 0, 0, 0, 0, 0, 0, 0]}\n";
+      "cov_deg2: [0.01, 0, 0, 0, 0.04, 0, 0, 0, 0.09], cov_static_deg2: [0.005, 0, 0, 0, 0, 0, 0, "
+      "0, 0]}\n";
   Experiment a = util::ValueOrThrow(ParseExperimentYaml(good, "rot.yaml"));
   const BenchCase& c = a.cases[0];
   const double rad = M_PI / 180.0;
   EXPECT_TRUE(c.has_rotation);
   EXPECT_NEAR(c.measured_rotation_rad.z(), 2 * rad, 1e-15);
-  EXPECT_NEAR(c.rotation_cov_rad2(1, 1), 0.04 * rad * rad, 1e-18);     // (0.2 deg)^2
+  EXPECT_NEAR(c.rotation_cov_rad2(1, 1), 0.04 * rad * rad, 1e-18);  // (0.2 deg)^2
   EXPECT_NEAR(c.rotation_static_cov_rad2(0, 0), 0.005 * rad * rad, 1e-18);
-  EXPECT_NEAR(c.measurement_static_cov_m2(2, 2), 1e-6, 1e-18);          // 1 mm^2
+  EXPECT_NEAR(c.measurement_static_cov_m2(2, 2), 1e-6, 1e-18);  // 1 mm^2
   Experiment b = util::ValueOrThrow(ParseExperimentYaml(ExperimentToYaml(a), "rt.yaml"));
   const BenchCase& d = b.cases[0];
   EXPECT_TRUE(d.has_rotation);
@@ -179,7 +180,8 @@ TEST(Experiment, RotationAndStaticBiasParts) {
            {"{displacement_mm: [1, 2, 3], rotation_deg: [100, 0, 0]}", "under 90 deg"},
            {"{displacement_mm: [1, 2, 3], rotation_deg: [1, 0, 0], sigma_deg: [1, 0, 1]}",
             "sigma_deg"},
-           {"{displacement_mm: [1, 2, 3], cov_mm2: [1, 0, 0, 0, 1, 0, 0, 0, 1], cov_static_mm2: [2, "
+           {"{displacement_mm: [1, 2, 3], cov_mm2: [1, 0, 0, 0, 1, 0, 0, 0, 1], cov_static_mm2: "
+            "[2, "
             "0, 0, 0, 1, 0, 0, 0, 1]}",
             "cov_static_mm2"},
            {"{displacement_mm: [1, 2, 3], cov_static_mm2: [1, 0, 0, 0, 1, 0, 0, 0, 1]}",

@@ -47,7 +47,8 @@ Experiment LoadResolved(const std::string& file, const model::RobotModel& robot)
 
 double WorstRelativeError(const IdentifyResult& r) {
   double worst = 0.0;
-  for (const ParameterEstimate& p : r.parameters) worst = std::max(worst, std::abs(p.value / *p.truth - 1.0));
+  for (const ParameterEstimate& p : r.parameters)
+    worst = std::max(worst, std::abs(p.value / *p.truth - 1.0));
   return worst;
 }
 
@@ -62,8 +63,7 @@ void ExpectForwardMatches(const std::string& file, const std::string& truth_file
     ASSERT_TRUE(c.has_measurement && c.has_rotation) << c.name;
     const BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
     worst_mm = std::max(worst_mm, 1e3 * (p.displacement_m - c.measured_displacement_m).norm());
-    worst_deg =
-        std::max(worst_deg, kRadToDeg * (p.rotation_rad - c.measured_rotation_rad).norm());
+    worst_deg = std::max(worst_deg, kRadToDeg * (p.rotation_rad - c.measured_rotation_rad).norm());
     smallest_mm = std::min(smallest_mm, 1e3 * c.measured_displacement_m.norm());
   }
   std::cout << file << ": forward statics vs generator: worst " << worst_mm << " mm, " << worst_deg

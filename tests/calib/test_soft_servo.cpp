@@ -52,7 +52,8 @@ void Measure(const model::RobotModel& truth, double sigma_mm, double sigma_deg, 
   const double sd = sigma_deg * 3.14159265358979323846 / 180.0;
   for (BenchCase& c : ex->cases) {
     BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
-    c.measured_displacement_m = p.displacement_m + sigma_mm * 1e-3 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    c.measured_displacement_m =
+        p.displacement_m + sigma_mm * 1e-3 * Eigen::Vector3d(n(rng), n(rng), n(rng));
     c.has_measurement = true;
     if (sigma_deg > 0) {
       c.has_rotation = true;
@@ -67,7 +68,8 @@ void Measure(const model::RobotModel& truth, double sigma_mm, double sigma_deg, 
 // templated FK rotation (an independent path: matrix products, no twists).
 TEST(FootRotation, AngularJacobianMatchesFiniteDifferences) {
   const model::RobotModel r = SoftServo();
-  for (model::BendingModel b : {model::BendingModel::kPaperAtan, model::BendingModel::kEulerBernoulli}) {
+  for (model::BendingModel b :
+       {model::BendingModel::kPaperAtan, model::BendingModel::kEulerBernoulli}) {
     for (int li = 0; li < r.num_legs(); ++li) {
       const model::LegModel& leg = r.legs[li];
       double q[3] = {0.3, -0.2, 0.4}, w[6] = {1e-3, -2e-3, 1.5e-3, 0.5e-3, -1e-3, 2e-3};
@@ -78,12 +80,16 @@ TEST(FootRotation, AngularJacobianMatchesFiniteDifferences) {
       for (int v = 0; v < 9; ++v) {
         const double h = 1e-6;
         double qp[3], qm[3], wp[6], wm[6];
-        std::copy(q, q + 3, qp), std::copy(q, q + 3, qm), std::copy(w, w + 6, wp), std::copy(w, w + 6, wm);
-        if (v < 6) wp[v] += h, wm[v] -= h;
-        else qp[v - 6] += h, qm[v - 6] -= h;
+        std::copy(q, q + 3, qp), std::copy(q, q + 3, qm), std::copy(w, w + 6, wp),
+            std::copy(w, w + 6, wm);
+        if (v < 6)
+          wp[v] += h, wm[v] -= h;
+        else
+          qp[v - 6] += h, qm[v - 6] -= h;
         const Eigen::Matrix3d Rp = model::BodyFootRotation<double>(leg, b, qp, wp);
         const Eigen::Matrix3d Rm = model::BodyFootRotation<double>(leg, b, qm, wm);
-        const Eigen::Vector3d fd = RotationVector<double>(Eigen::Matrix3d(Rp * Rm.transpose())) / (2 * h);
+        const Eigen::Vector3d fd =
+            RotationVector<double>(Eigen::Matrix3d(Rp * Rm.transpose())) / (2 * h);
         EXPECT_LT((fd - d.J_rot.col(v)).norm(), 1e-6 * std::max(1.0, fd.norm()))
             << leg.name << " variable " << v;
       }
@@ -131,7 +137,8 @@ TEST(FootRotation, SixRowResidualJacobianMatchesFiniteDifferences) {
       ASSERT_TRUE(cost->Evaluate(pm.data(), rm, nullptr));
       for (int k = 0; k < 6; ++k) {
         const double fd = (rp[k] - rm[k]) / (2 * h);
-        EXPECT_NEAR(jac[i][k], fd, 1e-4 * std::max(1.0, std::abs(fd))) << c.name << " p" << i << " r" << k;
+        EXPECT_NEAR(jac[i][k], fd, 1e-4 * std::max(1.0, std::abs(fd)))
+            << c.name << " p" << i << " r" << k;
       }
     }
   }
@@ -180,7 +187,8 @@ TEST(SoftServoFit, DefaultOptionsRecoverAllNineFromTheRigidFile) {
   for (const ParameterEstimate& p : r->parameters) {
     EXPECT_TRUE(p.identifiable) << p.name << " rel std " << p.data_rel_std;
     EXPECT_FALSE(p.fixed) << p.name;
-    EXPECT_LT(std::abs(p.value / *p.truth - 1.0), 0.03) << p.name << " " << p.value << " vs " << *p.truth;
+    EXPECT_LT(std::abs(p.value / *p.truth - 1.0), 0.03)
+        << p.name << " " << p.value << " vs " << *p.truth;
   }
   EXPECT_TRUE(r->fit_quality.ok) << r->fit_quality.chi2_per_dof;
   EXPECT_LT(r->fit_quality.chi2_per_dof, 2.0);
@@ -235,7 +243,8 @@ TEST(SoftServoFit, HeldJointsGiveAPoorFitAndTheDiagnosisNamesThem) {
   EXPECT_LT(r.fit_quality.chi2_per_dof_joints_free, 2.0);
   ASSERT_FALSE(r.warnings.empty());
   EXPECT_NE(r.warnings[0].find("FIT QUALITY"), std::string::npos) << r.warnings[0];
-  EXPECT_NE(r.fit_quality.diagnosis.find("q3.stiffness"), std::string::npos) << r.fit_quality.diagnosis;
+  EXPECT_NE(r.fit_quality.diagnosis.find("q3.stiffness"), std::string::npos)
+      << r.fit_quality.diagnosis;
   EXPECT_NE(r.fit_quality.diagnosis.find("--joints fit"), std::string::npos);
   ASSERT_FALSE(r.fit_quality.worst.empty());
 }
@@ -245,7 +254,8 @@ TEST(SoftServoFit, AutoHoldsRigidJoints) {
   const model::RobotModel truth = Ef1();
   Experiment ex = RandomCases(truth, 30, 51);
   Measure(truth, 0.01, 0.02, 52, &ex);
-  IdentifyResult r = util::ValueOrThrow(Identify(testing::WithLinkK(truth, 500), ex, IdentifyOptions{}, &truth));
+  IdentifyResult r =
+      util::ValueOrThrow(Identify(testing::WithLinkK(truth, 500), ex, IdentifyOptions{}, &truth));
   for (const ParameterEstimate& p : r.parameters) {
     if (p.unit == "N m/rad") {
       EXPECT_TRUE(p.fixed) << p.name;
@@ -303,7 +313,8 @@ TEST(FitQuality, ChiSquareSurvivalFunction) {
   EXPECT_NEAR(RegularizedGammaQ(5.0, 18.307 / 2), 0.05, 2e-4);
   EXPECT_NEAR(RegularizedGammaQ(50.0, 124.342 / 2), 0.05, 2e-4);  // chi2_100, 0.95 quantile
   EXPECT_NEAR(RegularizedGammaQ(50.0, 135.807 / 2), 0.01, 2e-4);  // chi2_100, 0.99 quantile
-  for (double x : {0.1, 1.0, 7.0, 40.0}) EXPECT_NEAR(RegularizedGammaQ(1.0, x / 2), std::exp(-x / 2), 1e-12);
+  for (double x : {0.1, 1.0, 7.0, 40.0})
+    EXPECT_NEAR(RegularizedGammaQ(1.0, x / 2), std::exp(-x / 2), 1e-12);
 }
 
 }  // namespace

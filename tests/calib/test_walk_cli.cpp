@@ -29,9 +29,12 @@ class WalkCli : public ::testing::Test {
 };
 
 TEST_F(WalkCli, CalibrateWalkReportContractAndValidateJsonShape) {
-  const cli_test::CliResult fit = cli_test::Run(
-      "calibrate-walk --imu " + kImu + "XYZ_no_1.csv --no-fgc --gait ambling --period 8.04 "
-      "--fit-mount-yaw --out " + P("fitted.yaml") + " --report " + P("rep"), 120);
+  const cli_test::CliResult fit =
+      cli_test::Run("calibrate-walk --imu " + kImu +
+                        "XYZ_no_1.csv --no-fgc --gait ambling --period 8.04 "
+                        "--fit-mount-yaw --out " +
+                        P("fitted.yaml") + " --report " + P("rep"),
+                    120);
   ASSERT_EQ(fit.code, 0) << fit.all();
   EXPECT_EQ(cli_test::ForeignLogLine(fit.err), "") << fit.err;
   (void)util::ValueOrThrow(model::LoadRobot(P("fitted.yaml")));
@@ -39,8 +42,8 @@ TEST_F(WalkCli, CalibrateWalkReportContractAndValidateJsonShape) {
   ASSERT_TRUE(j["parameters"].is_array());
   bool stiffness = false, offset = false, shift = false;
   for (const auto& p : j["parameters"]) {
-    for (const char* k : {"name", "value", "std", "std_log", "ci95_low", "ci95_high", "unit",
-                          "identifiable"})
+    for (const char* k :
+         {"name", "value", "std", "std_log", "ci95_low", "ci95_high", "unit", "identifiable"})
       EXPECT_TRUE(p.contains(k)) << k << " in " << p.dump();
     const std::string name = p["name"];
     stiffness = stiffness || name == "link1.EI_x";
@@ -57,14 +60,17 @@ TEST_F(WalkCli, CalibrateWalkReportContractAndValidateJsonShape) {
   for (const auto& c : j["stiffness_combinations"])
     for (const char* k : {"singular_value", "log_std", "identifiable", "fitted", "direction"})
       EXPECT_TRUE(c.contains(k)) << k;
-  for (const char* f : {"parameters.csv", "phase_fit.csv", "combinations.csv",
-                        "phase_attitude.csv", "measured_vs_predicted.png"})
+  for (const char* f : {"parameters.csv", "phase_fit.csv", "combinations.csv", "phase_attitude.csv",
+                        "measured_vs_predicted.png"})
     EXPECT_TRUE(fs::exists(P("rep/") + f)) << f;
 
-  const cli_test::CliResult val = cli_test::Run(
-      "validate --robot " + P("fitted.yaml") + " --table-robot " + std::string(FGC_TEST_DATA_DIR) +
-      "/robots/ef1.yaml --imu " + kImu + "XYZ_forwardNew_2.csv --fgc --period 8.04 "
-      "--walk-report " + P("rep/report.json") + " --json --out " + P("val"), 120);
+  const cli_test::CliResult val =
+      cli_test::Run("validate --robot " + P("fitted.yaml") + " --table-robot " +
+                        std::string(FGC_TEST_DATA_DIR) + "/robots/ef1.yaml --imu " + kImu +
+                        "XYZ_forwardNew_2.csv --fgc --period 8.04 "
+                        "--walk-report " +
+                        P("rep/report.json") + " --json --out " + P("val"),
+                    120);
   ASSERT_EQ(val.code, 0) << val.all();
   const nlohmann::json v = nlohmann::json::parse(val.out);
   ASSERT_TRUE(v["files"].contains("XYZ_forwardNew_2.csv")) << val.out;
@@ -109,8 +115,8 @@ TEST_F(WalkCli, BadInputIsAUsageErrorNamingTheFlag) {
        "--nuisance"},
   };
   for (const Row& r : rows) {
-    const cli_test::CliResult run =
-        cli_test::Run(r.args + (r.args.rfind("calibrate-walk", 0) == 0 ? " --report " + P("rep") : ""), 60);
+    const cli_test::CliResult run = cli_test::Run(
+        r.args + (r.args.rfind("calibrate-walk", 0) == 0 ? " --report " + P("rep") : ""), 60);
     EXPECT_EQ(run.code, 2) << r.args << "\n" << run.all();
     EXPECT_NE(run.err.find(r.expect), std::string::npos) << r.args << "\n" << run.err;
     EXPECT_FALSE(fs::exists(P("o.yaml"))) << r.args;
@@ -121,7 +127,8 @@ TEST_F(WalkCli, BadInputIsAUsageErrorNamingTheFlag) {
 TEST_F(WalkCli, UnreadableLogIsARuntimeErrorNamingTheFile) {
   std::ofstream(P("other.csv")) << "a,b,c\n1,2,3\n";
   const cli_test::CliResult c = cli_test::Run(
-      "calibrate-walk --imu " + P("other.csv") + " --out " + P("o.yaml") + " --report " + P("rep"), 60);
+      "calibrate-walk --imu " + P("other.csv") + " --out " + P("o.yaml") + " --report " + P("rep"),
+      60);
   EXPECT_EQ(c.code, 1) << c.all();
   EXPECT_NE(c.err.find("other.csv: unknown IMU log layout"), std::string::npos) << c.err;
   EXPECT_FALSE(fs::exists(P("o.yaml")));

@@ -113,13 +113,14 @@ TEST(WalkFit, JacobianMatchesIndependentFiniteDifferences) {
   }
   WalkFitOptions opt;
   opt.fit_yaw = true;  // every nuisance column: off roll/pitch/yaw, shift, drift; then psi
-  const std::vector<double> nu = {0.01, -0.02, 0.005, 0.31, 1e-4,   // log 0
-                                  -0.01, 0.015, 0.0, -0.27, -2e-4,  // log 1
-                                  0.35};                            // mount yaw
+  const std::vector<double> nu = {0.01,  -0.02, 0.005, 0.31,  1e-4,   // log 0
+                                  -0.01, 0.015, 0.0,   -0.27, -2e-4,  // log 1
+                                  0.35};                              // mount yaw
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   ASSERT_TRUE(detail::WalkResiduals(robot, wm, logs, opt, nu, &r, &J).ok());
-  const std::vector<StiffnessParameter> params = MakeStiffnessParameters(robot, ParameterScope::kShared);
+  const std::vector<StiffnessParameter> params =
+      MakeStiffnessParameters(robot, ParameterScope::kShared);
   const int P = static_cast<int>(params.size());
   ASSERT_EQ(J.cols(), P + static_cast<int>(nu.size()));
   auto residuals = [&](const model::RobotModel& rob, const std::vector<double>& n) {
@@ -199,7 +200,8 @@ TEST(WalkFit, RecoversSyntheticTruthWithinIntervals) {
               << " onset " << wl.phases.onset_s << "\n";
     for (int k = 0; k < 3; ++k) {
       for (int q = 0; q < 3; ++q)
-        std::cout << r.combinations[k].components[q].second << "*" << r.combinations[k].components[q].first << " ";
+        std::cout << r.combinations[k].components[q].second << "*"
+                  << r.combinations[k].components[q].first << " ";
       std::cout << "\n";
     }
   }
@@ -289,7 +291,7 @@ TEST(WalkFit, BundledNoFgcLogNeedsTheMountYawAndSaysSo) {
   WalkLog wl;
   wl.name = "XYZ_no_1.csv";
   wl.phases = Fold(util::ValueOrThrow(analysis::ReadImuLog(std::string(FGC_TEST_DATA_DIR) +
-                                                          "/samples/imu/XYZ_no_1.csv")),
+                                                           "/samples/imu/XYZ_no_1.csv")),
                    8.04);
   const WalkFitResult plain = util::ValueOrThrow(FitWalk(robot, wm, {wl}, WalkFitOptions{}));
   EXPECT_FALSE(plain.fit_quality.ok);

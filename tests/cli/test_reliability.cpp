@@ -345,8 +345,7 @@ TEST(Reliability, TagIdListsMustBeIntegers) {
   Scratch s("rel_ids");
   ExpectError(Fgc("track x.mp4 --ids 1.5 --out " + Q(s.out("t.csv"))), 2,
               {"--ids", "expected tag ids like 0,1,4-7, got '1.5'"});
-  ExpectError(Fgc("tag-sheet --ids 3x-5 --out " + Q(s.out("t.svg"))), 2,
-              {"--ids", "got '3x-5'"});
+  ExpectError(Fgc("tag-sheet --ids 3x-5 --out " + Q(s.out("t.svg"))), 2, {"--ids", "got '3x-5'"});
   ExpectError(Fgc("tag-sheet --ids 5-2 --out " + Q(s.out("t.svg"))), 2,
               {"--ids", "expected a range FIRST-LAST"});
   ExpectNoOutput(s.out());
@@ -412,11 +411,12 @@ TEST(Reliability, BoardCameraSceneUnknownKeys) {
               1, {"board.yaml:6", "tagSpacng", "did you mean tagSpacing?"});
   ExpectNoOutput(s.out());
   WriteTaglessVideo(s.in("blank.avi"), 3);
-  WriteText(s.in("cam.yaml"),
-            "%YAML:1.0\n---\nimage_width: 64\nimage_height: 48\ncamera_matrix: !!opencv-matrix\n"
-            "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 50., 0., 32., 0., 50., 24., 0., 0., 1. ]\n"
-            "distortion_coeficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
-            "   data: [ 0., 0., 0., 0., 0. ]\n");
+  WriteText(
+      s.in("cam.yaml"),
+      "%YAML:1.0\n---\nimage_width: 64\nimage_height: 48\ncamera_matrix: !!opencv-matrix\n"
+      "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 50., 0., 32., 0., 50., 24., 0., 0., 1. ]\n"
+      "distortion_coeficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+      "   data: [ 0., 0., 0., 0., 0. ]\n");
   ExpectError(Fgc("track " + Q(s.in("blank.avi")) + " --camera " + Q(s.in("cam.yaml")) +
                   " --tag-size-mm 20 --out " + Q(s.out("t.csv"))),
               1, {"cam.yaml", "distortion_coeficients", "did you mean distortion_coefficients?"});
@@ -712,9 +712,10 @@ TEST(Reliability, HugeFiniteValuesAreRangeErrors) {
   ExpectError(Fgc("compensate --robot " + Q(RobotWith(s, "mass_kg: 0.487", "mass_kg: 1e307")) +
                   " --format csv --out " + Q(s.out("c.csv"))),
               1, {"robot.yaml: mass_kg", "(0, 1000] kg", "'1e307'"});
-  ExpectError(Fgc("compensate --robot " + Q(RobotWith(s, "gravity_mps2: 9.8", "gravity_mps2: 1e307")) +
-                  " --format csv --out " + Q(s.out("c.csv"))),
-              1, {"robot.yaml: gravity_mps2", "(0, 1000] m/s^2"});
+  ExpectError(
+      Fgc("compensate --robot " + Q(RobotWith(s, "gravity_mps2: 9.8", "gravity_mps2: 1e307")) +
+          " --format csv --out " + Q(s.out("c.csv"))),
+      1, {"robot.yaml: gravity_mps2", "(0, 1000] m/s^2"});
   ExpectNoOutput(s.out());
 }
 
@@ -1002,7 +1003,8 @@ TEST(Reliability, CalibrateExperimentUnknownKeys) {
   Scratch s("rel_exp_unknown");
   const std::string head = "format_version: 1\n";
   const std::string c =
-      "cases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
+      "cases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, "
+      "1]}\n"
       "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n";
   struct Typo {
     std::string text, line, key, suggestion;
@@ -1012,8 +1014,9 @@ TEST(Reliability, CalibrateExperimentUnknownKeys) {
       {head + c + "    refrence_load: {force_N: [0, 0, 0]}\n", "e.yaml:8", "cases[0].refrence_load",
        "did you mean reference_load?"},
       {head + c + "    lod_typo: 1\n", "e.yaml:8", "cases[0].lod_typo", "unknown key"},
-      {head + "cases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, "
-              "0, 1]}\n    measured: {displacement_mm: [0, 0, 1], sigmamm: [1, 1, 1]}\n",
+      {head +
+           "cases:\n  - name: p01\n    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, "
+           "0, 1]}\n    measured: {displacement_mm: [0, 0, 1], sigmamm: [1, 1, 1]}\n",
        "e.yaml:7", "cases[0].measured.sigmamm", "did you mean sigma_mm?"},
   };
   for (const Typo& t : typos) {
@@ -1029,7 +1032,8 @@ TEST(Reliability, CalibrateExperimentUnknownKeys) {
 TEST(Reliability, CalibrateExperimentDuplicateCaseNames) {
   Scratch s("rel_exp_dup");
   std::string text =
-      "format_version: 1\ncases:\n  - &c {name: p01, leg: LF, q_cmd_rad: [0, 0, 0], load: {force_N: "
+      "format_version: 1\ncases:\n  - &c {name: p01, leg: LF, q_cmd_rad: [0, 0, 0], load: "
+      "{force_N: "
       "[0, 0, 1]}, measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}}\n";
   for (int k = 0; k < 200; ++k) text += "  - *c\n";
   WriteText(s.in("e.yaml"), text);
@@ -1663,8 +1667,8 @@ TEST(Reliability, DevZeroAndUrandomAsInputsAreRejectedAtOnce) {
       std::string args, flag, what;
     };
     const std::vector<Case> cases = {
-        {"analyse track --no-fgc " + dev + " --fps 30 --no-plot --out " + Q(s.out("t")),
-         "--no-fgc", "a track CSV"},
+        {"analyse track --no-fgc " + dev + " --fps 30 --no-plot --out " + Q(s.out("t")), "--no-fgc",
+         "a track CSV"},
         {"analyse attitude --fgc " + dev + " --no-plot --out " + Q(s.out("a")), "--fgc",
          "an IMU log (CSV)"},
         {"leg-solve --robot " + dev + " --leg RF --target 0.115,-0.090,-0.030", "--robot",
@@ -1698,9 +1702,8 @@ TEST(Reliability, DirectoryAndFifoAsInputs) {
   const std::string fifo = s.in("robot.yaml");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   double seconds = 0;
-  const CliResult r = FgcTimed("leg-solve --robot " + Q(fifo) +
-                                   " --leg RF --target 0.115,-0.090,-0.030",
-                               &seconds);
+  const CliResult r =
+      FgcTimed("leg-solve --robot " + Q(fifo) + " --leg RF --target 0.115,-0.090,-0.030", &seconds);
   ExpectError(r, 2, {"--robot: " + fifo + ": not a regular file (a FIFO (named pipe))"});
   EXPECT_LT(seconds, 5.0);
   ExpectNoOutput(s.out());
@@ -1714,17 +1717,17 @@ TEST(Reliability, NonRegularFileNamedByAnExperiment) {
             "format_version: 1\nrobot: /dev/zero\ncases:\n  - name: p01\n    leg: LF\n"
             "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
             "    measured: {displacement_mm: [0, 0, 1], sigma_mm: [0.05, 0.05, 0.05]}\n");
-  ExpectError(Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " +
-                  Q(s.out("fitted.yaml"))),
-              1, {"/dev/zero: not a regular file (a character device); expected a robot file"});
+  ExpectError(
+      Fgc("calibrate --experiment " + Q(s.in("e.yaml")) + " --out " + Q(s.out("fitted.yaml"))), 1,
+      {"/dev/zero: not a regular file (a character device); expected a robot file"});
   WriteText(s.in("t.yaml"),
             "format_version: 1\ntags: {family: tag36h11, foot_tag_size_mm: 12, foot_tag_id: 10, "
             "body_tag_ids: [0], body_R_group_rpy_deg: [0, 0, 0]}\ncases:\n  - name: p01\n"
             "    leg: LF\n    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n"
             "    video: {tracks: /dev/urandom, unloaded_frames: [0, 5], loaded_frames: [6, 11]}\n");
-  ExpectError(Fgc("calibrate --experiment " + Q(s.in("t.yaml")) + " --out " +
-                  Q(s.out("fitted.yaml"))),
-              1, {"/dev/urandom: not a regular file (a character device); expected an `fgc track` CSV"});
+  ExpectError(
+      Fgc("calibrate --experiment " + Q(s.in("t.yaml")) + " --out " + Q(s.out("fitted.yaml"))), 1,
+      {"/dev/urandom: not a regular file (a character device); expected an `fgc track` CSV"});
   ExpectNoOutput(s.out());
 }
 
@@ -1762,9 +1765,9 @@ TEST(Reliability, LargeGarbageCsvFailsAtTheFirstBadLine) {
   std::string bin = "pt1_cam1_X,pt1_cam1_Y\n1255.04,633.41\n";
   for (int i = 0; i < (4 << 20); ++i) bin += static_cast<char>(rng() & 0xff);
   WriteText(s.in("binary.csv"), bin);
-  r = FgcTimed("analyse track --no-fgc " + Q(s.in("binary.csv")) + " --fps 30 --no-plot --out " +
-                   Q(s.out()),
-               &seconds);
+  r = FgcTimed(
+      "analyse track --no-fgc " + Q(s.in("binary.csv")) + " --fps 30 --no-plot --out " + Q(s.out()),
+      &seconds);
   ExpectError(r, 1, {"binary.csv:3: "});
   EXPECT_TRUE(r.err.find("NUL byte") != std::string::npos ||
               r.err.find("not valid UTF-8") != std::string::npos)
@@ -1784,8 +1787,11 @@ TEST(Reliability, InputSizeLimits) {
     // check can be tested without a 2 GiB file.
     ScopedEnv limit("FGC_MAX_INPUT_BYTES", "4096");
     ExpectError(AnalyseTrack(s, s.in("t.csv")), 2,
-                {"--no-fgc: " + s.in("t.csv") + ": ", " (" + size + " bytes) is over the 4 KiB "
-                 "limit for a track CSV", "FGC_MAX_INPUT_BYTES=<bytes> raises the limit"});
+                {"--no-fgc: " + s.in("t.csv") + ": ",
+                 " (" + size +
+                     " bytes) is over the 4 KiB "
+                     "limit for a track CSV",
+                 "FGC_MAX_INPUT_BYTES=<bytes> raises the limit"});
     // The bundled robot (7 kB) is not a flag: its loader says it (exit 1).
     ExpectError(Fgc("leg-solve --leg RF --target 0.115,-0.090,-0.030"), 1,
                 {"ef1.yaml: ", "is over the 4 KiB limit for a robot file (YAML)"});

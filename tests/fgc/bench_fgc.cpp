@@ -58,8 +58,8 @@ static void BM_BoxQpSolve12(benchmark::State& state) {
   }
   Eigen::Matrix<double, 6, 1> Fc;
   Fc << dist.weight_N(), Eigen::Vector3d::Zero();
-  Eigen::Matrix<double, 12, 12> H = 2.0 * (500.0 * A.transpose() * A +
-                                           Eigen::Matrix<double, 12, 12>::Identity());
+  Eigen::Matrix<double, 12, 12> H =
+      2.0 * (500.0 * A.transpose() * A + Eigen::Matrix<double, 12, 12>::Identity());
   Eigen::Matrix<double, 12, 1> g = 2.0 * 500.0 * A.transpose() * Fc;
   Eigen::Matrix<double, 12, 1> lo = Eigen::Matrix<double, 12, 1>::Constant(-5.0),
                                hi = Eigen::Matrix<double, 12, 1>::Constant(5.0);

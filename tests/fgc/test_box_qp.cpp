@@ -57,9 +57,12 @@ Eigen::VectorXd BruteForce(const RandomQp& q) {
     std::vector<int> fr;
     int c = code;
     for (int i = 0; i < n; ++i, c /= 3) {
-      if (c % 3 == 1) x(i) = q.lo(i);
-      else if (c % 3 == 2) x(i) = q.hi(i);
-      else fr.push_back(i);
+      if (c % 3 == 1)
+        x(i) = q.lo(i);
+      else if (c % 3 == 2)
+        x(i) = q.hi(i);
+      else
+        fr.push_back(i);
     }
     const int m = static_cast<int>(fr.size());
     if (m > 0) {
@@ -241,7 +244,8 @@ TEST(BoxQp, EqualsCeresBoundedLeastSquaresOnForceProblems) {
     const double s = trial % 2 ? 500.0 : 50.0, alpha = 1.0;
     // Bounds tight enough (trial-dependent) that some become active.
     const double bound = trial % 3 == 0 ? 1.2 : 5.0;
-    Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -bound), hi = Eigen::VectorXd::Constant(n, bound);
+    Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -bound),
+                    hi = Eigen::VectorXd::Constant(n, bound);
 
     Eigen::MatrixXd H = 2.0 * (s * A.transpose() * A + alpha * Eigen::MatrixXd::Identity(n, n));
     Eigen::VectorXd g = 2.0 * s * A.transpose() * Fc;

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -11,8 +13,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "../cli_runner.h"
 #include "sweep_reference.h"
@@ -35,7 +35,8 @@ std::string ReadAll(const fs::path& p) {
   return ss.str();
 }
 fs::path TempDir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("fgc_cli_test_" + name + "_" + std::to_string(getpid()));
+  fs::path d =
+      fs::temp_directory_path() / ("fgc_cli_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -60,8 +61,8 @@ TEST(CliFgc, DistributeFeetFileAndInfeasibleBounds) {
   fs::path d = TempDir("feet");
   std::ofstream(d / "feet.csv") << "leg,x_m,y_m,z_m\nRF,0.115,-0.09,-0.03\nLH,-0.115,0.09,-0.03\n"
                                    "RH,-0.115,-0.09,-0.03\n";
-  CliResult r = Cli("distribute --stance RF,LH,RH --feet " + (d / "feet.csv").string() +
-              " --bound 1 --json");
+  CliResult r =
+      Cli("distribute --stance RF,LH,RH --feet " + (d / "feet.csv").string() + " --bound 1 --json");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("\"status\": \"infeasible\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("cannot balance"), std::string::npos);
@@ -84,7 +85,8 @@ TEST(CliFgc, BadFlagValuesExitTwo) {
 
 TEST(CliFgc, CompensateFormatsAndNoFgc) {
   fs::path d = TempDir("comp");
-  CliResult r = Cli("compensate --gait ambling --period 8 --no-fgc --out " + (d / "t.csv").string());
+  CliResult r =
+      Cli("compensate --gait ambling --period 8 --no-fgc --out " + (d / "t.csv").string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::istringstream csv(ReadAll(d / "t.csv"));
   std::string line;
@@ -105,9 +107,10 @@ TEST(CliFgc, CompensateFormatsAndNoFgc) {
   EXPECT_EQ(rows, 32);
   r = Cli("compensate --gait ambling --period 8 --format c-header --out " + (d / "t.h").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::ofstream(d / "use.c") << "#include \"t.h\"\nfloat f(void){return fgc_dq_rad[FGC_NUM_SAMPLES-1]"
-                                "[FGC_NUM_LEGS-1][FGC_NUM_JOINTS-1] + fgc_t_s[0] + FGC_PERIOD_S;}\n"
-                                "int g(void){return fgc_stance[0][0] + (fgc_leg_names[0][0]=='L');}\n";
+  std::ofstream(d / "use.c")
+      << "#include \"t.h\"\nfloat f(void){return fgc_dq_rad[FGC_NUM_SAMPLES-1]"
+         "[FGC_NUM_LEGS-1][FGC_NUM_JOINTS-1] + fgc_t_s[0] + FGC_PERIOD_S;}\n"
+         "int g(void){return fgc_stance[0][0] + (fgc_leg_names[0][0]=='L');}\n";
   const std::string cc = "cc -std=c99 -Wall -Werror -fsyntax-only -I" + d.string() + " " +
                          (d / "use.c").string() + " 2>&1";
   EXPECT_EQ(std::system(cc.c_str()), 0);
@@ -137,8 +140,11 @@ TEST(CliFgc, SimulateAndSweepWriteTheirFiles) {
   CliResult r = Cli("simulate --gait ambling --period 8 --tick 0.5 --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("peak-to-peak roll"), std::string::npos);
-  EXPECT_EQ(ReadAll(d / "fgc_simulate.csv").rfind("t_s,phase,stance,roll_nofgc_deg,pitch_nofgc_deg,"
-                                                  "com_dz_nofgc_mm,roll_fgc_deg,", 0), 0u);
+  EXPECT_EQ(ReadAll(d / "fgc_simulate.csv")
+                .rfind("t_s,phase,stance,roll_nofgc_deg,pitch_nofgc_deg,"
+                       "com_dz_nofgc_mm,roll_fgc_deg,",
+                       0),
+            0u);
   auto j = nlohmann::json::parse(ReadAll(d / "fgc_simulate.json"));
   EXPECT_LT(j["fgc"]["pitch_p2p_deg"].get<double>(), j["no_fgc"]["pitch_p2p_deg"].get<double>());
   r = Cli("sweep --points 5 --s-values 10,500 --out " + d.string());

@@ -151,7 +151,8 @@ TEST(OnlineCompensator, EqualsOfflineTableAtSamplingInstants) {
   // Ticks at 40 Hz merged with the sampling instants (some fall between ticks).
   std::vector<std::pair<double, int>> times;  // (t, sample index or -1)
   for (int tick = 0; tick < 320; ++tick) times.push_back({tick * 0.025, -1});
-  for (std::size_t k = 0; k < instants.size(); ++k) times.push_back({instants[k], static_cast<int>(k)});
+  for (std::size_t k = 0; k < instants.size(); ++k)
+    times.push_back({instants[k], static_cast<int>(k)});
   std::sort(times.begin(), times.end());
   int matched = 0;
   for (const auto& [time, sample] : times) {
@@ -222,7 +223,7 @@ TEST(Simulation, FgcRemovesPredictedTiltWhenBalanceIsExact) {
   SimulationResult res = util::ValueOrThrow(SimulateGait(r, g, o));
   ASSERT_EQ(res.rows.size(), 16u);
   const double deg = 3.14159265358979323846 / 180.0;
-  EXPECT_GT(res.roll_p2p_rad[0], 5 * deg);   // No FGC: the body rocks by degrees
+  EXPECT_GT(res.roll_p2p_rad[0], 5 * deg);  // No FGC: the body rocks by degrees
   EXPECT_GT(res.pitch_p2p_rad[0], 5 * deg);
   EXPECT_LT(res.roll_p2p_rad[1], 0.05 * deg);  // FGC: flat
   EXPECT_LT(res.pitch_p2p_rad[1], 0.05 * deg);
@@ -360,7 +361,8 @@ TEST(Compensation, SweepMatchesIndependentComputation) {
   o.s_values = {10.0, 500.0};
   o.num_points = 5;
   const std::vector<SweepRow> rows = util::ValueOrThrow(SweepCompensation(Robot(), o));
-  const std::size_t n = sizeof(fgc::testing::kSweepReference) / sizeof(fgc::testing::kSweepReference[0]);
+  const std::size_t n =
+      sizeof(fgc::testing::kSweepReference) / sizeof(fgc::testing::kSweepReference[0]);
   ASSERT_EQ(rows.size(), n);
   for (std::size_t k = 0; k < n; ++k) {
     const fgc::testing::SweepReferenceRow& ref = fgc::testing::kSweepReference[k];

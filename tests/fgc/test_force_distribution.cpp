@@ -106,7 +106,7 @@ TEST(ForceDistribution, TightBoundsCannotCarryTheWeight) {
   ForceDistributor dist(robot, o);
   LegVectors f;
   ForceDistributionSummary s = dist.Solve(Stance({1, 2, 3}), NominalFeet(), &f);
-  EXPECT_TRUE(s.converged);  // the QP optimum exists ...
+  EXPECT_TRUE(s.converged);                                   // the QP optimum exists ...
   EXPECT_EQ(s.status.code(), util::StatusCode::kInfeasible);  // ... but cannot balance
   EXPECT_GT(s.min_wrench_residual, 1.0);
   EXPECT_NE(s.status.message().find("RF,LH,RH"), std::string::npos) << s.status.message();

@@ -11,8 +11,8 @@ using namespace fgc;
 namespace {
 const std::vector<std::string> kLegs = {"LF", "RF", "LH", "RH"};
 std::vector<Eigen::Vector3d> Nominal() {
-  return {{0.115, 0.09, -0.03}, {0.115, -0.09, -0.03}, {-0.115, 0.09, -0.03},
-          {-0.115, -0.09, -0.03}};
+  return {
+      {0.115, 0.09, -0.03}, {0.115, -0.09, -0.03}, {-0.115, 0.09, -0.03}, {-0.115, -0.09, -0.03}};
 }
 Gait Make(GaitOptions o) {
   auto g = Gait::Create(o, kLegs, Nominal());
@@ -67,7 +67,7 @@ TEST(Gait, SamplesPerPhaseSubdivideEachPhase) {
   Gait g = Make(GaitOptions{});
   std::vector<double> t = g.SamplingInstants(3);
   ASSERT_EQ(t.size(), 24u);
-  EXPECT_NEAR(t[1], 0.5, 1e-12);   // RF swing [0, 1.5] / 3
+  EXPECT_NEAR(t[1], 0.5, 1e-12);  // RF swing [0, 1.5] / 3
   EXPECT_NEAR(t[4], 1.5 + 0.5 / 3, 1e-12);
   for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(g.PhaseIndex(t[i]), static_cast<int>(i / 3));
 }

@@ -115,14 +115,20 @@ RobotModel BeamWithStub(double L, double e, double k, double theta_in, const std
   const std::string yaml =
       "format_version: 1\nname: beam\nmass_kg: 0.1\nbending_model: " + bending +
       "\nlegs:\n  - name: A\n    body_p_shoulder_m: [0, 0, 0]\n    links:\n"
-      "      - {name: beam, length_m: " + Num(L) + ", k_x_N_per_m: " + Num(k) +
-      ", k_z_N_per_m: " + Num(k) + "}\n"
+      "      - {name: beam, length_m: " +
+      Num(L) + ", k_x_N_per_m: " + Num(k) + ", k_z_N_per_m: " + Num(k) +
+      "}\n"
       "    joints:\n      - {name: base, stiffness_Nm_per_rad: .inf}\n"
       "    chain:\n      - {type: joint, joint: 0}\n"
-      "      - {type: fixed, a_m: " + Num(L) + ", theta_rad: " + Num(theta_in) + "}\n"
+      "      - {type: fixed, a_m: " +
+      Num(L) + ", theta_rad: " + Num(theta_in) +
+      "}\n"
       "      - {type: deflection, link: 0}\n"
-      "      - {type: fixed, theta_rad: " + Num(-theta_in) + "}\n"
-      "      - {type: fixed, a_m: " + Num(e) + "}\n";
+      "      - {type: fixed, theta_rad: " +
+      Num(-theta_in) +
+      "}\n"
+      "      - {type: fixed, a_m: " +
+      Num(e) + "}\n";
   auto r = ParseRobotYaml(yaml, "beam.yaml");
   if (!r.ok()) throw std::runtime_error(r.status().ToString());
   return std::move(r).value();
@@ -373,7 +379,8 @@ TEST(LegStatics, EquilibriaOutsideTheModelsValidityAreNotConverged) {
   EXPECT_FALSE(sum.converged);
   EXPECT_FALSE(sum.valid);
   EXPECT_EQ(sum.status.code(), util::StatusCode::kInfeasible);
-  EXPECT_NE(sum.status.message().find("leg RF: joint q"), std::string::npos) << sum.status.message();
+  EXPECT_NE(sum.status.message().find("leg RF: joint q"), std::string::npos)
+      << sum.status.message();
   EXPECT_NE(sum.status.message().find("outside its limits"), std::string::npos);
   EXPECT_TRUE(st.q_cmd_rad.allFinite());
 

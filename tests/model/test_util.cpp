@@ -18,7 +18,10 @@ namespace fs = std::filesystem;
 using namespace fgc::util;
 
 TEST(Csv, ParsesBomTrailingEmptyAndSpaces) {
-  auto t = ParseCsv("\xEF\xBB\xBF" "a,b,c\n 1, 2 ,3,,,\n4,5,6\n", "x.csv");
+  auto t = ParseCsv(
+      "\xEF\xBB\xBF"
+      "a,b,c\n 1, 2 ,3,,,\n4,5,6\n",
+      "x.csv");
   ASSERT_TRUE(t.ok());
   EXPECT_EQ(t->header.size(), 3u);
   EXPECT_EQ(t->header[0], "a");
@@ -247,7 +250,8 @@ TEST(CsvReader, LineLengthLimitNamesTheLine) {
   o.max_line_bytes = 8;
   auto h = CsvReader::FromString("abcdefghij\n1\n", "h.csv", o);
   ASSERT_FALSE(h.ok());
-  EXPECT_TRUE(Contains(h.status().message(), "h.csv:1: line longer than 8 bytes")) << h.status().message();
+  EXPECT_TRUE(Contains(h.status().message(), "h.csv:1: line longer than 8 bytes"))
+      << h.status().message();
 }
 
 TEST(CsvReader, NulAndUtf8AreCheckedPerLine) {
@@ -256,9 +260,13 @@ TEST(CsvReader, NulAndUtf8AreCheckedPerLine) {
   EXPECT_EQ(nul.status().message(), "n.csv:3: binary data (NUL byte); expected a text CSV file");
   auto bad = ParseCsv("a\n1\n\xC3\x28\n", "u.csv");
   ASSERT_FALSE(bad.ok());
-  EXPECT_TRUE(Contains(bad.status().message(), "u.csv:3: invalid byte 0xC3; the file is not valid UTF-8"))
+  EXPECT_TRUE(
+      Contains(bad.status().message(), "u.csv:3: invalid byte 0xC3; the file is not valid UTF-8"))
       << bad.status().message();
-  auto u16 = ParseCsv(std::string("\xFF\xFE" "a\0\n\0", 6), "w.csv");
+  auto u16 = ParseCsv(std::string("\xFF\xFE"
+                                  "a\0\n\0",
+                                  6),
+                      "w.csv");
   ASSERT_FALSE(u16.ok());
   EXPECT_TRUE(Contains(u16.status().message(), "w.csv: UTF-16 text (byte-order mark FF FE)"));
   EXPECT_EQ(detail::FindInvalidUtf8("ok\nok\n\xFF"), "3: invalid byte 0xFF");
@@ -306,15 +314,18 @@ TEST(InputFile, NonRegularFilesAreRejectedNamingThem) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   auto pipe = CsvReader::Open(fifo);
   ASSERT_FALSE(pipe.ok());
-  EXPECT_TRUE(Contains(pipe.status().message(), "pipe.csv: not a regular file (a FIFO (named pipe))"))
+  EXPECT_TRUE(
+      Contains(pipe.status().message(), "pipe.csv: not a regular file (a FIFO (named pipe))"))
       << pipe.status().message();
   EXPECT_FALSE(CheckInputFile(fifo, 100, "x").ok());
   auto missing = CheckInputFile((d.path / "none.yaml").string(), 100, "a robot file (YAML)");
   EXPECT_EQ(missing.code(), StatusCode::kNotFound);
-  EXPECT_TRUE(Contains(missing.message(), "none.yaml: cannot open file (no such file); expected a robot file"))
+  EXPECT_TRUE(Contains(missing.message(),
+                       "none.yaml: cannot open file (no such file); expected a robot file"))
       << missing.message();
-  EXPECT_EQ(ReadYamlFile((d.path / "none.yaml").string(), "a robot file", "gone").status().message(),
-            "gone");
+  EXPECT_EQ(
+      ReadYamlFile((d.path / "none.yaml").string(), "a robot file", "gone").status().message(),
+      "gone");
 }
 
 TEST(InputFile, SizeLimitsAndTheirOverride) {
@@ -334,7 +345,8 @@ TEST(InputFile, SizeLimitsAndTheirOverride) {
     EXPECT_EQ(MaxInputBytes(kMaxYamlBytes), 50u);
     auto t = ReadCsv(p);
     ASSERT_FALSE(t.ok());
-    EXPECT_TRUE(Contains(t.status().message(), "is over the 50 bytes limit")) << t.status().message();
+    EXPECT_TRUE(Contains(t.status().message(), "is over the 50 bytes limit"))
+        << t.status().message();
     EXPECT_FALSE(ReadYamlFile(p, "a robot file").ok());
   }
   {
