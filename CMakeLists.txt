@@ -29,6 +29,12 @@ target_compile_options(fgc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=
   -Wnon-virtual-dtor -Wno-unused-parameter)
 if(FGC_WERROR)
   target_compile_options(fgc_warnings INTERFACE -Werror)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's flow analysis reports these inside libstdc++ (<regex>, std::function) and Eigen at
+    # -O2 (GCC bugs 105562, 107919): they stay visible as warnings but cannot fail the build.
+    target_compile_options(fgc_warnings INTERFACE -Wno-error=maybe-uninitialized
+      -Wno-error=array-bounds -Wno-error=stringop-overflow -Wno-error=restrict)
+  endif()
 endif()
 if(FGC_SANITIZE)
   target_compile_options(fgc_warnings INTERFACE -fsanitize=address,undefined

@@ -1,6 +1,6 @@
 #pragma once
 // Force distribution over the stance feet (paper eq. 3-5), with the moments
-// taken about the CoM with correct cross-product matrices (facts B3):
+// taken about the CoM with correct cross-product matrices (docs/ef1-facts.md B3):
 //
 //   f* = argmin (A f + F_c)^T S (A f + F_c) + alpha f^T W f,  d_lo <= f <= d_hi
 //   A  = [I3 ... I3; [r_1 x] ... [r_k x]],  r_i = foot_i - CoM (body frame)
@@ -25,7 +25,7 @@ struct ForceDistributionOptions {
   // 0 floor, pi/2 wall, pi ceiling (rad); sets g_body via model::GravityInBody.
   double climbing_angle_rad = 3.14159265358979323846;
   // S: wrench-balance weight (6x6 symmetric PSD; rows fx fy fz mx my mz).
-  // Default s I6 with s = 500 (facts section 4). Use SetScalarS().
+  // Default s I6 with s = 500 (docs/ef1-facts.md §4). Use SetScalarS().
   Eigen::Matrix<double, 6, 6> S = 500.0 * Eigen::Matrix<double, 6, 6>::Identity();
   // W: per-foot diagonal force weight (x, y, z), applied to every stance foot
   // (W = I by default).

@@ -1,5 +1,5 @@
 #pragma once
-// Periodic gait generator in the body frame (paper Fig. gait; facts section 7).
+// Periodic gait generator in the body frame (paper Fig. gait; docs/ef1-facts.md §7).
 //
 //  ambling: one leg swings at a time; leg k of `order` swings during
 //           [k T / n, k T / n + (1 - duty) T). EF-I defaults (T = 8 s, duty
@@ -41,7 +41,7 @@ struct GaitOptions {
   double body_velocity_mps = 0.003;
   // Stance stroke (m). > 0 overrides the velocity: v = L / (duty T).
   double step_length_m = 0.0;
-  double step_height_m = 0.015;  // swing lift (m); facts: 16 mm front, 14 mm hind
+  double step_height_m = 0.015;  // swing lift (m); docs/ef1-facts.md §7: 16 mm front, 14 mm hind
   // Swing order by leg index (ambling: every leg once; trot: the first entry
   // chooses the pair that swings first). Empty = the robot's order resolved
   // from names RF, RH, LF, LH when present, else 0..n-1.

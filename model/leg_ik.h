@@ -1,5 +1,5 @@
 #pragma once
-// Rigid inverse kinematics: the closed form of the EF-I legs (facts section 2)
+// Rigid inverse kinematics: the closed form of the EF-I legs (docs/ef1-facts.md §2)
 // and a generic damped-Newton IK for any chain. Unreachable targets are
 // reported as a status, never as NaN.
 
@@ -33,7 +33,7 @@ util::Status SolveRigidIk(const LegModel& leg, const Eigen::Vector3d& body_p_foo
                           IkSummary* summary = nullptr);
 
 namespace detail {
-// The EF-I closed form (facts section 2) on a shoulder-frame target; needs
+// The EF-I closed form (docs/ef1-facts.md §2) on a shoulder-frame target; needs
 // leg.closed_form_ik (signs) and links 0..2 (L1, L2, L3). Returns kUnreachable
 // whose message is only the distance outside the workspace (m, "%.17g"), angles wrapped to (-pi,
 // pi]. Does not check that the result reproduces the target (SolveRigidIk does).

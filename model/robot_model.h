@@ -63,7 +63,7 @@ struct Joint {
   double upper_rad = 3.14159265358979323846;
 };
 
-// Sign set of the verified closed-form IK of the EF-I legs (facts section 2):
+// Sign set of the verified closed-form IK of the EF-I legs (docs/ef1-facts.md §2):
 // (fx, fy, fz, f1, f2, f0). `valid == false`: no closed form, numeric IK only.
 // The loader checks that the sign set really inverts the leg's rigid chain.
 struct ClosedFormIk {

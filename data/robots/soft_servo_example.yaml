@@ -16,7 +16,7 @@ legs:
   - name: LF
     body_p_shoulder_m: [0.055, 0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [-1, 1, 1, 1, -1, 1]   # (fx, fy, fz, f1, f2, f0), facts section 2
+    closed_form_ik: [-1, 1, 1, 1, -1, 1]   # (fx, fy, fz, f1, f2, f0), docs/ef1-facts.md §2
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 327.9, k_z_N_per_m: 602.7}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 454.1, k_z_N_per_m: 774.3}
@@ -40,7 +40,7 @@ legs:
   - name: RF
     body_p_shoulder_m: [0.055, -0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [1, -1, 1, 1, 1, -1]   # facts section 2 with q1 = -q1_cpp (see top)
+    closed_form_ik: [1, -1, 1, 1, 1, -1]   # docs/ef1-facts.md §2 with q1 = -q1_cpp (see top)
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 327.9, k_z_N_per_m: 602.7}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 454.1, k_z_N_per_m: 774.3}
@@ -64,7 +64,7 @@ legs:
   - name: LH
     body_p_shoulder_m: [-0.055, 0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [-1, 1, 1, 1, 1, -1]   # (fx, fy, fz, f1, f2, f0), facts section 2
+    closed_form_ik: [-1, 1, 1, 1, 1, -1]   # (fx, fy, fz, f1, f2, f0), docs/ef1-facts.md §2
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 327.9, k_z_N_per_m: 602.7}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 454.1, k_z_N_per_m: 774.3}
@@ -88,7 +88,7 @@ legs:
   - name: RH
     body_p_shoulder_m: [-0.055, -0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [1, -1, 1, 1, -1, 1]   # facts section 2 with q1 = -q1_cpp (see top)
+    closed_form_ik: [1, -1, 1, 1, -1, 1]   # docs/ef1-facts.md §2 with q1 = -q1_cpp (see top)
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 327.9, k_z_N_per_m: 602.7}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 454.1, k_z_N_per_m: 774.3}

@@ -55,7 +55,7 @@ TEST_F(CalibCli, CalibrateWritesFittedRobotAndContractReport) {
             0)
       << out;
   model::RobotModel fitted = util::ValueOrThrow(model::LoadRobot(P("fit.yaml")));
-  // EF-I's tip stiffness (facts section 3, data/robots/ef1.yaml), every leg.
+  // EF-I's tip stiffness (docs/ef1-facts.md §3, data/robots/ef1.yaml), every leg.
   const double kx[3] = {218.6, 302.7, 881.4}, kz[3] = {401.8, 516.2, 973.5};
   for (const auto& leg : fitted.legs)
     for (int l = 0; l < 3; ++l) {

@@ -60,7 +60,7 @@ TEST(Experiment, ResolvesFootTargetsAndLegs) {
   Experiment e = util::ValueOrThrow(ParseExperimentYaml(kGood, "good.yaml"));
   ASSERT_TRUE(ResolveExperiment(robot, &e).ok());
   EXPECT_EQ(e.cases[1].leg_index, robot.LegIndex("RF"));
-  // (115, -90, -30) mm is the RF nominal foot: all joints at 0 (facts section 1).
+  // (115, -90, -30) mm is the RF nominal foot: all joints at 0 (docs/ef1-facts.md §1).
   EXPECT_NEAR(e.cases[1].q_cmd_rad.norm(), 0.0, 1e-9);
 }
 

@@ -112,7 +112,7 @@ TEST(Identify, RecoversTruthFromExactMeasurements) {
     EXPECT_NEAR(p.value / *p.truth, 1.0, 1e-6) << p.name;
   }
   // The fitted robot carries the fitted tip stiffness on all legs (shared scope):
-  // EF-I link1 k_x = 218.6 N/m (facts section 3).
+  // EF-I link1 k_x = 218.6 N/m (docs/ef1-facts.md §3).
   for (const auto& leg : r.fitted.legs) EXPECT_NEAR(leg.links[0].k_x_N_per_m, 218.6, 1e-3);
   bool warned = false;
   for (const std::string& w : r.warnings) warned |= w.find("UNIDENTIFIABLE") != std::string::npos;

@@ -84,7 +84,7 @@ TEST(Compensation, TableEntryRecomputedIndependently) {
   EXPECT_FALSE(s.legs[lf].stance);
   EXPECT_TRUE(s.legs[lf].dq_rad.isZero(0.0));
   // Compensated commands bring the loaded feet towards the body (+z), by
-  // ~15 mm for a leg carrying ~2.3 N (facts section 5 rule of thumb).
+  // ~15 mm for a leg carrying ~2.3 N (docs/ef1-facts.md §5 rule of thumb).
   const double dz = s.legs[legs[0]].foot_cmd_m.z() - s.legs[legs[0]].foot_rigid_m.z();
   EXPECT_GT(dz, 0.012);
   EXPECT_LT(dz, 0.018);

@@ -1,5 +1,5 @@
 // Gait generator: the paper's sampling instants, the EF-I swing windows
-// (facts section 7), trot pairs and the body-frame foot trajectories.
+// (docs/ef1-facts.md §7), trot pairs and the body-frame foot trajectories.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -42,7 +42,7 @@ TEST(Gait, AmblingSamplingInstantsAreThePapersTi) {
 
 TEST(Gait, AmblingSwingWindowsOfEf1) {
   Gait g = Make(GaitOptions{});
-  // facts section 7: RF [0, 1.5], RH [2, 3.5], LF [4, 5.5], LH [6, 7.5] s.
+  // docs/ef1-facts.md §7: RF [0, 1.5], RH [2, 3.5], LF [4, 5.5], LH [6, 7.5] s.
   EXPECT_NEAR(g.SwingStart(1), 0.0, 1e-12);
   EXPECT_NEAR(g.SwingStart(3), 2.0, 1e-12);
   EXPECT_NEAR(g.SwingStart(0), 4.0, 1e-12);
@@ -76,7 +76,7 @@ TEST(Gait, StanceFeetMoveBackAtBodyVelocityAndSwingReturns) {
   GaitOptions o;
   o.body_velocity_mps = 0.006;
   Gait g = Make(o);
-  const double L = 0.006 * 0.8125 * 8.0;  // 39 mm stroke (facts section 7)
+  const double L = 0.006 * 0.8125 * 8.0;  // 39 mm stroke (docs/ef1-facts.md §7)
   EXPECT_NEAR(g.stroke_m(), L, 1e-15);
   // RF touches down at 1.5 s at nominal + L/2, then moves at -v.
   EXPECT_NEAR(g.Foot(1, 1.5).x(), 0.115 + L / 2, 1e-12);

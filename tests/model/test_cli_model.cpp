@@ -37,7 +37,7 @@ std::string TempFile(const std::string& name, const std::string& contents) {
   return path;
 }
 
-// Worked example of tests/model/test_leg_statics.cpp (facts section 5, reference script).
+// Worked example of tests/model/test_leg_statics.cpp (docs/ef1-facts.md §5, reference script).
 TEST(CliModel, LegSolveJsonContract) {
   nlohmann::json j =
       Json("leg-solve --leg RF --target 0.115,-0.090,-0.030 --force 0,0,-2.3608 --json");

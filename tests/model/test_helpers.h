@@ -37,7 +37,7 @@ inline std::string ReplaceNth(std::string s, const std::string& from, const std:
   return s.replace(pos, from.size(), to);
 }
 
-// The facts' closed-form rigid FK of the EF-I legs (shared/facts/ef1.md section 2),
+// The closed-form rigid FK of the EF-I legs (docs/ef1-facts.md §2),
 // shoulder frame, an independent check of the DH chain in data/robots/ef1.yaml.
 inline Eigen::Vector3d FactsFk(const std::string& leg, const double* q) {
   const double L1 = 0.06, L2 = 0.06, L3 = 0.03;

@@ -17,7 +17,7 @@ Eigen::Vector3d BodyFromShoulder(const LegModel& leg, const Eigen::Vector3d& s) 
   return leg.body_R_shoulder * s + leg.body_p_shoulder_m;
 }
 
-// facts section 2: IK at the test.cpp pose (+-70, +-65.5, -30) mm, in rad:
+// docs/ef1-facts.md §2: IK at the test.cpp pose (+-70, +-65.5, -30) mm, in rad:
 // LF and RH (0, -0.1732, +0.2801); RF and LH (0, +0.1732, -0.2801);
 // main.cpp pose LF (70, 65.5, -21) mm -> (0.1411, -0.1685, 0.2143), RF = -LF.
 // Those are the authors' C++ angles; on RF and RH the C++ uses q1_cpp = -q1_DH,

@@ -19,7 +19,7 @@ using testing::LoadEf1;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Worked example. Independent sources: shared/facts/ef1.md section 5 (authors'
+// Worked example. Independent sources: docs/ef1-facts.md §5 (authors'
 // pipeline, trainingData row 1, RF) and tests/model/reference/worked_example.py
 // (numpy, finite-difference Jacobians; run with /usr/bin/python3), which prints
 //   t mm [-5.16987794 3.54396734 1.6722674 6.65140156 -0.43126947 2.47274272]

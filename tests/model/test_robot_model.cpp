@@ -34,7 +34,7 @@ TEST(RobotModel, LoadsEf1) {
     EXPECT_EQ(leg.num_links(), 3);
     EXPECT_EQ(leg.num_deflections(), 6);
     EXPECT_TRUE(leg.closed_form_ik.valid);
-    // facts section 3: link 1 z 401.8 x 218.6, link 2 z 516.2 x 302.7, link 3 z 973.5 x 881.4
+    // docs/ef1-facts.md §3: link 1 z 401.8 x 218.6, link 2 z 516.2 x 302.7, link 3 z 973.5 x 881.4
     EXPECT_DOUBLE_EQ(leg.links[0].k_z_N_per_m, 401.8);
     EXPECT_DOUBLE_EQ(leg.links[0].k_x_N_per_m, 218.6);
     EXPECT_DOUBLE_EQ(leg.links[2].k_x_N_per_m, 881.4);

@@ -143,7 +143,7 @@ TEST(RobotSag, MirrorSymmetricRobotGivesZeroRollOrPitch) {
 
 TEST(RobotSag, ThreeLegCeilingStanceSagsMillimetresAndDegrees) {
   RobotModel r = LoadEf1();
-  SagProblem p = NominalProblem(r, {false, true, true, true});  // LF swings (facts section 4)
+  SagProblem p = NominalProblem(r, {false, true, true, true});  // LF swings (docs/ef1-facts.md §4)
   SagResult s = Solve(r, p, 180);
   ASSERT_TRUE(s.converged) << s.BriefReport();
   ExpectBalanced(r, p, s, 180);
@@ -152,13 +152,13 @@ TEST(RobotSag, ThreeLegCeilingStanceSagsMillimetresAndDegrees) {
   // gravity and cross products; every leg's equilibrium through SolveForward, whose
   // statics tests/calib/test_reference_chain.cpp anchors against an independent
   // implementation). The bounds below only guard the order of magnitude.
-  // facts section 6 (comp.m, rigid links, other geometry): a few degrees, ~8 mm.
+  // docs/ef1-facts.md §6 (comp.m, rigid links, other geometry): a few degrees, ~8 mm.
   EXPECT_GT(s.com_offset_m.z(), 2e-3) << s.BriefReport();
   EXPECT_LT(s.com_offset_m.z(), 40e-3) << s.BriefReport();
   EXPECT_GT(std::max(std::abs(s.rpy_rad.x()), std::abs(s.rpy_rad.y())) * kDeg, 0.5)
       << s.BriefReport();
   EXPECT_LT(s.rpy_rad.cwiseAbs().maxCoeff() * kDeg, 30.0) << s.BriefReport();
-  // The diagonal (RH) leg carries the least vertical load, as in the QP of facts section 4.
+  // The diagonal (RH) leg carries the least vertical load, as in the QP of docs/ef1-facts.md §4.
   EXPECT_LT(std::abs(s.foot_forces_N[3].z()), std::abs(s.foot_forces_N[1].z()));
   // The swing leg hangs at its rigid FK.
   EXPECT_LT((s.legs[0].body_p_foot_m -

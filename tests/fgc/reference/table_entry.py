@@ -2,16 +2,16 @@
 """Independent recomputation of one FGC table entry for
 tests/fgc/test_compensation.cpp (TableEntryRecomputedIndependently).
 
-EF-I (facts sections 1-5), ceiling, LF swinging, feet at their nominal body
+EF-I (docs/ef1-facts.md §1-5), ceiling, LF swinging, feet at their nominal body
 positions (+-0.115, +-0.090, -0.030) m (a gait with zero body velocity, so the
 sample at t = 4 s has these targets). Steps, all re-derived here with numpy:
  1. force QP (force_qp.py): forces applied to the feet by the surface;
- 2. per stance leg, the compliant statics with the DH chain of facts section 2
+ 2. per stance leg, the compliant statics with the DH chain of docs/ef1-facts.md §2
     (deflection pseudo-joints, paper atan bending), springs of section 3:
       K_w w = J_w^T F,  K_q (q - Q) = J_q^T F,  foot(w, q) = target
     solved by Newton with finite-difference derivatives;
  3. dq = Q - q_rigid, with q_rigid = 0 (the nominal foot is the q = 0 pose).
-Also re-solves the facts section 5 example (RF, Fz = 2.3608 N in the authors'
+Also re-solves the docs/ef1-facts.md §5 example (RF, Fz = 2.3608 N in the authors'
 sign, i.e. F_z = -2.3608 N here) to check the statics against the authors'
 verified Q ~ (0.2736, 0.0204, 0.1397) rad.
 Run: /usr/bin/python3 tests/fgc/reference/table_entry.py

@@ -1,6 +1,6 @@
 # EF-I gecko-inspired quadruped climbing robot (FGC paper), 487 g.
 # Format: docs/robot-format.md. SI units: m, N, rad, kg.
-# Provenance (shared/facts/ef1.md): geometry, DH chain and offsets of section 2
+# Provenance (docs/ef1-facts.md): geometry, DH chain and offsets of section 2
 # (the authors' dataGenerator.m, verified against their closed-form FK/IK);
 # stiffness of section 3 with physical (positive) signs: links (tip, N/m)
 # link1 z 401.8 x 218.6, link2 z 516.2 x 302.7, link3 z 973.5 x 881.4; joints
@@ -20,7 +20,7 @@ legs:
   - name: LF
     body_p_shoulder_m: [0.055, 0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [-1, 1, 1, 1, -1, 1]   # (fx, fy, fz, f1, f2, f0), facts section 2
+    closed_form_ik: [-1, 1, 1, 1, -1, 1]   # (fx, fy, fz, f1, f2, f0), docs/ef1-facts.md §2
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 218.6, k_z_N_per_m: 401.8}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 302.7, k_z_N_per_m: 516.2}
@@ -44,7 +44,7 @@ legs:
   - name: RF
     body_p_shoulder_m: [0.055, -0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [1, -1, 1, 1, 1, -1]   # facts section 2 with q1 = -q1_cpp (see top)
+    closed_form_ik: [1, -1, 1, 1, 1, -1]   # docs/ef1-facts.md §2 with q1 = -q1_cpp (see top)
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 218.6, k_z_N_per_m: 401.8}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 302.7, k_z_N_per_m: 516.2}
@@ -68,7 +68,7 @@ legs:
   - name: LH
     body_p_shoulder_m: [-0.055, 0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [-1, 1, 1, 1, 1, -1]   # (fx, fy, fz, f1, f2, f0), facts section 2
+    closed_form_ik: [-1, 1, 1, 1, 1, -1]   # (fx, fy, fz, f1, f2, f0), docs/ef1-facts.md §2
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 218.6, k_z_N_per_m: 401.8}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 302.7, k_z_N_per_m: 516.2}
@@ -92,7 +92,7 @@ legs:
   - name: RH
     body_p_shoulder_m: [-0.055, -0.03, 0.0]
     q_nominal_rad: [0.0, 0.0, 0.0]
-    closed_form_ik: [1, -1, 1, 1, -1, 1]   # facts section 2 with q1 = -q1_cpp (see top)
+    closed_form_ik: [1, -1, 1, 1, -1, 1]   # docs/ef1-facts.md §2 with q1 = -q1_cpp (see top)
     links:
       - {name: link1, length_m: 0.060, k_x_N_per_m: 218.6, k_z_N_per_m: 401.8}
       - {name: link2, length_m: 0.060, k_x_N_per_m: 302.7, k_z_N_per_m: 516.2}
