@@ -15,13 +15,12 @@
 #include "model/leg_kinematics.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/units.h"
 #include "vision/apriltag_tracker.h"
 #include "vision/video_source.h"
 
 namespace fgc::calib {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d NominalFoot(const model::RobotModel& robot, int leg) {
   const model::LegModel& l = robot.legs[leg];
@@ -64,7 +63,7 @@ BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& l
                                 : std::abs(robot.legs[li].body_p_shoulder_m.y());
   const Eigen::Matrix3d body_R_tag =
       body_R_camera *
-      Eigen::AngleAxisd(25.0 * kPi / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      Eigen::AngleAxisd(25.0 * util::kRadPerDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const double x0 = robot.legs[li].body_p_shoulder_m.x();
   for (int k = 0; k < 2; ++k) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -80,8 +79,9 @@ BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& l
   const Eigen::Matrix3d body_R_foot =
       model::BodyFootRotation<double>(leg, robot.bending, q0.data(), nullptr);
   const Eigen::Matrix3d body_R_foot_tag =
-      body_R_camera * Eigen::AngleAxisd(foot_tag_turn_deg * kPi / 180.0, Eigen::Vector3d::UnitY())
-                          .toRotationMatrix();
+      body_R_camera *
+      Eigen::AngleAxisd(foot_tag_turn_deg * util::kRadPerDeg, Eigen::Vector3d::UnitY())
+          .toRotationMatrix();
   rig.foot_R_tag = body_R_foot.transpose() * body_R_foot_tag;
   return rig;
 }
@@ -106,7 +106,7 @@ bool BenchRig::InView(const Eigen::Vector3d& body_p_foot_m,
     // Facing the camera (tag z away from it, as at identity) within 55 deg, so
     // the foot tag turning with the link stays detectable.
     const Eigen::Vector3d ray = p.camera_T_tag.translation().normalized();
-    if (p.camera_T_tag.linear().col(2).dot(ray) < std::cos(55.0 * kPi / 180.0)) return false;
+    if (p.camera_T_tag.linear().col(2).dot(ray) < std::cos(55.0 * util::kRadPerDeg)) return false;
   }
   return true;
 }
@@ -245,7 +245,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     std::normal_distribution<double> nd(0.0, 1.0);
     Eigen::Vector3d dt, dr;
     for (int a = 0; a < 3; ++a) dt[a] = nd(rng) * opt.rig_jitter_mm * 1e-3;
-    for (int a = 0; a < 3; ++a) dr[a] = nd(rng) * opt.rig_jitter_deg * kPi / 180.0;
+    for (int a = 0; a < 3; ++a) dr[a] = nd(rng) * opt.rig_jitter_deg * util::kRadPerDeg;
     rig.body_T_camera.translation() += dt;
     rig.body_T_camera.linear() = Eigen::Matrix3d(Eigen::AngleAxisd(
                                      dr.norm(), dr.norm() > 0 ? Eigen::Vector3d(dr.normalized())
@@ -356,7 +356,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   if (!gait.ok()) return gait.status();
   CompensationTableOptions to;
   to.samples_per_phase = opt.samples_per_phase;
-  to.compensator.forces.climbing_angle_rad = opt.climbing_angle_deg * kPi / 180.0;
+  to.compensator.forces.climbing_angle_rad = opt.climbing_angle_deg * util::kRadPerDeg;
   util::Expected<CompensationTable> tab_fit = BuildCompensationTable(sum.fit.fitted, *gait, to);
   if (!tab_fit.ok()) return tab_fit.status();
   util::Expected<CompensationTable> tab_true = BuildCompensationTable(truth, *gait, to);
@@ -416,7 +416,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   if (!diag.rotation_noise_rad.empty()) {
     std::vector<double> v = diag.rotation_noise_rad;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    sum.rotation_noise_deg_per_frame = v[v.size() / 2] * 180.0 / kPi;
+    sum.rotation_noise_deg_per_frame = v[v.size() / 2] * util::kDegPerRad;
   }
   j["rotation_noise_deg_per_frame"] = sum.rotation_noise_deg_per_frame;
   j["fit_quality"] = {{"chi2_per_dof", sum.fit.fit_quality.chi2_per_dof},

@@ -13,6 +13,7 @@
 
 #include "model/robot_model.h"
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 
@@ -84,7 +85,7 @@ struct SagVideo {
 struct SagCase {
   std::string name;
   int source_line = 0;
-  double climbing_angle_rad = 3.14159265358979323846;
+  double climbing_angle_rad = util::kPi;
   std::vector<std::string> stance_legs;  // names; resolved to stance_indices
   std::vector<int> stance_indices;
   // Per-leg command angles given in the file (leg name -> q); legs not listed

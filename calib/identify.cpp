@@ -27,6 +27,7 @@
 #include "calib/sag_prediction.h"
 #include "calib/solver_options.h"
 #include "model/leg_kinematics.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 
@@ -113,8 +114,7 @@ Eigen::MatrixXd CaseWhitening(const Experiment& ex, const BenchCase& c) {
   if (!c.has_rotation) return whiten(cov);
   Eigen::Matrix3d rcov = c.rotation_cov_rad2;
   if (rcov.norm() == 0.0)
-    rcov = Eigen::Matrix3d::Identity() *
-           std::pow(ex.default_sigma_deg * 3.14159265358979323846 / 180.0, 2);
+    rcov = Eigen::Matrix3d::Identity() * std::pow(ex.default_sigma_deg * util::kRadPerDeg, 2);
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(6, 6);
   W.topLeftCorner<3, 3>() = whiten(cov);
   W.bottomRightCorner<3, 3>() = whiten(rcov);

@@ -13,12 +13,12 @@
 #include "calib/bench_prediction.h"
 #include "calib/stiffness_parameters.h"
 #include "model/util/progress.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Columns `cols` of S.
@@ -124,23 +124,18 @@ util::Status CaseSensitivity(const model::RobotModel& robot, const BenchCase& c,
   return util::Status::Ok();
 }
 
-util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
-                                              const PlanOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (util::Status s = opt.Validate(); !s.ok()) return s;
-  const int li = robot.LegIndex(opt.leg);
-  if (li < 0)
-    return util::InvalidArgument("leg: unknown leg '" + opt.leg + "' (robot has " +
-                                 robot.LegNames() + ")");
-  const model::LegModel& leg = robot.legs[li];
-  const int nl = leg.num_links(), nj = leg.num_joints(), p = 2 * nl, P = p + nj;
-  const double sigma_m = opt.sigma_mm * 1e-3, sigma_rad = opt.sigma_deg * kPi / 180.0;
-  std::vector<Eigen::Vector3d> dirs = opt.directions;
-  if (dirs.empty())
-    for (int a = 0; a < 3; ++a)
-      for (double s : {1.0, -1.0}) dirs.push_back(s * Eigen::Vector3d::Unit(a));
+namespace {
 
-  // Candidate grid.
+struct Candidate {
+  BenchCase c;
+  Eigen::MatrixXd S;  // (3 or 6) x (2 nl + nj): every parameter, fitted or not
+  Eigen::Vector3d d, rot;
+};
+
+// Joint configurations of the grid around the nominal pose that respect the joint limits.
+std::vector<Eigen::VectorXd> GridConfigurations(const model::LegModel& leg,
+                                                const PlanOptions& opt) {
+  const int nj = leg.num_joints();
   Eigen::VectorXd q0 =
       leg.q_nominal_rad.size() == nj ? leg.q_nominal_rad : Eigen::VectorXd::Zero(nj);
   std::vector<Eigen::VectorXd> configs;
@@ -159,21 +154,25 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
     }
     if (ok) configs.push_back(q);
   }
+  return configs;
+}
 
-  struct Candidate {
-    BenchCase c;
-    Eigen::MatrixXd S;  // (3 or 6) x (2 nl + nj): every parameter, fitted or not
-    Eigen::Vector3d d, rot;
-  };
+// Every (configuration, load direction) the options accept, with its sensitivity; counts the
+// rejected ones in summary->rejected.
+std::vector<Candidate> FeasibleCandidates(const model::RobotModel& robot, int li,
+                                          const std::vector<Eigen::VectorXd>& configs,
+                                          const std::vector<Eigen::Vector3d>& dirs,
+                                          const PlanOptions& opt, PlanSummary* summary) {
+  const model::LegModel& leg = robot.legs[li];
+  const double sigma_m = opt.sigma_mm * 1e-3, sigma_rad = opt.sigma_deg * util::kRadPerDeg;
   std::vector<Candidate> cands;
-  ExperimentPlan plan;
   util::Progress progress("plan-experiment", configs.size() * dirs.size(), "candidates");
   std::size_t done = 0;
   for (const Eigen::VectorXd& q : configs) {
     if (opt.min_foot_height_m != -1.0) {
       Eigen::Vector3d foot = model::BodyFootPosition<double>(leg, robot.bending, q.data(), nullptr);
       if (foot.z() > opt.min_foot_height_m) {
-        plan.summary.rejected += static_cast<int>(dirs.size());
+        summary->rejected += static_cast<int>(dirs.size());
         done += dirs.size();
         continue;
       }
@@ -187,76 +186,74 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
       cand.c.mass_kg = opt.mass_kg;
       cand.c.force_N = opt.mass_kg * opt.gravity_mps2 * dir.normalized();
       if (opt.accept && !opt.accept(cand.c)) {
-        ++plan.summary.rejected;
+        ++summary->rejected;
         continue;
       }
       if (!CaseSensitivity(robot, cand.c, sigma_m, opt.rotation, sigma_rad, &cand.S, &cand.d,
                            &cand.rot)
                .ok() ||
           cand.d.norm() * 1e3 > opt.max_displacement_mm) {
-        ++plan.summary.rejected;
+        ++summary->rejected;
         continue;
       }
       cands.push_back(std::move(cand));
     }
   }
   progress.Finish();
-  PlanSummary& s = plan.summary;
-  s.candidates = static_cast<int>(cands.size());
-  s.rotation = opt.rotation;
-  if (cands.empty())
-    return util::InvalidArgument(
-        "plan-experiment: no feasible candidate (check the grid and max displacement)");
-  const int num_cases = std::min(opt.num_cases, static_cast<int>(cands.size()));
+  return cands;
+}
 
-  // Which joints the design is for. auto: an average experiment of the planned
-  // size (all candidates' information x num_cases / candidates) decides, with
-  // the rule calibrate applies to the data -- drop the worst-determined joint
-  // until every remaining one is identifiable. The average, not the greedy
-  // selection, decides because the selection depends on the choice; the greedy
-  // plan lands close to the average per parameter (it targets the worst
-  // direction), and the summary reports what the plan itself achieves.
-  s.joint_fitted.assign(nj, opt.joints == JointTreatment::kFit);
-  s.joint_rel_std_all_candidates.assign(nj, std::numeric_limits<double>::quiet_NaN());
-  if (opt.joints == JointTreatment::kAuto) {
-    Eigen::MatrixXd FIc = Eigen::MatrixXd::Zero(P, P);
-    for (const Candidate& c : cands) FIc += c.S.transpose() * c.S;
-    FIc *= static_cast<double>(num_cases) / cands.size();
-    const double max_rel_std = IdentifyOptions{}.identifiable_max_rel_std;
-    s.joint_fitted.assign(nj, true);
-    for (;;) {
-      std::vector<int> idx;
-      for (int i = 0; i < P; ++i)
-        if (i < p || s.joint_fitted[i - p]) idx.push_back(i);
-      const Eigen::VectorXd rs = RelStd(Sub(FIc, idx), 1e-14);
-      int worst = -1;
-      double worst_std = max_rel_std;
-      for (std::size_t a = 0; a < idx.size(); ++a) {
-        if (idx[a] < p) continue;
-        s.joint_rel_std_all_candidates[idx[a] - p] = rs[a];
-        if (!(rs[a] <= worst_std)) worst_std = rs[a], worst = idx[a] - p;
-      }
-      if (worst < 0) break;
-      s.joint_fitted[worst] = false;  // keeps the relative std it had when dropped
+// Which joints the design is for (summary->joint_fitted). auto: an average experiment of the
+// planned size (all candidates' information x num_cases / candidates) decides, with the rule
+// calibrate applies to the data -- drop the worst-determined joint until every remaining one is
+// identifiable. The average, not the greedy selection, decides because the selection depends on
+// the choice; the greedy plan lands close to the average per parameter (it targets the worst
+// direction), and the summary reports what the plan itself achieves.
+void ChooseFittedJoints(const std::vector<Candidate>& cands, int num_cases, int p, int nj,
+                        JointTreatment joints, PlanSummary* s) {
+  const int P = p + nj;
+  s->joint_fitted.assign(nj, joints == JointTreatment::kFit);
+  s->joint_rel_std_all_candidates.assign(nj, std::numeric_limits<double>::quiet_NaN());
+  if (joints != JointTreatment::kAuto) return;
+  Eigen::MatrixXd FIc = Eigen::MatrixXd::Zero(P, P);
+  for (const Candidate& c : cands) FIc += c.S.transpose() * c.S;
+  FIc *= static_cast<double>(num_cases) / cands.size();
+  const double max_rel_std = IdentifyOptions{}.identifiable_max_rel_std;
+  s->joint_fitted.assign(nj, true);
+  for (;;) {
+    std::vector<int> idx;
+    for (int i = 0; i < P; ++i)
+      if (i < p || s->joint_fitted[i - p]) idx.push_back(i);
+    const Eigen::VectorXd rs = RelStd(Sub(FIc, idx), 1e-14);
+    int worst = -1;
+    double worst_std = max_rel_std;
+    for (std::size_t a = 0; a < idx.size(); ++a) {
+      if (idx[a] < p) continue;
+      s->joint_rel_std_all_candidates[idx[a] - p] = rs[a];
+      if (!(rs[a] <= worst_std)) worst_std = rs[a], worst = idx[a] - p;
     }
+    if (worst < 0) break;
+    s->joint_fitted[worst] = false;  // keeps the relative std it had when dropped
   }
-  std::vector<int> fit;  // fitted columns: links, then the fitted joints
-  for (int i = 0; i < P; ++i)
-    if (i < p || s.joint_fitted[i - p]) fit.push_back(i);
-  const int pf = static_cast<int>(fit.size());
+}
 
-  // Greedy selection on the fitted columns.
+double MinEigenvalue(const Eigen::MatrixXd& A) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly).eigenvalues()[0];
+}
+
+// Greedy D-then-E-optimal selection of num_cases candidates on the fitted columns: while the
+// information is rank-deficient, maximise log det(FI + I); then the smallest eigenvalue.
+// Appends the chosen cases to plan->cases and returns their candidate indices.
+std::vector<int> GreedySelection(const std::vector<Candidate>& cands, const std::vector<int>& fit,
+                                 int num_cases, ExperimentPlan* plan) {
+  const int pf = static_cast<int>(fit.size());
   std::vector<Eigen::MatrixXd> Sf(cands.size());
   for (std::size_t c = 0; c < cands.size(); ++c) Sf[c] = Columns(cands[c].S, fit);
   Eigen::MatrixXd FI = Eigen::MatrixXd::Zero(pf, pf);
   std::vector<bool> taken(cands.size(), false);
   std::vector<int> chosen;
-  auto min_eig = [](const Eigen::MatrixXd& A) {
-    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly)
-        .eigenvalues()[0];
-  };
   for (int k = 0; k < num_cases; ++k) {
-    const bool full_rank = min_eig(FI) > 1.0;
+    const bool full_rank = MinEigenvalue(FI) > 1.0;
     int best = -1;
     double best_score = -1e300;
     for (std::size_t c = 0; c < cands.size(); ++c) {
@@ -264,7 +261,7 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
       const Eigen::MatrixXd A = FI + Sf[c].transpose() * Sf[c];
       double score;
       if (full_rank) {
-        score = min_eig(A);
+        score = MinEigenvalue(A);
       } else {
         score = Eigen::LDLT<Eigen::MatrixXd>(A + Eigen::MatrixXd::Identity(pf, pf))
                     .vectorD()
@@ -287,34 +284,74 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
     pc.config.name = name;
     pc.predicted_displacement_m = cands[best].d;
     pc.predicted_rotation_rad = cands[best].rot;
-    pc.min_singular_value_after = std::sqrt(std::max(0.0, min_eig(FI)));
-    plan.cases.push_back(pc);
+    pc.min_singular_value_after = std::sqrt(std::max(0.0, MinEigenvalue(FI)));
+    plan->cases.push_back(pc);
   }
+  return chosen;
+}
 
-  // Final design quality on the fitted set, and every joint if fitted too.
+// Final design quality on the fitted set, and of every joint as if fitted too.
+void DesignQuality(const model::LegModel& leg, const std::vector<Candidate>& cands,
+                   const std::vector<int>& chosen, const std::vector<int>& fit, PlanSummary* s) {
+  const int nl = leg.num_links(), nj = leg.num_joints(), p = 2 * nl, P = p + nj;
   const int rows = static_cast<int>(cands[0].S.rows());
   Eigen::MatrixXd Sall(rows * chosen.size(), P);
   for (std::size_t c = 0; c < chosen.size(); ++c)
     Sall.middleRows(rows * c, rows) = cands[chosen[c]].S;
   const Eigen::MatrixXd Sfit = Columns(Sall, fit);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Sfit);
-  s.singular_values = svd.singularValues();
-  s.condition_number = s.singular_values.minCoeff() > 0
-                           ? s.singular_values.maxCoeff() / s.singular_values.minCoeff()
-                           : kInf;
-  s.fitted_rel_std = RelStd(Sfit.transpose() * Sfit, 1e-12);
-  s.predicted_rel_std = s.fitted_rel_std.head(p);
+  s->singular_values = svd.singularValues();
+  s->condition_number = s->singular_values.minCoeff() > 0
+                            ? s->singular_values.maxCoeff() / s->singular_values.minCoeff()
+                            : kInf;
+  s->fitted_rel_std = RelStd(Sfit.transpose() * Sfit, 1e-12);
+  s->predicted_rel_std = s->fitted_rel_std.head(p);
   for (int i = 0; i < nl; ++i) {
-    s.parameter_names.push_back(leg.links[i].name + ".EI_x");
-    s.parameter_names.push_back(leg.links[i].name + ".EI_z");
+    s->parameter_names.push_back(leg.links[i].name + ".EI_x");
+    s->parameter_names.push_back(leg.links[i].name + ".EI_z");
   }
-  s.fitted_names = s.parameter_names;
+  s->fitted_names = s->parameter_names;
   const Eigen::VectorXd all_rel_std = RelStd(Sall.transpose() * Sall, 1e-14);
   for (int j = 0; j < nj; ++j) {
-    s.joint_names.push_back(leg.joints[j].name + ".stiffness");
-    s.joint_rel_std.push_back(all_rel_std[p + j]);
-    if (s.joint_fitted[j]) s.fitted_names.push_back(s.joint_names.back());
+    s->joint_names.push_back(leg.joints[j].name + ".stiffness");
+    s->joint_rel_std.push_back(all_rel_std[p + j]);
+    if (s->joint_fitted[j]) s->fitted_names.push_back(s->joint_names.back());
   }
+}
+
+}  // namespace
+
+util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
+                                              const PlanOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (util::Status s = opt.Validate(); !s.ok()) return s;
+  const int li = robot.LegIndex(opt.leg);
+  if (li < 0)
+    return util::InvalidArgument("leg: unknown leg '" + opt.leg + "' (robot has " +
+                                 robot.LegNames() + ")");
+  const model::LegModel& leg = robot.legs[li];
+  const int nj = leg.num_joints(), p = 2 * leg.num_links();
+  std::vector<Eigen::Vector3d> dirs = opt.directions;
+  if (dirs.empty())
+    for (int a = 0; a < 3; ++a)
+      for (double s : {1.0, -1.0}) dirs.push_back(s * Eigen::Vector3d::Unit(a));
+
+  ExperimentPlan plan;
+  PlanSummary& s = plan.summary;
+  const std::vector<Candidate> cands =
+      FeasibleCandidates(robot, li, GridConfigurations(leg, opt), dirs, opt, &s);
+  s.candidates = static_cast<int>(cands.size());
+  s.rotation = opt.rotation;
+  if (cands.empty())
+    return util::InvalidArgument(
+        "plan-experiment: no feasible candidate (check the grid and max displacement)");
+  const int num_cases = std::min(opt.num_cases, static_cast<int>(cands.size()));
+  ChooseFittedJoints(cands, num_cases, p, nj, opt.joints, &s);
+  std::vector<int> fit;  // fitted columns: links, then the fitted joints
+  for (int i = 0; i < p + nj; ++i)
+    if (i < p || s.joint_fitted[i - p]) fit.push_back(i);
+  const std::vector<int> chosen = GreedySelection(cands, fit, num_cases, &plan);
+  DesignQuality(leg, cands, chosen, fit, &s);
 
   Experiment& ex = plan.experiment;
   ex.name = "planned bench test of " + robot.name + " leg " + leg.name;

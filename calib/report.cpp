@@ -6,6 +6,7 @@
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/json_text.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
@@ -15,7 +16,7 @@ nlohmann::json Num(double v) {
 }
 nlohmann::json Mm(const Eigen::Vector3d& v) { return {v.x() * 1e3, v.y() * 1e3, v.z() * 1e3}; }
 nlohmann::json Deg(const Eigen::Vector3d& v) {
-  const double d = 180.0 / 3.14159265358979323846;
+  const double d = util::kDegPerRad;
   return {v.x() * d, v.y() * d, v.z() * d};
 }
 std::string F(double v) { return std::isfinite(v) ? util::FormatDouble(v, 10) : "nan"; }
@@ -129,13 +130,13 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
   nlohmann::json sag = nlohmann::json::array();
   for (const SagCaseFit& c : r.sag_cases) {
     auto split = [](const Eigen::Matrix<double, 6, 1>& v, const char* t, const char* rot) {
-      const double d = 180.0 / 3.14159265358979323846;
+      const double d = util::kDegPerRad;
       return nlohmann::json{{t, {v[0] * 1e3, v[1] * 1e3, v[2] * 1e3}},
                             {rot, {v[3] * d, v[4] * d, v[5] * d}}};
     };
     const Eigen::Matrix<double, 6, 1> e = c.predicted - c.measured;
     sag.push_back({{"name", c.name},
-                   {"climbing_angle_deg", c.climbing_angle_rad * 180.0 / 3.14159265358979323846},
+                   {"climbing_angle_deg", c.climbing_angle_rad * util::kDegPerRad},
                    {"payload_kg", c.payload_kg},
                    {"reference_payload_kg", c.reference_payload_kg},
                    {"measured", split(c.measured, "translation_mm", "rotation_deg")},
@@ -182,7 +183,7 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
     // (axis rx, ry, rz) whose values are in degrees (unit column).
     cs << "case,leg,axis,measured_mm,predicted_mm,sigma_mm,force_x_N,force_y_N,force_z_N,unit\n";
     const char* axes[6] = {"x", "y", "z", "rx", "ry", "rz"};
-    const double deg = 180.0 / 3.14159265358979323846;
+    const double deg = util::kDegPerRad;
     for (const CaseFit& c : r.cases)
       for (int a = 0; a < (c.has_rotation ? 6 : 3); ++a) {
         const bool rot = a >= 3;
@@ -201,11 +202,11 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
       const char* q[6] = {"dx", "dy", "dz", "droll", "dpitch", "dyaw"};
       for (const SagCaseFit& c : r.sag_cases)
         for (int a = 0; a < 6; ++a) {
-          const double f = a < 3 ? 1e3 : 180.0 / 3.14159265358979323846;
+          const double f = a < 3 ? 1e3 : util::kDegPerRad;
           ss << util::CsvField(c.name) << "," << q[a] << "," << (a < 3 ? "mm" : "deg") << ","
              << F(c.measured[a] * f) << "," << F(c.predicted[a] * f) << "," << F(c.sigma[a] * f)
-             << "," << F(c.climbing_angle_rad * 180.0 / 3.14159265358979323846) << ","
-             << F(c.payload_kg) << "," << F(c.reference_payload_kg) << "\n";
+             << "," << F(c.climbing_angle_rad * util::kDegPerRad) << "," << F(c.payload_kg) << ","
+             << F(c.reference_payload_kg) << "\n";
         }
       util::WriteFileAtomic(dir + "/sag_cases.csv", ss.str());
     }

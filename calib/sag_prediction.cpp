@@ -1,4 +1,5 @@
 #include "calib/sag_prediction.h"
+#include "model/util/units.h"
 
 #include <cmath>
 #include <limits>
@@ -42,7 +43,7 @@ Eigen::Matrix<double, 6, 6> SagCaseWhitening(const Experiment& ex, const SagCase
   s.head<3>() =
       c.sigma_translation_m.value_or(Eigen::Vector3d::Constant(ex.default_sigma_mm * 1e-3));
   s.tail<3>() = c.sigma_rotation_rad.value_or(
-      Eigen::Vector3d::Constant(ex.default_sigma_deg * 3.14159265358979323846 / 180.0));
+      Eigen::Vector3d::Constant(ex.default_sigma_deg * util::kRadPerDeg));
   return s.cwiseInverse().asDiagonal();
 }
 

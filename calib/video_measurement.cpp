@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "calib/bench_prediction.h"
+#include "model/util/units.h"
 #include "vision/apriltag_tracker.h"
 #include "vision/camera.h"
 #include "vision/tag_groups.h"
@@ -107,8 +108,7 @@ Vector6d PoseVector(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.linear();
   Vector6d v;
   v.head<3>() = T.translation();
-  v.tail<3>() << std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-      std::atan2(R(1, 0), R(0, 0));
+  v.tail<3>() = util::RpyFromRotation(R);
   return v;
 }
 
@@ -164,7 +164,7 @@ util::Status MeasureSagCases(const VideoMeasurementOptions& opt, Experiment* ex)
         Vector6d p = PoseVector(s->second.inverse() * b->second);
         if (!first) first = p;
         for (int k = 3; k < 6; ++k)
-          p[k] = (*first)[k] + std::remainder(p[k] - (*first)[k], 2 * 3.14159265358979323846);
+          p[k] = (*first)[k] + std::remainder(p[k] - (*first)[k], 2 * util::kPi);
         x.push_back(p);
       }
       Seg st;
@@ -187,8 +187,7 @@ util::Status MeasureSagCases(const VideoMeasurementOptions& opt, Experiment* ex)
           " per segment");
     c.measured_pose_change = l.mean - u.mean;
     const Vector6d var = u.var_of_mean + l.var_of_mean;
-    const double ft = opt.sigma_floor_mm * 1e-3,
-                 fr = opt.sigma_floor_deg * 3.14159265358979323846 / 180;
+    const double ft = opt.sigma_floor_mm * 1e-3, fr = opt.sigma_floor_deg * util::kRadPerDeg;
     c.sigma_translation_m = (var.head<3>().array() + ft * ft).sqrt().matrix();
     c.sigma_rotation_rad = (var.tail<3>().array() + fr * fr).sqrt().matrix();
     c.has_measurement = true;
@@ -396,7 +395,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
     }
   const double b = opt.static_bias_factor;
   const double floor_m = opt.sigma_floor_mm * 1e-3;
-  const double floor_rad = opt.sigma_floor_deg * 3.14159265358979323846 / 180.0;
+  const double floor_rad = opt.sigma_floor_deg * util::kRadPerDeg;
   for (const PendingCase& p : pending) {
     const double dof = pool_dof[p.tracks];  // 0 only when every segment has one frame
     const Eigen::Matrix3d C_pool =

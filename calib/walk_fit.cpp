@@ -25,12 +25,11 @@
 #include "model/leg_ik.h"
 #include "model/robot_sag.h"
 #include "model/util/csv.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -692,7 +691,7 @@ StartPoint SearchStart(const Setup& st, const AttitudeCurve curves[2]) {
   best.nu.resize(st.L());
   std::vector<double> psis = {o.mount_yaw_rad};
   if (o.fit_mount_yaw && o.search_start)
-    for (int k = 1; k < 24; ++k) psis.push_back(o.mount_yaw_rad + k * 15.0 * kDeg);
+    for (int k = 1; k < 24; ++k) psis.push_back(o.mount_yaw_rad + k * 15.0 * util::kRadPerDeg);
   double best_cost = kInf;
   for (double psi : psis) {
     double total = 0;
@@ -872,7 +871,7 @@ SolveOutcome SolveStage(const Setup& st, const CurveSource& src, const Layout& l
       const analysis::PhaseBin& pb = log.phases.bins[b];
       double msig = 0;
       for (int a = 0; a < lay.axes; ++a) msig += pb.sigma_rad[a] / lay.axes;
-      const double scale = o.loss_scale_deg * kDeg / msig;
+      const double scale = o.loss_scale_deg * util::kRadPerDeg / msig;
       ceres::LossFunction* loss = nullptr;
       if (o.loss == RobustLoss::kHuber) loss = new ceres::HuberLoss(scale);
       if (o.loss == RobustLoss::kCauchy) loss = new ceres::CauchyLoss(scale);
@@ -1220,17 +1219,19 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
   for (int l = 0; l < st.L(); ++l) {
     const std::string& n = st.log(l).name;
     const Nuisance s0 = sp.nu[l];
-    linear(n + ".roll_offset", "deg", x[lay.off(l)], s0.off[0], lay.off(l), 1.0 / kDeg);
-    linear(n + ".pitch_offset", "deg", x[lay.off(l) + 1], s0.off[1], lay.off(l) + 1, 1.0 / kDeg);
+    linear(n + ".roll_offset", "deg", x[lay.off(l)], s0.off[0], lay.off(l), 1.0 / util::kRadPerDeg);
+    linear(n + ".pitch_offset", "deg", x[lay.off(l) + 1], s0.off[1], lay.off(l) + 1,
+           1.0 / util::kRadPerDeg);
     linear(n + ".phase_shift", "s", x[lay.shift(l)], s0.shift, lay.shift(l), 1.0);
     if (opt.fit_yaw) {
-      linear(n + ".yaw_offset", "deg", x[lay.off(l) + 2], s0.off[2], lay.off(l) + 2, 1.0 / kDeg);
+      linear(n + ".yaw_offset", "deg", x[lay.off(l) + 2], s0.off[2], lay.off(l) + 2,
+             1.0 / util::kRadPerDeg);
       const double base = st.log(l).phases.yaw_drift_rad_s;
       linear(n + ".yaw_drift", "deg/min", x[lay.drift(l)] + base, s0.drift + base, lay.drift(l),
-             60.0 / kDeg);
+             60.0 / util::kRadPerDeg);
     }
   }
-  linear("imu_mount_yaw", "deg", x[lay.psi()], sp.psi, lay.psi(), 1.0 / kDeg);
+  linear("imu_mount_yaw", "deg", x[lay.psi()], sp.psi, lay.psi(), 1.0 / util::kRadPerDeg);
 
   // Per-log results.
   double sq[3] = {0, 0, 0};
@@ -1340,12 +1341,13 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
       std::ostringstream d;
       d << "the quasi-static sag model does not explain the walking log(s) to their "
            "cycle-to-cycle scatter: phase rms roll "
-        << Fmt(res.phase_rms_rad[0] / kDeg) << " / pitch " << Fmt(res.phase_rms_rad[1] / kDeg)
-        << " deg against a scatter (bin sigma) of ";
+        << Fmt(res.phase_rms_rad[0] / util::kRadPerDeg) << " / pitch "
+        << Fmt(res.phase_rms_rad[1] / util::kRadPerDeg) << " deg against a scatter (bin sigma) of ";
       double sr = 0, spt = 0;
       for (const WalkLogFit& lf : res.logs)
         sr += lf.scatter_rms_rad[0], spt += lf.scatter_rms_rad[1];
-      d << Fmt(sr / res.logs.size() / kDeg) << " / " << Fmt(spt / res.logs.size() / kDeg) << " deg";
+      d << Fmt(sr / res.logs.size() / util::kRadPerDeg) << " / "
+        << Fmt(spt / res.logs.size() / util::kRadPerDeg) << " deg";
       const double share = q.chi2 > 0 ? chi2_near / q.chi2 : 0.0;
       const double frac = bins_all ? static_cast<double>(bins_near) / bins_all : 0.0;
       d << "; " << Fmt(100 * share, 2) << " % of chi2 within " << Fmt(0.1 * T / 8.0, 2)
@@ -1356,10 +1358,10 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
       for (const WalkLogFit& lf : res.logs) {
         d << "; " << lf.name << ": correlation of predicted and measured bins roll "
           << Fmt(lf.correlation[0], 2) << " pitch " << Fmt(lf.correlation[1], 2)
-          << ", p2p measured " << Fmt(lf.measured_p2p_rad[0] / kDeg) << " / "
-          << Fmt(lf.measured_p2p_rad[1] / kDeg) << " vs predicted "
-          << Fmt(lf.predicted_p2p_rad[0] / kDeg) << " / " << Fmt(lf.predicted_p2p_rad[1] / kDeg)
-          << " deg";
+          << ", p2p measured " << Fmt(lf.measured_p2p_rad[0] / util::kRadPerDeg) << " / "
+          << Fmt(lf.measured_p2p_rad[1] / util::kRadPerDeg) << " vs predicted "
+          << Fmt(lf.predicted_p2p_rad[0] / util::kRadPerDeg) << " / "
+          << Fmt(lf.predicted_p2p_rad[1] / util::kRadPerDeg) << " deg";
         if (lf.correlation[0] < 0.5 || lf.correlation[1] < 0.5)
           d << " (the phase pattern itself differs: IMU axes, swing order, gait timing, slip)";
       }

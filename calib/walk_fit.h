@@ -56,6 +56,7 @@
 #include "fgc/gait.h"
 #include "model/robot_model.h"
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 
@@ -285,8 +286,8 @@ struct SyntheticWalkOptions {
   double sample_rate_hz = 100.0;
   // The IMU output is the mean attitude over each sample interval (an output
   // filter; a step of the model becomes a one-sample ramp) plus white noise.
-  double noise_rad = 0.05 * 3.14159265358979323846 / 180.0;
-  double gyro_noise_rad_s = 0.3 * 3.14159265358979323846 / 180.0;
+  double noise_rad = 0.05 * util::kRadPerDeg;
+  double gyro_noise_rad_s = 0.3 * util::kRadPerDeg;
   double start_phase_s = 0.3;   // gait time when the walk starts (inside RF's swing)
   double clock_jitter_s = 0.0;  // per-cycle random offset of the gait clock (std, s)
   // IMU mounting: offsets added to every logged roll/pitch (rest included), yaw turns them.

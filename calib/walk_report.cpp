@@ -7,11 +7,11 @@
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/json_text.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 const char* kAxes[3] = {"roll", "pitch", "yaw"};
 
 nlohmann::json Num(double v) {
@@ -20,7 +20,7 @@ nlohmann::json Num(double v) {
 std::string F(double v) { return std::isfinite(v) ? util::FormatDouble(v, 10) : "nan"; }
 nlohmann::json AxesDeg(const Eigen::Vector3d& v, int axes = 3) {
   nlohmann::json j = nlohmann::json::object();
-  for (int a = 0; a < axes; ++a) j[kAxes[a]] = Num(v[a] * kRadToDeg);
+  for (int a = 0; a < axes; ++a) j[kAxes[a]] = Num(v[a] * util::kDegPerRad);
   return j;
 }
 
@@ -40,10 +40,10 @@ nlohmann::json WalkLogJson(const WalkLogFit& l) {
             {"yaw", Num(l.correlation[2])}}},
           {"scatter_rms_deg", AxesDeg(l.scatter_rms_rad)},
           {"phase_shift_s", l.phase_shift_s},
-          {"roll_offset_deg", l.roll_offset_rad * kRadToDeg},
-          {"pitch_offset_deg", l.pitch_offset_rad * kRadToDeg},
-          {"yaw_offset_deg", l.yaw_offset_rad * kRadToDeg},
-          {"yaw_drift_deg_per_min", l.yaw_drift_rad_s * kRadToDeg * 60.0}};
+          {"roll_offset_deg", l.roll_offset_rad * util::kDegPerRad},
+          {"pitch_offset_deg", l.pitch_offset_rad * util::kDegPerRad},
+          {"yaw_offset_deg", l.yaw_offset_rad * util::kDegPerRad},
+          {"yaw_drift_deg_per_min", l.yaw_drift_rad_s * util::kDegPerRad * 60.0}};
 }
 
 nlohmann::json WalkReportJson(const WalkFitResult& r, const WalkFitOptions& opt,
@@ -108,7 +108,7 @@ nlohmann::json WalkReportJson(const WalkFitResult& r, const WalkFitOptions& opt,
                   {"fit_stiffness", opt.fit_stiffness},
                   {"fit_yaw", opt.fit_yaw},
                   {"fit_mount_yaw", opt.fit_mount_yaw},
-                  {"mount_yaw_deg", opt.mount_yaw_rad * kRadToDeg},
+                  {"mount_yaw_deg", opt.mount_yaw_rad * util::kDegPerRad},
                   {"fit_phase_shift", opt.fit_phase_shift},
                   {"identifiable_max_rel_std", opt.identifiable_max_rel_std},
                   {"prior_rel_sigma", opt.prior_rel_sigma},
@@ -131,9 +131,11 @@ std::string PhaseFitCsv(const WalkFitResult& r) {
       const WalkBinFit& f = l.bins[b];
       for (int a = 0; a < 3; ++a)
         os << util::CsvField(l.name) << "," << (l.fgc ? "fgc" : "no_fgc") << "," << b << ","
-           << F(f.phase_centre_s) << "," << kAxes[a] << "," << F(f.measured_rad[a] * kRadToDeg)
-           << "," << F(f.predicted_rad[a] * kRadToDeg) << "," << F(f.model_rad[a] * kRadToDeg)
-           << "," << F(f.sigma_rad[a] * kRadToDeg) << "\n";
+           << F(f.phase_centre_s) << "," << kAxes[a] << ","
+           << F(f.measured_rad[a] * util::kDegPerRad) << ","
+           << F(f.predicted_rad[a] * util::kDegPerRad) << ","
+           << F(f.model_rad[a] * util::kDegPerRad) << "," << F(f.sigma_rad[a] * util::kDegPerRad)
+           << "\n";
     }
   return os.str();
 }

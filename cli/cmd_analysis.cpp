@@ -18,6 +18,7 @@
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/progress.h"
+#include "model/util/units.h"
 
 namespace fgc::cli {
 
@@ -26,8 +27,6 @@ namespace {
 namespace an = fgc::analysis;
 using nlohmann::json;
 using util::FormatDouble;
-
-constexpr double kDeg = an::kDeg;
 
 struct Input {
   std::string path, name, group;  // name = file name without directory (JSON key)
@@ -71,9 +70,9 @@ std::vector<PathArg> InputPaths(const std::vector<Input>& inputs) {
 }
 
 json AxisJson(const an::AxisStats& a) {
-  return {{"mean_max_deg", a.mean_max_rad / kDeg},
-          {"mean_min_deg", a.mean_min_rad / kDeg},
-          {"mean_p2p_deg", a.mean_p2p_rad() / kDeg}};
+  return {{"mean_max_deg", a.mean_max_rad / util::kRadPerDeg},
+          {"mean_min_deg", a.mean_min_rad / util::kRadPerDeg},
+          {"mean_p2p_deg", a.mean_p2p_rad() / util::kRadPerDeg}};
 }
 
 json Ratio(double num, double den) {
@@ -103,8 +102,8 @@ struct AttitudeArgs {
 int RunAttitude(const AttitudeArgs& a) {
   an::AttitudeOptions o;
   o.sample_rate_hz = a.rate_hz;
-  o.gyro_threshold_rad_s = a.gyro_deg_s * kDeg;
-  o.attitude_limit_rad = a.limit_deg * kDeg;
+  o.gyro_threshold_rad_s = a.gyro_deg_s * util::kRadPerDeg;
+  o.attitude_limit_rad = a.limit_deg * util::kRadPerDeg;
   o.period_s = a.period_s;
   o.period_min_s = a.pmin;
   o.period_max_s = a.pmax;
@@ -152,24 +151,29 @@ int RunAttitude(const AttitudeArgs& a) {
               {"period_s", s.period_s},
               {"period_detected", s.period_detected},
               {"cycles", s.cycles},
-              {"rest_deg", {s.rest_rad[0] / kDeg, s.rest_rad[1] / kDeg, s.rest_rad[2] / kDeg}},
-              {"yaw_drift_deg_per_min", s.yaw_line.slope / kDeg * 60.0},
+              {"rest_deg",
+               {s.rest_rad[0] / util::kRadPerDeg, s.rest_rad[1] / util::kRadPerDeg,
+                s.rest_rad[2] / util::kRadPerDeg}},
+              {"yaw_drift_deg_per_min", s.yaw_line.slope / util::kRadPerDeg * 60.0},
               {"warnings", s.warnings}};
     if (s.period_detected) f["acf_peak"] = s.acf_peak;
     for (int ax = 0; ax < 3; ++ax) f[an::AxisName(ax)] = AxisJson(s.axes[ax]);
     json per_cycle = json::array();
     for (std::size_t c = 0; c < s.cycle.size(); ++c) {
       const an::CycleExtremes& ce = s.cycle[c];
-      per_cycle.push_back(
-          {{"start_s", ce.start_s},
-           {"end_s", ce.end_s},
-           {"max_deg", {ce.max_rad[0] / kDeg, ce.max_rad[1] / kDeg, ce.max_rad[2] / kDeg}},
-           {"min_deg", {ce.min_rad[0] / kDeg, ce.min_rad[1] / kDeg, ce.min_rad[2] / kDeg}}});
+      per_cycle.push_back({{"start_s", ce.start_s},
+                           {"end_s", ce.end_s},
+                           {"max_deg",
+                            {ce.max_rad[0] / util::kRadPerDeg, ce.max_rad[1] / util::kRadPerDeg,
+                             ce.max_rad[2] / util::kRadPerDeg}},
+                           {"min_deg",
+                            {ce.min_rad[0] / util::kRadPerDeg, ce.min_rad[1] / util::kRadPerDeg,
+                             ce.min_rad[2] / util::kRadPerDeg}}});
       cycles << util::CsvField(in.name) << "," << util::CsvField(in.group) << "," << c << ","
              << FormatDouble(ce.start_s) << "," << FormatDouble(ce.end_s);
       for (int ax = 0; ax < 3; ++ax)
-        cycles << "," << FormatDouble(ce.max_rad[ax] / kDeg) << ","
-               << FormatDouble(ce.min_rad[ax] / kDeg);
+        cycles << "," << FormatDouble(ce.max_rad[ax] / util::kRadPerDeg) << ","
+               << FormatDouble(ce.min_rad[ax] / util::kRadPerDeg);
       cycles << "\n";
     }
     f["per_cycle"] = per_cycle;
@@ -179,10 +183,11 @@ int RunAttitude(const AttitudeArgs& a) {
       const double t = s.grid.Time(i);
       series << util::CsvField(in.name) << "," << util::CsvField(in.group) << ","
              << FormatDouble(t, 10) << "," << FormatDouble(t - s.onset_s, 10) << ","
-             << FormatDouble(s.zeroed_rad[0][i] / kDeg, 7) << ","
-             << FormatDouble(s.zeroed_rad[1][i] / kDeg, 7) << ","
-             << FormatDouble(s.zeroed_rad[2][i] / kDeg, 7) << ","
-             << FormatDouble(s.gyro_norm_rad_s[i] / kDeg, 7) << "," << s.CycleOf(i) << "\n";
+             << FormatDouble(s.zeroed_rad[0][i] / util::kRadPerDeg, 7) << ","
+             << FormatDouble(s.zeroed_rad[1][i] / util::kRadPerDeg, 7) << ","
+             << FormatDouble(s.zeroed_rad[2][i] / util::kRadPerDeg, 7) << ","
+             << FormatDouble(s.gyro_norm_rad_s[i] / util::kRadPerDeg, 7) << "," << s.CycleOf(i)
+             << "\n";
     }
   }
   std::map<std::string, std::array<an::AxisStats, 3>> pooled;
@@ -216,8 +221,8 @@ int RunAttitude(const AttitudeArgs& a) {
     ratios["pitch_max"] = Ratio(n[an::kPitch].mean_max_rad, f[an::kPitch].mean_max_rad);
   }
   json method = {{"sample_rate_hz", o.sample_rate_hz},
-                 {"gyro_threshold_deg_s", o.gyro_threshold_rad_s / kDeg},
-                 {"attitude_limit_deg", o.attitude_limit_rad / kDeg},
+                 {"gyro_threshold_deg_s", o.gyro_threshold_rad_s / util::kRadPerDeg},
+                 {"attitude_limit_deg", o.attitude_limit_rad / util::kRadPerDeg},
                  {"period_s", o.period_s > 0 ? json(o.period_s) : json("detected")},
                  {"period_search_s", {o.period_min_s, o.period_max_s}},
                  {"rest_exclude_s", o.rest_exclude_s},

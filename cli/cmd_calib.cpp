@@ -17,6 +17,7 @@
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc::cli {
 namespace {
@@ -186,7 +187,7 @@ int RunPlan(const PlanArgs& a) {
   opt.rotation = !a.no_rotation;
   if (!calib::FromString(a.joints, &opt.joints))
     throw UsageError("--joints: expected auto, fix or fit, got '" + a.joints + "'");
-  opt.joint_range_rad = a.range_deg * 3.14159265358979323846 / 180.0;
+  opt.joint_range_rad = a.range_deg * util::kRadPerDeg;
   opt.max_displacement_mm = a.max_displacement_mm;
   if (!a.directions.empty()) {
     std::vector<double> v = ParseListFlag("--directions", a.directions);
@@ -246,7 +247,6 @@ int RunPlan(const PlanArgs& a) {
     j["auto_joint_rel_std"] = crit;
   }
   nlohmann::json cases = nlohmann::json::array();
-  const double kDeg = 180.0 / 3.14159265358979323846;
   for (const calib::PlannedCase& pc : plan.cases) {
     const Eigen::Vector3d d = pc.predicted_displacement_m * 1e3;
     cases.push_back(
@@ -257,8 +257,9 @@ int RunPlan(const PlanArgs& a) {
          {"force_N", {pc.config.force_N.x(), pc.config.force_N.y(), pc.config.force_N.z()}},
          {"predicted_displacement_mm", {d.x(), d.y(), d.z()}},
          {"predicted_rotation_deg",
-          {pc.predicted_rotation_rad.x() * kDeg, pc.predicted_rotation_rad.y() * kDeg,
-           pc.predicted_rotation_rad.z() * kDeg}},
+          {pc.predicted_rotation_rad.x() * util::kDegPerRad,
+           pc.predicted_rotation_rad.y() * util::kDegPerRad,
+           pc.predicted_rotation_rad.z() * util::kDegPerRad}},
          {"min_singular_value_after", pc.min_singular_value_after}});
   }
   j["cases"] = cases;

@@ -14,6 +14,7 @@
 #include "model/robot_model.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/units.h"
 
 namespace fgc::cli {
 
@@ -263,7 +264,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         j["gait"] = g.options().type == GaitType::kAmbling ? "ambling" : "trot";
         j["period_s"] = g.period_s();
         j["angle_deg"] = qp->angle_deg;
-        const double k = 180.0 / 3.14159265358979323846;
+        const double k = util::kDegPerRad;
         j["no_fgc"] = {{"roll_p2p_deg", res.roll_p2p_rad[0] * k},
                        {"pitch_p2p_deg", res.pitch_p2p_rad[0] * k},
                        {"com_z_p2p_mm", res.com_z_p2p_m[0] * 1e3}};

@@ -14,12 +14,10 @@
 #include "model/robot_model.h"
 #include "model/robot_sag.h"
 #include "model/util/csv.h"
+#include "model/util/units.h"
 
 namespace fgc::cli {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 180.0 / kPi;
 
 nlohmann::json Array(const Eigen::Ref<const Eigen::VectorXd>& v) {
   nlohmann::json a = nlohmann::json::array();
@@ -257,7 +255,7 @@ void RegisterSag(CLI::App& app, Context& ctx) {
         prob.nominal_body_p_anchor_m = ReadAnchorsCsv(r, *anchors, prob.stance, prob.q_cmd_rad);
       prob.payload_kg = *payload;
       model::SagOptions opt;
-      opt.climbing_angle_rad = *angle / kRadToDeg;
+      opt.climbing_angle_rad = *angle / util::kDegPerRad;
       auto res = model::SolveSag(r, prob, opt);
       if (!res.ok()) {
         if (*json) {
@@ -274,9 +272,9 @@ void RegisterSag(CLI::App& app, Context& ctx) {
         j["robot"] = *robot;
         j["bending_model"] = model::ToString(r.bending);
         j["climbing_angle_deg"] = *angle;
-        j["roll_deg"] = s.rpy_rad.x() * kRadToDeg;
-        j["pitch_deg"] = s.rpy_rad.y() * kRadToDeg;
-        j["yaw_deg"] = s.rpy_rad.z() * kRadToDeg;
+        j["roll_deg"] = s.rpy_rad.x() * util::kDegPerRad;
+        j["pitch_deg"] = s.rpy_rad.y() * util::kDegPerRad;
+        j["yaw_deg"] = s.rpy_rad.z() * util::kDegPerRad;
         j["com_offset_m"] = Array(s.com_offset_m);
         j["nominal_p_body_m"] = Array(s.nominal_p_body_m);
         nlohmann::json forces = nlohmann::json::object(), feet = nlohmann::json::object();

@@ -52,11 +52,8 @@ int RunFindSegments(SegmentArgs a) {
   if (a.body_size_mm > 0) tags.body_tag_size_m = a.body_size_mm * 1e-3;
   if (!a.body_rpy.empty()) {
     const auto rpy = ParseVec3Flag("--body-rpy-deg", a.body_rpy);
-    const double d = M_PI / 180;
-    tags.body_R_group = (Eigen::AngleAxisd(rpy[2] * d, Eigen::Vector3d::UnitZ()) *
-                         Eigen::AngleAxisd(rpy[1] * d, Eigen::Vector3d::UnitY()) *
-                         Eigen::AngleAxisd(rpy[0] * d, Eigen::Vector3d::UnitX()))
-                            .toRotationMatrix();
+    tags.body_R_group =
+        util::RotationFromRpy<double>(Eigen::Vector3d(rpy[0], rpy[1], rpy[2]) * util::kRadPerDeg);
   }
   if (!(tags.tag_size_m > 0))
     throw UsageError("--foot-tag-size-mm: required (the experiment has no tags block)");

@@ -21,13 +21,13 @@
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/progress.h"
+#include "model/util/units.h"
 
 namespace fgc::cli {
 namespace {
 
 namespace an = fgc::analysis;
 using nlohmann::json;
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // Flags both commands share.
 struct WalkArgs {
@@ -133,7 +133,7 @@ calib::WalkFitOptions FitOptions(const WalkArgs& a) {
   o.loss_scale_deg = a.loss_scale_deg;
   o.fit_yaw = a.fit_yaw;
   o.fit_mount_yaw = a.fit_mount_yaw;
-  o.mount_yaw_rad = a.mount_yaw_deg / kRadToDeg;
+  o.mount_yaw_rad = a.mount_yaw_deg / util::kDegPerRad;
   o.fit_phase_shift = !a.no_phase_shift;
   return o;
 }
@@ -311,9 +311,9 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
       std::cout << "  not identifiable alone";
     std::cout << "\n";
   }
-  std::cout << "  phase rms roll " << res.phase_rms_rad[0] * kRadToDeg << " pitch "
-            << res.phase_rms_rad[1] * kRadToDeg << " deg; chi2/dof " << res.fit_quality.chi2_per_dof
-            << (res.fit_quality.ok ? " (ok)" : " (NOT ok)") << "\n";
+  std::cout << "  phase rms roll " << res.phase_rms_rad[0] * util::kDegPerRad << " pitch "
+            << res.phase_rms_rad[1] * util::kDegPerRad << " deg; chi2/dof "
+            << res.fit_quality.chi2_per_dof << (res.fit_quality.ok ? " (ok)" : " (NOT ok)") << "\n";
   for (std::size_t k = res.fit_quality.ok ? 0 : 1; k < res.warnings.size(); ++k)
     std::cout << "  warning: " << TerminalSafe(res.warnings[k]) << "\n";
   std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
@@ -362,7 +362,7 @@ int RunValidate(const ValidateArgs& a) {
   fo.fit_stiffness = false;
   std::string mount_source = a.mount_yaw_option->count() ? "--mount-yaw-deg" : "default";
   if (!a.walk_report.empty() && !a.mount_yaw_option->count() && !a.fit_mount_yaw) {
-    fo.mount_yaw_rad = MountYawFromReport(a.walk_report) / kRadToDeg;
+    fo.mount_yaw_rad = MountYawFromReport(a.walk_report) / util::kDegPerRad;
     mount_source = a.walk_report;
   }
   if (a.nuisance == "zero") {
@@ -374,20 +374,20 @@ int RunValidate(const ValidateArgs& a) {
   calib::WalkFitResult res = util::ValueOrThrow(calib::FitWalk(L.robot, *L.model, L.logs, fo));
   json files = json::object();
   for (const calib::WalkLogFit& l : res.logs) files[l.name] = calib::WalkLogJson(l);
-  json j = {
-      {"files", files},
-      {"robot", a.robot},
-      {"table_robot", a.table_robot.empty() ? a.robot : a.table_robot},
-      {"condition", a.fgc ? "fgc" : "no_fgc"},
-      {"period_s", L.period_s},
-      {"nuisance", a.nuisance},
-      {"mount_yaw_deg", res.parameters.back().value},
-      {"mount_yaw_source", a.fit_mount_yaw ? "fitted" : mount_source},
-      {"phase_rms_deg",
-       {{"roll", res.phase_rms_rad[0] * kRadToDeg}, {"pitch", res.phase_rms_rad[1] * kRadToDeg}}},
-      {"fit_quality", calib::FitQualityJson(res.fit_quality, fo.max_chi2_per_dof)},
-      {"options", {{"fit_yaw", fo.fit_yaw}}},
-      {"warnings", res.warnings}};
+  json j = {{"files", files},
+            {"robot", a.robot},
+            {"table_robot", a.table_robot.empty() ? a.robot : a.table_robot},
+            {"condition", a.fgc ? "fgc" : "no_fgc"},
+            {"period_s", L.period_s},
+            {"nuisance", a.nuisance},
+            {"mount_yaw_deg", res.parameters.back().value},
+            {"mount_yaw_source", a.fit_mount_yaw ? "fitted" : mount_source},
+            {"phase_rms_deg",
+             {{"roll", res.phase_rms_rad[0] * util::kDegPerRad},
+              {"pitch", res.phase_rms_rad[1] * util::kDegPerRad}}},
+            {"fit_quality", calib::FitQualityJson(res.fit_quality, fo.max_chi2_per_dof)},
+            {"options", {{"fit_yaw", fo.fit_yaw}}},
+            {"warnings", res.warnings}};
   if (!a.out.empty()) {
     outputs.Writing([&] {
       WriteJsonFile(dir + "/validate.json", j);
@@ -409,12 +409,14 @@ int RunValidate(const ValidateArgs& a) {
   }
   for (const calib::WalkLogFit& l : res.logs) {
     std::cout << l.name << " (" << (l.fgc ? "FGC" : "No FGC") << "): phase rms roll "
-              << l.phase_rms_rad[0] * kRadToDeg << " pitch " << l.phase_rms_rad[1] * kRadToDeg
-              << " deg; p2p measured " << l.measured_p2p_rad[0] * kRadToDeg << " / "
-              << l.measured_p2p_rad[1] * kRadToDeg << ", predicted "
-              << l.predicted_p2p_rad[0] * kRadToDeg << " / " << l.predicted_p2p_rad[1] * kRadToDeg
-              << " deg (error " << (l.predicted_p2p_rad[0] - l.measured_p2p_rad[0]) * kRadToDeg
-              << " / " << (l.predicted_p2p_rad[1] - l.measured_p2p_rad[1]) * kRadToDeg
+              << l.phase_rms_rad[0] * util::kDegPerRad << " pitch "
+              << l.phase_rms_rad[1] * util::kDegPerRad << " deg; p2p measured "
+              << l.measured_p2p_rad[0] * util::kDegPerRad << " / "
+              << l.measured_p2p_rad[1] * util::kDegPerRad << ", predicted "
+              << l.predicted_p2p_rad[0] * util::kDegPerRad << " / "
+              << l.predicted_p2p_rad[1] * util::kDegPerRad << " deg (error "
+              << (l.predicted_p2p_rad[0] - l.measured_p2p_rad[0]) * util::kDegPerRad << " / "
+              << (l.predicted_p2p_rad[1] - l.measured_p2p_rad[1]) * util::kDegPerRad
               << "); phase shift " << l.phase_shift_s << " s\n";
   }
   std::cout << "chi2/dof " << res.fit_quality.chi2_per_dof << " ("

@@ -12,10 +12,9 @@
 #include "fgc/force_distribution.h"
 #include "fgc/gait.h"
 #include "model/robot_model.h"
+#include "model/util/units.h"
 
 namespace fgc::cli {
-
-inline constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 // Flags shared by the commands that run the force QP.
 struct QpFlags {
@@ -39,7 +38,7 @@ struct QpFlags {
     if (!(bound_N > 0)) throw UsageError("--bound: expected a positive force (N)");
     if (!std::isfinite(angle_deg)) throw UsageError("--angle-deg: expected a finite angle");
     ForceDistributionOptions o;
-    o.climbing_angle_rad = angle_deg * kDegToRad;
+    o.climbing_angle_rad = angle_deg * util::kRadPerDeg;
     o.SetScalarS(s);
     o.alpha = alpha;
     o.lower_N.setConstant(-bound_N);

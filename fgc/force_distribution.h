@@ -18,12 +18,13 @@
 #include "fgc/stance.h"
 #include "model/robot_model.h"
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc {
 
 struct ForceDistributionOptions {
   // 0 floor, pi/2 wall, pi ceiling (rad); sets g_body via model::GravityInBody.
-  double climbing_angle_rad = 3.14159265358979323846;
+  double climbing_angle_rad = util::kPi;
   // S: wrench-balance weight (6x6 symmetric PSD; rows fx fy fz mx my mz).
   // Default s I6 with s = 500 (docs/ef1-facts.md §4). Use SetScalarS().
   Eigen::Matrix<double, 6, 6> S = 500.0 * Eigen::Matrix<double, 6, 6>::Identity();

@@ -1,4 +1,5 @@
 #include "fgc/gait.h"
+#include "model/util/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,6 @@
 namespace fgc {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 // Transitions closer than this (s) are merged (floating-point products of T).
 constexpr double kTimeEps = 1e-9;
 }  // namespace
@@ -182,8 +182,8 @@ Eigen::Vector3d Gait::Foot(int leg, double t_s) const {
   Eigen::Vector3d p = nom;
   if (since < Ts) {
     const double s = since / Ts;
-    p.x() = nom.x() - 0.5 * L + L * (s - std::sin(2.0 * kPi * s) / (2.0 * kPi));
-    p.z() = nom.z() + options_.step_height_m * 0.5 * (1.0 - std::cos(2.0 * kPi * s));
+    p.x() = nom.x() - 0.5 * L + L * (s - std::sin(2.0 * util::kPi * s) / (2.0 * util::kPi));
+    p.z() = nom.z() + options_.step_height_m * 0.5 * (1.0 - std::cos(2.0 * util::kPi * s));
   } else {
     const double in_stance = std::min(since - Ts, T - Ts);
     p.x() = nom.x() + 0.5 * L - velocity_ * in_stance;

@@ -8,20 +8,19 @@
 #include "model/robot_sag.h"
 #include "model/util/csv.h"
 #include "model/util/progress.h"
+#include "model/util/units.h"
 
 namespace fgc {
 
-namespace {
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-}
+namespace {}
 
 std::string SimulationResult::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
-  os << "peak-to-peak roll " << roll_p2p_rad[0] * kRadToDeg << " -> " << roll_p2p_rad[1] * kRadToDeg
-     << " deg, pitch " << pitch_p2p_rad[0] * kRadToDeg << " -> " << pitch_p2p_rad[1] * kRadToDeg
-     << " deg, CoM height " << com_z_p2p_m[0] * 1e3 << " -> " << com_z_p2p_m[1] * 1e3
-     << " mm (No FGC -> FGC)";
+  os << "peak-to-peak roll " << roll_p2p_rad[0] * util::kDegPerRad << " -> "
+     << roll_p2p_rad[1] * util::kDegPerRad << " deg, pitch " << pitch_p2p_rad[0] * util::kDegPerRad
+     << " -> " << pitch_p2p_rad[1] * util::kDegPerRad << " deg, CoM height " << com_z_p2p_m[0] * 1e3
+     << " -> " << com_z_p2p_m[1] * 1e3 << " mm (No FGC -> FGC)";
   return os.str();
 }
 
@@ -33,8 +32,8 @@ std::string SimulationResult::Csv() const {
     os << util::FormatDouble(r.t_s) << "," << r.phase << ","
        << util::CsvField(r.stance, /*always_quote=*/true);
     for (int k = 0; k < 2; ++k) {
-      os << "," << util::FormatDouble(r.rpy_rad[k](0) * kRadToDeg) << ","
-         << util::FormatDouble(r.rpy_rad[k](1) * kRadToDeg) << ","
+      os << "," << util::FormatDouble(r.rpy_rad[k](0) * util::kDegPerRad) << ","
+         << util::FormatDouble(r.rpy_rad[k](1) * util::kDegPerRad) << ","
          << util::FormatDouble(r.com_offset_m[k](2) * 1e3);
     }
     os << "\n";

@@ -10,15 +10,14 @@
 #include <Eigen/Dense>
 
 #include "model/leg_kinematics.h"
+#include "model/util/units.h"
 
 namespace fgc::model {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double Wrap(double a) {
-  a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
+  a = std::remainder(a, 2.0 * util::kPi);  // [-pi, pi]
+  if (a <= -util::kPi) a += 2.0 * util::kPi;
   return a;
 }
 

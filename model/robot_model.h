@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc::model {
 
@@ -59,8 +60,8 @@ struct Link {
 struct Joint {
   std::string name;
   double stiffness_Nm_per_rad = 0.0;  // positive; +inf = rigid
-  double lower_rad = -3.14159265358979323846;
-  double upper_rad = 3.14159265358979323846;
+  double lower_rad = -util::kPi;
+  double upper_rad = util::kPi;
 };
 
 // Sign set of the verified closed-form IK of the EF-I legs (docs/ef1-facts.md §2):

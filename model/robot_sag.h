@@ -10,12 +10,13 @@
 #include "model/leg_statics.h"
 #include "model/robot_model.h"
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc::model {
 
 struct SagOptions {
-  double climbing_angle_rad = 3.14159265358979323846;  // 0 floor, pi/2 wall, pi ceiling
-  double tolerance = 1e-10;                            // on the force (N) and moment (N m) balance
+  double climbing_angle_rad = util::kPi;  // 0 floor, pi/2 wall, pi ceiling
+  double tolerance = 1e-10;               // on the force (N) and moment (N m) balance
   int max_iterations = 50;
 };
 

@@ -15,5 +15,7 @@ add_library(fgc_vision
   tag_sheet.cpp
 )
 add_library(fgc::vision ALIAS fgc_vision)
-target_link_libraries(fgc_vision PUBLIC fgc::model ${OpenCV_LIBS} apriltag::apriltag PRIVATE fgc_warnings)
+# Only the shared utilities of model/ (fgc::util): vision knows nothing of robots.
+target_link_libraries(fgc_vision PUBLIC fgc::util Eigen3::Eigen ${OpenCV_LIBS} apriltag::apriltag
+  PRIVATE yaml-cpp fgc_warnings)
 target_include_directories(fgc_vision PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -7,6 +7,7 @@
 
 #include "model/util/atomic_file.h"
 #include "model/util/input_file.h"
+#include "model/util/units.h"
 #include "model/util/yaml_keys.h"
 
 namespace fgc::vision {
@@ -73,7 +74,7 @@ CameraModel CameraModel::FromFov(int width, int height, double hfov_deg) {
   CameraModel c;
   c.width = width;
   c.height = height;
-  c.fx = c.fy = 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0);
+  c.fx = c.fy = 0.5 * width / std::tan(0.5 * hfov_deg * util::kRadPerDeg);
   c.cx = 0.5 * (width - 1);
   c.cy = 0.5 * (height - 1);
   return c;

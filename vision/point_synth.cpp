@@ -1,4 +1,5 @@
 #include "vision/point_synth.h"
+#include "model/util/units.h"
 
 #include <cmath>
 
@@ -32,14 +33,15 @@ TexturedTargetClip::TexturedTargetClip(const TexturedTargetOptions& options) : o
 }
 
 double TexturedTargetClip::Angle(int64_t k) const {
-  return opt_.rot_amp_rad * std::sin(2 * M_PI * k / opt_.period_rot_frames);
+  return opt_.rot_amp_rad * std::sin(2 * util::kPi * k / opt_.period_rot_frames);
 }
 
 cv::Point2d TexturedTargetClip::TruePoint(int64_t k, cv::Point2d off) const {
   const cv::Point2d c =
       opt_.centre_px +
-      cv::Point2d(opt_.amp_x_px * std::sin(2 * M_PI * k / opt_.period_x_frames),
-                  opt_.amp_y_px * std::sin(2 * M_PI * k / opt_.period_y_frames + opt_.phase_rad));
+      cv::Point2d(
+          opt_.amp_x_px * std::sin(2 * util::kPi * k / opt_.period_x_frames),
+          opt_.amp_y_px * std::sin(2 * util::kPi * k / opt_.period_y_frames + opt_.phase_rad));
   const double a = Angle(k), ca = std::cos(a), sa = std::sin(a);
   return c + cv::Point2d(ca * off.x - sa * off.y, sa * off.x + ca * off.y);
 }

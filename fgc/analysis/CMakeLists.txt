@@ -9,4 +9,5 @@ add_library(fgc_analysis
   phase_attitude.cpp
 )
 add_library(fgc::analysis ALIAS fgc_analysis)
-target_link_libraries(fgc_analysis PUBLIC fgc::model PRIVATE fgc_warnings)
+# Experiment analysis needs only the shared utilities (fgc::util), not the robot model.
+target_link_libraries(fgc_analysis PUBLIC fgc::util PRIVATE yaml-cpp fgc_warnings)

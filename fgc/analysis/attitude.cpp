@@ -1,4 +1,5 @@
 #include "fgc/analysis/attitude.h"
+#include "model/util/units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -38,8 +39,9 @@ std::string AttitudeSummary::BriefReport() const {
   s.precision(3);
   s << source << ": onset " << onset_s << " s, end " << end_s << " s (" << ToString(end_reason)
     << "), T " << period_s << " s" << (period_detected ? " (detected)" : " (given)") << ", "
-    << cycles << " cycles; p2p roll " << axes[kRoll].mean_p2p_rad() / kDeg << " pitch "
-    << axes[kPitch].mean_p2p_rad() / kDeg << " yaw " << axes[kYaw].mean_p2p_rad() / kDeg << " deg";
+    << cycles << " cycles; p2p roll " << axes[kRoll].mean_p2p_rad() / util::kRadPerDeg << " pitch "
+    << axes[kPitch].mean_p2p_rad() / util::kRadPerDeg << " yaw "
+    << axes[kYaw].mean_p2p_rad() / util::kRadPerDeg << " deg";
   return s.str();
 }
 
@@ -93,7 +95,8 @@ util::Expected<AttitudeSummary> AnalyseAttitude(const ImuLog& log, const Attitud
     }
   if (on == n)
     return util::InvalidArgument(log.source + ": no gait onset: the gyro magnitude never exceeds " +
-                                 util::FormatDouble(o.gyro_threshold_rad_s / kDeg, 4) + " deg/s");
+                                 util::FormatDouble(o.gyro_threshold_rad_s / util::kRadPerDeg, 4) +
+                                 " deg/s");
   std::size_t end = last;
   s.end_reason = EndReason::kGyroQuiet;
   for (std::size_t i = on; i < last; ++i)

@@ -19,17 +19,18 @@
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/signal.h"
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc::analysis {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;  // rad per degree
-
 struct AttitudeOptions {
-  double sample_rate_hz = 100.0;              // resampling rate, Hz
-  double gyro_threshold_rad_s = 10.0 * kDeg;  // onset/end: |gyro| above this (default 10 deg/s)
-  double attitude_limit_rad = 12.0 * kDeg;    // end: |roll| or |pitch| above this (default 12 deg)
-  double period_s = 0.0;                      // gait period; 0 = detect by autocorrelation
-  double period_min_s = 6.0;                  // autocorrelation search window, s
+  double sample_rate_hz = 100.0;  // resampling rate, Hz
+  double gyro_threshold_rad_s =
+      10.0 * util::kRadPerDeg;  // onset/end: |gyro| above this (default 10 deg/s)
+  double attitude_limit_rad =
+      12.0 * util::kRadPerDeg;  // end: |roll| or |pitch| above this (default 12 deg)
+  double period_s = 0.0;        // gait period; 0 = detect by autocorrelation
+  double period_min_s = 6.0;    // autocorrelation search window, s
   double period_max_s = 10.0;
   double rest_exclude_s = 0.5;  // rest mean excludes this much time just before onset, s
   // Step 5 for roll/pitch: subtract the rest attitude (default). false: keep them as logged

@@ -1,4 +1,5 @@
 #include "fgc/analysis/imu_log.h"
+#include "model/util/units.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -8,7 +9,6 @@
 namespace fgc::analysis {
 
 namespace {
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kDay_s = 86400.0;
 constexpr double kMaxAngle_deg = 1e6;  // beyond any logged attitude; bounds the unwrap below
 }  // namespace
@@ -158,12 +158,12 @@ util::Expected<ImuLog> ParseImuLog(util::CsvReader& t) {
       }
       std::array<double, 3> a{}, g{};
       for (int k = 0; k < 3; ++k) {
-        a[k] = row.Number(ca[k]) * kDegToRad;
-        if (!(std::abs(a[k]) <= kMaxAngle_deg * kDegToRad))
+        a[k] = row.Number(ca[k]) * util::kRadPerDeg;
+        if (!(std::abs(a[k]) <= kMaxAngle_deg * util::kRadPerDeg))
           throw util::Error(row.where() + ": column '" + header[ca[k]] + "': angle " +
                             row.cell(static_cast<std::size_t>(ca[k])) +
                             " out of range (|angle| <= 1e6 deg)");
-        if (!log.gyro_from_angles) g[k] = row.Number(cg[k]) * kDegToRad;
+        if (!log.gyro_from_angles) g[k] = row.Number(cg[k]) * util::kRadPerDeg;
       }
       if (!std::isfinite(ts)) throw util::Error(row.where() + ": time is not finite");
       if (!time.empty() && !(ts > time.back())) {  // repeated PC stamp: keep the first
@@ -177,9 +177,10 @@ util::Expected<ImuLog> ParseImuLog(util::CsvReader& t) {
         double v = a[k];
         if (!ang[k].empty()) {
           const double prev = ang[k].back();
-          if (std::abs(v - prev) > 3 * M_PI) v -= 2 * M_PI * std::round((v - prev) / (2 * M_PI));
-          while (v - prev > M_PI) v -= 2 * M_PI;
-          while (v - prev < -M_PI) v += 2 * M_PI;
+          if (std::abs(v - prev) > 3 * util::kPi)
+            v -= 2 * util::kPi * std::round((v - prev) / (2 * util::kPi));
+          while (v - prev > util::kPi) v -= 2 * util::kPi;
+          while (v - prev < -util::kPi) v += 2 * util::kPi;
         }
         util::ReserveForRows(ang[k], t);
         util::ReserveForRows(gyr[k], t);

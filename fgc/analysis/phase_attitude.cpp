@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "model/util/csv.h"
+#include "model/util/units.h"
 
 namespace fgc::analysis {
 
@@ -23,7 +24,8 @@ std::string PhaseAttitude::BriefReport() const {
   os.precision(3);
   os << source << ": " << cycles << " cycles of " << period_s << " s folded into " << bins.size()
      << " bins of " << bin_width_s() << " s; cycle-to-cycle sem roll "
-     << pooled_sem_rad[kRoll] / kDeg << " pitch " << pooled_sem_rad[kPitch] / kDeg << " deg";
+     << pooled_sem_rad[kRoll] / util::kRadPerDeg << " pitch "
+     << pooled_sem_rad[kPitch] / util::kRadPerDeg << " deg";
   return os.str();
 }
 
@@ -149,7 +151,7 @@ std::string PhaseAttitudeCsv(const std::vector<std::string>& names,
       os << "," << AxisName(a) << "_" << q << "_deg";
   os << ",mean_time_s\n";
   auto deg = [](double v) {
-    return std::isfinite(v) ? util::FormatDouble(v / kDeg, 8) : std::string("nan");
+    return std::isfinite(v) ? util::FormatDouble(v / util::kRadPerDeg, 8) : std::string("nan");
   };
   for (std::size_t k = 0; k < folds.size(); ++k)
     for (std::size_t b = 0; b < folds[k]->bins.size(); ++b) {
@@ -170,7 +172,8 @@ nlohmann::json PhaseAttitudeJson(const PhaseAttitude& f) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };
   auto deg3 = [&](const std::array<double, 3>& v) {
-    return nlohmann::json::array({num(v[0] / kDeg), num(v[1] / kDeg), num(v[2] / kDeg)});
+    return nlohmann::json::array(
+        {num(v[0] / util::kRadPerDeg), num(v[1] / util::kRadPerDeg), num(v[2] / util::kRadPerDeg)});
   };
   nlohmann::json bins = nlohmann::json::array();
   for (const PhaseBin& pb : f.bins)
@@ -185,11 +188,11 @@ nlohmann::json PhaseAttitudeJson(const PhaseAttitude& f) {
           {"onset_s", f.onset_s},
           {"cycles", f.cycles},
           {"bin_width_s", f.bin_width_s()},
-          {"yaw_drift_deg_per_min", f.yaw_drift_rad_s / kDeg * 60.0},
+          {"yaw_drift_deg_per_min", f.yaw_drift_rad_s / util::kRadPerDeg * 60.0},
           {"pooled_sem_deg",
-           {{"roll", num(f.pooled_sem_rad[0] / kDeg)},
-            {"pitch", num(f.pooled_sem_rad[1] / kDeg)},
-            {"yaw", num(f.pooled_sem_rad[2] / kDeg)}}},
+           {{"roll", num(f.pooled_sem_rad[0] / util::kRadPerDeg)},
+            {"pitch", num(f.pooled_sem_rad[1] / util::kRadPerDeg)},
+            {"yaw", num(f.pooled_sem_rad[2] / util::kRadPerDeg)}}},
           {"warnings", f.warnings},
           {"bins", bins}};
 }

@@ -31,14 +31,15 @@
 
 #include "fgc/analysis/attitude.h"
 #include "model/util/status.h"
+#include "model/util/units.h"
 
 namespace fgc::analysis {
 
 struct PhaseFoldOptions {
   int bins = 64;  // bins over the cycle (>= 4); T / bins wide
   double sigma_floor_rad =
-      0.02 * kDeg;         // added in quadrature to every bin sigma (IMU: 0.01 deg resolution)
-  double prior_dof = 2.0;  // nu0 of step 3 (>= 0; 0 = per-bin sigma only)
+      0.02 * util::kRadPerDeg;  // added in quadrature to every bin sigma (IMU: 0.01 deg resolution)
+  double prior_dof = 2.0;       // nu0 of step 3 (>= 0; 0 = per-bin sigma only)
   util::Status Validate() const;  // names the field and the allowed range
 };
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fgc/analysis/imu_log.h"
+#include "model/util/units.h"
 
 namespace fgc::analysis::testing {
 
@@ -23,7 +24,7 @@ struct SynthImu {
 };
 
 inline ImuLog MakeImuLog(const SynthImu& s) {
-  const double d = M_PI / 180.0;
+  const double d = util::kRadPerDeg;
   ImuLog log;
   log.source = "synthetic";
   const long n = std::lround((s.rest_s + s.gait_s + s.after_s) / s.dt_s);
@@ -34,10 +35,10 @@ inline ImuLog MakeImuLog(const SynthImu& s) {
     double r = s.r0_deg, p = s.p0_deg, y = s.y0_deg + s.drift_deg_s * t;
     double gx = 0.3, gy = -0.2, gz = 0.1;
     if (gait) {
-      r += s.a_deg * std::sin(2 * M_PI * phi);
-      p += s.b_deg * std::cos(4 * M_PI * phi);
-      y += s.y_deg * std::cos(2 * M_PI * phi);
-      gx = 20.0 + 3.0 * std::sin(2 * M_PI * phi);
+      r += s.a_deg * std::sin(2 * util::kPi * phi);
+      p += s.b_deg * std::cos(4 * util::kPi * phi);
+      y += s.y_deg * std::cos(2 * util::kPi * phi);
+      gx = 20.0 + 3.0 * std::sin(2 * util::kPi * phi);
       gy = 4.0;
       gz = -3.0;
     }
@@ -65,7 +66,7 @@ inline std::string MakeWitMotionEnglish(const ImuLog& log, double start_tod_s) {
       "Acceleration Z(g),Angular velocity X(°/s),Angular velocity Y(°/s),Angular velocity "
       "Z(°/s),Angle X(°),Angle Y(°),Angle Z(°),Magnetic field X(ʯt),Temperature(℃)\n";
   char buf[512];
-  const double r = 180.0 / M_PI;
+  const double r = util::kDegPerRad;
   for (std::size_t i = 0; i < log.time_s.size(); ++i) {
     double tod = std::fmod(start_tod_s + log.time_s[i], 86400.0);
     const long ms = std::lround(tod * 1000.0);
@@ -99,7 +100,8 @@ inline std::string MakeXypts(const SynthTrack& s) {
     const double t = f / s.fps;
     const double x_mm = 300.0 - s.speed_mm_s * t;
     const double up_mm =
-        s.amp_mm * std::cos(2 * M_PI * (f - s.nan_head) / s.fps / s.period_s) + s.trend_mm_s * t;
+        s.amp_mm * std::cos(2 * util::kPi * (f - s.nan_head) / s.fps / s.period_s) +
+        s.trend_mm_s * t;
     std::snprintf(buf, sizeof buf, "%.9f,%.9f\n", x_mm / s.mm_per_px, 700.0 - up_mm / s.mm_per_px);
     out += buf;
   }

@@ -8,6 +8,7 @@
 
 #include "fgc/analysis/attitude.h"
 #include "fgc/analysis/signal.h"
+#include "model/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {
@@ -27,22 +28,22 @@ TEST(AttitudeSynthetic, KnownPeriodRestAndExtremes) {
   EXPECT_TRUE(r->period_detected);
   EXPECT_NEAR(r->period_s, s.period_s, 0.011);  // grid resolution
   EXPECT_EQ(r->cycles, 3);                      // floor(30 / 8)
-  EXPECT_NEAR(r->rest_rad[kRoll] / kDeg, s.r0_deg, 1e-9);
-  EXPECT_NEAR(r->rest_rad[kPitch] / kDeg, s.p0_deg, 1e-9);
+  EXPECT_NEAR(r->rest_rad[kRoll] / util::kRadPerDeg, s.r0_deg, 1e-9);
+  EXPECT_NEAR(r->rest_rad[kPitch] / util::kRadPerDeg, s.p0_deg, 1e-9);
   ASSERT_EQ(r->cycle.size(), 3u);
   for (const CycleExtremes& c : r->cycle) {
-    EXPECT_NEAR(c.max_rad[kRoll] / kDeg, s.a_deg, kTolDeg);
-    EXPECT_NEAR(c.min_rad[kRoll] / kDeg, -s.a_deg, kTolDeg);
-    EXPECT_NEAR(c.max_rad[kPitch] / kDeg, s.b_deg, kTolDeg);
-    EXPECT_NEAR(c.min_rad[kPitch] / kDeg, -s.b_deg, kTolDeg);
-    EXPECT_NEAR(c.max_rad[kYaw] / kDeg, s.y_deg, kTolDeg);
-    EXPECT_NEAR(c.min_rad[kYaw] / kDeg, -s.y_deg, kTolDeg);
+    EXPECT_NEAR(c.max_rad[kRoll] / util::kRadPerDeg, s.a_deg, kTolDeg);
+    EXPECT_NEAR(c.min_rad[kRoll] / util::kRadPerDeg, -s.a_deg, kTolDeg);
+    EXPECT_NEAR(c.max_rad[kPitch] / util::kRadPerDeg, s.b_deg, kTolDeg);
+    EXPECT_NEAR(c.min_rad[kPitch] / util::kRadPerDeg, -s.b_deg, kTolDeg);
+    EXPECT_NEAR(c.max_rad[kYaw] / util::kRadPerDeg, s.y_deg, kTolDeg);
+    EXPECT_NEAR(c.min_rad[kYaw] / util::kRadPerDeg, -s.y_deg, kTolDeg);
   }
-  EXPECT_NEAR(r->axes[kRoll].mean_p2p_rad() / kDeg, 2 * s.a_deg, kTolDeg);
-  EXPECT_NEAR(r->axes[kPitch].mean_p2p_rad() / kDeg, 2 * s.b_deg, kTolDeg);
+  EXPECT_NEAR(r->axes[kRoll].mean_p2p_rad() / util::kRadPerDeg, 2 * s.a_deg, kTolDeg);
+  EXPECT_NEAR(r->axes[kPitch].mean_p2p_rad() / util::kRadPerDeg, 2 * s.b_deg, kTolDeg);
   // The line is fitted over the detected cycles (T within one grid step): a 0.01 s
   // mismatch leaves a partial cosine in the fit, worth ~1e-3 deg/s of slope.
-  EXPECT_NEAR(r->yaw_line.slope / kDeg, s.drift_deg_s, 3e-3);
+  EXPECT_NEAR(r->yaw_line.slope / util::kRadPerDeg, s.drift_deg_s, 3e-3);
   EXPECT_TRUE(r->warnings.empty());
 }
 
@@ -57,7 +58,7 @@ TEST(AttitudeSynthetic, KnownPeriodRestAndExtremes) {
 // (roll at 16 and 48, pitch at 0 = the cycle's first sample, and 32), so the
 // zeroed per-cycle extremes are exactly +-2 and +-3 deg. Values by hand.
 ImuLog BoundaryLog() {
-  const double d = kDeg;
+  const double d = util::kRadPerDeg;
   ImuLog log;
   log.source = "boundary";
   for (int i = 0; i <= 320; ++i) {  // 0 .. 40 s
@@ -66,8 +67,8 @@ ImuLog BoundaryLog() {
     if (t >= 4.5 && t < 5.0) r = 3.0, p = 2.0;  // inside the rest exclusion
     if (t >= 5.0 && t <= 29.0) {
       const double phi = (t - 5.0) / 8.0;
-      r = 0.5 + 2.0 * std::sin(2 * M_PI * phi);
-      p = -0.3 + 3.0 * std::cos(2 * M_PI * phi);
+      r = 0.5 + 2.0 * std::sin(2 * util::kPi * phi);
+      p = -0.3 + 3.0 * std::cos(2 * util::kPi * phi);
       gx = 20.0;
     }
     if (t == 29.0) r = 0.5 + 3.0;  // spike on the gait end sample (above the +2 deg maxima)
@@ -87,19 +88,19 @@ void ExpectBoundaryResult(const AttitudeSummary& r) {
   EXPECT_EQ(r.end_s, 29.0);
   EXPECT_EQ(r.end_reason, EndReason::kGyroQuiet);
   EXPECT_EQ(r.cycles, 3);  // 5 + 3 * 8 == 29: the last cycle fits exactly
-  EXPECT_NEAR(r.rest_rad[kRoll] / kDeg, 0.5, 1e-12);
-  EXPECT_NEAR(r.rest_rad[kPitch] / kDeg, -0.3, 1e-12);
+  EXPECT_NEAR(r.rest_rad[kRoll] / util::kRadPerDeg, 0.5, 1e-12);
+  EXPECT_NEAR(r.rest_rad[kPitch] / util::kRadPerDeg, -0.3, 1e-12);
   ASSERT_EQ(r.cycle.size(), 3u);
   for (int c = 0; c < 3; ++c) {
     EXPECT_EQ(r.cycle[c].start_s, 5.0 + 8.0 * c);
     EXPECT_EQ(r.cycle[c].end_s, 13.0 + 8.0 * c);
-    EXPECT_NEAR(r.cycle[c].max_rad[kRoll] / kDeg, 2.0, 1e-12) << c;
-    EXPECT_NEAR(r.cycle[c].min_rad[kRoll] / kDeg, -2.0, 1e-12) << c;
-    EXPECT_NEAR(r.cycle[c].max_rad[kPitch] / kDeg, 3.0, 1e-12) << c;
-    EXPECT_NEAR(r.cycle[c].min_rad[kPitch] / kDeg, -3.0, 1e-12) << c;
+    EXPECT_NEAR(r.cycle[c].max_rad[kRoll] / util::kRadPerDeg, 2.0, 1e-12) << c;
+    EXPECT_NEAR(r.cycle[c].min_rad[kRoll] / util::kRadPerDeg, -2.0, 1e-12) << c;
+    EXPECT_NEAR(r.cycle[c].max_rad[kPitch] / util::kRadPerDeg, 3.0, 1e-12) << c;
+    EXPECT_NEAR(r.cycle[c].min_rad[kPitch] / util::kRadPerDeg, -3.0, 1e-12) << c;
   }
-  EXPECT_NEAR(r.axes[kRoll].mean_p2p_rad() / kDeg, 4.0, 1e-12);
-  EXPECT_NEAR(r.axes[kPitch].mean_p2p_rad() / kDeg, 6.0, 1e-12);
+  EXPECT_NEAR(r.axes[kRoll].mean_p2p_rad() / util::kRadPerDeg, 4.0, 1e-12);
+  EXPECT_NEAR(r.axes[kPitch].mean_p2p_rad() / util::kRadPerDeg, 6.0, 1e-12);
   // CycleOf: [start, end): the 13.0 s sample (index 104) opens cycle 1, the
   // 29.0 s sample (232) is outside the cycles.
   EXPECT_EQ(r.CycleOf(40), 0);
@@ -139,7 +140,7 @@ TEST(AttitudeSynthetic, RestWindowAndCyclesOnTheBoundaryDetectedPeriod) {
 TEST(AttitudeSynthetic, DetectPeriodWindowEdges) {
   std::array<std::vector<double>, 3> seg;
   for (int i = 0; i < 400; ++i)
-    for (int a = 0; a < 3; ++a) seg[a].push_back(std::sin(2 * M_PI * (i / 50.0) + a));
+    for (int a = 0; a < 3; ++a) seg[a].push_back(std::sin(2 * util::kPi * (i / 50.0) + a));
   for (double lo : {6.0, 6.125}) {
     auto p = DetectPeriod(seg, 0.125, lo, 10.0);
     ASSERT_TRUE(p.ok()) << lo << " " << p.status().ToString();
@@ -149,7 +150,7 @@ TEST(AttitudeSynthetic, DetectPeriodWindowEdges) {
   // Upper edge: period 10 s (lag 80) with max 10 s is an edge maximum; with 10.125 s it is found.
   std::array<std::vector<double>, 3> slow;
   for (int i = 0; i < 400; ++i)
-    for (int a = 0; a < 3; ++a) slow[a].push_back(std::sin(2 * M_PI * (i / 80.0) + a));
+    for (int a = 0; a < 3; ++a) slow[a].push_back(std::sin(2 * util::kPi * (i / 80.0) + a));
   EXPECT_FALSE(DetectPeriod(slow, 0.125, 6.0, 10.0).ok());
   auto q = DetectPeriod(slow, 0.125, 6.0, 10.125);
   ASSERT_TRUE(q.ok()) << q.status().ToString();
@@ -167,14 +168,16 @@ TEST(AttitudeSynthetic, DetachmentSpikeEndsTheSegment) {
   EXPECT_NEAR(r->end_s, 22.0, 1e-9);
   EXPECT_EQ(r->cycles, 2);  // floor((22 - 5) / 8)
   EXPECT_FALSE(r->period_detected);
-  for (const CycleExtremes& c : r->cycle) EXPECT_LT(c.max_rad[kPitch] / kDeg, s.b_deg + kTolDeg);
+  for (const CycleExtremes& c : r->cycle)
+    EXPECT_LT(c.max_rad[kPitch] / util::kRadPerDeg, s.b_deg + kTolDeg);
   // A spike later than the last complete cycle does not change the statistics' count.
-  o.attitude_limit_rad = 30 * kDeg;  // the 18 deg spike no longer counts as detachment
+  o.attitude_limit_rad = 30 * util::kRadPerDeg;  // the 18 deg spike no longer counts as detachment
   auto r2 = AnalyseAttitude(MakeImuLog(s), o);
   ASSERT_TRUE(r2.ok());
   EXPECT_EQ(r2->end_reason, EndReason::kGyroQuiet);
   EXPECT_EQ(r2->cycles, 3);
-  EXPECT_GT(r2->cycle[2].max_rad[kPitch] / kDeg, 15.0);  // the spike is inside cycle 2 now
+  EXPECT_GT(r2->cycle[2].max_rad[kPitch] / util::kRadPerDeg,
+            15.0);  // the spike is inside cycle 2 now
 }
 
 TEST(AttitudeSynthetic, RestExclusionAndThresholdsAreOptions) {
@@ -183,18 +186,18 @@ TEST(AttitudeSynthetic, RestExclusionAndThresholdsAreOptions) {
   // Tilt the last 0.4 s before onset: excluded by the default 0.5 s, included with 0.
   for (std::size_t i = 0; i < log.time_s.size(); ++i)
     if (log.time_s[i] >= s.rest_s - 0.4 - 1e-9 && log.time_s[i] < s.rest_s - 1e-9)
-      log.angle_rad[kRoll][i] += 5 * kDeg;
+      log.angle_rad[kRoll][i] += 5 * util::kRadPerDeg;
   AttitudeOptions o;
   o.period_s = 8.0;
   auto r = AnalyseAttitude(log, o);
   ASSERT_TRUE(r.ok());
-  EXPECT_NEAR(r->rest_rad[kRoll] / kDeg, s.r0_deg, 1e-9);
+  EXPECT_NEAR(r->rest_rad[kRoll] / util::kRadPerDeg, s.r0_deg, 1e-9);
   o.rest_exclude_s = 0;
   auto r0 = AnalyseAttitude(log, o);
   ASSERT_TRUE(r0.ok());
-  EXPECT_NEAR(r0->rest_rad[kRoll] / kDeg, s.r0_deg + 5.0 * 40.0 / 500.0, 1e-6);
+  EXPECT_NEAR(r0->rest_rad[kRoll] / util::kRadPerDeg, s.r0_deg + 5.0 * 40.0 / 500.0, 1e-6);
   // A gyro threshold above the gait's 20+-3 deg/s finds no onset.
-  o.gyro_threshold_rad_s = 40 * kDeg;
+  o.gyro_threshold_rad_s = 40 * util::kRadPerDeg;
   auto none = AnalyseAttitude(log, o);
   ASSERT_FALSE(none.ok());
   EXPECT_NE(none.status().message().find("no gait onset"), std::string::npos);
@@ -256,8 +259,8 @@ TEST(AttitudeSynthetic, IrregularSamplingIsResampled) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->grid.n, log.time_s.size());
   EXPECT_EQ(r->cycles, 3);
-  EXPECT_NEAR(r->axes[kRoll].mean_p2p_rad() / kDeg, 2 * s.a_deg, 0.05);
-  EXPECT_NEAR(r->axes[kPitch].mean_p2p_rad() / kDeg, 2 * s.b_deg, 0.05);
+  EXPECT_NEAR(r->axes[kRoll].mean_p2p_rad() / util::kRadPerDeg, 2 * s.a_deg, 0.05);
+  EXPECT_NEAR(r->axes[kPitch].mean_p2p_rad() / util::kRadPerDeg, 2 * s.b_deg, 0.05);
 }
 
 TEST(Signal, HelpersMatchHandValues) {

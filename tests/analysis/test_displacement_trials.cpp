@@ -8,6 +8,7 @@
 #include "fgc/analysis/track.h"
 #include "fgc/analysis/trials.h"
 #include "model/util/csv.h"
+#include "model/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {
@@ -32,7 +33,7 @@ TEST(DisplacementSynthetic, SpeedSpreadAndRun) {
   EXPECT_NEAR(r->speed_m_s * 1e3, s.speed_mm_s, 1e-6);
   EXPECT_EQ(r->direction, -1.0);
   // cos over uniform phase: 5-95 % range = 2 a cos(0.05 pi); p2p = 2 a.
-  EXPECT_NEAR(r->vertical_spread_m * 1e3, 2 * s.amp_mm * std::cos(0.05 * M_PI), 0.01);
+  EXPECT_NEAR(r->vertical_spread_m * 1e3, 2 * s.amp_mm * std::cos(0.05 * util::kPi), 0.01);
   // The discrete LS line of a sampled cosine has a small slope (sum k cos = -N/2),
   // which tilts the detrended extremes by ~0.01 mm.
   EXPECT_NEAR(r->vertical_p2p_m * 1e3, 2 * s.amp_mm, 0.02);

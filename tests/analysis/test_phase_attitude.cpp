@@ -9,6 +9,7 @@
 
 #include "fgc/analysis/attitude.h"
 #include "fgc/analysis/phase_attitude.h"
+#include "model/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {
@@ -19,7 +20,7 @@ using testing::SynthImu;
 
 // Box average of A sin(2 pi t / T) over [a, b] (closed form).
 double SinMean(double A, double T, double a, double b) {
-  const double w = 2 * M_PI / T;
+  const double w = 2 * util::kPi / T;
   return A * (std::cos(w * a) - std::cos(w * b)) / (w * (b - a));
 }
 
@@ -53,20 +54,21 @@ TEST(PhaseAttitude, FoldsKnownWaveformWithOnsetAndPeriod) {
     EXPECT_NEAR(pb.window_start_s, pb.start_s, 0.5 * s.dt_s + 1e-9);
     EXPECT_NEAR(pb.window_end_s, pb.end_s, 0.5 * s.dt_s + 1e-9);
     // Roll: rest-zeroed box average of A sin over the window (midpoint rule: A w^2 dt^2 / 24).
-    EXPECT_NEAR(pb.mean_rad[kRoll] / kDeg,
+    EXPECT_NEAR(pb.mean_rad[kRoll] / util::kRadPerDeg,
                 SinMean(s.a_deg, 8.0, pb.window_start_s, pb.window_end_s), 2e-5)
         << "bin " << b;
     // Pitch: B cos(4 pi phi), half-period sine shifted by T/8.
-    const double w = 4 * M_PI / 8.0;
+    const double w = 4 * util::kPi / 8.0;
     const double pitch = s.b_deg *
                          (std::sin(w * pb.window_end_s) - std::sin(w * pb.window_start_s)) /
                          (w * (pb.window_end_s - pb.window_start_s));
-    EXPECT_NEAR(pb.mean_rad[kPitch] / kDeg, pitch, 5e-5) << "bin " << b;  // B w^2 dt^2 / 24 = 3e-5
+    EXPECT_NEAR(pb.mean_rad[kPitch] / util::kRadPerDeg, pitch, 5e-5)
+        << "bin " << b;  // B w^2 dt^2 / 24 = 3e-5
     // Identical cycles (T = 800 samples): no cycle-to-cycle scatter, sigma = the floor.
     EXPECT_NEAR(pb.sem_rad[kRoll], 0.0, 1e-12);
     EXPECT_NEAR(pb.sigma_rad[kRoll], o.sigma_floor_rad, 1e-12);
     // Spread: the waveform's variation within the bin only (small, > 0 where it is steep).
-    EXPECT_LT(pb.spread_rad[kRoll] / kDeg, 0.2);
+    EXPECT_LT(pb.spread_rad[kRoll] / util::kRadPerDeg, 0.2);
     // Drift regressor: mean of t - centre over the bin's samples; cycles symmetric about the
     // centre.
     EXPECT_NEAR(pb.mean_time_s, pb.centre_s() - 4.0 + 0.0, 0.01);
@@ -80,7 +82,7 @@ TEST(PhaseAttitude, RestZeroingCanBeOff) {
   auto f = FoldAttitude(a);
   ASSERT_TRUE(f.ok());
   for (const PhaseBin& pb : f->bins)
-    EXPECT_NEAR(pb.mean_rad[kRoll] / kDeg,
+    EXPECT_NEAR(pb.mean_rad[kRoll] / util::kRadPerDeg,
                 s.r0_deg + SinMean(s.a_deg, 8.0, pb.window_start_s, pb.window_end_s), 2e-5);
 }
 
@@ -90,7 +92,7 @@ TEST(PhaseAttitude, NoiseGivesTheExpectedBinSigma) {
   ImuLog log = MakeImuLog(s);
   std::mt19937 rng(7);
   const double sigma_deg = 0.3;
-  std::normal_distribution<double> n(0.0, sigma_deg * kDeg);
+  std::normal_distribution<double> n(0.0, sigma_deg * util::kRadPerDeg);
   for (double& v : log.angle_rad[kRoll]) v += n(rng);
   const AttitudeSummary a = Analyse(log);
   PhaseFoldOptions o;
@@ -101,10 +103,10 @@ TEST(PhaseAttitude, NoiseGivesTheExpectedBinSigma) {
   // sem of a bin mean = sigma / sqrt(25 samples x 8 cycles); the rest mean adds no scatter
   // between cycles (one offset for all).
   const double expect = sigma_deg / std::sqrt(25.0 * 8.0);
-  EXPECT_NEAR(f->pooled_sem_rad[kRoll] / kDeg, expect, 0.15 * expect);
+  EXPECT_NEAR(f->pooled_sem_rad[kRoll] / util::kRadPerDeg, expect, 0.15 * expect);
   double spread = 0;
   for (const PhaseBin& pb : f->bins) {
-    spread += pb.spread_rad[kRoll] / kDeg / f->bins.size();
+    spread += pb.spread_rad[kRoll] / util::kRadPerDeg / f->bins.size();
     EXPECT_GT(pb.sigma_rad[kRoll], o.sigma_floor_rad);
     // Shrinkage keeps every bin's sigma within a factor ~2 of the pooled value.
     EXPECT_LT(pb.sigma_rad[kRoll], 2.0 * f->pooled_sem_rad[kRoll] + o.sigma_floor_rad);

@@ -9,6 +9,7 @@
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/track.h"
 #include "model/util/csv.h"
+#include "model/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {
@@ -40,8 +41,8 @@ TEST(ImuReader, ChineseHeaderAsLogged) {
   ASSERT_EQ(log->time_s.size(), 2u);  // the repeated stamp is dropped
   EXPECT_EQ(log->dropped_samples, 1);
   EXPECT_NEAR(log->time_s[1], 0.011, 1e-9);
-  EXPECT_NEAR(log->angle_rad[2][1] / kDeg, 0.143, 1e-12);
-  EXPECT_NEAR(log->gyro_rad_s[0][0] / kDeg, -0.183, 1e-12);
+  EXPECT_NEAR(log->angle_rad[2][1] / util::kRadPerDeg, 0.143, 1e-12);
+  EXPECT_NEAR(log->gyro_rad_s[0][0] / util::kRadPerDeg, -0.183, 1e-12);
 }
 
 TEST(ImuReader, EnglishHeaderAcrossMidnightMatchesTheDirectLog) {
@@ -59,7 +60,8 @@ TEST(ImuReader, EnglishHeaderAcrossMidnightMatchesTheDirectLog) {
   EXPECT_EQ(a->cycles, b->cycles);
   EXPECT_NEAR(a->period_s, b->period_s, 1e-9);
   for (int ax = 0; ax < 3; ++ax)
-    EXPECT_NEAR(a->axes[ax].mean_p2p_rad() / kDeg, b->axes[ax].mean_p2p_rad() / kDeg, 2e-3);
+    EXPECT_NEAR(a->axes[ax].mean_p2p_rad() / util::kRadPerDeg,
+                b->axes[ax].mean_p2p_rad() / util::kRadPerDeg, 2e-3);
 }
 
 TEST(ImuReader, OldWitMotionNamesAndDateTimeStamps) {
@@ -69,7 +71,7 @@ TEST(ImuReader, OldWitMotionNamesAndDateTimeStamps) {
       "2023-10-20 00:00:00.000,0,1,2,3,4,5,-179.5\n");
   ASSERT_TRUE(log.ok()) << Message(log.status());
   EXPECT_NEAR(log->time_s[1], 0.01, 1e-9);
-  EXPECT_NEAR(log->angle_rad[2][1] / kDeg, 180.5, 1e-9);  // unwrapped
+  EXPECT_NEAR(log->angle_rad[2][1] / util::kRadPerDeg, 180.5, 1e-9);  // unwrapped
 }
 
 TEST(ImuReader, PlainAnglesDifferentiateForGyro) {
@@ -77,8 +79,8 @@ TEST(ImuReader, PlainAnglesDifferentiateForGyro) {
   ASSERT_TRUE(log.ok()) << Message(log.status());
   EXPECT_EQ(log->layout, ImuLayout::kPlainAngles);
   EXPECT_TRUE(log->gyro_from_angles);
-  EXPECT_NEAR(log->gyro_rad_s[0][1] / kDeg, 10.0, 1e-9);  // 1 deg per 0.1 s
-  EXPECT_NEAR(log->gyro_rad_s[2][2] / kDeg, -10.0, 1e-9);
+  EXPECT_NEAR(log->gyro_rad_s[0][1] / util::kRadPerDeg, 10.0, 1e-9);  // 1 deg per 0.1 s
+  EXPECT_NEAR(log->gyro_rad_s[2][2] / util::kRadPerDeg, -10.0, 1e-9);
   EXPECT_NEAR(log->time_s[2], 0.2, 1e-12);
 }
 
@@ -187,7 +189,7 @@ TEST(ImuReader, HugeOrInfiniteAnglesAreErrorsNotHangs) {
   // Large but allowed jumps unwrap in one step to within 180 deg of the previous sample.
   auto big = ImuFromText("time_s,roll_deg,pitch_deg,yaw_deg\n0,0,0,0\n0.1,900000.5,0,0\n");
   ASSERT_TRUE(big.ok()) << Message(big.status());
-  EXPECT_NEAR(big->angle_rad[0][1], 0.5 * M_PI / 180.0, 1e-9);
+  EXPECT_NEAR(big->angle_rad[0][1], 0.5 * util::kRadPerDeg, 1e-9);
 }
 
 TEST(TrackReader, HugeFrameNumbersAndTagIdsAreErrors) {

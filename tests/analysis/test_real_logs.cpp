@@ -10,6 +10,7 @@
 #include "fgc/analysis/displacement.h"
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/track.h"
+#include "model/util/units.h"
 
 namespace fgc::analysis {
 namespace {
@@ -50,17 +51,19 @@ TEST_P(RealImu, MatchesIndependentReference) {
   EXPECT_NEAR(r->period_s, ref["period_s"].get<double>(), 1e-9);
   ASSERT_EQ(r->cycles, ref["cycles"].get<int>());
   for (int a = 0; a < 3; ++a)
-    EXPECT_NEAR(r->rest_rad[a] / kDeg, ref["rest_deg"][a].get<double>(), kTolDeg);
+    EXPECT_NEAR(r->rest_rad[a] / util::kRadPerDeg, ref["rest_deg"][a].get<double>(), kTolDeg);
   for (int c = 0; c < r->cycles; ++c)
     for (int a = 0; a < 3; ++a) {
-      EXPECT_NEAR(r->cycle[c].max_rad[a] / kDeg, ref["cycle_max_deg"][c][a].get<double>(), kTolDeg)
+      EXPECT_NEAR(r->cycle[c].max_rad[a] / util::kRadPerDeg,
+                  ref["cycle_max_deg"][c][a].get<double>(), kTolDeg)
           << name << " cycle " << c << " " << AxisName(a);
-      EXPECT_NEAR(r->cycle[c].min_rad[a] / kDeg, ref["cycle_min_deg"][c][a].get<double>(), kTolDeg)
+      EXPECT_NEAR(r->cycle[c].min_rad[a] / util::kRadPerDeg,
+                  ref["cycle_min_deg"][c][a].get<double>(), kTolDeg)
           << name << " cycle " << c << " " << AxisName(a);
     }
   for (int a = 0; a < 3; ++a)
-    EXPECT_NEAR(r->axes[a].mean_p2p_rad() / kDeg, ref[AxisName(a)]["mean_p2p_deg"].get<double>(),
-                kTolDeg);
+    EXPECT_NEAR(r->axes[a].mean_p2p_rad() / util::kRadPerDeg,
+                ref[AxisName(a)]["mean_p2p_deg"].get<double>(), kTolDeg);
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, RealImu,

@@ -24,6 +24,7 @@
 #include "calib/walk_fit.h"
 #include "fgc/analysis/attitude.h"
 #include "fgc/compensator.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
@@ -208,7 +209,7 @@ BENCHMARK(BM_Fit40CasesSoftServo)->Unit(benchmark::kMillisecond)->Iterations(5);
 // Issue 17 item 4: Monte-Carlo coverage of the walking-log fit.
 void BM_MonteCarloWalk(benchmark::State& state) {
   const int repeats = static_cast<int>(state.range(0));
-  const double deg = 3.14159265358979323846 / 180.0;
+  const double deg = util::kRadPerDeg;
   const model::RobotModel start = Ef1();
   model::RobotModel truth = start;
   const double f[3] = {0.8, 1.25, 1.0};

@@ -12,6 +12,7 @@
 #include "../cli_runner.h"
 #include "calib/experiment.h"
 #include "calib_test_helpers.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
@@ -106,7 +107,7 @@ TEST_F(CalibCli, SoftServoContract) {
   }
   std::mt19937 rng(77);
   std::normal_distribution<double> n(0.0, 1.0);
-  const double sd = 0.02 * 3.14159265358979323846 / 180.0;
+  const double sd = 0.02 * util::kRadPerDeg;
   for (BenchCase& c : ex.cases) {
     BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
     c.measured_displacement_m = p.displacement_m + 1e-5 * Eigen::Vector3d(n(rng), n(rng), n(rng));

@@ -3,6 +3,7 @@
 
 #include "calib/experiment.h"
 #include "calib_test_helpers.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
@@ -37,7 +38,7 @@ TEST(Experiment, ParsesAllForms) {
   // Hung mass: F = m g along the unit direction: 0.1 * 9.8 = 0.98 N down.
   EXPECT_NEAR(a.force_N.z(), -0.98, 1e-12);
   EXPECT_NEAR(a.force_N.head<2>().norm(), 0.0, 1e-15);
-  EXPECT_NEAR(a.q_cmd_rad[1], 10.0 * M_PI / 180.0, 1e-15);
+  EXPECT_NEAR(a.q_cmd_rad[1], 10.0 * util::kRadPerDeg, 1e-15);
   EXPECT_NEAR(a.measured_displacement_m.z(), 2.0e-3, 1e-15);
   EXPECT_NEAR(a.measurement_cov_m2(2, 2), 9e-10, 1e-22);  // (0.03 mm)^2
   EXPECT_TRUE(e->cases[1].body_p_foot_target_m.has_value());
@@ -159,7 +160,7 @@ TEST(Experiment, RotationAndStaticBiasParts) {
       "0, 0]}\n";
   Experiment a = util::ValueOrThrow(ParseExperimentYaml(good, "rot.yaml"));
   const BenchCase& c = a.cases[0];
-  const double rad = M_PI / 180.0;
+  const double rad = util::kRadPerDeg;
   EXPECT_TRUE(c.has_rotation);
   EXPECT_NEAR(c.measured_rotation_rad.z(), 2 * rad, 1e-15);
   EXPECT_NEAR(c.rotation_cov_rad2(1, 1), 0.04 * rad * rad, 1e-18);  // (0.2 deg)^2

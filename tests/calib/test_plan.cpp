@@ -12,11 +12,10 @@
 
 #include "calib/plan.h"
 #include "calib_test_helpers.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Smallest singular value over the six link columns; rotation rows at sigma_rad
 // when > 0 (as the default plan uses them).
@@ -126,7 +125,7 @@ TEST(Plan, MakesLinksIdentifiableAndBeatsAnArbitraryDesign) {
   Experiment other = testing::MakeCases(robot, 10);
   for (BenchCase& c : other.cases) c.force_N *= 0.1 * 9.81;
   // Default plan: displacement + rotation rows (0.05 deg), EF-I's joints held.
-  const double sigma_rad = 0.05 * kPi / 180;
+  const double sigma_rad = 0.05 * util::kRadPerDeg;
   const double planned = MinSingular(robot, plan.experiment.cases, 0.05e-3, sigma_rad);
   const double arbitrary = MinSingular(robot, other.cases, 0.05e-3, sigma_rad);
   EXPECT_GT(planned, arbitrary);
@@ -263,7 +262,7 @@ TEST(Plan, PredictedStdMatchesFiniteDifferenceFisher) {
     for (const PlannedCase& pc : plan.cases) cases.push_back(pc.config);
     const Eigen::VectorXd fd =
         FiniteDifferenceRelStd(robot, cases, plan.summary.fitted_names, o.sigma_mm * 1e-3,
-                               o.sigma_deg * kPi / 180, rotation);
+                               o.sigma_deg * util::kRadPerDeg, rotation);
     ASSERT_EQ(fd.size(), plan.summary.fitted_rel_std.size());
     // Both are first order at the same point: they agree far inside 1 % (FD
     // error ~h^2 and the statics tolerance); 1 % still catches a wrong

@@ -24,11 +24,10 @@
 #include "calib/experiment.h"
 #include "calib/identify.h"
 #include "calib_test_helpers.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 std::string Ref(const std::string& f) {
   return std::string(FGC_SOURCE_DIR) + "/tests/calib/reference/" + f;
@@ -63,7 +62,8 @@ void ExpectForwardMatches(const std::string& file, const std::string& truth_file
     ASSERT_TRUE(c.has_measurement && c.has_rotation) << c.name;
     const BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
     worst_mm = std::max(worst_mm, 1e3 * (p.displacement_m - c.measured_displacement_m).norm());
-    worst_deg = std::max(worst_deg, kRadToDeg * (p.rotation_rad - c.measured_rotation_rad).norm());
+    worst_deg =
+        std::max(worst_deg, util::kDegPerRad * (p.rotation_rad - c.measured_rotation_rad).norm());
     smallest_mm = std::min(smallest_mm, 1e3 * c.measured_displacement_m.norm());
   }
   std::cout << file << ": forward statics vs generator: worst " << worst_mm << " mm, " << worst_deg

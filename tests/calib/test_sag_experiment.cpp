@@ -11,6 +11,7 @@
 #include "calib/identify.h"
 #include "calib/sag_prediction.h"
 #include "calib_test_helpers.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
@@ -80,9 +81,9 @@ TEST(SagExperiment, ParsesCasesAndMixesWithBench) {
   ASSERT_EQ(ex.sag_cases.size(), 6u);
   ASSERT_EQ(ex.cases.size(), 1u);
   const SagCase& c = ex.sag_cases[3];
-  EXPECT_NEAR(c.climbing_angle_rad, M_PI / 2, 1e-12);
+  EXPECT_NEAR(c.climbing_angle_rad, util::kPi / 2, 1e-12);
   ASSERT_EQ(c.q_cmd_rad.size(), 4u);
-  EXPECT_NEAR(c.q_cmd_rad[1][0], -25.0 * M_PI / 180.0, 1e-12);  // RF, from degrees
+  EXPECT_NEAR(c.q_cmd_rad[1][0], -25.0 * util::kRadPerDeg, 1e-12);  // RF, from degrees
   EXPECT_NEAR(ex.sag_cases[1].reference_payload_kg, 0.1, 1e-15);
   EXPECT_EQ(ex.sag_cases[4].stance_indices.size(), 3u);
   EXPECT_EQ(ex.sag_cases[0].q_cmd_rad[2], robot.legs[2].q_nominal_rad);

@@ -11,6 +11,7 @@
 
 #include "calib/experiment.h"
 #include "calib/video_measurement.h"
+#include "model/util/units.h"
 #include "vision/apriltag_tracker.h"
 #include "vision/camera.h"
 #include "vision/pose.h"
@@ -18,8 +19,6 @@
 
 namespace fgc::calib {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 Eigen::Isometry3d Pose(double tx_mm, double ty_mm, double tz_mm, double rx = 0, double ry = 0,
                        double rz = 0) {
@@ -60,7 +59,8 @@ TEST(SagVideo, MeasuresKnownPoseChangeFromSyntheticTracks) {
   const std::vector<std::pair<int, Eigen::Isometry3d>> body_tags = {
       {3, Pose(0, 0, 0)}, {4, Pose(0, 120, 0)}, {5, Pose(70, 60, 0)}};
   const Eigen::Vector3d t_ref(0.170, 0.002, -0.010), rpy_ref(0.01, -0.02, 0.03);
-  const Eigen::Vector3d dt_m(0.5e-3, -0.3e-3, 1.2e-3), drpy(0.3 * kDeg, -0.2 * kDeg, 0.4 * kDeg);
+  const Eigen::Vector3d dt_m(0.5e-3, -0.3e-3, 1.2e-3),
+      drpy(0.3 * util::kRadPerDeg, -0.2 * util::kRadPerDeg, 0.4 * util::kRadPerDeg);
   vision::TagTrackerOptions to;
   to.tag_size_m = size;
   to.camera = cam;
@@ -93,9 +93,11 @@ TEST(SagVideo, MeasuresKnownPoseChangeFromSyntheticTracks) {
   std::printf("error translation [mm] %.4f %.4f %.4f  sigma %.4f %.4f %.4f\n", et.x() * 1e3,
               et.y() * 1e3, et.z() * 1e3, c.sigma_translation_m->x() * 1e3,
               c.sigma_translation_m->y() * 1e3, c.sigma_translation_m->z() * 1e3);
-  std::printf("error rotation [deg] %.4f %.4f %.4f  sigma %.4f %.4f %.4f\n", er.x() / kDeg,
-              er.y() / kDeg, er.z() / kDeg, c.sigma_rotation_rad->x() / kDeg,
-              c.sigma_rotation_rad->y() / kDeg, c.sigma_rotation_rad->z() / kDeg);
+  std::printf("error rotation [deg] %.4f %.4f %.4f  sigma %.4f %.4f %.4f\n",
+              er.x() / util::kRadPerDeg, er.y() / util::kRadPerDeg, er.z() / util::kRadPerDeg,
+              c.sigma_rotation_rad->x() / util::kRadPerDeg,
+              c.sigma_rotation_rad->y() / util::kRadPerDeg,
+              c.sigma_rotation_rad->z() / util::kRadPerDeg);
   // Tolerances: in the surface plane a group pose is good to ~0.02 mm here
   // (30 mm tags ~45 px wide, corner noise ~0.05 px); along the surface normal
   // (~ the camera axis) depth is ~10x weaker (measured 0.14 mm error with
@@ -104,7 +106,7 @@ TEST(SagVideo, MeasuresKnownPoseChangeFromSyntheticTracks) {
   const Eigen::Vector3d tol_t(0.1e-3, 0.1e-3, 0.3e-3);
   for (int k = 0; k < 3; ++k) {
     EXPECT_LT(std::abs(et[k]), tol_t[k]) << "translation axis " << k;
-    EXPECT_LT(std::abs(er[k]), 0.05 * kDeg) << "rotation axis " << k;
+    EXPECT_LT(std::abs(er[k]), 0.05 * util::kRadPerDeg) << "rotation axis " << k;
     EXPECT_LT(std::abs(et[k]), 3 * (*c.sigma_translation_m)[k]) << "translation axis " << k;
     EXPECT_LT(std::abs(er[k]), 3 * (*c.sigma_rotation_rad)[k]) << "rotation axis " << k;
   }

@@ -10,6 +10,7 @@
 #include "calib/identify.h"
 #include "calib_test_helpers.h"
 #include "model/leg_kinematics.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
@@ -49,7 +50,7 @@ void Measure(const model::RobotModel& truth, double sigma_mm, double sigma_deg, 
              Experiment* ex) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
-  const double sd = sigma_deg * 3.14159265358979323846 / 180.0;
+  const double sd = sigma_deg * util::kRadPerDeg;
   for (BenchCase& c : ex->cases) {
     BenchPrediction p = util::ValueOrThrow(PredictBenchCase(truth, c));
     c.measured_displacement_m =
@@ -278,7 +279,7 @@ TEST(StaticBias, VarianceComponentsRecoverTheScale) {
   std::normal_distribution<double> n(0.0, 1.0);
   const Eigen::Matrix3d Nd = Eigen::Vector3d(1.0, 0.8, 2.0).cwiseAbs2().asDiagonal() * 1e-10;
   const Eigen::Matrix3d Sd = Eigen::Vector3d(1.5, 1.0, 3.0).cwiseAbs2().asDiagonal() * 1e-10;
-  const double rad = 3.14159265358979323846 / 180.0;
+  const double rad = util::kRadPerDeg;
   const Eigen::Matrix3d Nr = Eigen::Vector3d(0.01, 0.02, 0.01).cwiseAbs2().asDiagonal() * rad * rad;
   const Eigen::Matrix3d Sr = Eigen::Vector3d(0.03, 0.02, 0.03).cwiseAbs2().asDiagonal() * rad * rad;
   const Eigen::Matrix3d Ld = Eigen::LLT<Eigen::Matrix3d>(Nd + 2.5 * Sd).matrixL();

@@ -15,12 +15,12 @@
 #include "fgc/analysis/attitude.h"
 #include "fgc/compensator.h"
 #include "fgc/simulate.h"
+#include "model/util/units.h"
 
 namespace fgc::calib {
 namespace {
 
 using testing::Ef1;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 Gait MakeGait(const model::RobotModel& robot, double period_s) {
   GaitOptions o;
@@ -70,7 +70,7 @@ TEST(WalkModel, MatchesSimulateGaitAtItsTicks) {
     for (const SimulationRow& row : sim.rows)
       worst = std::max(worst, (c.At(row.t_s) - row.rpy_rad[k]).cwiseAbs().maxCoeff());
     // Knots every <= 0.25 s, linear in between: the stance feet move 3 mm/s.
-    EXPECT_LT(worst / kDeg, 0.01) << (k ? "FGC" : "No FGC");
+    EXPECT_LT(worst / util::kRadPerDeg, 0.01) << (k ? "FGC" : "No FGC");
     // Phase starts are knots: exact.
     for (const GaitPhase& ph : gait.phases()) {
       const int tick = static_cast<int>(std::lround(ph.start_s / so.tick_s));
@@ -91,7 +91,8 @@ TEST(AttitudeCurve, MeanIsTheExactIntegralAlsoAcrossTheCycleEnd) {
     Eigen::Vector3d acc = Eigen::Vector3d::Zero();
     for (int i = 0; i < n; ++i) acc += c.At(a + (b - a) * (i + 0.5) / n);
     acc /= n;
-    EXPECT_NEAR((c.Mean(a, b) - acc).cwiseAbs().maxCoeff() / kDeg, 0.0, 2e-4) << a << ".." << b;
+    EXPECT_NEAR((c.Mean(a, b) - acc).cwiseAbs().maxCoeff() / util::kRadPerDeg, 0.0, 2e-4)
+        << a << ".." << b;
   }
 }
 
@@ -158,10 +159,10 @@ TEST(WalkFit, RecoversSyntheticTruthWithinIntervals) {
   const WalkModel wm = util::ValueOrThrow(WalkModel::Create(start, gait));
   SyntheticWalkOptions so;
   so.cycles = 4;
-  so.noise_rad = 0.2 * kDeg;  // bin sem ~0.03 deg, above the 0.02 deg sigma floor
-  so.mount_roll_rad = 0.8 * kDeg;
-  so.mount_pitch_rad = -0.5 * kDeg;
-  so.mount_yaw_rad = 20.0 * kDeg;
+  so.noise_rad = 0.2 * util::kRadPerDeg;  // bin sem ~0.03 deg, above the 0.02 deg sigma floor
+  so.mount_roll_rad = 0.8 * util::kRadPerDeg;
+  so.mount_pitch_rad = -0.5 * util::kRadPerDeg;
+  so.mount_yaw_rad = 20.0 * util::kRadPerDeg;
   so.start_phase_s = 0.3;
   so.seed = 1;
   SyntheticWalkTruth info;
@@ -220,7 +221,7 @@ TEST(WalkFit, RecoversSyntheticTruthWithinIntervals) {
   EXPECT_LT(std::abs(r.combinations[0].components[0].second), 1.0 + 1e-12);
   EXPECT_EQ(r.combinations.back().components[0].first.find("link"), std::string::npos);
   // The model explains the log to its noise: phase rms ~ the bin sigma.
-  EXPECT_LT(r.phase_rms_rad[0] / kDeg, 0.1);
+  EXPECT_LT(r.phase_rms_rad[0] / util::kRadPerDeg, 0.1);
 }
 
 TEST(WalkFit, FgcLogWithRestZeroingHasZeroOffsetsAndPriorPinsEveryParameter) {
@@ -232,7 +233,7 @@ TEST(WalkFit, FgcLogWithRestZeroingHasZeroOffsetsAndPriorPinsEveryParameter) {
   SyntheticWalkOptions so;
   so.fgc = true;
   so.cycles = 3;
-  so.mount_roll_rad = 1.0 * kDeg;  // cancels in the rest zeroing
+  so.mount_roll_rad = 1.0 * util::kRadPerDeg;  // cancels in the rest zeroing
   so.seed = 5;
   SyntheticWalkTruth info;
   WalkLog wl;
@@ -280,8 +281,9 @@ TEST(WalkFit, ValidationModeHoldsStiffnessAndZeroNuisanceFitsNothing) {
   for (const ParameterEstimate& p : r.parameters) EXPECT_TRUE(p.fixed) << p.name;
   ASSERT_EQ(r.logs.size(), 1u);
   // Same robot, no nuisance in the log (the onset is gait time 0 to within a sample).
-  EXPECT_LT(r.logs[0].phase_rms_rad[0] / kDeg, 0.2);
-  EXPECT_NEAR((r.logs[0].predicted_p2p_rad - r.logs[0].measured_p2p_rad)[0] / kDeg, 0.0, 0.1);
+  EXPECT_LT(r.logs[0].phase_rms_rad[0] / util::kRadPerDeg, 0.2);
+  EXPECT_NEAR((r.logs[0].predicted_p2p_rad - r.logs[0].measured_p2p_rad)[0] / util::kRadPerDeg, 0.0,
+              0.1);
 }
 
 TEST(WalkFit, BundledNoFgcLogNeedsTheMountYawAndSaysSo) {

@@ -26,6 +26,7 @@
 #include "fgc/gait.h"
 #include "fgc/simulate.h"
 #include "model/robot_model.h"
+#include "model/util/units.h"
 #include "sweep_reference.h"
 
 // Counting replacement of the global allocation functions (whole binary).
@@ -222,7 +223,7 @@ TEST(Simulation, FgcRemovesPredictedTiltWhenBalanceIsExact) {
   o.table.compensator.statics.tolerance_N = 1e-6;
   SimulationResult res = util::ValueOrThrow(SimulateGait(r, g, o));
   ASSERT_EQ(res.rows.size(), 16u);
-  const double deg = 3.14159265358979323846 / 180.0;
+  const double deg = util::kRadPerDeg;
   EXPECT_GT(res.roll_p2p_rad[0], 5 * deg);  // No FGC: the body rocks by degrees
   EXPECT_GT(res.pitch_p2p_rad[0], 5 * deg);
   EXPECT_LT(res.roll_p2p_rad[1], 0.05 * deg);  // FGC: flat

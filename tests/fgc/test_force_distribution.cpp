@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "fgc/force_distribution.h"
+#include "model/util/units.h"
 
 using namespace fgc;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // EF-I as far as the QP needs it: mass, g, CoM, leg names.
 model::RobotModel Ef1() {
@@ -89,7 +89,7 @@ TEST(ForceDistribution, LargeSApproachesExactBalance) {
 TEST(ForceDistribution, WallGravityAlongMinusX) {
   model::RobotModel robot = Ef1();
   ForceDistributionOptions o;
-  o.climbing_angle_rad = kPi / 2;
+  o.climbing_angle_rad = util::kPi / 2;
   ForceDistributor dist(robot, o);
   LegVectors f;
   ASSERT_TRUE(dist.Solve(Stance({1, 2, 3}), NominalFeet(), &f).status.ok());

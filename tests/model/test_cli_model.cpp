@@ -10,6 +10,7 @@
 
 #include "../cli_runner.h"
 #include "model/robot_sag.h"
+#include "model/util/units.h"
 #include "test_helpers.h"
 
 namespace fgc::model {
@@ -90,10 +91,9 @@ TEST(CliModel, SagJsonMatchesLibrary) {
   p.stance = {false, true, true, true};
   auto s = SolveSag(r, p);
   ASSERT_TRUE(s.ok());
-  const double kDeg = 180.0 / 3.14159265358979323846;
-  EXPECT_NEAR(j["roll_deg"].get<double>(), s->rpy_rad.x() * kDeg, 1e-9);
-  EXPECT_NEAR(j["pitch_deg"].get<double>(), s->rpy_rad.y() * kDeg, 1e-9);
-  EXPECT_NEAR(j["yaw_deg"].get<double>(), s->rpy_rad.z() * kDeg, 1e-9);
+  EXPECT_NEAR(j["roll_deg"].get<double>(), s->rpy_rad.x() * util::kDegPerRad, 1e-9);
+  EXPECT_NEAR(j["pitch_deg"].get<double>(), s->rpy_rad.y() * util::kDegPerRad, 1e-9);
+  EXPECT_NEAR(j["yaw_deg"].get<double>(), s->rpy_rad.z() * util::kDegPerRad, 1e-9);
   for (int a = 0; a < 3; ++a) {
     EXPECT_NEAR(j["com_offset_m"][a].get<double>(), s->com_offset_m[a], 1e-12);
     EXPECT_NEAR(j["foot_forces_N"]["RF"][a].get<double>(), s->foot_forces_N[1][a], 1e-12);

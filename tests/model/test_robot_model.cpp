@@ -8,6 +8,7 @@
 
 #include "model/leg_kinematics.h"
 #include "model/robot_model.h"
+#include "model/util/units.h"
 #include "test_helpers.h"
 
 namespace fgc::model {
@@ -239,12 +240,11 @@ TEST(RobotModel, MissingFile) {
 }
 
 TEST(RobotModel, GravityInBody) {
-  const double kPi = 3.14159265358979323846;
   Eigen::Vector3d floor = GravityInBody(0.0, 9.8);
   EXPECT_NEAR((floor - Eigen::Vector3d(0, 0, -9.8)).norm(), 0.0, 1e-12);
-  Eigen::Vector3d wall = GravityInBody(kPi / 2, 9.8);  // x up the wall: gravity along -x
+  Eigen::Vector3d wall = GravityInBody(util::kPi / 2, 9.8);  // x up the wall: gravity along -x
   EXPECT_NEAR((wall - Eigen::Vector3d(-9.8, 0, 0)).norm(), 0.0, 1e-12);
-  Eigen::Vector3d ceiling = GravityInBody(kPi, 9.8);  // z points down, away from the ceiling
+  Eigen::Vector3d ceiling = GravityInBody(util::kPi, 9.8);  // z points down, away from the ceiling
   EXPECT_NEAR((ceiling - Eigen::Vector3d(0, 0, 9.8)).norm(), 0.0, 1e-12);
 }
 

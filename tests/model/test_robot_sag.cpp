@@ -6,14 +6,13 @@
 #include <limits>
 
 #include "model/robot_sag.h"
+#include "model/util/units.h"
 #include "test_helpers.h"
 
 namespace fgc::model {
 namespace {
 
 using testing::LoadEf1;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = 180.0 / kPi;
 
 SagProblem NominalProblem(const RobotModel& r, std::vector<bool> stance) {
   SagProblem p;
@@ -24,7 +23,7 @@ SagProblem NominalProblem(const RobotModel& r, std::vector<bool> stance) {
 
 SagResult Solve(const RobotModel& r, const SagProblem& p, double angle_deg) {
   SagOptions o;
-  o.climbing_angle_rad = angle_deg / kDeg;
+  o.climbing_angle_rad = angle_deg / util::kDegPerRad;
   auto res = SolveSag(r, p, o);
   if (!res.ok()) throw std::runtime_error(res.status().ToString());
   return std::move(res).value();
@@ -34,9 +33,9 @@ SagResult Solve(const RobotModel& r, const SagProblem& p, double angle_deg) {
 void ExpectBalanced(const RobotModel& r, const SagProblem& p, const SagResult& s,
                     double angle_deg) {
   const Eigen::Vector3d W =
-      (r.mass_kg + p.payload_kg) *
-      (s.nominal_R_body.transpose() * r.gravity_mps2 *
-       Eigen::Vector3d(-std::sin(angle_deg / kDeg), 0, -std::cos(angle_deg / kDeg)));
+      (r.mass_kg + p.payload_kg) * (s.nominal_R_body.transpose() * r.gravity_mps2 *
+                                    Eigen::Vector3d(-std::sin(angle_deg / util::kDegPerRad), 0,
+                                                    -std::cos(angle_deg / util::kDegPerRad)));
   Eigen::Vector3d force = W, moment = Eigen::Vector3d::Zero();
   for (int i = 0; i < r.num_legs(); ++i) {
     if (!p.stance[i]) {
@@ -90,7 +89,7 @@ TEST(RobotSag, SymmetricStanceOnCeilingHasNoTilt) {
   EXPECT_LT(s.residual, 1e-10);
   EXPECT_NEAR(s.rpy_rad.x(), 0.0, 1e-10);  // no roll
   EXPECT_NEAR(s.rpy_rad.y(), 0.0, 1e-10);  // no pitch
-  EXPECT_LT(std::abs(s.rpy_rad.z()) * kDeg, 0.5);
+  EXPECT_LT(std::abs(s.rpy_rad.z()) * util::kDegPerRad, 0.5);
   EXPECT_NEAR(s.com_offset_m.x(), 0.0, 1e-12);
   EXPECT_NEAR(s.com_offset_m.y(), 0.0, 1e-12);
   EXPECT_GT(s.com_offset_m.z(), 1e-3);  // hangs away from the ceiling (+z)
@@ -119,7 +118,8 @@ TEST(RobotSag, MirrorSymmetricRobotGivesZeroRollOrPitch) {
     SagResult s = Solve(r, p, angle);
     EXPECT_NEAR(s.rpy_rad.norm(), 0.0, 1e-10);
     for (int i = 0; i < 4; ++i)
-      EXPECT_NEAR(s.foot_forces_N[i].z(), std::cos(angle / kDeg) * r.mass_kg * 9.8 / 4, 1e-9);
+      EXPECT_NEAR(s.foot_forces_N[i].z(), std::cos(angle / util::kDegPerRad) * r.mass_kg * 9.8 / 4,
+                  1e-9);
     ExpectBalanced(r, p, s, angle);
     ExpectLegsReSolve(r, p, s);
 
@@ -155,9 +155,9 @@ TEST(RobotSag, ThreeLegCeilingStanceSagsMillimetresAndDegrees) {
   // docs/ef1-facts.md §6 (comp.m, rigid links, other geometry): a few degrees, ~8 mm.
   EXPECT_GT(s.com_offset_m.z(), 2e-3) << s.BriefReport();
   EXPECT_LT(s.com_offset_m.z(), 40e-3) << s.BriefReport();
-  EXPECT_GT(std::max(std::abs(s.rpy_rad.x()), std::abs(s.rpy_rad.y())) * kDeg, 0.5)
+  EXPECT_GT(std::max(std::abs(s.rpy_rad.x()), std::abs(s.rpy_rad.y())) * util::kDegPerRad, 0.5)
       << s.BriefReport();
-  EXPECT_LT(s.rpy_rad.cwiseAbs().maxCoeff() * kDeg, 30.0) << s.BriefReport();
+  EXPECT_LT(s.rpy_rad.cwiseAbs().maxCoeff() * util::kDegPerRad, 30.0) << s.BriefReport();
   // The diagonal (RH) leg carries the least vertical load, as in the QP of docs/ef1-facts.md §4.
   EXPECT_LT(std::abs(s.foot_forces_N[3].z()), std::abs(s.foot_forces_N[1].z()));
   // The swing leg hangs at its rigid FK.

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "model/util/units.h"
 #include "vision/camera.h"
 #include "vision/pose.h"
 #include "vision/scale.h"
@@ -69,10 +70,12 @@ TEST(VisionGeometry, UndistortWithoutDistortionUsesEachFocalLength) {
 TEST(VisionGeometry, InterpolatePoseWeights) {
   Eigen::Isometry3d a = Eigen::Isometry3d::Identity(), b = Eigen::Isometry3d::Identity();
   b.translation() = Eigen::Vector3d(4, -8, 2);
-  b.linear() = Eigen::AngleAxisd(80 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  b.linear() =
+      Eigen::AngleAxisd(80 * util::kRadPerDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Isometry3d t = InterpolatePose(a, b, 0.25);
   EXPECT_LT((t.translation() - Eigen::Vector3d(1, -2, 0.5)).norm(), 1e-12);
-  EXPECT_LT((RotationVector(t.rotation()) - Eigen::Vector3d(0, 0, 20 * M_PI / 180)).norm(), 1e-12);
+  EXPECT_LT((RotationVector(t.rotation()) - Eigen::Vector3d(0, 0, 20 * util::kRadPerDeg)).norm(),
+            1e-12);
 }
 
 }  // namespace

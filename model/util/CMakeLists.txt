@@ -1,0 +1,15 @@
+# fgc::util -- status values, strict CSV, input-file checks, atomic output files, progress and YAML
+# key checking: the utilities every module shares. Its own target so that vision/ and the
+# experiment analysis (fgc/analysis/) link only these, not the robot model. It depends on nothing
+# of the project; outside the standard library only on Eigen (units.h) and nlohmann_json.
+add_library(fgc_util
+  status.cpp
+  csv.cpp
+  input_file.cpp
+  atomic_file.cpp
+  progress.cpp
+  yaml_keys.cpp
+)
+add_library(fgc::util ALIAS fgc_util)
+target_include_directories(fgc_util PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fgc_util PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE fgc_warnings)
