@@ -1592,8 +1592,10 @@ TEST(Reliability, FigureScriptInterrupted) {
     EXPECT_EQ(r.out, "");  // (no JSON: the run did not finish)
     EXPECT_EQ(Join(EntriesUnder(s.out())), "");
     // The script is gone (not even a zombie once fgc, its parent, has exited).
+    // Up to 10 s: on a loaded 2-core machine (ctest -j2 beside other builds) the kill and the
+    // exit of the script can take seconds to show in /proc.
     bool gone = false;
-    for (int i = 0; i < 100 && !gone; ++i) {
+    for (int i = 0; i < 500 && !gone; ++i) {
       const std::string stat = ReadText("/proc/" + std::to_string(script) + "/stat");
       gone = stat.empty() || stat.find(") Z") != std::string::npos;
       if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(20));
