@@ -8,6 +8,7 @@ add_library(fgc_model
   util/atomic_file.cpp
   util/progress.cpp
   util/yaml_keys.cpp
+  util/yaml_reader.cpp
   robot_model.cpp
   leg_kinematics.cpp
   leg_ik.cpp
