@@ -696,8 +696,9 @@ TEST(Reliability, RobotCrLineEndsAndTinyStiffness) {
   EXPECT_EQ(ok.code, 0) << ok.err;
   const std::string p = RobotWith(s, "k_x_N_per_m: 218.6", "k_x_N_per_m: 1e-300");
   ExpectError(LegSolve(p), 1,
-              {"robot.yaml: legs[0].links[0].k_x_N_per_m", "expected a stiffness >= 1e-9",
-               "'1e-300'", "(line " + std::to_string(LineOf(ReadText(p), "1e-300")) + ")"});
+              {"robot.yaml:" + std::to_string(LineOf(ReadText(p), "1e-300")) +
+                   ": legs[0].links[0].k_x_N_per_m",
+               "expected a stiffness >= 1e-9", "'1e-300'"});
 }
 
 // Issue 12 item 6: huge finite values failed as an internal "force QP: invalid_input" or crashed
@@ -711,11 +712,11 @@ TEST(Reliability, HugeFiniteValuesAreRangeErrors) {
               {"--velocity-mm-s", "within +-10000 mm/s"});
   ExpectError(Fgc("compensate --robot " + Q(RobotWith(s, "mass_kg: 0.487", "mass_kg: 1e307")) +
                   " --format csv --out " + Q(s.out("c.csv"))),
-              1, {"robot.yaml: mass_kg", "(0, 1000] kg", "'1e307'"});
+              1, {"robot.yaml:14: mass_kg", "(0, 1000] kg", "'1e307'"});
   ExpectError(
       Fgc("compensate --robot " + Q(RobotWith(s, "gravity_mps2: 9.8", "gravity_mps2: 1e307")) +
           " --format csv --out " + Q(s.out("c.csv"))),
-      1, {"robot.yaml: gravity_mps2", "(0, 1000] m/s^2"});
+      1, {"robot.yaml:15: gravity_mps2", "(0, 1000] m/s^2"});
   ExpectNoOutput(s.out());
 }
 
@@ -728,9 +729,10 @@ TEST(Reliability, RobotMissingKey) {
 TEST(Reliability, RobotStringForNumber) {
   Scratch s("rel_robot_type");
   const std::string p = RobotWith(s, "k_x_N_per_m: 302.7", "k_x_N_per_m: stiff");
-  ExpectError(LegSolve(p), 1,
-              {"robot.yaml", "legs[0].links[1].k_x_N_per_m", "expected a positive number",
-               "got 'stiff'", "line " + std::to_string(LineOf(ReadText(p), "k_x_N_per_m: stiff"))});
+  ExpectError(
+      LegSolve(p), 1,
+      {"robot.yaml", "legs[0].links[1].k_x_N_per_m", "expected a positive number", "got 'stiff'",
+       "robot.yaml:" + std::to_string(LineOf(ReadText(p), "k_x_N_per_m: stiff")) + ":"});
 }
 
 TEST(Reliability, RobotNegativeStiffness) {
@@ -1183,8 +1185,8 @@ TEST(Reliability, RobotNamesMustBeIdentifiers) {
     const CliResult r =
         Fgc("compensate --robot " + Q(robot) + " --format c-header --out " + Q(s.out("table.h")));
     ExpectError(r, 1,
-                {"robot.yaml: " + c.key + ": expected a name of 1-32 letters, digits, '_' or '-'",
-                 "(line " + std::to_string(line) + ")"});
+                {"robot.yaml:" + std::to_string(line) + ": " + c.key +
+                 ": expected a name of 1-32 letters, digits, '_' or '-'"});
     ExpectNoOutput(s.out());
   }
 }

@@ -168,7 +168,7 @@ TEST(CliModel, RuntimeFailuresExit1) {
       testing::ReplaceNth(testing::ReadText(testing::Ef1Path()), "mass_kg: 0.487", "mass_kg: -1"));
   r = Fgc("sag --nominal --robot " + bad_robot);
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("fgc_test_bad_robot.yaml: mass_kg: expected a positive number"),
+  EXPECT_NE(r.out.find("fgc_test_bad_robot.yaml:14: mass_kg: expected a positive number"),
             std::string::npos)
       << r.out;
   std::filesystem::remove(bad_robot);

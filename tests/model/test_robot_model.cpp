@@ -153,15 +153,15 @@ TEST(RobotModel, ErrorsNameFileAndKeyPath) {
   const std::string link1 = "{name: link1, length_m: 0.060,";
 
   std::string m = ErrorOf(ReplaceNth(base, link1, "{name: link1, length_m: -0.06,", 1));
-  EXPECT_CONTAINS(m, "ef1.yaml: legs[1].links[0].length_m: expected a positive number");
+  EXPECT_CONTAINS(m, "ef1.yaml:49: legs[1].links[0].length_m: expected a positive number");
   EXPECT_CONTAINS(m, "-0.06");
 
   m = ErrorOf(ReplaceNth(base, link1, "{name: link1, length_m: abc,", 3));
-  EXPECT_CONTAINS(m, "ef1.yaml: legs[3].links[0].length_m:");
+  EXPECT_CONTAINS(m, "ef1.yaml:97: legs[3].links[0].length_m:");
   EXPECT_CONTAINS(m, "'abc'");
 
   m = ErrorOf(ReplaceNth(base, "mass_kg: 0.487\n", ""));
-  EXPECT_CONTAINS(m, "ef1.yaml: mass_kg: missing required key");
+  EXPECT_CONTAINS(m, "ef1.yaml:12: mass_kg: missing required key");
 
   m = ErrorOf(ReplaceNth(base, "k_z_N_per_m: 516.2", "k_z_N_per_m: 0", 2));
   EXPECT_CONTAINS(m, "legs[2].links[1].k_z_N_per_m: expected a positive number");
