@@ -1,7 +1,5 @@
 #include "calib/experiment.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -15,7 +13,7 @@
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/input_file.h"
-#include "model/util/yaml_keys.h"
+#include "model/util/yaml_reader.h"
 
 namespace fgc::calib {
 namespace {
@@ -24,102 +22,39 @@ namespace fs = std::filesystem;
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr double kMaxInt = 2147483647.0;  // ids and frame numbers must fit an int
 
-// Parse errors carry "file:line: key: message".
-struct ParseError {
-  std::string message;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key,
-                         const std::string& what) const {
-    std::ostringstream os;
-    os << source_;
-    if (node.Mark().line >= 0) os << ":" << node.Mark().line + 1;
-    os << ": " << key << ": " << what;
-    throw ParseError{os.str()};
-  }
-
-  double Number(const YAML::Node& parent, const YAML::Node& n, const std::string& key) const {
-    if (!n || !n.IsScalar()) Fail(n ? n : parent, key, "expected a number");
-    double v = 0;
-    if (!util::ParseDouble(n.Scalar(), &v) || !std::isfinite(v))
-      Fail(n, key, "expected a finite number, got '" + n.Scalar() + "'");
-    return v;
-  }
-  double Required(const YAML::Node& map, const std::string& name, const std::string& path) const {
-    YAML::Node n = map[name];
-    if (!n) Fail(map, path + name, "missing (required)");
-    return Number(map, n, path + name);
-  }
-  double Optional(const YAML::Node& map, const std::string& name, const std::string& path,
-                  double def) const {
-    YAML::Node n = map[name];
-    if (!n) return def;
-    return Number(map, n, path + name);
-  }
-  std::vector<double> List(const YAML::Node& parent, const YAML::Node& n, const std::string& key,
-                           std::size_t count) const {
-    if (!n || !n.IsSequence()) Fail(n ? n : parent, key, "expected a list of numbers");
-    if (count && n.size() != count)
-      Fail(n, key,
-           "expected " + std::to_string(count) + " numbers, got " + std::to_string(n.size()));
-    std::vector<double> v;
-    for (std::size_t i = 0; i < n.size(); ++i)
-      v.push_back(Number(n, n[i], key + "[" + std::to_string(i) + "]"));
-    return v;
-  }
-  Eigen::Vector3d Vec3(const YAML::Node& parent, const YAML::Node& n,
-                       const std::string& key) const {
-    std::vector<double> v = List(parent, n, key, 3);
-    return {v[0], v[1], v[2]};
-  }
-  std::string String(const YAML::Node& parent, const YAML::Node& n, const std::string& key) const {
-    if (!n || !n.IsScalar()) Fail(n ? n : parent, key, "expected a string");
-    return n.Scalar();
-  }
-  FrameRange Range(const YAML::Node& parent, const YAML::Node& n, const std::string& key) const {
-    std::vector<double> v = List(parent, n, key, 2);
-    if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 0 || v[1] < v[0] ||
-        v[1] > kMaxInt)
-      Fail(n, key, "expected [first, last] frame indices with 0 <= first <= last <= 2147483647");
-    return FrameRange{static_cast<int>(v[0]), static_cast<int>(v[1])};
-  }
-  // An integer id (tag ids) that fits an int.
-  int Int(const YAML::Node& n, double v, const std::string& key) const {
-    if (v != std::floor(v) || std::abs(v) > kMaxInt) Fail(n, key, "expected an integer id");
-    return static_cast<int>(v);
-  }
-  // Every key of `map` must be in `allowed`: a typo would otherwise silently
-  // change the result. The error names the nearest valid key.
-  void Keys(const YAML::Node& map, const std::string& path,
-            std::initializer_list<const char*> allowed) const {
-    if (!map || !map.IsMap()) return;
-    const std::vector<std::string> names(allowed.begin(), allowed.end());
-    for (const auto& kv : map) {
-      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-      const std::string m = util::UnknownKeyMessage(k, names);
-      if (!m.empty()) Fail(kv.first, path + k, m);
-    }
-  }
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
+using util::NumberSpec;
+using util::YamlReader;
 
 bool IsPositiveDefinite(const Eigen::Matrix3d& M) {
   Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (M + M.transpose()));
   return llt.info() == Eigen::Success && (M - M.transpose()).norm() <= 1e-9 * M.norm();
 }
 
+util::Expected<Eigen::Vector3d> Vec3(const YamlReader& map, const std::string& key,
+                                     const NumberSpec& spec = NumberSpec::Finite()) {
+  FGC_YAML_ASSIGN(const std::vector<double> v, map.Doubles(key, 3, spec));
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+util::Expected<Eigen::VectorXd> VecX(const YamlReader& n, const NumberSpec& spec) {
+  FGC_YAML_ASSIGN(std::vector<double> v, n.AsDoubles(0, spec));
+  return Eigen::VectorXd(
+      Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+}
+
+// Three standard deviations > 0, in the file's unit, times `to_si`.
+util::Expected<Eigen::Vector3d> Sigmas(const YamlReader& map, const std::string& key,
+                                       const std::string& unit, double to_si) {
+  FGC_YAML_ASSIGN(const Eigen::Vector3d s, Vec3(map, key));
+  if ((s.array() <= 0).any()) return map[key].Error("expected 3 sigmas > 0 " + unit);
+  return Eigen::Vector3d(s * to_si);
+}
+
 // A covariance given as 9 numbers, row-major, times `scale` (to SI): symmetric,
 // and positive definite (or semi-definite when !definite).
-Eigen::Matrix3d Covariance(const Reader& rd, const YAML::Node& m, const std::string& name,
-                           const std::string& path, double scale, bool definite) {
-  std::vector<double> v = rd.List(m, m[name], path + name, 9);
+util::Expected<Eigen::Matrix3d> Covariance(const YamlReader& m, const std::string& key,
+                                           double scale, bool definite) {
+  FGC_YAML_ASSIGN(std::vector<double> v, m.Doubles(key, 9));
   Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * scale;
   const bool symmetric = (cov - cov.transpose()).norm() <= 1e-9 * cov.norm();
   const bool ok =
@@ -128,15 +63,29 @@ Eigen::Matrix3d Covariance(const Reader& rd, const YAML::Node& m, const std::str
                      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues().minCoeff() >=
                          -1e-12 * cov.norm();
   if (!ok)
-    rd.Fail(m[name], path + name,
-            std::string("expected a symmetric positive-") +
-                (definite ? "definite" : "semidefinite") + " 3x3 matrix (row-major)");
+    return m[key].Error(std::string("expected a symmetric positive-") +
+                        (definite ? "definite" : "semidefinite") + " 3x3 matrix (row-major)");
   return cov;
+}
+
+util::Expected<FrameRange> Frames(const YamlReader& map, const std::string& key) {
+  FGC_YAML_ASSIGN(const std::vector<double> v, map.Doubles(key, 2));
+  if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 0 || v[1] < v[0] ||
+      v[1] > kMaxInt)
+    return map[key].Error(
+        "expected [first, last] frame indices with 0 <= first <= last <= 2147483647");
+  return FrameRange{static_cast<int>(v[0]), static_cast<int>(v[1])};
 }
 
 std::string Resolve(const std::string& base_dir, const std::string& p) {
   if (p.empty() || fs::path(p).is_absolute()) return p;
   return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+util::Expected<std::string> PathOr(const YamlReader& map, const std::string& key,
+                                   const std::string& base_dir) {
+  FGC_YAML_ASSIGN(const std::string p, map.StringOr(key, ""));
+  return Resolve(base_dir, p);
 }
 
 Eigen::Matrix3d RpyDegToR(const Eigen::Vector3d& rpy_deg) {
@@ -148,126 +97,328 @@ Eigen::Matrix3d RpyDegToR(const Eigen::Vector3d& rpy_deg) {
 }
 
 // Load block: {force_N: [..]} or {mass_kg: m, direction_body: [..]}.
-void ParseLoad(const Reader& rd, const YAML::Node& n, const std::string& key, double g,
-               Eigen::Vector3d* force, double* mass) {
-  if (!n.IsMap())
-    rd.Fail(n, key, "expected {force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}");
-  rd.Keys(n, key + ".", {"force_N", "mass_kg", "direction_body"});
-  if (n["force_N"]) {
-    if (n["mass_kg"]) rd.Fail(n, key, "give either force_N or mass_kg, not both");
-    *force = rd.Vec3(n, n["force_N"], key + ".force_N");
-    return;
+util::Status ParseLoad(const YamlReader& n, double g, Eigen::Vector3d* force, double* mass) {
+  FGC_YAML_TRY(n.RequireKeys({"force_N", "mass_kg", "direction_body"},
+                             "{force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}"));
+  if (n.Has("force_N")) {
+    if (n.Has("mass_kg")) return n.Error("give either force_N or mass_kg, not both");
+    FGC_YAML_ASSIGN(*force, Vec3(n, "force_N"));
+    return util::Status::Ok();
   }
-  double m = rd.Required(n, "mass_kg", key + ".");
-  if (m < 0) rd.Fail(n["mass_kg"], key + ".mass_kg", "expected a mass >= 0 kg");
-  Eigen::Vector3d dir = rd.Vec3(n, n["direction_body"], key + ".direction_body");
-  if (dir.norm() < 1e-12)
-    rd.Fail(n["direction_body"], key + ".direction_body", "expected a non-zero direction");
+  FGC_YAML_ASSIGN(const double m,
+                  n.Double("mass_kg", NumberSpec::AtLeast(0).Expect("a mass >= 0 kg")));
+  FGC_YAML_ASSIGN(const Eigen::Vector3d dir, Vec3(n, "direction_body"));
+  if (dir.norm() < 1e-12) return n["direction_body"].Error("expected a non-zero direction");
   *force = m * g * dir.normalized();
   if (mass) *mass = m;
+  return util::Status::Ok();
+}
+
+// Integer tag ids, at least one.
+util::Expected<std::vector<int>> TagIds(const YamlReader& map, const std::string& key,
+                                        const NumberSpec& spec) {
+  FGC_YAML_ASSIGN(const std::vector<double> d, map.Doubles(key, 0, spec));
+  if (d.empty()) return map[key].Error("expected a non-empty list of tag ids");
+  return std::vector<int>(d.begin(), d.end());
+}
+
+const NumberSpec& SagTagId() {
+  static const NumberSpec spec =
+      NumberSpec::Integer(0, kMaxInt).Expect("integer tag ids in 0..2147483647");
+  return spec;
+}
+
+util::Expected<SagVideo> ParseSagVideo(const YamlReader& v, const std::string& base_dir) {
+  FGC_YAML_TRY(v.RequireKeys(
+      {"tracks", "unloaded_frames", "loaded_frames", "surface_tags", "body_tags", "tag_size_mm"},
+      "{tracks, unloaded_frames, loaded_frames, surface_tags, body_tags, tag_size_mm}"));
+  SagVideo sv;
+  FGC_YAML_ASSIGN(const std::string tracks, v.String("tracks"));
+  sv.tracks_path = Resolve(base_dir, tracks);
+  FGC_YAML_ASSIGN(sv.unloaded, Frames(v, "unloaded_frames"));
+  FGC_YAML_ASSIGN(sv.loaded, Frames(v, "loaded_frames"));
+  FGC_YAML_ASSIGN(sv.surface_tag_ids, TagIds(v, "surface_tags", SagTagId()));
+  FGC_YAML_ASSIGN(sv.body_tag_ids, TagIds(v, "body_tags", SagTagId()));
+  for (int id : sv.body_tag_ids)
+    if (std::find(sv.surface_tag_ids.begin(), sv.surface_tag_ids.end(), id) !=
+        sv.surface_tag_ids.end())
+      return v["body_tags"].Error("tag " + std::to_string(id) + " is also a surface tag");
+  FGC_YAML_ASSIGN(sv.tag_size_m, v.Double("tag_size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
+  return sv;
+}
+
+util::Status ParseSagMeasured(const YamlReader& m, SagCase* sc) {
+  FGC_YAML_TRY(
+      m.RequireKeys({"translation_mm", "rotation_deg", "sigma_mm", "sigma_deg"},
+                    "{translation_mm: [dx, dy, dz], rotation_deg: [droll, dpitch, dyaw]}"));
+  sc->has_measurement = true;
+  FGC_YAML_ASSIGN(const Eigen::Vector3d t, Vec3(m, "translation_mm"));
+  FGC_YAML_ASSIGN(const Eigen::Vector3d r, Vec3(m, "rotation_deg"));
+  sc->measured_pose_change.head<3>() = t * 1e-3;
+  sc->measured_pose_change.tail<3>() = r * kDegToRad;
+  if (m.Has("sigma_mm")) {
+    FGC_YAML_ASSIGN(sc->sigma_translation_m, Sigmas(m, "sigma_mm", "mm", 1e-3));
+  }
+  if (m.Has("sigma_deg")) {
+    FGC_YAML_ASSIGN(sc->sigma_rotation_rad, Sigmas(m, "sigma_deg", "deg", kDegToRad));
+  }
+  return util::Status::Ok();
+}
+
+// The commanded angles of a sag case: 'nominal' or a map leg -> angles, in rad or deg.
+util::Status ParseSagCommands(const YamlReader& c, SagCase* sc) {
+  if (c.Has("q_cmd_rad") && c.Has("q_cmd_deg"))
+    return c.Error("give q_cmd_rad or q_cmd_deg, not both");
+  for (const char* qk : {"q_cmd_rad", "q_cmd_deg"}) {
+    const YamlReader q = c[qk];
+    if (!q.IsDefined() || (q.IsScalar() && q.Scalar() == "nominal")) continue;
+    FGC_YAML_TRY(q.RequireMap("'nominal' or a map leg -> [q1, q2, ...]"));
+    sc->q_cmd_given_line = q.line();
+    const NumberSpec spec = std::string(qk) == "q_cmd_deg"
+                                ? NumberSpec::Finite().Unit("deg", kDegToRad)
+                                : NumberSpec::Finite();
+    FGC_YAML_ASSIGN(const auto entries, q.Entries());
+    for (const auto& [leg, angles] : entries) {
+      FGC_YAML_ASSIGN(Eigen::VectorXd v, VecX(angles, spec));
+      sc->q_cmd_given_rad.emplace_back(leg, std::move(v));
+    }
+  }
+  return util::Status::Ok();
 }
 
 // One `type: sag` case (format: docs/calibration.md, "Sag test").
-SagCase ParseSagCase(const Reader& rd, const YAML::Node& c, const std::string& key,
-                     const std::string& base_dir) {
-  rd.Keys(c, key + ".",
-          {"name", "type", "climbing_angle_deg", "climbing_angle_rad", "stance_legs", "q_cmd_rad",
-           "q_cmd_deg", "payload_kg", "reference_payload_kg", "video", "measured"});
+util::Expected<SagCase> ParseSagCase(const YamlReader& c, const std::string& base_dir) {
+  FGC_YAML_TRY(c.CheckKeys({"name", "type", "climbing_angle_deg", "climbing_angle_rad",
+                            "stance_legs", "q_cmd_rad", "q_cmd_deg", "payload_kg",
+                            "reference_payload_kg", "video", "measured"}));
   SagCase sc;
-  sc.source_line = c.Mark().line + 1;
-  sc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : key;
-  if (c["climbing_angle_deg"] && c["climbing_angle_rad"])
-    rd.Fail(c, key, "give climbing_angle_deg or climbing_angle_rad, not both");
-  if (c["climbing_angle_deg"])
-    sc.climbing_angle_rad =
-        rd.Number(c, c["climbing_angle_deg"], key + ".climbing_angle_deg") * kDegToRad;
-  else if (c["climbing_angle_rad"])
-    sc.climbing_angle_rad = rd.Number(c, c["climbing_angle_rad"], key + ".climbing_angle_rad");
-  else
-    rd.Fail(c, key + ".climbing_angle_deg", "missing (required; 0 floor, 90 wall, 180 ceiling)");
-  YAML::Node st = c["stance_legs"];
-  if (!st || !st.IsSequence() || st.size() == 0)
-    rd.Fail(st ? st : c, key + ".stance_legs", "expected a non-empty list of leg names");
-  for (std::size_t i = 0; i < st.size(); ++i)
-    sc.stance_legs.push_back(rd.String(st, st[i], key + ".stance_legs[" + std::to_string(i) + "]"));
-  for (const char* qk : {"q_cmd_rad", "q_cmd_deg"}) {
-    YAML::Node q = c[qk];
-    if (!q) continue;
-    if (q.IsScalar() && q.Scalar() == "nominal") continue;
-    if (!q.IsMap()) rd.Fail(q, key + "." + qk, "expected 'nominal' or a map leg -> [q1, q2, ...]");
-    sc.q_cmd_given_line = q.Mark().line + 1;
-    const double f = std::string(qk) == "q_cmd_deg" ? kDegToRad : 1.0;
-    for (const auto& kv : q) {
-      const std::string leg = kv.first.as<std::string>();
-      std::vector<double> v = rd.List(q, kv.second, key + "." + qk + "." + leg, 0);
-      sc.q_cmd_given_rad.emplace_back(leg, Eigen::Map<Eigen::VectorXd>(v.data(), v.size()) * f);
-    }
+  sc.source_line = c.line();
+  FGC_YAML_ASSIGN(sc.name, c.StringOr("name", c.path()));
+  if (c.Has("climbing_angle_deg") && c.Has("climbing_angle_rad"))
+    return c.Error("give climbing_angle_deg or climbing_angle_rad, not both");
+  if (c.Has("climbing_angle_deg")) {
+    FGC_YAML_ASSIGN(sc.climbing_angle_rad,
+                    c.Double("climbing_angle_deg", NumberSpec::Finite().Unit("deg", kDegToRad)));
+  } else if (c.Has("climbing_angle_rad")) {
+    FGC_YAML_ASSIGN(sc.climbing_angle_rad, c.Double("climbing_angle_rad"));
+  } else {
+    return c["climbing_angle_deg"].Error("missing (required; 0 floor, 90 wall, 180 ceiling)");
   }
-  if (c["q_cmd_rad"] && c["q_cmd_deg"]) rd.Fail(c, key, "give q_cmd_rad or q_cmd_deg, not both");
-  sc.payload_kg = rd.Required(c, "payload_kg", key + ".");
-  sc.reference_payload_kg = rd.Optional(c, "reference_payload_kg", key + ".", 0.0);
+  FGC_YAML_ASSIGN(const YamlReader st, c.NonEmptyList("stance_legs", "leg names"));
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    FGC_YAML_ASSIGN(sc.stance_legs.emplace_back(), st[i].AsString());
+  }
+  FGC_YAML_TRY(ParseSagCommands(c, &sc));
+  FGC_YAML_ASSIGN(sc.payload_kg, c.Double("payload_kg"));
+  FGC_YAML_ASSIGN(sc.reference_payload_kg, c.DoubleOr("reference_payload_kg", 0.0));
   if (sc.payload_kg < 0 || sc.reference_payload_kg < 0 || sc.payload_kg == sc.reference_payload_kg)
-    rd.Fail(c["payload_kg"], key + ".payload_kg",
-            "expected payload_kg >= 0, reference_payload_kg >= 0 and different from it");
-  if (YAML::Node v = c["video"]) {
-    const std::string vk = key + ".video";
-    if (!v.IsMap())
-      rd.Fail(v, vk,
-              "expected {tracks, unloaded_frames, loaded_frames, surface_tags, body_tags, "
-              "tag_size_mm}");
-    rd.Keys(
-        v, vk + ".",
-        {"tracks", "unloaded_frames", "loaded_frames", "surface_tags", "body_tags", "tag_size_mm"});
-    SagVideo sv;
-    sv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], vk + ".tracks"));
-    sv.unloaded = rd.Range(v, v["unloaded_frames"], vk + ".unloaded_frames");
-    sv.loaded = rd.Range(v, v["loaded_frames"], vk + ".loaded_frames");
-    auto ids = [&](const char* name) {
-      std::vector<double> d = rd.List(v, v[name], vk + "." + name, 0);
-      std::vector<int> out;
-      for (double x : d) {
-        if (x < 0 || x != std::floor(x) || x > kMaxInt)
-          rd.Fail(v[name], vk + "." + name, "expected integer tag ids in 0..2147483647");
-        out.push_back(static_cast<int>(x));
-      }
-      if (out.empty()) rd.Fail(v[name], vk + "." + name, "expected a non-empty list of tag ids");
-      return out;
-    };
-    sv.surface_tag_ids = ids("surface_tags");
-    sv.body_tag_ids = ids("body_tags");
-    for (int id : sv.body_tag_ids)
-      if (std::find(sv.surface_tag_ids.begin(), sv.surface_tag_ids.end(), id) !=
-          sv.surface_tag_ids.end())
-        rd.Fail(v["body_tags"], vk + ".body_tags",
-                "tag " + std::to_string(id) + " is also a surface tag");
-    sv.tag_size_m = rd.Required(v, "tag_size_mm", vk + ".") * 1e-3;
-    if (sv.tag_size_m <= 0) rd.Fail(v["tag_size_mm"], vk + ".tag_size_mm", "expected > 0 mm");
-    sc.video = sv;
+    return c["payload_kg"].Error(
+        "expected payload_kg >= 0, reference_payload_kg >= 0 and different from it");
+  if (c.Has("video")) {
+    FGC_YAML_ASSIGN(sc.video, ParseSagVideo(c["video"], base_dir));
   }
-  if (YAML::Node m = c["measured"]) {
-    if (!m.IsMap())
-      rd.Fail(m, key + ".measured",
-              "expected {translation_mm: [dx, dy, dz], rotation_deg: [droll, dpitch, dyaw]}");
-    rd.Keys(m, key + ".measured.", {"translation_mm", "rotation_deg", "sigma_mm", "sigma_deg"});
-    sc.has_measurement = true;
-    sc.measured_pose_change.head<3>() =
-        rd.Vec3(m, m["translation_mm"], key + ".measured.translation_mm") * 1e-3;
-    sc.measured_pose_change.tail<3>() =
-        rd.Vec3(m, m["rotation_deg"], key + ".measured.rotation_deg") * kDegToRad;
-    if (m["sigma_mm"]) {
-      Eigen::Vector3d s = rd.Vec3(m, m["sigma_mm"], key + ".measured.sigma_mm");
-      if ((s.array() <= 0).any())
-        rd.Fail(m["sigma_mm"], key + ".measured.sigma_mm", "expected 3 sigmas > 0 mm");
-      sc.sigma_translation_m = s * 1e-3;
-    }
-    if (m["sigma_deg"]) {
-      Eigen::Vector3d s = rd.Vec3(m, m["sigma_deg"], key + ".measured.sigma_deg");
-      if ((s.array() <= 0).any())
-        rd.Fail(m["sigma_deg"], key + ".measured.sigma_deg", "expected 3 sigmas > 0 deg");
-      sc.sigma_rotation_rad = s * kDegToRad;
-    }
-  }
+  if (c.Has("measured")) FGC_YAML_TRY(ParseSagMeasured(c["measured"], &sc));
   return sc;
+}
+
+// A bench case's foot rotation: rotation_deg with sigma_deg or cov_deg2 (+ cov_static_deg2).
+util::Status ParseBenchRotation(const YamlReader& m, BenchCase* bc) {
+  if (m.Has("rotation_deg")) {
+    bc->has_rotation = true;
+    FGC_YAML_ASSIGN(bc->measured_rotation_rad,
+                    Vec3(m, "rotation_deg", NumberSpec::Finite().Unit("deg", kDegToRad)));
+    if (bc->measured_rotation_rad.norm() > 3.14159265358979323846 / 2)
+      return m["rotation_deg"].Error("expected a rotation vector (axis * angle, deg) under 90 deg");
+  }
+  if (m.Has("sigma_deg") && m.Has("cov_deg2"))
+    return m.Error("give sigma_deg or cov_deg2, not both");
+  if ((m.Has("sigma_deg") || m.Has("cov_deg2")) && !bc->has_rotation)
+    return m.Error("sigma_deg / cov_deg2 given without rotation_deg");
+  if (m.Has("sigma_deg")) {
+    FGC_YAML_ASSIGN(const Eigen::Vector3d s, Sigmas(m, "sigma_deg", "deg", kDegToRad));
+    bc->rotation_cov_rad2 = s.array().square().matrix().asDiagonal();
+  } else if (m.Has("cov_deg2")) {
+    FGC_YAML_ASSIGN(bc->rotation_cov_rad2, Covariance(m, "cov_deg2", kDegToRad * kDegToRad, true));
+  }
+  if (m.Has("cov_static_deg2")) {
+    if (!m.Has("cov_deg2")) return m.Error("cov_static_deg2 needs cov_deg2");
+    FGC_YAML_ASSIGN(bc->rotation_static_cov_rad2,
+                    Covariance(m, "cov_static_deg2", kDegToRad * kDegToRad, false));
+    if (!IsPositiveDefinite(bc->rotation_cov_rad2 - bc->rotation_static_cov_rad2))
+      return m["cov_static_deg2"].Error(
+          "expected the static-bias part of cov_deg2 (cov_deg2 - cov_static_deg2 positive "
+          "definite)");
+  }
+  return util::Status::Ok();
+}
+
+util::Status ParseBenchMeasured(const YamlReader& m, BenchCase* bc) {
+  FGC_YAML_TRY(m.RequireKeys({"displacement_mm", "sigma_mm", "cov_mm2", "cov_static_mm2",
+                              "rotation_deg", "sigma_deg", "cov_deg2", "cov_static_deg2"},
+                             "{displacement_mm: [dx, dy, dz], sigma_mm: [..]}"));
+  bc->has_measurement = true;
+  FGC_YAML_ASSIGN(bc->measured_displacement_m,
+                  Vec3(m, "displacement_mm", NumberSpec::Finite().Unit("mm", 1e-3)));
+  if (m.Has("sigma_mm") && m.Has("cov_mm2")) return m.Error("give sigma_mm or cov_mm2, not both");
+  if (m.Has("sigma_mm")) {
+    FGC_YAML_ASSIGN(const Eigen::Vector3d s, Sigmas(m, "sigma_mm", "mm", 1e-3));
+    bc->measurement_cov_m2 = s.array().square().matrix().asDiagonal();
+  } else if (m.Has("cov_mm2")) {
+    FGC_YAML_ASSIGN(bc->measurement_cov_m2, Covariance(m, "cov_mm2", 1e-6, true));
+  }
+  if (m.Has("cov_static_mm2")) {
+    if (!m.Has("cov_mm2")) return m.Error("cov_static_mm2 needs cov_mm2");
+    FGC_YAML_ASSIGN(bc->measurement_static_cov_m2, Covariance(m, "cov_static_mm2", 1e-6, false));
+    if (!IsPositiveDefinite(bc->measurement_cov_m2 - bc->measurement_static_cov_m2))
+      return m["cov_static_mm2"].Error(
+          "expected the static-bias part of cov_mm2 (cov_mm2 - cov_static_mm2 positive definite)");
+  }
+  return ParseBenchRotation(m, bc);
+}
+
+util::Expected<CaseVideo> ParseCaseVideo(const YamlReader& v, const std::string& base_dir) {
+  FGC_YAML_TRY(v.RequireKeys({"tracks", "unloaded_frames", "loaded_frames"},
+                             "{tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}"));
+  CaseVideo cv;
+  FGC_YAML_ASSIGN(const std::string tracks, v.String("tracks"));
+  cv.tracks_path = Resolve(base_dir, tracks);
+  FGC_YAML_ASSIGN(cv.unloaded, Frames(v, "unloaded_frames"));
+  FGC_YAML_ASSIGN(cv.loaded, Frames(v, "loaded_frames"));
+  return cv;
+}
+
+// One bench case (`index` names it when it has no name).
+util::Expected<BenchCase> ParseBenchCase(const YamlReader& c, std::size_t index, double g,
+                                         const std::string& base_dir) {
+  FGC_YAML_TRY(c.CheckKeys({"name", "type", "leg", "q_cmd_rad", "q_cmd_deg", "foot_target_mm",
+                            "load", "reference_load", "measured", "video"}));
+  BenchCase bc;
+  bc.source_line = c.line();
+  FGC_YAML_ASSIGN(bc.name, c.StringOr("name", "case" + std::to_string(index + 1)));
+  FGC_YAML_ASSIGN(bc.leg, c.String("leg"));
+  const int configs = c.Has("q_cmd_rad") + c.Has("q_cmd_deg") + c.Has("foot_target_mm");
+  if (configs != 1) return c.Error("expected exactly one of q_cmd_rad, q_cmd_deg, foot_target_mm");
+  if (c.Has("q_cmd_rad")) {
+    FGC_YAML_ASSIGN(bc.q_cmd_rad, VecX(c["q_cmd_rad"], NumberSpec::Finite()));
+  } else if (c.Has("q_cmd_deg")) {
+    FGC_YAML_ASSIGN(bc.q_cmd_rad,
+                    VecX(c["q_cmd_deg"], NumberSpec::Finite().Unit("deg", kDegToRad)));
+  } else {
+    FGC_YAML_ASSIGN(bc.body_p_foot_target_m,
+                    Vec3(c, "foot_target_mm", NumberSpec::Finite().Unit("mm", 1e-3)));
+  }
+  FGC_YAML_ASSIGN(const YamlReader load, c.Required("load"));
+  FGC_YAML_TRY(ParseLoad(load, g, &bc.force_N, &bc.mass_kg));
+  if (c.Has("reference_load"))
+    FGC_YAML_TRY(ParseLoad(c["reference_load"], g, &bc.reference_force_N, nullptr));
+  if (c.Has("measured")) FGC_YAML_TRY(ParseBenchMeasured(c["measured"], &bc));
+  if (c.Has("video")) {
+    FGC_YAML_ASSIGN(bc.video, ParseCaseVideo(c["video"], base_dir));
+  }
+  return bc;
+}
+
+// Top-level scalars: version, name, default case type, files, gravity, default sigmas.
+util::Status ParseHeader(const YamlReader& root, const std::string& base_dir, Experiment* ex) {
+  FGC_YAML_TRY(root.RequireKeys(
+      {"format_version", "name", "type", "robot", "truth_robot", "camera", "gravity_mps2",
+       "default_sigma_mm", "default_sigma_deg", "tags", "priors", "cases"},
+      "a map with format_version, cases"));
+  FGC_YAML_ASSIGN(const double version, root.Double("format_version"));
+  if (version != 1) return root["format_version"].ErrorExpected("1");
+  FGC_YAML_ASSIGN(ex->name, root.StringOr("name", ""));
+  FGC_YAML_ASSIGN(ex->type, root.StringOr("type", ex->type));
+  if (ex->type != "bench" && ex->type != "sag")
+    return root["type"].ErrorExpected(
+        "'bench' (single-leg bench test) or 'sag' (whole-robot sag test)");
+  FGC_YAML_ASSIGN(ex->robot_path, PathOr(root, "robot", base_dir));
+  FGC_YAML_ASSIGN(ex->truth_robot_path, PathOr(root, "truth_robot", base_dir));
+  FGC_YAML_ASSIGN(ex->camera_path, PathOr(root, "camera", base_dir));
+  FGC_YAML_ASSIGN(ex->gravity_mps2, root.DoubleOr("gravity_mps2", 9.81, NumberSpec::Positive()));
+  FGC_YAML_ASSIGN(ex->default_sigma_mm,
+                  root.DoubleOr("default_sigma_mm", 0.05, NumberSpec::Positive().Unit("mm")));
+  FGC_YAML_ASSIGN(ex->default_sigma_deg,
+                  root.DoubleOr("default_sigma_deg", 0.02, NumberSpec::Positive().Unit("deg")));
+  return util::Status::Ok();
+}
+
+util::Expected<TagSetup> ParseTags(const YamlReader& t, const std::string& base_dir) {
+  FGC_YAML_TRY(
+      t.RequireKeys({"family", "foot_tag_size_mm", "foot_tag_id", "body_tag_ids",
+                     "body_tag_size_mm", "body_group", "body_R_group_rpy_deg", "foot_rotation"}));
+  const NumberSpec id_spec = NumberSpec::AnyInteger().Expect("an integer id");
+  TagSetup tags;
+  FGC_YAML_ASSIGN(tags.family, t.StringOr("family", tags.family));
+  FGC_YAML_ASSIGN(tags.tag_size_m,
+                  t.Double("foot_tag_size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
+  FGC_YAML_ASSIGN(tags.foot_tag_id, t.Int("foot_tag_id", id_spec));
+  FGC_YAML_ASSIGN(const std::vector<double> ids, t.Doubles("body_tag_ids", 0, id_spec));
+  if (ids.empty()) return t["body_tag_ids"].Error("expected at least one tag id");
+  tags.body_tag_ids.assign(ids.begin(), ids.end());
+  FGC_YAML_ASSIGN(tags.body_tag_size_m,
+                  t.DoubleOr("body_tag_size_mm", 0.0, NumberSpec::NonNegative().Unit("mm", 1e-3)));
+  FGC_YAML_ASSIGN(tags.body_group_path, PathOr(t, "body_group", base_dir));
+  if (t.Has("body_R_group_rpy_deg")) {
+    FGC_YAML_ASSIGN(const Eigen::Vector3d rpy, Vec3(t, "body_R_group_rpy_deg"));
+    tags.body_R_group = RpyDegToR(rpy);
+  }
+  FGC_YAML_ASSIGN(tags.foot_rotation, t.BoolOr("foot_rotation", tags.foot_rotation));
+  return tags;
+}
+
+util::Status ParsePriors(const YamlReader& p, Experiment* ex) {
+  FGC_YAML_TRY(p.RequireKeys({"weight", "links"}, "a map with weight, links"));
+  FGC_YAML_ASSIGN(ex->prior_weight, p.DoubleOr("weight", 1.0, NumberSpec::NonNegative()));
+  FGC_YAML_ASSIGN(const YamlReader links, p.Required("links"));
+  if (!links.IsSequence()) return links.ErrorExpected("a list");
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const YamlReader l = links[i];
+    FGC_YAML_TRY(
+        l.RequireKeys({"link", "E_GPa", "E_rel_sigma", "extent_x_mm", "extent_z_mm", "wall_mm"}));
+    const NumberSpec mm = NumberSpec::Finite().Unit("mm", 1e-3);
+    Experiment::SectionPrior sp;
+    FGC_YAML_ASSIGN(sp.link, l.String("link"));
+    FGC_YAML_ASSIGN(sp.E_Pa, l.DoubleOr("E_GPa", 2.3e9, NumberSpec::Finite().Unit("GPa", 1e9)));
+    FGC_YAML_ASSIGN(sp.E_rel_sigma, l.DoubleOr("E_rel_sigma", 0.12));
+    FGC_YAML_ASSIGN(sp.extent_x_m, l.Double("extent_x_mm", mm));
+    FGC_YAML_ASSIGN(sp.extent_z_m, l.Double("extent_z_mm", mm));
+    FGC_YAML_ASSIGN(sp.wall_m, l.DoubleOr("wall_mm", 0.0, mm));
+    if (sp.E_Pa <= 0 || sp.E_rel_sigma <= 0 || sp.extent_x_m <= 0 || sp.extent_z_m <= 0 ||
+        sp.wall_m < 0 || 2 * sp.wall_m >= std::min(sp.extent_x_m, sp.extent_z_m))
+      return l.Error("expected E_GPa > 0, E_rel_sigma > 0, extents > 0 and 0 <= 2 wall < extents");
+    ex->priors.push_back(sp);
+  }
+  return util::Status::Ok();
+}
+
+util::Status ParseCases(const YamlReader& root, const std::string& base_dir, Experiment* ex) {
+  FGC_YAML_ASSIGN(const YamlReader cases, root.NonEmptyList("cases", "cases"));
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const YamlReader c = cases[i];
+    FGC_YAML_TRY(c.RequireMap());
+    FGC_YAML_ASSIGN(const std::string type, c.StringOr("type", ex->type));
+    if (type == "sag") {
+      FGC_YAML_ASSIGN(SagCase sc, ParseSagCase(c, base_dir));
+      ex->sag_cases.push_back(std::move(sc));
+    } else if (type == "bench") {
+      FGC_YAML_ASSIGN(BenchCase bc, ParseBenchCase(c, i, ex->gravity_mps2, base_dir));
+      ex->cases.push_back(std::move(bc));
+    } else {
+      return c["type"].ErrorExpected("'bench' or 'sag'");
+    }
+  }
+  // Case names are how reports, segments and videos refer to cases; a repeated
+  // name (e.g. a YAML alias of one case) would also weight that case twice.
+  std::map<std::string, int> first_line;
+  auto unique = [&](const std::string& name, int line) {
+    auto [it, inserted] = first_line.emplace(name, line);
+    if (inserted) return util::Status::Ok();
+    return cases.ErrorAtLine(line, "duplicate case name '" + name + "' (first at line " +
+                                       std::to_string(it->second) + "); expected unique names");
+  };
+  for (const BenchCase& c : ex->cases) FGC_YAML_TRY(unique(c.name, c.source_line));
+  for (const SagCase& c : ex->sag_cases) FGC_YAML_TRY(unique(c.name, c.source_line));
+  return util::Status::Ok();
 }
 
 }  // namespace
@@ -286,233 +437,16 @@ double Experiment::SectionPrior::I_z_m4() const {
 
 util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const std::string& source,
                                                const std::string& base_dir) {
-  Reader rd(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    return util::InvalidArgument(source + ":" + std::to_string(e.mark.line + 1) +
-                                 ": not valid YAML: " + e.msg);
+  FGC_YAML_ASSIGN(const YamlReader root, YamlReader::Parse(text, source));
+  Experiment ex;
+  ex.source_path = source;
+  FGC_YAML_TRY(ParseHeader(root, base_dir, &ex));
+  if (root.Has("tags")) {
+    FGC_YAML_ASSIGN(ex.tags, ParseTags(root["tags"], base_dir));
   }
-  try {
-    Experiment ex;
-    ex.source_path = source;
-    if (!root.IsMap()) rd.Fail(root, "(top level)", "expected a map with format_version, cases");
-    rd.Keys(root, "",
-            {"format_version", "name", "type", "robot", "truth_robot", "camera", "gravity_mps2",
-             "default_sigma_mm", "default_sigma_deg", "tags", "priors", "cases"});
-    double version = rd.Required(root, "format_version", "");
-    if (version != 1) rd.Fail(root["format_version"], "format_version", "expected 1");
-    if (root["name"]) ex.name = rd.String(root, root["name"], "name");
-    if (root["type"]) {
-      ex.type = rd.String(root, root["type"], "type");
-      if (ex.type != "bench" && ex.type != "sag")
-        rd.Fail(root["type"], "type",
-                "expected 'bench' (single-leg bench test) or 'sag' (whole-robot sag test), got '" +
-                    ex.type + "'");
-    }
-    if (root["robot"]) ex.robot_path = Resolve(base_dir, rd.String(root, root["robot"], "robot"));
-    if (root["truth_robot"])
-      ex.truth_robot_path = Resolve(base_dir, rd.String(root, root["truth_robot"], "truth_robot"));
-    if (root["camera"])
-      ex.camera_path = Resolve(base_dir, rd.String(root, root["camera"], "camera"));
-    ex.gravity_mps2 = rd.Optional(root, "gravity_mps2", "", 9.81);
-    if (ex.gravity_mps2 <= 0) rd.Fail(root["gravity_mps2"], "gravity_mps2", "expected > 0");
-    ex.default_sigma_mm = rd.Optional(root, "default_sigma_mm", "", 0.05);
-    if (ex.default_sigma_mm <= 0)
-      rd.Fail(root["default_sigma_mm"], "default_sigma_mm", "expected > 0 mm");
-    ex.default_sigma_deg = rd.Optional(root, "default_sigma_deg", "", 0.02);
-    if (ex.default_sigma_deg <= 0)
-      rd.Fail(root["default_sigma_deg"], "default_sigma_deg", "expected > 0 deg");
-
-    if (YAML::Node t = root["tags"]) {
-      if (!t.IsMap()) rd.Fail(t, "tags", "expected a map");
-      rd.Keys(t, "tags.",
-              {"family", "foot_tag_size_mm", "foot_tag_id", "body_tag_ids", "body_tag_size_mm",
-               "body_group", "body_R_group_rpy_deg", "foot_rotation"});
-      TagSetup tags;
-      if (t["family"]) tags.family = rd.String(t, t["family"], "tags.family");
-      tags.tag_size_m = rd.Required(t, "foot_tag_size_mm", "tags.") * 1e-3;
-      if (tags.tag_size_m <= 0)
-        rd.Fail(t["foot_tag_size_mm"], "tags.foot_tag_size_mm", "expected > 0");
-      tags.foot_tag_id =
-          rd.Int(t["foot_tag_id"], rd.Required(t, "foot_tag_id", "tags."), "tags.foot_tag_id");
-      for (double id : rd.List(t, t["body_tag_ids"], "tags.body_tag_ids", 0))
-        tags.body_tag_ids.push_back(rd.Int(t["body_tag_ids"], id, "tags.body_tag_ids"));
-      if (tags.body_tag_ids.empty())
-        rd.Fail(t, "tags.body_tag_ids", "expected at least one tag id");
-      tags.body_tag_size_m = rd.Optional(t, "body_tag_size_mm", "tags.", 0.0) * 1e-3;
-      if (tags.body_tag_size_m < 0)
-        rd.Fail(t["body_tag_size_mm"], "tags.body_tag_size_mm", "expected > 0");
-      if (t["body_group"])
-        tags.body_group_path = Resolve(base_dir, rd.String(t, t["body_group"], "tags.body_group"));
-      if (t["body_R_group_rpy_deg"])
-        tags.body_R_group =
-            RpyDegToR(rd.Vec3(t, t["body_R_group_rpy_deg"], "tags.body_R_group_rpy_deg"));
-      if (YAML::Node fr = t["foot_rotation"]) {
-        if (!fr.IsScalar() || (fr.Scalar() != "true" && fr.Scalar() != "false"))
-          rd.Fail(fr, "tags.foot_rotation", "expected true or false");
-        tags.foot_rotation = fr.Scalar() == "true";
-      }
-      ex.tags = tags;
-    }
-
-    if (YAML::Node p = root["priors"]) {
-      if (!p.IsMap()) rd.Fail(p, "priors", "expected a map with weight, links");
-      rd.Keys(p, "priors.", {"weight", "links"});
-      ex.prior_weight = rd.Optional(p, "weight", "priors.", 1.0);
-      if (ex.prior_weight < 0) rd.Fail(p["weight"], "priors.weight", "expected >= 0");
-      YAML::Node links = p["links"];
-      if (!links || !links.IsSequence()) rd.Fail(p, "priors.links", "expected a list");
-      for (std::size_t i = 0; i < links.size(); ++i) {
-        const std::string key = "priors.links[" + std::to_string(i) + "].";
-        YAML::Node l = links[i];
-        if (!l.IsMap()) rd.Fail(l, key.substr(0, key.size() - 1), "expected a map");
-        rd.Keys(l, key, {"link", "E_GPa", "E_rel_sigma", "extent_x_mm", "extent_z_mm", "wall_mm"});
-        Experiment::SectionPrior sp;
-        sp.link = rd.String(l, l["link"], key + "link");
-        sp.E_Pa = rd.Optional(l, "E_GPa", key, 2.3) * 1e9;
-        sp.E_rel_sigma = rd.Optional(l, "E_rel_sigma", key, 0.12);
-        sp.extent_x_m = rd.Required(l, "extent_x_mm", key) * 1e-3;
-        sp.extent_z_m = rd.Required(l, "extent_z_mm", key) * 1e-3;
-        sp.wall_m = rd.Optional(l, "wall_mm", key, 0.0) * 1e-3;
-        if (sp.E_Pa <= 0 || sp.E_rel_sigma <= 0 || sp.extent_x_m <= 0 || sp.extent_z_m <= 0 ||
-            sp.wall_m < 0 || 2 * sp.wall_m >= std::min(sp.extent_x_m, sp.extent_z_m))
-          rd.Fail(l, key.substr(0, key.size() - 1),
-                  "expected E_GPa > 0, E_rel_sigma > 0, extents > 0 and 0 <= 2 wall < extents");
-        ex.priors.push_back(sp);
-      }
-    }
-
-    YAML::Node cases = root["cases"];
-    if (!cases || !cases.IsSequence() || cases.size() == 0)
-      rd.Fail(cases ? cases : root, "cases", "expected a non-empty list of cases");
-    for (std::size_t i = 0; i < cases.size(); ++i) {
-      const YAML::Node c = cases[i];
-      const std::string key = "cases[" + std::to_string(i) + "]";
-      if (!c.IsMap()) rd.Fail(c, key, "expected a map");
-      const std::string type = c["type"] ? rd.String(c, c["type"], key + ".type") : ex.type;
-      if (type == "sag") {
-        ex.sag_cases.push_back(ParseSagCase(rd, c, key, base_dir));
-        continue;
-      }
-      if (type != "bench")
-        rd.Fail(c["type"], key + ".type", "expected 'bench' or 'sag', got '" + type + "'");
-      rd.Keys(c, key + ".",
-              {"name", "type", "leg", "q_cmd_rad", "q_cmd_deg", "foot_target_mm", "load",
-               "reference_load", "measured", "video"});
-      BenchCase bc;
-      bc.source_line = c.Mark().line + 1;
-      bc.name = c["name"] ? rd.String(c, c["name"], key + ".name") : "case" + std::to_string(i + 1);
-      bc.leg = rd.String(c, c["leg"], key + ".leg");
-      int configs =
-          (c["q_cmd_rad"] ? 1 : 0) + (c["q_cmd_deg"] ? 1 : 0) + (c["foot_target_mm"] ? 1 : 0);
-      if (configs != 1)
-        rd.Fail(c, key, "expected exactly one of q_cmd_rad, q_cmd_deg, foot_target_mm");
-      if (c["q_cmd_rad"]) {
-        std::vector<double> q = rd.List(c, c["q_cmd_rad"], key + ".q_cmd_rad", 0);
-        bc.q_cmd_rad = Eigen::Map<Eigen::VectorXd>(q.data(), q.size());
-      } else if (c["q_cmd_deg"]) {
-        std::vector<double> q = rd.List(c, c["q_cmd_deg"], key + ".q_cmd_deg", 0);
-        bc.q_cmd_rad = Eigen::Map<Eigen::VectorXd>(q.data(), q.size()) * kDegToRad;
-      } else {
-        bc.body_p_foot_target_m = rd.Vec3(c, c["foot_target_mm"], key + ".foot_target_mm") * 1e-3;
-      }
-      if (!c["load"]) rd.Fail(c, key + ".load", "missing (required)");
-      ParseLoad(rd, c["load"], key + ".load", ex.gravity_mps2, &bc.force_N, &bc.mass_kg);
-      if (c["reference_load"])
-        ParseLoad(rd, c["reference_load"], key + ".reference_load", ex.gravity_mps2,
-                  &bc.reference_force_N, nullptr);
-      if (YAML::Node m = c["measured"]) {
-        if (!m.IsMap())
-          rd.Fail(m, key + ".measured", "expected {displacement_mm: [dx, dy, dz], sigma_mm: [..]}");
-        rd.Keys(m, key + ".measured.",
-                {"displacement_mm", "sigma_mm", "cov_mm2", "cov_static_mm2", "rotation_deg",
-                 "sigma_deg", "cov_deg2", "cov_static_deg2"});
-        bc.has_measurement = true;
-        bc.measured_displacement_m =
-            rd.Vec3(m, m["displacement_mm"], key + ".measured.displacement_mm") * 1e-3;
-        if (m["sigma_mm"] && m["cov_mm2"])
-          rd.Fail(m, key + ".measured", "give sigma_mm or cov_mm2, not both");
-        if (m["sigma_mm"]) {
-          Eigen::Vector3d s = rd.Vec3(m, m["sigma_mm"], key + ".measured.sigma_mm");
-          if ((s.array() <= 0).any())
-            rd.Fail(m["sigma_mm"], key + ".measured.sigma_mm", "expected 3 sigmas > 0 mm");
-          bc.measurement_cov_m2 = (s * 1e-3).array().square().matrix().asDiagonal();
-        } else if (m["cov_mm2"]) {
-          bc.measurement_cov_m2 = Covariance(rd, m, "cov_mm2", key + ".measured.", 1e-6, true);
-        }
-        if (m["cov_static_mm2"]) {
-          if (!m["cov_mm2"]) rd.Fail(m, key + ".measured", "cov_static_mm2 needs cov_mm2");
-          bc.measurement_static_cov_m2 =
-              Covariance(rd, m, "cov_static_mm2", key + ".measured.", 1e-6, false);
-          if (!IsPositiveDefinite(bc.measurement_cov_m2 - bc.measurement_static_cov_m2))
-            rd.Fail(m["cov_static_mm2"], key + ".measured.cov_static_mm2",
-                    "expected the static-bias part of cov_mm2 (cov_mm2 - cov_static_mm2 "
-                    "positive definite)");
-        }
-        if (m["rotation_deg"]) {
-          bc.has_rotation = true;
-          bc.measured_rotation_rad =
-              rd.Vec3(m, m["rotation_deg"], key + ".measured.rotation_deg") * kDegToRad;
-          if (bc.measured_rotation_rad.norm() > 3.14159265358979323846 / 2)
-            rd.Fail(m["rotation_deg"], key + ".measured.rotation_deg",
-                    "expected a rotation vector (axis * angle, deg) under 90 deg");
-        }
-        if (m["sigma_deg"] && m["cov_deg2"])
-          rd.Fail(m, key + ".measured", "give sigma_deg or cov_deg2, not both");
-        if ((m["sigma_deg"] || m["cov_deg2"]) && !bc.has_rotation)
-          rd.Fail(m, key + ".measured", "sigma_deg / cov_deg2 given without rotation_deg");
-        if (m["sigma_deg"]) {
-          Eigen::Vector3d s = rd.Vec3(m, m["sigma_deg"], key + ".measured.sigma_deg");
-          if ((s.array() <= 0).any())
-            rd.Fail(m["sigma_deg"], key + ".measured.sigma_deg", "expected 3 sigmas > 0 deg");
-          bc.rotation_cov_rad2 = (s * kDegToRad).array().square().matrix().asDiagonal();
-        } else if (m["cov_deg2"]) {
-          bc.rotation_cov_rad2 =
-              Covariance(rd, m, "cov_deg2", key + ".measured.", kDegToRad * kDegToRad, true);
-        }
-        if (m["cov_static_deg2"]) {
-          if (!m["cov_deg2"]) rd.Fail(m, key + ".measured", "cov_static_deg2 needs cov_deg2");
-          bc.rotation_static_cov_rad2 = Covariance(rd, m, "cov_static_deg2", key + ".measured.",
-                                                   kDegToRad * kDegToRad, false);
-          if (!IsPositiveDefinite(bc.rotation_cov_rad2 - bc.rotation_static_cov_rad2))
-            rd.Fail(m["cov_static_deg2"], key + ".measured.cov_static_deg2",
-                    "expected the static-bias part of cov_deg2 (cov_deg2 - cov_static_deg2 "
-                    "positive definite)");
-        }
-      }
-      if (YAML::Node v = c["video"]) {
-        if (!v.IsMap())
-          rd.Fail(v, key + ".video",
-                  "expected {tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}");
-        rd.Keys(v, key + ".video.", {"tracks", "unloaded_frames", "loaded_frames"});
-        CaseVideo cv;
-        cv.tracks_path = Resolve(base_dir, rd.String(v, v["tracks"], key + ".video.tracks"));
-        cv.unloaded = rd.Range(v, v["unloaded_frames"], key + ".video.unloaded_frames");
-        cv.loaded = rd.Range(v, v["loaded_frames"], key + ".video.loaded_frames");
-        bc.video = cv;
-      }
-      ex.cases.push_back(std::move(bc));
-    }
-    // Case names are how reports, segments and videos refer to cases; a repeated
-    // name (e.g. a YAML alias of one case) would also weight that case twice.
-    std::map<std::string, int> first_line;
-    auto unique = [&](const std::string& name, int line) {
-      auto [it, inserted] = first_line.emplace(name, line);
-      if (!inserted)
-        throw ParseError{source + ":" + std::to_string(line) + ": cases: duplicate case name '" +
-                         name + "' (first at line " + std::to_string(it->second) +
-                         "); expected unique names"};
-    };
-    for (const BenchCase& c : ex.cases) unique(c.name, c.source_line);
-    for (const SagCase& c : ex.sag_cases) unique(c.name, c.source_line);
-    return ex;
-  } catch (const ParseError& e) {
-    return util::InvalidArgument(e.message);
-  } catch (const YAML::Exception& e) {
-    return util::InvalidArgument(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  if (root.Has("priors")) FGC_YAML_TRY(ParsePriors(root["priors"], &ex));
+  FGC_YAML_TRY(ParseCases(root, base_dir, &ex));
+  return ex;
 }
 
 util::Expected<Experiment> LoadExperiment(const std::string& path) {

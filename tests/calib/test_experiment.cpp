@@ -103,10 +103,10 @@ TEST(Experiment, ErrorsNameFileLineAndKey) {
       {"fractional body tag id",
        "format_version: 1\ntags: {foot_tag_size_mm: 10, foot_tag_id: 1, body_tag_ids: [1, 2.5]}\n" +
            head.substr(18) + "    q_cmd_rad: [0, 0, 0]\n    load: {force_N: [0, 0, 1]}\n",
-       "bad.yaml:2: tags.body_tag_ids: expected an integer id"},
+       "bad.yaml:2: tags.body_tag_ids[1]: expected an integer id"},
       {"version", "format_version: 2\ncases: []\n", "format_version: expected 1"},
       {"no cases", "format_version: 1\n", "cases: expected a non-empty list"},
-      {"not yaml", "format_version: [1\n", "not valid YAML"},
+      {"not yaml", "format_version: [1\n", "YAML syntax error"},
   };
   for (const BadCase& b : bad) {
     util::Expected<Experiment> e = ParseExperimentYaml(b.yaml, "bad.yaml");

@@ -298,7 +298,7 @@ cases:
 )";
   r = ParseExperimentYaml(huge_id, "bad_sag.yaml");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("bad_sag.yaml:6: cases[0].video.surface_tags: expected "
+  EXPECT_NE(r.status().message().find("bad_sag.yaml:6: cases[0].video.surface_tags[0]: expected "
                                       "integer tag ids in 0..2147483647"),
             std::string::npos)
       << r.status().message();
