@@ -5,14 +5,13 @@
 #include <filesystem>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "model/util/atomic_file.h"
 #include "model/util/input_file.h"
 #include "model/util/progress.h"
-#include "model/util/yaml_keys.h"
+#include "model/util/yaml_reader.h"
 #include "vision/apriltag_detector.h"
 
 namespace fgc::vision {
@@ -85,59 +84,40 @@ PatternPlacement CalibrationBoard::ChessboardPattern(
 }
 
 util::Expected<CalibrationBoard> LoadBoard(const std::string& path) {
-  auto text = util::ReadYamlFile(path, "a board file (YAML)", path + ": no such board file");
-  if (!text.ok()) return text.status();
+  using util::NumberSpec;
+  FGC_YAML_ASSIGN(
+      const util::YamlReader n,
+      util::YamlReader::ReadFile(path, "a board file (YAML)", path + ": no such board file"));
+  FGC_YAML_TRY(n.RequireMap("a map with target_type"));
+  FGC_YAML_ASSIGN(const std::string type, n.String("target_type"));
   CalibrationBoard b;
-  try {
-    YAML::Node n = YAML::Load(*text);
-    auto need = [&](const char* key) {
-      if (!n[key]) throw util::Error(path + ": missing key '" + std::string(key) + "'");
-      return n[key];
-    };
-    const std::string type = need("target_type").as<std::string>();
+  const NumberSpec count = NumberSpec::AnyInteger();
+  if (type == "aprilgrid") {
     // Kalibr's keys for the type, plus startId / family (AprilGrid extensions).
-    const std::vector<std::string> keys =
-        type == "aprilgrid"
-            ? std::vector<std::string>{"target_type", "tagCols", "tagRows", "tagSize",
-                                       "tagSpacing",  "startId", "family"}
-            : std::vector<std::string>{"target_type", "targetCols", "targetRows",
-                                       "rowSpacingMeters", "colSpacingMeters"};
-    if (n.IsMap())
-      for (const auto& kv : n) {
-        const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-        const std::string m = util::UnknownKeyMessage(k, keys);
-        if (!m.empty())
-          throw util::Error(path + ":" + std::to_string(kv.first.Mark().line + 1) + ": " + k +
-                            ": " + m);
-      }
-    if (type == "aprilgrid") {
-      b.type = CalibrationBoard::Type::kAprilGrid;
-      b.tag_cols = need("tagCols").as<int>();
-      b.tag_rows = need("tagRows").as<int>();
-      b.tag_size_m = need("tagSize").as<double>();
-      b.tag_spacing = need("tagSpacing").as<double>();
-      if (n["startId"]) b.start_id = n["startId"].as<int>();
-      if (n["family"]) b.family = n["family"].as<std::string>();
-    } else if (type == "checkerboard" || type == "chessboard") {
-      b.type = CalibrationBoard::Type::kChessboard;
-      b.inner_cols = need("targetCols").as<int>();
-      b.inner_rows = need("targetRows").as<int>();
-      b.square_m = need("rowSpacingMeters").as<double>();
-      if (n["colSpacingMeters"] &&
-          std::abs(n["colSpacingMeters"].as<double>() - b.square_m) > 1e-12)
-        throw util::Error(
-            path + ": rowSpacingMeters and colSpacingMeters must be equal (square chessboard)");
-    } else {
-      throw util::Error(path + ": target_type must be aprilgrid or checkerboard, got '" + type +
-                        "'");
-    }
-  } catch (const YAML::Exception& e) {
-    return util::InvalidArgument(path + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
+    FGC_YAML_TRY(n.CheckKeys(
+        {"target_type", "tagCols", "tagRows", "tagSize", "tagSpacing", "startId", "family"}));
+    b.type = CalibrationBoard::Type::kAprilGrid;
+    FGC_YAML_ASSIGN(b.tag_cols, n.Int("tagCols", count));
+    FGC_YAML_ASSIGN(b.tag_rows, n.Int("tagRows", count));
+    FGC_YAML_ASSIGN(b.tag_size_m, n.Double("tagSize"));
+    FGC_YAML_ASSIGN(b.tag_spacing, n.Double("tagSpacing"));
+    FGC_YAML_ASSIGN(b.start_id, n.IntOr("startId", b.start_id, count));
+    FGC_YAML_ASSIGN(b.family, n.StringOr("family", b.family));
+  } else if (type == "checkerboard" || type == "chessboard") {
+    FGC_YAML_TRY(n.CheckKeys(
+        {"target_type", "targetCols", "targetRows", "rowSpacingMeters", "colSpacingMeters"}));
+    b.type = CalibrationBoard::Type::kChessboard;
+    FGC_YAML_ASSIGN(b.inner_cols, n.Int("targetCols", count));
+    FGC_YAML_ASSIGN(b.inner_rows, n.Int("targetRows", count));
+    FGC_YAML_ASSIGN(b.square_m, n.Double("rowSpacingMeters"));
+    FGC_YAML_ASSIGN(const double col_m, n.DoubleOr("colSpacingMeters", b.square_m));
+    if (std::abs(col_m - b.square_m) > 1e-12)
+      return n["colSpacingMeters"].Error(
+          "rowSpacingMeters and colSpacingMeters must be equal (square chessboard)");
+  } else {
+    return n["target_type"].ErrorExpected("aprilgrid or checkerboard");
   }
-  util::Status s = b.Validate(path);
-  if (!s.ok()) return s;
+  FGC_YAML_TRY(b.Validate(path));
   return b;
 }
 

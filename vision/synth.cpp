@@ -11,7 +11,6 @@
 #include <numeric>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -20,7 +19,7 @@
 #include "model/util/csv.h"
 #include "model/util/input_file.h"
 #include "model/util/progress.h"
-#include "model/util/yaml_keys.h"
+#include "model/util/yaml_reader.h"
 #include "vision/apriltag_detector.h"
 #include "vision/pose.h"
 
@@ -431,278 +430,270 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
 
 namespace {
 
+using util::NumberSpec;
+using util::YamlReader;
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+fs::path Beside(const fs::path& dir, const std::string& file) {
+  fs::path p = file;
+  return p.is_relative() ? dir / p : p;
+}
+
+// t_mm and r_rad of `n` (a pose or a keyframe; the caller checks its keys).
+util::Expected<Eigen::Isometry3d> PoseNode(const YamlReader& n) {
+  FGC_YAML_ASSIGN(const std::vector<double> t, n.Doubles("t_mm", 3));
+  std::vector<double> r = {0, 0, 0};
+  if (n.Has("r_rad")) {
+    FGC_YAML_ASSIGN(r, n.Doubles("r_rad", 3));
+  }
+  return PoseFromRvecTvec({r[0], r[1], r[2]}, {t[0] * 1e-3, t[1] * 1e-3, t[2] * 1e-3});
+}
+
+// camera_file (a calibrated camera) or camera (size and hfov_deg, or intrinsics).
+util::Expected<CameraModel> ParseSceneCamera(const YamlReader& root, const fs::path& dir) {
+  if (root.Has("camera_file")) {
+    FGC_YAML_ASSIGN(const std::string file, root.String("camera_file"));
+    return LoadCamera(Beside(dir, file).string());
+  }
+  if (!root.Has("camera")) return root.Error("missing key 'camera' (or 'camera_file')");
+  const YamlReader c = root["camera"];
+  FGC_YAML_TRY(
+      c.RequireKeys({"width", "height", "hfov_deg", "fx", "fy", "cx", "cy", "distortion"}));
+  CameraModel camera;
+  FGC_YAML_ASSIGN(camera.width, c.Int("width", NumberSpec::AnyInteger()));
+  FGC_YAML_ASSIGN(camera.height, c.Int("height", NumberSpec::AnyInteger()));
+  if (c.Has("hfov_deg")) {
+    FGC_YAML_ASSIGN(const double hfov_deg, c.Double("hfov_deg"));
+    camera = CameraModel::FromFov(camera.width, camera.height, hfov_deg);
+  } else {
+    FGC_YAML_ASSIGN(camera.fx, c.Double("fx"));
+    FGC_YAML_ASSIGN(camera.fy, c.Double("fy"));
+    FGC_YAML_ASSIGN(camera.cx, c.Double("cx"));
+    FGC_YAML_ASSIGN(camera.cy, c.Double("cy"));
+  }
+  if (const YamlReader d = c["distortion"]; d.IsDefined()) {
+    if (!d.IsSequence()) return d.ErrorExpected("a list k1, k2, p1, p2[, k3]");
+    FGC_YAML_ASSIGN(camera.distortion, d.AsDoubles(0));
+  }
+  return camera;
+}
+
+// board: a calibration AprilGrid seen from `views` poses (one per frame), for
+// camera-calibration examples and tests with known intrinsics. Returns the tags per view.
+util::Expected<std::vector<std::vector<TagPlacement>>> ParseSceneBoard(const YamlReader& root,
+                                                                       const fs::path& dir,
+                                                                       SynthScene* scene) {
+  const YamlReader b = root["board"];
+  FGC_YAML_TRY(b.RequireKeys({"file", "views", "distance_mm", "tilt_deg"},
+                             "{file: board.yaml, views: N, distance_mm: D, tilt_deg: T}"));
+  FGC_YAML_ASSIGN(const std::string file, b.String("file"));
+  auto board = LoadBoard(Beside(dir, file).string());
+  if (!board.ok()) return board.status();
+  if (board->type != CalibrationBoard::Type::kAprilGrid)
+    return b["file"].Error("only aprilgrid boards are rendered");
+  FGC_YAML_ASSIGN(const int views, b.IntOr("views", 12, NumberSpec::Integer(1, 1000)));
+  FGC_YAML_ASSIGN(const double dist_m,
+                  b.DoubleOr("distance_mm", 0.4, NumberSpec::Positive().Unit("mm", 1e-3)));
+  FGC_YAML_ASSIGN(const double tilt, b.DoubleOr("tilt_deg", 25 * kDegToRad,
+                                                NumberSpec::Finite().Unit("deg", kDegToRad)));
+  if (!(tilt >= 0 && tilt < 1.4)) return b["tilt_deg"].ErrorExpected("0..80 (deg)");
+  const double pitch = board->tag_size_m * (1 + board->tag_spacing);
+  Eigen::Isometry3d centre_T_board = Eigen::Isometry3d::Identity();
+  centre_T_board.translation() =
+      -0.5 * pitch * Eigen::Vector3d(board->tag_cols - 1, board->tag_rows - 1, 0);
+  std::vector<std::vector<TagPlacement>> board_frames;
+  for (int i = 0; i < views; ++i) {
+    // View 0 faces the camera; the others tilt towards directions spread
+    // around the circle (tilts make the focal length observable), with a
+    // little roll and distance change.
+    double rx = 0, ry = 0;
+    if (i > 0) {
+      const double phi = 2 * M_PI * (i - 1) / std::max(1, views - 1);
+      const double mag = (i % 2 ? 1.0 : 0.6) * tilt;
+      rx = mag * std::cos(phi), ry = mag * std::sin(phi);
+    }
+    const Eigen::Isometry3d camera_T_centre =
+        PoseFromRvecTvec({rx, ry, 0.15 * std::sin(3.0 * i)},
+                         {0.02 * dist_m * std::sin(1.7 * i), 0.02 * dist_m * std::cos(1.3 * i),
+                          dist_m * (1 + 0.08 * std::sin(2.1 * i))});
+    board_frames.push_back(board->Tags(camera_T_centre * centre_T_board));
+  }
+  if (board->family != scene->family) {
+    if (root.Has("family"))
+      return b.Error("the board's family " + board->family + " differs from the scene's family " +
+                     scene->family);
+    scene->family = board->family;
+  }
+  return board_frames;
+}
+
+// Poses at every frame, linearly interpolated between keyframes (held before the first
+// and after the last).
+util::Expected<std::vector<Eigen::Isometry3d>> ParseKeyframes(const YamlReader& k, int nframes) {
+  if (!k.IsSequence() || k.size() == 0) return k.ErrorExpected("a non-empty list");
+  std::vector<std::pair<int, Eigen::Isometry3d>> keys;
+  for (std::size_t j = 0; j < k.size(); ++j) {
+    FGC_YAML_TRY(k[j].RequireKeys({"frame", "t_mm", "r_rad"}));
+    FGC_YAML_ASSIGN(const int f, k[j].Int("frame", NumberSpec::AnyInteger()));
+    if (!keys.empty() && f <= keys.back().first) return k[j]["frame"].Error("frames must increase");
+    FGC_YAML_ASSIGN(const Eigen::Isometry3d pose, PoseNode(k[j]));
+    keys.emplace_back(f, pose);
+  }
+  std::vector<Eigen::Isometry3d> poses;
+  for (int f = 0; f < nframes; ++f) {
+    if (f <= keys.front().first) {
+      poses.push_back(keys.front().second);
+    } else if (f >= keys.back().first) {
+      poses.push_back(keys.back().second);
+    } else {
+      size_t j = 1;
+      while (keys[j].first < f) ++j;
+      const double s = double(f - keys[j - 1].first) / double(keys[j].first - keys[j - 1].first);
+      poses.push_back(InterpolatePose(keys[j - 1].second, keys[j].second, s));
+    }
+  }
+  return poses;
+}
+
+// One entry of `tags`: its per-frame poses (empty when poses_csv gives them).
+util::Expected<std::vector<Eigen::Isometry3d>> ParseTagMotion(const YamlReader& t, int nframes,
+                                                              double fps, bool poses_csv) {
+  std::vector<Eigen::Isometry3d> poses;
+  if (t.Has("keyframes")) {
+    FGC_YAML_ASSIGN(poses, ParseKeyframes(t["keyframes"], nframes));
+  } else if (t.Has("pose")) {
+    FGC_YAML_TRY(
+        t["pose"].RequireKeys({"t_mm", "r_rad"}, "{t_mm: [x, y, z], r_rad: [rx, ry, rz]}"));
+    FGC_YAML_ASSIGN(const Eigen::Isometry3d pose, PoseNode(t["pose"]));
+    poses.assign(static_cast<size_t>(nframes), pose);
+  } else if (!poses_csv) {
+    return t.Error("needs 'pose' or 'keyframes' (or a top-level poses_csv)");
+  }
+  if (t.Has("sine") && !poses.empty()) {
+    const YamlReader sine = t["sine"];
+    FGC_YAML_TRY(sine.RequireKeys({"amplitude_mm", "period_s"}));
+    FGC_YAML_ASSIGN(const std::vector<double> a, sine.Doubles("amplitude_mm", 3));
+    FGC_YAML_ASSIGN(const double period, sine.Double("period_s", NumberSpec::Positive()));
+    for (int f = 0; f < nframes; ++f) {
+      const double s = std::sin(2 * M_PI * f / fps / period);
+      poses[static_cast<size_t>(f)].translation() += Eigen::Vector3d(a[0], a[1], a[2]) * 1e-3 * s;
+    }
+  }
+  return poses;
+}
+
+// Frames of the scene: given, or (with a board and no frames key) one per board view.
+util::Expected<int> ParseFrameCount(const YamlReader& root, int board_views) {
+  if (board_views > 0 && !root.Has("frames")) return board_views;
+  FGC_YAML_ASSIGN(const int nframes, root.Int("frames", NumberSpec::Integer(1, 2147483647.0)));
+  if (board_views > 0 && nframes != board_views)
+    return root["frames"].Error("with a board, frames must equal board.views (or be left out)");
+  return nframes;
+}
+
 struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::vector<double> Vec(const YAML::Node& n, const std::string& where, size_t count) {
-  if (!n || !n.IsSequence() || n.size() != count)
-    throw SceneError(where + ": expected a list of " + std::to_string(count) + " numbers");
-  std::vector<double> v;
-  for (const auto& x : n) {
-    try {
-      v.push_back(x.as<double>());
-    } catch (const YAML::Exception&) {
-      throw SceneError(where + ": expected numbers");
-    }
-  }
-  return v;
-}
-
-double Num(const YAML::Node& n, const std::string& where) {
-  if (!n) throw SceneError(where + ": missing");
+// poses_csv: per-frame tag poses (frame, tag_id, tx_mm.., rx_rad..) replacing the YAML motion
+// of the tags it lists; every tag must be in the scene's tags list (its size is needed).
+util::Status ApplyPosesCsv(const std::string& scene_path, const fs::path& pp, int nframes,
+                           std::map<int, double>& sizes,
+                           std::map<int, std::vector<Eigen::Isometry3d>>& motion,
+                           SynthScene& scene) {
   try {
-    return n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw SceneError(where + ": expected a number");
+    auto table = util::ReadCsv(pp.string());
+    if (!table.ok()) return table.status();
+    const auto& T = *table;
+    const int cf = T.Require("frame"), ci = T.Require("tag_id");
+    const int ct[3] = {T.Require("tx_mm"), T.Require("ty_mm"), T.Require("tz_mm")};
+    const int cr[3] = {T.Require("rx_rad"), T.Require("ry_rad"), T.Require("rz_rad")};
+    std::map<int, bool> cleared;
+    for (size_t i = 0; i < T.rows.size(); ++i) {
+      const int f = static_cast<int>(T.Number(i, cf));
+      const int id = static_cast<int>(T.Number(i, ci));
+      const std::string where = pp.string() + ":" + std::to_string(T.line_numbers[i]);
+      if (f < 0 || f >= nframes)
+        throw SceneError(where + ": frame " + std::to_string(f) + " outside 0.." +
+                         std::to_string(nframes - 1));
+      if (!sizes.count(id))
+        throw SceneError(where + ": tag " + std::to_string(id) +
+                         " is not in the scene's tags list (its size is needed)");
+      if (!cleared[id]) {
+        motion.erase(id);  // the CSV replaces any motion given in the YAML for this tag
+        cleared[id] = true;
+      }
+      TagPlacement p;
+      p.id = id;
+      p.size_m = sizes[id];
+      p.camera_T_tag = PoseFromRvecTvec(
+          {T.Number(i, cr[0]), T.Number(i, cr[1]), T.Number(i, cr[2])},
+          {T.Number(i, ct[0]) * 1e-3, T.Number(i, ct[1]) * 1e-3, T.Number(i, ct[2]) * 1e-3});
+      scene.frames[static_cast<size_t>(f)].push_back(p);
+    }
+  } catch (const SceneError& e) {
+    return util::InvalidArgument(scene_path + ": " + e.what());
+  } catch (const util::Error& e) {
+    return util::InvalidArgument(e.what());
   }
+  return util::Status::Ok();
 }
 
-// Unknown keys are errors naming the key path, the line and the nearest valid key.
-void CheckKeys(const YAML::Node& map, const std::string& where,
-               const std::vector<std::string>& allowed) {
-  if (!map || !map.IsMap()) return;
-  for (const auto& kv : map) {
-    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "?";
-    const std::string m = util::UnknownKeyMessage(k, allowed);
-    if (!m.empty())
-      throw SceneError("line " + std::to_string(kv.first.Mark().line + 1) + ": " + where + k +
-                       ": " + m);
+// The tags list: sizes and per-frame motion, placed into scene->frames.
+util::Status ParseSceneTags(const YamlReader& root, const fs::path& dir, SynthScene* scene) {
+  const int nframes = static_cast<int>(scene->frames.size());
+  FGC_YAML_ASSIGN(const YamlReader tags, root.NonEmptyList("tags", "tags"));
+  std::map<int, double> sizes;
+  std::map<int, std::vector<Eigen::Isometry3d>> motion;  // id -> per frame pose
+  for (size_t i = 0; i < tags.size(); ++i) {
+    const YamlReader t = tags[i];
+    FGC_YAML_TRY(t.RequireKeys({"id", "size_mm", "keyframes", "pose", "sine"}));
+    FGC_YAML_ASSIGN(const int id, t.Int("id", NumberSpec::AnyInteger()));
+    FGC_YAML_ASSIGN(const double size_m,
+                    t.Double("size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
+    if (sizes.count(id)) return t["id"].Error("tag " + std::to_string(id) + " listed twice");
+    sizes[id] = size_m;
+    FGC_YAML_ASSIGN(std::vector<Eigen::Isometry3d> poses,
+                    ParseTagMotion(t, nframes, scene->fps, root.Has("poses_csv")));
+    if (!poses.empty()) motion[id] = std::move(poses);
   }
-}
-
-Eigen::Isometry3d PoseNode(const YAML::Node& n, const std::string& where) {
-  if (!n || !n.IsMap())
-    throw SceneError(where + ": expected {t_mm: [x, y, z], r_rad: [rx, ry, rz]}");
-  std::vector<double> t = Vec(n["t_mm"], where + ".t_mm", 3);
-  std::vector<double> r =
-      n["r_rad"] ? Vec(n["r_rad"], where + ".r_rad", 3) : std::vector<double>{0, 0, 0};
-  return PoseFromRvecTvec({r[0], r[1], r[2]}, {t[0] * 1e-3, t[1] * 1e-3, t[2] * 1e-3});
+  if (root.Has("poses_csv")) {
+    FGC_YAML_ASSIGN(const std::string file, root.String("poses_csv"));
+    FGC_YAML_TRY(ApplyPosesCsv(root.source(), Beside(dir, file), nframes, sizes, motion, *scene));
+  }
+  for (const auto& [id, poses] : motion)
+    for (int f = 0; f < nframes; ++f)
+      scene->frames[static_cast<size_t>(f)].push_back(
+          {id, sizes[id], poses[static_cast<size_t>(f)]});
+  return util::Status::Ok();
 }
 
 }  // namespace
 
 util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
-  auto text = util::ReadYamlFile(path, "a scene file (YAML)", path + ": no such scene file");
-  if (!text.ok()) return text.status();
-  YAML::Node root;
-  try {
-    root = YAML::Load(*text);
-  } catch (const YAML::Exception& e) {
-    return util::InvalidArgument(path + ": YAML error at line " + std::to_string(e.mark.line + 1) +
-                                 ": " + e.msg);
-  }
-  SynthScene scene;
+  FGC_YAML_ASSIGN(const YamlReader root,
+                  YamlReader::ReadFile(path, "a scene file (YAML)", path + ": no such scene file"));
+  FGC_YAML_TRY(root.RequireKeys(
+      {"camera_file", "camera", "fps", "family", "board", "frames", "tags", "poses_csv"},
+      "a map with keys camera, fps, frames, tags"));
   const fs::path dir = fs::path(path).parent_path();
-  try {
-    if (!root.IsMap()) throw SceneError("expected a map with keys camera, fps, frames, tags");
-    CheckKeys(root, "",
-              {"camera_file", "camera", "fps", "family", "board", "frames", "tags", "poses_csv"});
-    CheckKeys(root["camera"], "camera.",
-              {"width", "height", "hfov_deg", "fx", "fy", "cx", "cy", "distortion"});
-    CheckKeys(root["board"], "board.", {"file", "views", "distance_mm", "tilt_deg"});
-    if (const YAML::Node tl = root["tags"]; tl && tl.IsSequence())
-      for (std::size_t i = 0; i < tl.size(); ++i) {
-        const std::string w = "tags[" + std::to_string(i) + "].";
-        CheckKeys(tl[i], w, {"id", "size_mm", "keyframes", "pose", "sine"});
-        CheckKeys(tl[i]["pose"], w + "pose.", {"t_mm", "r_rad"});
-        CheckKeys(tl[i]["sine"], w + "sine.", {"amplitude_mm", "period_s"});
-        if (const YAML::Node k = tl[i]["keyframes"]; k && k.IsSequence())
-          for (std::size_t j = 0; j < k.size(); ++j)
-            CheckKeys(k[j], w + "keyframes[" + std::to_string(j) + "].",
-                      {"frame", "t_mm", "r_rad"});
-      }
-    if (root["camera_file"]) {
-      fs::path cp = root["camera_file"].as<std::string>();
-      if (cp.is_relative()) cp = dir / cp;
-      auto cam = LoadCamera(cp.string());
-      if (!cam.ok()) return cam.status();
-      scene.camera = *cam;
-    } else if (root["camera"]) {
-      const YAML::Node c = root["camera"];
-      scene.camera.width = static_cast<int>(Num(c["width"], "camera.width"));
-      scene.camera.height = static_cast<int>(Num(c["height"], "camera.height"));
-      if (c["hfov_deg"]) {
-        scene.camera = CameraModel::FromFov(scene.camera.width, scene.camera.height,
-                                            Num(c["hfov_deg"], "camera.hfov_deg"));
-      } else {
-        scene.camera.fx = Num(c["fx"], "camera.fx");
-        scene.camera.fy = Num(c["fy"], "camera.fy");
-        scene.camera.cx = Num(c["cx"], "camera.cx");
-        scene.camera.cy = Num(c["cy"], "camera.cy");
-      }
-      if (c["distortion"]) {
-        if (!c["distortion"].IsSequence())
-          throw SceneError("camera.distortion: expected a list k1, k2, p1, p2[, k3]");
-        scene.camera.distortion = Vec(c["distortion"], "camera.distortion", c["distortion"].size());
-      }
-    } else {
-      throw SceneError("missing key 'camera' (or 'camera_file')");
-    }
-    util::Status cs = scene.camera.Validate(path + ": camera");
-    if (!cs.ok()) return cs;
-    scene.fps = root["fps"] ? Num(root["fps"], "fps") : 30.0;
-    if (!(scene.fps > 0)) throw SceneError("fps: must be > 0");
-    if (root["family"]) scene.family = root["family"].as<std::string>();
-    if (!IsSupportedTagFamily(scene.family))
-      throw SceneError("family: unknown tag family '" + scene.family + "'");
-    // board: a calibration AprilGrid seen from `views` poses (one per frame),
-    // for camera-calibration examples and tests with known intrinsics.
-    std::vector<std::vector<TagPlacement>> board_frames;
-    if (const YAML::Node b = root["board"]) {
-      if (!b.IsMap() || !b["file"])
-        throw SceneError(
-            "board: expected {file: board.yaml, views: N, distance_mm: D, tilt_deg: T}");
-      fs::path bp = b["file"].as<std::string>();
-      if (bp.is_relative()) bp = dir / bp;
-      auto board = LoadBoard(bp.string());
-      if (!board.ok()) return board.status();
-      if (board->type != CalibrationBoard::Type::kAprilGrid)
-        throw SceneError("board.file: only aprilgrid boards are rendered");
-      const int views = b["views"] ? static_cast<int>(Num(b["views"], "board.views")) : 12;
-      const double dist_m =
-          (b["distance_mm"] ? Num(b["distance_mm"], "board.distance_mm") : 400) * 1e-3;
-      const double tilt = (b["tilt_deg"] ? Num(b["tilt_deg"], "board.tilt_deg") : 25) * M_PI / 180;
-      if (views < 1 || views > 1000) throw SceneError("board.views: expected 1..1000");
-      if (!(dist_m > 0)) throw SceneError("board.distance_mm: must be > 0");
-      if (!(tilt >= 0 && tilt < 1.4)) throw SceneError("board.tilt_deg: expected 0..80");
-      const double pitch = board->tag_size_m * (1 + board->tag_spacing);
-      Eigen::Isometry3d centre_T_board = Eigen::Isometry3d::Identity();
-      centre_T_board.translation() =
-          -0.5 * pitch * Eigen::Vector3d(board->tag_cols - 1, board->tag_rows - 1, 0);
-      for (int i = 0; i < views; ++i) {
-        // View 0 faces the camera; the others tilt towards directions spread
-        // around the circle (tilts make the focal length observable), with a
-        // little roll and distance change.
-        double rx = 0, ry = 0;
-        if (i > 0) {
-          const double phi = 2 * M_PI * (i - 1) / std::max(1, views - 1);
-          const double mag = (i % 2 ? 1.0 : 0.6) * tilt;
-          rx = mag * std::cos(phi), ry = mag * std::sin(phi);
-        }
-        const Eigen::Isometry3d camera_T_centre =
-            PoseFromRvecTvec({rx, ry, 0.15 * std::sin(3.0 * i)},
-                             {0.02 * dist_m * std::sin(1.7 * i), 0.02 * dist_m * std::cos(1.3 * i),
-                              dist_m * (1 + 0.08 * std::sin(2.1 * i))});
-        board_frames.push_back(board->Tags(camera_T_centre * centre_T_board));
-      }
-      if (board->family != scene.family) {
-        if (root["family"])
-          throw SceneError("board: the board's family " + board->family +
-                           " differs from the scene's family " + scene.family);
-        scene.family = board->family;
-      }
-    }
-    const int nframes = board_frames.empty() || root["frames"]
-                            ? static_cast<int>(Num(root["frames"], "frames"))
-                            : static_cast<int>(board_frames.size());
-    if (nframes < 1) throw SceneError("frames: must be >= 1");
-    if (!board_frames.empty() && nframes != static_cast<int>(board_frames.size()))
-      throw SceneError("frames: with a board, frames must equal board.views (or be left out)");
-    scene.frames.assign(static_cast<size_t>(nframes), {});
-    for (size_t f = 0; f < board_frames.size(); ++f) scene.frames[f] = board_frames[f];
-
-    std::map<int, double> sizes;
-    const YAML::Node tags = root["tags"];
-    if (!board_frames.empty() && !tags) return scene;
-    if (!tags || !tags.IsSequence() || tags.size() == 0)
-      throw SceneError("tags: expected a non-empty list");
-    std::map<int, std::vector<Eigen::Isometry3d>> motion;  // id -> per frame pose
-    for (size_t i = 0; i < tags.size(); ++i) {
-      const YAML::Node t = tags[i];
-      const std::string w = "tags[" + std::to_string(i) + "]";
-      const int id = static_cast<int>(Num(t["id"], w + ".id"));
-      const double size_m = Num(t["size_mm"], w + ".size_mm") * 1e-3;
-      if (!(size_m > 0)) throw SceneError(w + ".size_mm: must be > 0");
-      if (sizes.count(id)) throw SceneError(w + ".id: tag " + std::to_string(id) + " listed twice");
-      sizes[id] = size_m;
-      std::vector<Eigen::Isometry3d> poses;
-      if (t["keyframes"]) {
-        const YAML::Node k = t["keyframes"];
-        if (!k.IsSequence() || k.size() == 0)
-          throw SceneError(w + ".keyframes: expected a non-empty list");
-        std::vector<std::pair<int, Eigen::Isometry3d>> keys;
-        for (size_t j = 0; j < k.size(); ++j) {
-          const std::string kw = w + ".keyframes[" + std::to_string(j) + "]";
-          int f = static_cast<int>(Num(k[j]["frame"], kw + ".frame"));
-          if (!keys.empty() && f <= keys.back().first)
-            throw SceneError(kw + ".frame: frames must increase");
-          keys.emplace_back(f, PoseNode(k[j], kw));
-        }
-        for (int f = 0; f < nframes; ++f) {
-          if (f <= keys.front().first) {
-            poses.push_back(keys.front().second);
-          } else if (f >= keys.back().first) {
-            poses.push_back(keys.back().second);
-          } else {
-            size_t j = 1;
-            while (keys[j].first < f) ++j;
-            const double s =
-                double(f - keys[j - 1].first) / double(keys[j].first - keys[j - 1].first);
-            poses.push_back(InterpolatePose(keys[j - 1].second, keys[j].second, s));
-          }
-        }
-      } else if (t["pose"]) {
-        poses.assign(static_cast<size_t>(nframes), PoseNode(t["pose"], w + ".pose"));
-      } else if (!root["poses_csv"]) {
-        throw SceneError(w + ": needs 'pose' or 'keyframes' (or a top-level poses_csv)");
-      }
-      if (t["sine"] && !poses.empty()) {
-        std::vector<double> a = Vec(t["sine"]["amplitude_mm"], w + ".sine.amplitude_mm", 3);
-        const double period = Num(t["sine"]["period_s"], w + ".sine.period_s");
-        if (!(period > 0)) throw SceneError(w + ".sine.period_s: must be > 0");
-        for (int f = 0; f < nframes; ++f) {
-          const double s = std::sin(2 * M_PI * f / scene.fps / period);
-          poses[static_cast<size_t>(f)].translation() +=
-              Eigen::Vector3d(a[0], a[1], a[2]) * 1e-3 * s;
-        }
-      }
-      if (!poses.empty()) motion[id] = poses;
-    }
-    if (root["poses_csv"]) {
-      fs::path pp = root["poses_csv"].as<std::string>();
-      if (pp.is_relative()) pp = dir / pp;
-      auto table = util::ReadCsv(pp.string());
-      if (!table.ok()) return table.status();
-      const auto& T = *table;
-      const int cf = T.Require("frame"), ci = T.Require("tag_id");
-      const int ct[3] = {T.Require("tx_mm"), T.Require("ty_mm"), T.Require("tz_mm")};
-      const int cr[3] = {T.Require("rx_rad"), T.Require("ry_rad"), T.Require("rz_rad")};
-      std::map<int, bool> cleared;
-      for (size_t i = 0; i < T.rows.size(); ++i) {
-        const int f = static_cast<int>(T.Number(i, cf));
-        const int id = static_cast<int>(T.Number(i, ci));
-        const std::string where = pp.string() + ":" + std::to_string(T.line_numbers[i]);
-        if (f < 0 || f >= nframes)
-          throw SceneError(where + ": frame " + std::to_string(f) + " outside 0.." +
-                           std::to_string(nframes - 1));
-        if (!sizes.count(id))
-          throw SceneError(where + ": tag " + std::to_string(id) +
-                           " is not in the scene's tags list (its size is needed)");
-        if (!cleared[id]) {
-          motion.erase(id);  // the CSV replaces any motion given in the YAML for this tag
-          cleared[id] = true;
-        }
-        TagPlacement p;
-        p.id = id;
-        p.size_m = sizes[id];
-        p.camera_T_tag = PoseFromRvecTvec(
-            {T.Number(i, cr[0]), T.Number(i, cr[1]), T.Number(i, cr[2])},
-            {T.Number(i, ct[0]) * 1e-3, T.Number(i, ct[1]) * 1e-3, T.Number(i, ct[2]) * 1e-3});
-        scene.frames[static_cast<size_t>(f)].push_back(p);
-      }
-    }
-    for (const auto& [id, poses] : motion)
-      for (int f = 0; f < nframes; ++f)
-        scene.frames[static_cast<size_t>(f)].push_back(
-            {id, sizes[id], poses[static_cast<size_t>(f)]});
-  } catch (const SceneError& e) {
-    return util::InvalidArgument(path + ": " + e.what());
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
-  } catch (const YAML::Exception& e) {
-    return util::InvalidArgument(path + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  SynthScene scene;
+  FGC_YAML_ASSIGN(scene.camera, ParseSceneCamera(root, dir));
+  FGC_YAML_TRY(scene.camera.Validate(path + ": camera"));
+  FGC_YAML_ASSIGN(scene.fps, root.DoubleOr("fps", 30.0, NumberSpec::Positive()));
+  FGC_YAML_ASSIGN(scene.family, root.StringOr("family", scene.family));
+  if (!IsSupportedTagFamily(scene.family))
+    return root["family"].Error("unknown tag family '" + scene.family + "'");
+  std::vector<std::vector<TagPlacement>> board_frames;
+  if (root.Has("board")) {
+    FGC_YAML_ASSIGN(board_frames, ParseSceneBoard(root, dir, &scene));
   }
+  FGC_YAML_ASSIGN(const int nframes, ParseFrameCount(root, static_cast<int>(board_frames.size())));
+  scene.frames.assign(static_cast<size_t>(nframes), {});
+  for (size_t f = 0; f < board_frames.size(); ++f) scene.frames[f] = board_frames[f];
+  if (!board_frames.empty() && !root.Has("tags")) return scene;
+  FGC_YAML_TRY(ParseSceneTags(root, dir, &scene));
   return scene;
 }
 

@@ -395,7 +395,7 @@ TEST(Reliability, CalibrateCameraBoardMissingKey) {
   WriteText(s.in("board.yaml"), "target_type: aprilgrid\ntagCols: 3\n");
   const CliResult r = Fgc("calibrate-camera x.avi --board " + Q(s.in("board.yaml")) + " --out " +
                           Q(s.out("cam.yaml")));
-  ExpectError(r, 1, {"board.yaml", "missing key 'tagRows'"});
+  ExpectError(r, 1, {"board.yaml:1", "tagRows", "missing required key"});
   ExpectNoOutput(s.out());
 }
 
@@ -425,7 +425,7 @@ TEST(Reliability, BoardCameraSceneUnknownKeys) {
             "camera: {width: 320, height: 240, hfov_deg: 60}\nfps: 10\nframes: 2\ntags:\n"
             "  - {id: 1, size_mm: 40, pose: {t_mm: [0, 0, 300], r_rd: [0, 0, 0]}}\n");
   ExpectError(Fgc("synth --scene " + Q(s.in("scene.yaml")) + " --out " + Q(s.out("v.avi"))), 1,
-              {"scene.yaml", "line 5", "tags[0].pose.r_rd", "did you mean r_rad?"});
+              {"scene.yaml:5", "tags[0].pose.r_rd", "did you mean r_rad?"});
   ExpectNoOutput(s.out());
 }
 
