@@ -1,22 +1,18 @@
 #include "fgc/analysis/trials.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "model/util/input_file.h"
+#include "model/util/yaml_reader.h"
 
 namespace fgc::analysis {
 
 namespace {
 
-std::string Where(const std::string& source, const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  return m.line >= 0 ? source + ":" + std::to_string(m.line + 1) : source;
-}
+using util::YamlReader;
 
 bool ParseOutcome(const std::string& s, bool* ok) {
   if (s == "success" || s == "ok" || s == "pass") return *ok = true, true;
@@ -24,55 +20,61 @@ bool ParseOutcome(const std::string& s, bool* ok) {
   return false;
 }
 
+// Free text (description, note): any scalar, also empty; absent or null -> "".
+util::Expected<std::string> TextOr(const YamlReader& map, const std::string& key) {
+  const YamlReader n = map[key];
+  if (!n.IsDefined() || n.IsNull()) return std::string();
+  if (!n.IsScalar()) return n.ErrorExpected("a text");
+  return n.Scalar();
+}
+
+// One trial: an outcome word or {outcome: ..., note: ...}.
+util::Status ParseTrial(const YamlReader& t, TrialCondition* tc) {
+  const char* expected = "success or failure (or {outcome: ..., note: ...})";
+  std::string outcome, note;
+  if (t.IsScalar()) {
+    outcome = t.Scalar();
+  } else if (t.IsMap()) {
+    FGC_YAML_TRY(t.CheckKeys({"outcome", "note"}));
+    FGC_YAML_ASSIGN(outcome, t.String("outcome"));
+    FGC_YAML_ASSIGN(note, TextOr(t, "note"));
+  }
+  bool ok = false;
+  if (!ParseOutcome(outcome, &ok)) return (t.IsMap() ? t["outcome"] : t).ErrorExpected(expected);
+  tc->success.push_back(ok);
+  tc->notes.push_back(note);
+  return util::Status::Ok();
+}
+
+util::Expected<TrialCondition> ParseCondition(const YamlReader& c, std::set<std::string>* names) {
+  if (!c.IsMap() || !c.Has("name") || !c.Has("trials"))
+    return c.Error("each condition needs 'name' and 'trials' (a list)");
+  FGC_YAML_TRY(c.CheckKeys({"name", "label", "trials"}));
+  TrialCondition tc;
+  FGC_YAML_ASSIGN(tc.name, c.String("name"));
+  if (!names->insert(tc.name).second) return c.Error("condition 'name' empty or repeated");
+  FGC_YAML_ASSIGN(tc.label, c.StringOr("label", tc.name));
+  const YamlReader trials = c["trials"];
+  if (!trials.IsSequence() || trials.size() == 0)
+    return trials.ErrorExpected("a non-empty list of trial outcomes");
+  for (std::size_t i = 0; i < trials.size(); ++i) FGC_YAML_TRY(ParseTrial(trials[i], &tc));
+  return tc;
+}
+
 }  // namespace
 
 util::Expected<TrialManifest> ParseTrialManifest(const std::string& text,
                                                  const std::string& source) {
+  FGC_YAML_ASSIGN(const YamlReader root, YamlReader::Parse(text, source));
+  FGC_YAML_TRY(
+      root.RequireKeys({"description", "conditions"}, "a map with key 'conditions' (a list)"));
   TrialManifest m;
   m.source = source;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    return util::InvalidArgument(source + ":" + std::to_string(e.mark.line + 1) +
-                                 ": YAML syntax error: " + e.msg);
-  }
-  if (!root.IsMap() || !root["conditions"])
-    return util::InvalidArgument(source + ": expected a map with key 'conditions' (a list)");
-  if (root["description"]) m.description = root["description"].as<std::string>("");
-  const YAML::Node conds = root["conditions"];
-  if (!conds.IsSequence() || conds.size() == 0)
-    return util::InvalidArgument(Where(source, conds) + ": 'conditions' must be a non-empty list");
+  FGC_YAML_ASSIGN(m.description, TextOr(root, "description"));
+  FGC_YAML_ASSIGN(const YamlReader conds, root.NonEmptyList("conditions", "conditions"));
   std::set<std::string> names;
-  for (const YAML::Node& c : conds) {
-    if (!c.IsMap() || !c["name"] || !c["trials"])
-      return util::InvalidArgument(Where(source, c) +
-                                   ": each condition needs 'name' and 'trials' (a list)");
-    TrialCondition tc;
-    tc.name = c["name"].as<std::string>("");
-    if (tc.name.empty() || !names.insert(tc.name).second)
-      return util::InvalidArgument(Where(source, c) + ": condition 'name' empty or repeated");
-    tc.label = c["label"] ? c["label"].as<std::string>(tc.name) : tc.name;
-    const YAML::Node trials = c["trials"];
-    if (!trials.IsSequence() || trials.size() == 0)
-      return util::InvalidArgument(Where(source, trials) + ": condition '" + tc.name +
-                                   "': 'trials' must be a non-empty list");
-    for (const YAML::Node& t : trials) {
-      std::string outcome, note;
-      if (t.IsScalar()) {
-        outcome = t.as<std::string>();
-      } else if (t.IsMap() && t["outcome"]) {
-        outcome = t["outcome"].as<std::string>("");
-        if (t["note"]) note = t["note"].as<std::string>("");
-      }
-      bool ok = false;
-      if (!ParseOutcome(outcome, &ok))
-        return util::InvalidArgument(
-            Where(source, t) + ": condition '" + tc.name + "': trial outcome '" + outcome +
-            "': expected success or failure (or {outcome: ..., note: ...})");
-      tc.success.push_back(ok);
-      tc.notes.push_back(note);
-    }
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    FGC_YAML_ASSIGN(TrialCondition tc, ParseCondition(conds[i], &names));
     m.conditions.push_back(std::move(tc));
   }
   return m;
