@@ -128,15 +128,22 @@ const NumberSpec& SagTagId() {
   return spec;
 }
 
+// tracks, unloaded_frames and loaded_frames: what a bench and a sag case's video share.
+template <typename Video>
+util::Status ParseTracksAndFrames(const YamlReader& v, const std::string& base_dir, Video* out) {
+  FGC_YAML_ASSIGN(const std::string tracks, v.String("tracks"));
+  out->tracks_path = Resolve(base_dir, tracks);
+  FGC_YAML_ASSIGN(out->unloaded, Frames(v, "unloaded_frames"));
+  FGC_YAML_ASSIGN(out->loaded, Frames(v, "loaded_frames"));
+  return util::Status::Ok();
+}
+
 util::Expected<SagVideo> ParseSagVideo(const YamlReader& v, const std::string& base_dir) {
   FGC_YAML_TRY(v.RequireKeys(
       {"tracks", "unloaded_frames", "loaded_frames", "surface_tags", "body_tags", "tag_size_mm"},
       "{tracks, unloaded_frames, loaded_frames, surface_tags, body_tags, tag_size_mm}"));
   SagVideo sv;
-  FGC_YAML_ASSIGN(const std::string tracks, v.String("tracks"));
-  sv.tracks_path = Resolve(base_dir, tracks);
-  FGC_YAML_ASSIGN(sv.unloaded, Frames(v, "unloaded_frames"));
-  FGC_YAML_ASSIGN(sv.loaded, Frames(v, "loaded_frames"));
+  FGC_YAML_TRY(ParseTracksAndFrames(v, base_dir, &sv));
   FGC_YAML_ASSIGN(sv.surface_tag_ids, TagIds(v, "surface_tags", SagTagId()));
   FGC_YAML_ASSIGN(sv.body_tag_ids, TagIds(v, "body_tags", SagTagId()));
   for (int id : sv.body_tag_ids)
@@ -280,10 +287,7 @@ util::Expected<CaseVideo> ParseCaseVideo(const YamlReader& v, const std::string&
   FGC_YAML_TRY(v.RequireKeys({"tracks", "unloaded_frames", "loaded_frames"},
                              "{tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}"));
   CaseVideo cv;
-  FGC_YAML_ASSIGN(const std::string tracks, v.String("tracks"));
-  cv.tracks_path = Resolve(base_dir, tracks);
-  FGC_YAML_ASSIGN(cv.unloaded, Frames(v, "unloaded_frames"));
-  FGC_YAML_ASSIGN(cv.loaded, Frames(v, "loaded_frames"));
+  FGC_YAML_TRY(ParseTracksAndFrames(v, base_dir, &cv));
   return cv;
 }
 

@@ -167,8 +167,8 @@ bool NumberSpec::Accepts(double v) const {
 
 // ---- YamlReader ------------------------------------------------------------------------
 
-YamlReader::YamlReader(std::shared_ptr<const std::string> source, YAML::Node node,
-                       std::string path, int line)
+YamlReader::YamlReader(std::shared_ptr<const std::string> source, YAML::Node node, std::string path,
+                       int line)
     : source_(std::move(source)), node_(std::move(node)), path_(std::move(path)), line_(line) {}
 
 YamlReader YamlReader::Child(YAML::Node node, std::string path) const {
@@ -216,7 +216,8 @@ std::string YamlReader::Got() const {
 
 YamlReader YamlReader::operator[](const std::string& key) const {
   const std::string path = path_.empty() ? key : path_ + "." + key;
-  if (!node_.IsMap()) return YamlReader(source_, YAML::Node(YAML::NodeType::Undefined), path, line_);
+  if (!node_.IsMap())
+    return YamlReader(source_, YAML::Node(YAML::NodeType::Undefined), path, line_);
   // The first entry with this key (CheckKeys rejects repeated keys). A null value has
   // no line of its own (yaml-cpp marks where the next token is): its key's line.
   for (const auto& kv : node_)
@@ -240,8 +241,7 @@ util::Expected<std::vector<std::pair<std::string, YamlReader>>> YamlReader::Entr
   if (Status s = RequireMap(); !s.ok()) return s;
   std::vector<std::pair<std::string, YamlReader>> out;
   for (const auto& kv : node_) {
-    if (!kv.first.IsScalar())
-      return Child(kv.first, path_).ErrorExpected("a key name (a scalar)");
+    if (!kv.first.IsScalar()) return Child(kv.first, path_).ErrorExpected("a key name (a scalar)");
     const std::string key = kv.first.Scalar();
     out.emplace_back(key, (*this)[key]);
   }
@@ -272,8 +272,7 @@ Status YamlReader::CheckKeys(const std::vector<std::string>& allowed) const {
   std::sort(sorted.begin(), sorted.end());
   std::map<std::string, int> seen;  // key -> line
   for (const auto& kv : node_) {
-    if (!kv.first.IsScalar())
-      return Child(kv.first, path_).ErrorExpected("a key name (a scalar)");
+    if (!kv.first.IsScalar()) return Child(kv.first, path_).ErrorExpected("a key name (a scalar)");
     const std::string key = kv.first.Scalar();
     const YamlReader at = Child(kv.first, path_.empty() ? key : path_ + "." + key);
     const std::string m = UnknownKeyMessage(key, sorted);

@@ -28,15 +28,15 @@ namespace fgc::util {
 // be an integer, whether infinities are allowed, the file's unit and its factor to SI.
 class NumberSpec {
  public:
-  static NumberSpec Finite();                          // any finite number
-  static NumberSpec Positive();                        // > 0
-  static NumberSpec NonNegative();                     // >= 0
-  static NumberSpec AtLeast(double min);               // >= min
-  static NumberSpec Above(double min);                 // > min
-  static NumberSpec Between(double min, double max);   // [min, max]
-  static NumberSpec Integer(double min, double max);   // whole number in [min, max]
-  static NumberSpec AnyInteger();                      // whole number that fits an int
-  static NumberSpec Index(int size, std::string what); // whole number in [0, size)
+  static NumberSpec Finite();                           // any finite number
+  static NumberSpec Positive();                         // > 0
+  static NumberSpec NonNegative();                      // >= 0
+  static NumberSpec AtLeast(double min);                // >= min
+  static NumberSpec Above(double min);                  // > min
+  static NumberSpec Between(double min, double max);    // [min, max]
+  static NumberSpec Integer(double min, double max);    // whole number in [min, max]
+  static NumberSpec AnyInteger();                       // whole number that fits an int
+  static NumberSpec Index(int size, std::string what);  // whole number in [0, size)
 
   // Infinities within the range are accepted (a positive spec then takes +inf only).
   NumberSpec& AllowInf();
@@ -129,8 +129,7 @@ class YamlReader {
   util::Expected<YamlReader> Required(const std::string& key) const;
   // A non-empty list under `key`: "expected a non-empty list of <of_what>, got ..." (also
   // when absent: "got nothing").
-  util::Expected<YamlReader> NonEmptyList(const std::string& key,
-                                          const std::string& of_what) const;
+  util::Expected<YamlReader> NonEmptyList(const std::string& key, const std::string& of_what) const;
   // Required values under `key`.
   util::Expected<double> Double(const std::string& key,
                                 const NumberSpec& spec = NumberSpec::Finite()) const;
@@ -161,10 +160,10 @@ class YamlReader {
 // Propagation inside YAML loaders (functions returning Status or Expected<T>):
 //   FGC_YAML_TRY(node.CheckKeys({...}));
 //   FGC_YAML_ASSIGN(leg.name, node.String("name"));   // also `FGC_YAML_ASSIGN(double v, ...)`
-#define FGC_YAML_TRY(expr)                                  \
-  do {                                                      \
-    ::fgc::util::Status fgc_yaml_status_ = (expr);          \
-    if (!fgc_yaml_status_.ok()) return fgc_yaml_status_;    \
+#define FGC_YAML_TRY(expr)                               \
+  do {                                                   \
+    ::fgc::util::Status fgc_yaml_status_ = (expr);       \
+    if (!fgc_yaml_status_.ok()) return fgc_yaml_status_; \
   } while (0)
 #define FGC_YAML_CONCAT_INNER_(a, b) a##b
 #define FGC_YAML_CONCAT_(a, b) FGC_YAML_CONCAT_INNER_(a, b)

@@ -43,7 +43,7 @@ TEST(YamlReader, MessagesNameFileLineAndKeyPath) {
   // The root's own errors have no key path.
   EXPECT_EQ(Parse("- 1\n").RequireMap("a map of keys").message(),
             "t.yaml:1: expected a map of keys, got a list");
-    // A block map's line is that of its first key.
+  // A block map's line is that of its first key.
   EXPECT_EQ(root["a"].Error("custom").message(), "t.yaml:2: a: custom");
   EXPECT_EQ(root["a"].ErrorAtLine(9, "elsewhere").message(), "t.yaml:9: a: elsewhere");
 }
@@ -88,8 +88,8 @@ TEST(YamlReader, Integers) {
 }
 
 TEST(YamlReader, InfOnlyWhereAllowedNanNever) {
-  const YamlReader r = Parse(
-      "a: .inf\nb: -.inf\nc: inf\nd: .nan\ne: nan\nf: .NaN\ng: 1e999\nh: +.Inf\ni: NAN\n");
+  const YamlReader r =
+      Parse("a: .inf\nb: -.inf\nc: inf\nd: .nan\ne: nan\nf: .NaN\ng: 1e999\nh: +.Inf\ni: NAN\n");
   const double inf = std::numeric_limits<double>::infinity();
   // Not allowed: every spelling of infinity is rejected, and so is overflow.
   EXPECT_EQ(ErrorOf(r.Double("a")), "t.yaml:1: a: expected a finite number, got '.inf'");
@@ -172,7 +172,8 @@ TEST(YamlReader, EntriesSequencesAndNesting) {
   EXPECT_EQ((*entries)[0].first, "LF");
   EXPECT_EQ((*entries)[1].second.path(), "q.RF");
   EXPECT_EQ((*entries)[1].second.line(), 3);
-  EXPECT_EQ(ErrorOf((*entries)[1].second.AsDoubles(2)), "t.yaml:3: q.RF: expected 2 numbers, got 1");
+  EXPECT_EQ(ErrorOf((*entries)[1].second.AsDoubles(2)),
+            "t.yaml:3: q.RF: expected 2 numbers, got 1");
   EXPECT_EQ(r["seq"].size(), 2u);
   EXPECT_EQ(*r["seq"][1].AsString(), "b");
   EXPECT_EQ(r["seq"][1].line(), 6);
