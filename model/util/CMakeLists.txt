@@ -1,7 +1,8 @@
 # fgc::util -- status values, strict CSV, input-file checks, atomic output files, progress and YAML
-# key checking: the utilities every module shares. Its own target so that vision/ and the
+# reading: the utilities every module shares. Its own target so that vision/ and the
 # experiment analysis (fgc/analysis/) link only these, not the robot model. It depends on nothing
-# of the project; outside the standard library only on Eigen (units.h) and nlohmann_json.
+# of the project; outside the standard library only on Eigen (units.h), yaml-cpp (yaml_reader.h)
+# and nlohmann_json.
 add_library(fgc_util
   status.cpp
   csv.cpp
@@ -9,7 +10,9 @@ add_library(fgc_util
   atomic_file.cpp
   progress.cpp
   yaml_keys.cpp
+  yaml_reader.cpp
 )
 add_library(fgc::util ALIAS fgc_util)
 target_include_directories(fgc_util PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fgc_util PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE fgc_warnings)
+target_link_libraries(fgc_util PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE fgc_warnings)

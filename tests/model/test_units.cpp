@@ -12,7 +12,7 @@ namespace fgc::util {
 namespace {
 
 TEST(Units, DegreeConstants) {
-  EXPECT_DOUBLE_EQ(kPi, std::acos(-1.0));
+  EXPECT_DOUBLE_EQ(util::kPi, std::acos(-1.0));
   EXPECT_DOUBLE_EQ(180.0 * kRadPerDeg, std::acos(-1.0));
   EXPECT_DOUBLE_EQ(std::acos(-1.0) * kDegPerRad, 180.0);
   EXPECT_NEAR(kRadPerDeg * kDegPerRad, 1.0, 1e-15);
