@@ -37,12 +37,13 @@ std::string Join(const std::string& dir, const std::string& f) {
 
 }  // namespace
 
-BenchRig BenchRig::SideView(const model::RobotModel& robot, const std::string& leg_name, int width,
-                            int height, double hfov_deg, double foot_tag_size_m,
-                            double foot_tag_turn_deg) {
+util::Expected<BenchRig> BenchRig::SideView(const model::RobotModel& robot,
+                                            const std::string& leg_name, int width, int height,
+                                            double hfov_deg, double foot_tag_size_m,
+                                            double foot_tag_turn_deg) {
   BenchRig rig;
   rig.foot_tag_size_m = foot_tag_size_m;
-  const int li = robot.RequireLeg(leg_name);
+  FGC_ASSIGN_OR_RETURN(const int li, robot.RequireLeg(leg_name));
   const Eigen::Vector3d foot = NominalFoot(robot, li);
   const double s = foot.y() >= 0 ? 1.0 : -1.0;  // camera on the leg's side
   rig.camera = vision::CameraModel::FromFov(width, height, hfov_deg);
@@ -120,7 +121,7 @@ util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& ri
   const int F = opt.frames_per_segment, T = opt.transition_frames;
   for (BenchCase& c : ex->cases) {
     util::Expected<BenchPrediction> p = PredictBenchCase(truth, c);
-    if (!p.ok()) return p.status();
+    FGC_RETURN_IF_ERROR(p);
     const Eigen::Vector3d mid = 0.5 * (p->body_p_foot_reference_m + p->body_p_foot_loaded_m);
     const Eigen::Matrix3d R_mid = Eigen::Quaterniond(p->body_R_foot_reference)
                                       .slerp(0.5, Eigen::Quaterniond(p->body_R_foot_loaded))
@@ -148,9 +149,8 @@ util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& ri
   so.progress = opt.progress;
   util::Expected<vision::SynthSummary> s =
       vision::WriteSynthVideo(scene, so, Join(dir, opt.video_file), Join(dir, "bench_truth.csv"));
-  if (!s.ok()) return s.status();
-  if (util::Status st = vision::SaveCamera(Join(dir, "camera.yaml"), rig.camera); !st.ok())
-    return st;
+  FGC_RETURN_IF_ERROR(s);
+  FGC_RETURN_IF_ERROR(vision::SaveCamera(Join(dir, "camera.yaml"), rig.camera));
   TagSetup tags;
   tags.family = scene.family;
   tags.tag_size_m = rig.foot_tag_size_m;
@@ -168,14 +168,14 @@ util::Status TrackBenchVideo(const BenchRig& rig, const std::string& video_path,
   vision::VideoSourceOptions vo;
   vo.grey = true;
   util::Expected<vision::VideoSource> src = vision::VideoSource::Open(video_path, vo);
-  if (!src.ok()) return src.status();
+  FGC_RETURN_IF_ERROR(src);
   vision::TagTrackerOptions to;
   to.camera = rig.camera;
   to.tag_size_m = rig.body_tag_size_m;
   to.tag_size_by_id_m[rig.foot_tag_id] = rig.foot_tag_size_m;
   std::vector<vision::TagObservation> rows;
   util::Expected<vision::TrackSummary> ts = vision::TrackVideo(&src.value(), to, &rows, progress);
-  if (!ts.ok()) return ts.status();
+  FGC_RETURN_IF_ERROR(ts);
   if (brief) *brief = ts->BriefReport();
   return vision::WriteTracksCsv(tracks_csv, rows, true);
 }
@@ -201,20 +201,18 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   auto stage_time = [&](const char* name, Clock::time_point t0) {
     sum.stage_seconds[name] = std::chrono::duration<double>(Clock::now() - t0).count();
   };
-  util::EnsureDirectory(opt.out_dir);
+  FGC_RETURN_IF_ERROR(util::EnsureDirectory(opt.out_dir));
   const std::string dir = opt.out_dir;
 
   // Truth and the uninformed start robot.
-  util::Expected<model::RobotModel> truth_e = model::LoadRobot(opt.truth_robot_path);
-  if (!truth_e.ok()) return truth_e.status();
-  const model::RobotModel truth = std::move(truth_e).value();
+  FGC_ASSIGN_OR_RETURN(const model::RobotModel truth, model::LoadRobot(opt.truth_robot_path));
   model::RobotModel start = truth;
   if (opt.start_robot_path.empty()) {
     for (model::LegModel& leg : start.legs)
       for (model::Link& l : leg.links) l.k_x_N_per_m = l.k_z_N_per_m = opt.start_link_k_N_per_m;
   } else {  // the other file's stiffness values on the truth's geometry
     util::Expected<model::RobotModel> other = model::LoadRobot(opt.start_robot_path);
-    if (!other.ok()) return other.status();
+    FGC_RETURN_IF_ERROR(other);
     if (other->num_legs() != truth.num_legs())
       return util::InvalidArgument(opt.start_robot_path + ": start robot has " +
                                    std::to_string(other->num_legs()) + " legs, the truth " +
@@ -234,12 +232,12 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     }
   }
   start.source_path = Join(dir, "start_robot.yaml");
-  if (util::Status s = model::SaveRobot(start, start.source_path); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(model::SaveRobot(start, start.source_path));
 
   // 1. Plan from the start robot (the user does not know the truth).
   auto t0 = Clock::now();
-  BenchRig rig =
-      BenchRig::SideView(truth, opt.leg, opt.width, opt.height, opt.hfov_deg, opt.foot_tag_size_m);
+  FGC_ASSIGN_OR_RETURN(BenchRig rig, BenchRig::SideView(truth, opt.leg, opt.width, opt.height,
+                                                        opt.hfov_deg, opt.foot_tag_size_m));
   if (opt.rig_jitter_seed != 0) {
     std::mt19937_64 rng(opt.rig_jitter_seed);
     std::normal_distribution<double> nd(0.0, 1.0);
@@ -258,7 +256,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   po.mass_kg = opt.mass_kg;
   po.grid_points = opt.grid_points;
   po.joint_range_rad = opt.joint_range_rad;
-  const int li = truth.RequireLeg(opt.leg);
+  FGC_ASSIGN_OR_RETURN(const int li, truth.RequireLeg(opt.leg));
   // Keep the foot tag in view with a margin for the deflection (15 mm each way).
   po.accept = [&](const BenchCase& c) {
     const Eigen::Vector3d f =
@@ -277,12 +275,12 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
         j.stiffness_Nm_per_rad = opt.plan_joint_stiffness_Nm_per_rad;
   log("plan: selecting " + std::to_string(opt.num_cases) + " cases for leg " + opt.leg);
   util::Expected<ExperimentPlan> plan = PlanExperiment(plan_robot, po);
-  if (!plan.ok()) return plan.status();
+  FGC_RETURN_IF_ERROR(plan);
   Experiment ex = plan->experiment;
   ex.name = "virtual bench test (demo)";
   ex.robot_path = start.source_path;
   ex.truth_robot_path = opt.truth_robot_path;
-  if (util::Status s = SaveExperiment(ex, Join(dir, "plan.yaml")); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(SaveExperiment(ex, Join(dir, "plan.yaml")));
   log("plan: " + plan->summary.BriefReport());
   stage_time("plan", t0);
 
@@ -292,17 +290,15 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
       std::to_string(ex.cases.size() * 2 *
                      (opt.video.frames_per_segment + opt.video.transition_frames)) +
       " frames " + std::to_string(opt.width) + "x" + std::to_string(opt.height));
-  if (util::Status s = RenderBenchVideo(truth, rig, opt.video, dir, &ex); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(RenderBenchVideo(truth, rig, opt.video, dir, &ex));
   stage_time("render", t0);
 
   // 4. Track.
   t0 = Clock::now();
   std::string brief;
   log("track: AprilTag tracking of " + opt.video.video_file);
-  if (util::Status s = TrackBenchVideo(rig, Join(dir, opt.video.video_file),
-                                       Join(dir, "tracks.csv"), opt.video.progress, &brief);
-      !s.ok())
-    return s;
+  FGC_RETURN_IF_ERROR(TrackBenchVideo(rig, Join(dir, opt.video.video_file), Join(dir, "tracks.csv"),
+                                      opt.video.progress, &brief));
   log("track: " + brief);
   stage_time("track", t0);
 
@@ -313,19 +309,17 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   vm.measure_rotation = opt.measure_rotation;
   VideoMeasurementDiagnostics diag;
   ex.source_path = Join(dir, "experiment.yaml");
-  if (util::Status s = MeasureFromTracks(vm, &ex, &diag); !s.ok()) return s;
-  if (util::Status s = SaveExperiment(ex, Join(dir, "experiment.yaml")); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(MeasureFromTracks(vm, &ex, &diag));
+  FGC_RETURN_IF_ERROR(SaveExperiment(ex, Join(dir, "experiment.yaml")));
 
   // 6. Fit.
   log("calibrate: fitting " + std::to_string(ex.cases.size()) + " cases");
   util::Expected<IdentifyResult> fit = Identify(start, ex, opt.identify, &truth);
-  if (!fit.ok()) return fit.status();
+  FGC_RETURN_IF_ERROR(fit);
   sum.fit = std::move(fit).value();
   log("calibrate: " + sum.fit.summary.BriefReport());
-  if (util::Status s = model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")); !s.ok())
-    return s;
-  if (util::Status s = WriteReport(sum.fit, ex, opt.identify, Join(dir, "report")); !s.ok())
-    return s;
+  FGC_RETURN_IF_ERROR(model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")));
+  FGC_RETURN_IF_ERROR(WriteReport(sum.fit, ex, opt.identify, Join(dir, "report")));
   stage_time("fit", t0);
 
   bool params_ok = true;
@@ -353,16 +347,18 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     names.push_back(truth.legs[l].name);
   }
   util::Expected<Gait> gait = Gait::Create(go, names, nominal);
-  if (!gait.ok()) return gait.status();
+  FGC_RETURN_IF_ERROR(gait);
   CompensationTableOptions to;
   to.samples_per_phase = opt.samples_per_phase;
   to.compensator.forces.climbing_angle_rad = opt.climbing_angle_deg * kPi / 180.0;
   util::Expected<CompensationTable> tab_fit = BuildCompensationTable(sum.fit.fitted, *gait, to);
-  if (!tab_fit.ok()) return tab_fit.status();
+  FGC_RETURN_IF_ERROR(tab_fit);
   util::Expected<CompensationTable> tab_true = BuildCompensationTable(truth, *gait, to);
-  if (!tab_true.ok()) return tab_true.status();
-  util::WriteFileAtomic(Join(dir, "compensation_fitted.csv"), CompensationTableCsv(*tab_fit));
-  util::WriteFileAtomic(Join(dir, "compensation_true.csv"), CompensationTableCsv(*tab_true));
+  FGC_RETURN_IF_ERROR(tab_true);
+  FGC_RETURN_IF_ERROR(
+      util::WriteFileAtomic(Join(dir, "compensation_fitted.csv"), CompensationTableCsv(*tab_fit)));
+  FGC_RETURN_IF_ERROR(
+      util::WriteFileAtomic(Join(dir, "compensation_true.csv"), CompensationTableCsv(*tab_true)));
   std::ostringstream cmp;
   cmp << "sample,t_s,leg,stance,cmd_true_x_mm,cmd_true_y_mm,cmd_true_z_mm,cmd_fitted_x_mm,cmd_"
          "fitted_y_mm,"
@@ -386,7 +382,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
           << util::FormatDouble(d) << "\n";
     }
   }
-  util::WriteFileAtomic(Join(dir, "compensation_compare.csv"), cmp.str());
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(Join(dir, "compensation_compare.csv"), cmp.str()));
   sum.compensation_compared = true;
   sum.compensation_max_diff_mm = worst;
   stage_time("compensate", t0);
@@ -443,7 +439,7 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
       {"samples_per_phase", opt.samples_per_phase},
       {"climbing_angle_deg", opt.climbing_angle_deg},
       {"compared", "rigid commanded foot positions (foot_cmd) of every entry"}};
-  util::WriteFileAtomic(Join(dir, "summary.json"), j.dump(2) + "\n");
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(Join(dir, "summary.json"), j.dump(2) + "\n"));
   return sum;
 }
 

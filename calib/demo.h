@@ -37,10 +37,11 @@ struct BenchRig {
   double body_tag_size_m = 0.02;
   std::vector<Eigen::Isometry3d> body_T_body_tag;
   // Side view of `leg` (camera beside it, looking across the leg at the body),
-  // width x height px, horizontal field of view hfov_deg.
-  static BenchRig SideView(const model::RobotModel& robot, const std::string& leg, int width,
-                           int height, double hfov_deg, double foot_tag_size_m = 0.012,
-                           double foot_tag_turn_deg = 20.0);
+  // width x height px, horizontal field of view hfov_deg. InvalidArgument for an unknown leg.
+  static util::Expected<BenchRig> SideView(const model::RobotModel& robot, const std::string& leg,
+                                           int width, int height, double hfov_deg,
+                                           double foot_tag_size_m = 0.012,
+                                           double foot_tag_turn_deg = 20.0);
   // All tags of a frame for a foot pose (body frame): the foot tag turns with the link.
   std::vector<vision::TagPlacement> Placements(const Eigen::Vector3d& body_p_foot_m,
                                                const Eigen::Matrix3d& body_R_foot) const;

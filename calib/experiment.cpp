@@ -749,12 +749,8 @@ std::string ExperimentToYaml(const Experiment& ex, const std::string& base_dir) 
 }
 
 util::Status SaveExperiment(const Experiment& ex, const std::string& path) {
-  try {
-    std::string base = fs::path(path).parent_path().string();
-    util::WriteFileAtomic(path, ExperimentToYaml(ex, base.empty() ? "." : base));
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
-  }
+  std::string base = fs::path(path).parent_path().string();
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, ExperimentToYaml(ex, base.empty() ? "." : base)));
   return util::Status::Ok();
 }
 

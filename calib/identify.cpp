@@ -221,7 +221,7 @@ struct Setup {
 // ---- Stage 1: inputs -------------------------------------------------------
 util::Status CheckInputs(const model::RobotModel& initial, const Experiment& ex,
                          const IdentifyOptions& opt) {
-  if (util::Status s = opt.Validate(); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(opt.Validate());
   if (ex.cases.empty() && ex.sag_cases.empty())
     return util::InvalidArgument(ex.source_path + ": no cases");
   for (const SagCase& c : ex.sag_cases) {
@@ -665,7 +665,7 @@ util::Expected<IdentifyResult> IdentifyOnce(const model::RobotModel& initial, co
                                             const model::RobotModel* truth) {
   const auto t0 = std::chrono::steady_clock::now();
   Setup st;
-  if (util::Status s = BuildSetup(initial, ex, opt, &st); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(BuildSetup(initial, ex, opt, &st));
   const int P = st.P();
 
   // Start, free set, solve (auto: re-check the joints at the solution once).
@@ -965,7 +965,7 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
                                         const IdentifyOptions& opt,
                                         const model::RobotModel* truth) {
   detail::QuietCeresLogging();
-  if (util::Status s = CheckInputs(initial, ex, opt); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(CheckInputs(initial, ex, opt));
   if (!(opt.max_static_bias_scale > 0) || opt.static_bias_iterations < 1)
     return util::InvalidArgument(
         "max_static_bias_scale, static_bias_iterations: expected > 0 and >= 1");
@@ -1021,7 +1021,7 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
     }
     res = IdentifyOnce(initial, w, opt, truth);
   }
-  if (!res.ok()) return res;
+  FGC_RETURN_IF_ERROR(res);
   IdentifyResult out = std::move(res).value();
   out.summary.static_bias_estimated = true;
   out.summary.static_bias_scale_displacement = lambda_d;

@@ -127,7 +127,7 @@ util::Status CaseSensitivity(const model::RobotModel& robot, const BenchCase& c,
 util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
                                               const PlanOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (util::Status s = opt.Validate(); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(opt.Validate());
   const int li = robot.LegIndex(opt.leg);
   if (li < 0)
     return util::InvalidArgument("leg: unknown leg '" + opt.leg + "' (robot has " +

@@ -174,64 +174,61 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
 
 util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const IdentifyOptions& opt,
                          const std::string& dir) {
-  try {
-    util::EnsureDirectory(dir);
-    util::WriteFileAtomic(dir + "/report.json", util::JsonText(ReportJson(r, ex, opt)));
-    std::ostringstream cs;
-    // Displacement rows (axis x, y, z; mm) and, for cases with a rotation, rotation rows
-    // (axis rx, ry, rz) whose values are in degrees (unit column).
-    cs << "case,leg,axis,measured_mm,predicted_mm,sigma_mm,force_x_N,force_y_N,force_z_N,unit\n";
-    const char* axes[6] = {"x", "y", "z", "rx", "ry", "rz"};
-    const double deg = 180.0 / 3.14159265358979323846;
-    for (const CaseFit& c : r.cases)
-      for (int a = 0; a < (c.has_rotation ? 6 : 3); ++a) {
-        const bool rot = a >= 3;
-        const double meas = rot ? c.measured_rotation_rad[a - 3] * deg : c.measured_m[a] * 1e3;
-        const double pred = rot ? c.predicted_rotation_rad[a - 3] * deg : c.predicted_m[a] * 1e3;
-        const double sig = rot ? c.sigma_rotation_rad[a - 3] * deg : c.sigma_m[a] * 1e3;
-        cs << util::CsvField(c.name) << "," << util::CsvField(c.leg) << "," << axes[a] << ","
-           << F(meas) << "," << F(pred) << "," << F(sig) << "," << F(c.force_N.x()) << ","
-           << F(c.force_N.y()) << "," << F(c.force_N.z()) << "," << (rot ? "deg" : "mm") << "\n";
+  FGC_RETURN_IF_ERROR(util::EnsureDirectory(dir));
+  FGC_RETURN_IF_ERROR(
+      util::WriteFileAtomic(dir + "/report.json", util::JsonText(ReportJson(r, ex, opt))));
+  std::ostringstream cs;
+  // Displacement rows (axis x, y, z; mm) and, for cases with a rotation, rotation rows
+  // (axis rx, ry, rz) whose values are in degrees (unit column).
+  cs << "case,leg,axis,measured_mm,predicted_mm,sigma_mm,force_x_N,force_y_N,force_z_N,unit\n";
+  const char* axes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  const double deg = 180.0 / 3.14159265358979323846;
+  for (const CaseFit& c : r.cases)
+    for (int a = 0; a < (c.has_rotation ? 6 : 3); ++a) {
+      const bool rot = a >= 3;
+      const double meas = rot ? c.measured_rotation_rad[a - 3] * deg : c.measured_m[a] * 1e3;
+      const double pred = rot ? c.predicted_rotation_rad[a - 3] * deg : c.predicted_m[a] * 1e3;
+      const double sig = rot ? c.sigma_rotation_rad[a - 3] * deg : c.sigma_m[a] * 1e3;
+      cs << util::CsvField(c.name) << "," << util::CsvField(c.leg) << "," << axes[a] << ","
+         << F(meas) << "," << F(pred) << "," << F(sig) << "," << F(c.force_N.x()) << ","
+         << F(c.force_N.y()) << "," << F(c.force_N.z()) << "," << (rot ? "deg" : "mm") << "\n";
+    }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/cases.csv", cs.str()));
+  if (!r.sag_cases.empty()) {
+    std::ostringstream ss;
+    ss << "case,quantity,unit,measured,predicted,sigma,climbing_angle_deg,payload_kg,"
+          "reference_payload_kg\n";
+    const char* q[6] = {"dx", "dy", "dz", "droll", "dpitch", "dyaw"};
+    for (const SagCaseFit& c : r.sag_cases)
+      for (int a = 0; a < 6; ++a) {
+        const double f = a < 3 ? 1e3 : 180.0 / 3.14159265358979323846;
+        ss << util::CsvField(c.name) << "," << q[a] << "," << (a < 3 ? "mm" : "deg") << ","
+           << F(c.measured[a] * f) << "," << F(c.predicted[a] * f) << "," << F(c.sigma[a] * f)
+           << "," << F(c.climbing_angle_rad * 180.0 / 3.14159265358979323846) << ","
+           << F(c.payload_kg) << "," << F(c.reference_payload_kg) << "\n";
       }
-    util::WriteFileAtomic(dir + "/cases.csv", cs.str());
-    if (!r.sag_cases.empty()) {
-      std::ostringstream ss;
-      ss << "case,quantity,unit,measured,predicted,sigma,climbing_angle_deg,payload_kg,"
-            "reference_payload_kg\n";
-      const char* q[6] = {"dx", "dy", "dz", "droll", "dpitch", "dyaw"};
-      for (const SagCaseFit& c : r.sag_cases)
-        for (int a = 0; a < 6; ++a) {
-          const double f = a < 3 ? 1e3 : 180.0 / 3.14159265358979323846;
-          ss << util::CsvField(c.name) << "," << q[a] << "," << (a < 3 ? "mm" : "deg") << ","
-             << F(c.measured[a] * f) << "," << F(c.predicted[a] * f) << "," << F(c.sigma[a] * f)
-             << "," << F(c.climbing_angle_rad * 180.0 / 3.14159265358979323846) << ","
-             << F(c.payload_kg) << "," << F(c.reference_payload_kg) << "\n";
-        }
-      util::WriteFileAtomic(dir + "/sag_cases.csv", ss.str());
-    }
-    util::WriteFileAtomic(dir + "/parameters.csv", ParametersCsv(r.parameters));
-    std::ostringstream cc;
-    cc << "name";
-    for (const std::string& n : r.free_names) cc << "," << util::CsvField(n);
-    cc << "\n";
-    for (int a = 0; a < r.correlation.rows(); ++a) {
-      cc << util::CsvField(r.free_names[a]);
-      for (int b = 0; b < r.correlation.cols(); ++b) cc << "," << F(r.correlation(a, b));
-      cc << "\n";
-    }
-    util::WriteFileAtomic(dir + "/correlation.csv", cc.str());
-    std::ostringstream sv;
-    sv << "index,singular_value,log_std,main_parameter,main_component\n";
-    for (std::size_t d = 0; d < r.directions.size(); ++d) {
-      const SensitivityDirection& s = r.directions[d];
-      sv << d << "," << F(s.singular_value) << "," << F(s.rel_std) << ","
-         << util::CsvField(s.components.empty() ? "" : s.components[0].first) << ","
-         << (s.components.empty() ? "nan" : F(s.components[0].second)) << "\n";
-    }
-    util::WriteFileAtomic(dir + "/singular_values.csv", sv.str());
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
+    FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/sag_cases.csv", ss.str()));
   }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/parameters.csv", ParametersCsv(r.parameters)));
+  std::ostringstream cc;
+  cc << "name";
+  for (const std::string& n : r.free_names) cc << "," << util::CsvField(n);
+  cc << "\n";
+  for (int a = 0; a < r.correlation.rows(); ++a) {
+    cc << util::CsvField(r.free_names[a]);
+    for (int b = 0; b < r.correlation.cols(); ++b) cc << "," << F(r.correlation(a, b));
+    cc << "\n";
+  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/correlation.csv", cc.str()));
+  std::ostringstream sv;
+  sv << "index,singular_value,log_std,main_parameter,main_component\n";
+  for (std::size_t d = 0; d < r.directions.size(); ++d) {
+    const SensitivityDirection& s = r.directions[d];
+    sv << d << "," << F(s.singular_value) << "," << F(s.rel_std) << ","
+       << util::CsvField(s.components.empty() ? "" : s.components[0].first) << ","
+       << (s.components.empty() ? "nan" : F(s.components[0].second)) << "\n";
+  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/singular_values.csv", sv.str()));
   return util::Status::Ok();
 }
 

@@ -26,11 +26,11 @@ util::Expected<SagPrediction> PredictSagCase(const model::RobotModel& robot, con
   SagPrediction out;
   pb.payload_kg = c.reference_payload_kg;
   util::Expected<model::SagResult> r = model::SolveSag(robot, pb, o);
-  if (!r.ok()) return r.status();
+  FGC_RETURN_IF_ERROR(r);
   out.reference = r.value();
   pb.payload_kg = c.payload_kg;
   r = model::SolveSag(robot, pb, o);
-  if (!r.ok()) return r.status();
+  FGC_RETURN_IF_ERROR(r);
   out.loaded = r.value();
   out.pose_change.head<3>() = out.loaded.nominal_p_body_m - out.reference.nominal_p_body_m;
   out.pose_change.tail<3>() = out.loaded.rpy_rad - out.reference.rpy_rad;

@@ -128,11 +128,11 @@ util::Status MeasureSagCases(const VideoMeasurementOptions& opt, Experiment* ex)
                                    "' from video tracks)");
     if (!camera) {
       util::Expected<vision::CameraModel> cam = vision::LoadCamera(ex->camera_path);
-      if (!cam.ok()) return cam.status();
+      FGC_RETURN_IF_ERROR(cam);
       camera = cam.value();
     }
     util::Expected<std::vector<vision::TagObservation>> rows = vision::ReadTracksCsv(v.tracks_path);
-    if (!rows.ok()) return rows.status();
+    FGC_RETURN_IF_ERROR(rows);
     for (const vision::TagObservation& o : *rows)
       if (!o.has_pose)
         return util::InvalidArgument(v.tracks_path +
@@ -147,7 +147,7 @@ util::Status MeasureSagCases(const VideoMeasurementOptions& opt, Experiment* ex)
     to.tag_size_m = v.tag_size_m;
     util::Expected<vision::GroupTrackResult> g =
         vision::ComputeGroupPoses(*rows, *camera, to, {surface, body});
-    if (!g.ok()) return g.status();
+    FGC_RETURN_IF_ERROR(g);
     std::map<int64_t, Eigen::Isometry3d> cam_T_surface, cam_T_body;
     for (const vision::GroupPose& gp : g->group_poses)
       (gp.group == "surface" ? cam_T_surface : cam_T_body)[gp.frame] = gp.camera_T_group;
@@ -208,7 +208,7 @@ bool NeedsVideoMeasurement(const Experiment& ex) {
 
 util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex,
                                VideoMeasurementDiagnostics* diag) {
-  if (util::Status s = MeasureSagCases(opt, ex); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(MeasureSagCases(opt, ex));
   bool bench_video = false;
   for (const BenchCase& c : ex->cases) bench_video = bench_video || c.video.has_value();
   if (!bench_video && !ex->sag_cases.empty()) return util::Status::Ok();
@@ -224,7 +224,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
   std::optional<vision::CameraModel> camera;
   if (use_group) {
     util::Expected<vision::CameraModel> cam = vision::LoadCamera(ex->camera_path);
-    if (!cam.ok()) return cam.status();
+    FGC_RETURN_IF_ERROR(cam);
     camera = cam.value();
   }
   struct TrackData {
@@ -265,7 +265,7 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
         to.tag_size_by_id_m[tags.foot_tag_id] = tags.tag_size_m;
         util::Expected<vision::GroupTrackResult> g =
             vision::ComputeGroupPoses(it->second.rows, *camera, to, {group});
-        if (!g.ok()) return g.status();
+        FGC_RETURN_IF_ERROR(g);
         for (const vision::GroupPose& gp : g->group_poses)
           it->second.group_poses[gp.frame] = gp.camera_T_group;
       }

@@ -154,7 +154,7 @@ util::Status WalkModelOptions::Validate() const {
 util::Expected<WalkModel> WalkModel::Create(const model::RobotModel& robot, const Gait& gait,
                                             const WalkModelOptions& options,
                                             const model::RobotModel* table_robot) {
-  if (util::Status s = options.Validate(); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(options.Validate());
   if (gait.num_legs() != robot.num_legs())
     return util::InvalidArgument("walk model: the gait has " + std::to_string(gait.num_legs()) +
                                  " legs, the robot " + std::to_string(robot.num_legs()));
@@ -271,7 +271,7 @@ util::Expected<AttitudeCurve> WalkModel::Predict(const model::RobotModel& robot,
 // ============================================================ fit
 
 util::Status WalkFitOptions::Validate() const {
-  if (util::Status s = model.Validate(); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(model.Validate());
   if (!(loss_scale_deg > 0) || !std::isfinite(loss_scale_deg))
     return util::InvalidArgument("loss_scale_deg: expected a finite value > 0 deg");
   if (!(search_step_s > 0) || !std::isfinite(search_step_s))
@@ -570,7 +570,7 @@ class PriorCost : public ceres::CostFunction {
 util::Status CheckInputs(const model::RobotModel& initial, const WalkModel& model,
                          const std::vector<WalkLog>& logs, const WalkFitOptions& opt,
                          const WalkPrior* prior) {
-  if (util::Status s = opt.Validate(); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(opt.Validate());
   if (logs.empty()) return util::InvalidArgument("walk fit: no logs");
   for (const WalkLog& l : logs) {
     if (l.phases.bins.empty() || !(l.phases.period_s > 0))
@@ -932,9 +932,9 @@ util::Expected<WalkFitResult> FitWalk(const model::RobotModel& initial, const Wa
                                       const WalkPrior* prior, const model::RobotModel* truth) {
   const auto t0 = std::chrono::steady_clock::now();
   detail::QuietCeresLogging();
-  if (util::Status s = CheckInputs(initial, model, logs, opt, prior); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(CheckInputs(initial, model, logs, opt, prior));
   Setup st;
-  if (util::Status s = BuildSetup(initial, model, logs, opt, prior, &st); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(BuildSetup(initial, model, logs, opt, prior, &st));
   const int P = st.P();
   const double T = model.gait().period_s();
   int evaluations = 0;
@@ -1424,9 +1424,9 @@ util::Status WalkResiduals(const model::RobotModel& robot, const WalkModel& mode
                            const std::vector<WalkLog>& logs, const WalkFitOptions& options,
                            const std::vector<double>& nuisance, Eigen::VectorXd* r,
                            Eigen::MatrixXd* J) {
-  if (util::Status s = CheckInputs(robot, model, logs, options, nullptr); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(CheckInputs(robot, model, logs, options, nullptr));
   Setup st;
-  if (util::Status s = BuildSetup(robot, model, logs, options, nullptr, &st); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(BuildSetup(robot, model, logs, options, nullptr, &st));
   const int P = st.P();
   CurveSource src(st, Eigen::MatrixXd::Identity(P, P));
   Layout lay;
@@ -1465,7 +1465,7 @@ util::Expected<analysis::ImuLog> SimulateWalkingLog(const WalkModel& model,
     return util::InvalidArgument(
         "synthetic walk: expected sample_rate_hz > 0, cycles >= 1, rest_s > 0.6 s, noise >= 0");
   util::Expected<AttitudeCurve> curve = model.Predict(truth, o.fgc);
-  if (!curve.ok()) return curve.status();
+  FGC_RETURN_IF_ERROR(curve);
   const AttitudeCurve& f = *curve;
   const double T = f.period_s, dt = 1.0 / o.sample_rate_hz;
   const double t_walk = o.rest_s, walk_s = (o.cycles + 0.6) * T, t_end = t_walk + walk_s;

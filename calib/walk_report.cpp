@@ -156,22 +156,20 @@ std::string CombinationsCsv(const WalkFitResult& r) {
 util::Status WriteWalkReport(const WalkFitResult& r, const WalkFitOptions& opt,
                              const WalkReportInputs& in, const std::vector<WalkLog>& logs,
                              const std::string& dir) {
-  try {
-    util::EnsureDirectory(dir);
-    util::WriteFileAtomic(dir + "/report.json", util::JsonText(WalkReportJson(r, opt, in)));
-    util::WriteFileAtomic(dir + "/parameters.csv", ParametersCsv(r.parameters));
-    util::WriteFileAtomic(dir + "/phase_fit.csv", PhaseFitCsv(r));
-    util::WriteFileAtomic(dir + "/combinations.csv", CombinationsCsv(r));
-    std::vector<std::string> names;
-    std::vector<const analysis::PhaseAttitude*> folds;
-    for (const WalkLog& l : logs) {
-      names.push_back(l.name);
-      folds.push_back(&l.phases);
-    }
-    util::WriteFileAtomic(dir + "/phase_attitude.csv", analysis::PhaseAttitudeCsv(names, folds));
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
+  FGC_RETURN_IF_ERROR(util::EnsureDirectory(dir));
+  FGC_RETURN_IF_ERROR(
+      util::WriteFileAtomic(dir + "/report.json", util::JsonText(WalkReportJson(r, opt, in))));
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/parameters.csv", ParametersCsv(r.parameters)));
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/phase_fit.csv", PhaseFitCsv(r)));
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/combinations.csv", CombinationsCsv(r)));
+  std::vector<std::string> names;
+  std::vector<const analysis::PhaseAttitude*> folds;
+  for (const WalkLog& l : logs) {
+    names.push_back(l.name);
+    folds.push_back(&l.phases);
   }
+  FGC_RETURN_IF_ERROR(
+      util::WriteFileAtomic(dir + "/phase_attitude.csv", analysis::PhaseAttitudeCsv(names, folds)));
   return util::Status::Ok();
 }
 

@@ -39,11 +39,9 @@ std::string DefaultRobotPath() { return DataDir() + "/robots/ef1.yaml"; }
 
 std::vector<double> ParseListFlag(const std::string& flag, const std::string& value,
                                   std::size_t expected_count) {
-  try {
-    return util::ParseDoubleList(value, flag, expected_count);
-  } catch (const util::Error& e) {
-    throw UsageError(e.what());
-  }
+  auto list = util::ParseDoubleList(value, flag, expected_count);
+  if (!list.ok()) throw UsageError(list.status().message());
+  return std::move(list).value();
 }
 
 std::array<double, 3> ParseVec3Flag(const std::string& flag, const std::string& value) {
@@ -52,11 +50,9 @@ std::array<double, 3> ParseVec3Flag(const std::string& flag, const std::string& 
 }
 
 std::vector<std::string> ParseNamesFlag(const std::string& flag, const std::string& value) {
-  try {
-    return util::SplitNames(value);
-  } catch (const util::Error& e) {
-    throw UsageError(flag + ": " + e.what());
-  }
+  auto names = util::SplitNames(value);
+  if (!names.ok()) throw UsageError(flag + ": " + names.status().message());
+  return std::move(names).value();
 }
 
 std::vector<int> ParseIdsFlag(const std::string& flag, const std::string& value) {
@@ -88,12 +84,10 @@ CLI::Validator InputFile(InputKind kind, const std::string& what) {
                                                              : util::kMaxCsvStreamBytes;
   return CLI::Validator(
       [limit, what](std::string& path) -> std::string {
-        try {
-          const util::Status s = util::CheckInputFile(path, util::MaxInputBytes(limit), what);
-          return s.ok() || s.code() == util::StatusCode::kNotFound ? std::string() : s.message();
-        } catch (const util::Error& e) {
-          return e.what();
-        }
+        const auto max_bytes = util::MaxInputBytes(limit);
+        if (!max_bytes.ok()) return max_bytes.status().message();
+        const util::Status s = util::CheckInputFile(path, *max_bytes, what);
+        return s.ok() || s.code() == util::StatusCode::kNotFound ? std::string() : s.message();
       },
       "", "input file");
 }
@@ -230,8 +224,17 @@ TerminalSafeStderr::~TerminalSafeStderr() {
 
 void PrintJson(const nlohmann::json& j) { std::cout << util::JsonText(j) << std::flush; }
 
+void Outputs::ThrowIfError(const util::Status& s) const {
+  if (!s.ok()) throw util::Error(Destinations(s.message()));
+}
+
+std::string Outputs::Check(util::Expected<std::string>&& staged) const {
+  ThrowIfError(staged.status());
+  return std::move(staged).value();
+}
+
 void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
-  util::WriteFileAtomic(path, util::JsonText(j));
+  util::ThrowIfError(util::WriteFileAtomic(path, util::JsonText(j)));
 }
 
 std::string ShellQuote(const std::string& s) {

@@ -12,6 +12,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "model/util/atomic_file.h"
+#include "model/util/status.h"
+
 namespace fgc::cli {
 
 // Root of the bundled data: $FGC_DATA_DIR, else the source tree's data/.
@@ -52,6 +55,35 @@ void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
 // A missing file passes: the command reports it in its own words.
 enum class InputKind { kCsvStream, kCsvTable, kYaml };
 CLI::Validator InputFile(InputKind kind, const std::string& what);
+
+// The outputs of one command (util::OutputSet) for the CLI edge: the same staging, but a failure
+// throws util::Error (exit 1) naming the destinations, never the temporaries, so commands stay
+// short. See util::OutputSet for what each call checks.
+class Outputs {
+ public:
+  std::string File(const std::string& path) { return Check(set_.File(path)); }
+  std::string Folder(const std::string& dir, bool replace = false) {
+    return Check(set_.Folder(dir, replace));
+  }
+  void Discard(const std::string& path) { set_.Discard(path); }
+  std::string Destinations(std::string text) const { return set_.Destinations(std::move(text)); }
+  // Throws util::Error with Destinations(s.message()) when !s.ok().
+  void ThrowIfError(const util::Status& s) const;
+  // Runs `write()`; a util::Error from it is rethrown with Destinations(message).
+  template <class F>
+  void Writing(F&& write) const {
+    try {
+      write();
+    } catch (const util::Error& e) {
+      throw util::Error(Destinations(e.what()));
+    }
+  }
+  void Commit() { ThrowIfError(set_.Commit()); }
+
+ private:
+  std::string Check(util::Expected<std::string>&& staged) const;
+  util::OutputSet set_;
+};
 
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);

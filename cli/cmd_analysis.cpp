@@ -83,7 +83,7 @@ json Ratio(double num, double den) {
 
 // The figures (`pngs`, e.g. "{a,b}.png") of `script` in the staged folder `dir` of --out `out`.
 void RunFigure(const std::string& script, const std::string& pngs, const std::string& dir,
-               const std::string& out, const util::OutputSet& outputs, bool plot) {
+               const std::string& out, const Outputs& outputs, bool plot) {
   if (plot)
     outputs.Writing([&] {
       RunPython(ScriptsDir() + "/plots/" + script, {dir}, out + "/" + pngs,
@@ -114,7 +114,7 @@ int RunAttitude(const AttitudeArgs& a) {
   CheckOutDir(InputPaths(inputs), a.out,
               {"attitude_series.csv", "attitude_cycles.csv", "attitude.json", "attitude_time.png",
                "attitude_violin.png"});
-  util::OutputSet outputs;  // --out's files are committed together at the end
+  Outputs outputs;  // --out's files are committed together at the end
   const std::string dir = outputs.Folder(a.out);
 
   std::vector<an::AttitudeSummary> results;
@@ -224,8 +224,8 @@ int RunAttitude(const AttitudeArgs& a) {
                  {"reference", "docs/analysis.md"}};
   json out = {{"method", method}, {"files", files}, {"groups", groups}, {"ratios", ratios}};
   outputs.Writing([&] {
-    util::WriteFileAtomic(dir + "/attitude_series.csv", series.str());
-    util::WriteFileAtomic(dir + "/attitude_cycles.csv", cycles.str());
+    util::ThrowIfError(util::WriteFileAtomic(dir + "/attitude_series.csv", series.str()));
+    util::ThrowIfError(util::WriteFileAtomic(dir + "/attitude_cycles.csv", cycles.str()));
     WriteJsonFile(dir + "/attitude.json", out);
   });
   RunFigure("analysis_attitude.py", "attitude_{time,violin}.png", dir, a.out, outputs, !a.no_plot);
@@ -288,7 +288,7 @@ int RunTrack(const TrackArgs& a) {
         throw UsageError("--fps: required for DLTdv/xypts tracks (" + in.path +
                          " has no time column); give the camera frame rate in frames/s");
     }
-  util::OutputSet outputs;  // --out's files are committed together at the end
+  Outputs outputs;  // --out's files are committed together at the end
   const std::string dir = outputs.Folder(a.out);
   std::vector<an::DisplacementSummary> results;
   struct TrackInfo {  // what the JSON needs of a track (its arrays move into the summary)
@@ -357,7 +357,7 @@ int RunTrack(const TrackArgs& a) {
       }
     }
     if (bar) bar->Update(total);
-    w.Commit();
+    util::ThrowIfError(w.Commit());
   };
   for (const char* g : {"fgc", "no_fgc"}) {
     std::vector<const an::DisplacementSummary*> members;
@@ -401,7 +401,7 @@ int RunTrack(const TrackArgs& a) {
   json out = {{"method", method}, {"files", files}, {"groups", groups}};
   outputs.Writing([&] {
     write_series();
-    util::WriteFileAtomic(dir + "/track_bands.csv", bands.str());
+    util::ThrowIfError(util::WriteFileAtomic(dir + "/track_bands.csv", bands.str()));
     WriteJsonFile(dir + "/track.json", out);
   });
   RunFigure("analysis_track.py", "track_displacement.png", dir, a.out, outputs, !a.no_plot);
@@ -415,7 +415,7 @@ int RunTrials(const std::string& manifest, const std::string& out, bool no_plot)
   CheckOutDir({{"--manifest", manifest}}, out, {"trials.json", "trials.png"});
   const an::TrialManifest m = util::ValueOrThrow(an::ReadTrialManifest(manifest));
   const an::TrialSummary s = an::SummariseTrials(m);
-  util::OutputSet outputs;  // --out's files are committed together at the end
+  Outputs outputs;  // --out's files are committed together at the end
   const std::string dir = outputs.Folder(out);
   json conds = json::object();
   json order = json::array();

@@ -60,7 +60,7 @@ int RunCalibrate(const CalibrateArgs& a) {
   opt.estimate_static_bias = !a.fixed_static_bias;
   opt.max_chi2_per_dof = a.max_chi2_per_dof;
   // The fitted robot and the report folder are committed together at the end (checked now).
-  util::OutputSet outputs;
+  Outputs outputs;
   const std::string out_tmp = outputs.File(a.out);
   const std::string report_dir = a.report.empty() ? "" : outputs.Folder(a.report);
 

@@ -127,9 +127,9 @@ struct Step {
 nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
                                const std::string& robot, bool* all_ok) {
   const std::string s = DataDir() + "/samples";
-  util::EnsureDirectory(out + "/fgc");
-  util::EnsureDirectory(out + "/samples");
-  util::EnsureDirectory(out + "/walk");
+  util::ThrowIfError(util::EnsureDirectory(out + "/fgc"));
+  util::ThrowIfError(util::EnsureDirectory(out + "/samples"));
+  util::ThrowIfError(util::EnsureDirectory(out + "/walk"));
   const std::vector<Step> steps = {
       {"compensation table (C header)",
        {"compensate", "--robot", robot, "--gait", "ambling", "--period", "8", "--format",
@@ -172,7 +172,7 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
        "samples/markerless_xypts.csv"},
   };
   const std::string self = SelfPath();
-  util::EnsureDirectory(out + "/logs");
+  util::ThrowIfError(util::EnsureDirectory(out + "/logs"));
   nlohmann::json products = nlohmann::json::array();
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const Step& st = steps[k];
@@ -215,7 +215,7 @@ int RunDemoCommand(const DemoArgs& a) {
                        (std::filesystem::is_directory(a.out, ec) &&
                         (std::filesystem::is_empty(a.out, ec) ||
                          std::filesystem::exists(a.out + "/summary.json", ec)));
-  util::OutputSet outputs;
+  Outputs outputs;
   const std::string dir = outputs.Folder(a.out, replace);
   calib::DemoSummary s;  // (errors name DIR, not the staging folder)
   outputs.Writing(

@@ -77,8 +77,10 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         for (int i = 0; i < r.num_legs(); ++i) p[i] = nom[i];
         if (!feet->empty()) {
           util::CsvTable t = util::ValueOrThrow(util::ReadCsv(*feet));
-          const int cl = t.Require("leg"), cx = t.Require("x_m"), cy = t.Require("y_m"),
-                    cz = t.Require("z_m");
+          const int cl = util::ValueOrThrow(t.Require("leg")),
+                    cx = util::ValueOrThrow(t.Require("x_m")),
+                    cy = util::ValueOrThrow(t.Require("y_m")),
+                    cz = util::ValueOrThrow(t.Require("z_m"));
           std::vector<bool> given(r.num_legs(), false);
           for (std::size_t row = 0; row < t.rows.size(); ++row) {
             const std::string& name = t.rows[row][cl];
@@ -86,7 +88,9 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
             if (i < 0)
               throw util::Error(*feet + ":" + std::to_string(t.line_numbers[row]) +
                                 ": unknown leg '" + name + "' (robot has " + r.LegNames() + ")");
-            p[i] = Eigen::Vector3d(t.Number(row, cx), t.Number(row, cy), t.Number(row, cz));
+            p[i] = Eigen::Vector3d(util::ValueOrThrow(t.Number(row, cx)),
+                                   util::ValueOrThrow(t.Number(row, cy)),
+                                   util::ValueOrThrow(t.Number(row, cz)));
             given[i] = true;
           }
           for (int i = 0; i < r.num_legs(); ++i) {
@@ -191,7 +195,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         const std::string text = *format == "csv"    ? CompensationTableCsv(table)
                                  : *format == "json" ? CompensationTableJson(table)
                                                      : CompensationTableCHeader(table);
-        util::WriteFileAtomic(*out, text);
+        util::ThrowIfError(util::WriteFileAtomic(*out, text));
         for (const std::string& w : table.warnings) std::cerr << "warning: " << w << "\n";
         std::cout << "wrote " << *out << " (" << table.samples.size() << " samples x "
                   << r.num_legs() << " legs, " << (table.fgc_enabled ? "FGC" : "No FGC") << ")\n";
@@ -238,7 +242,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
                                                          {"--out", *out + "/fgc_simulate.csv"},
                                                          {"--out", *out + "/fgc_simulate.json"},
                                                          {"--out", *out + "/fgc_simulate.png"}});
-        util::OutputSet outputs;  // DIR's files are committed together at the end
+        Outputs outputs;  // DIR's files are committed together at the end
         const std::string dir = outputs.Folder(*out);
         model::RobotModel r = LoadRobotOrThrow(*robot);
         Gait g = gait->Make(r);
@@ -257,7 +261,7 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
           res.com_z_p2p_m[1] = res.com_z_p2p_m[0];
         }
         const std::string csv = dir + "/fgc_simulate.csv";
-        outputs.Writing([&] { util::WriteFileAtomic(csv, res.Csv()); });
+        outputs.Writing([&] { util::ThrowIfError(util::WriteFileAtomic(csv, res.Csv())); });
         nlohmann::json j;
         j["robot"] = r.name;
         j["gait"] = g.options().type == GaitType::kAmbling ? "ambling" : "trot";
@@ -332,12 +336,12 @@ void RegisterFgcCommands(CLI::App& app, Context& ctx) {
         if (r.LegIndex(*swing) < 0)
           throw UsageError("--swing: unknown leg '" + *swing + "' (robot has " + r.LegNames() +
                            ")");
-        util::OutputSet outputs;  // DIR's files are committed together at the end
+        Outputs outputs;  // DIR's files are committed together at the end
         const std::string dir = outputs.Folder(*out);
         std::vector<SweepRow> rows = util::ValueOrThrow(SweepCompensation(r, so));
         const std::string csv = dir + "/fgc_sweep.csv";
         outputs.Writing([&] {
-          util::WriteFileAtomic(csv, SweepCsv(rows));
+          util::ThrowIfError(util::WriteFileAtomic(csv, SweepCsv(rows)));
           if (!*no_plot)
             RunPython(ScriptsDir() + "/plots/fgc_sweep.py", {csv, dir + "/fgc_sweep.png"},
                       *out + "/fgc_sweep.png", "; nothing written (--no-plot skips the figure)");

@@ -60,7 +60,7 @@ std::string VecText(const Eigen::Ref<const Eigen::VectorXd>& v, double scale = 1
 // --q-cmd CSV: header "leg,q1_rad,...,qm_rad", one row per leg of the robot.
 std::vector<Eigen::VectorXd> ReadQCmdCsv(const model::RobotModel& r, const std::string& path) {
   util::CsvTable t = util::ValueOrThrow(util::ReadCsv(path));
-  const int cl = t.Require("leg");
+  const int cl = util::ValueOrThrow(t.Require("leg"));
   std::vector<Eigen::VectorXd> q(r.num_legs());
   std::vector<int> line(r.num_legs(), 0);
   for (std::size_t row = 0; row < t.rows.size(); ++row) {
@@ -76,8 +76,8 @@ std::vector<Eigen::VectorXd> ReadQCmdCsv(const model::RobotModel& r, const std::
     const int m = r.legs[i].num_joints();
     q[i].resize(m);
     for (int j = 0; j < m; ++j) {
-      const int c = t.Require("q" + std::to_string(j + 1) + "_rad");
-      q[i][j] = t.Number(row, c);
+      const int c = util::ValueOrThrow(t.Require("q" + std::to_string(j + 1) + "_rad"));
+      q[i][j] = util::ValueOrThrow(t.Number(row, c));
       if (!std::isfinite(q[i][j]))
         throw util::Error(where + ": column 'q" + std::to_string(j + 1) +
                           "_rad': expected a finite angle (rad)");
@@ -93,8 +93,8 @@ std::vector<Eigen::Vector3d> ReadAnchorsCsv(const model::RobotModel& r, const st
                                             const std::vector<bool>& stance,
                                             const std::vector<Eigen::VectorXd>& q_cmd) {
   util::CsvTable t = util::ValueOrThrow(util::ReadCsv(path));
-  const int cl = t.Require("leg"), cx = t.Require("x_m"), cy = t.Require("y_m"),
-            cz = t.Require("z_m");
+  const int cl = util::ValueOrThrow(t.Require("leg")), cx = util::ValueOrThrow(t.Require("x_m")),
+            cy = util::ValueOrThrow(t.Require("y_m")), cz = util::ValueOrThrow(t.Require("z_m"));
   std::vector<Eigen::Vector3d> a(r.num_legs());
   std::vector<bool> given(r.num_legs(), false);
   for (int i = 0; i < r.num_legs(); ++i)  // swing legs: rigid FK (unused)
@@ -106,7 +106,9 @@ std::vector<Eigen::Vector3d> ReadAnchorsCsv(const model::RobotModel& r, const st
     if (i < 0) throw util::Error(where + ": unknown leg '" + name + "'");
     if (given[i]) throw util::Error(where + ": leg " + name + " given twice");
     given[i] = true;
-    a[i] = Eigen::Vector3d(t.Number(row, cx), t.Number(row, cy), t.Number(row, cz));
+    a[i] = Eigen::Vector3d(util::ValueOrThrow(t.Number(row, cx)),
+                           util::ValueOrThrow(t.Number(row, cy)),
+                           util::ValueOrThrow(t.Number(row, cz)));
   }
   for (int i = 0; i < r.num_legs(); ++i)
     if (stance[i] && !given[i])

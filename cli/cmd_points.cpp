@@ -122,7 +122,7 @@ int RunTrackPoints(PointsArgs a) {
       throw UsageError(st.message() + " (check --seed, --first, --last and the tuning flags)");
   }
   // The xypts CSV, --diag, --overlay and --plot are committed together at the end (checked now).
-  util::OutputSet outputs;
+  Outputs outputs;
   const std::string out_tmp = outputs.File(a.out);
   const std::string diag_tmp = a.diag.empty() ? "" : outputs.File(a.diag);
   const std::string overlay_tmp = a.overlay.empty() ? "" : outputs.File(a.overlay);
@@ -173,7 +173,7 @@ int RunTrackPoints(PointsArgs a) {
                    << util::FormatDouble(s.fb_error_px) << '\n';
       }
     }
-    outputs.Writing([&] { w.Commit(); });
+    outputs.Writing([&] { util::ThrowIfError(w.Commit()); });
   }
   if (!a.overlay.empty()) WriteOverlay(a, *tracks, src.fps(), overlay_tmp);
   if (!a.plot.empty())

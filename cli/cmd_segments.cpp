@@ -80,10 +80,10 @@ int RunFindSegments(SegmentArgs a) {
         << util::FormatDouble(g.mean_px.x(), 6) << "," << util::FormatDouble(g.mean_px.y(), 6)
         << "," << util::FormatDouble(g.max_step_px, 4) << "\n";
     }
-    util::WriteFileAtomic(csv_path, s.str());
+    util::ThrowIfError(util::WriteFileAtomic(csv_path, s.str()));
   }
   if (!a.plot.empty()) {  // (a failed figure: exit 1, no experiment YAML)
-    util::OutputSet plot;
+    Outputs plot;
     const std::string tmp = plot.File(a.plot);
     std::vector<std::string> args = {a.tracks, csv_path, tmp, std::to_string(a.foot_tag)};
     if (!a.opt.body_tag_ids.empty()) args.push_back(std::to_string(a.opt.body_tag_ids.front()));

@@ -88,17 +88,19 @@ void RunTagSheet(const TagSheetArgs& a) {
     layout = vision::LayoutTagSheet(a.family, req, o);
   }
   const vision::TagSheetLayout l = util::ValueOrThrow(std::move(layout));
-  if (!fs::path(a.out).parent_path().empty()) util::EnsureDirectory(fs::path(a.out).parent_path());
+  if (!fs::path(a.out).parent_path().empty())
+    util::ThrowIfError(util::EnsureDirectory(fs::path(a.out).parent_path()));
   // The SVG, the PNG and the board YAML are committed together at the end (checked now).
-  util::OutputSet outputs;
+  Outputs outputs;
   const std::string svg_tmp = outputs.File(a.out);
   const std::string png_tmp = a.png.empty() ? "" : outputs.File(a.png);
   const std::string board_tmp = a.board_out.empty() ? "" : outputs.File(a.board_out);
   outputs.Writing([&] {
-    util::WriteFileAtomic(svg_tmp, vision::TagSheetSvg(l));
+    util::ThrowIfError(util::WriteFileAtomic(svg_tmp, vision::TagSheetSvg(l)));
     if (!a.png.empty())
       util::ThrowIfError(vision::WritePngWithDpi(png_tmp, vision::RenderTagSheet(l, a.dpi), a.dpi));
-    if (!a.board_out.empty()) util::WriteFileAtomic(board_tmp, vision::BoardYaml(l.board));
+    if (!a.board_out.empty())
+      util::ThrowIfError(util::WriteFileAtomic(board_tmp, vision::BoardYaml(l.board)));
   });
   outputs.Commit();
   std::cout << "tag-sheet: " << l.items.size() << " tags -> " << a.out << " (print at 100 %)\n";

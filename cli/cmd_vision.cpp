@@ -139,7 +139,7 @@ int RunTrack(TrackArgs& a) {
         throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
 
   // The tracks CSV, the groups CSV and the plot are committed together at the end (checked now).
-  util::OutputSet outputs;
+  Outputs outputs;
   const std::string out_tmp = outputs.File(a.out);
   const std::string gout_tmp = groups.empty() ? "" : outputs.File(gout);
   const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);

@@ -181,7 +181,7 @@ Loaded Load(const WalkArgs& a, const calib::WalkFitOptions& fo) {
   return L;
 }
 
-void Figure(const util::OutputSet& outputs, const std::string& dir, const std::string& shown,
+void Figure(const Outputs& outputs, const std::string& dir, const std::string& shown,
             const std::string& summary_json, const std::string& png, const std::string& title) {
   outputs.Writing([&] {
     RunPython(ScriptsDir() + "/plots/walk_fit.py",
@@ -235,7 +235,7 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
         out.push_back({"--report", a.report + "/" + f});
     CheckOutputsAreNotInputs(in, out);
   }
-  util::OutputSet outputs;  // fitted robot + report folder, committed together at the end
+  Outputs outputs;  // fitted robot + report folder, committed together at the end
   const std::string out_tmp = outputs.File(a.out);
   const std::string report_dir = a.report.empty() ? "" : outputs.Folder(a.report);
   calib::WalkFitOptions fo = FitOptions(a);
@@ -356,7 +356,7 @@ int RunValidate(const ValidateArgs& a) {
         out.push_back({"--out", a.out + "/" + f});
     CheckOutputsAreNotInputs(in, out);
   }
-  util::OutputSet outputs;
+  Outputs outputs;
   const std::string dir = a.out.empty() ? "" : outputs.Folder(a.out);
   calib::WalkFitOptions fo = FitOptions(a);
   fo.fit_stiffness = false;
@@ -391,11 +391,12 @@ int RunValidate(const ValidateArgs& a) {
   if (!a.out.empty()) {
     outputs.Writing([&] {
       WriteJsonFile(dir + "/validate.json", j);
-      util::WriteFileAtomic(dir + "/phase_fit.csv", calib::PhaseFitCsv(res));
+      util::ThrowIfError(util::WriteFileAtomic(dir + "/phase_fit.csv", calib::PhaseFitCsv(res)));
       std::vector<std::string> names;
       std::vector<const an::PhaseAttitude*> folds;
       for (const calib::WalkLog& l : L.logs) names.push_back(l.name), folds.push_back(&l.phases);
-      util::WriteFileAtomic(dir + "/phase_attitude.csv", an::PhaseAttitudeCsv(names, folds));
+      util::ThrowIfError(
+          util::WriteFileAtomic(dir + "/phase_attitude.csv", an::PhaseAttitudeCsv(names, folds)));
     });
     if (!a.no_plot)
       Figure(

@@ -51,7 +51,7 @@ util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, co
     to.online = false;
     to.compensator.enabled = k == 1;
     auto t = BuildCompensationTable(robot, gait, to);
-    if (!t.ok()) return t.status();
+    FGC_RETURN_IF_ERROR(t);
     tables[k] = std::move(t).value();
   }
   model::SagOptions sag;

@@ -506,9 +506,10 @@ int RobotModel::LegIndex(const std::string& leg_name) const {
   return -1;
 }
 
-int RobotModel::RequireLeg(const std::string& leg_name) const {
+util::Expected<int> RobotModel::RequireLeg(const std::string& leg_name) const {
   const int i = LegIndex(leg_name);
-  if (i < 0) throw util::Error("unknown leg '" + leg_name + "' (robot has " + LegNames() + ")");
+  if (i < 0)
+    return util::InvalidArgument("unknown leg '" + leg_name + "' (robot has " + LegNames() + ")");
   return i;
 }
 
@@ -607,11 +608,7 @@ std::string RobotToYaml(const RobotModel& robot) {
 }
 
 util::Status SaveRobot(const RobotModel& robot, const std::string& path) {
-  try {
-    util::WriteFileAtomic(path, RobotToYaml(robot));
-  } catch (const util::Error& e) {
-    return util::IoError(e.what());
-  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, RobotToYaml(robot)));
   return util::Status::Ok();
 }
 

@@ -110,8 +110,8 @@ struct RobotModel {
   int num_legs() const { return static_cast<int>(legs.size()); }
   // Index of a leg by name, or -1.
   int LegIndex(const std::string& name) const;
-  // Index by name; util::Error "unknown leg 'X' (robot has LF, RF, ...)" otherwise.
-  int RequireLeg(const std::string& name) const;
+  // Index by name; InvalidArgument "unknown leg 'X' (robot has LF, RF, ...)" otherwise.
+  util::Expected<int> RequireLeg(const std::string& name) const;
   std::string LegNames() const;  // "LF, RF, LH, RH"
 };
 

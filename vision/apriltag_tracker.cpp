@@ -31,7 +31,7 @@ util::Status TagTrackerOptions::Validate() const {
   if (tag_size_m < 0) return util::InvalidArgument("tag size must be > 0");
   if (camera) {
     util::Status s = camera->Validate();
-    if (!s.ok()) return s;
+    FGC_RETURN_IF_ERROR(s);
     if (!(tag_size_m > 0) && tag_size_by_id_m.empty())
       return util::InvalidArgument("poses need the tag size (> 0 mm)");
   }
@@ -66,7 +66,9 @@ double EstimateTagPose(const CameraModel& camera, const std::array<cv::Point2d, 
 
 AprilTagTracker::AprilTagTracker(const TagTrackerOptions& options)
     : options_(options), detector_(options.detector) {
-  util::ThrowIfError(options.Validate());
+  // Callers validate first (TrackTags returns the error); here it is a programmer error.
+  const util::Status valid = options.Validate();
+  FGC_CHECK(valid.ok(), valid.message());
 }
 
 std::vector<TagDetection> AprilTagTracker::DetectRois(const cv::Mat& grey) const {
@@ -180,7 +182,7 @@ std::string TrackSummary::BriefReport() const {
 util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOptions& options,
                                         std::vector<TagObservation>* rows, bool progress) {
   util::Status s = options.Validate();
-  if (!s.ok()) return s;
+  FGC_RETURN_IF_ERROR(s);
   if (options.camera &&
       (options.camera->width != source->width() || options.camera->height != source->height()))
     return util::InvalidArgument(
@@ -198,7 +200,7 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
   while (true) {
     s = source->Read(&f);
     if (s.code() == util::StatusCode::kNotFound) break;
-    if (!s.ok()) return s;
+    FGC_RETURN_IF_ERROR(s);
     if (f.image.channels() == 1)
       grey = f.image;
     else
@@ -218,37 +220,33 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
 util::Status WriteTracksCsv(const std::string& path, const std::vector<TagObservation>& rows,
                             bool with_pose) {
   using util::FormatDouble;
-  try {
-    util::AtomicFileWriter w(path);
-    std::ostream& os = w.stream();
-    os << "frame,time_s,tag_id,cx_px,cy_px,c0x_px,c0y_px,c1x_px,c1y_px,c2x_px,c2y_px,c3x_px,c3y_px,"
-          "margin";
-    if (with_pose) os << ",tx_mm,ty_mm,tz_mm,rx_rad,ry_rad,rz_rad,reproj_px";
-    os << '\n';
-    for (const auto& o : rows) {
-      const auto& d = o.detection;
-      os << o.frame << ',' << FormatDouble(o.time_s) << ',' << d.id << ','
-         << FormatDouble(d.centre_px.x, 10) << ',' << FormatDouble(d.centre_px.y, 10);
-      for (const auto& c : d.corners_px)
-        os << ',' << FormatDouble(c.x, 10) << ',' << FormatDouble(c.y, 10);
-      os << ',' << FormatDouble(d.margin, 6);
-      if (with_pose) {
-        if (o.has_pose) {
-          cv::Vec3d r, t;
-          PoseToRvecTvec(o.camera_T_tag, &r, &t);
-          os << ',' << FormatDouble(t[0] * 1e3) << ',' << FormatDouble(t[1] * 1e3) << ','
-             << FormatDouble(t[2] * 1e3) << ',' << FormatDouble(r[0]) << ',' << FormatDouble(r[1])
-             << ',' << FormatDouble(r[2]) << ',' << FormatDouble(o.reproj_px, 6);
-        } else {
-          os << ",nan,nan,nan,nan,nan,nan,nan";
-        }
+  util::AtomicFileWriter w(path);
+  std::ostream& os = w.stream();
+  os << "frame,time_s,tag_id,cx_px,cy_px,c0x_px,c0y_px,c1x_px,c1y_px,c2x_px,c2y_px,c3x_px,c3y_px,"
+        "margin";
+  if (with_pose) os << ",tx_mm,ty_mm,tz_mm,rx_rad,ry_rad,rz_rad,reproj_px";
+  os << '\n';
+  for (const auto& o : rows) {
+    const auto& d = o.detection;
+    os << o.frame << ',' << FormatDouble(o.time_s) << ',' << d.id << ','
+       << FormatDouble(d.centre_px.x, 10) << ',' << FormatDouble(d.centre_px.y, 10);
+    for (const auto& c : d.corners_px)
+      os << ',' << FormatDouble(c.x, 10) << ',' << FormatDouble(c.y, 10);
+    os << ',' << FormatDouble(d.margin, 6);
+    if (with_pose) {
+      if (o.has_pose) {
+        cv::Vec3d r, t;
+        PoseToRvecTvec(o.camera_T_tag, &r, &t);
+        os << ',' << FormatDouble(t[0] * 1e3) << ',' << FormatDouble(t[1] * 1e3) << ','
+           << FormatDouble(t[2] * 1e3) << ',' << FormatDouble(r[0]) << ',' << FormatDouble(r[1])
+           << ',' << FormatDouble(r[2]) << ',' << FormatDouble(o.reproj_px, 6);
+      } else {
+        os << ",nan,nan,nan,nan,nan,nan,nan";
       }
-      os << '\n';
     }
-    w.Commit();
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
+    os << '\n';
   }
+  FGC_RETURN_IF_ERROR(w.Commit());
   return util::Status::Ok();
 }
 
@@ -256,53 +254,52 @@ namespace {
 // Rows parsed as they are read: memory is the observations, never the file's text.
 util::Expected<std::vector<TagObservation>> TracksFromReader(util::CsvReader& T) {
   std::vector<TagObservation> rows;
-  try {
-    const char* names[] = {"frame",  "time_s", "tag_id", "cx_px",  "cy_px",  "c0x_px", "c0y_px",
-                           "c1x_px", "c1y_px", "c2x_px", "c2y_px", "c3x_px", "c3y_px", "margin"};
-    std::vector<int> col;
-    for (const char* n : names) col.push_back(T.Require(n));
-    const char* pose_names[] = {"tx_mm",  "ty_mm",  "tz_mm",    "rx_rad",
-                                "ry_rad", "rz_rad", "reproj_px"};
-    std::vector<int> pcol;
-    for (const char* n : pose_names) pcol.push_back(T.Find(n));
-    const bool with_pose = std::all_of(pcol.begin(), pcol.end(), [](int c) { return c >= 0; });
-    util::CsvRow row;
-    while (T.Next(&row)) {
-      auto num = [&](int k) { return row.Number(col[static_cast<size_t>(k)]); };
-      auto integer = [&](int k, double max) {  // frame and tag_id: integers that fit
-        const double v = num(k);
-        if (v != std::floor(v) || std::abs(v) > max)
-          throw util::Error(row.where() + ": column '" + names[k] +
-                            "': expected an integer, got '" +
-                            row.cell(static_cast<size_t>(col[static_cast<size_t>(k)])) + "'");
-        return v;
-      };
-      TagObservation o;
-      o.frame = static_cast<int64_t>(integer(0, 1e15));
-      o.time_s = num(1);
-      o.detection.id = static_cast<int>(integer(2, 2147483647.0));
-      o.detection.centre_px = {num(3), num(4)};
-      for (int k = 0; k < 4; ++k)
-        o.detection.corners_px[static_cast<size_t>(k)] = {num(5 + 2 * k), num(6 + 2 * k)};
-      o.detection.margin = num(13);
-      if (with_pose) {
-        double p[7];
-        for (int k = 0; k < 7; ++k)
-          p[k] = row.Number(pcol[static_cast<size_t>(k)], /*allow_nan=*/true);
-        if (std::isfinite(p[0])) {
-          o.has_pose = true;
-          o.camera_T_tag =
-              PoseFromRvecTvec({p[3], p[4], p[5]}, {p[0] * 1e-3, p[1] * 1e-3, p[2] * 1e-3});
-          o.reproj_px = p[6];
-        }
-      }
-      util::ReserveForRows(rows, T);
-      rows.push_back(o);
-    }
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
+  const char* names[] = {"frame",  "time_s", "tag_id", "cx_px",  "cy_px",  "c0x_px", "c0y_px",
+                         "c1x_px", "c1y_px", "c2x_px", "c2y_px", "c3x_px", "c3y_px", "margin"};
+  std::vector<int> col;
+  for (const char* n : names) {
+    FGC_ASSIGN_OR_RETURN(const int c, T.Require(n));
+    col.push_back(c);
   }
-  if (!T.status().ok()) return T.status();
+  const char* pose_names[] = {"tx_mm", "ty_mm", "tz_mm", "rx_rad", "ry_rad", "rz_rad", "reproj_px"};
+  std::vector<int> pcol;
+  for (const char* n : pose_names) pcol.push_back(T.Find(n));
+  const bool with_pose = std::all_of(pcol.begin(), pcol.end(), [](int c) { return c >= 0; });
+  util::CsvRow row;
+  while (T.Next(&row)) {
+    double v[14];  // the columns of `names`, in order
+    for (int k = 0; k < 14; ++k) {
+      FGC_ASSIGN_OR_RETURN(v[k], row.Number(col[static_cast<size_t>(k)]));
+      const double max = k == 0 ? 1e15 : 2147483647.0;  // frame and tag_id: integers that fit
+      if ((k == 0 || k == 2) && (v[k] != std::floor(v[k]) || std::abs(v[k]) > max))
+        return util::InvalidArgument(
+            row.where() + ": column '" + names[k] + "': expected an integer, got '" +
+            row.cell(static_cast<size_t>(col[static_cast<size_t>(k)])) + "'");
+    }
+    TagObservation o;
+    o.frame = static_cast<int64_t>(v[0]);
+    o.time_s = v[1];
+    o.detection.id = static_cast<int>(v[2]);
+    o.detection.centre_px = {v[3], v[4]};
+    for (int k = 0; k < 4; ++k)
+      o.detection.corners_px[static_cast<size_t>(k)] = {v[5 + 2 * k], v[6 + 2 * k]};
+    o.detection.margin = v[13];
+    if (with_pose) {
+      double p[7];
+      for (int k = 0; k < 7; ++k) {
+        FGC_ASSIGN_OR_RETURN(p[k], row.Number(pcol[static_cast<size_t>(k)], /*allow_nan=*/true));
+      }
+      if (std::isfinite(p[0])) {
+        o.has_pose = true;
+        o.camera_T_tag =
+            PoseFromRvecTvec({p[3], p[4], p[5]}, {p[0] * 1e-3, p[1] * 1e-3, p[2] * 1e-3});
+        o.reproj_px = p[6];
+      }
+    }
+    util::ReserveForRows(rows, T);
+    rows.push_back(o);
+  }
+  FGC_RETURN_IF_ERROR(T.status());
   return rows;
 }
 
@@ -317,14 +314,14 @@ util::Expected<std::vector<TagObservation>> ReadTracksCsv(const std::string& pat
   util::CsvReadOptions ro = TracksCsvOptions();
   ro.progress_label = "read " + std::filesystem::path(path).filename().string();
   auto reader = util::CsvReader::Open(path, ro);
-  if (!reader.ok()) return reader.status();
+  FGC_RETURN_IF_ERROR(reader);
   return TracksFromReader(*reader);
 }
 
 util::Expected<std::vector<TagObservation>> ParseTracksCsv(const std::string& text,
                                                            const std::string& source) {
   auto reader = util::CsvReader::FromString(text, source, TracksCsvOptions());
-  if (!reader.ok()) return reader.status();
+  FGC_RETURN_IF_ERROR(reader);
   return TracksFromReader(*reader);
 }
 

@@ -307,11 +307,7 @@ util::Status SaveCalibration(const std::string& path, const CameraCalibrationSum
     fr.at<int>(0, static_cast<int>(i)) = static_cast<int>(summary.views[i].frame);
   }
   fs << "per_view_errors" << per << "view_frames" << fr;
-  try {
-    util::WriteFileAtomic(path, fs.releaseAndGetString());
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
-  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, fs.releaseAndGetString()));
   return util::Status::Ok();
 }
 

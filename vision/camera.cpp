@@ -81,9 +81,8 @@ CameraModel CameraModel::FromFov(int width, int height, double hfov_deg) {
 
 util::Expected<CameraModel> LoadCamera(const std::string& path) {
   // OpenCV reads the file itself: check it first (not a regular file, over 16 MiB).
-  if (auto st = util::CheckYamlFile(path, "a camera file (YAML)", path + ": no such camera file");
-      !st.ok())
-    return st;
+  FGC_RETURN_IF_ERROR(
+      util::CheckYamlFile(path, "a camera file (YAML)", path + ": no such camera file"));
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ))
@@ -150,13 +149,13 @@ util::Expected<CameraModel> LoadCamera(const std::string& path) {
     for (int i = 0; i < D.cols; ++i) c.distortion.push_back(D.at<double>(0, i));
   }
   util::Status s = c.Validate(path);
-  if (!s.ok()) return s;
+  FGC_RETURN_IF_ERROR(s);
   return c;
 }
 
 util::Status SaveCamera(const std::string& path, const CameraModel& camera) {
   util::Status s = camera.Validate(path);
-  if (!s.ok()) return s;
+  FGC_RETURN_IF_ERROR(s);
   // FileStorage picks the format from the name, so write YAML to memory and
   // store it atomically.
   cv::FileStorage fs(
@@ -166,11 +165,7 @@ util::Status SaveCamera(const std::string& path, const CameraModel& camera) {
   fs << "distortion_coefficients" << camera.D();
   if (camera.rms_px >= 0) fs << "rms" << camera.rms_px;
   std::string text = fs.releaseAndGetString();
-  try {
-    util::WriteFileAtomic(path, text);
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
-  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, text));
   return util::Status::Ok();
 }
 

@@ -330,7 +330,7 @@ struct TrackerImpl {
     for (int i = 0; i < static_cast<int>(seeds.size()); ++i) {
       if (seeds[i].frame == frame) {
         util::Status st = StartSeed(i, grey, fwd);
-        if (!st.ok()) return st;
+        FGC_RETURN_IF_ERROR(st);
       }
     }
     if (frame <= max_seed && max_seed > first) cache.push_back(grey);
@@ -357,7 +357,7 @@ struct TrackerImpl {
         for (int i = 0; i < static_cast<int>(seeds.size()); ++i) {
           if (seeds[i].frame == k + 1) {
             util::Status st = StartSeed(i, cache[k + 1 - first], bwd);
-            if (!st.ok()) return st;
+            FGC_RETURN_IF_ERROR(st);
           }
           if (seeds[i].frame > k) ids.push_back(i);
         }
@@ -399,7 +399,7 @@ util::Status PointTracker::Check(const PointTrackerOptions& options,
                                  const std::vector<PointSeed>& seeds, int64_t first_frame,
                                  int64_t last_frame) {
   util::Status st = options.Validate();
-  if (!st.ok()) return st;
+  FGC_RETURN_IF_ERROR(st);
   if (seeds.empty()) return util::InvalidArgument("point tracker: no seed points given");
   if (first_frame < 0) return util::InvalidArgument("point tracker: first frame must be >= 0");
   if (last_frame >= 0 && last_frame < first_frame)
@@ -423,7 +423,9 @@ util::Status PointTracker::Check(const PointTrackerOptions& options,
 PointTracker::PointTracker(const PointTrackerOptions& options, std::vector<PointSeed> seeds,
                            int64_t first_frame, int64_t last_frame)
     : impl_(std::make_unique<detail::TrackerImpl>()) {
-  util::ThrowIfError(Check(options, seeds, first_frame, last_frame));
+  // Callers validate first (TrackPoints returns the error); here it is a programmer error.
+  const util::Status valid = Check(options, seeds, first_frame, last_frame);
+  FGC_CHECK(valid.ok(), valid.message());
   auto& m = *impl_;
   m.opt = options;
   m.seeds = std::move(seeds);
@@ -451,12 +453,12 @@ util::Expected<PointTracks> TrackPoints(const std::vector<cv::Mat>& frames,
                                         const PointTrackerOptions& options, int64_t first_frame) {
   util::Status st = PointTracker::Check(options, seeds, first_frame,
                                         first_frame + static_cast<int64_t>(frames.size()) - 1);
-  if (!st.ok()) return st;
+  FGC_RETURN_IF_ERROR(st);
   PointTracker tracker(options, seeds, first_frame,
                        first_frame + static_cast<int64_t>(frames.size()) - 1);
   for (std::size_t i = 0; i < frames.size(); ++i) {
     st = tracker.AddFrame(first_frame + static_cast<int64_t>(i), frames[i]);
-    if (!st.ok()) return st;
+    FGC_RETURN_IF_ERROR(st);
   }
   return tracker.Finish();
 }
@@ -490,11 +492,7 @@ std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero)
 
 util::Status WriteXyptsCsv(const std::string& path, const PointTracks& tracks,
                            bool rows_from_frame_zero) {
-  try {
-    util::WriteFileAtomic(path, FormatXyptsCsv(tracks, rows_from_frame_zero));
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
-  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, FormatXyptsCsv(tracks, rows_from_frame_zero)));
   return util::Status::Ok();
 }
 

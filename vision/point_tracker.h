@@ -149,7 +149,7 @@ class PointTracker {
   // Frames first_frame..last_frame (0-based, inclusive) will be added in order.
   // Checks the options and that every seed frame lies in the range; the
   // position of a seed is checked against the image size in AddFrame().
-  // Throws util::Error on bad options or seeds (use Check() to get a Status).
+  // Bad options or seeds are a programmer error here (FGC_CHECK): call Check() first.
   PointTracker(const PointTrackerOptions& options, std::vector<PointSeed> seeds,
                int64_t first_frame, int64_t last_frame);
   ~PointTracker();

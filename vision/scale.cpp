@@ -52,22 +52,18 @@ util::Expected<PlanarScale> ScaleFromTag(const std::vector<TagObservation>& rows
 util::Status WritePlanarTracksCsv(const std::string& path, const std::vector<TagObservation>& rows,
                                   const PlanarScale& scale) {
   using util::FormatDouble;
-  try {
-    util::AtomicFileWriter w(path);
-    w.stream() << "frame,time_s,tag_id,x_mm,y_mm,dx_mm,dy_mm\n";
-    std::map<int, cv::Point2d> first;
-    for (const auto& o : rows) {
-      const cv::Point2d p = o.detection.centre_px * scale.mm_per_px;
-      auto it = first.emplace(o.detection.id, p).first;
-      w.stream() << o.frame << ',' << FormatDouble(o.time_s) << ',' << o.detection.id << ','
-                 << FormatDouble(p.x) << ',' << FormatDouble(p.y) << ','
-                 << FormatDouble(p.x - it->second.x) << ',' << FormatDouble(p.y - it->second.y)
-                 << '\n';
-    }
-    w.Commit();
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
+  util::AtomicFileWriter w(path);
+  w.stream() << "frame,time_s,tag_id,x_mm,y_mm,dx_mm,dy_mm\n";
+  std::map<int, cv::Point2d> first;
+  for (const auto& o : rows) {
+    const cv::Point2d p = o.detection.centre_px * scale.mm_per_px;
+    auto it = first.emplace(o.detection.id, p).first;
+    w.stream() << o.frame << ',' << FormatDouble(o.time_s) << ',' << o.detection.id << ','
+               << FormatDouble(p.x) << ',' << FormatDouble(p.y) << ','
+               << FormatDouble(p.x - it->second.x) << ',' << FormatDouble(p.y - it->second.y)
+               << '\n';
   }
+  FGC_RETURN_IF_ERROR(w.Commit());
   return util::Status::Ok();
 }
 

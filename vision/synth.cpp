@@ -44,8 +44,10 @@ Eigen::Vector3d TagCorner(int k, double s) {
 TagRenderer::TagRenderer(const CameraModel& camera, const std::string& family,
                          const SynthRenderOptions& options)
     : camera_(camera), family_(family), options_(options) {
-  util::ThrowIfError(camera.Validate("synth camera"));
-  util::ThrowIfError(options.Validate());
+  // Callers validate first (WriteSynthVideo returns these errors); here they are programmer errors.
+  const util::Status camera_ok = camera.Validate("synth camera"), options_ok = options.Validate();
+  FGC_CHECK(camera_ok.ok(), camera_ok.message());
+  FGC_CHECK(options_ok.ok(), options_ok.message());
   FGC_CHECK(IsSupportedTagFamily(family), "unknown tag family " + family);
   AprilTagBitmap(family, 0, &black_cells_);
   if (camera.has_distortion()) {
@@ -255,14 +257,10 @@ const char* kTruthHeader =
 }  // namespace
 
 util::Status WriteGroundTruthCsv(const std::string& path, const std::vector<TagTruth>& rows) {
-  try {
-    util::AtomicFileWriter w(path);
-    w.stream() << kTruthHeader;
-    for (const auto& t : rows) WriteTruthRow(w.stream(), t);
-    w.Commit();
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
-  }
+  util::AtomicFileWriter w(path);
+  w.stream() << kTruthHeader;
+  for (const auto& t : rows) WriteTruthRow(w.stream(), t);
+  FGC_RETURN_IF_ERROR(w.Commit());
   return util::Status::Ok();
 }
 
@@ -270,30 +268,33 @@ util::Expected<std::vector<TagTruth>> ReadGroundTruthCsv(const std::string& path
   auto table = util::ReadCsv(path);
   if (!table.ok()) return table.status();
   std::vector<TagTruth> rows;
-  try {
-    const auto& T = *table;
-    const char* names[] = {"frame",  "time_s", "tag_id", "size_mm", "cx_px",  "cy_px",  "c0x_px",
-                           "c0y_px", "c1x_px", "c1y_px", "c2x_px",  "c2y_px", "c3x_px", "c3y_px",
-                           "tx_mm",  "ty_mm",  "tz_mm",  "rx_rad",  "ry_rad", "rz_rad", "in_view"};
-    std::vector<int> col;
-    for (const char* n : names) col.push_back(T.Require(n));
-    for (size_t i = 0; i < T.rows.size(); ++i) {
-      auto num = [&](int k) { return T.Number(i, col[static_cast<size_t>(k)]); };
-      TagTruth t;
-      t.frame = static_cast<int64_t>(num(0));
-      t.time_s = num(1);
-      t.id = static_cast<int>(num(2));
-      t.size_m = num(3) * 1e-3;
-      t.centre_px = {num(4), num(5)};
-      for (int k = 0; k < 4; ++k)
-        t.corners_px[static_cast<size_t>(k)] = {num(6 + 2 * k), num(7 + 2 * k)};
-      t.camera_T_tag = PoseFromRvecTvec({num(17), num(18), num(19)},
-                                        {num(14) * 1e-3, num(15) * 1e-3, num(16) * 1e-3});
-      t.in_view = num(20) != 0;
-      rows.push_back(t);
+  const auto& T = *table;
+  const char* names[] = {"frame",  "time_s", "tag_id", "size_mm", "cx_px",  "cy_px",  "c0x_px",
+                         "c0y_px", "c1x_px", "c1y_px", "c2x_px",  "c2y_px", "c3x_px", "c3y_px",
+                         "tx_mm",  "ty_mm",  "tz_mm",  "rx_rad",  "ry_rad", "rz_rad", "in_view"};
+  std::vector<int> col;
+  for (const char* n : names) {
+    FGC_ASSIGN_OR_RETURN(const int c, T.Require(n));
+    col.push_back(c);
+  }
+  for (size_t i = 0; i < T.rows.size(); ++i) {
+    double v[21];  // the columns of `names`, in order
+    for (int k = 0; k < 21; ++k) {
+      FGC_ASSIGN_OR_RETURN(v[k], T.Number(i, col[static_cast<size_t>(k)]));
     }
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
+    auto num = [&](int k) { return v[k]; };
+    TagTruth t;
+    t.frame = static_cast<int64_t>(num(0));
+    t.time_s = num(1);
+    t.id = static_cast<int>(num(2));
+    t.size_m = num(3) * 1e-3;
+    t.centre_px = {num(4), num(5)};
+    for (int k = 0; k < 4; ++k)
+      t.corners_px[static_cast<size_t>(k)] = {num(6 + 2 * k), num(7 + 2 * k)};
+    t.camera_T_tag = PoseFromRvecTvec({num(17), num(18), num(19)},
+                                      {num(14) * 1e-3, num(15) * 1e-3, num(16) * 1e-3});
+    t.in_view = num(20) != 0;
+    rows.push_back(t);
   }
   return rows;
 }
@@ -418,10 +419,13 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
         fs::remove(folder_path, ec);
       }
     }
-    util::CommitTempFile(temp, folder ? folder_path : video_path);
   } catch (const std::exception& e) {
     cleanup();
     return util::IoError(e.what());
+  }
+  if (util::Status c = util::CommitTempFile(temp, folder ? folder_path : video_path); !c.ok()) {
+    cleanup();
+    return c;
   }
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
@@ -665,13 +669,20 @@ util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
       auto table = util::ReadCsv(pp.string());
       if (!table.ok()) return table.status();
       const auto& T = *table;
-      const int cf = T.Require("frame"), ci = T.Require("tag_id");
-      const int ct[3] = {T.Require("tx_mm"), T.Require("ty_mm"), T.Require("tz_mm")};
-      const int cr[3] = {T.Require("rx_rad"), T.Require("ry_rad"), T.Require("rz_rad")};
+      int c[8];  // frame, tag_id, tx, ty, tz, rx, ry, rz
+      const char* names[8] = {"frame", "tag_id", "tx_mm",  "ty_mm",
+                              "tz_mm", "rx_rad", "ry_rad", "rz_rad"};
+      for (int k = 0; k < 8; ++k) {
+        FGC_ASSIGN_OR_RETURN(c[k], T.Require(names[k]));
+      }
       std::map<int, bool> cleared;
       for (size_t i = 0; i < T.rows.size(); ++i) {
-        const int f = static_cast<int>(T.Number(i, cf));
-        const int id = static_cast<int>(T.Number(i, ci));
+        double v[8];
+        for (int k = 0; k < 8; ++k) {
+          FGC_ASSIGN_OR_RETURN(v[k], T.Number(i, c[k]));
+        }
+        const int f = static_cast<int>(v[0]);
+        const int id = static_cast<int>(v[1]);
         const std::string where = pp.string() + ":" + std::to_string(T.line_numbers[i]);
         if (f < 0 || f >= nframes)
           throw SceneError(where + ": frame " + std::to_string(f) + " outside 0.." +
@@ -686,9 +697,8 @@ util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
         TagPlacement p;
         p.id = id;
         p.size_m = sizes[id];
-        p.camera_T_tag = PoseFromRvecTvec(
-            {T.Number(i, cr[0]), T.Number(i, cr[1]), T.Number(i, cr[2])},
-            {T.Number(i, ct[0]) * 1e-3, T.Number(i, ct[1]) * 1e-3, T.Number(i, ct[2]) * 1e-3});
+        p.camera_T_tag =
+            PoseFromRvecTvec({v[5], v[6], v[7]}, {v[2] * 1e-3, v[3] * 1e-3, v[4] * 1e-3});
         scene.frames[static_cast<size_t>(f)].push_back(p);
       }
     }
@@ -698,8 +708,6 @@ util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
             {id, sizes[id], poses[static_cast<size_t>(f)]});
   } catch (const SceneError& e) {
     return util::InvalidArgument(path + ": " + e.what());
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
   } catch (const YAML::Exception& e) {
     return util::InvalidArgument(path + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

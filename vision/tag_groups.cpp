@@ -18,17 +18,15 @@ util::Expected<TagGroup> ParseTagGroup(const std::string& spec) {
     return util::InvalidArgument("group '" + spec + "': expected NAME=ID,ID,... (e.g. body=0,1,2)");
   TagGroup g;
   g.name = util::Trim(spec.substr(0, eq));
-  try {
-    for (double v : util::ParseDoubleList(spec.substr(eq + 1), "group " + g.name)) {
-      if (v < 0 || v != std::floor(v))
-        return util::InvalidArgument("group " + g.name + ": tag ids must be integers >= 0");
-      if (std::find(g.tag_ids.begin(), g.tag_ids.end(), static_cast<int>(v)) != g.tag_ids.end())
-        return util::InvalidArgument("group " + g.name + ": tag " +
-                                     std::to_string(static_cast<int>(v)) + " listed twice");
-      g.tag_ids.push_back(static_cast<int>(v));
-    }
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> ids,
+                       util::ParseDoubleList(spec.substr(eq + 1), "group " + g.name));
+  for (double v : ids) {
+    if (v < 0 || v != std::floor(v))
+      return util::InvalidArgument("group " + g.name + ": tag ids must be integers >= 0");
+    if (std::find(g.tag_ids.begin(), g.tag_ids.end(), static_cast<int>(v)) != g.tag_ids.end())
+      return util::InvalidArgument("group " + g.name + ": tag " +
+                                   std::to_string(static_cast<int>(v)) + " listed twice");
+    g.tag_ids.push_back(static_cast<int>(v));
   }
   if (g.tag_ids.empty()) return util::InvalidArgument("group " + g.name + ": no tag ids");
   return g;
@@ -200,44 +198,40 @@ util::Expected<GroupTrackResult> ComputeGroupPoses(const std::vector<TagObservat
       result.group_poses.push_back(std::move(*gp));
     }
   });
-  if (!status.ok()) return status;
+  FGC_RETURN_IF_ERROR(status);
   return result;
 }
 
 util::Status WriteGroupCsv(const std::string& path, const GroupTrackResult& result) {
   using util::FormatDouble;
-  try {
-    util::AtomicFileWriter w(path);
-    std::ostream& os = w.stream();
-    os << "frame,time_s,group,kind,tag_id,n_tags,tx_mm,ty_mm,tz_mm,rx_rad,ry_rad,rz_rad,reproj_"
-          "px\n";
-    auto pose = [&](const Eigen::Isometry3d& T) {
-      cv::Vec3d r, t;
-      PoseToRvecTvec(T, &r, &t);
-      os << ',' << FormatDouble(t[0] * 1e3) << ',' << FormatDouble(t[1] * 1e3) << ','
-         << FormatDouble(t[2] * 1e3) << ',' << FormatDouble(r[0]) << ',' << FormatDouble(r[1])
-         << ',' << FormatDouble(r[2]);
-    };
-    size_t j = 0;
-    for (const auto& g : result.group_poses) {
-      os << g.frame << ',' << FormatDouble(g.time_s) << ',' << util::CsvField(g.group)
-         << ",camera_T_group,-1," << g.n_tags;
-      pose(g.camera_T_group);
+  util::AtomicFileWriter w(path);
+  std::ostream& os = w.stream();
+  os << "frame,time_s,group,kind,tag_id,n_tags,tx_mm,ty_mm,tz_mm,rx_rad,ry_rad,rz_rad,reproj_"
+        "px\n";
+  auto pose = [&](const Eigen::Isometry3d& T) {
+    cv::Vec3d r, t;
+    PoseToRvecTvec(T, &r, &t);
+    os << ',' << FormatDouble(t[0] * 1e3) << ',' << FormatDouble(t[1] * 1e3) << ','
+       << FormatDouble(t[2] * 1e3) << ',' << FormatDouble(r[0]) << ',' << FormatDouble(r[1]) << ','
+       << FormatDouble(r[2]);
+  };
+  size_t j = 0;
+  for (const auto& g : result.group_poses) {
+    os << g.frame << ',' << FormatDouble(g.time_s) << ',' << util::CsvField(g.group)
+       << ",camera_T_group,-1," << g.n_tags;
+    pose(g.camera_T_group);
+    os << ',' << FormatDouble(g.reproj_px, 6) << '\n';
+    // Relative poses of this frame and group follow their group pose.
+    while (j < result.relative_poses.size() && result.relative_poses[j].frame == g.frame &&
+           result.relative_poses[j].group == g.group) {
+      const auto& r = result.relative_poses[j++];
+      os << r.frame << ',' << FormatDouble(r.time_s) << ',' << util::CsvField(r.group)
+         << ",group_T_tag," << r.tag_id << ',' << g.n_tags;
+      pose(r.group_T_tag);
       os << ',' << FormatDouble(g.reproj_px, 6) << '\n';
-      // Relative poses of this frame and group follow their group pose.
-      while (j < result.relative_poses.size() && result.relative_poses[j].frame == g.frame &&
-             result.relative_poses[j].group == g.group) {
-        const auto& r = result.relative_poses[j++];
-        os << r.frame << ',' << FormatDouble(r.time_s) << ',' << util::CsvField(r.group)
-           << ",group_T_tag," << r.tag_id << ',' << g.n_tags;
-        pose(r.group_T_tag);
-        os << ',' << FormatDouble(g.reproj_px, 6) << '\n';
-      }
     }
-    w.Commit();
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
   }
+  FGC_RETURN_IF_ERROR(w.Commit());
   return util::Status::Ok();
 }
 

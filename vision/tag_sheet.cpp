@@ -118,7 +118,7 @@ util::Expected<TagSheetLayout> LayoutTagSheet(const std::string& family,
                                               const TagSheetOptions& o) {
   if (!IsSupportedTagFamily(family))
     return util::InvalidArgument("unknown tag family '" + family + "'");
-  if (util::Status s = CheckPage(o); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(CheckPage(o));
   if (tags.empty()) return util::InvalidArgument("tag sheet: no tags requested");
   const int ncodes = TagFamilySize(family);
   TagSheetLayout l;
@@ -164,8 +164,8 @@ util::Expected<TagSheetLayout> LayoutAprilGrid(const CalibrationBoard& board,
     return util::InvalidArgument(
         "tag sheet: only aprilgrid boards are printed (print a "
         "chessboard with any chessboard generator)");
-  if (util::Status s = board.Validate("tag sheet board"); !s.ok()) return s;
-  if (util::Status s = CheckPage(o); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(board.Validate("tag sheet board"));
+  FGC_RETURN_IF_ERROR(CheckPage(o));
   const int ncodes = TagFamilySize(board.family);
   const int last = board.start_id + board.tag_rows * board.tag_cols - 1;
   if (board.start_id < 0 || last >= ncodes)
@@ -327,11 +327,7 @@ util::Status WritePngWithDpi(const std::string& path, const cv::Mat& image, doub
   chunk.push_back(1);  // unit: metre
   PutU32(&chunk, Crc32(chunk.data() + 4, chunk.size() - 4) ^ 0xffffffffu);
   png.insert(png.begin() + 33, chunk.begin(), chunk.end());
-  try {
-    util::WriteFileAtomic(path, std::string(png.begin(), png.end()));
-  } catch (const std::exception& e) {
-    return util::IoError(e.what());
-  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, std::string(png.begin(), png.end())));
   return {};
 }
 

@@ -68,7 +68,7 @@ util::Expected<double> DetectPeriod(const std::array<std::vector<double>, 3>& se
 }
 
 util::Expected<AttitudeSummary> AnalyseAttitude(const ImuLog& log, const AttitudeOptions& o) {
-  if (auto st = o.Validate(); !st.ok()) return st;
+  FGC_RETURN_IF_ERROR(o.Validate());
   AttitudeSummary s;
   s.source = log.source;
   if (log.time_s.size() < 2) return util::InvalidArgument(log.source + ": fewer than 2 samples");

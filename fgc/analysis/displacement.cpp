@@ -64,7 +64,7 @@ class Interpolator {
 }  // namespace
 
 util::Expected<DisplacementSummary> AnalyseDisplacement(Track tr, const DisplacementOptions& o) {
-  if (auto st = o.Validate(); !st.ok()) return st;
+  FGC_RETURN_IF_ERROR(o.Validate());
   DisplacementSummary s;
   s.source = tr.source;
   // Longest run of consecutive valid frames (the first one on ties).

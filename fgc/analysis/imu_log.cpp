@@ -123,74 +123,75 @@ util::Expected<ImuLog> ParseImuLog(util::CsvReader& t) {
   std::vector<double> time;
   std::array<std::vector<double>, 3> ang, gyr;
   std::size_t rows = 0;
-  try {
-    double prev_raw = std::nan(""), offset = 0;
-    util::CsvRow row;
-    while (t.Next(&row)) {
-      ++rows;
-      // A last line without a line end and with fewer fields than the header was cut while the
-      // logger wrote it; its last field may be a truncated number, so do not use it.
-      if (row.unterminated() && row.fields_on_line() < header.size())
-        throw util::Error(row.where() + ": the last line stops after " +
-                          std::to_string(row.fields_on_line()) + " of " +
-                          std::to_string(header.size()) +
-                          " fields without a line end (file cut mid-line?); expected complete "
-                          "rows");
-      double ts = 0;
-      if (static_cast<std::size_t>(ct) >= row.size())
-        throw util::Error(row.where() + ": time column missing (file cut mid-line?)");
-      if (time_of_day) {
-        const std::string cell = row.cell(static_cast<std::size_t>(ct));
-        if (!ParseTimeOfDay(cell, &ts)) {
-          if (!util::ParseDouble(cell, &ts))  // a numeric time column (seconds)
-            throw util::Error(row.where() + ": column '" + header[ct] +
-                              "': expected a time of day HH:MM:SS.mmm, got '" + cell + "'");
-        }
-        // Time of day runs over midnight: a backwards jump of more than half a day.
-        if (!std::isnan(prev_raw) && ts < prev_raw - kDay_s / 2) {
-          offset += kDay_s;
-          ++log.midnight_wraps;
-        }
-        prev_raw = ts;
-        ts += offset;
-      } else {
-        ts = row.Number(ct);
+  double prev_raw = std::nan(""), offset = 0;
+  util::CsvRow row;
+  while (t.Next(&row)) {
+    ++rows;
+    // A last line without a line end and with fewer fields than the header was cut while the
+    // logger wrote it; its last field may be a truncated number, so do not use it.
+    if (row.unterminated() && row.fields_on_line() < header.size())
+      return util::InvalidArgument(
+          row.where() + ": the last line stops after " + std::to_string(row.fields_on_line()) +
+          " of " + std::to_string(header.size()) +
+          " fields without a line end (file cut mid-line?); expected complete "
+          "rows");
+    double ts = 0;
+    if (static_cast<std::size_t>(ct) >= row.size())
+      return util::InvalidArgument(row.where() + ": time column missing (file cut mid-line?)");
+    if (time_of_day) {
+      const std::string cell = row.cell(static_cast<std::size_t>(ct));
+      if (!ParseTimeOfDay(cell, &ts)) {
+        if (!util::ParseDouble(cell, &ts))  // a numeric time column (seconds)
+          return util::InvalidArgument(row.where() + ": column '" + header[ct] +
+                                       "': expected a time of day HH:MM:SS.mmm, got '" + cell +
+                                       "'");
       }
-      std::array<double, 3> a{}, g{};
-      for (int k = 0; k < 3; ++k) {
-        a[k] = row.Number(ca[k]) * kDegToRad;
-        if (!(std::abs(a[k]) <= kMaxAngle_deg * kDegToRad))
-          throw util::Error(row.where() + ": column '" + header[ca[k]] + "': angle " +
-                            row.cell(static_cast<std::size_t>(ca[k])) +
-                            " out of range (|angle| <= 1e6 deg)");
-        if (!log.gyro_from_angles) g[k] = row.Number(cg[k]) * kDegToRad;
+      // Time of day runs over midnight: a backwards jump of more than half a day.
+      if (!std::isnan(prev_raw) && ts < prev_raw - kDay_s / 2) {
+        offset += kDay_s;
+        ++log.midnight_wraps;
       }
-      if (!std::isfinite(ts)) throw util::Error(row.where() + ": time is not finite");
-      if (!time.empty() && !(ts > time.back())) {  // repeated PC stamp: keep the first
-        ++log.dropped_samples;
-        continue;
-      }
-      util::ReserveForRows(time, t);
-      time.push_back(ts);
-      for (int k = 0; k < 3; ++k) {
-        // Unwrap: the logger reports angles in (-180, 180].
-        double v = a[k];
-        if (!ang[k].empty()) {
-          const double prev = ang[k].back();
-          if (std::abs(v - prev) > 3 * M_PI) v -= 2 * M_PI * std::round((v - prev) / (2 * M_PI));
-          while (v - prev > M_PI) v -= 2 * M_PI;
-          while (v - prev < -M_PI) v += 2 * M_PI;
-        }
-        util::ReserveForRows(ang[k], t);
-        util::ReserveForRows(gyr[k], t);
-        ang[k].push_back(v);
-        gyr[k].push_back(g[k]);
+      prev_raw = ts;
+      ts += offset;
+    } else {
+      FGC_ASSIGN_OR_RETURN(ts, row.Number(ct));
+    }
+    std::array<double, 3> a{}, g{};
+    for (int k = 0; k < 3; ++k) {
+      FGC_ASSIGN_OR_RETURN(const double angle_deg, row.Number(ca[k]));
+      a[k] = angle_deg * kDegToRad;
+      if (!(std::abs(a[k]) <= kMaxAngle_deg * kDegToRad))
+        return util::InvalidArgument(row.where() + ": column '" + header[ca[k]] + "': angle " +
+                                     row.cell(static_cast<std::size_t>(ca[k])) +
+                                     " out of range (|angle| <= 1e6 deg)");
+      if (!log.gyro_from_angles) {
+        FGC_ASSIGN_OR_RETURN(const double rate_deg_s, row.Number(cg[k]));
+        g[k] = rate_deg_s * kDegToRad;
       }
     }
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
+    if (!std::isfinite(ts)) return util::InvalidArgument(row.where() + ": time is not finite");
+    if (!time.empty() && !(ts > time.back())) {  // repeated PC stamp: keep the first
+      ++log.dropped_samples;
+      continue;
+    }
+    util::ReserveForRows(time, t);
+    time.push_back(ts);
+    for (int k = 0; k < 3; ++k) {
+      // Unwrap: the logger reports angles in (-180, 180].
+      double v = a[k];
+      if (!ang[k].empty()) {
+        const double prev = ang[k].back();
+        if (std::abs(v - prev) > 3 * M_PI) v -= 2 * M_PI * std::round((v - prev) / (2 * M_PI));
+        while (v - prev > M_PI) v -= 2 * M_PI;
+        while (v - prev < -M_PI) v += 2 * M_PI;
+      }
+      util::ReserveForRows(ang[k], t);
+      util::ReserveForRows(gyr[k], t);
+      ang[k].push_back(v);
+      gyr[k].push_back(g[k]);
+    }
   }
-  if (!t.status().ok()) return t.status();
+  FGC_RETURN_IF_ERROR(t.status());
   if (rows == 0) return util::InvalidArgument(t.source() + ": no data rows after the header");
   if (time.size() < 2)
     return util::InvalidArgument(t.source() + ": fewer than 2 samples with increasing time");
@@ -214,7 +215,7 @@ util::Expected<ImuLog> ParseImuLog(util::CsvReader& t) {
 
 util::Expected<ImuLog> ParseImuLogText(const std::string& text, const std::string& source) {
   auto reader = util::CsvReader::FromString(text, source);
-  if (!reader.ok()) return reader.status();
+  FGC_RETURN_IF_ERROR(reader);
   return ParseImuLog(*reader);
 }
 
@@ -223,7 +224,7 @@ util::Expected<ImuLog> ReadImuLog(const std::string& path) {
   ro.what = "an IMU log (CSV)";
   ro.progress_label = "read " + std::filesystem::path(path).filename().string();
   auto reader = util::CsvReader::Open(path, ro);
-  if (!reader.ok()) return reader.status();
+  FGC_RETURN_IF_ERROR(reader);
   return ParseImuLog(*reader);
 }
 

@@ -28,7 +28,7 @@ std::string PhaseAttitude::BriefReport() const {
 }
 
 util::Expected<PhaseAttitude> FoldAttitude(const AttitudeSummary& s, const PhaseFoldOptions& o) {
-  if (util::Status st = o.Validate(); !st.ok()) return st;
+  FGC_RETURN_IF_ERROR(o.Validate());
   if (s.cycles < 1 || !(s.period_s > 0))
     return util::InvalidArgument(s.source + ": no analysed cycle to fold");
   PhaseAttitude f;

@@ -34,22 +34,19 @@ util::Expected<Track> ParseXypts(util::CsvReader& t, const TrackReadOptions& o) 
     return util::InvalidArgument(t.source() + ": point " + std::to_string(o.point) +
                                  " not in the file: missing column '" + p + (cx < 0 ? "X" : "Y") +
                                  "' (found: " + t.HeaderList() + ")");
-  try {
-    util::CsvRow row;
-    while (t.Next(&row)) {
-      // DLTdv writes trailing NaN cells, never drops them; a short row is a cut file.
-      const double x = row.Number(cx, /*allow_nan=*/true), y = row.Number(cy, true);
-      util::ReserveForRows(tr.time_s, t);
-      util::ReserveForRows(tr.x_m, t);
-      util::ReserveForRows(tr.y_up_m, t);
-      tr.time_s.push_back(static_cast<double>(tr.x_m.size()) / o.fps);
-      tr.x_m.push_back(x * o.m_per_px);
-      tr.y_up_m.push_back(-y * o.m_per_px);
-    }
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
+  util::CsvRow row;
+  while (t.Next(&row)) {
+    // DLTdv writes trailing NaN cells, never drops them; a short row is a cut file.
+    FGC_ASSIGN_OR_RETURN(const double x, row.Number(cx, /*allow_nan=*/true));
+    FGC_ASSIGN_OR_RETURN(const double y, row.Number(cy, true));
+    util::ReserveForRows(tr.time_s, t);
+    util::ReserveForRows(tr.x_m, t);
+    util::ReserveForRows(tr.y_up_m, t);
+    tr.time_s.push_back(static_cast<double>(tr.x_m.size()) / o.fps);
+    tr.x_m.push_back(x * o.m_per_px);
+    tr.y_up_m.push_back(-y * o.m_per_px);
   }
-  if (!t.status().ok()) return t.status();
+  FGC_RETURN_IF_ERROR(t.status());
   return tr;
 }
 
@@ -68,49 +65,46 @@ util::Expected<Track> ParseFgcTrack(util::CsvReader& t, const TrackReadOptions& 
   std::set<int> ids;         // tags in the file, for messages (the first 1000)
   bool more_ids = false;
   int tag = o.tag_id;  // -1: the first tag in the file, as long as it is the only one
-  try {
-    util::CsvRow row;
-    while (t.Next(&row)) {
-      const double id = row.Number(cid, /*allow_nan=*/true);
-      if (!std::isfinite(id) || id != std::floor(id) || std::abs(id) > INT_MAX)
-        throw util::Error(row.where() + ": column 'tag_id': expected an integer tag id");
-      const int idi = static_cast<int>(id);
-      if (ids.size() < 1000)
-        ids.insert(idi);
-      else if (!ids.count(idi))
-        more_ids = true;
-      if (o.tag_id < 0 && tag < 0) tag = idi;
-      if (idi != tag) continue;
-      if (o.tag_id < 0 && ids.size() > 1) continue;  // several tags: an error after the scan
-      const double f = row.Number(cf, true);
-      if (!std::isfinite(f) || f != std::floor(f) || f < 0 || f > 1e15)
-        throw util::Error(row.where() + ": column 'frame': expected a 0-based frame number");
-      const long fl = static_cast<long>(f);
-      Row r;
-      r.time = row.Number(ct, true);
-      if (tr.metric_from_file) {
-        r.x = row.Number(ctx, true) * 1e-3;
-        r.y = -row.Number(cty, true) * 1e-3;  // camera y points down in the image
-      } else {
-        r.x = row.Number(ccx, true) * o.m_per_px;
-        r.y = -row.Number(ccy, true) * o.m_per_px;
-      }
-      if (!rows.empty()) {
-        const long first = std::min(rows.begin()->first, fl),
-                   last = std::max(rows.rbegin()->first, fl);
-        if (last - first >= kMaxFrameSpan)
-          throw util::Error(row.where() + ": tag " + std::to_string(tag) + " spans frames " +
-                            std::to_string(first) + ".." + std::to_string(last) + ", more than " +
-                            std::to_string(kMaxFrameSpan) + " frames");
-      }
-      if (!rows.emplace(fl, r).second)
-        throw util::Error(row.where() + ": frame " + std::to_string(fl) +
-                          " appears twice for tag " + std::to_string(tag));
+  util::CsvRow row;
+  while (t.Next(&row)) {
+    FGC_ASSIGN_OR_RETURN(const double id, row.Number(cid, /*allow_nan=*/true));
+    if (!std::isfinite(id) || id != std::floor(id) || std::abs(id) > INT_MAX)
+      return util::InvalidArgument(row.where() + ": column 'tag_id': expected an integer tag id");
+    const int idi = static_cast<int>(id);
+    if (ids.size() < 1000)
+      ids.insert(idi);
+    else if (!ids.count(idi))
+      more_ids = true;
+    if (o.tag_id < 0 && tag < 0) tag = idi;
+    if (idi != tag) continue;
+    if (o.tag_id < 0 && ids.size() > 1) continue;  // several tags: an error after the scan
+    FGC_ASSIGN_OR_RETURN(const double f, row.Number(cf, true));
+    if (!std::isfinite(f) || f != std::floor(f) || f < 0 || f > 1e15)
+      return util::InvalidArgument(row.where() +
+                                   ": column 'frame': expected a 0-based frame number");
+    const long fl = static_cast<long>(f);
+    Row r;
+    FGC_ASSIGN_OR_RETURN(r.time, row.Number(ct, true));
+    const bool mm = tr.metric_from_file;
+    FGC_ASSIGN_OR_RETURN(const double x, row.Number(mm ? ctx : ccx, true));
+    FGC_ASSIGN_OR_RETURN(const double y, row.Number(mm ? cty : ccy, true));
+    const double scale = mm ? 1e-3 : o.m_per_px;
+    r.x = x * scale;
+    r.y = -y * scale;  // camera y points down in the image
+    if (!rows.empty()) {
+      const long first = std::min(rows.begin()->first, fl),
+                 last = std::max(rows.rbegin()->first, fl);
+      if (last - first >= kMaxFrameSpan)
+        return util::InvalidArgument(row.where() + ": tag " + std::to_string(tag) +
+                                     " spans frames " + std::to_string(first) + ".." +
+                                     std::to_string(last) + ", more than " +
+                                     std::to_string(kMaxFrameSpan) + " frames");
     }
-  } catch (const util::Error& e) {
-    return util::InvalidArgument(e.what());
+    if (!rows.emplace(fl, r).second)
+      return util::InvalidArgument(row.where() + ": frame " + std::to_string(fl) +
+                                   " appears twice for tag " + std::to_string(tag));
   }
-  if (!t.status().ok()) return t.status();
+  FGC_RETURN_IF_ERROR(t.status());
   if (ids.empty()) return util::InvalidArgument(t.source() + ": no data rows after the header");
   if (o.tag_id < 0 && ids.size() > 1)
     return util::InvalidArgument(t.source() + ": several tags in the track (" +
@@ -161,7 +155,7 @@ util::Expected<TrackFormat> DetectTrackFormat(const util::CsvReader& t) {
 util::Expected<Track> ParseTrack(util::CsvReader& t, const TrackReadOptions& o) {
   if (!(o.m_per_px > 0)) return util::InvalidArgument("image scale must be positive");
   auto format = DetectTrackFormat(t);
-  if (!format.ok()) return format.status();
+  FGC_RETURN_IF_ERROR(format);
   if (*format == TrackFormat::kFgcTrack) return ParseFgcTrack(t, o);
   auto tr = ParseXypts(t, o);
   if (tr.ok() && tr->size() == 0)
@@ -179,7 +173,7 @@ util::CsvReadOptions TrackCsvOptions() {
 util::Expected<Track> ParseTrackText(const std::string& text, const std::string& source,
                                      const TrackReadOptions& options) {
   auto reader = util::CsvReader::FromString(text, source, TrackCsvOptions());
-  if (!reader.ok()) return reader.status();
+  FGC_RETURN_IF_ERROR(reader);
   return ParseTrack(*reader, options);
 }
 
@@ -187,7 +181,7 @@ util::Expected<Track> ReadTrack(const std::string& path, const TrackReadOptions&
   util::CsvReadOptions ro = TrackCsvOptions();
   ro.progress_label = "read " + std::filesystem::path(path).filename().string();
   auto reader = util::CsvReader::Open(path, ro);
-  if (!reader.ok()) return reader.status();
+  FGC_RETURN_IF_ERROR(reader);
   return ParseTrack(*reader, options);
 }
 

@@ -80,7 +80,7 @@ util::Expected<TrialManifest> ParseTrialManifest(const std::string& text,
 
 util::Expected<TrialManifest> ReadTrialManifest(const std::string& path) {
   auto text = util::ReadYamlFile(path, "a trial manifest (YAML)", path + ": cannot open file");
-  if (!text.ok()) return text.status();
+  FGC_RETURN_IF_ERROR(text);
   return ParseTrialManifest(*text, path);
 }
 

@@ -80,27 +80,34 @@ std::string TempPathFor(const std::string& path) {
   return tmp.string();
 }
 
-void CommitTempFile(const std::string& temp_path, const std::string& path) {
+Status CommitTempFile(const std::string& temp_path, const std::string& path) {
   Lock lock(Registry().mutex);  // an interrupt waits until the file is in place
   std::error_code ec;
   fs::rename(temp_path, path, ec);
   if (ec) {
     RemoveTemp(temp_path);
-    throw Error("cannot move output into place: " + path + ": " + ec.message());
+    return IoError("cannot move output into place: " + path + ": " + ec.message());
   }
   UnregisterTemp(temp_path);
+  return Status::Ok();
 }
 
 AtomicFileWriter::AtomicFileWriter(std::string path, bool binary)
     : path_(std::move(path)), temp_path_(TempPathFor(path_)) {
-  if (path_.empty()) throw Error("cannot write an output file with an empty name");
+  out_.precision(10);
+  if (path_.empty()) {
+    UnregisterTemp(temp_path_);
+    committed_ = true;  // nothing to remove
+    status_ = IoError("cannot write an output file with an empty name");
+    return;
+  }
   out_.open(temp_path_, binary ? std::ios::out | std::ios::binary | std::ios::trunc
                                : std::ios::out | std::ios::trunc);
   if (!out_) {
     UnregisterTemp(temp_path_);
-    throw Error("cannot open output file for writing: " + path_);
+    committed_ = true;  // nothing to remove
+    status_ = IoError("cannot open output file for writing: " + path_);
   }
-  out_.precision(10);
 }
 
 AtomicFileWriter::~AtomicFileWriter() {
@@ -112,26 +119,29 @@ AtomicFileWriter::~AtomicFileWriter() {
   }
 }
 
-void AtomicFileWriter::Commit() {
+Status AtomicFileWriter::Commit() {
+  FGC_RETURN_IF_ERROR(status_);
+  FGC_CHECK(!committed_, "AtomicFileWriter committed twice");
   out_.flush();
-  if (!out_) throw Error("write failed: " + path_);
+  if (!out_) return IoError("write failed: " + path_);
   out_.close();
-  CommitTempFile(temp_path_, path_);
-  committed_ = true;
+  committed_ = true;  // CommitTempFile removes the temporary when the rename fails
+  return CommitTempFile(temp_path_, path_);
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& contents) {
+Status WriteFileAtomic(const std::string& path, const std::string& contents) {
   AtomicFileWriter w(path, /*binary=*/true);
   w.stream() << contents;
-  w.Commit();
+  return w.Commit();
 }
 
-void EnsureDirectory(const std::string& dir) {
-  if (dir.empty()) return;
+Status EnsureDirectory(const std::string& dir) {
+  if (dir.empty()) return Status::Ok();
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
-    throw Error("cannot create directory: " + dir + (ec ? ": " + ec.message() : ""));
+    return IoError("cannot create directory: " + dir + (ec ? ": " + ec.message() : ""));
+  return Status::Ok();
 }
 
 // ---- OutputSet -----------------------------------------------------------------------------
@@ -141,14 +151,14 @@ OutputSet::~OutputSet() {
   for (const Entry& e : entries_) RemoveTemp(e.temp);
 }
 
-std::string OutputSet::File(const std::string& path) {
+Expected<std::string> OutputSet::File(const std::string& path) {
   const std::string fail = "cannot open output file for writing: " + path + ": ";
-  if (path.empty()) throw Error("cannot open output file for writing: empty file name");
+  if (path.empty()) return IoError("cannot open output file for writing: empty file name");
   for (const Entry& e : entries_)
     if (fs::path(e.path).lexically_normal() == fs::path(path).lexically_normal())
-      throw Error(fail + "given for two outputs of this command");
+      return IoError(fail + "given for two outputs of this command");
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw Error(fail + "is a folder; expected a file name");
+  if (fs::is_directory(path, ec)) return IoError(fail + "is a folder; expected a file name");
   const std::string temp = TempPathFor(path);
   // Create the temporary now: the real test that the folder takes new files (access() says
   // yes to root for /proc or a read-only mount).
@@ -156,30 +166,29 @@ std::string OutputSet::File(const std::string& path) {
   if (fd < 0) {
     const int err = errno;
     UnregisterTemp(temp);
-    throw Error(fail + std::strerror(err));
+    return IoError(fail + std::strerror(err));
   }
   ::close(fd);
   entries_.push_back({path, temp, false, false});
   return temp;
 }
 
-std::string OutputSet::Folder(const std::string& dir_in, bool replace) {
+Expected<std::string> OutputSet::Folder(const std::string& dir_in, bool replace) {
   const std::string dir = FolderName(dir_in);
+  const std::string fail = "cannot create directory: " + dir_in + ": ";
   for (const Entry& e : entries_)
     if (fs::path(e.path).lexically_normal() == fs::path(dir).lexically_normal())
-      throw Error("cannot create directory: " + dir_in + ": given for two outputs of this command");
+      return IoError(fail + "given for two outputs of this command");
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw Error("cannot create directory: " + dir_in + ": " +
-                std::make_error_code(std::errc::not_a_directory).message());
+    return IoError(fail + std::make_error_code(std::errc::not_a_directory).message());
   const std::string parent = fs::path(dir).parent_path().string();
-  if (!parent.empty()) EnsureDirectory(parent);
+  if (!parent.empty()) FGC_RETURN_IF_ERROR(EnsureDirectory(parent));
   const std::string temp = TempPathFor(dir);
   fs::remove_all(temp, ec);  // a stale one of an earlier process with our pid
   if (!fs::create_directory(temp, ec) || ec) {
     UnregisterTemp(temp);
-    throw Error("cannot create directory: " + dir_in + ": " +
-                (ec ? ec.message() : std::string("cannot create a folder beside it")));
+    return IoError(fail + (ec ? ec.message() : std::string("cannot create a folder beside it")));
   }
   entries_.push_back({dir, temp, true, replace});
   return temp;
@@ -202,84 +211,81 @@ std::string OutputSet::Destinations(std::string text) const {
   return text;
 }
 
-void OutputSet::ThrowIfError(const Status& s) const {
-  if (!s.ok()) throw Error(Destinations(s.message()));
+Status OutputSet::WithDestinations(const Status& s) const {
+  return s.ok() ? s : Status(s.code(), Destinations(s.message()));
 }
 
 namespace {
 
 // Moves the files of `staging` into `dir` (created), replacing files of the same name.
-void MergeFolder(const std::string& staging, const std::string& dir) {
-  EnsureDirectory(dir);
+Status MergeFolder(const std::string& staging, const std::string& dir) {
+  FGC_RETURN_IF_ERROR(EnsureDirectory(dir));
   std::vector<fs::path> files;
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(staging, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     const fs::path rel = fs::relative(it->path(), staging);
-    if (it->is_directory())
-      EnsureDirectory((fs::path(dir) / rel).string());
-    else
+    if (it->is_directory()) {
+      FGC_RETURN_IF_ERROR(EnsureDirectory((fs::path(dir) / rel).string()));
+    } else {
       files.push_back(rel);
+    }
   }
-  if (ec) throw Error("cannot read staged outputs: " + staging + ": " + ec.message());
+  if (ec) return IoError("cannot read staged outputs: " + staging + ": " + ec.message());
   for (const fs::path& rel : files) {
     fs::rename(fs::path(staging) / rel, fs::path(dir) / rel, ec);
     if (ec)
-      throw Error("cannot move output into place: " + (fs::path(dir) / rel).string() + ": " +
-                  ec.message());
+      return IoError("cannot move output into place: " + (fs::path(dir) / rel).string() + ": " +
+                     ec.message());
   }
   fs::remove_all(staging, ec);
+  return Status::Ok();
 }
 
 // Puts `staging` in place of the folder `dir` (removing the old one).
-void ReplaceFolder(const std::string& staging, const std::string& dir) {
+Status ReplaceFolder(const std::string& staging, const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) {
     fs::rename(staging, dir, ec);
-    if (ec) throw Error("cannot move output into place: " + dir + ": " + ec.message());
-    return;
+    if (ec) return IoError("cannot move output into place: " + dir + ": " + ec.message());
+    return Status::Ok();
   }
   const fs::path d(dir);
   const fs::path aside =
       d.parent_path() / ("." + d.filename().string() + ".old." + std::to_string(::getpid()));
   fs::remove_all(aside, ec);
   fs::rename(dir, aside, ec);
-  if (ec) {  // e.g. the current directory: put the new files into it instead
-    MergeFolder(staging, dir);
-    return;
-  }
+  if (ec) return MergeFolder(staging, dir);  // e.g. the current directory: merge into it
   fs::rename(staging, dir, ec);
   if (ec) {
     std::error_code ec2;
     fs::rename(aside, dir, ec2);
-    throw Error("cannot move output into place: " + dir + ": " + ec.message());
+    return IoError("cannot move output into place: " + dir + ": " + ec.message());
   }
   fs::remove_all(aside, ec);
+  return Status::Ok();
 }
 
 }  // namespace
 
-void OutputSet::Commit() {
-  if (committed_) return;
+Status OutputSet::Commit() {
+  if (committed_) return Status::Ok();
   Lock lock(Registry().mutex);  // an interrupt waits until every output is in place
   while (!entries_.empty()) {
     const Entry e = entries_.front();
-    try {
-      if (!e.folder)
-        CommitTempFile(e.temp, e.path);
-      else if (e.replace)
-        ReplaceFolder(e.temp, e.path);
-      else
-        MergeFolder(e.temp, e.path);
-    } catch (...) {
+    const Status s = !e.folder   ? CommitTempFile(e.temp, e.path)
+                     : e.replace ? ReplaceFolder(e.temp, e.path)
+                                 : MergeFolder(e.temp, e.path);
+    if (!s.ok()) {
       RemoveTemp(e.temp);
       entries_.erase(entries_.begin());
-      throw;  // the destructor removes the others
+      return s;  // the destructor removes the others
     }
     UnregisterTemp(e.temp);
     entries_.erase(entries_.begin());
   }
   committed_ = true;
+  return Status::Ok();
 }
 
 }  // namespace fgc::util

@@ -13,7 +13,8 @@ namespace fgc::util {
 
 class AtomicFileWriter {
  public:
-  // Opens "<path>.tmp.<pid>"; throws util::Error naming the path on failure.
+  // Opens "<path>.tmp.<pid>". A failure (naming the path) is kept in status() and returned by
+  // Commit(); writes to a writer that failed to open go nowhere.
   explicit AtomicFileWriter(std::string path, bool binary = false);
   ~AtomicFileWriter();
   AtomicFileWriter(const AtomicFileWriter&) = delete;
@@ -22,24 +23,27 @@ class AtomicFileWriter {
   std::ostream& stream() { return out_; }
   const std::string& path() const { return path_; }
   const std::string& temp_path() const { return temp_path_; }
-  // Flushes, checks the stream, renames into place. Throws util::Error on failure.
-  void Commit();
+  const Status& status() const { return status_; }  // the failure to open, if any
+  // Flushes, checks the stream, renames into place; IoError naming the path on failure.
+  Status Commit();
 
  private:
   std::string path_;
   std::string temp_path_;
   std::ofstream out_;
+  Status status_;
   bool committed_ = false;
 };
 
-// Writes a whole string atomically.
-void WriteFileAtomic(const std::string& path, const std::string& contents);
+// Writes a whole string atomically; IoError naming the path on failure.
+Status WriteFileAtomic(const std::string& path, const std::string& contents);
 
 // Temp path next to `path` for tools that write files themselves (OpenCV
 // VideoWriter, FileStorage, matplotlib): write there, then CommitTempFile.
 // The name is registered as a temporary of this process (see RemoveRegisteredTemps).
 std::string TempPathFor(const std::string& path);
-void CommitTempFile(const std::string& temp_path, const std::string& path);
+// IoError "cannot move output into place: <path>: <reason>" (the temporary is removed).
+Status CommitTempFile(const std::string& temp_path, const std::string& path);
 
 // Temporaries of this process: every TempPathFor name and every OutputSet staging folder is
 // registered until it is committed or removed. RemoveRegisteredTemps() deletes all of them
@@ -55,9 +59,11 @@ void RemoveRegisteredTemps();
 // destination can be written, so a late failure is rare. Commit() renames everything into
 // place; the destructor without Commit() removes every staged temporary.
 //   util::OutputSet outs;
-//   const std::string csv = outs.File(a.out), dir = outs.Folder(a.report);  // checks now
+//   FGC_ASSIGN_OR_RETURN(const std::string csv, outs.File(a.out));  // checks now
+//   FGC_ASSIGN_OR_RETURN(const std::string dir, outs.Folder(a.report));
 //   ... write csv and into dir ...
-//   outs.Commit();
+//   FGC_RETURN_IF_ERROR(outs.Commit());
+// (The CLI uses cli::Outputs, which wraps it and throws.)
 class OutputSet {
  public:
   OutputSet() = default;
@@ -66,35 +72,26 @@ class OutputSet {
   OutputSet& operator=(const OutputSet&) = delete;
 
   // Stages the file `path` and returns the temporary to write instead ("<dir>/.<stem>.tmp.<pid>
-  // <ext>", same extension, created empty now). Throws util::Error "cannot open output file for
-  // writing: <path>: <reason>" when it cannot be created (missing or unwritable folder, `path`
-  // is a folder, the same path staged twice).
-  std::string File(const std::string& path);
+  // <ext>", same extension, created empty now). IoError "cannot open output file for writing:
+  // <path>: <reason>" when it cannot be created (missing or unwritable folder, `path` is a
+  // folder, the same path staged twice).
+  Expected<std::string> File(const std::string& path);
   // Stages the folder `dir` and returns a staging folder beside it to write into (created now,
   // with `dir`'s missing parents). Commit moves the staged files into `dir` (created; files of
   // the same name replaced, other files kept) or, with `replace`, puts the staging folder in
-  // place of `dir` (the old folder is removed). Throws util::Error "cannot create directory:
-  // <dir>: <reason>" when `dir` exists and is not a folder or its parent is not writable.
-  std::string Folder(const std::string& dir, bool replace = false);
+  // place of `dir` (the old folder is removed). IoError "cannot create directory: <dir>:
+  // <reason>" when `dir` exists and is not a folder or its parent is not writable.
+  Expected<std::string> Folder(const std::string& dir, bool replace = false);
   // Drops a staged output (e.g. a figure that was not made): it is removed and not committed.
   void Discard(const std::string& path);
   // `text` with every staged temporary path replaced by its destination (for messages).
   std::string Destinations(std::string text) const;
-  // Throws util::Error with Destinations(s.message()) when !s.ok().
-  void ThrowIfError(const Status& s) const;
-  // Runs `write()`; a util::Error from it is rethrown with Destinations(message), so errors name
-  // the outputs, not their temporaries.
-  template <class F>
-  void Writing(F&& write) const {
-    try {
-      write();
-    } catch (const Error& e) {
-      throw Error(Destinations(e.what()));
-    }
-  }
-  // Renames every staged output into place; throws util::Error (and removes the rest) if one
-  // cannot be moved.
-  void Commit();
+  // `s` with Destinations() applied to its message, so errors name the outputs, not their
+  // temporaries.
+  Status WithDestinations(const Status& s) const;
+  // Renames every staged output into place; IoError (and the rest are removed) if one cannot
+  // be moved.
+  Status Commit();
 
  private:
   struct Entry {
@@ -105,7 +102,7 @@ class OutputSet {
   bool committed_ = false;
 };
 
-// Creates a directory and its parents; throws util::Error naming it on failure.
-void EnsureDirectory(const std::string& dir);
+// Creates a directory and its parents; IoError naming it on failure.
+Status EnsureDirectory(const std::string& dir);
 
 }  // namespace fgc::util

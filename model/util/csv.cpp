@@ -64,25 +64,26 @@ bool ParseDouble(const std::string& s, double* value) {
   return true;
 }
 
-std::vector<double> ParseDoubleList(const std::string& s, const std::string& what,
-                                    std::size_t expected_count) {
+Expected<std::vector<double>> ParseDoubleList(const std::string& s, const std::string& what,
+                                              std::size_t expected_count) {
   std::vector<double> out;
   for (const std::string& item : SplitCsvLine(s, ',')) {
     double v = 0;
     if (!ParseDouble(item, &v))
-      throw Error(what + ": expected a comma-separated list of numbers, got '" + s + "'");
+      return InvalidArgument(what + ": expected a comma-separated list of numbers, got '" + s +
+                             "'");
     out.push_back(v);
   }
   if (expected_count && out.size() != expected_count)
-    throw Error(what + ": expected " + std::to_string(expected_count) + " numbers, got " +
-                std::to_string(out.size()) + " in '" + s + "'");
+    return InvalidArgument(what + ": expected " + std::to_string(expected_count) +
+                           " numbers, got " + std::to_string(out.size()) + " in '" + s + "'");
   return out;
 }
 
-std::vector<std::string> SplitNames(const std::string& s) {
+Expected<std::vector<std::string>> SplitNames(const std::string& s) {
   std::vector<std::string> out;
   for (const std::string& item : SplitCsvLine(s, ',')) {
-    if (item.empty()) throw Error("empty name in list '" + s + "'");
+    if (item.empty()) return InvalidArgument("empty name in list '" + s + "'");
     out.push_back(item);
   }
   return out;
@@ -120,13 +121,15 @@ std::string CsvTable::HeaderList() const {
   return s;
 }
 
-int CsvTable::Require(const std::string& name) const {
+Expected<int> CsvTable::Require(const std::string& name) const {
   int i = Find(name);
-  if (i < 0) throw Error(source + ": missing column '" + name + "' (found: " + HeaderList() + ")");
+  if (i < 0)
+    return InvalidArgument(source + ": missing column '" + name + "' (found: " + HeaderList() +
+                           ")");
   return i;
 }
 
-double CsvTable::Number(std::size_t row, int col, bool allow_nan) const {
+Expected<double> CsvTable::Number(std::size_t row, int col, bool allow_nan) const {
   FGC_CHECK(row < rows.size(), "row index out of range");
   const std::string colname =
       col >= 0 && static_cast<std::size_t>(col) < header.size() ? header[col] : std::to_string(col);
@@ -136,8 +139,8 @@ double CsvTable::Number(std::size_t row, int col, bool allow_nan) const {
     return std::numeric_limits<double>::quiet_NaN();
   double v = 0;
   if (!ParseDouble(cell, &v) || (!allow_nan && std::isnan(v)))
-    throw Error(source + ":" + std::to_string(line_numbers[row]) + ": column '" + colname +
-                "': expected a number, got '" + cell + "'");
+    return InvalidArgument(source + ":" + std::to_string(line_numbers[row]) + ": column '" +
+                           colname + "': expected a number, got '" + cell + "'");
   return v;
 }
 
@@ -210,7 +213,7 @@ std::string CsvRow::where() const {
   return (reader_ ? reader_->source() : std::string("?")) + ":" + std::to_string(line_);
 }
 
-double CsvRow::Number(int col, bool allow_nan) const {
+Expected<double> CsvRow::Number(int col, bool allow_nan) const {
   const std::vector<std::string>* header = reader_ ? &reader_->header() : nullptr;
   auto name = [&] {
     return header && col >= 0 && static_cast<std::size_t>(col) < header->size()
@@ -222,7 +225,7 @@ double CsvRow::Number(int col, bool allow_nan) const {
                     std::to_string(fields_on_line_) + " fields (file cut mid-line?)";
     if (header && !header->empty())
       m += "; expected " + std::to_string(header->size()) + " fields as in the header";
-    throw Error(m);
+    return InvalidArgument(m);
   }
   const std::size_t i = static_cast<std::size_t>(col);
   const std::string_view c = (*this)[i];
@@ -234,7 +237,8 @@ double CsvRow::Number(int col, bool allow_nan) const {
   const double v = c.empty() ? 0.0 : std::strtod(p, &end);
   if (c.empty() || end != p + c.size() || (errno == ERANGE && std::isinf(v)) ||
       (!allow_nan && std::isnan(v)))
-    throw Error(where() + ": column '" + name() + "': expected a number, got '" + Excerpt(c) + "'");
+    return InvalidArgument(where() + ": column '" + name() + "': expected a number, got '" +
+                           Excerpt(c) + "'");
   return v;
 }
 
@@ -282,20 +286,16 @@ Expected<CsvReader> CsvReader::Open(const std::string& path, const CsvReadOption
   CsvReader r;
   r.source_ = path;
   r.options_ = options;
-  try {
-    const std::uint64_t limit =
-        options.max_file_bytes ? options.max_file_bytes : MaxInputBytes(kMaxCsvStreamBytes);
-    auto fd = OpenInputFile(path, limit, options.what, &r.size_);
-    if (!fd.ok()) return fd.status();
-    r.fd_ = *fd;
-  } catch (const Error& e) {
-    return InvalidArgument(e.what());
+  std::uint64_t limit = options.max_file_bytes;
+  if (!limit) {
+    FGC_ASSIGN_OR_RETURN(limit, MaxInputBytes(kMaxCsvStreamBytes));
   }
+  FGC_ASSIGN_OR_RETURN(r.fd_, OpenInputFile(path, limit, options.what, &r.size_));
   r.buf_.resize(kBufferBytes);
   if (!options.progress_label.empty() && r.size_ > kProgressMinBytes)
     r.progress_ = std::make_unique<Progress>(options.progress_label,
                                              static_cast<std::size_t>(r.size_ / 1'000'000), "MB");
-  if (Status s = r.ReadHeader(); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(r.ReadHeader());
   return Expected<CsvReader>(std::move(r));
 }
 
@@ -311,7 +311,7 @@ Expected<CsvReader> CsvReader::FromString(std::string text, std::string source,
   r.buf_.assign(text.begin(), text.end());
   r.end_ = r.buf_.size();
   r.eof_ = true;
-  if (Status s = r.ReadHeader(); !s.ok()) return s;
+  FGC_RETURN_IF_ERROR(r.ReadHeader());
   return Expected<CsvReader>(std::move(r));
 }
 
@@ -539,9 +539,11 @@ std::string CsvReader::HeaderList() const {
   return s;
 }
 
-int CsvReader::Require(const std::string& name) const {
+Expected<int> CsvReader::Require(const std::string& name) const {
   const int i = Find(name);
-  if (i < 0) throw Error(source_ + ": missing column '" + name + "' (found: " + HeaderList() + ")");
+  if (i < 0)
+    return InvalidArgument(source_ + ": missing column '" + name + "' (found: " + HeaderList() +
+                           ")");
   return i;
 }
 
@@ -557,28 +559,24 @@ Expected<CsvTable> TableFrom(CsvReader& r) {
     table.rows.push_back(row.cells());
     table.line_numbers.push_back(static_cast<int>(row.line()));
   }
-  if (!r.status().ok()) return r.status();
+  FGC_RETURN_IF_ERROR(r.status());
   return table;
 }
 }  // namespace
 
 Expected<CsvTable> ParseCsv(const std::string& text, const std::string& source,
                             const CsvReadOptions& options) {
-  auto r = CsvReader::FromString(text, source, options);
-  if (!r.ok()) return r.status();
-  return TableFrom(*r);
+  FGC_ASSIGN_OR_RETURN(CsvReader r, CsvReader::FromString(text, source, options));
+  return TableFrom(r);
 }
 
 Expected<CsvTable> ReadCsv(const std::string& path, const CsvReadOptions& options) {
   CsvReadOptions o = options;
-  try {
-    if (!o.max_file_bytes) o.max_file_bytes = MaxInputBytes(kMaxCsvTableBytes);
-  } catch (const Error& e) {
-    return InvalidArgument(e.what());
+  if (!o.max_file_bytes) {
+    FGC_ASSIGN_OR_RETURN(o.max_file_bytes, MaxInputBytes(kMaxCsvTableBytes));
   }
-  auto r = CsvReader::Open(path, o);
-  if (!r.ok()) return r.status();
-  return TableFrom(*r);
+  FGC_ASSIGN_OR_RETURN(CsvReader r, CsvReader::Open(path, o));
+  return TableFrom(r);
 }
 
 }  // namespace fgc::util

@@ -26,11 +26,11 @@ struct CsvTable {
 
   // Index of a header column, or -1.
   int Find(const std::string& name) const;
-  // Index of a required column; Error "file: missing column 'x' (found: a, b, c)".
-  int Require(const std::string& name) const;
-  // Numeric cell; "nan"/"NaN"/"" give NaN when allow_nan, otherwise an Error
+  // Index of a required column; InvalidArgument "file: missing column 'x' (found: a, b, c)".
+  Expected<int> Require(const std::string& name) const;
+  // Numeric cell; "nan"/"NaN"/"" give NaN when allow_nan, otherwise InvalidArgument
   // "file:line: column 'x': expected a number, got 'abc'".
-  double Number(std::size_t row, int col, bool allow_nan = false) const;
+  Expected<double> Number(std::size_t row, int col, bool allow_nan = false) const;
   std::string HeaderList() const;  // "a, b, c" for messages
 };
 
@@ -72,10 +72,10 @@ class CsvRow {
   // line the writer did not finish).
   bool unterminated() const { return unterminated_; }
   // Numeric cell of header column `col`, as CsvTable::Number: "nan"/"NaN"/"" give NaN when
-  // allow_nan; otherwise util::Error "file:line: column 'x': expected a number, got 'abc'". A
-  // row shorter than the header: util::Error "file:line: column 'x' missing: the row has only
-  // 3 fields (file cut mid-line?); expected 5 fields as in the header".
-  double Number(int col, bool allow_nan = false) const;
+  // allow_nan; otherwise InvalidArgument "file:line: column 'x': expected a number, got 'abc'".
+  // A row shorter than the header: InvalidArgument "file:line: column 'x' missing: the row has
+  // only 3 fields (file cut mid-line?); expected 5 fields as in the header".
+  Expected<double> Number(int col, bool allow_nan = false) const;
   // "file:line" for messages.
   std::string where() const;
 
@@ -97,11 +97,14 @@ class CsvRow {
 // CRLF or CR alone. Quoted cells ("a,b", "say ""hi""") are unquoted; a quoted cell cannot span
 // lines.
 //   auto r = util::CsvReader::Open(path);            // checks the file, reads the header
-//   if (!r.ok()) return r.status();
-//   const int cx = r->Require("x");                  // throws util::Error naming the file
+//   FGC_RETURN_IF_ERROR(r);
+//   FGC_ASSIGN_OR_RETURN(const int cx, r->Require("x"));  // error names the file
 //   util::CsvRow row;
-//   while (r->Next(&row)) xs.push_back(row.Number(cx));  // Number throws util::Error
-//   if (!r->status().ok()) return r->status();       // a bad line (NUL, UTF-8, too long)
+//   while (r->Next(&row)) {
+//     FGC_ASSIGN_OR_RETURN(const double x, row.Number(cx));  // error names file:line:column
+//     xs.push_back(x);
+//   }
+//   FGC_RETURN_IF_ERROR(r->status());                // a bad line (NUL, UTF-8, too long)
 class CsvReader {
  public:
   // CheckInputFile-style errors (missing, not a regular file, over max_file_bytes, default
@@ -119,9 +122,10 @@ class CsvReader {
 
   const std::string& source() const { return source_; }
   const std::vector<std::string>& header() const { return header_; }  // trimmed, BOM removed
-  int Find(const std::string& name) const;     // index of a header column, or -1
-  int Require(const std::string& name) const;  // Error "file: missing column 'x' (found: ...)"
-  std::string HeaderList() const;              // "a, b, c" for messages
+  int Find(const std::string& name) const;  // index of a header column, or -1
+  // InvalidArgument "file: missing column 'x' (found: ...)".
+  Expected<int> Require(const std::string& name) const;
+  std::string HeaderList() const;  // "a, b, c" for messages
 
   // The next data row (empty lines skipped unless options say otherwise). False at the end of
   // the file and on a bad line; status() is then ok or the error (file:line and what).
@@ -191,11 +195,11 @@ std::string Trim(const std::string& s);
 std::vector<std::string> SplitCsvLine(const std::string& line, char delimiter = ',');
 // Parses a double strictly (whole string must be consumed); false if not.
 bool ParseDouble(const std::string& s, double* value);
-// "1.5,2,3" -> {1.5, 2, 3}; Error naming `what` on a malformed list.
-std::vector<double> ParseDoubleList(const std::string& s, const std::string& what,
-                                    std::size_t expected_count = 0);
-// Comma-separated list of names, trimmed; empty items rejected.
-std::vector<std::string> SplitNames(const std::string& s);
+// "1.5,2,3" -> {1.5, 2, 3}; InvalidArgument naming `what` on a malformed list.
+Expected<std::vector<double>> ParseDoubleList(const std::string& s, const std::string& what,
+                                              std::size_t expected_count = 0);
+// Comma-separated list of names, trimmed; an empty item is InvalidArgument.
+Expected<std::vector<std::string>> SplitNames(const std::string& s);
 
 // One CSV field as RFC 4180 writes it: in double quotes (a quote doubled) when it holds a comma,
 // a quote, a line break or blanks at either end (or always_quote); otherwise unchanged. Every

@@ -45,7 +45,7 @@ Status OpenError(const std::string& path, int err, const std::string& what) {
 
 }  // namespace
 
-std::uint64_t MaxInputBytes(std::uint64_t default_limit) {
+Expected<std::uint64_t> MaxInputBytes(std::uint64_t default_limit) {
   const char* env = std::getenv("FGC_MAX_INPUT_BYTES");
   if (env == nullptr) return default_limit;
   const std::string s = env;
@@ -59,7 +59,8 @@ std::uint64_t MaxInputBytes(std::uint64_t default_limit) {
     v = v * 10 + static_cast<std::uint64_t>(c - '0');
   }
   if (!ok || v == 0)
-    throw Error("FGC_MAX_INPUT_BYTES: expected a whole number of bytes > 0, got '" + s + "'");
+    return InvalidArgument("FGC_MAX_INPUT_BYTES: expected a whole number of bytes > 0, got '" + s +
+                           "'");
   return v;
 }
 
@@ -106,7 +107,7 @@ Expected<std::string> ReadInputFile(const std::string& path, std::uint64_t max_b
                                     const std::string& what) {
   std::uint64_t size = 0;
   auto fd = OpenInputFile(path, max_bytes, what, &size);
-  if (!fd.ok()) return fd.status();
+  FGC_RETURN_IF_ERROR(fd);
   std::string text;
   text.reserve(static_cast<std::size_t>(size));
   char buf[1 << 16];
@@ -140,23 +141,16 @@ Status WithMissingMessage(Status s, const std::string& missing_message) {
 
 Expected<std::string> ReadYamlFile(const std::string& path, const std::string& what,
                                    const std::string& missing_message) {
-  try {
-    auto text = ReadInputFile(path, MaxInputBytes(kMaxYamlBytes), what);
-    if (!text.ok()) return WithMissingMessage(text.status(), missing_message);
-    return text;
-  } catch (const Error& e) {
-    return InvalidArgument(e.what());
-  }
+  FGC_ASSIGN_OR_RETURN(const std::uint64_t limit, MaxInputBytes(kMaxYamlBytes));
+  auto text = ReadInputFile(path, limit, what);
+  if (!text.ok()) return WithMissingMessage(text.status(), missing_message);
+  return text;
 }
 
 Status CheckYamlFile(const std::string& path, const std::string& what,
                      const std::string& missing_message) {
-  try {
-    return WithMissingMessage(CheckInputFile(path, MaxInputBytes(kMaxYamlBytes), what),
-                              missing_message);
-  } catch (const Error& e) {
-    return InvalidArgument(e.what());
-  }
+  FGC_ASSIGN_OR_RETURN(const std::uint64_t limit, MaxInputBytes(kMaxYamlBytes));
+  return WithMissingMessage(CheckInputFile(path, limit, what), missing_message);
 }
 
 }  // namespace fgc::util

@@ -27,9 +27,9 @@ inline constexpr std::uint64_t kMaxCsvTableBytes = 64 * kMiB;
 inline constexpr std::uint64_t kMaxYamlBytes = 16 * kMiB;
 inline constexpr std::size_t kMaxCsvLineBytes = 1 << 20;
 
-// `default_limit`, or $FGC_MAX_INPUT_BYTES when set. Throws util::Error
+// `default_limit`, or $FGC_MAX_INPUT_BYTES when set; InvalidArgument
 // "FGC_MAX_INPUT_BYTES: expected a whole number of bytes > 0, got 'x'" when it is malformed.
-std::uint64_t MaxInputBytes(std::uint64_t default_limit);
+Expected<std::uint64_t> MaxInputBytes(std::uint64_t default_limit);
 
 // "2 GiB", "16 MiB", "1.5 MiB", "812 bytes": sizes in messages.
 std::string DescribeBytes(std::uint64_t bytes);

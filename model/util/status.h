@@ -81,19 +81,28 @@ class [[nodiscard]] Expected {
   Status status_;
 };
 
-// Thrown by CLI-level helpers and loaders where the only sensible reaction is
-// to report and exit non-zero; the message already names file/line/key.
+// The error of a Status or an Expected (ok for a value); lets FGC_RETURN_IF_ERROR take either.
+inline const Status& StatusOf(const Status& s) { return s; }
+template <typename T>
+const Status& StatusOf(const Expected<T>& e) {
+  return e.status();
+}
+
+// For the CLI edge only (cli/): library code returns Status / Expected and never throws for a
+// recoverable failure. The CLI turns a failure into this exception; main() reports its message
+// (which already names file/line/key) and exits 1.
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-// Unwraps an Expected or throws util::Error with its message.
+// CLI edge: unwraps an Expected or throws util::Error with its message.
 template <typename T>
 T ValueOrThrow(Expected<T>&& e) {
   if (!e.ok()) throw Error(e.status().message());
   return std::move(e).value();
 }
+// CLI edge: throws util::Error with the message of a failed Status.
 inline void ThrowIfError(const Status& s) {
   if (!s.ok()) throw Error(s.message());
 }
@@ -108,3 +117,30 @@ inline void ThrowIfError(const Status& s) {
       throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
                              ": check failed: " #cond ": " + std::string(msg));       \
   } while (0)
+
+// Error propagation without hand-written `if (!s.ok()) return s;`.
+//
+// FGC_RETURN_IF_ERROR(expr): evaluates `expr` (a Status or an Expected<T>) once; if it failed,
+// returns its Status from the enclosing function (which returns Status or Expected<U>).
+//   FGC_RETURN_IF_ERROR(options.Validate());
+//   FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, text));
+#define FGC_RETURN_IF_ERROR(expr)                                        \
+  do {                                                                   \
+    const auto& fgc_status_or_ = (expr);                                 \
+    if (!::fgc::util::StatusOf(fgc_status_or_).ok())                     \
+      return ::fgc::util::Status(::fgc::util::StatusOf(fgc_status_or_)); \
+  } while (0)
+
+// FGC_ASSIGN_OR_RETURN(lhs, expr): evaluates `expr` (an Expected<T>) once; on failure returns
+// its Status from the enclosing function, otherwise moves the value into `lhs`, which may be a
+// declaration. Expands to several statements: do not use it as the body of an unbraced if/for.
+//   FGC_ASSIGN_OR_RETURN(const int cx, table.Require("x"));
+//   FGC_ASSIGN_OR_RETURN(robot, model::LoadRobot(path));
+#define FGC_ASSIGN_OR_RETURN(lhs, expr) \
+  FGC_ASSIGN_OR_RETURN_IMPL_(FGC_STATUS_CONCAT_(fgc_expected_, __COUNTER__), lhs, expr)
+#define FGC_ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
+  auto tmp = (expr);                               \
+  if (!tmp.ok()) return tmp.status();              \
+  lhs = std::move(tmp).value()
+#define FGC_STATUS_CONCAT_(a, b) FGC_STATUS_CONCAT_INNER_(a, b)
+#define FGC_STATUS_CONCAT_INNER_(a, b) a##b

@@ -28,7 +28,7 @@ inline Experiment MakeCases(const model::RobotModel& robot, int n, const std::st
   Experiment ex;
   ex.source_path = "test";
   ex.default_sigma_mm = 0.02;
-  const int li = robot.RequireLeg(leg);
+  const int li = util::ValueOrThrow(robot.RequireLeg(leg));
   for (int k = 0; k < n; ++k) {
     BenchCase c;
     c.name = "c" + std::to_string(k);

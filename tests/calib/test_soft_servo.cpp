@@ -29,7 +29,7 @@ Experiment RandomCases(const model::RobotModel& robot, int n, unsigned seed) {
   std::normal_distribution<double> g(0.0, 1.0);
   Experiment ex;
   ex.source_path = "soft";
-  const int li = robot.RequireLeg("LF");
+  const int li = *robot.RequireLeg("LF");
   for (int k = 0; k < n; ++k) {
     BenchCase c;
     c.name = "r" + std::to_string(k);

@@ -950,7 +950,7 @@ std::string ParallelLoadExperiment(const Scratch& s) {
     calib::BenchCase c;
     c.name = "c" + std::to_string(k);
     c.leg = "LF";
-    c.leg_index = truth.RequireLeg("LF");
+    c.leg_index = *truth.RequireLeg("LF");
     c.q_cmd_rad = Eigen::Vector3d(0.1, 0.2, -0.3);
     c.force_N = Eigen::Vector3d(0, 0, 0.5 * (k + 1));
     ex.cases.push_back(c);

@@ -1,7 +1,7 @@
 // Fuzz target: strict CSV reader (util::ParseCsv, util::CsvReader) and the readers that
 // stream it: IMU logs (analysis::ParseImuLog) and body tracks (analysis::ParseTrack).
 // The first input byte picks the CSV and track options; the rest is the file.
-// Also util::ParseDoubleList on the first line (documented to throw util::Error).
+// Also util::ParseDoubleList on the first line (returns a Status; any exception is a bug).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -22,10 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ro.skip_empty_lines = (opt & 8) == 0;
   ro.drop_trailing_empty = (opt & 16) == 0;
 
-  try {
-    (void)fgc::util::ParseDoubleList(text.substr(0, text.find('\n')), "list");
-  } catch (const fgc::util::Error&) {
-  }
+  (void)fgc::util::ParseDoubleList(text.substr(0, text.find('\n')), "list");
 
   auto table = fgc::util::ParseCsv(text, "fuzz.csv", ro);
   if (!table.ok()) return 0;

@@ -37,7 +37,7 @@ TEST(LegIk, FactsClosedFormValues) {
       {"RF", {70, -65.5, -21}, {0.1411, 0.1685, -0.2143}},
   };
   for (const Case& c : cases) {
-    const LegModel& leg = r.legs[r.RequireLeg(c.leg)];
+    const LegModel& leg = r.legs[*r.RequireLeg(c.leg)];
     Eigen::VectorXd q;
     IkSummary s;
     util::Status st = SolveRigidIk(leg, BodyFromShoulder(leg, c.shoulder_mm * 1e-3), {}, &q, &s);

@@ -27,7 +27,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // (t = [t1z, t1x, t2z, t2x, t3z, t3x]; our per-link order is [wx, wz]).
 TEST(LegStatics, WorkedExampleRf) {
   RobotModel r = LoadEf1();
-  const int rf = r.RequireLeg("RF");
+  const int rf = *r.RequireLeg("RF");
   const LegModel& leg = r.legs[rf];
   LegStaticsSolver solver(r, rf);
   LegState st;

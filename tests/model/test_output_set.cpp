@@ -34,11 +34,24 @@ std::string Entries(const fs::path& dir) {
 
 void Write(const std::string& p, const std::string& text) { std::ofstream(p) << text; }
 
+// The staged temporary of a File()/Folder() that must succeed.
+std::string Ok(Expected<std::string> staged) {
+  EXPECT_TRUE(staged.ok()) << staged.status().message();
+  return staged.ok() ? *staged : std::string();
+}
+
+// The message of a File()/Folder() that must fail.
+std::string Fails(const Expected<std::string>& staged) {
+  EXPECT_FALSE(staged.ok());
+  EXPECT_EQ(staged.status().code(), StatusCode::kIoError);
+  return staged.status().message();
+}
+
 TEST(OutputSet, CommitsEveryOutputTogether) {
   ScratchDir d("outset_commit");
   OutputSet outs;
-  const std::string a = outs.File(d / "a.csv");
-  const std::string dir = outs.Folder(d / "rep");
+  const std::string a = Ok(outs.File(d / "a.csv"));
+  const std::string dir = Ok(outs.Folder(d / "rep"));
   // Temporaries beside the destinations, extension kept; nothing under the final names yet.
   EXPECT_EQ(fs::path(a).parent_path(), d.path());
   EXPECT_EQ(fs::path(a).extension(), ".csv");
@@ -48,7 +61,7 @@ TEST(OutputSet, CommitsEveryOutputTogether) {
   Write(dir + "/report.json", "{}\n");
   EXPECT_FALSE(fs::exists(d / "a.csv"));
   EXPECT_FALSE(fs::exists(d / "rep"));
-  outs.Commit();
+  ASSERT_TRUE(outs.Commit().ok());
   EXPECT_EQ(Entries(d.path()), "a.csv rep rep/report.json ");
   EXPECT_EQ(ReadFileText(d / "a.csv"), "a\n");
 }
@@ -57,8 +70,8 @@ TEST(OutputSet, WithoutCommitNothingIsLeft) {
   ScratchDir d("outset_abort");
   {
     OutputSet outs;
-    Write(outs.File(d / "a.csv"), "a\n");
-    Write(outs.Folder(d / "sub/rep") + "/x.csv", "x\n");  // (creates the missing parent sub/)
+    Write(Ok(outs.File(d / "a.csv")), "a\n");
+    Write(Ok(outs.Folder(d / "sub/rep")) + "/x.csv", "x\n");  // (creates the missing parent sub/)
     EXPECT_NE(Entries(d.path()), "sub ");
   }
   EXPECT_EQ(Entries(d.path()), "sub ");
@@ -69,28 +82,17 @@ TEST(OutputSet, ChecksDestinationsAtOnce) {
   OutputSet outs;
   // A missing folder, an unwritable one (/proc refuses new files even for root), a folder
   // given as a file, the same file twice, a file given as a folder.
-  EXPECT_THROW(outs.File(d / "no/such/a.csv"), Error);
-  try {
-    outs.File("/proc/fgc_outset.csv");
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(
-        std::string(e.what()).rfind("cannot open output file for writing: /proc/fgc_outset.csv", 0),
-        0u)
-        << e.what();
-  }
+  Fails(outs.File(d / "no/such/a.csv"));
+  EXPECT_EQ(Fails(outs.File("/proc/fgc_outset.csv"))
+                .rfind("cannot open output file for writing: /proc/fgc_outset.csv", 0),
+            0u);
   fs::create_directories(d / "dir");
-  EXPECT_THROW(outs.File(d / "dir"), Error);
-  outs.File(d / "a.csv");
-  EXPECT_THROW(outs.File(d / "a.csv"), Error);
+  Fails(outs.File(d / "dir"));
+  Ok(outs.File(d / "a.csv"));
+  Fails(outs.File(d / "a.csv"));
   Write(d / "file", "f\n");
-  try {
-    outs.Folder(d / "file");
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "cannot create directory: " + (d / "file") + ": Not a directory");
-  }
+  EXPECT_EQ(Fails(outs.Folder(d / "file")),
+            "cannot create directory: " + (d / "file") + ": Not a directory");
   EXPECT_EQ(ReadFileText(d / "file"), "f\n");
 }
 
@@ -103,13 +105,13 @@ TEST(OutputSet, FolderMergeKeepsOtherFilesReplaceSwaps) {
   Write(d / "swap/summary.json", "old\n");
   Write(d / "swap/stale.yaml", "old\n");
   OutputSet outs;
-  const std::string m = outs.Folder(d / "merge/");  // (a trailing slash is the same folder)
-  const std::string s = outs.Folder(d / "swap", /*replace=*/true);
+  const std::string m = Ok(outs.Folder(d / "merge/"));  // (a trailing slash is the same folder)
+  const std::string s = Ok(outs.Folder(d / "swap", /*replace=*/true));
   Write(m + "/report.json", "new\n");
   fs::create_directories(s + "/logs");
   Write(s + "/logs/1.log", "new\n");
   Write(s + "/summary.json", "new\n");
-  outs.Commit();
+  ASSERT_TRUE(outs.Commit().ok());
   EXPECT_EQ(Entries(d.path()),
             "merge merge/keep.txt merge/report.json swap swap/logs swap/logs/1.log "
             "swap/summary.json ");
@@ -121,26 +123,23 @@ TEST(OutputSet, FolderMergeKeepsOtherFilesReplaceSwaps) {
 TEST(OutputSet, MessagesNameTheDestinations) {
   ScratchDir d("outset_names");
   OutputSet outs;
-  const std::string a = outs.File(d / "a.csv");
-  const std::string dir = outs.Folder(d / "rep");
+  const std::string a = Ok(outs.File(d / "a.csv"));
+  const std::string dir = Ok(outs.Folder(d / "rep"));
   EXPECT_EQ(outs.Destinations("write failed: " + a + "; " + dir + "/x.csv"),
             "write failed: " + (d / "a.csv") + "; " + (d / "rep") + "/x.csv");
-  try {
-    outs.Writing([&] { throw Error("cannot open " + dir + "/cases.csv"); });
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "cannot open " + (d / "rep") + "/cases.csv");
-  }
-  EXPECT_THROW(outs.ThrowIfError(IoError(a + ": disk full")), Error);
+  const Status s = outs.WithDestinations(IoError("cannot open " + dir + "/cases.csv"));
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_EQ(s.message(), "cannot open " + (d / "rep") + "/cases.csv");
+  EXPECT_TRUE(outs.WithDestinations(Status::Ok()).ok());
 }
 
 TEST(OutputSet, DiscardDropsOneOutput) {
   ScratchDir d("outset_discard");
   OutputSet outs;
-  Write(outs.File(d / "a.csv"), "a\n");
-  Write(outs.File(d / "fig.png"), "png\n");
+  Write(Ok(outs.File(d / "a.csv")), "a\n");
+  Write(Ok(outs.File(d / "fig.png")), "png\n");
   outs.Discard(d / "fig.png");
-  outs.Commit();
+  ASSERT_TRUE(outs.Commit().ok());
   EXPECT_EQ(Entries(d.path()), "a.csv ");
 }
 
@@ -148,8 +147,8 @@ TEST(OutputSet, DiscardDropsOneOutput) {
 TEST(TempRegistry, RemoveRegisteredTempsRemovesStagedOutputsAndTempFiles) {
   ScratchDir d("outset_registry");
   OutputSet outs;
-  Write(outs.File(d / "a.csv"), "a\n");
-  Write(outs.Folder(d / "rep") + "/x.csv", "x\n");
+  Write(Ok(outs.File(d / "a.csv")), "a\n");
+  Write(Ok(outs.Folder(d / "rep")) + "/x.csv", "x\n");
   const std::string video_tmp = TempPathFor(d / "clip.avi");  // (a tool writing it itself)
   Write(video_tmp, "frames\n");
   {
@@ -160,8 +159,8 @@ TEST(TempRegistry, RemoveRegisteredTempsRemovesStagedOutputsAndTempFiles) {
   EXPECT_EQ(Entries(d.path()), "");
   // A committed output is not a temporary any more.
   OutputSet done;
-  Write(done.File(d / "c.csv"), "c\n");
-  done.Commit();
+  Write(Ok(done.File(d / "c.csv")), "c\n");
+  ASSERT_TRUE(done.Commit().ok());
   RemoveRegisteredTemps();
   EXPECT_EQ(Entries(d.path()), "c.csv ");
 }

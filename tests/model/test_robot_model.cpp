@@ -28,7 +28,8 @@ TEST(RobotModel, LoadsEf1) {
   EXPECT_EQ(r.LegNames(), "LF, RF, LH, RH");
   EXPECT_EQ(r.LegIndex("LH"), 2);
   EXPECT_EQ(r.LegIndex("XX"), -1);
-  EXPECT_THROW(r.RequireLeg("XX"), util::Error);
+  EXPECT_EQ(*r.RequireLeg("LH"), 2);
+  EXPECT_EQ(r.RequireLeg("XX").status().message(), "unknown leg 'XX' (robot has LF, RF, LH, RH)");
   for (const LegModel& leg : r.legs) {
     EXPECT_EQ(leg.num_joints(), 3);
     EXPECT_EQ(leg.num_links(), 3);

@@ -27,24 +27,22 @@ TEST(Csv, ParsesBomTrailingEmptyAndSpaces) {
   EXPECT_EQ(t->header[0], "a");
   ASSERT_EQ(t->rows.size(), 2u);
   EXPECT_EQ(t->rows[0].size(), 3u);
-  EXPECT_DOUBLE_EQ(t->Number(0, t->Require("b")), 2.0);
+  EXPECT_DOUBLE_EQ(*t->Number(0, *t->Require("b")), 2.0);
   EXPECT_EQ(t->line_numbers[1], 3);
 }
 
 TEST(Csv, ErrorsNameFileLineAndColumn) {
   auto t = ParseCsv("x,y\n1,2\n3,abc\n", "pts.csv");
   ASSERT_TRUE(t.ok());
-  try {
-    t->Number(1, 1);
-    FAIL();
-  } catch (const Error& e) {
-    std::string m = e.what();
-    EXPECT_NE(m.find("pts.csv:3"), std::string::npos) << m;
-    EXPECT_NE(m.find("'y'"), std::string::npos) << m;
-    EXPECT_NE(m.find("abc"), std::string::npos) << m;
-  }
-  EXPECT_THROW(t->Require("z"), Error);
-  EXPECT_TRUE(std::isnan(ParseCsv("x\nNaN\n", "n.csv")->Number(0, 0, true)));
+  const Expected<double> bad = t->Number(1, 1);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
+  const std::string m = bad.status().message();
+  EXPECT_NE(m.find("pts.csv:3"), std::string::npos) << m;
+  EXPECT_NE(m.find("'y'"), std::string::npos) << m;
+  EXPECT_NE(m.find("abc"), std::string::npos) << m;
+  EXPECT_EQ(t->Require("z").status().message(), "pts.csv: missing column 'z' (found: x, y)");
+  EXPECT_TRUE(std::isnan(*ParseCsv("x\nNaN\n", "n.csv")->Number(0, 0, true)));
 }
 
 TEST(Csv, EmptyAndMissingFiles) {
@@ -56,9 +54,13 @@ TEST(Csv, EmptyAndMissingFiles) {
 }
 
 TEST(Csv, DoubleLists) {
-  EXPECT_EQ(ParseDoubleList("1,2.5,-3", "--t", 3)[1], 2.5);
-  EXPECT_THROW(ParseDoubleList("1,2", "--t", 3), Error);
-  EXPECT_THROW(ParseDoubleList("1,x,3", "--t", 3), Error);
+  EXPECT_EQ((*ParseDoubleList("1,2.5,-3", "--t", 3))[1], 2.5);
+  EXPECT_EQ(ParseDoubleList("1,2", "--t", 3).status().message(),
+            "--t: expected 3 numbers, got 2 in '1,2'");
+  EXPECT_EQ(ParseDoubleList("1,x,3", "--t", 3).status().message(),
+            "--t: expected a comma-separated list of numbers, got '1,x,3'");
+  EXPECT_EQ(*SplitNames("LF, RF"), (std::vector<std::string>{"LF", "RF"}));
+  EXPECT_EQ(SplitNames("LF,,RF").status().message(), "empty name in list 'LF,,RF'");
 }
 
 TEST(Csv, FieldsAreQuotedAsRfc4180) {
@@ -89,12 +91,23 @@ TEST(AtomicFile, NothingLeftWithoutCommit) {
   {
     AtomicFileWriter w(path);
     w.stream() << "done";
-    w.Commit();
+    ASSERT_TRUE(w.Commit().ok());
   }
   std::ifstream f(path);
   std::string s;
   f >> s;
   EXPECT_EQ(s, "done");
+  // Failures are statuses naming the output, and leave nothing behind.
+  const std::string missing = (dir / "no/such/out.csv").string();
+  AtomicFileWriter bad(missing);
+  EXPECT_FALSE(bad.status().ok());
+  bad.stream() << "lost";
+  const Status commit = bad.Commit();
+  EXPECT_EQ(commit.code(), StatusCode::kIoError);
+  EXPECT_EQ(commit.message(), "cannot open output file for writing: " + missing);
+  EXPECT_EQ(WriteFileAtomic("", "x").message(), "cannot write an output file with an empty name");
+  EXPECT_EQ(EnsureDirectory(path + "/sub").code(), StatusCode::kIoError);  // under a file
+  EXPECT_TRUE(EnsureDirectory((dir / "a/b").string()).ok());
   fs::remove_all(dir);
 }
 
@@ -105,6 +118,89 @@ TEST(Expected, ValueAndError) {
   Expected<int> b = NotFound("nope");
   EXPECT_FALSE(b.ok());
   EXPECT_THROW(b.value(), std::logic_error);
+}
+
+// ---- FGC_RETURN_IF_ERROR / FGC_ASSIGN_OR_RETURN -----------------------------------------
+
+namespace {
+
+int g_evaluations = 0;  // how often the argument expression ran
+
+Status Step(bool ok) {
+  ++g_evaluations;
+  return ok ? Status::Ok() : InvalidArgument("step failed");
+}
+
+Expected<int> Half(int n) {
+  ++g_evaluations;
+  if (n % 2) return InvalidArgument("odd: " + std::to_string(n));
+  return n / 2;
+}
+
+// Returns after the first failing step; `reached` counts the steps that ran to completion.
+Status TwoSteps(bool first, bool second, int* reached) {
+  FGC_RETURN_IF_ERROR(Step(first));
+  ++*reached;
+  FGC_RETURN_IF_ERROR(Half(second ? 2 : 3));  // an Expected works too
+  ++*reached;
+  return Status::Ok();
+}
+
+// Assigns into a declaration and into an existing variable; the error keeps code and message.
+Expected<int> Quarter(int n) {
+  FGC_ASSIGN_OR_RETURN(const int half, Half(n));
+  int quarter = 0;
+  FGC_ASSIGN_OR_RETURN(quarter, Half(half));
+  return quarter;
+}
+
+Expected<std::string> MovesTheValue(Expected<std::string> in) {
+  FGC_ASSIGN_OR_RETURN(std::string s, std::move(in));
+  return s + "!";
+}
+
+}  // namespace
+
+TEST(StatusMacros, ReturnIfErrorPropagatesTheFirstFailure) {
+  int reached = 0;
+  EXPECT_TRUE(TwoSteps(true, true, &reached).ok());
+  EXPECT_EQ(reached, 2);
+  reached = 0;
+  g_evaluations = 0;
+  const Status s = TwoSteps(false, true, &reached);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(s.message(), "step failed");
+  EXPECT_EQ(reached, 0);
+  EXPECT_EQ(g_evaluations, 1);  // evaluated once, nothing after it ran
+  reached = 0;
+  EXPECT_EQ(TwoSteps(true, false, &reached).message(), "odd: 3");
+  EXPECT_EQ(reached, 1);
+}
+
+TEST(StatusMacros, AssignOrReturnUnwrapsOrPropagates) {
+  g_evaluations = 0;
+  Expected<int> q = Quarter(12);
+  ASSERT_TRUE(q.ok());
+  EXPECT_EQ(*q, 3);
+  EXPECT_EQ(g_evaluations, 2);
+  EXPECT_EQ(Quarter(6).status().message(), "odd: 3");  // the second step fails
+  const Expected<int> first = Quarter(5);
+  EXPECT_EQ(first.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(first.status().message(), "odd: 5");
+  EXPECT_EQ(*MovesTheValue(std::string("moved")), "moved!");
+  EXPECT_EQ(MovesTheValue(NotFound("none")).status().code(), StatusCode::kNotFound);
+}
+
+TEST(StatusMacros, CliHelpersThrowTheMessage) {
+  EXPECT_EQ(ValueOrThrow(Expected<int>(4)), 4);
+  try {
+    ThrowIfError(IoError("disk full"));
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "disk full");
+  }
+  EXPECT_NO_THROW(ThrowIfError(Status::Ok()));
+  EXPECT_THROW(ValueOrThrow(Expected<int>(NotFound("x"))), Error);
 }
 
 // ---- streaming CSV reader and up-front input checks (issue 12 item 11) ----------------------
@@ -146,24 +242,19 @@ TEST(CsvReader, StreamsRowsAndStopsAtTheFirstBadCell) {
   auto r = CsvReader::Open(p);
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_EQ(r->header(), (std::vector<std::string>{"x", "y"}));
-  const int cy = r->Require("y");
+  const int cy = *r->Require("y");
   CsvRow row;
   ASSERT_TRUE(r->Next(&row));
   EXPECT_EQ(row.line(), 2);
-  EXPECT_DOUBLE_EQ(row.Number(cy), 2.0);
+  EXPECT_DOUBLE_EQ(*row.Number(cy), 2.0);
   ASSERT_TRUE(r->Next(&row));  // the empty line 3 is skipped
   EXPECT_EQ(row.line(), 4);
-  try {
-    row.Number(cy);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), p + ":4: column 'y': expected a number, got 'abc'");
-  }
+  EXPECT_EQ(row.Number(cy).status().message(), p + ":4: column 'y': expected a number, got 'abc'");
   // The NUL bytes after it are only seen when that line is read.
   EXPECT_FALSE(r->Next(&row));
   EXPECT_EQ(r->status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(r->status().message(), p + ":5: binary data (NUL byte); expected a text CSV file");
-  EXPECT_THROW(r->Require("z"), Error);
+  EXPECT_EQ(r->Require("z").status().code(), StatusCode::kInvalidArgument);
 }
 
 TEST(CsvReader, ShortRowsQuotedCellsAndUnterminatedLastLine) {
@@ -174,30 +265,22 @@ TEST(CsvReader, ShortRowsQuotedCellsAndUnterminatedLastLine) {
   ASSERT_EQ(row.size(), 3u);
   EXPECT_EQ(row[0], "1,5");
   EXPECT_EQ(row[1], "say \"hi\"");
-  EXPECT_DOUBLE_EQ(row.Number(2), 3.0);
+  EXPECT_DOUBLE_EQ(*row.Number(2), 3.0);
   EXPECT_FALSE(row.unterminated());
   ASSERT_TRUE(r->Next(&row));
   EXPECT_TRUE(row.unterminated());
   EXPECT_EQ(row.fields_on_line(), 2u);
-  try {
-    row.Number(2);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_TRUE(Contains(e.what(), "q.csv:3: column 'c' missing: the row has only 2 fields"))
-        << e.what();
-  }
+  const std::string short_row = row.Number(2).status().message();
+  EXPECT_TRUE(Contains(short_row, "q.csv:3: column 'c' missing: the row has only 2 fields"))
+      << short_row;
   EXPECT_FALSE(r->Next(&row));
   EXPECT_TRUE(r->status().ok());
   // A long bad cell is cut in the message.
   auto longcell = CsvReader::FromString("x\n" + std::string(500, 'z') + "\n", "l.csv");
   ASSERT_TRUE(longcell->Next(&row));
-  try {
-    row.Number(0);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_LT(std::string(e.what()).size(), 150u) << e.what();
-    EXPECT_TRUE(Contains(e.what(), "zzz...'")) << e.what();
-  }
+  const std::string cut = row.Number(0).status().message();
+  EXPECT_LT(cut.size(), 150u) << cut;
+  EXPECT_TRUE(Contains(cut, "zzz...'")) << cut;
 }
 
 TEST(CsvReader, LineEndsLfCrlfAndCrAloneAlsoAcrossTheBuffer) {
@@ -285,7 +368,7 @@ TEST(CsvReader, EstimatesTheRowsLeftToReserveOnce) {
     const std::size_t cap = v.capacity();
     ReserveForRows(v, *r);
     reallocations += v.capacity() != cap;
-    v.push_back(row.Number(0));
+    v.push_back(*row.Number(0));
     if (v.size() == 1000) {
       EXPECT_NEAR(static_cast<double>(r->EstimatedRowsLeft()), 99000.0, 1000.0);
     }
@@ -342,7 +425,7 @@ TEST(InputFile, SizeLimitsAndTheirOverride) {
   EXPECT_TRUE(ReadCsv(p).ok());
   {
     ScopedEnv env("FGC_MAX_INPUT_BYTES", "50");
-    EXPECT_EQ(MaxInputBytes(kMaxYamlBytes), 50u);
+    EXPECT_EQ(*MaxInputBytes(kMaxYamlBytes), 50u);
     auto t = ReadCsv(p);
     ASSERT_FALSE(t.ok());
     EXPECT_TRUE(Contains(t.status().message(), "is over the 50 bytes limit"))
@@ -355,8 +438,9 @@ TEST(InputFile, SizeLimitsAndTheirOverride) {
     ASSERT_FALSE(t.ok());
     EXPECT_EQ(t.status().message(),
               "FGC_MAX_INPUT_BYTES: expected a whole number of bytes > 0, got '12k'");
+    EXPECT_EQ(MaxInputBytes(kMaxYamlBytes).status().code(), StatusCode::kInvalidArgument);
   }
-  EXPECT_EQ(MaxInputBytes(kMaxCsvStreamBytes), 2u << 30);
+  EXPECT_EQ(*MaxInputBytes(kMaxCsvStreamBytes), 2u << 30);
   EXPECT_EQ(DescribeBytes(kMaxCsvStreamBytes), "2 GiB");
   EXPECT_EQ(DescribeBytes(kMaxYamlBytes), "16 MiB");
   EXPECT_EQ(DescribeBytes(3 * kMiB / 2), "1.5 MiB");

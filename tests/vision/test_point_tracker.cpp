@@ -192,8 +192,8 @@ TEST(PointTracker, XyptsLayoutIsDltdv) {
   ASSERT_TRUE(table.ok());
   ASSERT_EQ(table->rows.size(), 3u);
   EXPECT_EQ(table->header.size(), 4u);
-  EXPECT_DOUBLE_EQ(table->Number(0, table->Require("pt1_cam1_Y")), 20.25);
-  EXPECT_TRUE(std::isnan(table->Number(0, table->Require("pt2_cam1_X"), true)));
+  EXPECT_DOUBLE_EQ(*table->Number(0, *table->Require("pt1_cam1_Y")), 20.25);
+  EXPECT_TRUE(std::isnan(*table->Number(0, *table->Require("pt2_cam1_X"), true)));
 }
 
 TEST(PointTracker, BadSeedsAreClearErrors) {

@@ -86,18 +86,18 @@ TEST_F(TrackPointsCli, WritesXyptsAndOverlay) {
   EXPECT_EQ(t->header[0], "pt1_cam1_X");
   EXPECT_EQ(t->header[3], "pt2_cam1_Y");
   ASSERT_EQ(t->rows.size(), static_cast<std::size_t>(kFrames));  // rows from frame 0
-  EXPECT_TRUE(std::isnan(t->Number(0, 0, true)));                // before --first
-  EXPECT_TRUE(std::isnan(t->Number(1, 0, true)));
+  EXPECT_TRUE(std::isnan(*t->Number(0, 0, true)));               // before --first
+  EXPECT_TRUE(std::isnan(*t->Number(1, 0, true)));
   // pt1 (target centre) against the truth, tracked backwards from frame 5 to 2
   // and forwards; pt2 sits on the static background texture.
   double se = 0;
   for (int k = 2; k < kFrames; ++k) {
     const cv::Point2d g = clip_->TruePoint(k);
-    const double x = t->Number(k, 0, true), y = t->Number(k, 1, true);
+    const double x = *t->Number(k, 0, true), y = *t->Number(k, 1, true);
     ASSERT_TRUE(std::isfinite(x)) << "frame " << k;
     se += (x - g.x) * (x - g.x) + (y - g.y) * (y - g.y);
-    EXPECT_NEAR(t->Number(k, 2, true), 20.0, 0.3) << "frame " << k;
-    EXPECT_NEAR(t->Number(k, 3, true), 20.0, 0.3) << "frame " << k;
+    EXPECT_NEAR(*t->Number(k, 2, true), 20.0, 0.3) << "frame " << k;
+    EXPECT_NEAR(*t->Number(k, 3, true), 20.0, 0.3) << "frame " << k;
   }
   EXPECT_LT(std::sqrt(se / (kFrames - 2)), 0.5);  // MJPG-compressed input
   cv::VideoCapture cap(ov);

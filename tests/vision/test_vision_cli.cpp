@@ -79,11 +79,11 @@ tags:
   // (camera y = body y here: the body is tilted only about x by 0.2 rad, so
   // body y = cos(0.2) * 7 mm = 6.86 mm and body z = -sin(0.2) * 7 = -1.39 mm).
   EXPECT_EQ(groups->rows.size(), 16u);
-  const int kind = groups->Require("kind"), ty = groups->Require("ty_mm");
+  const int kind = *groups->Require("kind"), ty = *groups->Require("ty_mm");
   std::vector<double> y;
   for (size_t i = 0; i < groups->rows.size(); ++i)
     if (groups->rows[i][static_cast<size_t>(kind)] == "group_T_tag")
-      y.push_back(groups->Number(i, ty));
+      y.push_back(*groups->Number(i, ty));
   ASSERT_EQ(y.size(), 8u);
   EXPECT_NEAR(y.back() - y.front(), 6.86, 0.3);
 
