@@ -32,12 +32,12 @@ bool IsPositiveDefinite(const Eigen::Matrix3d& M) {
 
 util::Expected<Eigen::Vector3d> Vec3(const YamlReader& map, const std::string& key,
                                      const NumberSpec& spec = NumberSpec::Finite()) {
-  FGC_YAML_ASSIGN(const std::vector<double> v, map.Doubles(key, 3, spec));
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> v, map.Doubles(key, 3, spec));
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
 util::Expected<Eigen::VectorXd> VecX(const YamlReader& n, const NumberSpec& spec) {
-  FGC_YAML_ASSIGN(std::vector<double> v, n.AsDoubles(0, spec));
+  FGC_ASSIGN_OR_RETURN(std::vector<double> v, n.AsDoubles(0, spec));
   return Eigen::VectorXd(
       Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
 }
@@ -45,7 +45,7 @@ util::Expected<Eigen::VectorXd> VecX(const YamlReader& n, const NumberSpec& spec
 // Three standard deviations > 0, in the file's unit, times `to_si`.
 util::Expected<Eigen::Vector3d> Sigmas(const YamlReader& map, const std::string& key,
                                        const std::string& unit, double to_si) {
-  FGC_YAML_ASSIGN(const Eigen::Vector3d s, Vec3(map, key));
+  FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d s, Vec3(map, key));
   if ((s.array() <= 0).any()) return map[key].Error("expected 3 sigmas > 0 " + unit);
   return Eigen::Vector3d(s * to_si);
 }
@@ -54,7 +54,7 @@ util::Expected<Eigen::Vector3d> Sigmas(const YamlReader& map, const std::string&
 // and positive definite (or semi-definite when !definite).
 util::Expected<Eigen::Matrix3d> Covariance(const YamlReader& m, const std::string& key,
                                            double scale, bool definite) {
-  FGC_YAML_ASSIGN(std::vector<double> v, m.Doubles(key, 9));
+  FGC_ASSIGN_OR_RETURN(std::vector<double> v, m.Doubles(key, 9));
   Eigen::Matrix3d cov = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data()) * scale;
   const bool symmetric = (cov - cov.transpose()).norm() <= 1e-9 * cov.norm();
   const bool ok =
@@ -69,7 +69,7 @@ util::Expected<Eigen::Matrix3d> Covariance(const YamlReader& m, const std::strin
 }
 
 util::Expected<FrameRange> Frames(const YamlReader& map, const std::string& key) {
-  FGC_YAML_ASSIGN(const std::vector<double> v, map.Doubles(key, 2));
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> v, map.Doubles(key, 2));
   if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 0 || v[1] < v[0] ||
       v[1] > kMaxInt)
     return map[key].Error(
@@ -84,7 +84,7 @@ std::string Resolve(const std::string& base_dir, const std::string& p) {
 
 util::Expected<std::string> PathOr(const YamlReader& map, const std::string& key,
                                    const std::string& base_dir) {
-  FGC_YAML_ASSIGN(const std::string p, map.StringOr(key, ""));
+  FGC_ASSIGN_OR_RETURN(const std::string p, map.StringOr(key, ""));
   return Resolve(base_dir, p);
 }
 
@@ -98,16 +98,17 @@ Eigen::Matrix3d RpyDegToR(const Eigen::Vector3d& rpy_deg) {
 
 // Load block: {force_N: [..]} or {mass_kg: m, direction_body: [..]}.
 util::Status ParseLoad(const YamlReader& n, double g, Eigen::Vector3d* force, double* mass) {
-  FGC_YAML_TRY(n.RequireKeys({"force_N", "mass_kg", "direction_body"},
-                             "{force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}"));
+  FGC_RETURN_IF_ERROR(
+      n.RequireKeys({"force_N", "mass_kg", "direction_body"},
+                    "{force_N: [fx, fy, fz]} or {mass_kg: m, direction_body: [x, y, z]}"));
   if (n.Has("force_N")) {
     if (n.Has("mass_kg")) return n.Error("give either force_N or mass_kg, not both");
-    FGC_YAML_ASSIGN(*force, Vec3(n, "force_N"));
+    FGC_ASSIGN_OR_RETURN(*force, Vec3(n, "force_N"));
     return util::Status::Ok();
   }
-  FGC_YAML_ASSIGN(const double m,
-                  n.Double("mass_kg", NumberSpec::AtLeast(0).Expect("a mass >= 0 kg")));
-  FGC_YAML_ASSIGN(const Eigen::Vector3d dir, Vec3(n, "direction_body"));
+  FGC_ASSIGN_OR_RETURN(const double m,
+                       n.Double("mass_kg", NumberSpec::AtLeast(0).Expect("a mass >= 0 kg")));
+  FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d dir, Vec3(n, "direction_body"));
   if (dir.norm() < 1e-12) return n["direction_body"].Error("expected a non-zero direction");
   *force = m * g * dir.normalized();
   if (mass) *mass = m;
@@ -117,7 +118,7 @@ util::Status ParseLoad(const YamlReader& n, double g, Eigen::Vector3d* force, do
 // Integer tag ids, at least one.
 util::Expected<std::vector<int>> TagIds(const YamlReader& map, const std::string& key,
                                         const NumberSpec& spec) {
-  FGC_YAML_ASSIGN(const std::vector<double> d, map.Doubles(key, 0, spec));
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> d, map.Doubles(key, 0, spec));
   if (d.empty()) return map[key].Error("expected a non-empty list of tag ids");
   return std::vector<int>(d.begin(), d.end());
 }
@@ -131,43 +132,44 @@ const NumberSpec& SagTagId() {
 // tracks, unloaded_frames and loaded_frames: what a bench and a sag case's video share.
 template <typename Video>
 util::Status ParseTracksAndFrames(const YamlReader& v, const std::string& base_dir, Video* out) {
-  FGC_YAML_ASSIGN(const std::string tracks, v.String("tracks"));
+  FGC_ASSIGN_OR_RETURN(const std::string tracks, v.String("tracks"));
   out->tracks_path = Resolve(base_dir, tracks);
-  FGC_YAML_ASSIGN(out->unloaded, Frames(v, "unloaded_frames"));
-  FGC_YAML_ASSIGN(out->loaded, Frames(v, "loaded_frames"));
+  FGC_ASSIGN_OR_RETURN(out->unloaded, Frames(v, "unloaded_frames"));
+  FGC_ASSIGN_OR_RETURN(out->loaded, Frames(v, "loaded_frames"));
   return util::Status::Ok();
 }
 
 util::Expected<SagVideo> ParseSagVideo(const YamlReader& v, const std::string& base_dir) {
-  FGC_YAML_TRY(v.RequireKeys(
+  FGC_RETURN_IF_ERROR(v.RequireKeys(
       {"tracks", "unloaded_frames", "loaded_frames", "surface_tags", "body_tags", "tag_size_mm"},
       "{tracks, unloaded_frames, loaded_frames, surface_tags, body_tags, tag_size_mm}"));
   SagVideo sv;
-  FGC_YAML_TRY(ParseTracksAndFrames(v, base_dir, &sv));
-  FGC_YAML_ASSIGN(sv.surface_tag_ids, TagIds(v, "surface_tags", SagTagId()));
-  FGC_YAML_ASSIGN(sv.body_tag_ids, TagIds(v, "body_tags", SagTagId()));
+  FGC_RETURN_IF_ERROR(ParseTracksAndFrames(v, base_dir, &sv));
+  FGC_ASSIGN_OR_RETURN(sv.surface_tag_ids, TagIds(v, "surface_tags", SagTagId()));
+  FGC_ASSIGN_OR_RETURN(sv.body_tag_ids, TagIds(v, "body_tags", SagTagId()));
   for (int id : sv.body_tag_ids)
     if (std::find(sv.surface_tag_ids.begin(), sv.surface_tag_ids.end(), id) !=
         sv.surface_tag_ids.end())
       return v["body_tags"].Error("tag " + std::to_string(id) + " is also a surface tag");
-  FGC_YAML_ASSIGN(sv.tag_size_m, v.Double("tag_size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
+  FGC_ASSIGN_OR_RETURN(sv.tag_size_m,
+                       v.Double("tag_size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
   return sv;
 }
 
 util::Status ParseSagMeasured(const YamlReader& m, SagCase* sc) {
-  FGC_YAML_TRY(
+  FGC_RETURN_IF_ERROR(
       m.RequireKeys({"translation_mm", "rotation_deg", "sigma_mm", "sigma_deg"},
                     "{translation_mm: [dx, dy, dz], rotation_deg: [droll, dpitch, dyaw]}"));
   sc->has_measurement = true;
-  FGC_YAML_ASSIGN(const Eigen::Vector3d t, Vec3(m, "translation_mm"));
-  FGC_YAML_ASSIGN(const Eigen::Vector3d r, Vec3(m, "rotation_deg"));
+  FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d t, Vec3(m, "translation_mm"));
+  FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d r, Vec3(m, "rotation_deg"));
   sc->measured_pose_change.head<3>() = t * 1e-3;
   sc->measured_pose_change.tail<3>() = r * util::kRadPerDeg;
   if (m.Has("sigma_mm")) {
-    FGC_YAML_ASSIGN(sc->sigma_translation_m, Sigmas(m, "sigma_mm", "mm", 1e-3));
+    FGC_ASSIGN_OR_RETURN(sc->sigma_translation_m, Sigmas(m, "sigma_mm", "mm", 1e-3));
   }
   if (m.Has("sigma_deg")) {
-    FGC_YAML_ASSIGN(sc->sigma_rotation_rad, Sigmas(m, "sigma_deg", "deg", util::kRadPerDeg));
+    FGC_ASSIGN_OR_RETURN(sc->sigma_rotation_rad, Sigmas(m, "sigma_deg", "deg", util::kRadPerDeg));
   }
   return util::Status::Ok();
 }
@@ -179,14 +181,14 @@ util::Status ParseSagCommands(const YamlReader& c, SagCase* sc) {
   for (const char* qk : {"q_cmd_rad", "q_cmd_deg"}) {
     const YamlReader q = c[qk];
     if (!q.IsDefined() || (q.IsScalar() && q.Scalar() == "nominal")) continue;
-    FGC_YAML_TRY(q.RequireMap("'nominal' or a map leg -> [q1, q2, ...]"));
+    FGC_RETURN_IF_ERROR(q.RequireMap("'nominal' or a map leg -> [q1, q2, ...]"));
     sc->q_cmd_given_line = q.line();
     const NumberSpec spec = std::string(qk) == "q_cmd_deg"
                                 ? NumberSpec::Finite().Unit("deg", util::kRadPerDeg)
                                 : NumberSpec::Finite();
-    FGC_YAML_ASSIGN(const auto entries, q.Entries());
+    FGC_ASSIGN_OR_RETURN(const auto entries, q.Entries());
     for (const auto& [leg, angles] : entries) {
-      FGC_YAML_ASSIGN(Eigen::VectorXd v, VecX(angles, spec));
+      FGC_ASSIGN_OR_RETURN(Eigen::VectorXd v, VecX(angles, spec));
       sc->q_cmd_given_rad.emplace_back(leg, std::move(v));
     }
   }
@@ -195,37 +197,37 @@ util::Status ParseSagCommands(const YamlReader& c, SagCase* sc) {
 
 // One `type: sag` case (format: docs/calibration.md, "Sag test").
 util::Expected<SagCase> ParseSagCase(const YamlReader& c, const std::string& base_dir) {
-  FGC_YAML_TRY(c.CheckKeys({"name", "type", "climbing_angle_deg", "climbing_angle_rad",
-                            "stance_legs", "q_cmd_rad", "q_cmd_deg", "payload_kg",
-                            "reference_payload_kg", "video", "measured"}));
+  FGC_RETURN_IF_ERROR(c.CheckKeys({"name", "type", "climbing_angle_deg", "climbing_angle_rad",
+                                   "stance_legs", "q_cmd_rad", "q_cmd_deg", "payload_kg",
+                                   "reference_payload_kg", "video", "measured"}));
   SagCase sc;
   sc.source_line = c.line();
-  FGC_YAML_ASSIGN(sc.name, c.StringOr("name", c.path()));
+  FGC_ASSIGN_OR_RETURN(sc.name, c.StringOr("name", c.path()));
   if (c.Has("climbing_angle_deg") && c.Has("climbing_angle_rad"))
     return c.Error("give climbing_angle_deg or climbing_angle_rad, not both");
   if (c.Has("climbing_angle_deg")) {
-    FGC_YAML_ASSIGN(
+    FGC_ASSIGN_OR_RETURN(
         sc.climbing_angle_rad,
         c.Double("climbing_angle_deg", NumberSpec::Finite().Unit("deg", util::kRadPerDeg)));
   } else if (c.Has("climbing_angle_rad")) {
-    FGC_YAML_ASSIGN(sc.climbing_angle_rad, c.Double("climbing_angle_rad"));
+    FGC_ASSIGN_OR_RETURN(sc.climbing_angle_rad, c.Double("climbing_angle_rad"));
   } else {
     return c["climbing_angle_deg"].Error("missing (required; 0 floor, 90 wall, 180 ceiling)");
   }
-  FGC_YAML_ASSIGN(const YamlReader st, c.NonEmptyList("stance_legs", "leg names"));
+  FGC_ASSIGN_OR_RETURN(const YamlReader st, c.NonEmptyList("stance_legs", "leg names"));
   for (std::size_t i = 0; i < st.size(); ++i) {
-    FGC_YAML_ASSIGN(sc.stance_legs.emplace_back(), st[i].AsString());
+    FGC_ASSIGN_OR_RETURN(sc.stance_legs.emplace_back(), st[i].AsString());
   }
-  FGC_YAML_TRY(ParseSagCommands(c, &sc));
-  FGC_YAML_ASSIGN(sc.payload_kg, c.Double("payload_kg"));
-  FGC_YAML_ASSIGN(sc.reference_payload_kg, c.DoubleOr("reference_payload_kg", 0.0));
+  FGC_RETURN_IF_ERROR(ParseSagCommands(c, &sc));
+  FGC_ASSIGN_OR_RETURN(sc.payload_kg, c.Double("payload_kg"));
+  FGC_ASSIGN_OR_RETURN(sc.reference_payload_kg, c.DoubleOr("reference_payload_kg", 0.0));
   if (sc.payload_kg < 0 || sc.reference_payload_kg < 0 || sc.payload_kg == sc.reference_payload_kg)
     return c["payload_kg"].Error(
         "expected payload_kg >= 0, reference_payload_kg >= 0 and different from it");
   if (c.Has("video")) {
-    FGC_YAML_ASSIGN(sc.video, ParseSagVideo(c["video"], base_dir));
+    FGC_ASSIGN_OR_RETURN(sc.video, ParseSagVideo(c["video"], base_dir));
   }
-  if (c.Has("measured")) FGC_YAML_TRY(ParseSagMeasured(c["measured"], &sc));
+  if (c.Has("measured")) FGC_RETURN_IF_ERROR(ParseSagMeasured(c["measured"], &sc));
   return sc;
 }
 
@@ -233,8 +235,9 @@ util::Expected<SagCase> ParseSagCase(const YamlReader& c, const std::string& bas
 util::Status ParseBenchRotation(const YamlReader& m, BenchCase* bc) {
   if (m.Has("rotation_deg")) {
     bc->has_rotation = true;
-    FGC_YAML_ASSIGN(bc->measured_rotation_rad,
-                    Vec3(m, "rotation_deg", NumberSpec::Finite().Unit("deg", util::kRadPerDeg)));
+    FGC_ASSIGN_OR_RETURN(
+        bc->measured_rotation_rad,
+        Vec3(m, "rotation_deg", NumberSpec::Finite().Unit("deg", util::kRadPerDeg)));
     if (bc->measured_rotation_rad.norm() > util::kPi / 2)
       return m["rotation_deg"].Error("expected a rotation vector (axis * angle, deg) under 90 deg");
   }
@@ -243,16 +246,17 @@ util::Status ParseBenchRotation(const YamlReader& m, BenchCase* bc) {
   if ((m.Has("sigma_deg") || m.Has("cov_deg2")) && !bc->has_rotation)
     return m.Error("sigma_deg / cov_deg2 given without rotation_deg");
   if (m.Has("sigma_deg")) {
-    FGC_YAML_ASSIGN(const Eigen::Vector3d s, Sigmas(m, "sigma_deg", "deg", util::kRadPerDeg));
+    FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d s, Sigmas(m, "sigma_deg", "deg", util::kRadPerDeg));
     bc->rotation_cov_rad2 = s.array().square().matrix().asDiagonal();
   } else if (m.Has("cov_deg2")) {
-    FGC_YAML_ASSIGN(bc->rotation_cov_rad2,
-                    Covariance(m, "cov_deg2", util::kRadPerDeg * util::kRadPerDeg, true));
+    FGC_ASSIGN_OR_RETURN(bc->rotation_cov_rad2,
+                         Covariance(m, "cov_deg2", util::kRadPerDeg * util::kRadPerDeg, true));
   }
   if (m.Has("cov_static_deg2")) {
     if (!m.Has("cov_deg2")) return m.Error("cov_static_deg2 needs cov_deg2");
-    FGC_YAML_ASSIGN(bc->rotation_static_cov_rad2,
-                    Covariance(m, "cov_static_deg2", util::kRadPerDeg * util::kRadPerDeg, false));
+    FGC_ASSIGN_OR_RETURN(
+        bc->rotation_static_cov_rad2,
+        Covariance(m, "cov_static_deg2", util::kRadPerDeg * util::kRadPerDeg, false));
     if (!IsPositiveDefinite(bc->rotation_cov_rad2 - bc->rotation_static_cov_rad2))
       return m["cov_static_deg2"].Error(
           "expected the static-bias part of cov_deg2 (cov_deg2 - cov_static_deg2 positive "
@@ -262,22 +266,23 @@ util::Status ParseBenchRotation(const YamlReader& m, BenchCase* bc) {
 }
 
 util::Status ParseBenchMeasured(const YamlReader& m, BenchCase* bc) {
-  FGC_YAML_TRY(m.RequireKeys({"displacement_mm", "sigma_mm", "cov_mm2", "cov_static_mm2",
-                              "rotation_deg", "sigma_deg", "cov_deg2", "cov_static_deg2"},
-                             "{displacement_mm: [dx, dy, dz], sigma_mm: [..]}"));
+  FGC_RETURN_IF_ERROR(m.RequireKeys({"displacement_mm", "sigma_mm", "cov_mm2", "cov_static_mm2",
+                                     "rotation_deg", "sigma_deg", "cov_deg2", "cov_static_deg2"},
+                                    "{displacement_mm: [dx, dy, dz], sigma_mm: [..]}"));
   bc->has_measurement = true;
-  FGC_YAML_ASSIGN(bc->measured_displacement_m,
-                  Vec3(m, "displacement_mm", NumberSpec::Finite().Unit("mm", 1e-3)));
+  FGC_ASSIGN_OR_RETURN(bc->measured_displacement_m,
+                       Vec3(m, "displacement_mm", NumberSpec::Finite().Unit("mm", 1e-3)));
   if (m.Has("sigma_mm") && m.Has("cov_mm2")) return m.Error("give sigma_mm or cov_mm2, not both");
   if (m.Has("sigma_mm")) {
-    FGC_YAML_ASSIGN(const Eigen::Vector3d s, Sigmas(m, "sigma_mm", "mm", 1e-3));
+    FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d s, Sigmas(m, "sigma_mm", "mm", 1e-3));
     bc->measurement_cov_m2 = s.array().square().matrix().asDiagonal();
   } else if (m.Has("cov_mm2")) {
-    FGC_YAML_ASSIGN(bc->measurement_cov_m2, Covariance(m, "cov_mm2", 1e-6, true));
+    FGC_ASSIGN_OR_RETURN(bc->measurement_cov_m2, Covariance(m, "cov_mm2", 1e-6, true));
   }
   if (m.Has("cov_static_mm2")) {
     if (!m.Has("cov_mm2")) return m.Error("cov_static_mm2 needs cov_mm2");
-    FGC_YAML_ASSIGN(bc->measurement_static_cov_m2, Covariance(m, "cov_static_mm2", 1e-6, false));
+    FGC_ASSIGN_OR_RETURN(bc->measurement_static_cov_m2,
+                         Covariance(m, "cov_static_mm2", 1e-6, false));
     if (!IsPositiveDefinite(bc->measurement_cov_m2 - bc->measurement_static_cov_m2))
       return m["cov_static_mm2"].Error(
           "expected the static-bias part of cov_mm2 (cov_mm2 - cov_static_mm2 positive definite)");
@@ -286,109 +291,114 @@ util::Status ParseBenchMeasured(const YamlReader& m, BenchCase* bc) {
 }
 
 util::Expected<CaseVideo> ParseCaseVideo(const YamlReader& v, const std::string& base_dir) {
-  FGC_YAML_TRY(v.RequireKeys({"tracks", "unloaded_frames", "loaded_frames"},
-                             "{tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}"));
+  FGC_RETURN_IF_ERROR(
+      v.RequireKeys({"tracks", "unloaded_frames", "loaded_frames"},
+                    "{tracks: FILE, unloaded_frames: [a, b], loaded_frames: [c, d]}"));
   CaseVideo cv;
-  FGC_YAML_TRY(ParseTracksAndFrames(v, base_dir, &cv));
+  FGC_RETURN_IF_ERROR(ParseTracksAndFrames(v, base_dir, &cv));
   return cv;
 }
 
 // One bench case (`index` names it when it has no name).
 util::Expected<BenchCase> ParseBenchCase(const YamlReader& c, std::size_t index, double g,
                                          const std::string& base_dir) {
-  FGC_YAML_TRY(c.CheckKeys({"name", "type", "leg", "q_cmd_rad", "q_cmd_deg", "foot_target_mm",
-                            "load", "reference_load", "measured", "video"}));
+  FGC_RETURN_IF_ERROR(
+      c.CheckKeys({"name", "type", "leg", "q_cmd_rad", "q_cmd_deg", "foot_target_mm", "load",
+                   "reference_load", "measured", "video"}));
   BenchCase bc;
   bc.source_line = c.line();
-  FGC_YAML_ASSIGN(bc.name, c.StringOr("name", "case" + std::to_string(index + 1)));
-  FGC_YAML_ASSIGN(bc.leg, c.String("leg"));
+  FGC_ASSIGN_OR_RETURN(bc.name, c.StringOr("name", "case" + std::to_string(index + 1)));
+  FGC_ASSIGN_OR_RETURN(bc.leg, c.String("leg"));
   const int configs = c.Has("q_cmd_rad") + c.Has("q_cmd_deg") + c.Has("foot_target_mm");
   if (configs != 1) return c.Error("expected exactly one of q_cmd_rad, q_cmd_deg, foot_target_mm");
   if (c.Has("q_cmd_rad")) {
-    FGC_YAML_ASSIGN(bc.q_cmd_rad, VecX(c["q_cmd_rad"], NumberSpec::Finite()));
+    FGC_ASSIGN_OR_RETURN(bc.q_cmd_rad, VecX(c["q_cmd_rad"], NumberSpec::Finite()));
   } else if (c.Has("q_cmd_deg")) {
-    FGC_YAML_ASSIGN(bc.q_cmd_rad,
-                    VecX(c["q_cmd_deg"], NumberSpec::Finite().Unit("deg", util::kRadPerDeg)));
+    FGC_ASSIGN_OR_RETURN(bc.q_cmd_rad,
+                         VecX(c["q_cmd_deg"], NumberSpec::Finite().Unit("deg", util::kRadPerDeg)));
   } else {
-    FGC_YAML_ASSIGN(bc.body_p_foot_target_m,
-                    Vec3(c, "foot_target_mm", NumberSpec::Finite().Unit("mm", 1e-3)));
+    FGC_ASSIGN_OR_RETURN(bc.body_p_foot_target_m,
+                         Vec3(c, "foot_target_mm", NumberSpec::Finite().Unit("mm", 1e-3)));
   }
-  FGC_YAML_ASSIGN(const YamlReader load, c.Required("load"));
-  FGC_YAML_TRY(ParseLoad(load, g, &bc.force_N, &bc.mass_kg));
+  FGC_ASSIGN_OR_RETURN(const YamlReader load, c.Required("load"));
+  FGC_RETURN_IF_ERROR(ParseLoad(load, g, &bc.force_N, &bc.mass_kg));
   if (c.Has("reference_load"))
-    FGC_YAML_TRY(ParseLoad(c["reference_load"], g, &bc.reference_force_N, nullptr));
-  if (c.Has("measured")) FGC_YAML_TRY(ParseBenchMeasured(c["measured"], &bc));
+    FGC_RETURN_IF_ERROR(ParseLoad(c["reference_load"], g, &bc.reference_force_N, nullptr));
+  if (c.Has("measured")) FGC_RETURN_IF_ERROR(ParseBenchMeasured(c["measured"], &bc));
   if (c.Has("video")) {
-    FGC_YAML_ASSIGN(bc.video, ParseCaseVideo(c["video"], base_dir));
+    FGC_ASSIGN_OR_RETURN(bc.video, ParseCaseVideo(c["video"], base_dir));
   }
   return bc;
 }
 
 // Top-level scalars: version, name, default case type, files, gravity, default sigmas.
 util::Status ParseHeader(const YamlReader& root, const std::string& base_dir, Experiment* ex) {
-  FGC_YAML_TRY(root.RequireKeys(
+  FGC_RETURN_IF_ERROR(root.RequireKeys(
       {"format_version", "name", "type", "robot", "truth_robot", "camera", "gravity_mps2",
        "default_sigma_mm", "default_sigma_deg", "tags", "priors", "cases"},
       "a map with format_version, cases"));
-  FGC_YAML_ASSIGN(const double version, root.Double("format_version"));
+  FGC_ASSIGN_OR_RETURN(const double version, root.Double("format_version"));
   if (version != 1) return root["format_version"].ErrorExpected("1");
-  FGC_YAML_ASSIGN(ex->name, root.StringOr("name", ""));
-  FGC_YAML_ASSIGN(ex->type, root.StringOr("type", ex->type));
+  FGC_ASSIGN_OR_RETURN(ex->name, root.StringOr("name", ""));
+  FGC_ASSIGN_OR_RETURN(ex->type, root.StringOr("type", ex->type));
   if (ex->type != "bench" && ex->type != "sag")
     return root["type"].ErrorExpected(
         "'bench' (single-leg bench test) or 'sag' (whole-robot sag test)");
-  FGC_YAML_ASSIGN(ex->robot_path, PathOr(root, "robot", base_dir));
-  FGC_YAML_ASSIGN(ex->truth_robot_path, PathOr(root, "truth_robot", base_dir));
-  FGC_YAML_ASSIGN(ex->camera_path, PathOr(root, "camera", base_dir));
-  FGC_YAML_ASSIGN(ex->gravity_mps2, root.DoubleOr("gravity_mps2", 9.81, NumberSpec::Positive()));
-  FGC_YAML_ASSIGN(ex->default_sigma_mm,
-                  root.DoubleOr("default_sigma_mm", 0.05, NumberSpec::Positive().Unit("mm")));
-  FGC_YAML_ASSIGN(ex->default_sigma_deg,
-                  root.DoubleOr("default_sigma_deg", 0.02, NumberSpec::Positive().Unit("deg")));
+  FGC_ASSIGN_OR_RETURN(ex->robot_path, PathOr(root, "robot", base_dir));
+  FGC_ASSIGN_OR_RETURN(ex->truth_robot_path, PathOr(root, "truth_robot", base_dir));
+  FGC_ASSIGN_OR_RETURN(ex->camera_path, PathOr(root, "camera", base_dir));
+  FGC_ASSIGN_OR_RETURN(ex->gravity_mps2,
+                       root.DoubleOr("gravity_mps2", 9.81, NumberSpec::Positive()));
+  FGC_ASSIGN_OR_RETURN(ex->default_sigma_mm,
+                       root.DoubleOr("default_sigma_mm", 0.05, NumberSpec::Positive().Unit("mm")));
+  FGC_ASSIGN_OR_RETURN(ex->default_sigma_deg, root.DoubleOr("default_sigma_deg", 0.02,
+                                                            NumberSpec::Positive().Unit("deg")));
   return util::Status::Ok();
 }
 
 util::Expected<TagSetup> ParseTags(const YamlReader& t, const std::string& base_dir) {
-  FGC_YAML_TRY(
+  FGC_RETURN_IF_ERROR(
       t.RequireKeys({"family", "foot_tag_size_mm", "foot_tag_id", "body_tag_ids",
                      "body_tag_size_mm", "body_group", "body_R_group_rpy_deg", "foot_rotation"}));
   const NumberSpec id_spec = NumberSpec::AnyInteger().Expect("an integer id");
   TagSetup tags;
-  FGC_YAML_ASSIGN(tags.family, t.StringOr("family", tags.family));
-  FGC_YAML_ASSIGN(tags.tag_size_m,
-                  t.Double("foot_tag_size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
-  FGC_YAML_ASSIGN(tags.foot_tag_id, t.Int("foot_tag_id", id_spec));
-  FGC_YAML_ASSIGN(const std::vector<double> ids, t.Doubles("body_tag_ids", 0, id_spec));
+  FGC_ASSIGN_OR_RETURN(tags.family, t.StringOr("family", tags.family));
+  FGC_ASSIGN_OR_RETURN(tags.tag_size_m,
+                       t.Double("foot_tag_size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
+  FGC_ASSIGN_OR_RETURN(tags.foot_tag_id, t.Int("foot_tag_id", id_spec));
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> ids, t.Doubles("body_tag_ids", 0, id_spec));
   if (ids.empty()) return t["body_tag_ids"].Error("expected at least one tag id");
   tags.body_tag_ids.assign(ids.begin(), ids.end());
-  FGC_YAML_ASSIGN(tags.body_tag_size_m,
-                  t.DoubleOr("body_tag_size_mm", 0.0, NumberSpec::NonNegative().Unit("mm", 1e-3)));
-  FGC_YAML_ASSIGN(tags.body_group_path, PathOr(t, "body_group", base_dir));
+  FGC_ASSIGN_OR_RETURN(
+      tags.body_tag_size_m,
+      t.DoubleOr("body_tag_size_mm", 0.0, NumberSpec::NonNegative().Unit("mm", 1e-3)));
+  FGC_ASSIGN_OR_RETURN(tags.body_group_path, PathOr(t, "body_group", base_dir));
   if (t.Has("body_R_group_rpy_deg")) {
-    FGC_YAML_ASSIGN(const Eigen::Vector3d rpy, Vec3(t, "body_R_group_rpy_deg"));
+    FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d rpy, Vec3(t, "body_R_group_rpy_deg"));
     tags.body_R_group = RpyDegToR(rpy);
   }
-  FGC_YAML_ASSIGN(tags.foot_rotation, t.BoolOr("foot_rotation", tags.foot_rotation));
+  FGC_ASSIGN_OR_RETURN(tags.foot_rotation, t.BoolOr("foot_rotation", tags.foot_rotation));
   return tags;
 }
 
 util::Status ParsePriors(const YamlReader& p, Experiment* ex) {
-  FGC_YAML_TRY(p.RequireKeys({"weight", "links"}, "a map with weight, links"));
-  FGC_YAML_ASSIGN(ex->prior_weight, p.DoubleOr("weight", 1.0, NumberSpec::NonNegative()));
-  FGC_YAML_ASSIGN(const YamlReader links, p.Required("links"));
+  FGC_RETURN_IF_ERROR(p.RequireKeys({"weight", "links"}, "a map with weight, links"));
+  FGC_ASSIGN_OR_RETURN(ex->prior_weight, p.DoubleOr("weight", 1.0, NumberSpec::NonNegative()));
+  FGC_ASSIGN_OR_RETURN(const YamlReader links, p.Required("links"));
   if (!links.IsSequence()) return links.ErrorExpected("a list");
   for (std::size_t i = 0; i < links.size(); ++i) {
     const YamlReader l = links[i];
-    FGC_YAML_TRY(
+    FGC_RETURN_IF_ERROR(
         l.RequireKeys({"link", "E_GPa", "E_rel_sigma", "extent_x_mm", "extent_z_mm", "wall_mm"}));
     const NumberSpec mm = NumberSpec::Finite().Unit("mm", 1e-3);
     Experiment::SectionPrior sp;
-    FGC_YAML_ASSIGN(sp.link, l.String("link"));
-    FGC_YAML_ASSIGN(sp.E_Pa, l.DoubleOr("E_GPa", 2.3e9, NumberSpec::Finite().Unit("GPa", 1e9)));
-    FGC_YAML_ASSIGN(sp.E_rel_sigma, l.DoubleOr("E_rel_sigma", 0.12));
-    FGC_YAML_ASSIGN(sp.extent_x_m, l.Double("extent_x_mm", mm));
-    FGC_YAML_ASSIGN(sp.extent_z_m, l.Double("extent_z_mm", mm));
-    FGC_YAML_ASSIGN(sp.wall_m, l.DoubleOr("wall_mm", 0.0, mm));
+    FGC_ASSIGN_OR_RETURN(sp.link, l.String("link"));
+    FGC_ASSIGN_OR_RETURN(sp.E_Pa,
+                         l.DoubleOr("E_GPa", 2.3e9, NumberSpec::Finite().Unit("GPa", 1e9)));
+    FGC_ASSIGN_OR_RETURN(sp.E_rel_sigma, l.DoubleOr("E_rel_sigma", 0.12));
+    FGC_ASSIGN_OR_RETURN(sp.extent_x_m, l.Double("extent_x_mm", mm));
+    FGC_ASSIGN_OR_RETURN(sp.extent_z_m, l.Double("extent_z_mm", mm));
+    FGC_ASSIGN_OR_RETURN(sp.wall_m, l.DoubleOr("wall_mm", 0.0, mm));
     if (sp.E_Pa <= 0 || sp.E_rel_sigma <= 0 || sp.extent_x_m <= 0 || sp.extent_z_m <= 0 ||
         sp.wall_m < 0 || 2 * sp.wall_m >= std::min(sp.extent_x_m, sp.extent_z_m))
       return l.Error("expected E_GPa > 0, E_rel_sigma > 0, extents > 0 and 0 <= 2 wall < extents");
@@ -398,16 +408,16 @@ util::Status ParsePriors(const YamlReader& p, Experiment* ex) {
 }
 
 util::Status ParseCases(const YamlReader& root, const std::string& base_dir, Experiment* ex) {
-  FGC_YAML_ASSIGN(const YamlReader cases, root.NonEmptyList("cases", "cases"));
+  FGC_ASSIGN_OR_RETURN(const YamlReader cases, root.NonEmptyList("cases", "cases"));
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const YamlReader c = cases[i];
-    FGC_YAML_TRY(c.RequireMap());
-    FGC_YAML_ASSIGN(const std::string type, c.StringOr("type", ex->type));
+    FGC_RETURN_IF_ERROR(c.RequireMap());
+    FGC_ASSIGN_OR_RETURN(const std::string type, c.StringOr("type", ex->type));
     if (type == "sag") {
-      FGC_YAML_ASSIGN(SagCase sc, ParseSagCase(c, base_dir));
+      FGC_ASSIGN_OR_RETURN(SagCase sc, ParseSagCase(c, base_dir));
       ex->sag_cases.push_back(std::move(sc));
     } else if (type == "bench") {
-      FGC_YAML_ASSIGN(BenchCase bc, ParseBenchCase(c, i, ex->gravity_mps2, base_dir));
+      FGC_ASSIGN_OR_RETURN(BenchCase bc, ParseBenchCase(c, i, ex->gravity_mps2, base_dir));
       ex->cases.push_back(std::move(bc));
     } else {
       return c["type"].ErrorExpected("'bench' or 'sag'");
@@ -422,8 +432,8 @@ util::Status ParseCases(const YamlReader& root, const std::string& base_dir, Exp
     return cases.ErrorAtLine(line, "duplicate case name '" + name + "' (first at line " +
                                        std::to_string(it->second) + "); expected unique names");
   };
-  for (const BenchCase& c : ex->cases) FGC_YAML_TRY(unique(c.name, c.source_line));
-  for (const SagCase& c : ex->sag_cases) FGC_YAML_TRY(unique(c.name, c.source_line));
+  for (const BenchCase& c : ex->cases) FGC_RETURN_IF_ERROR(unique(c.name, c.source_line));
+  for (const SagCase& c : ex->sag_cases) FGC_RETURN_IF_ERROR(unique(c.name, c.source_line));
   return util::Status::Ok();
 }
 
@@ -443,24 +453,24 @@ double Experiment::SectionPrior::I_z_m4() const {
 
 util::Expected<Experiment> ParseExperimentYaml(const std::string& text, const std::string& source,
                                                const std::string& base_dir) {
-  FGC_YAML_ASSIGN(const YamlReader root, YamlReader::Parse(text, source));
+  FGC_ASSIGN_OR_RETURN(const YamlReader root, YamlReader::Parse(text, source));
   Experiment ex;
   ex.source_path = source;
-  FGC_YAML_TRY(ParseHeader(root, base_dir, &ex));
+  FGC_RETURN_IF_ERROR(ParseHeader(root, base_dir, &ex));
   if (root.Has("tags")) {
-    FGC_YAML_ASSIGN(ex.tags, ParseTags(root["tags"], base_dir));
+    FGC_ASSIGN_OR_RETURN(ex.tags, ParseTags(root["tags"], base_dir));
   }
-  if (root.Has("priors")) FGC_YAML_TRY(ParsePriors(root["priors"], &ex));
-  FGC_YAML_TRY(ParseCases(root, base_dir, &ex));
+  if (root.Has("priors")) FGC_RETURN_IF_ERROR(ParsePriors(root["priors"], &ex));
+  FGC_RETURN_IF_ERROR(ParseCases(root, base_dir, &ex));
   return ex;
 }
 
 util::Expected<Experiment> LoadExperiment(const std::string& path) {
-  auto text =
-      util::ReadYamlFile(path, "an experiment file (YAML)", path + ": cannot open experiment file");
-  if (!text.ok()) return text.status();
+  FGC_ASSIGN_OR_RETURN(const std::string text,
+                       util::ReadYamlFile(path, "an experiment file (YAML)",
+                                          path + ": cannot open experiment file"));
   std::string base = fs::path(path).parent_path().string();
-  return ParseExperimentYaml(*text, path, base.empty() ? "." : base);
+  return ParseExperimentYaml(text, path, base.empty() ? "." : base);
 }
 
 namespace {

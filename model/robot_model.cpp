@@ -65,7 +65,7 @@ using util::YamlReader;
 // A stiffness: positive, .inf allowed (rigid), and not so small that its
 // compliance overflows the statics (1e-300 N/m gave a silent 0-iteration failure).
 util::Expected<double> Stiffness(const YamlReader& map, const std::string& key) {
-  FGC_YAML_ASSIGN(const double v, map.Double(key, NumberSpec::Positive().AllowInf()));
+  FGC_ASSIGN_OR_RETURN(const double v, map.Double(key, NumberSpec::Positive().AllowInf()));
   if (v < kMinStiffness)
     return map[key].ErrorExpected(
         "a stiffness >= 1e-9 (N/m or N m/rad; physical values are 1..1e5)");
@@ -75,7 +75,7 @@ util::Expected<double> Stiffness(const YamlReader& map, const std::string& key) 
 // Robot, leg, link and joint names end up in generated C headers, CSV columns and file
 // names: 1-32 letters, digits, '_' or '-' (docs/robot-format.md), nothing else.
 util::Expected<std::string> Name(const YamlReader& map) {
-  FGC_YAML_ASSIGN(std::string s, map.String("name"));
+  FGC_ASSIGN_OR_RETURN(std::string s, map.String("name"));
   if (!IsValidName(s))
     return map["name"].ErrorExpected("a name of 1-" + std::to_string(kMaxNameLength) +
                                      " letters, digits, '_' or '-'");
@@ -83,54 +83,54 @@ util::Expected<std::string> Name(const YamlReader& map) {
 }
 
 util::Expected<Eigen::Vector3d> Vec3(const YamlReader& n) {
-  FGC_YAML_ASSIGN(const std::vector<double> v, n.AsDoubles(3));
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> v, n.AsDoubles(3));
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
 util::Expected<Link> ParseLink(const YamlReader& n) {
-  FGC_YAML_TRY(n.RequireKeys({"name", "length_m", "k_x_N_per_m", "k_z_N_per_m"}));
+  FGC_RETURN_IF_ERROR(n.RequireKeys({"name", "length_m", "k_x_N_per_m", "k_z_N_per_m"}));
   Link l;
-  FGC_YAML_ASSIGN(l.name, Name(n));
-  FGC_YAML_ASSIGN(l.length_m, n.Double("length_m", NumberSpec::Positive()));
-  FGC_YAML_ASSIGN(l.k_x_N_per_m, Stiffness(n, "k_x_N_per_m"));
-  FGC_YAML_ASSIGN(l.k_z_N_per_m, Stiffness(n, "k_z_N_per_m"));
+  FGC_ASSIGN_OR_RETURN(l.name, Name(n));
+  FGC_ASSIGN_OR_RETURN(l.length_m, n.Double("length_m", NumberSpec::Positive()));
+  FGC_ASSIGN_OR_RETURN(l.k_x_N_per_m, Stiffness(n, "k_x_N_per_m"));
+  FGC_ASSIGN_OR_RETURN(l.k_z_N_per_m, Stiffness(n, "k_z_N_per_m"));
   return l;
 }
 
 util::Expected<Joint> ParseJoint(const YamlReader& n) {
-  FGC_YAML_TRY(n.RequireKeys({"name", "stiffness_Nm_per_rad", "lower_rad", "upper_rad"}));
+  FGC_RETURN_IF_ERROR(n.RequireKeys({"name", "stiffness_Nm_per_rad", "lower_rad", "upper_rad"}));
   Joint j;
-  FGC_YAML_ASSIGN(j.name, Name(n));
-  FGC_YAML_ASSIGN(j.stiffness_Nm_per_rad, Stiffness(n, "stiffness_Nm_per_rad"));
-  FGC_YAML_ASSIGN(j.lower_rad, n.DoubleOr("lower_rad", j.lower_rad));
-  FGC_YAML_ASSIGN(j.upper_rad, n.DoubleOr("upper_rad", j.upper_rad));
+  FGC_ASSIGN_OR_RETURN(j.name, Name(n));
+  FGC_ASSIGN_OR_RETURN(j.stiffness_Nm_per_rad, Stiffness(n, "stiffness_Nm_per_rad"));
+  FGC_ASSIGN_OR_RETURN(j.lower_rad, n.DoubleOr("lower_rad", j.lower_rad));
+  FGC_ASSIGN_OR_RETURN(j.upper_rad, n.DoubleOr("upper_rad", j.upper_rad));
   if (!(j.lower_rad < j.upper_rad)) return n.Error("lower_rad must be below upper_rad");
   return j;
 }
 
 util::Expected<ChainElement> ParseElement(const YamlReader& n, int num_joints, int num_links) {
-  FGC_YAML_TRY(n.RequireMap());
+  FGC_RETURN_IF_ERROR(n.RequireMap());
   ChainElement e;
-  FGC_YAML_ASSIGN(const std::string type, n.String("type"));
+  FGC_ASSIGN_OR_RETURN(const std::string type, n.String("type"));
   if (type == "deflection") {
     e.type = ChainElement::Type::kLinkDeflection;
-    FGC_YAML_TRY(n.CheckKeys({"type", "link"}));
-    FGC_YAML_ASSIGN(e.link, n.Int("link", NumberSpec::Index(num_links, "links")));
+    FGC_RETURN_IF_ERROR(n.CheckKeys({"type", "link"}));
+    FGC_ASSIGN_OR_RETURN(e.link, n.Int("link", NumberSpec::Index(num_links, "links")));
     return e;
   }
   if (type != "fixed" && type != "joint")
     return n["type"].ErrorExpected("one of fixed, joint, deflection");
   e.type = type == "fixed" ? ChainElement::Type::kFixed : ChainElement::Type::kJoint;
   if (type == "fixed")
-    FGC_YAML_TRY(n.CheckKeys({"type", "alpha_rad", "a_m", "theta_rad", "d_m"}));
+    FGC_RETURN_IF_ERROR(n.CheckKeys({"type", "alpha_rad", "a_m", "theta_rad", "d_m"}));
   else
-    FGC_YAML_TRY(n.CheckKeys({"type", "joint", "alpha_rad", "a_m", "theta_rad", "d_m"}));
-  FGC_YAML_ASSIGN(e.alpha_rad, n.DoubleOr("alpha_rad", 0.0));
-  FGC_YAML_ASSIGN(e.a_m, n.DoubleOr("a_m", 0.0));
-  FGC_YAML_ASSIGN(e.theta_rad, n.DoubleOr("theta_rad", 0.0));
-  FGC_YAML_ASSIGN(e.d_m, n.DoubleOr("d_m", 0.0));
+    FGC_RETURN_IF_ERROR(n.CheckKeys({"type", "joint", "alpha_rad", "a_m", "theta_rad", "d_m"}));
+  FGC_ASSIGN_OR_RETURN(e.alpha_rad, n.DoubleOr("alpha_rad", 0.0));
+  FGC_ASSIGN_OR_RETURN(e.a_m, n.DoubleOr("a_m", 0.0));
+  FGC_ASSIGN_OR_RETURN(e.theta_rad, n.DoubleOr("theta_rad", 0.0));
+  FGC_ASSIGN_OR_RETURN(e.d_m, n.DoubleOr("d_m", 0.0));
   if (type == "joint") {
-    FGC_YAML_ASSIGN(e.joint, n.Int("joint", NumberSpec::Index(num_joints, "joints")));
+    FGC_ASSIGN_OR_RETURN(e.joint, n.Int("joint", NumberSpec::Index(num_joints, "joints")));
   }
   return e;
 }
@@ -168,7 +168,7 @@ util::Status ParseShoulderRotation(const YamlReader& rn, LegModel* leg) {
   if (!rn.IsSequence() || rn.size() != 3)
     return rn.ErrorExpected("3 rows of 3 numbers (a rotation matrix)");
   for (std::size_t i = 0; i < 3; ++i) {
-    FGC_YAML_ASSIGN(const Eigen::Vector3d row, Vec3(rn[i]));
+    FGC_ASSIGN_OR_RETURN(const Eigen::Vector3d row, Vec3(rn[i]));
     leg->body_R_shoulder.row(static_cast<int>(i)) = row.transpose();
   }
   const Eigen::Matrix3d& R = leg->body_R_shoulder;
@@ -180,31 +180,31 @@ util::Status ParseShoulderRotation(const YamlReader& rn, LegModel* leg) {
 
 // links, joints, ankle stiffness and nominal angles of one leg.
 util::Status ParseLinksAndJoints(const YamlReader& n, LegModel* leg) {
-  FGC_YAML_ASSIGN(const YamlReader links, n.NonEmptyList("links", "links"));
+  FGC_ASSIGN_OR_RETURN(const YamlReader links, n.NonEmptyList("links", "links"));
   if (static_cast<int>(links.size()) > kMaxLinks)
     return links.Error("at most " + std::to_string(kMaxLinks) + " links are supported");
   for (std::size_t i = 0; i < links.size(); ++i) {
-    FGC_YAML_ASSIGN(Link link, ParseLink(links[i]));
+    FGC_ASSIGN_OR_RETURN(Link link, ParseLink(links[i]));
     leg->links.push_back(std::move(link));
   }
 
-  FGC_YAML_ASSIGN(const YamlReader joints, n.NonEmptyList("joints", "joints"));
+  FGC_ASSIGN_OR_RETURN(const YamlReader joints, n.NonEmptyList("joints", "joints"));
   if (static_cast<int>(joints.size()) > kMaxJoints)
     return joints.Error("at most " + std::to_string(kMaxJoints) + " joints are supported");
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    FGC_YAML_ASSIGN(Joint joint, ParseJoint(joints[i]));
+    FGC_ASSIGN_OR_RETURN(Joint joint, ParseJoint(joints[i]));
     leg->joints.push_back(std::move(joint));
   }
 
   if (n.Has("ankle_stiffness_Nm_per_rad")) {
-    FGC_YAML_ASSIGN(const std::vector<double> a,
-                    n.Doubles("ankle_stiffness_Nm_per_rad", 3, NumberSpec::NonNegative()));
+    FGC_ASSIGN_OR_RETURN(const std::vector<double> a,
+                         n.Doubles("ankle_stiffness_Nm_per_rad", 3, NumberSpec::NonNegative()));
     leg->ankle_stiffness_Nm_per_rad = Eigen::Vector3d(a[0], a[1], a[2]);
   }
 
   leg->q_nominal_rad = Eigen::VectorXd::Zero(leg->num_joints());
   if (const YamlReader qn = n["q_nominal_rad"]; qn.IsDefined()) {
-    FGC_YAML_ASSIGN(const std::vector<double> v, qn.AsDoubles(leg->num_joints()));
+    FGC_ASSIGN_OR_RETURN(const std::vector<double> v, qn.AsDoubles(leg->num_joints()));
     for (int i = 0; i < leg->num_joints(); ++i) {
       leg->q_nominal_rad[i] = v[i];
       if (v[i] < leg->joints[i].lower_rad || v[i] > leg->joints[i].upper_rad)
@@ -216,11 +216,11 @@ util::Status ParseLinksAndJoints(const YamlReader& n, LegModel* leg) {
 
 // The chain: every joint and every link's deflection exactly once.
 util::Status ParseChain(const YamlReader& n, LegModel* leg) {
-  FGC_YAML_ASSIGN(const YamlReader chain, n.NonEmptyList("chain", "chain elements"));
+  FGC_ASSIGN_OR_RETURN(const YamlReader chain, n.NonEmptyList("chain", "chain elements"));
   std::vector<int> joint_uses(leg->num_joints(), 0), link_uses(leg->num_links(), 0);
   for (std::size_t i = 0; i < chain.size(); ++i) {
-    FGC_YAML_ASSIGN(const ChainElement e,
-                    ParseElement(chain[i], leg->num_joints(), leg->num_links()));
+    FGC_ASSIGN_OR_RETURN(const ChainElement e,
+                         ParseElement(chain[i], leg->num_joints(), leg->num_links()));
     if (e.type == ChainElement::Type::kJoint && joint_uses[e.joint]++ > 0)
       return chain[i]["joint"].Error("joint " + std::to_string(e.joint) + " appears twice");
     if (e.type == ChainElement::Type::kLinkDeflection && link_uses[e.link]++ > 0)
@@ -240,51 +240,52 @@ util::Status ParseChain(const YamlReader& n, LegModel* leg) {
 }
 
 util::Expected<LegModel> ParseLeg(const YamlReader& n) {
-  FGC_YAML_TRY(
+  FGC_RETURN_IF_ERROR(
       n.RequireKeys({"name", "body_p_shoulder_m", "body_R_shoulder", "q_nominal_rad",
                      "closed_form_ik", "links", "joints", "ankle_stiffness_Nm_per_rad", "chain"}));
   LegModel leg;
-  FGC_YAML_ASSIGN(leg.name, Name(n));
-  FGC_YAML_ASSIGN(const YamlReader p, n.Required("body_p_shoulder_m"));
-  FGC_YAML_ASSIGN(leg.body_p_shoulder_m, Vec3(p));
-  if (n.Has("body_R_shoulder")) FGC_YAML_TRY(ParseShoulderRotation(n["body_R_shoulder"], &leg));
-  FGC_YAML_TRY(ParseLinksAndJoints(n, &leg));
-  FGC_YAML_TRY(ParseChain(n, &leg));
+  FGC_ASSIGN_OR_RETURN(leg.name, Name(n));
+  FGC_ASSIGN_OR_RETURN(const YamlReader p, n.Required("body_p_shoulder_m"));
+  FGC_ASSIGN_OR_RETURN(leg.body_p_shoulder_m, Vec3(p));
+  if (n.Has("body_R_shoulder"))
+    FGC_RETURN_IF_ERROR(ParseShoulderRotation(n["body_R_shoulder"], &leg));
+  FGC_RETURN_IF_ERROR(ParseLinksAndJoints(n, &leg));
+  FGC_RETURN_IF_ERROR(ParseChain(n, &leg));
   OrientLinkSlopes(&leg);
   if (const YamlReader cf = n["closed_form_ik"]; cf.IsDefined()) {
-    FGC_YAML_ASSIGN(const std::vector<double> s, cf.AsDoubles(6));
+    FGC_ASSIGN_OR_RETURN(const std::vector<double> s, cf.AsDoubles(6));
     for (std::size_t i = 0; i < 6; ++i)
       if (s[i] != 1.0 && s[i] != -1.0) return cf[i].ErrorExpected("+1 or -1");
     leg.closed_form_ik = {true, s[0], s[1], s[2], s[3], s[4], s[5]};
-    FGC_YAML_TRY(CheckClosedForm(leg, cf));
+    FGC_RETURN_IF_ERROR(CheckClosedForm(leg, cf));
   }
   return leg;
 }
 
 // format_version, name, mass, gravity, body geometry, bending model.
 util::Status ParseBody(const YamlReader& root, RobotModel* robot) {
-  FGC_YAML_ASSIGN(const YamlReader v, root.Required("format_version"));
-  FGC_YAML_ASSIGN(const int version, v.AsInt(NumberSpec::AnyInteger()));
+  FGC_ASSIGN_OR_RETURN(const YamlReader v, root.Required("format_version"));
+  FGC_ASSIGN_OR_RETURN(const int version, v.AsInt(NumberSpec::AnyInteger()));
   if (version != kFormatVersion)
     return v.Error("unsupported version " + v.Got() + " (this build reads " +
                    std::to_string(kFormatVersion) + ")");
-  FGC_YAML_ASSIGN(robot->name, Name(root));
-  FGC_YAML_ASSIGN(robot->mass_kg, root.Double("mass_kg", NumberSpec::Positive()));
+  FGC_ASSIGN_OR_RETURN(robot->name, Name(root));
+  FGC_ASSIGN_OR_RETURN(robot->mass_kg, root.Double("mass_kg", NumberSpec::Positive()));
   if (robot->mass_kg > 1000) return root["mass_kg"].ErrorExpected("a body mass in (0, 1000] kg");
-  FGC_YAML_ASSIGN(robot->gravity_mps2,
-                  root.DoubleOr("gravity_mps2", robot->gravity_mps2, NumberSpec::Positive()));
+  FGC_ASSIGN_OR_RETURN(robot->gravity_mps2,
+                       root.DoubleOr("gravity_mps2", robot->gravity_mps2, NumberSpec::Positive()));
   if (robot->gravity_mps2 > 1000)
     return root["gravity_mps2"].ErrorExpected("a gravity in (0, 1000] m/s^2");
   if (root.Has("body_p_com_m")) {
-    FGC_YAML_ASSIGN(robot->body_p_com_m, Vec3(root["body_p_com_m"]));
+    FGC_ASSIGN_OR_RETURN(robot->body_p_com_m, Vec3(root["body_p_com_m"]));
   }
   if (root.Has("body_size_m")) {
-    FGC_YAML_ASSIGN(const std::vector<double> s,
-                    root.Doubles("body_size_m", 3, NumberSpec::NonNegative()));
+    FGC_ASSIGN_OR_RETURN(const std::vector<double> s,
+                         root.Doubles("body_size_m", 3, NumberSpec::NonNegative()));
     robot->body_size_m = Eigen::Vector3d(s[0], s[1], s[2]);
   }
   if (root.Has("bending_model")) {
-    FGC_YAML_ASSIGN(const std::string s, root.String("bending_model"));
+    FGC_ASSIGN_OR_RETURN(const std::string s, root.String("bending_model"));
     if (!FromString(s, &robot->bending))
       return root["bending_model"].ErrorExpected("paper_atan or euler_bernoulli");
   }
@@ -292,14 +293,14 @@ util::Status ParseBody(const YamlReader& root, RobotModel* robot) {
 }
 
 util::Expected<RobotModel> ParseRoot(const YamlReader& root) {
-  FGC_YAML_TRY(root.RequireKeys({"format_version", "name", "mass_kg", "gravity_mps2",
-                                 "body_p_com_m", "bending_model", "body_size_m", "legs"},
-                                "a map of keys"));
+  FGC_RETURN_IF_ERROR(root.RequireKeys({"format_version", "name", "mass_kg", "gravity_mps2",
+                                        "body_p_com_m", "bending_model", "body_size_m", "legs"},
+                                       "a map of keys"));
   RobotModel robot;
-  FGC_YAML_TRY(ParseBody(root, &robot));
-  FGC_YAML_ASSIGN(const YamlReader legs, root.NonEmptyList("legs", "legs"));
+  FGC_RETURN_IF_ERROR(ParseBody(root, &robot));
+  FGC_ASSIGN_OR_RETURN(const YamlReader legs, root.NonEmptyList("legs", "legs"));
   for (std::size_t i = 0; i < legs.size(); ++i) {
-    FGC_YAML_ASSIGN(LegModel leg, ParseLeg(legs[i]));
+    FGC_ASSIGN_OR_RETURN(LegModel leg, ParseLeg(legs[i]));
     if (robot.LegIndex(leg.name) >= 0)
       return legs[i]["name"].Error("duplicate leg name '" + leg.name + "'");
     robot.legs.push_back(std::move(leg));
@@ -382,19 +383,20 @@ std::string RobotModel::LegNames() const {
 }
 
 util::Expected<RobotModel> ParseRobotYaml(const std::string& yaml_text, const std::string& source) {
-  FGC_YAML_ASSIGN(const util::YamlReader root, util::YamlReader::Parse(yaml_text, source));
+  FGC_ASSIGN_OR_RETURN(const util::YamlReader root, util::YamlReader::Parse(yaml_text, source));
   if (!root.IsDefined() || root.IsNull())
     return util::InvalidArgument(source + ": empty robot file");
-  FGC_YAML_ASSIGN(RobotModel robot, ParseRoot(root));
+  FGC_ASSIGN_OR_RETURN(RobotModel robot, ParseRoot(root));
   robot.source_path = source;
   return robot;
 }
 
 util::Expected<RobotModel> LoadRobot(const std::string& path) {
   // Not a regular file (/dev/zero, a folder, a FIFO) or over 16 MiB: rejected before reading.
-  auto text = util::ReadYamlFile(path, "a robot file (YAML)", path + ": cannot open robot file");
-  if (!text.ok()) return text.status();
-  return ParseRobotYaml(*text, path);
+  FGC_ASSIGN_OR_RETURN(
+      const std::string text,
+      util::ReadYamlFile(path, "a robot file (YAML)", path + ": cannot open robot file"));
+  return ParseRobotYaml(text, path);
 }
 
 std::string RobotToYaml(const RobotModel& robot) {

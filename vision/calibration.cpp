@@ -85,39 +85,39 @@ PatternPlacement CalibrationBoard::ChessboardPattern(
 
 util::Expected<CalibrationBoard> LoadBoard(const std::string& path) {
   using util::NumberSpec;
-  FGC_YAML_ASSIGN(
+  FGC_ASSIGN_OR_RETURN(
       const util::YamlReader n,
       util::YamlReader::ReadFile(path, "a board file (YAML)", path + ": no such board file"));
-  FGC_YAML_TRY(n.RequireMap("a map with target_type"));
-  FGC_YAML_ASSIGN(const std::string type, n.String("target_type"));
+  FGC_RETURN_IF_ERROR(n.RequireMap("a map with target_type"));
+  FGC_ASSIGN_OR_RETURN(const std::string type, n.String("target_type"));
   CalibrationBoard b;
   const NumberSpec count = NumberSpec::AnyInteger();
   if (type == "aprilgrid") {
     // Kalibr's keys for the type, plus startId / family (AprilGrid extensions).
-    FGC_YAML_TRY(n.CheckKeys(
+    FGC_RETURN_IF_ERROR(n.CheckKeys(
         {"target_type", "tagCols", "tagRows", "tagSize", "tagSpacing", "startId", "family"}));
     b.type = CalibrationBoard::Type::kAprilGrid;
-    FGC_YAML_ASSIGN(b.tag_cols, n.Int("tagCols", count));
-    FGC_YAML_ASSIGN(b.tag_rows, n.Int("tagRows", count));
-    FGC_YAML_ASSIGN(b.tag_size_m, n.Double("tagSize"));
-    FGC_YAML_ASSIGN(b.tag_spacing, n.Double("tagSpacing"));
-    FGC_YAML_ASSIGN(b.start_id, n.IntOr("startId", b.start_id, count));
-    FGC_YAML_ASSIGN(b.family, n.StringOr("family", b.family));
+    FGC_ASSIGN_OR_RETURN(b.tag_cols, n.Int("tagCols", count));
+    FGC_ASSIGN_OR_RETURN(b.tag_rows, n.Int("tagRows", count));
+    FGC_ASSIGN_OR_RETURN(b.tag_size_m, n.Double("tagSize"));
+    FGC_ASSIGN_OR_RETURN(b.tag_spacing, n.Double("tagSpacing"));
+    FGC_ASSIGN_OR_RETURN(b.start_id, n.IntOr("startId", b.start_id, count));
+    FGC_ASSIGN_OR_RETURN(b.family, n.StringOr("family", b.family));
   } else if (type == "checkerboard" || type == "chessboard") {
-    FGC_YAML_TRY(n.CheckKeys(
+    FGC_RETURN_IF_ERROR(n.CheckKeys(
         {"target_type", "targetCols", "targetRows", "rowSpacingMeters", "colSpacingMeters"}));
     b.type = CalibrationBoard::Type::kChessboard;
-    FGC_YAML_ASSIGN(b.inner_cols, n.Int("targetCols", count));
-    FGC_YAML_ASSIGN(b.inner_rows, n.Int("targetRows", count));
-    FGC_YAML_ASSIGN(b.square_m, n.Double("rowSpacingMeters"));
-    FGC_YAML_ASSIGN(const double col_m, n.DoubleOr("colSpacingMeters", b.square_m));
+    FGC_ASSIGN_OR_RETURN(b.inner_cols, n.Int("targetCols", count));
+    FGC_ASSIGN_OR_RETURN(b.inner_rows, n.Int("targetRows", count));
+    FGC_ASSIGN_OR_RETURN(b.square_m, n.Double("rowSpacingMeters"));
+    FGC_ASSIGN_OR_RETURN(const double col_m, n.DoubleOr("colSpacingMeters", b.square_m));
     if (std::abs(col_m - b.square_m) > 1e-12)
       return n["colSpacingMeters"].Error(
           "rowSpacingMeters and colSpacingMeters must be equal (square chessboard)");
   } else {
     return n["target_type"].ErrorExpected("aprilgrid or checkerboard");
   }
-  FGC_YAML_TRY(b.Validate(path));
+  FGC_RETURN_IF_ERROR(b.Validate(path));
   return b;
 }
 
@@ -197,8 +197,8 @@ util::Expected<CameraCalibrationSummary> CalibrateFromViews(
 util::Expected<CameraCalibrationSummary> CalibrateCamera(VideoSource* source,
                                                          const CalibrationBoard& board,
                                                          const CameraCalibrationOptions& options) {
-  util::Status s = board.Validate();
-  if (!s.ok()) return s;
+  FGC_RETURN_IF_ERROR(board.Validate());
+  util::Status s;
   if (options.frame_step < 1) return util::InvalidArgument("frame step must be >= 1");
   AprilTagDetectorOptions dopt = options.detector;
   dopt.family = board.family;
@@ -270,8 +270,7 @@ std::string CameraCalibrationSummary::BriefReport() const {
 }
 
 util::Status SaveCalibration(const std::string& path, const CameraCalibrationSummary& summary) {
-  util::Status s = summary.camera.Validate(path);
-  if (!s.ok()) return s;
+  FGC_RETURN_IF_ERROR(summary.camera.Validate(path));
   cv::FileStorage fs(
       ".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   fs << "image_width" << summary.camera.width << "image_height" << summary.camera.height;

@@ -265,10 +265,9 @@ util::Status WriteGroundTruthCsv(const std::string& path, const std::vector<TagT
 }
 
 util::Expected<std::vector<TagTruth>> ReadGroundTruthCsv(const std::string& path) {
-  auto table = util::ReadCsv(path);
-  if (!table.ok()) return table.status();
+  FGC_ASSIGN_OR_RETURN(const util::CsvTable table, util::ReadCsv(path));
   std::vector<TagTruth> rows;
-  const auto& T = *table;
+  const auto& T = table;
   const char* names[] = {"frame",  "time_s", "tag_id", "size_mm", "cx_px",  "cy_px",  "c0x_px",
                          "c0y_px", "c1x_px", "c1y_px", "c2x_px",  "c2y_px", "c3x_px", "c3y_px",
                          "tx_mm",  "ty_mm",  "tz_mm",  "rx_rad",  "ry_rad", "rz_rad", "in_view"};
@@ -304,10 +303,8 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
                                              const std::string& video_path,
                                              const std::string& ground_truth_csv) {
   const auto t0 = std::chrono::steady_clock::now();
-  util::Status s = scene.camera.Validate("synth camera");
-  if (!s.ok()) return s;
-  s = options.render.Validate();
-  if (!s.ok()) return s;
+  FGC_RETURN_IF_ERROR(scene.camera.Validate("synth camera"));
+  FGC_RETURN_IF_ERROR(options.render.Validate());
   if (!(scene.fps > 0)) return util::InvalidArgument("synth: fps must be > 0");
   if (scene.frames.empty()) return util::InvalidArgument("synth: the scene has no frames");
   if (!IsSupportedTagFamily(scene.family))
@@ -404,8 +401,7 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
   }
   sum.frames = static_cast<int64_t>(scene.frames.size());
   sum.tag_rows = static_cast<int64_t>(truth.size());
-  s = WriteGroundTruthCsv(ground_truth_csv, truth);
-  if (!s.ok()) {
+  if (util::Status s = WriteGroundTruthCsv(ground_truth_csv, truth); !s.ok()) {
     cleanup();
     return s;
   }
@@ -445,10 +441,10 @@ fs::path Beside(const fs::path& dir, const std::string& file) {
 
 // t_mm and r_rad of `n` (a pose or a keyframe; the caller checks its keys).
 util::Expected<Eigen::Isometry3d> PoseNode(const YamlReader& n) {
-  FGC_YAML_ASSIGN(const std::vector<double> t, n.Doubles("t_mm", 3));
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> t, n.Doubles("t_mm", 3));
   std::vector<double> r = {0, 0, 0};
   if (n.Has("r_rad")) {
-    FGC_YAML_ASSIGN(r, n.Doubles("r_rad", 3));
+    FGC_ASSIGN_OR_RETURN(r, n.Doubles("r_rad", 3));
   }
   return PoseFromRvecTvec({r[0], r[1], r[2]}, {t[0] * 1e-3, t[1] * 1e-3, t[2] * 1e-3});
 }
@@ -456,28 +452,28 @@ util::Expected<Eigen::Isometry3d> PoseNode(const YamlReader& n) {
 // camera_file (a calibrated camera) or camera (size and hfov_deg, or intrinsics).
 util::Expected<CameraModel> ParseSceneCamera(const YamlReader& root, const fs::path& dir) {
   if (root.Has("camera_file")) {
-    FGC_YAML_ASSIGN(const std::string file, root.String("camera_file"));
+    FGC_ASSIGN_OR_RETURN(const std::string file, root.String("camera_file"));
     return LoadCamera(Beside(dir, file).string());
   }
   if (!root.Has("camera")) return root.Error("missing key 'camera' (or 'camera_file')");
   const YamlReader c = root["camera"];
-  FGC_YAML_TRY(
+  FGC_RETURN_IF_ERROR(
       c.RequireKeys({"width", "height", "hfov_deg", "fx", "fy", "cx", "cy", "distortion"}));
   CameraModel camera;
-  FGC_YAML_ASSIGN(camera.width, c.Int("width", NumberSpec::AnyInteger()));
-  FGC_YAML_ASSIGN(camera.height, c.Int("height", NumberSpec::AnyInteger()));
+  FGC_ASSIGN_OR_RETURN(camera.width, c.Int("width", NumberSpec::AnyInteger()));
+  FGC_ASSIGN_OR_RETURN(camera.height, c.Int("height", NumberSpec::AnyInteger()));
   if (c.Has("hfov_deg")) {
-    FGC_YAML_ASSIGN(const double hfov_deg, c.Double("hfov_deg"));
+    FGC_ASSIGN_OR_RETURN(const double hfov_deg, c.Double("hfov_deg"));
     camera = CameraModel::FromFov(camera.width, camera.height, hfov_deg);
   } else {
-    FGC_YAML_ASSIGN(camera.fx, c.Double("fx"));
-    FGC_YAML_ASSIGN(camera.fy, c.Double("fy"));
-    FGC_YAML_ASSIGN(camera.cx, c.Double("cx"));
-    FGC_YAML_ASSIGN(camera.cy, c.Double("cy"));
+    FGC_ASSIGN_OR_RETURN(camera.fx, c.Double("fx"));
+    FGC_ASSIGN_OR_RETURN(camera.fy, c.Double("fy"));
+    FGC_ASSIGN_OR_RETURN(camera.cx, c.Double("cx"));
+    FGC_ASSIGN_OR_RETURN(camera.cy, c.Double("cy"));
   }
   if (const YamlReader d = c["distortion"]; d.IsDefined()) {
     if (!d.IsSequence()) return d.ErrorExpected("a list k1, k2, p1, p2[, k3]");
-    FGC_YAML_ASSIGN(camera.distortion, d.AsDoubles(0));
+    FGC_ASSIGN_OR_RETURN(camera.distortion, d.AsDoubles(0));
   }
   return camera;
 }
@@ -488,24 +484,23 @@ util::Expected<std::vector<std::vector<TagPlacement>>> ParseSceneBoard(const Yam
                                                                        const fs::path& dir,
                                                                        SynthScene* scene) {
   const YamlReader b = root["board"];
-  FGC_YAML_TRY(b.RequireKeys({"file", "views", "distance_mm", "tilt_deg"},
-                             "{file: board.yaml, views: N, distance_mm: D, tilt_deg: T}"));
-  FGC_YAML_ASSIGN(const std::string file, b.String("file"));
-  auto board = LoadBoard(Beside(dir, file).string());
-  if (!board.ok()) return board.status();
-  if (board->type != CalibrationBoard::Type::kAprilGrid)
+  FGC_RETURN_IF_ERROR(b.RequireKeys({"file", "views", "distance_mm", "tilt_deg"},
+                                    "{file: board.yaml, views: N, distance_mm: D, tilt_deg: T}"));
+  FGC_ASSIGN_OR_RETURN(const std::string file, b.String("file"));
+  FGC_ASSIGN_OR_RETURN(const CalibrationBoard board, LoadBoard(Beside(dir, file).string()));
+  if (board.type != CalibrationBoard::Type::kAprilGrid)
     return b["file"].Error("only aprilgrid boards are rendered");
-  FGC_YAML_ASSIGN(const int views, b.IntOr("views", 12, NumberSpec::Integer(1, 1000)));
-  FGC_YAML_ASSIGN(const double dist_m,
-                  b.DoubleOr("distance_mm", 0.4, NumberSpec::Positive().Unit("mm", 1e-3)));
-  FGC_YAML_ASSIGN(const double tilt,
-                  b.DoubleOr("tilt_deg", 25 * util::kRadPerDeg,
-                             NumberSpec::Finite().Unit("deg", util::kRadPerDeg)));
+  FGC_ASSIGN_OR_RETURN(const int views, b.IntOr("views", 12, NumberSpec::Integer(1, 1000)));
+  FGC_ASSIGN_OR_RETURN(const double dist_m,
+                       b.DoubleOr("distance_mm", 0.4, NumberSpec::Positive().Unit("mm", 1e-3)));
+  FGC_ASSIGN_OR_RETURN(const double tilt,
+                       b.DoubleOr("tilt_deg", 25 * util::kRadPerDeg,
+                                  NumberSpec::Finite().Unit("deg", util::kRadPerDeg)));
   if (!(tilt >= 0 && tilt < 1.4)) return b["tilt_deg"].ErrorExpected("0..80 (deg)");
-  const double pitch = board->tag_size_m * (1 + board->tag_spacing);
+  const double pitch = board.tag_size_m * (1 + board.tag_spacing);
   Eigen::Isometry3d centre_T_board = Eigen::Isometry3d::Identity();
   centre_T_board.translation() =
-      -0.5 * pitch * Eigen::Vector3d(board->tag_cols - 1, board->tag_rows - 1, 0);
+      -0.5 * pitch * Eigen::Vector3d(board.tag_cols - 1, board.tag_rows - 1, 0);
   std::vector<std::vector<TagPlacement>> board_frames;
   for (int i = 0; i < views; ++i) {
     // View 0 faces the camera; the others tilt towards directions spread
@@ -521,13 +516,13 @@ util::Expected<std::vector<std::vector<TagPlacement>>> ParseSceneBoard(const Yam
         PoseFromRvecTvec({rx, ry, 0.15 * std::sin(3.0 * i)},
                          {0.02 * dist_m * std::sin(1.7 * i), 0.02 * dist_m * std::cos(1.3 * i),
                           dist_m * (1 + 0.08 * std::sin(2.1 * i))});
-    board_frames.push_back(board->Tags(camera_T_centre * centre_T_board));
+    board_frames.push_back(board.Tags(camera_T_centre * centre_T_board));
   }
-  if (board->family != scene->family) {
+  if (board.family != scene->family) {
     if (root.Has("family"))
-      return b.Error("the board's family " + board->family + " differs from the scene's family " +
+      return b.Error("the board's family " + board.family + " differs from the scene's family " +
                      scene->family);
-    scene->family = board->family;
+    scene->family = board.family;
   }
   return board_frames;
 }
@@ -538,10 +533,10 @@ util::Expected<std::vector<Eigen::Isometry3d>> ParseKeyframes(const YamlReader& 
   if (!k.IsSequence() || k.size() == 0) return k.ErrorExpected("a non-empty list");
   std::vector<std::pair<int, Eigen::Isometry3d>> keys;
   for (std::size_t j = 0; j < k.size(); ++j) {
-    FGC_YAML_TRY(k[j].RequireKeys({"frame", "t_mm", "r_rad"}));
-    FGC_YAML_ASSIGN(const int f, k[j].Int("frame", NumberSpec::AnyInteger()));
+    FGC_RETURN_IF_ERROR(k[j].RequireKeys({"frame", "t_mm", "r_rad"}));
+    FGC_ASSIGN_OR_RETURN(const int f, k[j].Int("frame", NumberSpec::AnyInteger()));
     if (!keys.empty() && f <= keys.back().first) return k[j]["frame"].Error("frames must increase");
-    FGC_YAML_ASSIGN(const Eigen::Isometry3d pose, PoseNode(k[j]));
+    FGC_ASSIGN_OR_RETURN(const Eigen::Isometry3d pose, PoseNode(k[j]));
     keys.emplace_back(f, pose);
   }
   std::vector<Eigen::Isometry3d> poses;
@@ -565,20 +560,20 @@ util::Expected<std::vector<Eigen::Isometry3d>> ParseTagMotion(const YamlReader& 
                                                               double fps, bool poses_csv) {
   std::vector<Eigen::Isometry3d> poses;
   if (t.Has("keyframes")) {
-    FGC_YAML_ASSIGN(poses, ParseKeyframes(t["keyframes"], nframes));
+    FGC_ASSIGN_OR_RETURN(poses, ParseKeyframes(t["keyframes"], nframes));
   } else if (t.Has("pose")) {
-    FGC_YAML_TRY(
+    FGC_RETURN_IF_ERROR(
         t["pose"].RequireKeys({"t_mm", "r_rad"}, "{t_mm: [x, y, z], r_rad: [rx, ry, rz]}"));
-    FGC_YAML_ASSIGN(const Eigen::Isometry3d pose, PoseNode(t["pose"]));
+    FGC_ASSIGN_OR_RETURN(const Eigen::Isometry3d pose, PoseNode(t["pose"]));
     poses.assign(static_cast<size_t>(nframes), pose);
   } else if (!poses_csv) {
     return t.Error("needs 'pose' or 'keyframes' (or a top-level poses_csv)");
   }
   if (t.Has("sine") && !poses.empty()) {
     const YamlReader sine = t["sine"];
-    FGC_YAML_TRY(sine.RequireKeys({"amplitude_mm", "period_s"}));
-    FGC_YAML_ASSIGN(const std::vector<double> a, sine.Doubles("amplitude_mm", 3));
-    FGC_YAML_ASSIGN(const double period, sine.Double("period_s", NumberSpec::Positive()));
+    FGC_RETURN_IF_ERROR(sine.RequireKeys({"amplitude_mm", "period_s"}));
+    FGC_ASSIGN_OR_RETURN(const std::vector<double> a, sine.Doubles("amplitude_mm", 3));
+    FGC_ASSIGN_OR_RETURN(const double period, sine.Double("period_s", NumberSpec::Positive()));
     for (int f = 0; f < nframes; ++f) {
       const double s = std::sin(2 * util::kPi * f / fps / period);
       poses[static_cast<size_t>(f)].translation() += Eigen::Vector3d(a[0], a[1], a[2]) * 1e-3 * s;
@@ -590,7 +585,7 @@ util::Expected<std::vector<Eigen::Isometry3d>> ParseTagMotion(const YamlReader& 
 // Frames of the scene: given, or (with a board and no frames key) one per board view.
 util::Expected<int> ParseFrameCount(const YamlReader& root, int board_views) {
   if (board_views > 0 && !root.Has("frames")) return board_views;
-  FGC_YAML_ASSIGN(const int nframes, root.Int("frames", NumberSpec::Integer(1, 2147483647.0)));
+  FGC_ASSIGN_OR_RETURN(const int nframes, root.Int("frames", NumberSpec::Integer(1, 2147483647.0)));
   if (board_views > 0 && nframes != board_views)
     return root["frames"].Error("with a board, frames must equal board.views (or be left out)");
   return nframes;
@@ -641,24 +636,25 @@ util::Status ApplyPosesCsv(const std::string& scene_path, const fs::path& pp, in
 // The tags list: sizes and per-frame motion, placed into scene->frames.
 util::Status ParseSceneTags(const YamlReader& root, const fs::path& dir, SynthScene* scene) {
   const int nframes = static_cast<int>(scene->frames.size());
-  FGC_YAML_ASSIGN(const YamlReader tags, root.NonEmptyList("tags", "tags"));
+  FGC_ASSIGN_OR_RETURN(const YamlReader tags, root.NonEmptyList("tags", "tags"));
   std::map<int, double> sizes;
   std::map<int, std::vector<Eigen::Isometry3d>> motion;  // id -> per frame pose
   for (size_t i = 0; i < tags.size(); ++i) {
     const YamlReader t = tags[i];
-    FGC_YAML_TRY(t.RequireKeys({"id", "size_mm", "keyframes", "pose", "sine"}));
-    FGC_YAML_ASSIGN(const int id, t.Int("id", NumberSpec::AnyInteger()));
-    FGC_YAML_ASSIGN(const double size_m,
-                    t.Double("size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
+    FGC_RETURN_IF_ERROR(t.RequireKeys({"id", "size_mm", "keyframes", "pose", "sine"}));
+    FGC_ASSIGN_OR_RETURN(const int id, t.Int("id", NumberSpec::AnyInteger()));
+    FGC_ASSIGN_OR_RETURN(const double size_m,
+                         t.Double("size_mm", NumberSpec::Positive().Unit("mm", 1e-3)));
     if (sizes.count(id)) return t["id"].Error("tag " + std::to_string(id) + " listed twice");
     sizes[id] = size_m;
-    FGC_YAML_ASSIGN(std::vector<Eigen::Isometry3d> poses,
-                    ParseTagMotion(t, nframes, scene->fps, root.Has("poses_csv")));
+    FGC_ASSIGN_OR_RETURN(std::vector<Eigen::Isometry3d> poses,
+                         ParseTagMotion(t, nframes, scene->fps, root.Has("poses_csv")));
     if (!poses.empty()) motion[id] = std::move(poses);
   }
   if (root.Has("poses_csv")) {
-    FGC_YAML_ASSIGN(const std::string file, root.String("poses_csv"));
-    FGC_YAML_TRY(ApplyPosesCsv(root.source(), Beside(dir, file), nframes, sizes, motion, *scene));
+    FGC_ASSIGN_OR_RETURN(const std::string file, root.String("poses_csv"));
+    FGC_RETURN_IF_ERROR(
+        ApplyPosesCsv(root.source(), Beside(dir, file), nframes, sizes, motion, *scene));
   }
   for (const auto& [id, poses] : motion)
     for (int f = 0; f < nframes; ++f)
@@ -670,28 +666,29 @@ util::Status ParseSceneTags(const YamlReader& root, const fs::path& dir, SynthSc
 }  // namespace
 
 util::Expected<SynthScene> LoadSynthScene(const std::string& path) {
-  FGC_YAML_ASSIGN(const YamlReader root,
-                  YamlReader::ReadFile(path, "a scene file (YAML)", path + ": no such scene file"));
-  FGC_YAML_TRY(root.RequireKeys(
+  FGC_ASSIGN_OR_RETURN(const YamlReader root, YamlReader::ReadFile(path, "a scene file (YAML)",
+                                                                   path + ": no such scene file"));
+  FGC_RETURN_IF_ERROR(root.RequireKeys(
       {"camera_file", "camera", "fps", "family", "board", "frames", "tags", "poses_csv"},
       "a map with keys camera, fps, frames, tags"));
   const fs::path dir = fs::path(path).parent_path();
   SynthScene scene;
-  FGC_YAML_ASSIGN(scene.camera, ParseSceneCamera(root, dir));
-  FGC_YAML_TRY(scene.camera.Validate(path + ": camera"));
-  FGC_YAML_ASSIGN(scene.fps, root.DoubleOr("fps", 30.0, NumberSpec::Positive()));
-  FGC_YAML_ASSIGN(scene.family, root.StringOr("family", scene.family));
+  FGC_ASSIGN_OR_RETURN(scene.camera, ParseSceneCamera(root, dir));
+  FGC_RETURN_IF_ERROR(scene.camera.Validate(path + ": camera"));
+  FGC_ASSIGN_OR_RETURN(scene.fps, root.DoubleOr("fps", 30.0, NumberSpec::Positive()));
+  FGC_ASSIGN_OR_RETURN(scene.family, root.StringOr("family", scene.family));
   if (!IsSupportedTagFamily(scene.family))
     return root["family"].Error("unknown tag family '" + scene.family + "'");
   std::vector<std::vector<TagPlacement>> board_frames;
   if (root.Has("board")) {
-    FGC_YAML_ASSIGN(board_frames, ParseSceneBoard(root, dir, &scene));
+    FGC_ASSIGN_OR_RETURN(board_frames, ParseSceneBoard(root, dir, &scene));
   }
-  FGC_YAML_ASSIGN(const int nframes, ParseFrameCount(root, static_cast<int>(board_frames.size())));
+  FGC_ASSIGN_OR_RETURN(const int nframes,
+                       ParseFrameCount(root, static_cast<int>(board_frames.size())));
   scene.frames.assign(static_cast<size_t>(nframes), {});
   for (size_t f = 0; f < board_frames.size(); ++f) scene.frames[f] = board_frames[f];
   if (!board_frames.empty() && !root.Has("tags")) return scene;
-  FGC_YAML_TRY(ParseSceneTags(root, dir, &scene));
+  FGC_RETURN_IF_ERROR(ParseSceneTags(root, dir, &scene));
   return scene;
 }
 

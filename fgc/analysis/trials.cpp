@@ -35,9 +35,9 @@ util::Status ParseTrial(const YamlReader& t, TrialCondition* tc) {
   if (t.IsScalar()) {
     outcome = t.Scalar();
   } else if (t.IsMap()) {
-    FGC_YAML_TRY(t.CheckKeys({"outcome", "note"}));
-    FGC_YAML_ASSIGN(outcome, t.String("outcome"));
-    FGC_YAML_ASSIGN(note, TextOr(t, "note"));
+    FGC_RETURN_IF_ERROR(t.CheckKeys({"outcome", "note"}));
+    FGC_ASSIGN_OR_RETURN(outcome, t.String("outcome"));
+    FGC_ASSIGN_OR_RETURN(note, TextOr(t, "note"));
   }
   bool ok = false;
   if (!ParseOutcome(outcome, &ok)) return (t.IsMap() ? t["outcome"] : t).ErrorExpected(expected);
@@ -49,15 +49,15 @@ util::Status ParseTrial(const YamlReader& t, TrialCondition* tc) {
 util::Expected<TrialCondition> ParseCondition(const YamlReader& c, std::set<std::string>* names) {
   if (!c.IsMap() || !c.Has("name") || !c.Has("trials"))
     return c.Error("each condition needs 'name' and 'trials' (a list)");
-  FGC_YAML_TRY(c.CheckKeys({"name", "label", "trials"}));
+  FGC_RETURN_IF_ERROR(c.CheckKeys({"name", "label", "trials"}));
   TrialCondition tc;
-  FGC_YAML_ASSIGN(tc.name, c.String("name"));
+  FGC_ASSIGN_OR_RETURN(tc.name, c.String("name"));
   if (!names->insert(tc.name).second) return c.Error("condition 'name' empty or repeated");
-  FGC_YAML_ASSIGN(tc.label, c.StringOr("label", tc.name));
+  FGC_ASSIGN_OR_RETURN(tc.label, c.StringOr("label", tc.name));
   const YamlReader trials = c["trials"];
   if (!trials.IsSequence() || trials.size() == 0)
     return trials.ErrorExpected("a non-empty list of trial outcomes");
-  for (std::size_t i = 0; i < trials.size(); ++i) FGC_YAML_TRY(ParseTrial(trials[i], &tc));
+  for (std::size_t i = 0; i < trials.size(); ++i) FGC_RETURN_IF_ERROR(ParseTrial(trials[i], &tc));
   return tc;
 }
 
@@ -65,16 +65,16 @@ util::Expected<TrialCondition> ParseCondition(const YamlReader& c, std::set<std:
 
 util::Expected<TrialManifest> ParseTrialManifest(const std::string& text,
                                                  const std::string& source) {
-  FGC_YAML_ASSIGN(const YamlReader root, YamlReader::Parse(text, source));
-  FGC_YAML_TRY(
+  FGC_ASSIGN_OR_RETURN(const YamlReader root, YamlReader::Parse(text, source));
+  FGC_RETURN_IF_ERROR(
       root.RequireKeys({"description", "conditions"}, "a map with key 'conditions' (a list)"));
   TrialManifest m;
   m.source = source;
-  FGC_YAML_ASSIGN(m.description, TextOr(root, "description"));
-  FGC_YAML_ASSIGN(const YamlReader conds, root.NonEmptyList("conditions", "conditions"));
+  FGC_ASSIGN_OR_RETURN(m.description, TextOr(root, "description"));
+  FGC_ASSIGN_OR_RETURN(const YamlReader conds, root.NonEmptyList("conditions", "conditions"));
   std::set<std::string> names;
   for (std::size_t i = 0; i < conds.size(); ++i) {
-    FGC_YAML_ASSIGN(TrialCondition tc, ParseCondition(conds[i], &names));
+    FGC_ASSIGN_OR_RETURN(TrialCondition tc, ParseCondition(conds[i], &names));
     m.conditions.push_back(std::move(tc));
   }
   return m;

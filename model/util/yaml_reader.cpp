@@ -192,9 +192,8 @@ util::Expected<YamlReader> YamlReader::Parse(const std::string& text, const std:
 
 util::Expected<YamlReader> YamlReader::ReadFile(const std::string& path, const std::string& what,
                                                 const std::string& missing_message) {
-  auto text = ReadYamlFile(path, what, missing_message);
-  if (!text.ok()) return text.status();
-  return Parse(*text, path);
+  FGC_ASSIGN_OR_RETURN(const std::string text, ReadYamlFile(path, what, missing_message));
+  return Parse(text, path);
 }
 
 std::size_t YamlReader::size() const {

@@ -157,19 +157,5 @@ class YamlReader {
 
 }  // namespace fgc::util
 
-// Propagation inside YAML loaders (functions returning Status or Expected<T>):
-//   FGC_YAML_TRY(node.CheckKeys({...}));
-//   FGC_YAML_ASSIGN(leg.name, node.String("name"));   // also `FGC_YAML_ASSIGN(double v, ...)`
-#define FGC_YAML_TRY(expr)                               \
-  do {                                                   \
-    ::fgc::util::Status fgc_yaml_status_ = (expr);       \
-    if (!fgc_yaml_status_.ok()) return fgc_yaml_status_; \
-  } while (0)
-#define FGC_YAML_CONCAT_INNER_(a, b) a##b
-#define FGC_YAML_CONCAT_(a, b) FGC_YAML_CONCAT_INNER_(a, b)
-#define FGC_YAML_ASSIGN_IMPL_(tmp, lhs, expr) \
-  auto tmp = (expr);                          \
-  if (!tmp.ok()) return tmp.status();         \
-  lhs = std::move(tmp).value()
-#define FGC_YAML_ASSIGN(lhs, expr) \
-  FGC_YAML_ASSIGN_IMPL_(FGC_YAML_CONCAT_(fgc_yaml_value_, __LINE__), lhs, expr)
+// Loaders propagate with FGC_RETURN_IF_ERROR / FGC_ASSIGN_OR_RETURN (status.h), like all library
+// code.

@@ -202,9 +202,9 @@ TEST(YamlReader, SyntaxErrorsAndLineEnds) {
 
 // The propagation macros return the first error from Status and Expected functions.
 Status TwoSteps(const YamlReader& r, double* out) {
-  FGC_YAML_TRY(r.CheckKeys({"a", "b"}));
-  FGC_YAML_ASSIGN(*out, r.Double("a"));
-  FGC_YAML_ASSIGN(const double b, r.Double("b", NumberSpec::Positive()));
+  FGC_RETURN_IF_ERROR(r.CheckKeys({"a", "b"}));
+  FGC_ASSIGN_OR_RETURN(*out, r.Double("a"));
+  FGC_ASSIGN_OR_RETURN(const double b, r.Double("b", NumberSpec::Positive()));
   *out += b;
   return Status::Ok();
 }
