@@ -7,6 +7,8 @@ add_library(fgc_fgc
   compensator.cpp
   compensation_table.cpp
   simulate.cpp
+  feet_csv.cpp
+  distribution_json.cpp
   sweep.cpp
 )
 add_library(fgc::fgc ALIAS fgc_fgc)
