@@ -45,8 +45,9 @@ std::string SimulationResult::Csv() const {
 util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, const Gait& gait,
                                               const SimulationOptions& options) {
   if (!(options.tick_s > 0.0)) return util::InvalidArgument("tick_s must be > 0 (s)");
+  const int kinds = options.fgc_enabled ? 2 : 1;  // [0] No FGC, [1] FGC
   CompensationTable tables[2];
-  for (int k = 0; k < 2; ++k) {
+  for (int k = 0; k < kinds; ++k) {
     CompensationTableOptions to = options.table;
     to.online = false;
     to.compensator.enabled = k == 1;
@@ -84,7 +85,7 @@ util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, co
       prob.stance[i] = stance.Has(i);
       prob.nominal_body_p_anchor_m[i] = foot;
     }
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < kinds; ++k) {
       const TableSample& s = tables[k].samples[tables[k].SampleAt(t)];
       prob.q_cmd_rad = q_rigid;
       for (int i = 0; i < n; ++i) {
@@ -96,6 +97,10 @@ util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, co
                             "sag at t = " + std::to_string(t) + " s: " + r.status().message());
       row.rpy_rad[k] = r->rpy_rad;
       row.com_offset_m[k] = r->com_offset_m;
+    }
+    if (!options.fgc_enabled) {
+      row.rpy_rad[1] = row.rpy_rad[0];
+      row.com_offset_m[1] = row.com_offset_m[0];
     }
     res.rows.push_back(row);
     progress.Update(tick + 1);
@@ -112,6 +117,16 @@ util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, co
     res.com_z_p2p_m[k] = hi[2] - lo[2];
   }
   return res;
+}
+
+nlohmann::json ToJson(const SimulationResult& result) {
+  nlohmann::json j;
+  const char* keys[2] = {"no_fgc", "fgc"};
+  for (int k = 0; k < 2; ++k)
+    j[keys[k]] = {{"roll_p2p_deg", result.roll_p2p_rad[k] * kRadToDeg},
+                  {"pitch_p2p_deg", result.pitch_p2p_rad[k] * kRadToDeg},
+                  {"com_z_p2p_mm", result.com_z_p2p_m[k] * 1e3}};
+  return j;
 }
 
 }  // namespace fgc

@@ -6,6 +6,7 @@
 // table when FGC is on), and gravity settles the body. Also the analogue of
 // the paper's Fig. comp(b): z-compensation of the stance legs vs D_m.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ namespace fgc {
 struct SimulationOptions {
   CompensationTableOptions table;  // how the FGC table is built (samples per phase, QP ...)
   double tick_s = 0.05;            // prediction grid (s)
+  // false: only the uncompensated robot is predicted (no FGC table is built); the FGC
+  // columns and peak-to-peak values repeat the No-FGC ones.
+  bool fgc_enabled = true;
 };
 
 struct SimulationRow {
@@ -39,6 +43,9 @@ struct SimulationResult {
   std::string BriefReport() const;
   std::string Csv() const;  // t_s,phase,stance,roll_nofgc_deg,pitch_nofgc_deg,com_dz_nofgc_mm,...
 };
+
+// Peak-to-peak summary: {"no_fgc": {roll_p2p_deg, pitch_p2p_deg, com_z_p2p_mm}, "fgc": {...}}.
+nlohmann::json ToJson(const SimulationResult& result);
 
 util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, const Gait& gait,
                                               const SimulationOptions& options);

@@ -230,6 +230,35 @@ TEST(Simulation, FgcRemovesPredictedTiltWhenBalanceIsExact) {
   EXPECT_LT(res.com_z_p2p_m[1], 1e-4);
 }
 
+// fgc_enabled = false (`fgc simulate --no-fgc`): the No-FGC prediction is the one of a full
+// run, and the FGC columns and peak-to-peak values repeat it.
+TEST(Simulation, FgcDisabledRepeatsTheNoFgcPrediction) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  SimulationOptions o;
+  o.tick_s = 1.0;
+  const SimulationResult both = util::ValueOrThrow(SimulateGait(r, g, o));
+  o.fgc_enabled = false;
+  const SimulationResult off = util::ValueOrThrow(SimulateGait(r, g, o));
+  ASSERT_EQ(off.rows.size(), both.rows.size());
+  ASSERT_FALSE(off.rows.empty());
+  for (std::size_t k = 0; k < off.rows.size(); ++k) {
+    EXPECT_EQ(off.rows[k].rpy_rad[0], both.rows[k].rpy_rad[0]) << k;
+    EXPECT_EQ(off.rows[k].com_offset_m[0], both.rows[k].com_offset_m[0]) << k;
+    EXPECT_EQ(off.rows[k].rpy_rad[1], off.rows[k].rpy_rad[0]) << k;
+    EXPECT_EQ(off.rows[k].com_offset_m[1], off.rows[k].com_offset_m[0]) << k;
+  }
+  EXPECT_EQ(off.roll_p2p_rad[0], both.roll_p2p_rad[0]);
+  EXPECT_EQ(off.roll_p2p_rad[1], off.roll_p2p_rad[0]);
+  EXPECT_EQ(off.pitch_p2p_rad[1], off.pitch_p2p_rad[0]);
+  EXPECT_EQ(off.com_z_p2p_m[1], off.com_z_p2p_m[0]);
+  EXPECT_NE(both.roll_p2p_rad[1], both.roll_p2p_rad[0]);  // a full run does compensate
+  const nlohmann::json j = ToJson(off);
+  EXPECT_EQ(j["fgc"], j["no_fgc"]);
+  EXPECT_DOUBLE_EQ(j["no_fgc"]["roll_p2p_deg"].get<double>(),
+                   off.roll_p2p_rad[0] * 180.0 / 3.14159265358979323846);
+}
+
 namespace {
 
 // Output of /bin/sh `cmd` (stdout and stderr); *code = its exit status.
