@@ -13,6 +13,7 @@ add_library(fgc_vision
   point_overlay.cpp
   point_synth.cpp
   tag_sheet.cpp
+  summary_json.cpp
 )
 add_library(fgc::vision ALIAS fgc_vision)
 target_link_libraries(fgc_vision PUBLIC fgc::model ${OpenCV_LIBS} apriltag::apriltag PRIVATE fgc_warnings)
