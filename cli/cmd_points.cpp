@@ -16,6 +16,7 @@
 #include "model/util/progress.h"
 #include "vision/point_overlay.h"
 #include "vision/point_tracker.h"
+#include "vision/summary_json.h"
 #include "vision/video_source.h"
 
 namespace fgc::cli {
@@ -185,21 +186,10 @@ int RunTrackPoints(PointsArgs a) {
     });
   outputs.Commit();
 
-  const vision::PointTrackSummary& sum = tracks->summary;
-  nlohmann::json j;
+  nlohmann::json j = vision::ToJson(tracks->summary);
   j["video"] = a.video;
   j["out"] = a.out;
   j["fps"] = src.fps();
-  j["first_frame"] = sum.first_frame;
-  j["last_frame"] = sum.last_frame;
-  j["points"] = sum.num_points;
-  j["valid_frames"] = sum.valid_frames;
-  j["anchored"] = sum.anchored;
-  j["flow_only"] = sum.flow_only;
-  j["losses"] = sum.losses;
-  j["reacquisitions"] = sum.reacquisitions;
-  j["fb_rejections"] = sum.fb_rejections;
-  j["report"] = sum.BriefReport();
   PrintJson(j);
   return 0;
 }

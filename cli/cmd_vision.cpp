@@ -18,6 +18,7 @@
 #include "vision/calibration.h"
 #include "vision/camera.h"
 #include "vision/scale.h"
+#include "vision/summary_json.h"
 #include "vision/synth.h"
 #include "vision/tag_groups.h"
 #include "vision/video_source.h"
@@ -98,10 +99,12 @@ struct TrackArgs {
   vision::TagTrackerOptions opt;
 };
 
-int RunTrack(TrackArgs& a) {
-  if (!vision::IsSupportedTagFamily(a.opt.detector.family))
-    throw UsageError("--family: unknown tag family '" + a.opt.detector.family + "'");
-  a.opt.tag_size_m = a.tag_size_mm * 1e-3;
+// --family, --tag-size, --ids, --no-* -> tracker options (--camera loaded here too).
+vision::TagTrackerOptions TrackerOptions(const TrackArgs& a) {
+  vision::TagTrackerOptions opt = a.opt;
+  if (!vision::IsSupportedTagFamily(opt.detector.family))
+    throw UsageError("--family: unknown tag family '" + opt.detector.family + "'");
+  opt.tag_size_m = a.tag_size_mm * 1e-3;
   for (const std::string& s : a.tag_sizes) {
     auto eq = s.find('=');
     double id = -1, mm = 0;
@@ -109,58 +112,44 @@ int RunTrack(TrackArgs& a) {
         !util::ParseDouble(util::Trim(s.substr(eq + 1)), &mm) || id < 0 || id != std::floor(id) ||
         !(mm > 0))
       throw UsageError("--tag-size: expected ID=MM (e.g. 4=30), got '" + s + "'");
-    a.opt.tag_size_by_id_m[static_cast<int>(id)] = mm * 1e-3;
+    opt.tag_size_by_id_m[static_cast<int>(id)] = mm * 1e-3;
   }
-  if (!a.ids.empty()) a.opt.only_ids = ParseIdsFlag("--ids", a.ids);
-  a.opt.roi_redetect = !a.no_roi;
-  a.opt.detector.subpixel_refine = !a.no_subpixel;
-  a.opt.detector.refine_edges = !a.no_refine_edges;
+  if (!a.ids.empty()) opt.only_ids = ParseIdsFlag("--ids", a.ids);
+  opt.roi_redetect = !a.no_roi;
+  opt.detector.subpixel_refine = !a.no_subpixel;
+  opt.detector.refine_edges = !a.no_refine_edges;
+  return opt;
+}
+
+std::vector<vision::TagGroup> ParseGroupFlags(const TrackArgs& a) {
   std::vector<vision::TagGroup> groups;
   for (const std::string& g : a.groups) {
     auto parsed = vision::ParseTagGroup(g);
     if (!parsed.ok()) throw UsageError("--group: " + parsed.status().message());
     groups.push_back(*parsed);
   }
-  if (!a.camera.empty()) {
-    a.opt.camera = ValueOrThrow(vision::LoadCamera(a.camera));
-    if (!(a.tag_size_mm > 0) && a.opt.tag_size_by_id_m.empty())
-      throw UsageError("--tag-size-mm: needed with --camera (poses need the tag size)");
-  }
+  return groups;
+}
+
+// Flags that need each other or a loaded camera; UsageError naming the flag.
+void CheckTrackFlags(const TrackArgs& a, const vision::TagTrackerOptions& opt,
+                     const std::vector<vision::TagGroup>& groups) {
+  if (!a.camera.empty() && !(a.tag_size_mm > 0) && opt.tag_size_by_id_m.empty())
+    throw UsageError("--tag-size-mm: needed with --camera (poses need the tag size)");
   if (!groups.empty() && a.camera.empty())
     throw UsageError("--group: needs --camera (group poses need intrinsics)");
-  const std::string gout = groups.empty()         ? ""
-                           : a.groups_out.empty() ? Beside(a.out, "_groups.csv")
-                                                  : a.groups_out;
-  CheckOutputsAreNotInputs({{"video", a.video}, {"--camera", a.camera}},
-                           {{"--out", a.out}, {"--groups-out", gout}, {"--plot", a.plot}});
-  for (const auto& g : groups)
-    for (int id : g.tag_ids)
-      if (!(a.opt.TagSize(id) > 0))
-        throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
+}
 
-  // The tracks CSV, the groups CSV and the plot are committed together at the end (checked now).
-  util::OutputSet outputs;
-  const std::string out_tmp = outputs.File(a.out);
-  const std::string gout_tmp = groups.empty() ? "" : outputs.File(gout);
-  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
-
-  vision::VideoSource src = OpenSource(a.video, a.src);
-  const int64_t first_frame = src.next_index();
-  std::vector<vision::TagObservation> rows;
-  vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(&src, a.opt, &rows));
-  if (rows.empty())
-    throw util::Error(a.video + ": no " + a.opt.detector.family + " tags detected in any of the " +
-                      std::to_string(sum.stats.frames) + " frames" +
-                      (a.opt.only_ids.empty() ? "" : " (--ids " + a.ids + ")") +
-                      "; expected at least one (check --family, focus and lighting)");
-  const std::map<int, std::string> lost =
-      LostFrames(rows, first_frame, first_frame + sum.stats.frames - 1);
-  for (const auto& [id, ranges] : lost)  // (the JSON has every range; stderr the first ones)
+// Warnings on stderr: tags lost in some frames (the JSON has every range; stderr the first ones)
+// and a variable frame rate (phones: time_s is each frame's container timestamp; say so).
+// Returns whether the frame rate varies.
+bool WarnAboutTracking(const TrackArgs& a, const vision::VideoSource& src,
+                       const vision::TrackSummary& sum, const std::map<int, std::string>& lost) {
+  for (const auto& [id, ranges] : lost)
     std::cerr << "warning: " << a.video << ": tag " << id << " not detected in frames "
               << (ranges.size() > 80 ? ranges.substr(0, ranges.find(',', 60)) + ",..." : ranges)
-              << " (" << sum.stats.frames - sum.frames_per_tag[id] << " of " << sum.stats.frames
+              << " (" << sum.stats.frames - sum.frames_per_tag.at(id) << " of " << sum.stats.frames
               << " frames)\n";
-  // Variable frame rate (phones): time_s is each frame's container timestamp; say so.
   const double mean_dt = sum.stats.frames > 1 ? 1.0 / src.fps() : 0.0;
   const bool variable_rate =
       mean_dt > 0 && src.max_frame_interval_s() - src.min_frame_interval_s() > 0.01 * mean_dt;
@@ -172,32 +161,65 @@ int RunTrack(TrackArgs& a) {
               << (src.timestamps_from_container() ? "each frame's container timestamp"
                                                   : "frame / fps (the timestamps were unusable)")
               << "\n";
-  outputs.ThrowIfError(vision::WriteTracksCsv(out_tmp, rows, a.opt.camera.has_value()));
-  nlohmann::json j;
+  return variable_rate;
+}
+
+// Layouts from the tracks, then one pose per group and frame.
+vision::GroupTrackResult TrackGroups(const TrackArgs& a, const vision::TagTrackerOptions& opt,
+                                     std::vector<vision::TagGroup> groups,
+                                     const std::vector<vision::TagObservation>& rows) {
+  vision::TagGroupOptions go;
+  go.layout_frames = a.layout_frames;
+  for (auto& g : groups) {
+    util::Status s = vision::EstimateGroupLayout(rows, go, &g);
+    if (!s.ok()) throw util::Error(a.video + ": " + s.message());
+  }
+  return ValueOrThrow(vision::ComputeGroupPoses(rows, *opt.camera, opt, groups, go));
+}
+
+int RunTrack(const TrackArgs& a) {
+  vision::TagTrackerOptions opt = TrackerOptions(a);
+  const std::vector<vision::TagGroup> groups = ParseGroupFlags(a);
+  if (!a.camera.empty()) opt.camera = ValueOrThrow(vision::LoadCamera(a.camera));
+  CheckTrackFlags(a, opt, groups);
+  const std::string gout = groups.empty()         ? ""
+                           : a.groups_out.empty() ? Beside(a.out, "_groups.csv")
+                                                  : a.groups_out;
+  CheckOutputsAreNotInputs({{"video", a.video}, {"--camera", a.camera}},
+                           {{"--out", a.out}, {"--groups-out", gout}, {"--plot", a.plot}});
+  for (const auto& g : groups)
+    for (int id : g.tag_ids)
+      if (!(opt.TagSize(id) > 0))
+        throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
+  // The tracks CSV, the groups CSV and the plot are committed together at the end (checked now).
+  util::OutputSet outputs;
+  const std::string out_tmp = outputs.File(a.out);
+  const std::string gout_tmp = groups.empty() ? "" : outputs.File(gout);
+  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
+  vision::VideoSource src = OpenSource(a.video, a.src);
+  const int64_t first_frame = src.next_index();
+  std::vector<vision::TagObservation> rows;
+  vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(&src, opt, &rows));
+  if (rows.empty())
+    throw util::Error(a.video + ": no " + opt.detector.family + " tags detected in any of the " +
+                      std::to_string(sum.stats.frames) + " frames" +
+                      (opt.only_ids.empty() ? "" : " (--ids " + a.ids + ")") +
+                      "; expected at least one (check --family, focus and lighting)");
+  const std::map<int, std::string> lost =
+      LostFrames(rows, first_frame, first_frame + sum.stats.frames - 1);
+  const bool variable_rate = WarnAboutTracking(a, src, sum, lost);
+  outputs.ThrowIfError(vision::WriteTracksCsv(out_tmp, rows, opt.camera.has_value()));
+  nlohmann::json j = vision::ToJson(sum);
   j["tracks_csv"] = a.out;
   j["time_source"] = src.timestamps_from_container() ? "container timestamps" : "frame / fps";
   j["variable_frame_rate"] = variable_rate;
-  j["frames"] = sum.stats.frames;
-  j["observations"] = sum.stats.observations;
-  j["frames_without_tags"] = sum.frames_without_tags;
-  j["full_frame_searches"] = sum.stats.full_frame_detections;
-  j["roi_searches"] = sum.stats.roi_detections;
-  j["frames_per_s"] = sum.fps();
-  for (const auto& [id, n] : sum.frames_per_tag) j["frames_per_tag"][std::to_string(id)] = n;
   j["lost_frames"] = nlohmann::json::object();
   for (const auto& [id, ranges] : lost) j["lost_frames"][std::to_string(id)] = ranges;
   if (!groups.empty()) {
-    vision::TagGroupOptions go;
-    go.layout_frames = a.layout_frames;
-    for (auto& g : groups) {
-      util::Status s = vision::EstimateGroupLayout(rows, go, &g);
-      if (!s.ok()) throw util::Error(a.video + ": " + s.message());
-    }
-    auto res = ValueOrThrow(vision::ComputeGroupPoses(rows, *a.opt.camera, a.opt, groups, go));
+    const vision::GroupTrackResult res = TrackGroups(a, opt, groups, rows);
     outputs.ThrowIfError(vision::WriteGroupCsv(gout_tmp, res));
+    j.update(vision::ToJson(res));
     j["groups_csv"] = gout;
-    j["group_poses"] = res.group_poses.size();
-    j["relative_poses"] = res.relative_poses.size();
   }
   if (!a.plot.empty()) {
     outputs.Writing([&] {
@@ -284,22 +306,13 @@ struct SynthArgs {
   vision::SynthVideoOptions opt;
 };
 
-int RunSynth(SynthArgs& a) {
+int RunSynth(const SynthArgs& a) {
   vision::SynthScene scene = ValueOrThrow(vision::LoadSynthScene(a.scene));
   const std::string truth = a.truth.empty() ? Beside(a.out, "_truth.csv") : a.truth;
   CheckOutputsAreNotInputs({{"--scene", a.scene}}, {{"--out", a.out}, {"--truth", truth}});
   util::Status s = a.opt.render.Validate();
   if (!s.ok()) throw UsageError(s.message());
-  vision::SynthSummary sum = ValueOrThrow(vision::WriteSynthVideo(scene, a.opt, a.out, truth));
-  nlohmann::json j;
-  j["video"] = sum.video_path;
-  j["ground_truth_csv"] = sum.ground_truth_path;
-  j["codec"] = sum.codec;
-  j["frames"] = sum.frames;
-  j["tag_rows"] = sum.tag_rows;
-  j["tags_out_of_view"] = sum.tags_out_of_view;
-  j["seconds"] = sum.seconds;
-  PrintJson(j);
+  PrintJson(vision::ToJson(ValueOrThrow(vision::WriteSynthVideo(scene, a.opt, a.out, truth))));
   return 0;
 }
 
@@ -358,27 +371,16 @@ struct CalibArgs {
   vision::CameraCalibrationOptions opt;
 };
 
-int RunCalibrate(CalibArgs& a) {
+int RunCalibrate(const CalibArgs& a) {
   CheckOutputsAreNotInputs({{"video", a.input}, {"--board", a.board}}, {{"--out", a.out}});
   vision::CalibrationBoard board = ValueOrThrow(vision::LoadBoard(a.board));
-  a.opt.fix_k3 = !a.k3;
+  vision::CameraCalibrationOptions opt = a.opt;
+  opt.fix_k3 = !a.k3;
   vision::VideoSource src = OpenSource(a.input, a.src);
-  vision::CameraCalibrationSummary sum = ValueOrThrow(vision::CalibrateCamera(&src, board, a.opt));
+  vision::CameraCalibrationSummary sum = ValueOrThrow(vision::CalibrateCamera(&src, board, opt));
   util::ThrowIfError(vision::SaveCalibration(a.out, sum));
-  nlohmann::json j;
+  nlohmann::json j = vision::ToJson(sum);
   j["camera_yaml"] = a.out;
-  j["rms_px"] = sum.rms_px;
-  j["views"] = sum.views.size();
-  j["frames_read"] = sum.frames_read;
-  j["frames_without_board"] = sum.frames_without_board;
-  j["fx_px"] = sum.camera.fx;
-  j["fy_px"] = sum.camera.fy;
-  j["cx_px"] = sum.camera.cx;
-  j["cy_px"] = sum.camera.cy;
-  j["std_px"] = {{"fx", sum.std_fx}, {"fy", sum.std_fy}, {"cx", sum.std_cx}, {"cy", sum.std_cy}};
-  j["distortion"] = sum.camera.distortion;
-  for (const auto& v : sum.views)
-    j["per_view"].push_back({{"frame", v.frame}, {"points", v.points}, {"rms_px", v.rms_px}});
   PrintJson(j);
   return 0;
 }
@@ -423,7 +425,7 @@ struct ScaleArgs {
   SourceArgs src;
 };
 
-int RunScale(ScaleArgs& a) {
+int RunScale(const ScaleArgs& a) {
   CheckOutputsAreNotInputs({{"video", a.video}}, {{"--tracks-out", a.tracks_out}});
   vision::PlanarScale scale;
   std::vector<vision::TagObservation> rows;
@@ -448,16 +450,7 @@ int RunScale(ScaleArgs& a) {
     throw UsageError(
         "give --points X1,Y1,X2,Y2 with --length-mm, or VIDEO with --tag-id and --tag-size-mm");
   }
-  nlohmann::json j;
-  j["method"] = scale.method;
-  j["mm_per_px"] = scale.mm_per_px;
-  j["px_per_mm"] = 1.0 / scale.mm_per_px;
-  j["length_px"] = scale.length_px;
-  j["length_mm"] = scale.length_mm;
-  if (scale.method == "tag") {
-    j["edges_averaged"] = scale.samples;
-    j["edge_spread_px"] = scale.spread_px;
-  }
+  nlohmann::json j = vision::ToJson(scale);
   if (!a.tracks_out.empty()) {
     if (rows.empty()) {
       if (a.video.empty()) throw UsageError("--tracks-out: needs the VIDEO to track");
