@@ -411,7 +411,13 @@ int RunTrack(const TrackArgs& a) {
 }
 
 // ---------------------------------------------------------------- trials
-int RunTrials(const std::string& manifest, const std::string& out, bool no_plot) {
+struct TrialsArgs {
+  std::string manifest, out;
+  bool no_plot = false;
+};
+
+int RunTrials(const TrialsArgs& a) {
+  const std::string &manifest = a.manifest, &out = a.out;
   CheckOutDir({{"--manifest", manifest}}, out, {"trials.json", "trials.png"});
   const an::TrialManifest m = util::ValueOrThrow(an::ReadTrialManifest(manifest));
   const an::TrialSummary s = an::SummariseTrials(m);
@@ -435,7 +441,7 @@ int RunTrials(const std::string& manifest, const std::string& out, bool no_plot)
             {"fisher_exact_p", std::isnan(s.fisher_p) ? json(nullptr) : json(s.fisher_p)}};
   outputs.Writing([&] { WriteJsonFile(dir + "/trials.json", j); });
   std::cerr << s.BriefReport() << "\n";
-  RunFigure("analysis_trials.py", "trials.png", dir, out, outputs, !no_plot);
+  RunFigure("analysis_trials.py", "trials.png", dir, out, outputs, !a.no_plot);
   outputs.Commit();
   PrintJson(j);
   return 0;
@@ -512,21 +518,19 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
   t->add_flag("--no-plot", trk->no_plot, "write JSON/CSV only, no PNG");
   t->callback([trk, &ctx] { ctx.run = [trk] { return RunTrack(*trk); }; });
 
-  auto manifest = std::make_shared<std::string>();
-  auto tout = std::make_shared<std::string>();
-  auto tnoplot = std::make_shared<bool>(false);
+  auto tri = std::make_shared<TrialsArgs>();
   CLI::App* tr = analyse->add_subcommand(
       "trials",
       "Success rate per condition from a YAML manifest (conditions: [{name, label, trials: "
       "[success|failure, ...]}]), with 95 % Wilson intervals and Fisher's exact test. Writes "
       "DIR/trials.json and trials.png.");
-  tr->add_option("--manifest", *manifest, "trial manifest YAML (e.g. data/samples/trials.yaml)")
+  tr->add_option("--manifest", tri->manifest, "trial manifest YAML (e.g. data/samples/trials.yaml)")
       ->required()
       ->check(CLI::ExistingFile)
       ->check(InputFile(InputKind::kYaml, "a trial manifest (YAML)"));
-  tr->add_option("--out", *tout, "output directory")->required();
-  tr->add_flag("--no-plot", *tnoplot, "write JSON only, no PNG");
-  tr->callback([=, &ctx] { ctx.run = [=] { return RunTrials(*manifest, *tout, *tnoplot); }; });
+  tr->add_option("--out", tri->out, "output directory")->required();
+  tr->add_flag("--no-plot", tri->no_plot, "write JSON only, no PNG");
+  tr->callback([tri, &ctx] { ctx.run = [tri] { return RunTrials(*tri); }; });
 }
 
 }  // namespace fgc::cli

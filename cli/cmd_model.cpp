@@ -114,198 +114,223 @@ std::vector<Eigen::Vector3d> ReadAnchorsCsv(const model::RobotModel& r, const st
   return a;
 }
 
+// ---------------------------------------------------------------- leg-solve
+
+struct LegSolveArgs {
+  std::string robot = DefaultRobotPath(), leg, target, force = "0,0,0", bending;
+  bool json = false;
+};
+
+// One leg's inverse statics and the rigid IK of the same target (for dq).
+struct LegSolveResult {
+  model::LegStaticsSummary summary;
+  model::LegState state;
+  util::Status rigid_ik;
+  Eigen::VectorXd q_rigid_rad;
+  Eigen::Vector3d foot_cmd_rigid_m;
+};
+
+nlohmann::json LegSolveJson(const LegSolveArgs& a, const model::RobotModel& r,
+                            const model::LegModel& lm, const Eigen::Vector3d& p,
+                            const Eigen::Vector3d& F, const LegSolveResult& res) {
+  const model::LegState& st = res.state;
+  const model::LegStaticsSummary& sum = res.summary;
+  nlohmann::json j = {{"leg", lm.name},
+                      {"robot", a.robot},
+                      {"bending_model", model::ToString(r.bending)},
+                      {"target_m", Array(p)},
+                      {"force_N", Array(F)},
+                      {"q_cmd_rad", Array(st.q_cmd_rad)},
+                      {"q_actual_rad", Array(st.q_actual_rad)},
+                      {"deflection_m", Array(st.deflection_m)},
+                      {"foot_cmd_rigid_m", Array(res.foot_cmd_rigid_m)},
+                      {"foot_deflected_m", Array(st.body_p_foot_m)},
+                      {"residual_m", sum.residual_m},
+                      {"balance_residual", sum.balance_residual},
+                      {"iterations", sum.iterations},
+                      {"converged", sum.converged},
+                      {"status", sum.status.ToString()}};
+  if (res.rigid_ik.ok()) {
+    j["q_rigid_rad"] = Array(res.q_rigid_rad);
+    j["dq_rad"] = Array(st.q_cmd_rad - res.q_rigid_rad);
+  }
+  return j;
+}
+
+void PrintLegSolve(const model::RobotModel& r, const model::LegModel& lm, const Eigen::Vector3d& p,
+                   const Eigen::Vector3d& F, const LegSolveResult& res) {
+  const model::LegState& st = res.state;
+  std::cout << "leg " << lm.name << " (" << r.name << ", " << model::ToString(r.bending)
+            << "), target " << VecText(p) << " m, force " << VecText(F) << " N\n"
+            << res.summary.BriefReport() << "\n";
+  if (!res.summary.converged) return;
+  std::cout << "q_cmd_rad         " << VecText(st.q_cmd_rad) << "\n"
+            << "q_actual_rad      " << VecText(st.q_actual_rad) << "\n"
+            << "deflection_mm     " << VecText(st.deflection_m, 1e3) << "  (per link [wx, wz])\n"
+            << "foot_cmd_rigid_m  " << VecText(res.foot_cmd_rigid_m)
+            << "  (tell a rigid controller this)\n";
+  if (res.rigid_ik.ok())
+    std::cout << "q_rigid_rad       " << VecText(res.q_rigid_rad) << "\n"
+              << "dq_rad            " << VecText(st.q_cmd_rad - res.q_rigid_rad) << "\n";
+}
+
+int RunLegSolve(const LegSolveArgs& a) {
+  const Eigen::Vector3d p = Vec3OrUsage("--target", a.target);
+  const Eigen::Vector3d F = Vec3OrUsage("--force", a.force);
+  model::RobotModel r = LoadRobotForCli(a.robot, a.bending);
+  const int li = LegOrUsage(r, "--leg", a.leg);
+  const model::LegModel& lm = r.legs[li];
+  model::LegStaticsSolver solver(r, li);
+  LegSolveResult res;
+  res.summary = solver.SolveInverse(p, F, &res.state);
+  res.q_rigid_rad = lm.q_nominal_rad;
+  res.rigid_ik = model::SolveRigidIk(lm, p, {}, &res.q_rigid_rad);
+  res.foot_cmd_rigid_m =
+      model::BodyFootPosition<double>(lm, r.bending, res.state.q_cmd_rad.data(), nullptr);
+  if (a.json)
+    PrintJson(LegSolveJson(a, r, lm, p, F, res));
+  else
+    PrintLegSolve(r, lm, p, F, res);
+  const model::LegStaticsSummary& sum = res.summary;
+  if (!sum.converged)
+    throw util::Error("leg-solve: " + (sum.status.ok() ? sum.BriefReport() : sum.status.message()));
+  return 0;
+}
+
 void RegisterLegSolve(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<LegSolveArgs>();
   auto* c = app.add_subcommand(
       "leg-solve",
       "Inverse compliant statics of one leg (paper eq. 6): the command angles q_cmd that put the "
       "DEFLECTED foot at --target under the foot force --force. SI units, body frame.");
-  auto robot = std::make_shared<std::string>(DefaultRobotPath());
-  auto leg = std::make_shared<std::string>();
-  auto target = std::make_shared<std::string>();
-  auto force = std::make_shared<std::string>("0,0,0");
-  auto bending = std::make_shared<std::string>();
-  auto json = std::make_shared<bool>(false);
-  c->add_option("--robot", *robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)")
+  c->add_option("--robot", a->robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)")
       ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
-  c->add_option("--leg", *leg, "leg name, e.g. RF")->required();
-  c->add_option("--target", *target, "target foot position X,Y,Z (m, body frame)")->required();
-  c->add_option("--force", *force,
+  c->add_option("--leg", a->leg, "leg name, e.g. RF")->required();
+  c->add_option("--target", a->target, "target foot position X,Y,Z (m, body frame)")->required();
+  c->add_option("--force", a->force,
                 "force applied TO the foot BY the surface FX,FY,FZ (N, body axes; on the ceiling "
                 "the surface pulls: FZ < 0). Default 0,0,0");
-  c->add_option("--bending", *bending,
+  c->add_option("--bending", a->bending,
                 "override the robot file's bending model: paper_atan | euler_bernoulli");
-  c->add_flag("--json", *json,
+  c->add_flag("--json", a->json,
               "print JSON: q_cmd_rad, q_actual_rad, deflection_m (per link [wx, wz], m), "
               "foot_cmd_rigid_m (rigid FK at q_cmd, body frame, m), residual_m, iterations, "
               "converged; also q_rigid_rad (rigid IK of the target), dq_rad = q_cmd - q_rigid, "
               "balance_residual, status");
-  c->callback([=, &ctx]() {
-    ctx.run = [=]() -> int {
-      const Eigen::Vector3d p = Vec3OrUsage("--target", *target);
-      const Eigen::Vector3d F = Vec3OrUsage("--force", *force);
-      model::RobotModel r = LoadRobotForCli(*robot, *bending);
-      const int li = LegOrUsage(r, "--leg", *leg);
-      const model::LegModel& lm = r.legs[li];
-      model::LegStaticsSolver solver(r, li);
-      model::LegState st;
-      model::LegStaticsSummary sum = solver.SolveInverse(p, F, &st);
-      Eigen::VectorXd q_rigid = lm.q_nominal_rad;
-      util::Status ik = model::SolveRigidIk(lm, p, {}, &q_rigid);
-      const Eigen::Vector3d foot_cmd =
-          model::BodyFootPosition<double>(lm, r.bending, st.q_cmd_rad.data(), nullptr);
-      if (*json) {
-        nlohmann::json j;
-        j["leg"] = lm.name;
-        j["robot"] = *robot;
-        j["bending_model"] = model::ToString(r.bending);
-        j["target_m"] = Array(p);
-        j["force_N"] = Array(F);
-        j["q_cmd_rad"] = Array(st.q_cmd_rad);
-        j["q_actual_rad"] = Array(st.q_actual_rad);
-        j["deflection_m"] = Array(st.deflection_m);
-        j["foot_cmd_rigid_m"] = Array(foot_cmd);
-        j["foot_deflected_m"] = Array(st.body_p_foot_m);
-        if (ik.ok()) {
-          j["q_rigid_rad"] = Array(q_rigid);
-          j["dq_rad"] = Array(st.q_cmd_rad - q_rigid);
-        }
-        j["residual_m"] = sum.residual_m;
-        j["balance_residual"] = sum.balance_residual;
-        j["iterations"] = sum.iterations;
-        j["converged"] = sum.converged;
-        j["status"] = sum.status.ToString();
-        PrintJson(j);
-      } else {
-        std::cout << "leg " << lm.name << " (" << r.name << ", " << model::ToString(r.bending)
-                  << "), target " << VecText(p) << " m, force " << VecText(F) << " N\n"
-                  << sum.BriefReport() << "\n";
-        if (sum.converged) {
-          std::cout << "q_cmd_rad         " << VecText(st.q_cmd_rad) << "\n"
-                    << "q_actual_rad      " << VecText(st.q_actual_rad) << "\n"
-                    << "deflection_mm     " << VecText(st.deflection_m, 1e3)
-                    << "  (per link [wx, wz])\n"
-                    << "foot_cmd_rigid_m  " << VecText(foot_cmd)
-                    << "  (tell a rigid controller this)\n";
-          if (ik.ok())
-            std::cout << "q_rigid_rad       " << VecText(q_rigid) << "\n"
-                      << "dq_rad            " << VecText(st.q_cmd_rad - q_rigid) << "\n";
-        }
-      }
-      if (!sum.converged)
-        throw util::Error("leg-solve: " +
-                          (sum.status.ok() ? sum.BriefReport() : sum.status.message()));
-      return 0;
-    };
-  });
+  c->callback([a, &ctx] { ctx.run = [a] { return RunLegSolve(*a); }; });
+}
+
+// ---------------------------------------------------------------- sag
+
+struct SagArgs {
+  std::string robot = DefaultRobotPath(), q_cmd, stance, anchors, bending;
+  bool nominal = false, json = false;
+  double angle_deg = 180.0, payload_kg = 0.0;
+};
+
+// Flags and the CSVs they name -> the sag problem.
+model::SagProblem SagProblemFromFlags(const SagArgs& a, const model::RobotModel& r) {
+  model::SagProblem prob;
+  prob.stance.assign(r.num_legs(), a.stance.empty());
+  if (!a.stance.empty())
+    for (const std::string& name : ParseNamesFlag("--stance", a.stance))
+      prob.stance[LegOrUsage(r, "--stance", name)] = true;
+  if (a.nominal) {
+    for (const model::LegModel& l : r.legs) prob.q_cmd_rad.push_back(l.q_nominal_rad);
+  } else {
+    prob.q_cmd_rad = ReadQCmdCsv(r, a.q_cmd);
+  }
+  if (!a.anchors.empty())
+    prob.nominal_body_p_anchor_m = ReadAnchorsCsv(r, a.anchors, prob.stance, prob.q_cmd_rad);
+  prob.payload_kg = a.payload_kg;
+  return prob;
+}
+
+nlohmann::json SagJson(const SagArgs& a, const model::RobotModel& r, const model::SagProblem& prob,
+                       const model::SagResult& s) {
+  nlohmann::json forces = nlohmann::json::object(), feet = nlohmann::json::object();
+  nlohmann::json names = nlohmann::json::array();
+  for (int i = 0; i < r.num_legs(); ++i) {
+    if (!prob.stance[i]) continue;
+    names.push_back(r.legs[i].name);
+    forces[r.legs[i].name] = Array(s.foot_forces_N[i]);
+    feet[r.legs[i].name] = Array(s.legs[i].body_p_foot_m);
+  }
+  return {{"robot", a.robot},
+          {"bending_model", model::ToString(r.bending)},
+          {"climbing_angle_deg", a.angle_deg},
+          {"roll_deg", s.rpy_rad.x() * kRadToDeg},
+          {"pitch_deg", s.rpy_rad.y() * kRadToDeg},
+          {"yaw_deg", s.rpy_rad.z() * kRadToDeg},
+          {"com_offset_m", Array(s.com_offset_m)},
+          {"nominal_p_body_m", Array(s.nominal_p_body_m)},
+          {"stance", names},
+          {"foot_forces_N", forces},
+          {"body_p_foot_m", feet},
+          {"iterations", s.iterations},
+          {"residual", s.residual},
+          {"converged", s.converged}};
+}
+
+int RunSag(const SagArgs& a) {
+  if (a.q_cmd.empty() == !a.nominal)
+    throw UsageError("--q-cmd/--nominal: give exactly one of --q-cmd FILE or --nominal");
+  if (!std::isfinite(a.angle_deg)) throw UsageError("--angle-deg: expected a finite angle (deg)");
+  if (!(a.payload_kg >= 0) || !(a.payload_kg <= 1000))
+    throw UsageError("--payload-kg: expected a mass in 0..1000 kg");
+  model::RobotModel r = LoadRobotForCli(a.robot, a.bending);
+  const model::SagProblem prob = SagProblemFromFlags(a, r);
+  model::SagOptions opt;
+  opt.climbing_angle_rad = a.angle_deg / kRadToDeg;
+  auto res = model::SolveSag(r, prob, opt);
+  if (!res.ok()) {
+    if (a.json) PrintJson({{"converged", false}, {"status", res.status().ToString()}});
+    throw util::Error(res.status().message());
+  }
+  const model::SagResult& s = *res;
+  if (a.json) {
+    PrintJson(SagJson(a, r, prob, s));
+  } else {
+    std::cout << r.name << " (" << model::ToString(r.bending) << "), climbing angle "
+              << Fmt(a.angle_deg, 6) << " deg\n"
+              << s.BriefReport() << "\n";
+    for (int i = 0; i < r.num_legs(); ++i)
+      if (prob.stance[i])
+        std::cout << "  " << r.legs[i].name << " foot force " << VecText(s.foot_forces_N[i])
+                  << " N\n";
+  }
+  return 0;
 }
 
 void RegisterSag(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<SagArgs>();
   auto* c = app.add_subcommand(
       "sag",
       "Whole-robot static sag (paper Fig. 1a): stance feet fixed on the surface, legs held at "
       "their command angles, gravity on the CoM; solves the 6-DoF body pose at equilibrium.");
-  auto robot = std::make_shared<std::string>(DefaultRobotPath());
-  auto q_cmd = std::make_shared<std::string>();
-  auto nominal = std::make_shared<bool>(false);
-  auto stance = std::make_shared<std::string>();
-  auto angle = std::make_shared<double>(180.0);
-  auto payload = std::make_shared<double>(0.0);
-  auto anchors = std::make_shared<std::string>();
-  auto bending = std::make_shared<std::string>();
-  auto json = std::make_shared<bool>(false);
-  c->add_option("--robot", *robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)")
+  c->add_option("--robot", a->robot, "robot file (default: the bundled EF-I, data/robots/ef1.yaml)")
       ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
-  c->add_option("--q-cmd", *q_cmd,
+  c->add_option("--q-cmd", a->q_cmd,
                 "CSV of command angles, header leg,q1_rad,q2_rad,q3_rad (one column per joint in "
                 "chain order, rad), one row per leg")
       ->check(InputFile(InputKind::kCsvTable, "a CSV file"));
-  c->add_flag("--nominal", *nominal, "use each leg's q_nominal_rad as command angles");
-  c->add_option("--stance", *stance, "stance legs, e.g. RF,LH,RH (default: all legs)");
-  c->add_option("--angle-deg", *angle,
+  c->add_flag("--nominal", a->nominal, "use each leg's q_nominal_rad as command angles");
+  c->add_option("--stance", a->stance, "stance legs, e.g. RF,LH,RH (default: all legs)");
+  c->add_option("--angle-deg", a->angle_deg,
                 "climbing angle (deg): 0 floor, 90 wall, 180 ceiling (default 180)");
-  c->add_option("--payload-kg", *payload, "extra mass at the CoM (kg, default 0)");
-  c->add_option("--anchors", *anchors,
+  c->add_option("--payload-kg", a->payload_kg, "extra mass at the CoM (kg, default 0)");
+  c->add_option("--anchors", a->anchors,
                 "CSV leg,x_m,y_m,z_m: stance foot anchors in the nominal body frame (m); default "
                 "the rigid FK of the command angles")
       ->check(InputFile(InputKind::kCsvTable, "a CSV file"));
-  c->add_option("--bending", *bending,
+  c->add_option("--bending", a->bending,
                 "override the robot file's bending model: paper_atan | euler_bernoulli");
-  c->add_flag("--json", *json,
+  c->add_flag("--json", a->json,
               "print JSON: roll_deg, pitch_deg, yaw_deg (ZYX, body relative to the nominal "
               "pose), com_offset_m [x,y,z] (nominal frame, m), foot_forces_N {leg: [fx,fy,fz]} "
               "(on the feet by the surface, body axes, stance legs), converged; also "
               "iterations, residual, stance, nominal_p_body_m");
-  c->callback([=, &ctx]() {
-    ctx.run = [=]() -> int {
-      if (q_cmd->empty() == !*nominal)
-        throw UsageError("--q-cmd/--nominal: give exactly one of --q-cmd FILE or --nominal");
-      if (!std::isfinite(*angle)) throw UsageError("--angle-deg: expected a finite angle (deg)");
-      if (!(*payload >= 0) || !(*payload <= 1000))
-        throw UsageError("--payload-kg: expected a mass in 0..1000 kg");
-      model::RobotModel r = LoadRobotForCli(*robot, *bending);
-      model::SagProblem prob;
-      prob.stance.assign(r.num_legs(), stance->empty());
-      if (!stance->empty())
-        for (const std::string& name : ParseNamesFlag("--stance", *stance))
-          prob.stance[LegOrUsage(r, "--stance", name)] = true;
-      if (*nominal) {
-        for (const model::LegModel& l : r.legs) prob.q_cmd_rad.push_back(l.q_nominal_rad);
-      } else {
-        prob.q_cmd_rad = ReadQCmdCsv(r, *q_cmd);
-      }
-      if (!anchors->empty())
-        prob.nominal_body_p_anchor_m = ReadAnchorsCsv(r, *anchors, prob.stance, prob.q_cmd_rad);
-      prob.payload_kg = *payload;
-      model::SagOptions opt;
-      opt.climbing_angle_rad = *angle / kRadToDeg;
-      auto res = model::SolveSag(r, prob, opt);
-      if (!res.ok()) {
-        if (*json) {
-          nlohmann::json j;
-          j["converged"] = false;
-          j["status"] = res.status().ToString();
-          PrintJson(j);
-        }
-        throw util::Error(res.status().message());
-      }
-      const model::SagResult& s = *res;
-      if (*json) {
-        nlohmann::json j;
-        j["robot"] = *robot;
-        j["bending_model"] = model::ToString(r.bending);
-        j["climbing_angle_deg"] = *angle;
-        j["roll_deg"] = s.rpy_rad.x() * kRadToDeg;
-        j["pitch_deg"] = s.rpy_rad.y() * kRadToDeg;
-        j["yaw_deg"] = s.rpy_rad.z() * kRadToDeg;
-        j["com_offset_m"] = Array(s.com_offset_m);
-        j["nominal_p_body_m"] = Array(s.nominal_p_body_m);
-        nlohmann::json forces = nlohmann::json::object(), feet = nlohmann::json::object();
-        nlohmann::json names = nlohmann::json::array();
-        for (int i = 0; i < r.num_legs(); ++i) {
-          if (!prob.stance[i]) continue;
-          names.push_back(r.legs[i].name);
-          forces[r.legs[i].name] = Array(s.foot_forces_N[i]);
-          feet[r.legs[i].name] = Array(s.legs[i].body_p_foot_m);
-        }
-        j["stance"] = names;
-        j["foot_forces_N"] = forces;
-        j["body_p_foot_m"] = feet;
-        j["iterations"] = s.iterations;
-        j["residual"] = s.residual;
-        j["converged"] = s.converged;
-        PrintJson(j);
-      } else {
-        std::cout << r.name << " (" << model::ToString(r.bending) << "), climbing angle "
-                  << Fmt(*angle, 6) << " deg\n"
-                  << s.BriefReport() << "\n";
-        for (int i = 0; i < r.num_legs(); ++i)
-          if (prob.stance[i])
-            std::cout << "  " << r.legs[i].name << " foot force " << VecText(s.foot_forces_N[i])
-                      << " N\n";
-      }
-      return 0;
-    };
-  });
+  c->callback([a, &ctx] { ctx.run = [a] { return RunSag(*a); }; });
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ struct TagSheetArgs {
   bool no_labels = false;
 };
 
-void RunTagSheet(const TagSheetArgs& a) {
+int RunTagSheet(const TagSheetArgs& a) {
   vision::TagSheetOptions o;
   if (a.page == "a4") {
     o.page_width_m = 0.210, o.page_height_m = 0.297;
@@ -105,6 +105,7 @@ void RunTagSheet(const TagSheetArgs& a) {
   if (!a.png.empty()) std::cout << "tag-sheet: " << a.png << " (" << a.dpi << " dpi)\n";
   if (!a.board_out.empty())
     std::cout << "tag-sheet: board for calibrate-camera -> " << a.board_out << "\n";
+  return 0;
 }
 
 }  // namespace
@@ -139,12 +140,7 @@ void RegisterTagCommands(CLI::App& app, Context& ctx) {
       ->check(CLI::Range(50.0, 2400.0))
       ->capture_default_str();
   sub->add_flag("--no-labels", a->no_labels, "No id/size text under the markers");
-  sub->callback([&ctx, a] {
-    ctx.run = [a] {
-      RunTagSheet(*a);
-      return 0;
-    };
-  });
+  sub->callback([&ctx, a] { ctx.run = [a] { return RunTagSheet(*a); }; });
 }
 
 }  // namespace fgc::cli
