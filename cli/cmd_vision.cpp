@@ -164,6 +164,40 @@ bool WarnAboutTracking(const TrackArgs& a, const vision::VideoSource& src,
   return variable_rate;
 }
 
+void CheckGroupTagSizes(const vision::TagTrackerOptions& opt,
+                        const std::vector<vision::TagGroup>& groups) {
+  for (const auto& g : groups)
+    for (int id : g.tag_ids)
+      if (!(opt.TagSize(id) > 0))
+        throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
+}
+
+// Tracks the whole source; util::Error when no tag was seen in any frame.
+vision::TrackSummary TrackAtLeastOneTag(const TrackArgs& a, const vision::TagTrackerOptions& opt,
+                                        vision::VideoSource* src,
+                                        std::vector<vision::TagObservation>* rows) {
+  vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(src, opt, rows));
+  if (rows->empty())
+    throw util::Error(a.video + ": no " + opt.detector.family + " tags detected in any of the " +
+                      std::to_string(sum.stats.frames) + " frames" +
+                      (opt.only_ids.empty() ? "" : " (--ids " + a.ids + ")") +
+                      "; expected at least one (check --family, focus and lighting)");
+  return sum;
+}
+
+// The printed summary: the tracker's counts, the tracks file, how time_s was made, lost frames.
+nlohmann::json TrackJson(const TrackArgs& a, const vision::VideoSource& src,
+                         const vision::TrackSummary& sum, const std::map<int, std::string>& lost,
+                         bool variable_rate) {
+  nlohmann::json j = vision::ToJson(sum);
+  j["tracks_csv"] = a.out;
+  j["time_source"] = src.timestamps_from_container() ? "container timestamps" : "frame / fps";
+  j["variable_frame_rate"] = variable_rate;
+  j["lost_frames"] = nlohmann::json::object();
+  for (const auto& [id, ranges] : lost) j["lost_frames"][std::to_string(id)] = ranges;
+  return j;
+}
+
 // Layouts from the tracks, then one pose per group and frame.
 vision::GroupTrackResult TrackGroups(const TrackArgs& a, const vision::TagTrackerOptions& opt,
                                      std::vector<vision::TagGroup> groups,
@@ -187,10 +221,7 @@ int RunTrack(const TrackArgs& a) {
                                                   : a.groups_out;
   CheckOutputsAreNotInputs({{"video", a.video}, {"--camera", a.camera}},
                            {{"--out", a.out}, {"--groups-out", gout}, {"--plot", a.plot}});
-  for (const auto& g : groups)
-    for (int id : g.tag_ids)
-      if (!(opt.TagSize(id) > 0))
-        throw UsageError("--group " + g.name + ": tag " + std::to_string(id) + " has no size");
+  CheckGroupTagSizes(opt, groups);
   // The tracks CSV, the groups CSV and the plot are committed together at the end (checked now).
   util::OutputSet outputs;
   const std::string out_tmp = outputs.File(a.out);
@@ -199,22 +230,12 @@ int RunTrack(const TrackArgs& a) {
   vision::VideoSource src = OpenSource(a.video, a.src);
   const int64_t first_frame = src.next_index();
   std::vector<vision::TagObservation> rows;
-  vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(&src, opt, &rows));
-  if (rows.empty())
-    throw util::Error(a.video + ": no " + opt.detector.family + " tags detected in any of the " +
-                      std::to_string(sum.stats.frames) + " frames" +
-                      (opt.only_ids.empty() ? "" : " (--ids " + a.ids + ")") +
-                      "; expected at least one (check --family, focus and lighting)");
+  const vision::TrackSummary sum = TrackAtLeastOneTag(a, opt, &src, &rows);
   const std::map<int, std::string> lost =
       LostFrames(rows, first_frame, first_frame + sum.stats.frames - 1);
   const bool variable_rate = WarnAboutTracking(a, src, sum, lost);
   outputs.ThrowIfError(vision::WriteTracksCsv(out_tmp, rows, opt.camera.has_value()));
-  nlohmann::json j = vision::ToJson(sum);
-  j["tracks_csv"] = a.out;
-  j["time_source"] = src.timestamps_from_container() ? "container timestamps" : "frame / fps";
-  j["variable_frame_rate"] = variable_rate;
-  j["lost_frames"] = nlohmann::json::object();
-  for (const auto& [id, ranges] : lost) j["lost_frames"][std::to_string(id)] = ranges;
+  nlohmann::json j = TrackJson(a, src, sum, lost, variable_rate);
   if (!groups.empty()) {
     const vision::GroupTrackResult res = TrackGroups(a, opt, groups, rows);
     outputs.ThrowIfError(vision::WriteGroupCsv(gout_tmp, res));
