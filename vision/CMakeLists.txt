@@ -13,6 +13,7 @@ add_library(fgc_vision
   point_overlay.cpp
   point_synth.cpp
   tag_sheet.cpp
+  summary_json.cpp
 )
 add_library(fgc::vision ALIAS fgc_vision)
 # Only the shared utilities of model/ (fgc::util): vision knows nothing of robots.
