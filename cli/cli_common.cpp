@@ -286,6 +286,8 @@ void StopChild(pid_t pid) {
   while (::sigwait(&g_handled, &sig) != 0 || sig == 0) {
   }
   g_interrupt = sig;
+  // A Ctrl-C reaches the child too: main() may already be reporting its Interrupted.
+  if (!ClaimInterruptReport()) AwaitInterruptExit();
   {
     std::lock_guard<std::mutex> lock(g_child_mutex);  // no new child after this
     if (g_child > 0) StopChild(g_child);
@@ -297,12 +299,15 @@ void StopChild(pid_t pid) {
   ::_exit(128 + sig);
 }
 
-// The watcher is exiting the process: never return (and write nothing more).
-[[noreturn]] void AwaitInterruptExit() {
+}  // namespace
+
+static std::atomic<bool> g_interrupt_reported{false};
+
+bool ClaimInterruptReport() { return !g_interrupt_reported.exchange(true); }
+
+void AwaitInterruptExit() {
   for (;;) ::pause();
 }
-
-}  // namespace
 
 Interrupted::Interrupted(int signal)
     : std::runtime_error(std::string("interrupted by ") + SignalName(signal)), signal_(signal) {}

@@ -123,6 +123,13 @@ std::string ShellQuote(const std::string& s);
 // 129). Call first thing in main(), before any thread exists.
 void InstallInterruptHandling();
 
+// Exactly one line reports an interruption: the signal watcher and main()'s Interrupted handler
+// race when a Ctrl-C reaches fgc and its child at once. The first caller gets true and reports;
+// the other gets false and must write nothing more: AwaitInterruptExit() (never returns; the
+// reporter exits the process).
+bool ClaimInterruptReport();
+[[noreturn]] void AwaitInterruptExit();
+
 // A child stopped by SIGINT/SIGTERM/SIGHUP (or exiting 130/143/129): the run stops; main()
 // exits 128 + signal() after the stack unwound (staged outputs removed).
 class Interrupted : public std::runtime_error {

@@ -168,6 +168,7 @@ int main(int argc, char** argv) {
     RejectEmptyValues(app);
     return ctx.run();
   } catch (const fgc::cli::Interrupted& e) {  // a child got the signal (staged outputs removed)
+    if (!fgc::cli::ClaimInterruptReport()) fgc::cli::AwaitInterruptExit();
     std::cerr << "fgc: " << e.what() << "; unfinished outputs removed\n";
     return 128 + e.signal();
   } catch (const fgc::cli::UsageError& e) {
