@@ -192,64 +192,59 @@ DemoOptions SoftServoDemoOptions(const std::string& data_dir) {
   return o;
 }
 
-util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
-  using Clock = std::chrono::steady_clock;
-  DemoSummary sum;
-  auto log = [&](const std::string& m) {
-    if (opt.log) opt.log(m);
-  };
-  auto stage_time = [&](const char* name, Clock::time_point t0) {
-    sum.stage_seconds[name] = std::chrono::duration<double>(Clock::now() - t0).count();
-  };
-  FGC_RETURN_IF_ERROR(util::EnsureDirectory(opt.out_dir));
-  const std::string dir = opt.out_dir;
+namespace {
 
-  // Truth and the uninformed start robot.
-  FGC_ASSIGN_OR_RETURN(const model::RobotModel truth, model::LoadRobot(opt.truth_robot_path));
+// The uninformed start robot: the truth's geometry with either one link stiffness everywhere or
+// the stiffness values of another robot file.
+util::Expected<model::RobotModel> StartRobot(const model::RobotModel& truth,
+                                             const DemoOptions& opt) {
   model::RobotModel start = truth;
   if (opt.start_robot_path.empty()) {
     for (model::LegModel& leg : start.legs)
       for (model::Link& l : leg.links) l.k_x_N_per_m = l.k_z_N_per_m = opt.start_link_k_N_per_m;
-  } else {  // the other file's stiffness values on the truth's geometry
-    util::Expected<model::RobotModel> other = model::LoadRobot(opt.start_robot_path);
-    FGC_RETURN_IF_ERROR(other);
-    if (other->num_legs() != truth.num_legs())
-      return util::InvalidArgument(opt.start_robot_path + ": start robot has " +
-                                   std::to_string(other->num_legs()) + " legs, the truth " +
-                                   std::to_string(truth.num_legs()));
-    for (int l = 0; l < truth.num_legs(); ++l) {
-      model::LegModel& leg = start.legs[l];
-      const model::LegModel& o = other->legs[l];
-      if (o.num_links() != leg.num_links() || o.num_joints() != leg.num_joints())
-        return util::InvalidArgument(opt.start_robot_path + ": leg " + o.name +
-                                     " differs in links/joints from the truth's");
-      for (int i = 0; i < leg.num_links(); ++i) {
-        leg.links[i].k_x_N_per_m = o.links[i].k_x_N_per_m;
-        leg.links[i].k_z_N_per_m = o.links[i].k_z_N_per_m;
-      }
-      for (int j = 0; j < leg.num_joints(); ++j)
-        leg.joints[j].stiffness_Nm_per_rad = o.joints[j].stiffness_Nm_per_rad;
+    return start;
+  }
+  FGC_ASSIGN_OR_RETURN(const model::RobotModel other, model::LoadRobot(opt.start_robot_path));
+  if (other.num_legs() != truth.num_legs())
+    return util::InvalidArgument(opt.start_robot_path + ": start robot has " +
+                                 std::to_string(other.num_legs()) + " legs, the truth " +
+                                 std::to_string(truth.num_legs()));
+  for (int l = 0; l < truth.num_legs(); ++l) {
+    model::LegModel& leg = start.legs[l];
+    const model::LegModel& o = other.legs[l];
+    if (o.num_links() != leg.num_links() || o.num_joints() != leg.num_joints())
+      return util::InvalidArgument(opt.start_robot_path + ": leg " + o.name +
+                                   " differs in links/joints from the truth's");
+    for (int i = 0; i < leg.num_links(); ++i) {
+      leg.links[i].k_x_N_per_m = o.links[i].k_x_N_per_m;
+      leg.links[i].k_z_N_per_m = o.links[i].k_z_N_per_m;
     }
+    for (int j = 0; j < leg.num_joints(); ++j)
+      leg.joints[j].stiffness_Nm_per_rad = o.joints[j].stiffness_Nm_per_rad;
   }
-  start.source_path = Join(dir, "start_robot.yaml");
-  FGC_RETURN_IF_ERROR(model::SaveRobot(start, start.source_path));
+  return start;
+}
 
-  // 1. Plan from the start robot (the user does not know the truth).
-  auto t0 = Clock::now();
-  FGC_ASSIGN_OR_RETURN(BenchRig rig, BenchRig::SideView(truth, opt.leg, opt.width, opt.height,
-                                                        opt.hfov_deg, opt.foot_tag_size_m));
-  if (opt.rig_jitter_seed != 0) {
-    std::mt19937_64 rng(opt.rig_jitter_seed);
-    std::normal_distribution<double> nd(0.0, 1.0);
-    Eigen::Vector3d dt, dr;
-    for (int a = 0; a < 3; ++a) dt[a] = nd(rng) * opt.rig_jitter_mm * 1e-3;
-    for (int a = 0; a < 3; ++a) dr[a] = nd(rng) * opt.rig_jitter_deg * util::kRadPerDeg;
-    rig.body_T_camera.translation() += dt;
-    rig.body_T_camera.linear() = Eigen::Matrix3d(Eigen::AngleAxisd(
-                                     dr.norm(), dr.norm() > 0 ? Eigen::Vector3d(dr.normalized())
-                                                              : Eigen::Vector3d::UnitX())) *
-                                 rig.body_T_camera.linear();
-  }
+// Moves the camera by N(0, rig_jitter_mm) / N(0, rig_jitter_deg) (a fresh static tag bias per
+// Monte Carlo repeat); seed 0 leaves the rig alone.
+void JitterRig(const DemoOptions& opt, BenchRig* rig) {
+  if (opt.rig_jitter_seed == 0) return;
+  std::mt19937_64 rng(opt.rig_jitter_seed);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  Eigen::Vector3d dt, dr;
+  for (int a = 0; a < 3; ++a) dt[a] = nd(rng) * opt.rig_jitter_mm * 1e-3;
+  for (int a = 0; a < 3; ++a) dr[a] = nd(rng) * opt.rig_jitter_deg * util::kRadPerDeg;
+  rig->body_T_camera.translation() += dt;
+  rig->body_T_camera.linear() =
+      Eigen::Matrix3d(Eigen::AngleAxisd(
+          dr.norm(), dr.norm() > 0 ? Eigen::Vector3d(dr.normalized()) : Eigen::Vector3d::UnitX())) *
+      rig->body_T_camera.linear();
+}
+
+// The planned experiment, from the start robot (the user does not know the truth), with the foot
+// tag kept in view with a margin for the deflection (15 mm each way).
+util::Expected<ExperimentPlan> PlanDemo(const DemoOptions& opt, const model::RobotModel& truth,
+                                        const model::RobotModel& start, const BenchRig& rig) {
   PlanOptions po;
   po.leg = opt.leg;
   po.num_cases = opt.num_cases;
@@ -257,7 +252,6 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   po.grid_points = opt.grid_points;
   po.joint_range_rad = opt.joint_range_rad;
   FGC_ASSIGN_OR_RETURN(const int li, truth.RequireLeg(opt.leg));
-  // Keep the foot tag in view with a margin for the deflection (15 mm each way).
   po.accept = [&](const BenchCase& c) {
     const Eigen::Vector3d f =
         model::BodyFootPosition<double>(truth.legs[li], truth.bending, c.q_cmd_rad.data(), nullptr);
@@ -273,70 +267,31 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     for (model::LegModel& leg : plan_robot.legs)
       for (model::Joint& j : leg.joints)
         j.stiffness_Nm_per_rad = opt.plan_joint_stiffness_Nm_per_rad;
-  log("plan: selecting " + std::to_string(opt.num_cases) + " cases for leg " + opt.leg);
-  util::Expected<ExperimentPlan> plan = PlanExperiment(plan_robot, po);
-  FGC_RETURN_IF_ERROR(plan);
-  Experiment ex = plan->experiment;
-  ex.name = "virtual bench test (demo)";
-  ex.robot_path = start.source_path;
-  ex.truth_robot_path = opt.truth_robot_path;
-  FGC_RETURN_IF_ERROR(SaveExperiment(ex, Join(dir, "plan.yaml")));
-  log("plan: " + plan->summary.BriefReport());
-  stage_time("plan", t0);
+  return PlanExperiment(plan_robot, po);
+}
 
-  // 2-3. Simulate with the truth and render.
-  t0 = Clock::now();
-  log("synth: rendering " +
-      std::to_string(ex.cases.size() * 2 *
-                     (opt.video.frames_per_segment + opt.video.transition_frames)) +
-      " frames " + std::to_string(opt.width) + "x" + std::to_string(opt.height));
-  FGC_RETURN_IF_ERROR(RenderBenchVideo(truth, rig, opt.video, dir, &ex));
-  stage_time("render", t0);
-
-  // 4. Track.
-  t0 = Clock::now();
-  std::string brief;
-  log("track: AprilTag tracking of " + opt.video.video_file);
-  FGC_RETURN_IF_ERROR(TrackBenchVideo(rig, Join(dir, opt.video.video_file), Join(dir, "tracks.csv"),
-                                      opt.video.progress, &brief));
-  log("track: " + brief);
-  stage_time("track", t0);
-
-  // 5. Displacements from the tracks (body clamped: per-case body pose).
-  t0 = Clock::now();
-  VideoMeasurementOptions vm;
-  vm.body_pose = VideoMeasurementOptions::BodyPose::kPerCase;
-  vm.measure_rotation = opt.measure_rotation;
-  VideoMeasurementDiagnostics diag;
-  ex.source_path = Join(dir, "experiment.yaml");
-  FGC_RETURN_IF_ERROR(MeasureFromTracks(vm, &ex, &diag));
-  FGC_RETURN_IF_ERROR(SaveExperiment(ex, Join(dir, "experiment.yaml")));
-
-  // 6. Fit.
-  log("calibrate: fitting " + std::to_string(ex.cases.size()) + " cases");
-  util::Expected<IdentifyResult> fit = Identify(start, ex, opt.identify, &truth);
-  FGC_RETURN_IF_ERROR(fit);
-  sum.fit = std::move(fit).value();
-  log("calibrate: " + sum.fit.summary.BriefReport());
-  FGC_RETURN_IF_ERROR(model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")));
-  FGC_RETURN_IF_ERROR(WriteReport(sum.fit, ex, opt.identify, Join(dir, "report")));
-  stage_time("fit", t0);
-
+// Parameter errors against the truth (sum->parameter_errors_pct, truth_in_ci95,
+// max_abs_error_pct); true when every identifiable one is within 5 %.
+bool CheckParameters(const DemoOptions& opt, DemoSummary* sum) {
   bool params_ok = true;
-  for (const ParameterEstimate& p : sum.fit.parameters) {
+  for (const ParameterEstimate& p : sum->fit.parameters) {
     if (opt.require_all_identifiable && !p.identifiable) params_ok = false;
     if (!p.identifiable || !p.truth) continue;
     const double e = 100.0 * (p.value - *p.truth) / *p.truth;
-    sum.parameter_errors_pct[p.name] = e;
-    sum.truth_in_ci95[p.name] = *p.truth >= p.ci95_low && *p.truth <= p.ci95_high;
-    sum.max_abs_error_pct = std::max(sum.max_abs_error_pct, std::abs(e));
+    sum->parameter_errors_pct[p.name] = e;
+    sum->truth_in_ci95[p.name] = *p.truth >= p.ci95_low && *p.truth <= p.ci95_high;
+    sum->max_abs_error_pct = std::max(sum->max_abs_error_pct, std::abs(e));
     if (std::abs(e) > 5.0) params_ok = false;
   }
-  if (sum.parameter_errors_pct.empty()) params_ok = false;
+  if (sum->parameter_errors_pct.empty()) params_ok = false;
+  return params_ok;
+}
 
-  // 7. FGC compensation tables: fitted vs true robot.
-  t0 = Clock::now();
-  log("compensate: ambling tables with the fitted and the true robot");
+// FGC compensation tables (ambling) of the fitted and the true robot, written with their
+// comparison; returns the largest difference of the commanded foot positions (mm).
+util::Expected<double> CompareCompensation(const DemoOptions& opt, const model::RobotModel& truth,
+                                           const model::RobotModel& fitted,
+                                           const std::string& dir) {
   GaitOptions go;
   go.type = GaitType::kAmbling;
   go.period_s = opt.gait_period_s;
@@ -346,34 +301,31 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     nominal.push_back(NominalFoot(truth, l));
     names.push_back(truth.legs[l].name);
   }
-  util::Expected<Gait> gait = Gait::Create(go, names, nominal);
-  FGC_RETURN_IF_ERROR(gait);
+  FGC_ASSIGN_OR_RETURN(const Gait gait, Gait::Create(go, names, nominal));
   CompensationTableOptions to;
   to.samples_per_phase = opt.samples_per_phase;
   to.compensator.forces.climbing_angle_rad = opt.climbing_angle_deg * util::kRadPerDeg;
-  util::Expected<CompensationTable> tab_fit = BuildCompensationTable(sum.fit.fitted, *gait, to);
-  FGC_RETURN_IF_ERROR(tab_fit);
-  util::Expected<CompensationTable> tab_true = BuildCompensationTable(truth, *gait, to);
-  FGC_RETURN_IF_ERROR(tab_true);
+  FGC_ASSIGN_OR_RETURN(const CompensationTable tab_fit, BuildCompensationTable(fitted, gait, to));
+  FGC_ASSIGN_OR_RETURN(const CompensationTable tab_true, BuildCompensationTable(truth, gait, to));
   FGC_RETURN_IF_ERROR(
-      util::WriteFileAtomic(Join(dir, "compensation_fitted.csv"), CompensationTableCsv(*tab_fit)));
+      util::WriteFileAtomic(Join(dir, "compensation_fitted.csv"), CompensationTableCsv(tab_fit)));
   FGC_RETURN_IF_ERROR(
-      util::WriteFileAtomic(Join(dir, "compensation_true.csv"), CompensationTableCsv(*tab_true)));
+      util::WriteFileAtomic(Join(dir, "compensation_true.csv"), CompensationTableCsv(tab_true)));
   std::ostringstream cmp;
   cmp << "sample,t_s,leg,stance,cmd_true_x_mm,cmd_true_y_mm,cmd_true_z_mm,cmd_fitted_x_mm,cmd_"
          "fitted_y_mm,"
          "cmd_fitted_z_mm,comp_true_z_mm,comp_fitted_z_mm,diff_mm\n";
   double worst = 0.0;
-  FGC_CHECK(tab_fit->samples.size() == tab_true->samples.size(), "tables of different sizes");
-  for (std::size_t s = 0; s < tab_true->samples.size(); ++s) {
-    const TableSample& a = tab_true->samples[s];
-    const TableSample& b = tab_fit->samples[s];
+  FGC_CHECK(tab_fit.samples.size() == tab_true.samples.size(), "tables of different sizes");
+  for (std::size_t s = 0; s < tab_true.samples.size(); ++s) {
+    const TableSample& a = tab_true.samples[s];
+    const TableSample& b = tab_fit.samples[s];
     for (std::size_t l = 0; l < a.legs.size(); ++l) {
       const TableLegEntry& ea = a.legs[l];
       const TableLegEntry& eb = b.legs[l];
       const double d = (ea.foot_cmd_m - eb.foot_cmd_m).norm() * 1e3;
       worst = std::max(worst, d);
-      cmp << s << "," << util::FormatDouble(a.t_s) << "," << tab_true->leg_names[l] << ","
+      cmp << s << "," << util::FormatDouble(a.t_s) << "," << tab_true.leg_names[l] << ","
           << (ea.stance ? 1 : 0);
       for (const Eigen::Vector3d* v : {&ea.foot_cmd_m, &eb.foot_cmd_m})
         for (int k = 0; k < 3; ++k) cmp << "," << util::FormatDouble((*v)[k] * 1e3);
@@ -383,13 +335,13 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
     }
   }
   FGC_RETURN_IF_ERROR(util::WriteFileAtomic(Join(dir, "compensation_compare.csv"), cmp.str()));
-  sum.compensation_compared = true;
-  sum.compensation_max_diff_mm = worst;
-  stage_time("compensate", t0);
+  return worst;
+}
 
-  sum.passed = params_ok && sum.compensation_max_diff_mm <= 0.2;
-  sum.experiment = ex;
-
+// demo/summary.json (the keys README and the tests read).
+nlohmann::json DemoSummaryJson(const DemoOptions& opt, const DemoSummary& sum, bool params_ok,
+                               const VideoMeasurementDiagnostics& diag) {
+  const Experiment& ex = sum.experiment;
   nlohmann::json j;
   j["parameter_errors_pct"] = sum.parameter_errors_pct;
   j["compensation_max_diff_mm"] = sum.compensation_max_diff_mm;
@@ -409,11 +361,6 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
       {"time_s", sum.fit.summary.solve_time_s},
       {"rms_residual_mm", sum.fit.summary.rms_residual_mm},
       {"chi2_per_dof", sum.fit.summary.dof > 0 ? sum.fit.summary.chi2 / sum.fit.summary.dof : 0.0}};
-  if (!diag.rotation_noise_rad.empty()) {
-    std::vector<double> v = diag.rotation_noise_rad;
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    sum.rotation_noise_deg_per_frame = v[v.size() / 2] * util::kDegPerRad;
-  }
   j["rotation_noise_deg_per_frame"] = sum.rotation_noise_deg_per_frame;
   j["fit_quality"] = {{"chi2_per_dof", sum.fit.fit_quality.chi2_per_dof},
                       {"p_value", sum.fit.fit_quality.p_value},
@@ -439,7 +386,92 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
       {"samples_per_phase", opt.samples_per_phase},
       {"climbing_angle_deg", opt.climbing_angle_deg},
       {"compared", "rigid commanded foot positions (foot_cmd) of every entry"}};
-  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(Join(dir, "summary.json"), j.dump(2) + "\n"));
+  return j;
+}
+
+}  // namespace
+
+util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
+  using Clock = std::chrono::steady_clock;
+  DemoSummary sum;
+  auto log = [&](const std::string& m) {
+    if (opt.log) opt.log(m);
+  };
+  auto stage_time = [&](const char* name, Clock::time_point t0) {
+    sum.stage_seconds[name] = std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  FGC_RETURN_IF_ERROR(util::EnsureDirectory(opt.out_dir));
+  const std::string dir = opt.out_dir;
+  FGC_ASSIGN_OR_RETURN(const model::RobotModel truth, model::LoadRobot(opt.truth_robot_path));
+  FGC_ASSIGN_OR_RETURN(model::RobotModel start, StartRobot(truth, opt));
+  start.source_path = Join(dir, "start_robot.yaml");
+  FGC_RETURN_IF_ERROR(model::SaveRobot(start, start.source_path));
+
+  // 1. Plan from the start robot.
+  auto t0 = Clock::now();
+  FGC_ASSIGN_OR_RETURN(BenchRig rig, BenchRig::SideView(truth, opt.leg, opt.width, opt.height,
+                                                        opt.hfov_deg, opt.foot_tag_size_m));
+  JitterRig(opt, &rig);
+  log("plan: selecting " + std::to_string(opt.num_cases) + " cases for leg " + opt.leg);
+  FGC_ASSIGN_OR_RETURN(const ExperimentPlan plan, PlanDemo(opt, truth, start, rig));
+  Experiment ex = plan.experiment;
+  ex.name = "virtual bench test (demo)";
+  ex.robot_path = start.source_path;
+  ex.truth_robot_path = opt.truth_robot_path;
+  FGC_RETURN_IF_ERROR(SaveExperiment(ex, Join(dir, "plan.yaml")));
+  log("plan: " + plan.summary.BriefReport());
+  stage_time("plan", t0);
+
+  // 2-3. Simulate with the truth and render; 4. track.
+  t0 = Clock::now();
+  log("synth: rendering " +
+      std::to_string(ex.cases.size() * 2 *
+                     (opt.video.frames_per_segment + opt.video.transition_frames)) +
+      " frames " + std::to_string(opt.width) + "x" + std::to_string(opt.height));
+  FGC_RETURN_IF_ERROR(RenderBenchVideo(truth, rig, opt.video, dir, &ex));
+  stage_time("render", t0);
+  t0 = Clock::now();
+  std::string brief;
+  log("track: AprilTag tracking of " + opt.video.video_file);
+  FGC_RETURN_IF_ERROR(TrackBenchVideo(rig, Join(dir, opt.video.video_file), Join(dir, "tracks.csv"),
+                                      opt.video.progress, &brief));
+  log("track: " + brief);
+  stage_time("track", t0);
+
+  // 5. Displacements from the tracks (body clamped: per-case body pose); 6. fit.
+  t0 = Clock::now();
+  VideoMeasurementOptions vm;
+  vm.body_pose = VideoMeasurementOptions::BodyPose::kPerCase;
+  vm.measure_rotation = opt.measure_rotation;
+  VideoMeasurementDiagnostics diag;
+  ex.source_path = Join(dir, "experiment.yaml");
+  FGC_RETURN_IF_ERROR(MeasureFromTracks(vm, &ex, &diag));
+  FGC_RETURN_IF_ERROR(SaveExperiment(ex, Join(dir, "experiment.yaml")));
+  log("calibrate: fitting " + std::to_string(ex.cases.size()) + " cases");
+  FGC_ASSIGN_OR_RETURN(sum.fit, Identify(start, ex, opt.identify, &truth));
+  log("calibrate: " + sum.fit.summary.BriefReport());
+  FGC_RETURN_IF_ERROR(model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")));
+  FGC_RETURN_IF_ERROR(WriteReport(sum.fit, ex, opt.identify, Join(dir, "report")));
+  stage_time("fit", t0);
+  const bool params_ok = CheckParameters(opt, &sum);
+
+  // 7. FGC compensation tables: fitted vs true robot.
+  t0 = Clock::now();
+  log("compensate: ambling tables with the fitted and the true robot");
+  FGC_ASSIGN_OR_RETURN(sum.compensation_max_diff_mm,
+                       CompareCompensation(opt, truth, sum.fit.fitted, dir));
+  sum.compensation_compared = true;
+  stage_time("compensate", t0);
+
+  sum.passed = params_ok && sum.compensation_max_diff_mm <= 0.2;
+  sum.experiment = ex;
+  if (!diag.rotation_noise_rad.empty()) {
+    std::vector<double> v = diag.rotation_noise_rad;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    sum.rotation_noise_deg_per_frame = v[v.size() / 2] * util::kDegPerRad;
+  }
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(
+      Join(dir, "summary.json"), DemoSummaryJson(opt, sum, params_ok, diag).dump(2) + "\n"));
   return sum;
 }
 

@@ -205,183 +205,160 @@ bool NeedsVideoMeasurement(const Experiment& ex) {
   return false;
 }
 
-util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex,
-                               VideoMeasurementDiagnostics* diag) {
-  FGC_RETURN_IF_ERROR(MeasureSagCases(opt, ex));
-  bool bench_video = false;
-  for (const BenchCase& c : ex->cases) bench_video = bench_video || c.video.has_value();
-  if (!bench_video && !ex->sag_cases.empty()) return util::Status::Ok();
-  if (!ex->tags)
-    return util::InvalidArgument(ex->source_path +
-                                 ": tags: missing (needed to measure cases from video tracks)");
-  const TagSetup& tags = *ex->tags;
-  // Rigid body group (vision::ComputeGroupPoses: one solvePnP over all body
-  // tags' corners per frame) when there are several body tags, their size and
-  // the camera; otherwise one body tag at a time.
-  const bool use_group =
-      tags.body_tag_ids.size() > 1 && tags.body_tag_size_m > 0 && !ex->camera_path.empty();
-  std::optional<vision::CameraModel> camera;
-  if (use_group) {
-    util::Expected<vision::CameraModel> cam = vision::LoadCamera(ex->camera_path);
-    FGC_RETURN_IF_ERROR(cam);
-    camera = cam.value();
+namespace {
+
+// One tracks file, read once for every case that refers to it.
+struct TrackData {
+  std::vector<vision::TagObservation> rows;
+  FrameTags frames;                                  // points into rows
+  std::map<int64_t, Eigen::Isometry3d> group_poses;  // camera_T_group per frame (body group)
+};
+
+// Reads the tracks of case `c` into *td (td must not move afterwards: frames points into rows)
+// and, with a body tag group, its per-frame group poses.
+util::Status LoadTrackData(const Experiment& ex, const BenchCase& c, bool use_group,
+                           const std::optional<vision::CameraModel>& camera, TrackData* td) {
+  const TagSetup& tags = *ex.tags;
+  util::Expected<std::vector<vision::TagObservation>> rows =
+      vision::ReadTracksCsv(c.video->tracks_path);
+  if (!rows.ok())  // name the experiment and case that refer to the tracks
+    return util::Status(rows.status().code(), ex.source_path + ": case '" + c.name +
+                                                  "': video.tracks: " + rows.status().message());
+  td->rows = std::move(rows).value();
+  for (const vision::TagObservation& o : td->rows) {
+    if (!o.has_pose)
+      return util::InvalidArgument(c.video->tracks_path +
+                                   ": tracks have no pose columns (track with a camera)");
+    td->frames[o.frame][o.detection.id] = &o;
   }
-  struct TrackData {
-    std::vector<vision::TagObservation> rows;
-    FrameTags frames;
-    std::map<int64_t, Eigen::Isometry3d> group_poses;  // camera_T_group per frame
-  };
-  std::map<std::string, TrackData> cache;
-  std::vector<PendingCase> pending;
-  for (BenchCase& c : ex->cases) {
-    if (!c.video || (c.has_measurement && !opt.overwrite)) continue;
-    const std::string where = c.video->tracks_path + ": case '" + c.name + "'";
-    auto it = cache.find(c.video->tracks_path);
-    if (it == cache.end()) {
-      util::Expected<std::vector<vision::TagObservation>> rows =
-          vision::ReadTracksCsv(c.video->tracks_path);
-      if (!rows.ok())  // name the experiment and case that refer to the tracks
-        return util::Status(
-            rows.status().code(),
-            ex->source_path + ": case '" + c.name + "': video.tracks: " + rows.status().message());
-      it = cache.emplace(c.video->tracks_path, TrackData{}).first;
-      it->second.rows = std::move(rows).value();
-      for (const vision::TagObservation& o : it->second.rows) {
-        if (!o.has_pose)
-          return util::InvalidArgument(c.video->tracks_path +
-                                       ": tracks have no pose columns (track with a camera)");
-        it->second.frames[o.frame][o.detection.id] = &o;
-      }
-      if (use_group) {
-        vision::TagGroup group{"body", tags.body_tag_ids, {}};
-        if (util::Status s =
-                vision::EstimateGroupLayout(it->second.rows, vision::TagGroupOptions{}, &group);
-            !s.ok())
-          return util::InvalidArgument(c.video->tracks_path + ": body tag group: " + s.message());
-        vision::TagTrackerOptions to;
-        to.camera = camera;
-        to.tag_size_m = tags.body_tag_size_m;
-        to.tag_size_by_id_m[tags.foot_tag_id] = tags.tag_size_m;
-        util::Expected<vision::GroupTrackResult> g =
-            vision::ComputeGroupPoses(it->second.rows, *camera, to, {group});
-        FGC_RETURN_IF_ERROR(g);
-        for (const vision::GroupPose& gp : g->group_poses)
-          it->second.group_poses[gp.frame] = gp.camera_T_group;
-      }
+  if (!use_group) return util::Status::Ok();
+  vision::TagGroup group{"body", tags.body_tag_ids, {}};
+  if (util::Status s = vision::EstimateGroupLayout(td->rows, vision::TagGroupOptions{}, &group);
+      !s.ok())
+    return util::InvalidArgument(c.video->tracks_path + ": body tag group: " + s.message());
+  vision::TagTrackerOptions to;
+  to.camera = camera;
+  to.tag_size_m = tags.body_tag_size_m;
+  to.tag_size_by_id_m[tags.foot_tag_id] = tags.tag_size_m;
+  FGC_ASSIGN_OR_RETURN(const vision::GroupTrackResult g,
+                       vision::ComputeGroupPoses(td->rows, *camera, to, {group}));
+  for (const vision::GroupPose& gp : g.group_poses) td->group_poses[gp.frame] = gp.camera_T_group;
+  return util::Status::Ok();
+}
+
+// Frames of a segment where both the body (tag `body_id`, or the group) and the foot tag are seen.
+void CollectSegment(const TrackData& td, const TagSetup& tags, bool use_group, const FrameRange& r,
+                    int body_id, std::vector<Eigen::Isometry3d>* body,
+                    std::vector<Eigen::Isometry3d>* foot) {
+  for (int f = r.first; f <= r.last; ++f) {
+    auto fr = td.frames.find(f);
+    if (fr == td.frames.end()) continue;
+    auto t = fr->second.find(tags.foot_tag_id);
+    if (t == fr->second.end()) continue;
+    if (use_group) {
+      auto g = td.group_poses.find(f);
+      if (g == td.group_poses.end()) continue;
+      body->push_back(g->second);
+    } else {
+      auto b = fr->second.find(body_id);
+      if (b == fr->second.end()) continue;
+      body->push_back(b->second->camera_T_tag);
     }
-    const FrameTags& frames = it->second.frames;
-    const std::map<int64_t, Eigen::Isometry3d>& group_poses = it->second.group_poses;
-    // Frames of a segment where both the body tag and the foot tag are seen.
-    auto collect = [&](const FrameRange& r, int body_id, std::vector<Eigen::Isometry3d>* body,
-                       std::vector<Eigen::Isometry3d>* foot) {
-      for (int f = r.first; f <= r.last; ++f) {
-        auto fr = frames.find(f);
-        if (fr == frames.end()) continue;
-        auto t = fr->second.find(tags.foot_tag_id);
-        if (t == fr->second.end()) continue;
-        if (use_group) {
-          auto g = group_poses.find(f);
-          if (g == group_poses.end()) continue;
-          body->push_back(g->second);
-        } else {
-          auto b = fr->second.find(body_id);
-          if (b == fr->second.end()) continue;
-          body->push_back(b->second->camera_T_tag);
-        }
-        foot->push_back(t->second->camera_T_tag);
-      }
-    };
-    bool done = false;
-    // One body tag for both segments (the first listed that is seen in
-    // enough frames of each), so the difference is taken in one frame.
-    const std::vector<int> candidates =
-        use_group ? std::vector<int>{tags.body_tag_ids[0]} : tags.body_tag_ids;
-    for (int body_id : candidates) {
-      std::vector<Eigen::Isometry3d> bu, bl;
-      std::vector<Eigen::Isometry3d> fu, fl;
-      collect(c.video->unloaded, body_id, &bu, &fu);
-      collect(c.video->loaded, body_id, &bl, &fl);
-      if (static_cast<int>(fu.size()) < opt.min_frames ||
-          static_cast<int>(fl.size()) < opt.min_frames)
-        continue;
-      std::vector<Eigen::Isometry3d> all = bu;
-      all.insert(all.end(), bl.begin(), bl.end());
-      const Eigen::Isometry3d case_body = MeanPose(all);
-      auto stats = [&](const std::vector<Eigen::Isometry3d>& body,
-                       const std::vector<Eigen::Isometry3d>& foot) {
-        SegmentStats st;
-        std::vector<Eigen::Vector3d> pts;
-        std::vector<Eigen::Isometry3d> all_frames, group_T_foot;
-        for (std::size_t i = 0; i < foot.size(); ++i) {
-          const Eigen::Isometry3d& ref =
-              opt.body_pose == VideoMeasurementOptions::BodyPose::kPerCase ? case_body : body[i];
-          all_frames.push_back(ref.inverse() * foot[i]);
-          st.body_mean_m += body[i].translation();
-        }
-        st.body_mean_m /= static_cast<double>(foot.size());
-        const std::vector<bool> keep = InlierFrames(all_frames, opt.outlier_sigmas);
-        for (std::size_t i = 0; i < all_frames.size(); ++i)
-          if (keep[i]) {
-            group_T_foot.push_back(all_frames[i]);
-            pts.push_back(all_frames[i].translation());
-          }
-        st.rejected = static_cast<int>(all_frames.size() - group_T_foot.size());
-        // Orientation: proper rotation mean, scatter as rotation vectors about it.
-        st.R_mean = MeanPose(group_T_foot).linear();
-        Eigen::Matrix3d CR = Eigen::Matrix3d::Zero();
-        for (const Eigen::Isometry3d& T : group_T_foot) {
-          const Eigen::Vector3d v =
-              RotationVector<double>(Eigen::Matrix3d(T.linear() * st.R_mean.transpose()));
-          CR += v * v.transpose();
-        }
-        CR /= std::max<std::size_t>(1, group_T_foot.size() - 1);
-        st.rot_frame_var = CR.trace() / 3.0;
-        st.CR_frame = CR;
-        st.n = static_cast<int>(pts.size());
-        for (const auto& p : pts) st.mean += p;
-        st.mean /= st.n;
-        Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-        for (const auto& p : pts) C += (p - st.mean) * (p - st.mean).transpose();
-        C /= std::max(1, st.n - 1);
-        st.C_frame = C;
-        return st;
-      };
-      const SegmentStats u = stats(bu, fu), l = stats(bl, fl);
-      const Eigen::Matrix3d& R = tags.body_R_group;
-      c.measured_displacement_m = R * (l.mean - u.mean);
-      c.has_measurement = true;  // covariances below, from the pooled frame scatter
-      pending.push_back({&c, c.video->tracks_path, R, u, l});
-      if (opt.measure_rotation && tags.foot_rotation) {
-        // dR in the group's axes, then in body axes: rv(B dR B^T) = B rv(dR).
-        c.has_rotation = true;
-        c.measured_rotation_rad =
-            R * RotationVector<double>(Eigen::Matrix3d(l.R_mean * u.R_mean.transpose()));
-      }
-      if (diag) {
-        diag->case_names.push_back(c.name);
-        diag->body_motion_m.push_back(
-            (case_body.linear().transpose() * (l.body_mean_m - u.body_mean_m)).norm());
-        diag->frames_unloaded.push_back(u.n);
-        diag->frames_loaded.push_back(l.n);
-        if (c.has_rotation)
-          diag->rotation_noise_rad.push_back(std::sqrt(0.5 * (u.rot_frame_var + l.rot_frame_var)));
-      }
-      done = true;
-      break;
-    }
-    if (!done)
-      return util::InvalidArgument(
-          where + ": frames " + std::to_string(c.video->unloaded.first) + "-" +
-          std::to_string(c.video->unloaded.last) + " / " + std::to_string(c.video->loaded.first) +
-          "-" + std::to_string(c.video->loaded.last) + ": the foot tag " +
-          std::to_string(tags.foot_tag_id) +
-          (use_group ? " and the body tag group were" : " and one body tag were") +
-          " not both seen in at least " + std::to_string(opt.min_frames) +
-          " frames of each segment");
+    foot->push_back(t->second->camera_T_tag);
   }
-  // Covariances of the measured cases: per segment C (1/n + b) with C the frame
-  // scatter shrunk towards its video's pool (covariance_prior_dof 0: C itself),
-  // static part C b, plus the floors.
+}
+
+// Foot-in-body statistics of one segment: outlier frames out, mean position and proper rotation
+// mean, frame-to-frame scatter of both (rotations as rotation vectors about the mean).
+SegmentStats SegmentStatsOf(const VideoMeasurementOptions& opt, const Eigen::Isometry3d& case_body,
+                            const std::vector<Eigen::Isometry3d>& body,
+                            const std::vector<Eigen::Isometry3d>& foot) {
+  SegmentStats st;
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Isometry3d> all_frames, group_T_foot;
+  for (std::size_t i = 0; i < foot.size(); ++i) {
+    const Eigen::Isometry3d& ref =
+        opt.body_pose == VideoMeasurementOptions::BodyPose::kPerCase ? case_body : body[i];
+    all_frames.push_back(ref.inverse() * foot[i]);
+    st.body_mean_m += body[i].translation();
+  }
+  st.body_mean_m /= static_cast<double>(foot.size());
+  const std::vector<bool> keep = InlierFrames(all_frames, opt.outlier_sigmas);
+  for (std::size_t i = 0; i < all_frames.size(); ++i)
+    if (keep[i]) {
+      group_T_foot.push_back(all_frames[i]);
+      pts.push_back(all_frames[i].translation());
+    }
+  st.rejected = static_cast<int>(all_frames.size() - group_T_foot.size());
+  st.R_mean = MeanPose(group_T_foot).linear();
+  Eigen::Matrix3d CR = Eigen::Matrix3d::Zero();
+  for (const Eigen::Isometry3d& T : group_T_foot) {
+    const Eigen::Vector3d v =
+        RotationVector<double>(Eigen::Matrix3d(T.linear() * st.R_mean.transpose()));
+    CR += v * v.transpose();
+  }
+  CR /= std::max<std::size_t>(1, group_T_foot.size() - 1);
+  st.rot_frame_var = CR.trace() / 3.0;
+  st.CR_frame = CR;
+  st.n = static_cast<int>(pts.size());
+  for (const auto& p : pts) st.mean += p;
+  st.mean /= st.n;
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) C += (p - st.mean) * (p - st.mean).transpose();
+  C /= std::max(1, st.n - 1);
+  st.C_frame = C;
+  return st;
+}
+
+// Displacement (and rotation) of bench case `c` from its two segments, with one body tag for
+// both (the first listed seen in enough frames of each) so the difference is taken in one frame;
+// covariances wait in *pending. False when no body tag (or the group) qualifies.
+bool MeasureBenchCase(const VideoMeasurementOptions& opt, const TagSetup& tags, bool use_group,
+                      const TrackData& td, BenchCase& c, std::vector<PendingCase>* pending,
+                      VideoMeasurementDiagnostics* diag) {
+  const std::vector<int> candidates =
+      use_group ? std::vector<int>{tags.body_tag_ids[0]} : tags.body_tag_ids;
+  for (int body_id : candidates) {
+    std::vector<Eigen::Isometry3d> bu, bl;
+    std::vector<Eigen::Isometry3d> fu, fl;
+    CollectSegment(td, tags, use_group, c.video->unloaded, body_id, &bu, &fu);
+    CollectSegment(td, tags, use_group, c.video->loaded, body_id, &bl, &fl);
+    if (static_cast<int>(fu.size()) < opt.min_frames ||
+        static_cast<int>(fl.size()) < opt.min_frames)
+      continue;
+    std::vector<Eigen::Isometry3d> all = bu;
+    all.insert(all.end(), bl.begin(), bl.end());
+    const Eigen::Isometry3d case_body = MeanPose(all);
+    const SegmentStats u = SegmentStatsOf(opt, case_body, bu, fu),
+                       l = SegmentStatsOf(opt, case_body, bl, fl);
+    const Eigen::Matrix3d& R = tags.body_R_group;
+    c.measured_displacement_m = R * (l.mean - u.mean);
+    c.has_measurement = true;  // covariances later, from the pooled frame scatter
+    pending->push_back({&c, c.video->tracks_path, R, u, l});
+    if (opt.measure_rotation && tags.foot_rotation) {
+      // dR in the group's axes, then in body axes: rv(B dR B^T) = B rv(dR).
+      c.has_rotation = true;
+      c.measured_rotation_rad =
+          R * RotationVector<double>(Eigen::Matrix3d(l.R_mean * u.R_mean.transpose()));
+    }
+    if (diag) {
+      diag->case_names.push_back(c.name);
+      diag->body_motion_m.push_back(
+          (case_body.linear().transpose() * (l.body_mean_m - u.body_mean_m)).norm());
+      diag->frames_unloaded.push_back(u.n);
+      diag->frames_loaded.push_back(l.n);
+      if (c.has_rotation)
+        diag->rotation_noise_rad.push_back(std::sqrt(0.5 * (u.rot_frame_var + l.rot_frame_var)));
+    }
+    return true;
+  }
+  return false;
+}
+
+// Covariances of the measured cases: per segment C (1/n + b) with C the frame scatter shrunk
+// towards its video's pool (covariance_prior_dof 0: C itself), static part C b, plus the floors.
+void PooledCovariances(const VideoMeasurementOptions& opt,
+                       const std::vector<PendingCase>& pending) {
   std::map<std::string, std::pair<Eigen::Matrix3d, Eigen::Matrix3d>> pool;  // C, CR
   std::map<std::string, double> pool_dof;
   for (const PendingCase& p : pending)
@@ -419,6 +396,50 @@ util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* e
       c.rotation_static_cov_rad2 = R * ((CRu + CRl) * b) * R.transpose();
     }
   }
+}
+
+}  // namespace
+
+util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex,
+                               VideoMeasurementDiagnostics* diag) {
+  FGC_RETURN_IF_ERROR(MeasureSagCases(opt, ex));
+  bool bench_video = false;
+  for (const BenchCase& c : ex->cases) bench_video = bench_video || c.video.has_value();
+  if (!bench_video && !ex->sag_cases.empty()) return util::Status::Ok();
+  if (!ex->tags)
+    return util::InvalidArgument(ex->source_path +
+                                 ": tags: missing (needed to measure cases from video tracks)");
+  const TagSetup& tags = *ex->tags;
+  // Rigid body group (vision::ComputeGroupPoses: one solvePnP over all body
+  // tags' corners per frame) when there are several body tags, their size and
+  // the camera; otherwise one body tag at a time.
+  const bool use_group =
+      tags.body_tag_ids.size() > 1 && tags.body_tag_size_m > 0 && !ex->camera_path.empty();
+  std::optional<vision::CameraModel> camera;
+  if (use_group) {
+    FGC_ASSIGN_OR_RETURN(camera, vision::LoadCamera(ex->camera_path));
+  }
+  std::map<std::string, TrackData> cache;  // map nodes never move: frames stay valid
+  std::vector<PendingCase> pending;
+  for (BenchCase& c : ex->cases) {
+    if (!c.video || (c.has_measurement && !opt.overwrite)) continue;
+    auto it = cache.find(c.video->tracks_path);
+    if (it == cache.end()) {
+      it = cache.emplace(c.video->tracks_path, TrackData{}).first;
+      FGC_RETURN_IF_ERROR(LoadTrackData(*ex, c, use_group, camera, &it->second));
+    }
+    if (!MeasureBenchCase(opt, tags, use_group, it->second, c, &pending, diag))
+      return util::InvalidArgument(
+          c.video->tracks_path + ": case '" + c.name + "': frames " +
+          std::to_string(c.video->unloaded.first) + "-" + std::to_string(c.video->unloaded.last) +
+          " / " + std::to_string(c.video->loaded.first) + "-" +
+          std::to_string(c.video->loaded.last) + ": the foot tag " +
+          std::to_string(tags.foot_tag_id) +
+          (use_group ? " and the body tag group were" : " and one body tag were") +
+          " not both seen in at least " + std::to_string(opt.min_frames) +
+          " frames of each segment");
+  }
+  PooledCovariances(opt, pending);
   return util::Status::Ok();
 }
 
