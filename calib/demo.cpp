@@ -15,6 +15,7 @@
 #include "model/leg_kinematics.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 #include "vision/apriltag_tracker.h"
 #include "vision/video_source.h"
@@ -112,9 +113,44 @@ bool BenchRig::InView(const Eigen::Vector3d& body_p_foot_m,
   return true;
 }
 
+util::Status BenchVideoOptions::Validate() const {
+  return util::OptionsCheck()
+      .AtLeast("frames_per_segment", frames_per_segment, 1)
+      .AtLeast("transition_frames", transition_frames, 0)
+      .Positive("fps", fps, "frames/s")
+      .Nested("render", render.Validate())
+      .That(!video_file.empty(), "video_file", "a file name", "\"\"");
+}
+
+util::Status DemoOptions::Validate() const {
+  return util::OptionsCheck()
+      .NonNegative("plan_joint_stiffness_Nm_per_rad", plan_joint_stiffness_Nm_per_rad,
+                   "N m/rad (0 = rigid guess)")
+      .Positive("foot_tag_size_m", foot_tag_size_m, "m")
+      .That(!out_dir.empty(), "out_dir", "a folder", "\"\"")
+      .That(!leg.empty(), "leg", "a leg name", "\"\"")
+      .AtLeast("num_cases", num_cases, 1)
+      .Positive("mass_kg", mass_kg, "kg")
+      .Positive("start_link_k_N_per_m", start_link_k_N_per_m, "N/m")
+      .AtLeast("width", width, 16)
+      .AtLeast("height", height, 16)
+      .That(hfov_deg > 0 && hfov_deg < 180, "hfov_deg", "a field of view in (0, 180) deg",
+            util::FormatNumber(hfov_deg))
+      .NonNegative("rig_jitter_mm", rig_jitter_mm, "mm")
+      .NonNegative("rig_jitter_deg", rig_jitter_deg, "deg")
+      .Positive("joint_range_rad", joint_range_rad, "rad")
+      .AtLeast("grid_points", grid_points, 1)
+      .Nested("video", video.Validate())
+      .Nested("identify", identify.Validate())
+      .Positive("gait_period_s", gait_period_s, "s")
+      .AtLeast("samples_per_phase", samples_per_phase, 1)
+      .Finite("climbing_angle_deg", climbing_angle_deg, "deg");
+}
+
 util::Status RenderBenchVideo(const model::RobotModel& truth, const BenchRig& rig,
                               const BenchVideoOptions& opt, const std::string& dir,
                               Experiment* ex) {
+  FGC_RETURN_IF_ERROR(opt.Validate());
   vision::SynthScene scene;
   scene.camera = rig.camera;
   scene.fps = opt.fps;
@@ -392,6 +428,7 @@ nlohmann::json DemoSummaryJson(const DemoOptions& opt, const DemoSummary& sum, b
 }  // namespace
 
 util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
+  FGC_RETURN_IF_ERROR(opt.Validate());
   using Clock = std::chrono::steady_clock;
   DemoSummary sum;
   auto log = [&](const std::string& m) {

@@ -56,6 +56,7 @@ struct BenchVideoOptions {
   vision::SynthRenderOptions render;     // noise, supersampling, seed
   std::string video_file = "bench.avi";  // extension picks the codec (.avi: MJPG compression)
   bool progress = true;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 // Simulates every case with `truth` (forward statics, loaded and reference),
@@ -108,6 +109,7 @@ struct DemoOptions {
   int samples_per_phase = 2;
   double climbing_angle_deg = 180.0;
   std::function<void(const std::string&)> log;  // stage messages (may be empty)
+  util::Status Validate() const;                // names the field, the allowed range and the value
 };
 
 struct DemoSummary {

@@ -27,6 +27,7 @@
 #include "calib/sag_prediction.h"
 #include "calib/solver_options.h"
 #include "model/leg_kinematics.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 namespace fgc::calib {
@@ -77,21 +78,18 @@ bool FromString(const std::string& s, JointTreatment* out) {
 }
 
 util::Status IdentifyOptions::Validate() const {
-  if (!(joint_prior_rel_sigma >= 0) || !std::isfinite(joint_prior_rel_sigma))
-    return util::InvalidArgument("joint_prior_rel_sigma: expected a finite value >= 0");
-  if (!(loss_scale_mm > 0) || !std::isfinite(loss_scale_mm))
-    return util::InvalidArgument("loss_scale_mm: expected a finite value > 0 mm");
-  if (!(identifiable_max_rel_std > 0) || !std::isfinite(identifiable_max_rel_std))
-    return util::InvalidArgument("identifiable_max_rel_std: expected a finite value > 0");
-  if (!(linear_start_max_rel_std > 0))
-    return util::InvalidArgument("linear_start_max_rel_std: expected > 0");
-  if (!(max_chi2_per_dof > 0)) return util::InvalidArgument("max_chi2_per_dof: expected > 0");
-  if (max_iterations < 1) return util::InvalidArgument("max_iterations: expected >= 1");
-  if (!(function_tolerance > 0) || !(parameter_tolerance > 0))
-    return util::InvalidArgument("function_tolerance, parameter_tolerance: expected > 0");
-  if (!std::isfinite(prior_weight))
-    return util::InvalidArgument("prior_weight: expected a finite number");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .NonNegative("joint_prior_rel_sigma", joint_prior_rel_sigma)
+      .Positive("loss_scale_mm", loss_scale_mm, "mm")
+      .Finite("prior_weight", prior_weight, "(< 0: the experiment's priors.weight)")
+      .Positive("identifiable_max_rel_std", identifiable_max_rel_std)
+      .Positive("linear_start_max_rel_std", linear_start_max_rel_std)
+      .Positive("max_chi2_per_dof", max_chi2_per_dof)
+      .NonNegative("max_static_bias_scale", max_static_bias_scale)
+      .AtLeast("static_bias_iterations", static_bias_iterations, 0)
+      .AtLeast("max_iterations", max_iterations, 1)
+      .Positive("function_tolerance", function_tolerance)
+      .Positive("parameter_tolerance", parameter_tolerance);
 }
 
 std::string IdentifySummary::BriefReport() const {

@@ -12,6 +12,7 @@
 
 #include "calib/bench_prediction.h"
 #include "calib/stiffness_parameters.h"
+#include "model/util/options_check.h"
 #include "model/util/progress.h"
 #include "model/util/units.h"
 
@@ -49,17 +50,22 @@ Eigen::MatrixXd Sub(const Eigen::MatrixXd& FI, const std::vector<int>& idx) {
 }  // namespace
 
 util::Status PlanOptions::Validate() const {
-  if (num_cases < 1) return util::InvalidArgument("num_cases: expected >= 1");
-  if (!(mass_kg > 0)) return util::InvalidArgument("mass_kg: expected > 0 kg");
-  if (!(sigma_mm > 0)) return util::InvalidArgument("sigma_mm: expected > 0 mm");
-  if (!(sigma_deg > 0) || !std::isfinite(sigma_deg))
-    return util::InvalidArgument("sigma_deg: expected a finite value > 0 deg");
-  if (grid_points < 1) return util::InvalidArgument("grid_points: expected >= 1");
-  if (!(joint_range_rad >= 0)) return util::InvalidArgument("joint_range_rad: expected >= 0");
-  if (!(max_displacement_mm > 0)) return util::InvalidArgument("max_displacement_mm: expected > 0");
+  util::OptionsCheck check;
+  check.That(!leg.empty(), "leg", "a leg name", "\"\"")
+      .AtLeast("num_cases", num_cases, 1)
+      .Positive("mass_kg", mass_kg, "kg")
+      .Positive("gravity_mps2", gravity_mps2, "m/s^2")
+      .Positive("sigma_mm", sigma_mm, "mm")
+      .Positive("sigma_deg", sigma_deg, "deg")
+      .AtLeast("grid_points", grid_points, 1)
+      .NonNegative("joint_range_rad", joint_range_rad, "rad")
+      .Positive("max_displacement_mm", max_displacement_mm, "mm")
+      .Finite("min_foot_height_m", min_foot_height_m, "m");
   for (const Eigen::Vector3d& d : directions)
-    if (d.norm() < 1e-12) return util::InvalidArgument("directions: zero direction");
-  return util::Status::Ok();
+    check.That(d.allFinite() && d.norm() >= 1e-12, "directions", "non-zero finite directions",
+               "(" + util::FormatNumber(d.x()) + ", " + util::FormatNumber(d.y()) + ", " +
+                   util::FormatNumber(d.z()) + ")");
+  return check;
 }
 
 std::string PlanSummary::BriefReport() const {

@@ -1,4 +1,5 @@
 #include "calib/segments.h"
+#include "model/util/options_check.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,12 +16,20 @@ std::string SegmentSummary::BriefReport() const {
   return s.str();
 }
 
+util::Status SegmentOptions::Validate() const {
+  util::OptionsCheck check;
+  check.That(foot_tag_id >= 0, "foot_tag_id", "the foot tag id (required, >= 0)",
+             std::to_string(foot_tag_id));
+  for (int id : body_tag_ids) check.AtLeast("body_tag_ids[]", id, 0);
+  return check.Positive("still_px", still_px, "px")
+      .AtLeast("min_frames", min_frames, 1)
+      .AtLeast("trim_frames", trim_frames, 0);
+}
+
 util::Expected<SegmentSummary> FindSteadySegments(const std::vector<vision::TagObservation>& tracks,
                                                   const SegmentOptions& o) {
-  if (o.foot_tag_id < 0) return util::InvalidArgument("find segments: the foot tag id is required");
-  if (!(o.still_px > 0)) return util::InvalidArgument("find segments: still_px must be > 0");
-  if (o.min_frames < 1 || o.trim_frames < 0)
-    return util::InvalidArgument("find segments: min_frames >= 1 and trim_frames >= 0 required");
+  if (util::Status s = o.Validate(); !s.ok())
+    return util::InvalidArgument("find segments: " + s.message());
   const int ref_id = o.body_tag_ids.empty() ? -1 : o.body_tag_ids.front();
   // Per frame: foot centre and reference centre (when seen).
   std::map<int64_t, Eigen::Vector2d> foot, ref;

@@ -28,6 +28,7 @@ struct SegmentOptions {
   double still_px = 0.3;          // max frame-to-frame motion of a still foot [px]
   int min_frames = 3;             // shortest segment kept (after trimming) [frames]
   int trim_frames = 1;            // dropped at both ends of every still run [frames]
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct Segment {

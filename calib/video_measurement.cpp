@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "calib/bench_prediction.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 #include "vision/apriltag_tracker.h"
 #include "vision/camera.h"
@@ -400,8 +401,19 @@ void PooledCovariances(const VideoMeasurementOptions& opt,
 
 }  // namespace
 
+util::Status VideoMeasurementOptions::Validate() const {
+  return util::OptionsCheck()
+      .AtLeast("min_frames", min_frames, 1)
+      .NonNegative("sigma_floor_mm", sigma_floor_mm, "mm")
+      .NonNegative("static_bias_factor", static_bias_factor)
+      .NonNegative("covariance_prior_dof", covariance_prior_dof)
+      .NonNegative("sigma_floor_deg", sigma_floor_deg, "deg")
+      .NonNegative("outlier_sigmas", outlier_sigmas, "(0 = keep all)");
+}
+
 util::Status MeasureFromTracks(const VideoMeasurementOptions& opt, Experiment* ex,
                                VideoMeasurementDiagnostics* diag) {
+  FGC_RETURN_IF_ERROR(opt.Validate());
   FGC_RETURN_IF_ERROR(MeasureSagCases(opt, ex));
   bool bench_video = false;
   for (const BenchCase& c : ex->cases) bench_video = bench_video || c.video.has_value();

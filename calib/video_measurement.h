@@ -46,6 +46,7 @@ struct VideoMeasurementOptions {
   // reported either way.
   enum class BodyPose { kPerFrame, kPerCase };
   BodyPose body_pose = BodyPose::kPerCase;  // bench tests clamp the body; slip is reported
+  util::Status Validate() const;            // names the field, the allowed range and the value
 };
 
 // Per case: the body tag's translation between the segments (m, body-tag

@@ -25,6 +25,7 @@
 #include "model/leg_ik.h"
 #include "model/robot_sag.h"
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 namespace fgc::calib {
@@ -143,11 +144,9 @@ AttitudeCurve AttitudeCurve::Combine(double a, const AttitudeCurve& other, doubl
 // ============================================================ WalkModel
 
 util::Status WalkModelOptions::Validate() const {
-  if (!(max_knot_spacing_s > 0) || !std::isfinite(max_knot_spacing_s))
-    return util::InvalidArgument("max_knot_spacing_s: expected a finite time > 0 s");
-  if (table.samples_per_phase < 1)
-    return util::InvalidArgument("table.samples_per_phase: expected >= 1");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .Nested("table", table.Validate())
+      .Positive("max_knot_spacing_s", max_knot_spacing_s, "s");
 }
 
 util::Expected<WalkModel> WalkModel::Create(const model::RobotModel& robot, const Gait& gait,
@@ -270,25 +269,36 @@ util::Expected<AttitudeCurve> WalkModel::Predict(const model::RobotModel& robot,
 // ============================================================ fit
 
 util::Status WalkFitOptions::Validate() const {
-  FGC_RETURN_IF_ERROR(model.Validate());
-  if (!(loss_scale_deg > 0) || !std::isfinite(loss_scale_deg))
-    return util::InvalidArgument("loss_scale_deg: expected a finite value > 0 deg");
-  if (!(search_step_s > 0) || !std::isfinite(search_step_s))
-    return util::InvalidArgument("search_step_s: expected a finite time > 0 s");
-  if (!(identifiable_max_rel_std > 0) || !std::isfinite(identifiable_max_rel_std))
-    return util::InvalidArgument("identifiable_max_rel_std: expected a finite value > 0");
-  if (!(prior_rel_sigma > 0) || !std::isfinite(prior_rel_sigma))
-    return util::InvalidArgument("prior_rel_sigma: expected a finite value > 0");
-  if (!(max_chi2_per_dof > 0) || !std::isfinite(max_chi2_per_dof))
-    return util::InvalidArgument("max_chi2_per_dof: expected a finite value > 0");
-  if (!(fd_log_step > 0 && fd_log_step < 0.5))
-    return util::InvalidArgument("fd_log_step: expected 0 < step < 0.5");
-  if (!std::isfinite(mount_yaw_rad))
-    return util::InvalidArgument("mount_yaw_rad: expected a finite angle");
-  if (max_iterations < 1) return util::InvalidArgument("max_iterations: expected >= 1");
-  if (!(function_tolerance > 0) || !(parameter_tolerance > 0))
-    return util::InvalidArgument("function_tolerance, parameter_tolerance: expected > 0");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .Nested("model", model.Validate())
+      .Positive("loss_scale_deg", loss_scale_deg, "deg")
+      .Finite("mount_yaw_rad", mount_yaw_rad, "rad")
+      .Positive("search_step_s", search_step_s, "s")
+      .Positive("identifiable_max_rel_std", identifiable_max_rel_std)
+      .Positive("prior_rel_sigma", prior_rel_sigma)
+      .Positive("max_chi2_per_dof", max_chi2_per_dof)
+      .That(fd_log_step > 0 && fd_log_step < 0.5, "fd_log_step", "a step in (0, 0.5)",
+            util::FormatNumber(fd_log_step))
+      .AtLeast("max_iterations", max_iterations, 1)
+      .Positive("function_tolerance", function_tolerance)
+      .Positive("parameter_tolerance", parameter_tolerance);
+}
+
+util::Status SyntheticWalkOptions::Validate() const {
+  return util::OptionsCheck()
+      .That(rest_s > 0.6 && std::isfinite(rest_s), "rest_s",
+            "a rest > 0.6 s (the onset detection needs it)", util::FormatNumber(rest_s))
+      .AtLeast("cycles", cycles, 1)
+      .NonNegative("rest_after_s", rest_after_s, "s")
+      .Positive("sample_rate_hz", sample_rate_hz, "Hz")
+      .NonNegative("noise_rad", noise_rad, "rad")
+      .NonNegative("gyro_noise_rad_s", gyro_noise_rad_s, "rad/s")
+      .Finite("start_phase_s", start_phase_s, "s")
+      .NonNegative("clock_jitter_s", clock_jitter_s, "s")
+      .Finite("mount_roll_rad", mount_roll_rad, "rad")
+      .Finite("mount_pitch_rad", mount_pitch_rad, "rad")
+      .Finite("mount_yaw_rad", mount_yaw_rad, "rad")
+      .Finite("yaw_drift_rad_s", yaw_drift_rad_s, "rad/s");
 }
 
 std::string WalkFitSummary::BriefReport() const {
@@ -1463,9 +1473,8 @@ util::Expected<analysis::ImuLog> SimulateWalkingLog(const WalkModel& model,
                                                     const model::RobotModel& truth,
                                                     const SyntheticWalkOptions& o,
                                                     SyntheticWalkTruth* info) {
-  if (!(o.sample_rate_hz > 0) || o.cycles < 1 || !(o.rest_s > 0.6) || !(o.noise_rad >= 0))
-    return util::InvalidArgument(
-        "synthetic walk: expected sample_rate_hz > 0, cycles >= 1, rest_s > 0.6 s, noise >= 0");
+  if (util::Status s = o.Validate(); !s.ok())
+    return util::InvalidArgument("synthetic walk: " + s.message());
   util::Expected<AttitudeCurve> curve = model.Predict(truth, o.fgc);
   FGC_RETURN_IF_ERROR(curve);
   const AttitudeCurve& f = *curve;

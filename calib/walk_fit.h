@@ -294,6 +294,7 @@ struct SyntheticWalkOptions {
   double mount_roll_rad = 0.0, mount_pitch_rad = 0.0, mount_yaw_rad = 0.0;
   double yaw_drift_rad_s = 0.0;
   std::uint64_t seed = 1;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct SyntheticWalkTruth {

@@ -442,4 +442,21 @@ void RunPython(const std::string& script_path, const std::vector<std::string>& a
                     " (FGC_VERBOSE=1 shows its output)" + hint);
 }
 
+void ThrowIfInvalidOptions(const util::Status& status, std::initializer_list<FieldFlag> flags) {
+  if (status.ok()) return;
+  const std::string& m = status.message();
+  const FieldFlag* best = nullptr;
+  std::size_t best_len = 0;
+  for (const FieldFlag& f : flags) {
+    const std::size_t n = std::strlen(f.field);
+    if (n > best_len && m.compare(0, n, f.field) == 0 && (m[n] == ':' || m[n] == '.')) {
+      best = &f;
+      best_len = n;
+    }
+  }
+  if (!best) throw UsageError(m);
+  const std::size_t colon = m.find(':');
+  throw UsageError(std::string(best->flag) + " (" + m.substr(0, colon) + ")" + m.substr(colon));
+}
+
 }  // namespace fgc::cli

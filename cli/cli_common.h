@@ -3,6 +3,7 @@
 // with errors that name the flag, JSON output.
 
 #include <array>
+#include <initializer_list>
 #include <memory>
 #include <stdexcept>
 #include <streambuf>
@@ -23,6 +24,17 @@ std::string DataDir();
 std::string ScriptsDir();
 // data/robots/ef1.yaml
 std::string DefaultRobotPath();
+
+// An Options::Validate() failure as a command-line error (UsageError, exit 2) naming the flag
+// that set the field: with {"num_cases", "--cases"}, "num_cases: expected an integer >= 1, got 0"
+// becomes "--cases (num_cases): expected an integer >= 1, got 0" (the value is in the field's SI
+// unit, which the field name states). The longest matching field wins ("identify.max_iterations"
+// before "identify"); an unmapped field keeps its name. No-op when `status` is ok.
+struct FieldFlag {
+  const char* field;
+  const char* flag;
+};
+void ThrowIfInvalidOptions(const util::Status& status, std::initializer_list<FieldFlag> flags = {});
 
 // "X,Y,Z" -> 3 numbers; UsageError "--flag: expected X,Y,Z ..." otherwise.
 std::array<double, 3> ParseVec3Flag(const std::string& flag, const std::string& value);

@@ -1,4 +1,5 @@
 #include "fgc/box_qp.h"
+#include "model/util/options_check.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,6 +51,18 @@ std::string BoxQpSummary::BriefReport() const {
      << " lower / " << num_upper << " upper, objective " << objective << ", KKT residual "
      << kkt.Max();
   return os.str();
+}
+
+util::Status BoxQpOptions::Validate() const {
+  return util::OptionsCheck()
+      .AtLeast("max_iterations", max_iterations, 1)
+      .Positive("pivot_tolerance", pivot_tolerance)
+      .Positive("dual_tolerance", dual_tolerance);
+}
+
+BoxQpSolver::BoxQpSolver(BoxQpOptions options) : options_(options) {
+  const util::Status valid = options_.Validate();
+  FGC_CHECK(valid.ok(), "BoxQpOptions: " + valid.message());
 }
 
 bool BoxQpSolver::SolveSubproblem(const Eigen::Ref<const Eigen::MatrixXd>& H,

@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include "model/util/status.h"
 
 namespace fgc {
 
@@ -44,6 +45,7 @@ struct BoxQpOptions {
   double pivot_tolerance = 1e-14;
   // Multiplier sign tolerance, relative to max(1, |g|_inf, |H|_max |x|_inf).
   double dual_tolerance = 1e-13;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct BoxQpKkt {
@@ -74,7 +76,7 @@ struct BoxQpSummary {
 
 class BoxQpSolver {
  public:
-  explicit BoxQpSolver(BoxQpOptions options = {}) : options_(options) {}
+  explicit BoxQpSolver(BoxQpOptions options = {});
 
   // Solves the QP. `x` on input is the starting point when it has size n (it is
   // clipped into the box; variables that land on a bound start in the working

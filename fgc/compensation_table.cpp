@@ -10,6 +10,7 @@
 #include "model/leg_kinematics.h"
 #include "model/util/csv.h"
 #include "model/util/json_text.h"
+#include "model/util/options_check.h"
 #include "model/util/progress.h"
 
 namespace fgc {
@@ -24,12 +25,17 @@ int CompensationTable::SampleAt(double t_s) const {
   return k;
 }
 
+util::Status CompensationTableOptions::Validate() const {
+  return util::OptionsCheck()
+      .Nested("compensator", compensator.Validate())
+      .AtLeast("samples_per_phase", samples_per_phase, 1)
+      .Positive("tick_s", tick_s, "s");
+}
+
 util::Expected<CompensationTable> BuildCompensationTable(const model::RobotModel& robot,
                                                          const Gait& gait,
                                                          const CompensationTableOptions& options) {
-  if (options.samples_per_phase < 1) return util::InvalidArgument("samples_per_phase must be >= 1");
-  if (options.online && !(options.tick_s > 0.0))
-    return util::InvalidArgument("tick_s must be > 0 (s)");
+  FGC_RETURN_IF_ERROR(options.Validate());
   if (gait.num_legs() != robot.num_legs())
     return util::InvalidArgument("gait and robot have different numbers of legs");
   CompensationTable table;

@@ -59,7 +59,8 @@ struct CompensationTableOptions {
   int samples_per_phase = 1;  // >= 1 sampling instants per gait phase
   // Online replay instead: run the compensator every tick_s over one cycle.
   bool online = false;
-  double tick_s = 0.05;  // 20 Hz as the authors' gait thread
+  double tick_s = 0.05;           // 20 Hz as the authors' gait thread
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 util::Expected<CompensationTable> BuildCompensationTable(const model::RobotModel& robot,

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "model/leg_kinematics.h"
+#include "model/util/options_check.h"
 
 namespace fgc {
 
@@ -25,8 +26,17 @@ std::vector<Eigen::Vector3d> NominalFeet(const model::RobotModel& robot) {
   return feet;
 }
 
+util::Status CompensatorOptions::Validate() const {
+  return util::OptionsCheck()
+      .Nested("forces", forces.Validate())
+      .Nested("statics", statics.Validate())
+      .Nested("ik", ik.Validate());
+}
+
 OnlineCompensator::OnlineCompensator(const model::RobotModel& robot, CompensatorOptions options)
     : robot_(&robot), options_(options), distributor_(robot, options.forces) {
+  const util::Status valid = options_.Validate();
+  FGC_CHECK(valid.ok(), "CompensatorOptions: " + valid.message());
   const int n = robot.num_legs();
   statics_.reserve(n);
   for (int i = 0; i < n; ++i) {

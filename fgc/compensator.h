@@ -34,6 +34,7 @@ struct CompensatorOptions {
   // status kInfeasible) the QP optimum is still the best compromise of eq. 5,
   // as in the paper; true makes Update() fail instead.
   bool fail_if_unbalanced = false;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, model::kMaxJoints, 1>;

@@ -1,4 +1,5 @@
 #include "fgc/force_distribution.h"
+#include "model/util/options_check.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>
@@ -14,15 +15,26 @@ std::string StanceNames(const model::RobotModel& robot, const StanceSet& stance)
 }
 }  // namespace
 
-std::string ForceDistributionOptions::Validate() const {
-  if (!std::isfinite(climbing_angle_rad)) return "climbing_angle_rad must be finite";
-  if (!(alpha >= 0.0)) return "alpha must be >= 0";
-  if (!((S - S.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + S.cwiseAbs().maxCoeff())))
-    return "S must be symmetric";
-  if (!(W_diagonal.minCoeff() >= 0.0)) return "W_diagonal must be >= 0";
-  if (!(payload_kg >= 0.0)) return "payload_kg must be >= 0";
-  if (!(wrench_tolerance > 0.0)) return "wrench_tolerance must be > 0";
-  return "";
+util::Status ForceDistributionOptions::Validate() const {
+  const double asymmetry = (S - S.transpose()).cwiseAbs().maxCoeff();
+  return util::OptionsCheck()
+      .Finite("climbing_angle_rad", climbing_angle_rad, "rad")
+      .That(S.allFinite() && asymmetry <= 1e-12 * (1.0 + S.cwiseAbs().maxCoeff()), "S",
+            "a finite symmetric 6x6 matrix", S.allFinite() ? "an asymmetric one" : "non-finite")
+      .NonNegative("W_diagonal.x", W_diagonal.x())
+      .NonNegative("W_diagonal.y", W_diagonal.y())
+      .NonNegative("W_diagonal.z", W_diagonal.z())
+      .NonNegative("alpha", alpha)
+      .That(
+          (lower_N.array() <= upper_N.array()).all() && lower_N.allFinite() && upper_N.allFinite(),
+          "lower_N, upper_N", "finite bounds with lower_N <= upper_N per component (N)",
+          "lower (" + util::FormatNumber(lower_N.minCoeff()) + " .. " +
+              util::FormatNumber(lower_N.maxCoeff()) + "), upper (" +
+              util::FormatNumber(upper_N.minCoeff()) + " .. " +
+              util::FormatNumber(upper_N.maxCoeff()) + ")")
+      .NonNegative("payload_kg", payload_kg, "kg")
+      .Positive("wrench_tolerance", wrench_tolerance, "N, N m")
+      .Nested("qp", qp.Validate());
 }
 
 std::string ForceDistributionSummary::BriefReport() const {
@@ -35,8 +47,8 @@ std::string ForceDistributionSummary::BriefReport() const {
 
 ForceDistributor::ForceDistributor(const model::RobotModel& robot, ForceDistributionOptions options)
     : robot_(&robot), options_(options), qp_(options.qp), feasibility_qp_(options.qp) {
-  const std::string err = options_.Validate();
-  FGC_CHECK(err.empty(), "ForceDistributionOptions: " + err);
+  const util::Status valid = options_.Validate();
+  FGC_CHECK(valid.ok(), "ForceDistributionOptions: " + valid.message());
   FGC_CHECK(robot.num_legs() >= 1 && robot.num_legs() <= kMaxLegs,
             "ForceDistributor supports 1.." + std::to_string(kMaxLegs) + " legs");
   weight_N_ = (robot.mass_kg + options_.payload_kg) *

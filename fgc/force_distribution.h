@@ -47,8 +47,7 @@ struct ForceDistributionOptions {
   BoxQpOptions qp;
 
   void SetScalarS(double s) { S = s * Eigen::Matrix<double, 6, 6>::Identity(); }
-  // "" when valid, else what is wrong.
-  std::string Validate() const;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct ForceDistributionSummary {

@@ -1,4 +1,5 @@
 #include "fgc/gait.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 #include <algorithm>
@@ -36,20 +37,27 @@ bool FromString(const std::string& s, GaitType* type) {
   return false;
 }
 
+util::Status GaitOptions::Validate() const {
+  return util::OptionsCheck()
+      .Positive("period_s", period_s, "s")
+      .That(duty_factor < 1.0, "duty_factor", "a stance fraction < 1 (<= 0: the gait's default)",
+            util::FormatNumber(duty_factor))
+      .Finite("body_velocity_mps", body_velocity_mps, "m/s")
+      .NonNegative("step_length_m", step_length_m, "m")
+      .NonNegative("step_height_m", step_height_m, "m");
+}
+
 util::Expected<Gait> Gait::Create(const GaitOptions& options,
                                   const std::vector<std::string>& leg_names,
                                   const std::vector<Eigen::Vector3d>& nominal_body_p_foot_m) {
+  if (util::Status s = options.Validate(); !s.ok())
+    return util::InvalidArgument("gait: " + s.message());
   const int n = static_cast<int>(leg_names.size());
   if (n < 1 || n > kMaxLegs)
     return util::InvalidArgument("gait: expected 1.." + std::to_string(kMaxLegs) + " legs, got " +
                                  std::to_string(n));
   if (static_cast<int>(nominal_body_p_foot_m.size()) != n)
     return util::InvalidArgument("gait: expected one nominal foot per leg");
-  if (!(options.period_s > 0.0) || !std::isfinite(options.period_s))
-    return util::InvalidArgument("gait: period_s must be > 0 (s), got " +
-                                 std::to_string(options.period_s));
-  if (!(options.step_height_m >= 0.0))
-    return util::InvalidArgument("gait: step_height_m must be >= 0 (m)");
   Gait g;
   g.options_ = options;
   g.leg_names_ = leg_names;
@@ -57,9 +65,6 @@ util::Expected<Gait> Gait::Create(const GaitOptions& options,
   const double T = options.period_s;
   const bool amble = options.type == GaitType::kAmbling;
   g.duty_ = options.duty_factor > 0.0 ? options.duty_factor : (amble ? 0.8125 : 0.5);
-  if (!(g.duty_ < 1.0))
-    return util::InvalidArgument("gait: duty_factor must be in (0, 1), got " +
-                                 std::to_string(g.duty_));
   g.velocity_ = options.step_length_m > 0.0 ? options.step_length_m / (g.duty_ * T)
                                             : options.body_velocity_mps;
 

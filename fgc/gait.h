@@ -48,6 +48,7 @@ struct GaitOptions {
   std::vector<int> order;
   // Trot pairs by leg index; empty = diagonal pairs from names (LF+RH, RF+LH).
   std::vector<std::pair<int, int>> trot_pairs;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct GaitPhase {

@@ -7,6 +7,7 @@
 #include "model/leg_ik.h"
 #include "model/robot_sag.h"
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 #include "model/util/progress.h"
 #include "model/util/units.h"
 
@@ -41,9 +42,13 @@ std::string SimulationResult::Csv() const {
   return os.str();
 }
 
+util::Status SimulationOptions::Validate() const {
+  return util::OptionsCheck().Nested("table", table.Validate()).Positive("tick_s", tick_s, "s");
+}
+
 util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, const Gait& gait,
                                               const SimulationOptions& options) {
-  if (!(options.tick_s > 0.0)) return util::InvalidArgument("tick_s must be > 0 (s)");
+  FGC_RETURN_IF_ERROR(options.Validate());
   const int kinds = options.fgc_enabled ? 2 : 1;  // [0] No FGC, [1] FGC
   CompensationTable tables[2];
   for (int k = 0; k < kinds; ++k) {

@@ -23,6 +23,7 @@ struct SimulationOptions {
   // false: only the uncompensated robot is predicted (no FGC table is built); the FGC
   // columns and peak-to-peak values repeat the No-FGC ones.
   bool fgc_enabled = true;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct SimulationRow {
@@ -55,7 +56,8 @@ struct SweepOptions {
   std::vector<double> s_values = {1.0, 10.0, 100.0, 500.0};
   double dm_min_m = -0.03, dm_max_m = 0.03;  // D_m range (m)
   int num_points = 61;
-  std::string swing_leg = "LF";  // the paper's example
+  std::string swing_leg = "LF";   // the paper's example
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct SweepRow {

@@ -5,14 +5,28 @@
 #include "fgc/simulate.h"
 #include "model/leg_kinematics.h"
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 
 namespace fgc {
 
+util::Status SweepOptions::Validate() const {
+  util::OptionsCheck check;
+  check.Nested("compensator", compensator.Validate())
+      .That(!s_values.empty(), "s_values", "at least one QP weight s", "none");
+  for (double s : s_values) check.Positive("s_values[]", s);
+  return check.Finite("dm_min_m", dm_min_m, "m")
+      .Finite("dm_max_m", dm_max_m, "m")
+      .That(dm_min_m < dm_max_m, "dm_min_m, dm_max_m", "dm_min_m < dm_max_m",
+            util::FormatNumber(dm_min_m) + " >= " + util::FormatNumber(dm_max_m))
+      .AtLeast("num_points", num_points, 2)
+      .That(!swing_leg.empty(), "swing_leg", "a leg name", "\"\"");
+}
+
 util::Expected<std::vector<SweepRow>> SweepCompensation(const model::RobotModel& robot,
                                                         const SweepOptions& options) {
+  FGC_RETURN_IF_ERROR(options.Validate());
   const int swing = robot.LegIndex(options.swing_leg);
   if (swing < 0) return util::InvalidArgument("unknown swing leg '" + options.swing_leg + "'");
-  if (options.num_points < 2) return util::InvalidArgument("num_points must be >= 2");
   const int n = robot.num_legs();
   std::vector<Eigen::Vector3d> nominal = NominalFeet(robot);
   StanceSet stance = StanceSet::All(n);

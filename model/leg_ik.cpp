@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "model/leg_kinematics.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 namespace fgc::model {
@@ -140,9 +141,16 @@ util::Status ClosedFormIkShoulder(const LegModel& leg, const Eigen::Vector3d& s,
 
 }  // namespace detail
 
+util::Status IkOptions::Validate() const {
+  return util::OptionsCheck()
+      .Positive("tolerance_m", tolerance_m, "m")
+      .AtLeast("max_iterations", max_iterations, 1);
+}
+
 util::Status SolveRigidIk(const LegModel& leg, const Eigen::Vector3d& body_p_foot_m,
                           const IkOptions& options, Eigen::VectorXd* q, IkSummary* summary) {
   FGC_CHECK(q != nullptr, "q is null");
+  FGC_RETURN_IF_ERROR(options.Validate());
   const int nq = leg.num_joints();
   IkSummary local;
   IkSummary& sum = summary ? *summary : local;

@@ -14,6 +14,7 @@ struct IkOptions {
   bool prefer_closed_form = true;  // use LegModel::closed_form_ik when valid
   double tolerance_m = 1e-12;      // numeric IK: stop when |residual| below (m)
   int max_iterations = 100;        // numeric IK iterations
+  util::Status Validate() const;   // names the field, the allowed range and the value
 };
 
 struct IkSummary {

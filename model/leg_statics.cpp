@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "model/leg_ik.h"
+#include "model/util/options_check.h"
 
 namespace fgc::model {
 namespace {
@@ -87,9 +88,19 @@ std::string LegStaticsSummary::BriefReport() const {
   return s;
 }
 
+util::Status LegStaticsOptions::Validate() const {
+  return util::OptionsCheck()
+      .Positive("tolerance_m", tolerance_m, "m")
+      .Positive("tolerance_N", tolerance_N, "N")
+      .AtLeast("max_iterations", max_iterations, 1)
+      .PositiveOrInf("max_deflection_ratio", max_deflection_ratio);
+}
+
 LegStaticsSolver::LegStaticsSolver(const RobotModel& robot, int leg_index,
                                    LegStaticsOptions options)
     : robot_(&robot), leg_index_(leg_index), options_(options) {
+  const util::Status valid = options_.Validate();
+  FGC_CHECK(valid.ok(), "LegStaticsOptions: " + valid.message());
   FGC_CHECK(leg_index >= 0 && leg_index < robot.num_legs(),
             "leg index " + std::to_string(leg_index) + " out of range");
   leg_ = &robot.legs[leg_index];

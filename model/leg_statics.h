@@ -28,6 +28,7 @@ struct LegStaticsOptions {
   // deflection |(wx, wz)| at most this fraction of its length (the cantilever
   // model is a small-deflection model; EF-I's deflections are < 0.1). inf = off.
   double max_deflection_ratio = 0.5;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct LegStaticsSummary {

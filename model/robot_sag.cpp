@@ -11,6 +11,7 @@
 //   dp_i = [p_i]x dth - R^T dt,  d(R^T W) = [R^T W]x dth,  dF_i = K_i dp_i,
 //   dM = sum (-[F_i]x dp_i + [p_i - c]x K_i dp_i).
 #include "model/robot_sag.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 #include <Eigen/Dense>
@@ -50,11 +51,20 @@ std::string SagResult::BriefReport() const {
   return s;
 }
 
+util::Status SagOptions::Validate() const {
+  return util::OptionsCheck()
+      .Finite("climbing_angle_rad", climbing_angle_rad, "rad")
+      .Positive("tolerance", tolerance, "N, N m")
+      .AtLeast("max_iterations", max_iterations, 1);
+}
+
 namespace {
 
 // The problem may come from files or flags: a recoverable InvalidArgument, not an assertion.
 util::Status CheckSagProblem(const RobotModel& robot, const SagProblem& problem,
                              const SagOptions& options) {
+  if (util::Status s = options.Validate(); !s.ok())
+    return util::InvalidArgument("sag options: " + s.message());
   const int n = robot.num_legs();
   if (static_cast<int>(problem.q_cmd_rad.size()) != n)
     return util::InvalidArgument("sag: q_cmd_rad has " + std::to_string(problem.q_cmd_rad.size()) +

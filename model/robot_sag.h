@@ -18,6 +18,7 @@ struct SagOptions {
   double climbing_angle_rad = util::kPi;  // 0 floor, pi/2 wall, pi ceiling
   double tolerance = 1e-10;               // on the force (N) and moment (N m) balance
   int max_iterations = 50;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct SagProblem {

@@ -22,6 +22,7 @@ extern "C" {
 #include <apriltag/tagStandard52h13.h>
 }
 
+#include "model/util/options_check.h"
 #include "model/util/status.h"
 
 namespace fgc::vision {
@@ -236,10 +237,20 @@ cv::Point2d DiagonalIntersection(const std::array<cv::Point2d, 4>& c) {
   return LineIntersection(LineThrough(c[0], c[2]), LineThrough(c[1], c[3]));
 }
 
+util::Status AprilTagDetectorOptions::Validate() const {
+  return util::OptionsCheck()
+      .That(IsSupportedTagFamily(family), "family", "a supported tag family", "'" + family + "'")
+      .InRange("quad_decimate", quad_decimate, 1.0, 64.0)
+      .Finite("quad_sigma", quad_sigma, "px")
+      .IntInRange("threads", threads, 1, 256)
+      .NonNegative("decode_sharpening", decode_sharpening)
+      .IntInRange("max_bits_corrected", max_bits_corrected, 0, 3)  // the C library's limit
+      .Finite("min_margin", min_margin);
+}
+
 AprilTagDetector::AprilTagDetector(const AprilTagDetectorOptions& options) : options_(options) {
-  FGC_CHECK(IsSupportedTagFamily(options.family), "unknown tag family '" + options.family + "'");
-  FGC_CHECK(options.quad_decimate >= 1.0, "quad_decimate must be >= 1");
-  FGC_CHECK(options.threads >= 1, "threads must be >= 1");
+  const util::Status valid = options.Validate();
+  FGC_CHECK(valid.ok(), "AprilTagDetectorOptions: " + valid.message());
   family_ = Families().at(options.family).create();
   td_ = apriltag_detector_create();
   apriltag_detector_add_family_bits(td_, family_, options.max_bits_corrected);

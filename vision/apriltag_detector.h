@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include "model/util/status.h"
 
 struct apriltag_detector;
 struct apriltag_family;
@@ -46,6 +47,7 @@ struct AprilTagDetectorOptions {
   // edge's grey-level profile (ours, see SubpixelRefine in the .cpp); improves
   // corners from ~0.1 px to a few hundredths on clean images.
   bool subpixel_refine = true;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct TagDetection {

@@ -12,6 +12,7 @@
 
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 #include "model/util/progress.h"
 #include "vision/pose.h"
 #include "vision/synth.h"
@@ -24,19 +25,20 @@ double TagTrackerOptions::TagSize(int id) const {
 }
 
 util::Status TagTrackerOptions::Validate() const {
-  if (!IsSupportedTagFamily(detector.family))
-    return util::InvalidArgument("unknown tag family '" + detector.family + "'");
-  if (detector.quad_decimate < 1) return util::InvalidArgument("quad decimate must be >= 1");
-  if (detector.threads < 1) return util::InvalidArgument("threads must be >= 1");
-  if (tag_size_m < 0) return util::InvalidArgument("tag size must be > 0");
+  util::OptionsCheck check;
+  check.Nested("detector", detector.Validate()).NonNegative("tag_size_m", tag_size_m, "m");
+  for (const auto& [id, size_m] : tag_size_by_id_m)
+    check.Positive("tag_size_by_id_m[]", size_m, "m").AtLeast("tag_size_by_id_m id", id, 0);
   if (camera) {
-    util::Status s = camera->Validate();
-    FGC_RETURN_IF_ERROR(s);
-    if (!(tag_size_m > 0) && tag_size_by_id_m.empty())
-      return util::InvalidArgument("poses need the tag size (> 0 mm)");
+    FGC_RETURN_IF_ERROR(check.status());
+    FGC_RETURN_IF_ERROR(camera->Validate());
+    check.That(tag_size_m > 0 || !tag_size_by_id_m.empty(), "tag_size_m",
+               "the tag size (> 0 m) for poses", util::FormatNumber(tag_size_m));
   }
-  if (roi_grow < 0 || roi_min_pad_px < 0) return util::InvalidArgument("ROI growth must be >= 0");
-  return util::Status::Ok();
+  return check.NonNegative("roi_grow", roi_grow)
+      .AtLeast("roi_min_pad_px", roi_min_pad_px, 0)
+      .AtLeast("full_frame_interval", full_frame_interval, 0)
+      .AtLeast("lost_search_frames", lost_search_frames, 0);
 }
 
 double EstimateTagPose(const CameraModel& camera, const std::array<cv::Point2d, 4>& corners_px,

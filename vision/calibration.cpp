@@ -10,6 +10,7 @@
 
 #include "model/util/atomic_file.h"
 #include "model/util/input_file.h"
+#include "model/util/options_check.h"
 #include "model/util/progress.h"
 #include "model/util/yaml_reader.h"
 #include "vision/apriltag_detector.h"
@@ -154,10 +155,19 @@ int DetectBoard(const CalibrationBoard& board, const cv::Mat& grey,
   return static_cast<int>(img->size());
 }
 
+util::Status CameraCalibrationOptions::Validate() const {
+  return util::OptionsCheck()
+      .AtLeast("frame_step", frame_step, 1)
+      .AtLeast("max_views", max_views, 3)  // the fewest views a calibration accepts
+      .AtLeast("min_points_per_view", min_points_per_view, 4)
+      .Nested("detector", detector.Validate());
+}
+
 util::Expected<CameraCalibrationSummary> CalibrateFromViews(
     const std::vector<std::vector<cv::Point3f>>& object_points,
     const std::vector<std::vector<cv::Point2f>>& image_points, const std::vector<int64_t>& frames,
     cv::Size image_size, const CameraCalibrationOptions& options) {
+  FGC_RETURN_IF_ERROR(options.Validate());
   if (object_points.size() < 3)
     return util::InvalidArgument("calibration needs >= 3 views with the board, got " +
                                  std::to_string(object_points.size()));
@@ -198,8 +208,8 @@ util::Expected<CameraCalibrationSummary> CalibrateCamera(VideoSource* source,
                                                          const CalibrationBoard& board,
                                                          const CameraCalibrationOptions& options) {
   FGC_RETURN_IF_ERROR(board.Validate());
+  FGC_RETURN_IF_ERROR(options.Validate());
   util::Status s;
-  if (options.frame_step < 1) return util::InvalidArgument("frame step must be >= 1");
   AprilTagDetectorOptions dopt = options.detector;
   dopt.family = board.family;
   AprilTagDetector detector(dopt);

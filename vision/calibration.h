@@ -69,6 +69,7 @@ struct CameraCalibrationOptions {
   bool fix_aspect_ratio = false;
   AprilTagDetectorOptions detector;  // family is taken from the board
   bool progress = true;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct CalibrationView {

@@ -1,4 +1,5 @@
 #include "vision/point_overlay.h"
+#include "model/util/options_check.h"
 
 #include <string>
 
@@ -12,8 +13,17 @@ cv::Scalar PointColour(int i) {
   return kPalette[i % 6];
 }
 
+util::Status PointOverlayOptions::Validate() const {
+  return util::OptionsCheck()
+      .AtLeast("trail_frames", trail_frames, 0)
+      .IntInRange("marker_radius_px", marker_radius_px, 1, 1000)
+      .IntInRange("thickness_px", thickness_px, 1, 100);
+}
+
 void DrawPointOverlay(const PointTracks& tracks, int64_t frame, const PointOverlayOptions& options,
                       cv::Mat* bgr) {
+  const util::Status valid = options.Validate();  // flags are checked by the CLI first
+  FGC_CHECK(valid.ok(), "PointOverlayOptions: " + valid.message());
   if (bgr->channels() == 1) cv::cvtColor(*bgr, *bgr, cv::COLOR_GRAY2BGR);
   if (frame < tracks.first_frame || frame >= tracks.first_frame + tracks.num_frames()) return;
   constexpr int kShift = 4;  // sub-pixel drawing: coordinates in 1/16 px

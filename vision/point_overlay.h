@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "model/util/status.h"
 #include "vision/point_tracker.h"
 
 namespace fgc::vision {
@@ -19,6 +20,7 @@ struct PointOverlayOptions {
   int thickness_px = 1;
   // Write "ptN" beside each point (and "ptN lost" where it is lost).
   bool labels = true;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 // Draws the points of `frame` (0-based index in the video) and their path over

@@ -1,4 +1,5 @@
 #include "vision/point_synth.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 #include <cmath>
@@ -20,7 +21,30 @@ cv::Mat RandomTexture(cv::Size size, double sigma, double contrast, cv::RNG& rng
 
 }  // namespace
 
+util::Status TexturedTargetOptions::Validate() const {
+  return util::OptionsCheck()
+      .AtLeast("image_size.width", image_size.width, 8)
+      .AtLeast("image_size.height", image_size.height, 8)
+      .IntInRange("target_side_px", target_side_px, 3,
+                  std::min(image_size.width, image_size.height))
+      .NonNegative("texture_blur_sigma_px", texture_blur_sigma_px, "px")
+      .NonNegative("texture_contrast", texture_contrast, "grey levels")
+      .Finite("centre_px.x", centre_px.x, "px")
+      .Finite("centre_px.y", centre_px.y, "px")
+      .Finite("amp_x_px", amp_x_px, "px")
+      .Finite("amp_y_px", amp_y_px, "px")
+      .Positive("period_x_frames", period_x_frames, "frames")
+      .Positive("period_y_frames", period_y_frames, "frames")
+      .Finite("phase_rad", phase_rad, "rad")
+      .Finite("rot_amp_rad", rot_amp_rad, "rad")
+      .Positive("period_rot_frames", period_rot_frames, "frames")
+      .NonNegative("noise_sigma", noise_sigma, "grey levels")
+      .AtLeast("occluder_side_px", occluder_side_px, 0);
+}
+
 TexturedTargetClip::TexturedTargetClip(const TexturedTargetOptions& options) : opt_(options) {
+  const util::Status valid = opt_.Validate();  // test and bench scenes: a programmer error
+  FGC_CHECK(valid.ok(), "TexturedTargetOptions: " + valid.message());
   cv::RNG rng(opt_.seed);
   background_ =
       RandomTexture(opt_.image_size, opt_.texture_blur_sigma_px, opt_.texture_contrast, rng);

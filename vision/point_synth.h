@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include <opencv2/core.hpp>
+#include "model/util/status.h"
 
 namespace fgc::vision {
 
@@ -37,7 +38,8 @@ struct TexturedTargetOptions {
   // for frames occlude_first..occlude_last (inclusive); side 0 = none.
   int occluder_side_px = 0;
   int64_t occlude_first = -1, occlude_last = -1;
-  uint64_t seed = 1;  // textures and noise
+  uint64_t seed = 1;              // textures and noise
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 class TexturedTargetClip {

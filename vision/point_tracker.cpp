@@ -9,6 +9,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/options_check.h"
 
 namespace fgc::vision {
 
@@ -29,29 +30,23 @@ const char* ToString(TrackState s) {
 }
 
 util::Status PointTrackerOptions::Validate() const {
-  auto bad = [](const std::string& m) { return util::InvalidArgument("point tracker: " + m); };
-  if (lk_window_px < 5 || lk_window_px % 2 == 0)
-    return bad("lk_window_px must be odd and >= 5, got " + std::to_string(lk_window_px));
-  if (lk_pyramid_levels < 0 || lk_pyramid_levels > 8)
-    return bad("lk_pyramid_levels must be in 0..8, got " + std::to_string(lk_pyramid_levels));
-  if (lk_max_iterations < 1 || !(lk_epsilon_px > 0))
-    return bad("lk_max_iterations must be >= 1 and lk_epsilon_px > 0");
-  if (!(fb_max_error_px > 0)) return bad("fb_max_error_px must be > 0");
-  if (template_half_px < 3 || template_half_px > 100)
-    return bad("template_half_px must be in 3..100, got " + std::to_string(template_half_px));
-  if (!(lost_corr >= -1 && lost_corr <= anchor_min_corr && anchor_min_corr <= 1))
-    return bad("need -1 <= lost_corr <= anchor_min_corr <= 1");
-  if (!(reacquire_min_corr >= -1 && reacquire_min_corr <= 1))
-    return bad("reacquire_min_corr must be in [-1, 1]");
-  if (!(anchor_max_correction_px > 0)) return bad("anchor_max_correction_px must be > 0");
-  if (reacquire_radius_px < 0 || reacquire_max_radius_px < reacquire_radius_px ||
-      !(reacquire_growth_px_per_frame >= 0))
-    return bad(
-        "need 0 <= reacquire_radius_px <= reacquire_max_radius_px and "
-        "reacquire_growth_px_per_frame >= 0");
-  if (ecc_max_iterations < 1 || !(ecc_epsilon > 0))
-    return bad("ecc_max_iterations must be >= 1 and ecc_epsilon > 0");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .That(lk_window_px >= 5 && lk_window_px % 2 == 1, "lk_window_px", "an odd integer >= 5",
+            std::to_string(lk_window_px))
+      .IntInRange("lk_pyramid_levels", lk_pyramid_levels, 0, 8)
+      .AtLeast("lk_max_iterations", lk_max_iterations, 1)
+      .Positive("lk_epsilon_px", lk_epsilon_px, "px")
+      .Positive("fb_max_error_px", fb_max_error_px, "px")
+      .IntInRange("template_half_px", template_half_px, 3, 100)
+      .InRange("anchor_min_corr", anchor_min_corr, -1.0, 1.0)
+      .InRange("lost_corr", lost_corr, -1.0, anchor_min_corr)  // lost below the anchor threshold
+      .InRange("reacquire_min_corr", reacquire_min_corr, -1.0, 1.0)
+      .Positive("anchor_max_correction_px", anchor_max_correction_px, "px")
+      .AtLeast("reacquire_radius_px", reacquire_radius_px, 0)
+      .AtLeast("reacquire_max_radius_px", reacquire_max_radius_px, reacquire_radius_px)
+      .NonNegative("reacquire_growth_px_per_frame", reacquire_growth_px_per_frame, "px")
+      .AtLeast("ecc_max_iterations", ecc_max_iterations, 1)
+      .Positive("ecc_epsilon", ecc_epsilon);
 }
 
 std::string PointTrackSummary::BriefReport() const {

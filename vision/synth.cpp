@@ -18,6 +18,7 @@
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/input_file.h"
+#include "model/util/options_check.h"
 #include "model/util/progress.h"
 #include "model/util/units.h"
 #include "model/util/yaml_reader.h"
@@ -28,12 +29,21 @@ namespace fgc::vision {
 namespace fs = std::filesystem;
 
 util::Status SynthRenderOptions::Validate() const {
-  if (supersample < 1 || supersample > 16)
-    return util::InvalidArgument("supersample must be in 1..16");
-  if (noise_sigma < 0) return util::InvalidArgument("noise sigma must be >= 0 grey levels");
-  if (blur_sigma_px < 0) return util::InvalidArgument("blur sigma must be >= 0 px");
-  if (white_border_cells < 1) return util::InvalidArgument("white border must be >= 1 cell");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .IntInRange("supersample", supersample, 1, 16)
+      .NonNegative("noise_sigma", noise_sigma, "grey levels")
+      .NonNegative("blur_sigma_px", blur_sigma_px, "px")
+      .InRange("black_level", black_level, 0.0, 255.0, "grey levels")
+      .InRange("white_level", white_level, 0.0, 255.0, "grey levels")
+      .InRange("background_level", background_level, 0.0, 255.0, "grey levels")
+      .IntInRange("white_border_cells", white_border_cells, 1, 100);
+}
+
+util::Status SynthVideoOptions::Validate() const {
+  return util::OptionsCheck()
+      .Nested("render", render.Validate())
+      .That(codec.empty() || codec.size() == 4, "codec", "a FourCC of 4 characters or \"\"",
+            "'" + codec + "'");
 }
 
 Eigen::Vector3d TagCorner(int k, double s) {
@@ -304,7 +314,7 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
                                              const std::string& ground_truth_csv) {
   const auto t0 = std::chrono::steady_clock::now();
   FGC_RETURN_IF_ERROR(scene.camera.Validate("synth camera"));
-  FGC_RETURN_IF_ERROR(options.render.Validate());
+  FGC_RETURN_IF_ERROR(options.Validate());
   if (!(scene.fps > 0)) return util::InvalidArgument("synth: fps must be > 0");
   if (scene.frames.empty()) return util::InvalidArgument("synth: the scene has no frames");
   if (!IsSupportedTagFamily(scene.family))

@@ -112,7 +112,8 @@ struct SynthVideoOptions {
   // A path without extension (or ending in '/') is a folder of PNG frames
   // (frame_000000.png, ...), lossless.
   std::string codec;
-  bool progress = true;  // util::Progress bar on a terminal
+  bool progress = true;           // util::Progress bar on a terminal
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct SynthSummary {

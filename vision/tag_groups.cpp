@@ -7,6 +7,7 @@
 
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 #include "vision/pose.h"
 #include "vision/synth.h"
 
@@ -100,6 +101,12 @@ util::Status EstimateGroupLayout(const std::vector<TagObservation>& rows,
   return util::Status::Ok();
 }
 
+util::Status TagGroupOptions::Validate() const {
+  return util::OptionsCheck()
+      .AtLeast("layout_frames", layout_frames, 0)
+      .AtLeast("min_tags", min_tags, 1);
+}
+
 util::Expected<GroupPose> EstimateGroupPose(const CameraModel& camera,
                                             const TagTrackerOptions& tracker_options,
                                             const TagGroup& group,
@@ -165,6 +172,7 @@ util::Expected<GroupTrackResult> ComputeGroupPoses(const std::vector<TagObservat
                                                    const TagTrackerOptions& tracker_options,
                                                    const std::vector<TagGroup>& groups,
                                                    const TagGroupOptions& options) {
+  FGC_RETURN_IF_ERROR(options.Validate());
   for (const auto& g : groups)
     for (int id : g.tag_ids)
       if (!g.group_T_tag.count(id))

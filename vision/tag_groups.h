@@ -38,6 +38,7 @@ struct TagGroupOptions {
   int layout_frames = 0;
   // Members a frame needs for a group pose (>= 1; 1 = any single member).
   int min_tags = 1;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 // Parses "name=id,id,..." (the CLI's --group value); InvalidArgument otherwise.

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/options_check.h"
 #include "vision/apriltag_detector.h"
 
 namespace fgc::vision {
@@ -101,24 +102,26 @@ void PlaceRuler(const TagSheetOptions& o, TagSheetLayout* l) {
   l->ruler_origin_m = {o.margin_m, o.page_height_m - o.margin_m - 0.5 * kRulerBand_m};
 }
 
-util::Status CheckPage(const TagSheetOptions& o) {
-  if (!(o.page_width_m > 0) || !(o.page_height_m > 0) || !(o.margin_m >= 0) || !(o.gap_m >= 0) ||
-      !(o.ruler_m >= 0))
-    return util::InvalidArgument("tag sheet: page size must be positive, margin/gap/ruler >= 0");
-  if (o.ruler_m > o.page_width_m - 2 * o.margin_m)
-    return util::InvalidArgument("tag sheet: the " + Mm(o.ruler_m) + " mm ruler does not fit the " +
-                                 Mm(o.page_width_m) + " mm page width");
-  return {};
-}
-
 }  // namespace
+
+util::Status TagSheetOptions::Validate() const {
+  return util::OptionsCheck()
+      .Positive("page_width_m", page_width_m, "m")
+      .Positive("page_height_m", page_height_m, "m")
+      .NonNegative("margin_m", margin_m, "m")
+      .NonNegative("gap_m", gap_m, "m")
+      .NonNegative("ruler_m", ruler_m, "m")
+      .That(ruler_m <= page_width_m - 2 * margin_m, "ruler_m",
+            "a ruler that fits the " + Mm(page_width_m) + " mm page width inside the margins",
+            Mm(ruler_m) + " mm");
+}
 
 util::Expected<TagSheetLayout> LayoutTagSheet(const std::string& family,
                                               const std::vector<TagRequest>& tags,
                                               const TagSheetOptions& o) {
   if (!IsSupportedTagFamily(family))
     return util::InvalidArgument("unknown tag family '" + family + "'");
-  FGC_RETURN_IF_ERROR(CheckPage(o));
+  FGC_RETURN_IF_ERROR(o.Validate());
   if (tags.empty()) return util::InvalidArgument("tag sheet: no tags requested");
   const int ncodes = TagFamilySize(family);
   TagSheetLayout l;
@@ -165,7 +168,7 @@ util::Expected<TagSheetLayout> LayoutAprilGrid(const CalibrationBoard& board,
         "tag sheet: only aprilgrid boards are printed (print a "
         "chessboard with any chessboard generator)");
   FGC_RETURN_IF_ERROR(board.Validate("tag sheet board"));
-  FGC_RETURN_IF_ERROR(CheckPage(o));
+  FGC_RETURN_IF_ERROR(o.Validate());
   const int ncodes = TagFamilySize(board.family);
   const int last = board.start_id + board.tag_rows * board.tag_cols - 1;
   if (board.start_id < 0 || last >= ncodes)

@@ -27,10 +27,11 @@ namespace fgc::vision {
 struct TagSheetOptions {
   double page_width_m = 0.210;  // A4 portrait
   double page_height_m = 0.297;
-  double margin_m = 0.010;  // unprinted border of the page
-  double gap_m = 0.006;     // white space between tags (outside their white border)
-  bool labels = true;       // "id N  S mm" under each tag (markers only, not grids)
-  double ruler_m = 0.050;   // scale check ruler at the page bottom (0 = none)
+  double margin_m = 0.010;        // unprinted border of the page
+  double gap_m = 0.006;           // white space between tags (outside their white border)
+  bool labels = true;             // "id N  S mm" under each tag (markers only, not grids)
+  double ruler_m = 0.050;         // scale check ruler at the page bottom (0 = none)
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct TagSheetItem {

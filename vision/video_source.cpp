@@ -1,4 +1,5 @@
 #include "vision/video_source.h"
+#include "model/util/options_check.h"
 
 #include <algorithm>
 #include <cctype>
@@ -56,14 +57,20 @@ std::vector<std::string> ListImageFiles(const std::string& dir) {
   return files;
 }
 
+util::Status VideoSourceOptions::Validate() const {
+  return util::OptionsCheck()
+      .NonNegative("fps", fps, "frames/s")
+      .Positive("default_image_fps", default_image_fps, "frames/s")
+      .AtLeast("first_frame", first_frame, 0)
+      .That(last_frame == -1 || last_frame >= first_frame, "last_frame",
+            "-1 (to the end) or a frame >= first_frame " + std::to_string(first_frame),
+            std::to_string(last_frame));
+}
+
 util::Expected<VideoSource> VideoSource::Open(const std::string& path,
                                               const VideoSourceOptions& options) {
-  if (options.first_frame < 0)
-    return util::InvalidArgument(path + ": first frame must be >= 0, got " +
-                                 std::to_string(options.first_frame));
-  if (options.last_frame >= 0 && options.last_frame < options.first_frame)
-    return util::InvalidArgument(path + ": last frame " + std::to_string(options.last_frame) +
-                                 " is before first frame " + std::to_string(options.first_frame));
+  if (util::Status s = options.Validate(); !s.ok())
+    return util::InvalidArgument(path + ": " + s.message());
   if (options.fps != 0 && !(options.fps >= kMinFps && options.fps <= kMaxFps))
     return util::InvalidArgument(path + ": frame rate " + std::to_string(options.fps) +
                                  ": expected 0 (from the file) or 0.001..1e6 frames/s");

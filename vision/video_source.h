@@ -55,6 +55,7 @@ struct VideoSourceOptions {
   // Convert every frame to 8-bit grey (what the trackers want); otherwise frames
   // come as decoded (usually 8-bit BGR).
   bool grey = false;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct Frame {

@@ -1,4 +1,5 @@
 #include "fgc/analysis/attitude.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 #include <algorithm>
@@ -8,14 +9,16 @@
 namespace fgc::analysis {
 
 util::Status AttitudeOptions::Validate() const {
-  if (!(sample_rate_hz > 0)) return util::InvalidArgument("sample rate must be positive");
-  if (!(gyro_threshold_rad_s > 0)) return util::InvalidArgument("gyro threshold must be positive");
-  if (!(attitude_limit_rad > 0)) return util::InvalidArgument("attitude limit must be positive");
-  if (period_s < 0) return util::InvalidArgument("period must be positive (or 0 to detect)");
-  if (!(period_min_s > 0 && period_max_s > period_min_s))
-    return util::InvalidArgument("period search window must satisfy 0 < min < max");
-  if (rest_exclude_s < 0) return util::InvalidArgument("rest exclusion must be >= 0");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .Positive("sample_rate_hz", sample_rate_hz, "Hz")
+      .Positive("gyro_threshold_rad_s", gyro_threshold_rad_s, "rad/s")
+      .Positive("attitude_limit_rad", attitude_limit_rad, "rad")
+      .NonNegative("period_s", period_s, "s (0 = detect)")
+      .Positive("period_min_s", period_min_s, "s")
+      .That(period_max_s > period_min_s && std::isfinite(period_max_s), "period_max_s",
+            "a finite period > period_min_s " + util::FormatNumber(period_min_s) + " s",
+            util::FormatNumber(period_max_s))
+      .NonNegative("rest_exclude_s", rest_exclude_s, "s");
 }
 
 const char* ToString(EndReason reason) {

@@ -1,4 +1,5 @@
 #include "fgc/analysis/displacement.h"
+#include "model/util/options_check.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,11 +8,13 @@
 namespace fgc::analysis {
 
 util::Status DisplacementOptions::Validate() const {
-  if (!(period_s > 0)) return util::InvalidArgument("period must be positive");
-  if (!(spread_low_percent >= 0 && spread_high_percent <= 100 &&
-        spread_low_percent < spread_high_percent))
-    return util::InvalidArgument("spread percentiles must satisfy 0 <= low < high <= 100");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .Positive("period_s", period_s, "s")
+      .InRange("spread_low_percent", spread_low_percent, 0.0, 100.0, "%")
+      .InRange("spread_high_percent", spread_high_percent, 0.0, 100.0, "%")
+      .That(spread_low_percent < spread_high_percent, "spread_low_percent",
+            "a percentile below spread_high_percent " + util::FormatNumber(spread_high_percent),
+            util::FormatNumber(spread_low_percent));
 }
 
 int DisplacementSummary::CycleOf(std::size_t i, double period_s) const {

@@ -5,18 +5,16 @@
 #include <sstream>
 
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 #include "model/util/units.h"
 
 namespace fgc::analysis {
 
 util::Status PhaseFoldOptions::Validate() const {
-  if (bins < 4 || bins > 100000)
-    return util::InvalidArgument("bins: expected 4..100000 phase bins");
-  if (!(sigma_floor_rad >= 0) || !std::isfinite(sigma_floor_rad))
-    return util::InvalidArgument("sigma_floor_rad: expected a finite value >= 0");
-  if (!(prior_dof >= 0) || !std::isfinite(prior_dof))
-    return util::InvalidArgument("prior_dof: expected a finite value >= 0");
-  return util::Status::Ok();
+  return util::OptionsCheck()
+      .IntInRange("bins", bins, 4, 100000)
+      .NonNegative("sigma_floor_rad", sigma_floor_rad, "rad")
+      .NonNegative("prior_dof", prior_dof);
 }
 
 std::string PhaseAttitude::BriefReport() const {

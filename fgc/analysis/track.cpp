@@ -1,4 +1,5 @@
 #include "fgc/analysis/track.h"
+#include "model/util/options_check.h"
 
 #include <algorithm>
 #include <climits>
@@ -152,8 +153,16 @@ util::Expected<TrackFormat> DetectTrackFormat(const util::CsvReader& t) {
       t.HeaderList() + ")");
 }
 
+util::Status TrackReadOptions::Validate() const {
+  return util::OptionsCheck()
+      .NonNegative("fps", fps, "frames/s (0 = not given)")
+      .Positive("m_per_px", m_per_px, "m/px")
+      .AtLeast("tag_id", tag_id, -1)
+      .AtLeast("point", point, 1);
+}
+
 util::Expected<Track> ParseTrack(util::CsvReader& t, const TrackReadOptions& o) {
-  if (!(o.m_per_px > 0)) return util::InvalidArgument("image scale must be positive");
+  FGC_RETURN_IF_ERROR(o.Validate());
   auto format = DetectTrackFormat(t);
   FGC_RETURN_IF_ERROR(format);
   if (*format == TrackFormat::kFgcTrack) return ParseFgcTrack(t, o);

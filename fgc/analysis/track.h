@@ -31,6 +31,7 @@ struct TrackReadOptions {
   int point = 1;
   // `fgc track` files: use tx_mm/ty_mm when the file has them (metric pose), else pixels.
   bool prefer_metric = true;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 struct Track {

@@ -11,6 +11,7 @@ add_library(fgc_util
   progress.cpp
   yaml_keys.cpp
   yaml_reader.cpp
+  options_check.cpp
 )
 add_library(fgc::util ALIAS fgc_util)
 target_include_directories(fgc_util PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,4 +1,5 @@
 #include "model/util/csv.h"
+#include "model/util/options_check.h"
 
 #include <unistd.h>
 
@@ -280,9 +281,17 @@ void CsvReader::Close() {
   fd_ = -1;
 }
 
+Status CsvReadOptions::Validate() const {
+  return OptionsCheck()
+      .That(delimiter != '"' && delimiter != '\n' && delimiter != '\r' && delimiter != '\0',
+            "delimiter", "a separator other than a quote, line end or NUL",
+            "character code " + std::to_string(static_cast<int>(delimiter)))
+      .IntInRange("max_line_bytes", static_cast<std::int64_t>(max_line_bytes), 1,
+                  (std::int64_t{1} << 31) - 1);
+}
+
 Expected<CsvReader> CsvReader::Open(const std::string& path, const CsvReadOptions& options) {
-  FGC_CHECK(options.max_line_bytes > 0 && options.max_line_bytes < (std::size_t{1} << 31),
-            "max_line_bytes out of range");
+  FGC_RETURN_IF_ERROR(options.Validate());
   CsvReader r;
   r.source_ = path;
   r.options_ = options;
@@ -301,8 +310,7 @@ Expected<CsvReader> CsvReader::Open(const std::string& path, const CsvReadOption
 
 Expected<CsvReader> CsvReader::FromString(std::string text, std::string source,
                                           const CsvReadOptions& options) {
-  FGC_CHECK(options.max_line_bytes > 0 && options.max_line_bytes < (std::size_t{1} << 31),
-            "max_line_bytes out of range");
+  FGC_RETURN_IF_ERROR(options.Validate());
   CsvReader r;
   r.source_ = std::move(source);
   r.options_ = options;

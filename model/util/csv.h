@@ -51,6 +51,7 @@ struct CsvReadOptions {
   // Label of a progress bar (util::Progress, MB read) drawn for files over 8 MB when stderr is
   // a terminal; "" = none.
   std::string progress_label;
+  util::Status Validate() const;  // names the field, the allowed range and the value
 };
 
 class CsvReader;
