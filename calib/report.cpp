@@ -1,6 +1,7 @@
 #include "calib/report.h"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "model/util/atomic_file.h"
@@ -231,6 +232,22 @@ util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const Id
   }
   FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/singular_values.csv", sv.str()));
   return util::Status::Ok();
+}
+
+util::Expected<std::map<std::string, double>> ReadParameterStdLog(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return util::IoError(path + ": cannot open the prior report");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") ||
+      !j["parameters"].is_array())
+    return util::InvalidArgument(
+        path + ": not a calibration report (expected JSON with a parameters list)");
+  std::map<std::string, double> out;
+  for (const nlohmann::json& p : j["parameters"])
+    if (p.is_object() && p.contains("name") && p["name"].is_string() && p.contains("std_log") &&
+        p["std_log"].is_number())
+      out[p["name"].get<std::string>()] = p["std_log"].get<double>();
+  return out;
 }
 
 }  // namespace fgc::calib

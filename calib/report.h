@@ -3,12 +3,14 @@
 // value, unit, std, ci95_low, ci95_high, identifiable, truth), plus CSV tables
 // the figure script scripts/plots/calib_fit.py reads.
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "calib/experiment.h"
 #include "calib/identify.h"
+#include "model/util/status.h"
 
 namespace fgc::calib {
 
@@ -30,5 +32,10 @@ nlohmann::json ReportJson(const IdentifyResult& result, const Experiment& experi
 // files; creates DIR). The figure is made by the caller from cases.csv.
 util::Status WriteReport(const IdentifyResult& result, const Experiment& experiment,
                          const IdentifyOptions& options, const std::string& dir);
+
+// Per-parameter std_log (parameters[].std_log, keyed by name) of a report.json as WriteReport
+// writes it; entries without a name or a numeric std_log are left out. For priors from a bench
+// fit (`fgc calibrate-walk --prior-report`).
+util::Expected<std::map<std::string, double>> ReadParameterStdLog(const std::string& path);
 
 }  // namespace fgc::calib

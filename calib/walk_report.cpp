@@ -1,6 +1,7 @@
 #include "calib/walk_report.h"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "calib/report.h"
@@ -173,6 +174,21 @@ util::Status WriteWalkReport(const WalkFitResult& r, const WalkFitOptions& opt,
   FGC_RETURN_IF_ERROR(
       util::WriteFileAtomic(dir + "/phase_attitude.csv", analysis::PhaseAttitudeCsv(names, folds)));
   return util::Status::Ok();
+}
+
+util::Expected<double> ReadWalkReportMountYawDeg(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return util::IoError(path + ": cannot open the calibrate-walk report");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") ||
+      !j["parameters"].is_array())
+    return util::InvalidArgument(
+        path + ": not a calibrate-walk report (expected JSON with a parameters list)");
+  for (const nlohmann::json& p : j["parameters"])
+    if (p.is_object() && p.value("name", "") == "imu_mount_yaw" && p.contains("value") &&
+        p["value"].is_number())
+      return p["value"].get<double>();
+  return util::NotFound(path + ": no imu_mount_yaw parameter (a calibrate-walk report.json?)");
 }
 
 }  // namespace fgc::calib

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "calib/walk_fit.h"
+#include "model/util/status.h"
 
 namespace fgc::calib {
 
@@ -44,5 +45,9 @@ std::string CombinationsCsv(const WalkFitResult& result);
 util::Status WriteWalkReport(const WalkFitResult& result, const WalkFitOptions& options,
                              const WalkReportInputs& inputs, const std::vector<WalkLog>& logs,
                              const std::string& dir);
+
+// The IMU mounting yaw, deg, of a calibrate-walk report.json (its imu_mount_yaw parameter):
+// `fgc validate --walk-report`.
+util::Expected<double> ReadWalkReportMountYawDeg(const std::string& path);
 
 }  // namespace fgc::calib

@@ -1,6 +1,7 @@
 // Subcommands of the analysis module: `fgc analyse attitude|track|trials`.
 // Each parses flags into Options, runs fgc::analysis, writes JSON + CSV into
 // --out and renders the figures from those files with scripts/plots/analysis_*.py.
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -99,7 +100,7 @@ struct AttitudeArgs {
   bool no_plot = false;
 };
 
-int RunAttitude(const AttitudeArgs& a) {
+an::AttitudeOptions AttitudeOptionsFrom(const AttitudeArgs& a) {
   an::AttitudeOptions o;
   o.sample_rate_hz = a.rate_hz;
   o.gyro_threshold_rad_s = a.gyro_deg_s * util::kRadPerDeg;
@@ -108,67 +109,82 @@ int RunAttitude(const AttitudeArgs& a) {
   o.period_min_s = a.pmin;
   o.period_max_s = a.pmax;
   o.rest_exclude_s = a.rest_exclude_s;
-  if (auto st = o.Validate(); !st.ok()) throw UsageError("attitude options: " + st.message());
-  const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
-  CheckOutDir(InputPaths(inputs), a.out,
-              {"attitude_series.csv", "attitude_cycles.csv", "attitude.json", "attitude_time.png",
-               "attitude_violin.png"});
-  Outputs outputs;  // --out's files are committed together at the end
-  const std::string dir = outputs.Folder(a.out);
+  return o;
+}
 
-  std::vector<an::AttitudeSummary> results;
-  std::vector<json> log_info;
+// One analysed IMU log: the summary and what the JSON reports of the log itself.
+struct AttitudeFile {
+  an::AttitudeSummary summary;
+  json log_info;
+};
+
+std::vector<AttitudeFile> AnalyseAttitudeFiles(const std::vector<Input>& inputs,
+                                               const an::AttitudeOptions& o) {
+  std::vector<AttitudeFile> files;
   util::Progress progress("attitude", inputs.size(), "files");
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(inputs[k].path));
-    log_info.push_back({{"layout", an::ToString(log.layout)},
-                        {"gyro_from_angles", log.gyro_from_angles},
-                        {"samples", log.time_s.size()},
-                        {"dropped_samples", log.dropped_samples},
-                        {"midnight_wraps", log.midnight_wraps}});
-    results.push_back(util::ValueOrThrow(an::AnalyseAttitude(log, o)));
+    json info = {{"layout", an::ToString(log.layout)},
+                 {"gyro_from_angles", log.gyro_from_angles},
+                 {"samples", log.time_s.size()},
+                 {"dropped_samples", log.dropped_samples},
+                 {"midnight_wraps", log.midnight_wraps}};
+    files.push_back({util::ValueOrThrow(an::AnalyseAttitude(log, o)), std::move(info)});
     progress.Update(k + 1);
   }
   progress.Finish();
+  return files;
+}
 
-  json files = json::object(), groups = json::object();
-  std::ostringstream series, cycles;
-  series << "file,group,time_s,time_from_onset_s,roll_deg,pitch_deg,yaw_deg,gyro_norm_deg_s,"
-            "cycle\n";
+// A file's one-line report and its warnings, on stderr.
+void PrintFileReport(const Input& in, const std::string& brief,
+                     const std::vector<std::string>& warnings) {
+  std::cerr << brief << "\n";
+  for (const std::string& w : warnings) std::cerr << "warning: " << in.name << ": " << w << "\n";
+}
+
+json DegreesJson(const std::array<double, 3>& rad) {
+  return {rad[0] / util::kRadPerDeg, rad[1] / util::kRadPerDeg, rad[2] / util::kRadPerDeg};
+}
+
+// attitude.json files[NAME].
+json AttitudeFileJson(const Input& in, const AttitudeFile& file) {
+  const an::AttitudeSummary& s = file.summary;
+  json f = {{"group", in.group},
+            {"path", in.path},
+            {"onset_s", s.onset_s},
+            {"end_s", s.end_s},
+            {"end_reason", an::ToString(s.end_reason)},
+            {"period_s", s.period_s},
+            {"period_detected", s.period_detected},
+            {"cycles", s.cycles},
+            {"rest_deg", DegreesJson(s.rest_rad)},
+            {"yaw_drift_deg_per_min", s.yaw_line.slope / util::kRadPerDeg * 60.0},
+            {"warnings", s.warnings}};
+  if (s.period_detected) f["acf_peak"] = s.acf_peak;
+  for (int ax = 0; ax < 3; ++ax) f[an::AxisName(ax)] = AxisJson(s.axes[ax]);
+  json per_cycle = json::array();
+  for (const an::CycleExtremes& ce : s.cycle)
+    per_cycle.push_back({{"start_s", ce.start_s},
+                         {"end_s", ce.end_s},
+                         {"max_deg", DegreesJson(ce.max_rad)},
+                         {"min_deg", DegreesJson(ce.min_rad)}});
+  f["per_cycle"] = per_cycle;
+  f["log"] = file.log_info;
+  return f;
+}
+
+// attitude_cycles.csv: one row per file and cycle.
+std::string AttitudeCyclesCsv(const std::vector<Input>& inputs,
+                              const std::vector<AttitudeFile>& files) {
+  std::ostringstream cycles;
   cycles << "file,group,cycle,start_s,end_s,roll_max_deg,roll_min_deg,pitch_max_deg,"
             "pitch_min_deg,yaw_max_deg,yaw_min_deg\n";
   for (std::size_t k = 0; k < inputs.size(); ++k) {
-    const an::AttitudeSummary& s = results[k];
     const Input& in = inputs[k];
-    std::cerr << s.BriefReport() << "\n";
-    for (const std::string& w : s.warnings)
-      std::cerr << "warning: " << in.name << ": " << w << "\n";
-    json f = {{"group", in.group},
-              {"path", in.path},
-              {"onset_s", s.onset_s},
-              {"end_s", s.end_s},
-              {"end_reason", an::ToString(s.end_reason)},
-              {"period_s", s.period_s},
-              {"period_detected", s.period_detected},
-              {"cycles", s.cycles},
-              {"rest_deg",
-               {s.rest_rad[0] / util::kRadPerDeg, s.rest_rad[1] / util::kRadPerDeg,
-                s.rest_rad[2] / util::kRadPerDeg}},
-              {"yaw_drift_deg_per_min", s.yaw_line.slope / util::kRadPerDeg * 60.0},
-              {"warnings", s.warnings}};
-    if (s.period_detected) f["acf_peak"] = s.acf_peak;
-    for (int ax = 0; ax < 3; ++ax) f[an::AxisName(ax)] = AxisJson(s.axes[ax]);
-    json per_cycle = json::array();
+    const an::AttitudeSummary& s = files[k].summary;
     for (std::size_t c = 0; c < s.cycle.size(); ++c) {
       const an::CycleExtremes& ce = s.cycle[c];
-      per_cycle.push_back({{"start_s", ce.start_s},
-                           {"end_s", ce.end_s},
-                           {"max_deg",
-                            {ce.max_rad[0] / util::kRadPerDeg, ce.max_rad[1] / util::kRadPerDeg,
-                             ce.max_rad[2] / util::kRadPerDeg}},
-                           {"min_deg",
-                            {ce.min_rad[0] / util::kRadPerDeg, ce.min_rad[1] / util::kRadPerDeg,
-                             ce.min_rad[2] / util::kRadPerDeg}}});
       cycles << util::CsvField(in.name) << "," << util::CsvField(in.group) << "," << c << ","
              << FormatDouble(ce.start_s) << "," << FormatDouble(ce.end_s);
       for (int ax = 0; ax < 3; ++ax)
@@ -176,9 +192,19 @@ int RunAttitude(const AttitudeArgs& a) {
                << FormatDouble(ce.min_rad[ax] / util::kRadPerDeg);
       cycles << "\n";
     }
-    f["per_cycle"] = per_cycle;
-    f["log"] = log_info[k];
-    files[in.name] = f;
+  }
+  return cycles.str();
+}
+
+// attitude_series.csv: one row per file and resampled instant.
+std::string AttitudeSeriesCsv(const std::vector<Input>& inputs,
+                              const std::vector<AttitudeFile>& files) {
+  std::ostringstream series;
+  series << "file,group,time_s,time_from_onset_s,roll_deg,pitch_deg,yaw_deg,gyro_norm_deg_s,"
+            "cycle\n";
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const Input& in = inputs[k];
+    const an::AttitudeSummary& s = files[k].summary;
     for (std::size_t i = 0; i < s.grid.n; ++i) {
       const double t = s.grid.Time(i);
       series << util::CsvField(in.name) << "," << util::CsvField(in.group) << ","
@@ -190,49 +216,97 @@ int RunAttitude(const AttitudeArgs& a) {
              << "\n";
     }
   }
-  std::map<std::string, std::array<an::AxisStats, 3>> pooled;
+  return series.str();
+}
+
+using PooledAxes = std::map<std::string, std::array<an::AxisStats, 3>>;
+
+// attitude.json groups (fgc, no_fgc: those with files); the pooled cycle statistics per group
+// into `pooled`.
+json AttitudeGroupsJson(const std::vector<Input>& inputs, const std::vector<AttitudeFile>& files,
+                        PooledAxes* pooled) {
+  json groups = json::object();
   for (const char* g : {"fgc", "no_fgc"}) {
     std::vector<const an::AttitudeSummary*> members;
     json names = json::array();
     int n_cycles = 0;
     for (std::size_t k = 0; k < inputs.size(); ++k)
       if (inputs[k].group == g) {
-        members.push_back(&results[k]);
+        members.push_back(&files[k].summary);
         names.push_back(inputs[k].name);
-        n_cycles += results[k].cycles;
+        n_cycles += files[k].summary.cycles;
       }
     if (members.empty()) continue;
-    pooled[g] = an::PoolCycles(members);
+    (*pooled)[g] = an::PoolCycles(members);
     json gj = {{"cycles", n_cycles}, {"files", names}};
-    for (int ax = 0; ax < 3; ++ax) gj[an::AxisName(ax)] = AxisJson(pooled[g][ax]);
+    for (int ax = 0; ax < 3; ++ax) gj[an::AxisName(ax)] = AxisJson((*pooled)[g][ax]);
     groups[g] = gj;
   }
+  return groups;
+}
+
+// attitude.json ratios: No FGC over FGC (null unless both groups have files).
+json AttitudeRatiosJson(const PooledAxes& pooled) {
   json ratios = {{"roll_p2p", nullptr},
                  {"pitch_p2p", nullptr},
                  {"yaw_p2p", nullptr},
                  {"roll_max", nullptr},
                  {"pitch_max", nullptr}};
   if (pooled.count("fgc") && pooled.count("no_fgc")) {
-    const auto &f = pooled["fgc"], &n = pooled["no_fgc"];
+    const auto &f = pooled.at("fgc"), &n = pooled.at("no_fgc");
     ratios["roll_p2p"] = Ratio(n[an::kRoll].mean_p2p_rad(), f[an::kRoll].mean_p2p_rad());
     ratios["pitch_p2p"] = Ratio(n[an::kPitch].mean_p2p_rad(), f[an::kPitch].mean_p2p_rad());
     ratios["yaw_p2p"] = Ratio(n[an::kYaw].mean_p2p_rad(), f[an::kYaw].mean_p2p_rad());
     ratios["roll_max"] = Ratio(n[an::kRoll].mean_max_rad, f[an::kRoll].mean_max_rad);
     ratios["pitch_max"] = Ratio(n[an::kPitch].mean_max_rad, f[an::kPitch].mean_max_rad);
   }
-  json method = {{"sample_rate_hz", o.sample_rate_hz},
-                 {"gyro_threshold_deg_s", o.gyro_threshold_rad_s / util::kRadPerDeg},
-                 {"attitude_limit_deg", o.attitude_limit_rad / util::kRadPerDeg},
-                 {"period_s", o.period_s > 0 ? json(o.period_s) : json("detected")},
-                 {"period_search_s", {o.period_min_s, o.period_max_s}},
-                 {"rest_exclude_s", o.rest_exclude_s},
-                 {"reference", "docs/analysis.md"}};
-  json out = {{"method", method}, {"files", files}, {"groups", groups}, {"ratios", ratios}};
-  outputs.Writing([&] {
-    util::ThrowIfError(util::WriteFileAtomic(dir + "/attitude_series.csv", series.str()));
-    util::ThrowIfError(util::WriteFileAtomic(dir + "/attitude_cycles.csv", cycles.str()));
-    WriteJsonFile(dir + "/attitude.json", out);
-  });
+  return ratios;
+}
+
+json AttitudeMethodJson(const an::AttitudeOptions& o) {
+  return {{"sample_rate_hz", o.sample_rate_hz},
+          {"gyro_threshold_deg_s", o.gyro_threshold_rad_s / util::kRadPerDeg},
+          {"attitude_limit_deg", o.attitude_limit_rad / util::kRadPerDeg},
+          {"period_s", o.period_s > 0 ? json(o.period_s) : json("detected")},
+          {"period_search_s", {o.period_min_s, o.period_max_s}},
+          {"rest_exclude_s", o.rest_exclude_s},
+          {"reference", "docs/analysis.md"}};
+}
+
+// attitude_series.csv, attitude_cycles.csv and attitude.json (`result`) into the staged `dir`.
+void WriteAttitudeOutputs(const std::string& dir, const std::vector<Input>& inputs,
+                          const std::vector<AttitudeFile>& files, const json& result) {
+  util::ThrowIfError(
+      util::WriteFileAtomic(dir + "/attitude_series.csv", AttitudeSeriesCsv(inputs, files)));
+  util::ThrowIfError(
+      util::WriteFileAtomic(dir + "/attitude_cycles.csv", AttitudeCyclesCsv(inputs, files)));
+  WriteJsonFile(dir + "/attitude.json", result);
+}
+
+int RunAttitude(const AttitudeArgs& a) {
+  const an::AttitudeOptions o = AttitudeOptionsFrom(a);
+  if (auto st = o.Validate(); !st.ok()) throw UsageError("attitude options: " + st.message());
+  const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  CheckOutDir(InputPaths(inputs), a.out,
+              {"attitude_series.csv", "attitude_cycles.csv", "attitude.json", "attitude_time.png",
+               "attitude_violin.png"});
+  Outputs outputs;  // --out's files are committed together at the end
+  const std::string dir = outputs.Folder(a.out);
+
+  const std::vector<AttitudeFile> files = AnalyseAttitudeFiles(inputs, o);
+  json files_json = json::object();
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    PrintFileReport(inputs[k], files[k].summary.BriefReport(), files[k].summary.warnings);
+    files_json[inputs[k].name] = AttitudeFileJson(inputs[k], files[k]);
+  }
+  PooledAxes pooled;
+  const json groups = AttitudeGroupsJson(inputs, files, &pooled);
+  const json ratios = AttitudeRatiosJson(pooled);
+  const json out = {{"method", AttitudeMethodJson(o)},
+                    {"files", files_json},
+                    {"groups", groups},
+                    {"ratios", ratios}};
+  outputs.Writing([&] { WriteAttitudeOutputs(dir, inputs, files, out); });
   RunFigure("analysis_attitude.py", "attitude_{time,violin}.png", dir, a.out, outputs, !a.no_plot);
   outputs.Commit();
   PrintJson({{"groups", groups}, {"ratios", ratios}, {"out", a.out}});
@@ -266,7 +340,7 @@ double ParseScale(const std::string& s) {
       s + "'");
 }
 
-int RunTrack(const TrackArgs& a) {
+an::TrackReadOptions TrackReadOptionsFrom(const TrackArgs& a) {
   an::TrackReadOptions ro;
   ro.m_per_px = ParseScale(a.mm_per_px) * 1e-3;
   if (a.fps < 0) throw UsageError("--fps: must be positive (frames/s)");
@@ -274,96 +348,92 @@ int RunTrack(const TrackArgs& a) {
   ro.tag_id = a.tag_id;
   if (a.point < 1) throw UsageError("--point: must be >= 1");
   ro.point = a.point;
+  return ro;
+}
+
+an::DisplacementOptions DisplacementOptionsFrom(const TrackArgs& a) {
   an::DisplacementOptions o;
   o.period_s = a.period_s;
   const std::vector<double> pc = ParseListFlag("--spread-percentiles", a.percentiles, 2);
   o.spread_low_percent = pc[0];
   o.spread_high_percent = pc[1];
-  if (auto st = o.Validate(); !st.ok())
-    throw UsageError("--period/--spread-percentiles: " + st.message());
-  const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
-  CheckOutDir(InputPaths(inputs), a.out,
-              {"track_series.csv", "track_bands.csv", "track.json", "track_displacement.png"});
-  // --fps is only needed by files without a time column (DLTdv xypts): their header says.
-  if (!(a.fps > 0))
-    for (const Input& in : inputs) {
-      auto reader = util::ValueOrThrow(util::CsvReader::Open(in.path, an::TrackCsvOptions()));
-      auto format = an::DetectTrackFormat(reader);
-      if (format.ok() && *format == an::TrackFormat::kXypts)
-        throw UsageError("--fps: required for DLTdv/xypts tracks (" + in.path +
-                         " has no time column); give the camera frame rate in frames/s");
-    }
-  Outputs outputs;  // --out's files are committed together at the end
-  const std::string dir = outputs.Folder(a.out);
-  std::vector<an::DisplacementSummary> results;
-  struct TrackInfo {  // what the JSON needs of a track (its arrays move into the summary)
-    an::TrackFormat format;
-    bool metric_from_file;
-    std::size_t frames;
-    int tag_id;
-  };
-  std::vector<TrackInfo> tracks;
+  return o;
+}
+
+// --fps is only needed by files without a time column (DLTdv xypts): their header says.
+void CheckFpsGiven(const TrackArgs& a, const std::vector<Input>& inputs) {
+  if (a.fps > 0) return;
+  for (const Input& in : inputs) {
+    auto reader = util::ValueOrThrow(util::CsvReader::Open(in.path, an::TrackCsvOptions()));
+    auto format = an::DetectTrackFormat(reader);
+    if (format.ok() && *format == an::TrackFormat::kXypts)
+      throw UsageError("--fps: required for DLTdv/xypts tracks (" + in.path +
+                       " has no time column); give the camera frame rate in frames/s");
+  }
+}
+
+// One analysed track: the summary and what the JSON needs of the track (its arrays move into
+// the summary).
+struct TrackFile {
+  an::DisplacementSummary summary;
+  an::TrackFormat format;
+  bool metric_from_file;
+  std::size_t frames;
+  int tag_id;
+};
+
+std::vector<TrackFile> AnalyseTrackFiles(const std::vector<Input>& inputs,
+                                         const an::TrackReadOptions& ro,
+                                         const an::DisplacementOptions& o) {
+  std::vector<TrackFile> files;
   util::Progress progress("track", inputs.size(), "files");
   for (const Input& in : inputs) {
     an::Track track = util::ValueOrThrow(an::ReadTrack(in.path, ro));
-    tracks.push_back({track.format, track.metric_from_file, track.size(), track.tag_id});
-    results.push_back(util::ValueOrThrow(an::AnalyseDisplacement(std::move(track), o)));
-    progress.Update(results.size());
+    const an::TrackFormat format = track.format;
+    const bool metric_from_file = track.metric_from_file;
+    const std::size_t frames = track.size();
+    const int tag_id = track.tag_id;
+    files.push_back({util::ValueOrThrow(an::AnalyseDisplacement(std::move(track), o)), format,
+                     metric_from_file, frames, tag_id});
+    progress.Update(files.size());
   }
   progress.Finish();
-  json files = json::object(), groups = json::object();
+  return files;
+}
+
+// track.json files[NAME].
+json TrackFileJson(const Input& in, const TrackFile& file) {
+  const an::DisplacementSummary& s = file.summary;
+  json f = {{"group", in.group},
+            {"path", in.path},
+            {"format", an::ToString(file.format)},
+            {"metric_from_file", file.metric_from_file},
+            {"speed_mm_s", s.speed_m_s * 1e3},
+            {"vertical_spread_mm", s.vertical_spread_m * 1e3},
+            {"vertical_p2p_mm", s.vertical_p2p_m * 1e3},
+            {"cycles", s.cycles},
+            {"valid_frames", s.valid_frames},
+            {"run_start_frame", s.run_start_frame},
+            {"frames", file.frames},
+            {"direction", s.direction < 0 ? "-x" : "+x"},
+            {"warnings", s.warnings}};
+  if (file.tag_id >= 0) f["tag_id"] = file.tag_id;
+  return f;
+}
+
+// track.json groups (fgc, no_fgc: those with files, means over their files) and track_bands.csv
+// (the phase bands per group).
+struct TrackGroups {
+  json groups = json::object();
+  std::string bands_csv;
+};
+
+TrackGroups TrackGroupsOf(const std::vector<Input>& inputs, const std::vector<TrackFile>& files,
+                          double period_s) {
+  TrackGroups out;
   std::ostringstream bands;
   bands << "group,phase_s,forward_mean_mm,forward_std_mm,vertical_mean_mm,vertical_std_mm,"
            "cycles\n";
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
-    const an::DisplacementSummary& s = results[k];
-    const Input& in = inputs[k];
-    std::cerr << s.BriefReport() << "\n";
-    for (const std::string& w : s.warnings)
-      std::cerr << "warning: " << in.name << ": " << w << "\n";
-    json f = {{"group", in.group},
-              {"path", in.path},
-              {"format", an::ToString(tracks[k].format)},
-              {"metric_from_file", tracks[k].metric_from_file},
-              {"speed_mm_s", s.speed_m_s * 1e3},
-              {"vertical_spread_mm", s.vertical_spread_m * 1e3},
-              {"vertical_p2p_mm", s.vertical_p2p_m * 1e3},
-              {"cycles", s.cycles},
-              {"valid_frames", s.valid_frames},
-              {"run_start_frame", s.run_start_frame},
-              {"frames", tracks[k].frames},
-              {"direction", s.direction < 0 ? "-x" : "+x"},
-              {"warnings", s.warnings}};
-    if (tracks[k].tag_id >= 0) f["tag_id"] = tracks[k].tag_id;
-    files[in.name] = f;
-  }
-  // The series (one row per frame of every run) goes straight to its file: 10 M frames would
-  // be a gigabyte as one string.
-  auto write_series = [&] {
-    util::AtomicFileWriter w(dir + "/track_series.csv", /*binary=*/true);
-    std::ostream& series = w.stream();
-    series << "file,group,frame,time_s,x_mm,y_up_mm,forward_mm,vertical_detrended_mm,cycle\n";
-    std::size_t total = 0, done = 0;
-    for (const an::DisplacementSummary& s : results) total += s.time_s.size();
-    std::unique_ptr<util::Progress> bar;  // a long series takes seconds to format
-    if (total > 1'000'000)
-      bar = std::make_unique<util::Progress>("write track_series.csv", total, "rows");
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      const an::DisplacementSummary& s = results[k];
-      const std::string lead =
-          util::CsvField(inputs[k].name) + "," + util::CsvField(inputs[k].group) + ",";
-      for (std::size_t i = 0; i < s.time_s.size(); ++i, ++done) {
-        if (bar && done % 65536 == 0) bar->Update(done);
-        series << lead << s.Frame(i) << "," << FormatDouble(s.time_s[i], 10) << ","
-               << FormatDouble(s.x_m[i] * 1e3, 8) << "," << FormatDouble(s.y_up_m[i] * 1e3, 8)
-               << "," << FormatDouble(s.Forward(i) * 1e3, 8) << ","
-               << FormatDouble(s.VerticalDetrended(i) * 1e3, 8) << "," << s.CycleOf(i, o.period_s)
-               << "\n";
-      }
-    }
-    if (bar) bar->Update(total);
-    util::ThrowIfError(w.Commit());
-  };
   for (const char* g : {"fgc", "no_fgc"}) {
     std::vector<const an::DisplacementSummary*> members;
     json names = json::array();
@@ -372,7 +442,7 @@ int RunTrack(const TrackArgs& a) {
     double step = 0;
     for (std::size_t k = 0; k < inputs.size(); ++k)
       if (inputs[k].group == g) {
-        const an::DisplacementSummary& s = results[k];
+        const an::DisplacementSummary& s = files[k].summary;
         members.push_back(&s);
         names.push_back(inputs[k].name);
         speed += s.speed_m_s;
@@ -384,12 +454,12 @@ int RunTrack(const TrackArgs& a) {
       }
     if (members.empty()) continue;
     const double n = static_cast<double>(members.size());
-    groups[g] = {{"files", names},
-                 {"cycles", cycles},
-                 {"speed_mm_s", speed / n * 1e3},
-                 {"vertical_spread_mm", spread / n * 1e3},
-                 {"vertical_p2p_mm", p2p / n * 1e3}};
-    const an::DisplacementBands b = an::ComputeBands(members, o.period_s, step);
+    out.groups[g] = {{"files", names},
+                     {"cycles", cycles},
+                     {"speed_mm_s", speed / n * 1e3},
+                     {"vertical_spread_mm", spread / n * 1e3},
+                     {"vertical_p2p_mm", p2p / n * 1e3}};
+    const an::DisplacementBands b = an::ComputeBands(members, period_s, step);
     for (std::size_t k = 0; k < b.phase_s.size() && b.cycles > 0; ++k)
       bands << util::CsvField(g) << "," << FormatDouble(b.phase_s[k], 8) << ","
             << FormatDouble(b.forward_mean_m[k] * 1e3, 8) << ","
@@ -397,21 +467,77 @@ int RunTrack(const TrackArgs& a) {
             << FormatDouble(b.vertical_mean_m[k] * 1e3, 8) << ","
             << FormatDouble(b.vertical_std_m[k] * 1e3, 8) << "," << b.cycles << "\n";
   }
-  json method = {{"mm_per_px", ro.m_per_px * 1e3},
-                 {"fps", a.fps > 0 ? json(a.fps) : json(nullptr)},
-                 {"period_s", o.period_s},
-                 {"spread_percentiles", {o.spread_low_percent, o.spread_high_percent}},
-                 {"vertical", "positive up (image y negated)"},
-                 {"reference", "docs/analysis.md"}};
-  json out = {{"method", method}, {"files", files}, {"groups", groups}};
+  out.bands_csv = bands.str();
+  return out;
+}
+
+json TrackMethodJson(const an::TrackReadOptions& ro, double fps, const an::DisplacementOptions& o) {
+  return {{"mm_per_px", ro.m_per_px * 1e3},
+          {"fps", fps > 0 ? json(fps) : json(nullptr)},
+          {"period_s", o.period_s},
+          {"spread_percentiles", {o.spread_low_percent, o.spread_high_percent}},
+          {"vertical", "positive up (image y negated)"},
+          {"reference", "docs/analysis.md"}};
+}
+
+// track_series.csv, one row per frame of every run. It goes straight to its file: 10 M frames
+// would be a gigabyte as one string.
+void WriteTrackSeries(const std::string& path, const std::vector<Input>& inputs,
+                      const std::vector<TrackFile>& files, double period_s) {
+  util::AtomicFileWriter w(path, /*binary=*/true);
+  std::ostream& series = w.stream();
+  series << "file,group,frame,time_s,x_mm,y_up_mm,forward_mm,vertical_detrended_mm,cycle\n";
+  std::size_t total = 0, done = 0;
+  for (const TrackFile& f : files) total += f.summary.time_s.size();
+  std::unique_ptr<util::Progress> bar;  // a long series takes seconds to format
+  if (total > 1'000'000)
+    bar = std::make_unique<util::Progress>("write track_series.csv", total, "rows");
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const an::DisplacementSummary& s = files[k].summary;
+    const std::string lead =
+        util::CsvField(inputs[k].name) + "," + util::CsvField(inputs[k].group) + ",";
+    for (std::size_t i = 0; i < s.time_s.size(); ++i, ++done) {
+      if (bar && done % 65536 == 0) bar->Update(done);
+      series << lead << s.Frame(i) << "," << FormatDouble(s.time_s[i], 10) << ","
+             << FormatDouble(s.x_m[i] * 1e3, 8) << "," << FormatDouble(s.y_up_m[i] * 1e3, 8) << ","
+             << FormatDouble(s.Forward(i) * 1e3, 8) << ","
+             << FormatDouble(s.VerticalDetrended(i) * 1e3, 8) << "," << s.CycleOf(i, period_s)
+             << "\n";
+    }
+  }
+  if (bar) bar->Update(total);
+  util::ThrowIfError(w.Commit());
+}
+
+int RunTrack(const TrackArgs& a) {
+  const an::TrackReadOptions ro = TrackReadOptionsFrom(a);
+  const an::DisplacementOptions o = DisplacementOptionsFrom(a);
+  if (auto st = o.Validate(); !st.ok())
+    throw UsageError("--period/--spread-percentiles: " + st.message());
+  const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
+  CheckOutDir(InputPaths(inputs), a.out,
+              {"track_series.csv", "track_bands.csv", "track.json", "track_displacement.png"});
+  CheckFpsGiven(a, inputs);
+  Outputs outputs;  // --out's files are committed together at the end
+  const std::string dir = outputs.Folder(a.out);
+
+  const std::vector<TrackFile> files = AnalyseTrackFiles(inputs, ro, o);
+  json files_json = json::object();
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    PrintFileReport(inputs[k], files[k].summary.BriefReport(), files[k].summary.warnings);
+    files_json[inputs[k].name] = TrackFileJson(inputs[k], files[k]);
+  }
+  const TrackGroups groups = TrackGroupsOf(inputs, files, o.period_s);
+  const json out = {
+      {"method", TrackMethodJson(ro, a.fps, o)}, {"files", files_json}, {"groups", groups.groups}};
   outputs.Writing([&] {
-    write_series();
-    util::ThrowIfError(util::WriteFileAtomic(dir + "/track_bands.csv", bands.str()));
+    WriteTrackSeries(dir + "/track_series.csv", inputs, files, o.period_s);
+    util::ThrowIfError(util::WriteFileAtomic(dir + "/track_bands.csv", groups.bands_csv));
     WriteJsonFile(dir + "/track.json", out);
   });
   RunFigure("analysis_track.py", "track_displacement.png", dir, a.out, outputs, !a.no_plot);
   outputs.Commit();
-  PrintJson({{"groups", groups}, {"out", a.out}});
+  PrintJson({{"groups", groups.groups}, {"out", a.out}});
   return 0;
 }
 

@@ -191,7 +191,8 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
   return products;
 }
 
-int RunDemoCommand(const DemoArgs& a) {
+// Flag checks (exit 2 before anything runs).
+void CheckDemoArgs(const DemoArgs& a) {
   if (a.cases < 6) throw UsageError("--cases: expected >= 6 (six link parameters)");
   if (a.frames < 3) throw UsageError("--frames: expected >= 3 frames per segment");
   if (a.width < 320 || a.height < 240)
@@ -205,66 +206,88 @@ int RunDemoCommand(const DemoArgs& a) {
     throw UsageError("--plan-joint-stiffness: expected a finite value, N m/rad");
   if (a.soft_frames < 0 || (a.soft_frames > 0 && a.soft_frames < 3))
     throw UsageError("--soft-frames: expected >= 3 frames per segment");
+}
+
+// Whether the staged DIR replaces DIR. Everything goes into a staging folder beside DIR, swapped
+// in at the end: an interrupted or failed run leaves DIR as it was (an earlier demo's
+// summary.json never sits beside a new plan). A DIR holding other files (no summary.json) gets
+// the new files merged in instead.
+bool ReplacesOut(const std::string& out) {
+  std::error_code ec;
+  return !std::filesystem::exists(out, ec) ||
+         (std::filesystem::is_directory(out, ec) &&
+          (std::filesystem::is_empty(out, ec) ||
+           std::filesystem::exists(out + "/summary.json", ec)));
+}
+
+// A summary.json a chain wrote.
+nlohmann::json ReadSummary(const std::string& path) {
+  std::ifstream in(path);
+  nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (summary.is_discarded()) throw util::Error(path + ": cannot re-read the summary");
+  return summary;
+}
+
+// The soft-servo chain into DIR/soft_servo (`dir` staged): its summary.json; its figures and
+// acceptance are and-ed into *figures_ok and *chains_ok.
+nlohmann::json RunSoftServoChain(const DemoArgs& a, const Outputs& outputs, const std::string& dir,
+                                 bool* figures_ok, bool* chains_ok) {
+  const std::string soft_dir = dir + "/soft_servo";
+  std::cerr << "demo: soft-servo chain (data/robots/soft_servo_example.yaml from ef1.yaml)"
+            << std::endl;
+  calib::DemoSummary ss;
+  outputs.Writing([&] {
+    ss = util::ValueOrThrow(calib::RunDemo(
+        ChainOptions(a, DataDir() + "/robots/soft_servo_example.yaml", soft_dir, true)));
+  });
+  *figures_ok = ReportChain(soft_dir, a.out + "/soft_servo", ss) && *figures_ok;
+  *chains_ok = *chains_ok && ss.passed;
+  return ReadSummary(soft_dir + "/summary.json");
+}
+
+// The soft-servo chain's summary (and its acceptance) into the main chain's summary.json.
+void AddSoftServoToSummary(const std::string& summary_path, nlohmann::json soft) {
+  nlohmann::json summary = ReadSummary(summary_path);
+  summary["soft_servo"] = soft;
+  summary["acceptance"]["soft_servo_passed"] = soft["acceptance"]["passed"];
+  WriteJsonFile(summary_path, summary);
+}
+
+// The other products (RunProductSteps) into summary.json (written by the chain).
+void AddProductsToSummary(const std::string& summary_path, const nlohmann::json& products) {
+  nlohmann::json summary = ReadSummary(summary_path);
+  summary["products"] = products;
+  WriteJsonFile(summary_path, summary);
+}
+
+void PrintProducts(const std::string& shown, const nlohmann::json& products) {
+  for (const auto& p : products)
+    std::cout << "  " << (p["ok"].get<bool>() ? "ok    " : "FAILED") << " "
+              << p["step"].get<std::string>() << ": " << shown << "/"
+              << p["output"].get<std::string>() << "\n";
+}
+
+int RunDemoCommand(const DemoArgs& a) {
+  CheckDemoArgs(a);
   const std::string truth = a.robot.empty() ? DefaultRobotPath() : a.robot;
   const bool soft_truth = !IsDefaultRobot(truth);  // another robot: fit it from EF-I's file
-  // Everything goes into a staging folder beside DIR, swapped in at the end: an interrupted or
-  // failed run leaves DIR as it was (an earlier demo's summary.json never sits beside a new
-  // plan). A DIR holding other files (no summary.json) gets the new files merged in instead.
-  std::error_code ec;
-  const bool replace = !std::filesystem::exists(a.out, ec) ||
-                       (std::filesystem::is_directory(a.out, ec) &&
-                        (std::filesystem::is_empty(a.out, ec) ||
-                         std::filesystem::exists(a.out + "/summary.json", ec)));
   Outputs outputs;
-  const std::string dir = outputs.Folder(a.out, replace);
+  const std::string dir = outputs.Folder(a.out, ReplacesOut(a.out));
   calib::DemoSummary s;  // (errors name DIR, not the staging folder)
   outputs.Writing(
       [&] { s = util::ValueOrThrow(calib::RunDemo(ChainOptions(a, truth, dir, soft_truth))); });
   bool figures_ok = ReportChain(dir, a.out, s);
   bool chains_ok = s.passed;
   // Plain `fgc demo` also runs the soft-servo chain into DIR/soft_servo.
-  nlohmann::json soft_json;
-  if (!soft_truth && !a.skip_soft_servo) {
-    const std::string soft_dir = dir + "/soft_servo";
-    std::cerr << "demo: soft-servo chain (data/robots/soft_servo_example.yaml from ef1.yaml)"
-              << std::endl;
-    calib::DemoSummary ss;
-    outputs.Writing([&] {
-      ss = util::ValueOrThrow(calib::RunDemo(
-          ChainOptions(a, DataDir() + "/robots/soft_servo_example.yaml", soft_dir, true)));
-    });
-    figures_ok = ReportChain(soft_dir, a.out + "/soft_servo", ss) && figures_ok;
-    chains_ok = chains_ok && ss.passed;
-    std::ifstream in(soft_dir + "/summary.json");
-    soft_json = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (soft_json.is_discarded())
-      throw util::Error(soft_dir + "/summary.json: cannot re-read the summary");
-  }
-  const std::string robot_for_products = truth;
+  if (!soft_truth && !a.skip_soft_servo)
+    AddSoftServoToSummary(dir + "/summary.json",
+                          RunSoftServoChain(a, outputs, dir, &figures_ok, &chains_ok));
   bool products_ok = true;
-  if (!soft_json.is_null()) {
-    const std::string summary_path = dir + "/summary.json";
-    std::ifstream in(summary_path);
-    nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (summary.is_discarded()) throw util::Error(summary_path + ": cannot re-read the summary");
-    summary["soft_servo"] = soft_json;
-    summary["acceptance"]["soft_servo_passed"] = soft_json["acceptance"]["passed"];
-    WriteJsonFile(summary_path, summary);
-  }
   if (!a.skip_samples) {
-    nlohmann::json products = RunProductSteps(dir, a.out, robot_for_products, &products_ok);
-    // Record the other products in summary.json (written by the chain above).
-    const std::string summary_path = dir + "/summary.json";
-    std::ifstream in(summary_path);
-    nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (summary.is_discarded()) throw util::Error(summary_path + ": cannot re-read the summary");
-    summary["products"] = products;
-    WriteJsonFile(summary_path, summary);
+    const nlohmann::json products = RunProductSteps(dir, a.out, truth, &products_ok);
+    AddProductsToSummary(dir + "/summary.json", products);
     outputs.Commit();
-    for (const auto& p : products)
-      std::cout << "  " << (p["ok"].get<bool>() ? "ok    " : "FAILED") << " "
-                << p["step"].get<std::string>() << ": " << a.out << "/"
-                << p["output"].get<std::string>() << "\n";
+    PrintProducts(a.out, products);
   }
   outputs.Commit();  // (after the products, if any)
   return chains_ok && products_ok && figures_ok ? 0 : 1;

@@ -4,7 +4,6 @@
 // Both fold the logs with fgc::analysis (FoldAttitude) and predict with calib::WalkModel.
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -196,23 +195,8 @@ struct CalibrateWalkArgs : WalkArgs {
   double prior_rel_sigma = 0.1, identifiable_rel_std = 0.05, max_chi2_per_dof = 4.0;
 };
 
-// Per-parameter std_log of a bench report.json (parameters[].std_log).
-std::map<std::string, double> ReadPriorReport(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw util::Error(path + ": cannot open the prior report");
-  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") ||
-      !j["parameters"].is_array())
-    throw util::Error(path + ": not a calibration report (expected JSON with a parameters list)");
-  std::map<std::string, double> out;
-  for (const json& p : j["parameters"])
-    if (p.is_object() && p.contains("name") && p["name"].is_string() && p.contains("std_log") &&
-        p["std_log"].is_number())
-      out[p["name"].get<std::string>()] = p["std_log"].get<double>();
-  return out;
-}
-
-int RunCalibrateWalk(const CalibrateWalkArgs& a) {
+// Flag checks and inputs vs outputs (exit 2 before anything is read).
+void CheckCalibrateWalkArgs(const CalibrateWalkArgs& a) {
   CheckFlags(a);
   if (!(a.prior_rel_sigma > 0) || !std::isfinite(a.prior_rel_sigma))
     throw UsageError("--prior-rel-sigma: expected a finite value > 0");
@@ -222,36 +206,39 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
     throw UsageError("--max-chi2-per-dof: expected a finite value > 0");
   if (!a.prior_report.empty() && a.prior_robot.empty())
     throw UsageError("--prior-report: needs --prior-robot (the bench-fitted robot)");
-  {
-    std::vector<PathArg> in = {{"--robot", a.robot.empty() ? DefaultRobotPath() : a.robot},
-                               {"--table-robot", a.table_robot},
-                               {"--prior-robot", a.prior_robot},
-                               {"--prior-report", a.prior_report}};
-    for (const std::string& p : a.imu) in.push_back({"--imu", p});
-    std::vector<PathArg> out = {{"--out", a.out}, {"--report", a.report}};
-    if (!a.report.empty())
-      for (const char* f : {"report.json", "parameters.csv", "phase_fit.csv", "combinations.csv",
-                            "phase_attitude.csv", "measured_vs_predicted.png"})
-        out.push_back({"--report", a.report + "/" + f});
-    CheckOutputsAreNotInputs(in, out);
-  }
-  Outputs outputs;  // fitted robot + report folder, committed together at the end
-  const std::string out_tmp = outputs.File(a.out);
-  const std::string report_dir = a.report.empty() ? "" : outputs.Folder(a.report);
+  std::vector<PathArg> in = {{"--robot", a.robot.empty() ? DefaultRobotPath() : a.robot},
+                             {"--table-robot", a.table_robot},
+                             {"--prior-robot", a.prior_robot},
+                             {"--prior-report", a.prior_report}};
+  for (const std::string& p : a.imu) in.push_back({"--imu", p});
+  std::vector<PathArg> out = {{"--out", a.out}, {"--report", a.report}};
+  if (!a.report.empty())
+    for (const char* f : {"report.json", "parameters.csv", "phase_fit.csv", "combinations.csv",
+                          "phase_attitude.csv", "measured_vs_predicted.png"})
+      out.push_back({"--report", a.report + "/" + f});
+  CheckOutputsAreNotInputs(in, out);
+}
+
+calib::WalkFitOptions CalibrateWalkOptionsFrom(const CalibrateWalkArgs& a) {
   calib::WalkFitOptions fo = FitOptions(a);
   fo.prior_rel_sigma = a.prior_rel_sigma;
   fo.identifiable_max_rel_std = a.identifiable_rel_std;
   fo.max_chi2_per_dof = a.max_chi2_per_dof;
-  Loaded L = Load(a, fo);
-  std::unique_ptr<calib::WalkPrior> prior;
-  if (!a.prior_robot.empty()) {
-    prior = std::make_unique<calib::WalkPrior>();
-    prior->robot = util::ValueOrThrow(model::LoadRobot(a.prior_robot));
-    prior->source = a.prior_robot;
-    if (!a.prior_report.empty()) prior->std_log = ReadPriorReport(a.prior_report);
-  }
-  calib::WalkFitResult res =
-      util::ValueOrThrow(calib::FitWalk(L.robot, *L.model, L.logs, fo, prior.get()));
+  return fo;
+}
+
+// The bench-fitted robot (and its report's std_log) as the prior; null without --prior-robot.
+std::unique_ptr<calib::WalkPrior> LoadPrior(const CalibrateWalkArgs& a) {
+  if (a.prior_robot.empty()) return nullptr;
+  auto prior = std::make_unique<calib::WalkPrior>();
+  prior->robot = util::ValueOrThrow(model::LoadRobot(a.prior_robot));
+  prior->source = a.prior_robot;
+  if (!a.prior_report.empty())
+    prior->std_log = util::ValueOrThrow(calib::ReadParameterStdLog(a.prior_report));
+  return prior;
+}
+
+calib::WalkReportInputs ReportInputsOf(const CalibrateWalkArgs& a, const Loaded& L) {
   calib::WalkReportInputs in;
   in.robot_path = a.robot.empty() ? DefaultRobotPath() : a.robot;
   in.table_robot_path = a.table_robot;
@@ -261,25 +248,14 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
   in.gait = a.gait.gait;
   in.period_s = L.period_s;
   in.period_detected = L.period_detected;
-  outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp));
-  if (!a.report.empty()) {
-    outputs.ThrowIfError(calib::WriteWalkReport(res, fo, in, L.logs, report_dir));
-    if (!a.no_plot)
-      Figure(outputs, report_dir, a.report, "report.json", "measured_vs_predicted.png",
-             "calibrate-walk: measured vs fitted model");
-  }
-  outputs.Commit();
-  if (a.json) {
-    if (!res.fit_quality.ok)
-      std::cerr << "fgc calibrate-walk: warning: " << res.warnings.front() << "\n";
-    PrintJson(calib::WalkReportJson(res, fo, in));
-    return res.summary.converged ? 0 : 1;
-  }
-  if (!res.fit_quality.ok) std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
-  std::cout << "calibrate-walk: " << res.summary.BriefReport() << "\n";
+  return in;
+}
+
+// The stiffness combinations on stdout: those fitted without a prior or identifiable; the rest
+// is counted (report.json lists all).
+void PrintCombinations(const calib::WalkFitResult& res) {
   int hidden = 0;
   for (const calib::StiffnessCombination& c : res.combinations) {
-    // Fitted without a prior, or identifiable; the rest is counted (report.json lists all).
     if (!c.identifiable && !(c.fitted && !res.summary.prior)) {
       ++hidden;
       continue;
@@ -300,7 +276,10 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
     std::cout << "  (" << hidden << " more stiffness directions not identifiable"
               << (res.summary.prior ? ": their values come from the prior" : ": held at the start")
               << "; see report.json stiffness_combinations)\n";
-  for (const calib::ParameterEstimate& p : res.parameters) {
+}
+
+void PrintParameters(const std::vector<calib::ParameterEstimate>& parameters) {
+  for (const calib::ParameterEstimate& p : parameters) {
     std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
     if (p.fixed)
       std::cout << "  (held)";
@@ -311,6 +290,14 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
       std::cout << "  not identifiable alone";
     std::cout << "\n";
   }
+}
+
+// The text report of calibrate-walk (without --json) on stdout.
+void PrintCalibrateWalk(const CalibrateWalkArgs& a, const calib::WalkFitResult& res) {
+  if (!res.fit_quality.ok) std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
+  std::cout << "calibrate-walk: " << res.summary.BriefReport() << "\n";
+  PrintCombinations(res);
+  PrintParameters(res.parameters);
   std::cout << "  phase rms roll " << res.phase_rms_rad[0] * util::kDegPerRad << " pitch "
             << res.phase_rms_rad[1] * util::kDegPerRad << " deg; chi2/dof "
             << res.fit_quality.chi2_per_dof << (res.fit_quality.ok ? " (ok)" : " (NOT ok)") << "\n";
@@ -318,6 +305,34 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
     std::cout << "  warning: " << TerminalSafe(res.warnings[k]) << "\n";
   std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
             << "\n";
+}
+
+int RunCalibrateWalk(const CalibrateWalkArgs& a) {
+  CheckCalibrateWalkArgs(a);
+  Outputs outputs;  // fitted robot + report folder, committed together at the end
+  const std::string out_tmp = outputs.File(a.out);
+  const std::string report_dir = a.report.empty() ? "" : outputs.Folder(a.report);
+  const calib::WalkFitOptions fo = CalibrateWalkOptionsFrom(a);
+  Loaded L = Load(a, fo);
+  const std::unique_ptr<calib::WalkPrior> prior = LoadPrior(a);
+  calib::WalkFitResult res =
+      util::ValueOrThrow(calib::FitWalk(L.robot, *L.model, L.logs, fo, prior.get()));
+  const calib::WalkReportInputs in = ReportInputsOf(a, L);
+  outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp));
+  if (!a.report.empty()) {
+    outputs.ThrowIfError(calib::WriteWalkReport(res, fo, in, L.logs, report_dir));
+    if (!a.no_plot)
+      Figure(outputs, report_dir, a.report, "report.json", "measured_vs_predicted.png",
+             "calibrate-walk: measured vs fitted model");
+  }
+  outputs.Commit();
+  if (a.json) {
+    if (!res.fit_quality.ok)
+      std::cerr << "fgc calibrate-walk: warning: " << res.warnings.front() << "\n";
+    PrintJson(calib::WalkReportJson(res, fo, in));
+  } else {
+    PrintCalibrateWalk(a, res);
+  }
   return res.summary.converged ? 0 : 1;
 }
 
@@ -326,88 +341,77 @@ struct ValidateArgs : WalkArgs {
   std::string out, walk_report, nuisance = "fit";
 };
 
-double MountYawFromReport(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw util::Error(path + ": cannot open the calibrate-walk report");
-  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("parameters") ||
-      !j["parameters"].is_array())
-    throw util::Error(path +
-                      ": not a calibrate-walk report (expected JSON with a parameters list)");
-  for (const json& p : j["parameters"])
-    if (p.is_object() && p.value("name", "") == "imu_mount_yaw" && p.contains("value") &&
-        p["value"].is_number())
-      return p["value"].get<double>();
-  throw util::Error(path + ": no imu_mount_yaw parameter (a calibrate-walk report.json?)");
-}
-
-int RunValidate(const ValidateArgs& a) {
+// Flag checks and inputs vs outputs (exit 2 before anything is read).
+void CheckValidateArgs(const ValidateArgs& a) {
   CheckFlags(a);
   if (a.nuisance != "fit" && a.nuisance != "zero")
     throw UsageError("--nuisance: expected fit or zero, got '" + a.nuisance + "'");
   if (a.robot.empty()) throw UsageError("--robot: required (the fitted robot to validate)");
-  {
-    std::vector<PathArg> in = {
-        {"--robot", a.robot}, {"--table-robot", a.table_robot}, {"--walk-report", a.walk_report}};
-    for (const std::string& p : a.imu) in.push_back({"--imu", p});
-    std::vector<PathArg> out = {{"--out", a.out}};
-    if (!a.out.empty())
-      for (const char* f : {"validate.json", "phase_fit.csv", "phase_attitude.csv", "validate.png"})
-        out.push_back({"--out", a.out + "/" + f});
-    CheckOutputsAreNotInputs(in, out);
-  }
-  Outputs outputs;
-  const std::string dir = a.out.empty() ? "" : outputs.Folder(a.out);
+  std::vector<PathArg> in = {
+      {"--robot", a.robot}, {"--table-robot", a.table_robot}, {"--walk-report", a.walk_report}};
+  for (const std::string& p : a.imu) in.push_back({"--imu", p});
+  std::vector<PathArg> out = {{"--out", a.out}};
+  if (!a.out.empty())
+    for (const char* f : {"validate.json", "phase_fit.csv", "phase_attitude.csv", "validate.png"})
+      out.push_back({"--out", a.out + "/" + f});
+  CheckOutputsAreNotInputs(in, out);
+}
+
+// Stiffness held; the mounting yaw from --mount-yaw-deg, else --walk-report (unless fitted);
+// `mount_source` says which.
+calib::WalkFitOptions ValidateOptionsFrom(const ValidateArgs& a, std::string* mount_source) {
   calib::WalkFitOptions fo = FitOptions(a);
   fo.fit_stiffness = false;
-  std::string mount_source = a.mount_yaw_option->count() ? "--mount-yaw-deg" : "default";
+  *mount_source = a.mount_yaw_option->count() ? "--mount-yaw-deg" : "default";
   if (!a.walk_report.empty() && !a.mount_yaw_option->count() && !a.fit_mount_yaw) {
-    fo.mount_yaw_rad = MountYawFromReport(a.walk_report) / util::kDegPerRad;
-    mount_source = a.walk_report;
+    fo.mount_yaw_rad =
+        util::ValueOrThrow(calib::ReadWalkReportMountYawDeg(a.walk_report)) / util::kDegPerRad;
+    *mount_source = a.walk_report;
   }
   if (a.nuisance == "zero") {
     fo.fit_offsets = false;
     fo.fit_phase_shift = false;
     fo.fit_mount_yaw = false;
   }
-  Loaded L = Load(a, fo);
-  calib::WalkFitResult res = util::ValueOrThrow(calib::FitWalk(L.robot, *L.model, L.logs, fo));
+  return fo;
+}
+
+// validate.json (and --json's output).
+json ValidateJson(const ValidateArgs& a, const Loaded& L, const calib::WalkFitResult& res,
+                  const calib::WalkFitOptions& fo, const std::string& mount_source) {
   json files = json::object();
   for (const calib::WalkLogFit& l : res.logs) files[l.name] = calib::WalkLogJson(l);
-  json j = {{"files", files},
-            {"robot", a.robot},
-            {"table_robot", a.table_robot.empty() ? a.robot : a.table_robot},
-            {"condition", a.fgc ? "fgc" : "no_fgc"},
-            {"period_s", L.period_s},
-            {"nuisance", a.nuisance},
-            {"mount_yaw_deg", res.parameters.back().value},
-            {"mount_yaw_source", a.fit_mount_yaw ? "fitted" : mount_source},
-            {"phase_rms_deg",
-             {{"roll", res.phase_rms_rad[0] * util::kDegPerRad},
-              {"pitch", res.phase_rms_rad[1] * util::kDegPerRad}}},
-            {"fit_quality", calib::FitQualityJson(res.fit_quality, fo.max_chi2_per_dof)},
-            {"options", {{"fit_yaw", fo.fit_yaw}}},
-            {"warnings", res.warnings}};
-  if (!a.out.empty()) {
-    outputs.Writing([&] {
-      WriteJsonFile(dir + "/validate.json", j);
-      util::ThrowIfError(util::WriteFileAtomic(dir + "/phase_fit.csv", calib::PhaseFitCsv(res)));
-      std::vector<std::string> names;
-      std::vector<const an::PhaseAttitude*> folds;
-      for (const calib::WalkLog& l : L.logs) names.push_back(l.name), folds.push_back(&l.phases);
-      util::ThrowIfError(
-          util::WriteFileAtomic(dir + "/phase_attitude.csv", an::PhaseAttitudeCsv(names, folds)));
-    });
-    if (!a.no_plot)
-      Figure(
-          outputs, dir, a.out, "validate.json", "validate.png",
-          "validate " + std::filesystem::path(a.robot).filename().string() + " (stiffness held)");
-  }
-  outputs.Commit();
-  if (a.json) {
-    PrintJson(j);
-    return 0;
-  }
+  return {{"files", files},
+          {"robot", a.robot},
+          {"table_robot", a.table_robot.empty() ? a.robot : a.table_robot},
+          {"condition", a.fgc ? "fgc" : "no_fgc"},
+          {"period_s", L.period_s},
+          {"nuisance", a.nuisance},
+          {"mount_yaw_deg", res.parameters.back().value},
+          {"mount_yaw_source", a.fit_mount_yaw ? "fitted" : mount_source},
+          {"phase_rms_deg",
+           {{"roll", res.phase_rms_rad[0] * util::kDegPerRad},
+            {"pitch", res.phase_rms_rad[1] * util::kDegPerRad}}},
+          {"fit_quality", calib::FitQualityJson(res.fit_quality, fo.max_chi2_per_dof)},
+          {"options", {{"fit_yaw", fo.fit_yaw}}},
+          {"warnings", res.warnings}};
+}
+
+// validate.json, phase_fit.csv and phase_attitude.csv into the staged `dir`.
+void WriteValidateOutputs(const std::string& dir, const json& j, const calib::WalkFitResult& res,
+                          const std::vector<calib::WalkLog>& logs) {
+  WriteJsonFile(dir + "/validate.json", j);
+  util::ThrowIfError(util::WriteFileAtomic(dir + "/phase_fit.csv", calib::PhaseFitCsv(res)));
+  std::vector<std::string> names;
+  std::vector<const an::PhaseAttitude*> folds;
+  for (const calib::WalkLog& l : logs) names.push_back(l.name), folds.push_back(&l.phases);
+  util::ThrowIfError(
+      util::WriteFileAtomic(dir + "/phase_attitude.csv", an::PhaseAttitudeCsv(names, folds)));
+}
+
+// The text report of validate (without --json) on stdout.
+void PrintValidate(const ValidateArgs& a, const calib::WalkFitResult& res,
+                   const std::string& mount_source) {
   for (const calib::WalkLogFit& l : res.logs) {
     std::cout << l.name << " (" << (l.fgc ? "FGC" : "No FGC") << "): phase rms roll "
               << l.phase_rms_rad[0] * util::kDegPerRad << " pitch "
@@ -426,6 +430,29 @@ int RunValidate(const ValidateArgs& a) {
             << (a.fit_mount_yaw ? "fitted" : mount_source) << ")\n";
   if (!res.fit_quality.ok) std::cout << "  " << TerminalSafe(res.fit_quality.diagnosis) << "\n";
   if (!a.out.empty()) std::cout << "wrote " << a.out << "/validate.json\n";
+}
+
+int RunValidate(const ValidateArgs& a) {
+  CheckValidateArgs(a);
+  Outputs outputs;
+  const std::string dir = a.out.empty() ? "" : outputs.Folder(a.out);
+  std::string mount_source;
+  const calib::WalkFitOptions fo = ValidateOptionsFrom(a, &mount_source);
+  Loaded L = Load(a, fo);
+  calib::WalkFitResult res = util::ValueOrThrow(calib::FitWalk(L.robot, *L.model, L.logs, fo));
+  const json j = ValidateJson(a, L, res, fo, mount_source);
+  if (!a.out.empty()) {
+    outputs.Writing([&] { WriteValidateOutputs(dir, j, res, L.logs); });
+    if (!a.no_plot)
+      Figure(
+          outputs, dir, a.out, "validate.json", "validate.png",
+          "validate " + std::filesystem::path(a.robot).filename().string() + " (stiffness held)");
+  }
+  outputs.Commit();
+  if (a.json)
+    PrintJson(j);
+  else
+    PrintValidate(a, res, mount_source);
   return 0;
 }
 
