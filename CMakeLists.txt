@@ -37,8 +37,10 @@ if(FGC_WERROR)
   endif()
 endif()
 if(FGC_SANITIZE)
+  # -g1 (line tables only, after RelWithDebInfo's -g): sanitizer reports keep function, file and
+  # line, and the template-heavy tree compiles and links markedly faster (CI builds it cold).
   target_compile_options(fgc_warnings INTERFACE -fsanitize=address,undefined
-    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   target_link_options(fgc_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 if(FGC_BUILD_FUZZERS)
