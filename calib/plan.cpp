@@ -364,4 +364,52 @@ util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
   return plan;
 }
 
+nlohmann::json PlanJson(const ExperimentPlan& plan, const PlanOptions& opt) {
+  nlohmann::json j;
+  j["candidates"] = plan.summary.candidates;
+  j["rejected"] = plan.summary.rejected;
+  j["condition_number"] = plan.summary.condition_number;
+  j["singular_values"] = std::vector<double>(
+      plan.summary.singular_values.data(),
+      plan.summary.singular_values.data() + plan.summary.singular_values.size());
+  nlohmann::json params = nlohmann::json::object();
+  for (std::size_t i = 0; i < plan.summary.parameter_names.size(); ++i)
+    params[plan.summary.parameter_names[i]] = plan.summary.predicted_rel_std[i];
+  j["predicted_rel_std"] = params;
+  nlohmann::json joints = nlohmann::json::object();
+  for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
+    joints[plan.summary.joint_names[i]] = plan.summary.joint_rel_std[i];
+  j["joint_rel_std_if_fitted"] = joints;
+  nlohmann::json fitted = nlohmann::json::object();
+  for (std::size_t i = 0; i < plan.summary.fitted_names.size(); ++i)
+    fitted[plan.summary.fitted_names[i]] = plan.summary.fitted_rel_std[i];
+  j["fitted_parameters"] = fitted;
+  j["rotation"] = opt.rotation;
+  j["joints"] = ToString(opt.joints);
+  if (opt.joints == JointTreatment::kAuto) {  // why auto fitted or held each joint
+    nlohmann::json crit = nlohmann::json::object();
+    for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
+      crit[plan.summary.joint_names[i]] = plan.summary.joint_rel_std_all_candidates[i];
+    j["auto_joint_rel_std"] = crit;
+  }
+  nlohmann::json cases = nlohmann::json::array();
+  for (const PlannedCase& pc : plan.cases) {
+    const Eigen::Vector3d d = pc.predicted_displacement_m * 1e3;
+    cases.push_back(
+        {{"name", pc.config.name},
+         {"q_cmd_rad",
+          std::vector<double>(pc.config.q_cmd_rad.data(),
+                              pc.config.q_cmd_rad.data() + pc.config.q_cmd_rad.size())},
+         {"force_N", {pc.config.force_N.x(), pc.config.force_N.y(), pc.config.force_N.z()}},
+         {"predicted_displacement_mm", {d.x(), d.y(), d.z()}},
+         {"predicted_rotation_deg",
+          {pc.predicted_rotation_rad.x() * util::kDegPerRad,
+           pc.predicted_rotation_rad.y() * util::kDegPerRad,
+           pc.predicted_rotation_rad.z() * util::kDegPerRad}},
+         {"min_singular_value_after", pc.min_singular_value_after}});
+  }
+  j["cases"] = cases;
+  return j;
+}
+
 }  // namespace fgc::calib

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,13 @@ struct ExperimentPlan {
 
 util::Expected<ExperimentPlan> PlanExperiment(const model::RobotModel& robot,
                                               const PlanOptions& options);
+
+// The plan as `fgc plan-experiment --json` prints it (without "out"): candidates, rejected,
+// condition_number, singular_values, predicted_rel_std {link parameter: ...},
+// joint_rel_std_if_fitted {joint: ...}, fitted_parameters {name: ...}, rotation, joints,
+// auto_joint_rel_std (joints = auto only) and cases [{name, q_cmd_rad, force_N,
+// predicted_displacement_mm, predicted_rotation_deg, min_singular_value_after}].
+nlohmann::json PlanJson(const ExperimentPlan& plan, const PlanOptions& options);
 
 // Whitened sensitivity of one case w.r.t. the log of the leg's local stiffness
 // entries [EI_x(l0), EI_z(l0), ..., k_q(j0), ...], at the robot's values: rows

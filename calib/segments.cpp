@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "model/util/csv.h"
+
 namespace fgc::calib {
 
 std::string SegmentSummary::BriefReport() const {
@@ -116,6 +118,21 @@ util::Status AssignSegments(const SegmentSummary& sum, const std::string& tracks
     ex->cases[i].rotation_static_cov_rad2.setZero();
   }
   return {};
+}
+
+std::string SegmentsCsv(const SegmentSummary& sum, const Experiment& ex) {
+  std::ostringstream s;
+  s << "segment,role,case,first_frame,last_frame,frames,mean_x_px,mean_y_px,max_step_px\n";
+  for (size_t i = 0; i < sum.segments.size(); ++i) {
+    const auto& g = sum.segments[i];
+    const size_t c = i / 2;
+    s << i << "," << (i % 2 ? "loaded" : "unloaded") << ","
+      << util::CsvField(c < ex.cases.size() ? ex.cases[c].name : std::string("-")) << ","
+      << g.frames.first << "," << g.frames.last << "," << g.frames.count() << ","
+      << util::FormatDouble(g.mean_px.x(), 6) << "," << util::FormatDouble(g.mean_px.y(), 6) << ","
+      << util::FormatDouble(g.max_step_px, 4) << "\n";
+  }
+  return s.str();
 }
 
 }  // namespace fgc::calib

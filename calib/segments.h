@@ -54,4 +54,10 @@ util::Expected<SegmentSummary> FindSteadySegments(const std::vector<vision::TagO
 util::Status AssignSegments(const SegmentSummary& summary, const std::string& tracks_path,
                             Experiment* experiment);
 
+// The segments as CSV (`fgc find-segments --segments-csv`): header "segment,role,case,
+// first_frame,last_frame,frames,mean_x_px,mean_y_px,max_step_px", one row per segment; role
+// unloaded/loaded alternating, case = the name of bench case i/2 of `experiment` ("-" past
+// the last), whether or not the count matches (the table shows why it does not).
+std::string SegmentsCsv(const SegmentSummary& summary, const Experiment& experiment);
+
 }  // namespace fgc::calib

@@ -38,7 +38,8 @@ struct CalibrateArgs {
   bool json = false;
 };
 
-int RunCalibrate(const CalibrateArgs& a) {
+// Flags -> identification options; UsageError naming the flag for a bad value.
+calib::IdentifyOptions IdentifyOptionsFromArgs(const CalibrateArgs& a) {
   calib::IdentifyOptions opt;
   if (!calib::FromString(a.scope, &opt.scope))
     throw UsageError("--scope: expected shared or per-leg, got '" + a.scope + "'");
@@ -60,6 +61,106 @@ int RunCalibrate(const CalibrateArgs& a) {
   opt.linear_start = !a.no_linear_start;
   opt.estimate_static_bias = !a.fixed_static_bias;
   opt.max_chi2_per_dof = a.max_chi2_per_dof;
+  return opt;
+}
+
+// Every file the fit reads vs every file it writes (UsageError when one is both).
+void CheckCalibrateOutputsAreNotInputs(const CalibrateArgs& a, const calib::Experiment& ex,
+                                       const std::string& robot_path,
+                                       const std::string& truth_path) {
+  std::vector<PathArg> in = {
+      {"--experiment", a.experiment},
+      {a.robot.empty() ? "robot (the experiment's robot:)" : "--robot", robot_path},
+      {a.truth.empty() ? "truth (the experiment's truth_robot:)" : "--truth", truth_path},
+      {"camera (the experiment's camera:)", ex.camera_path}};
+  if (ex.tags) in.push_back({"body tag group (the experiment's tags:)", ex.tags->body_group_path});
+  for (const calib::BenchCase& c : ex.cases)
+    if (c.video) in.push_back({"tracks of case '" + c.name + "'", c.video->tracks_path});
+  for (const calib::SagCase& c : ex.sag_cases)
+    if (c.video) in.push_back({"tracks of sag case '" + c.name + "'", c.video->tracks_path});
+  std::vector<PathArg> out = {{"--out", a.out}, {"--report", a.report}};
+  if (!a.report.empty())
+    for (const char* f : {"report.json", "cases.csv", "sag_cases.csv", "parameters.csv",
+                          "correlation.csv", "singular_values.csv", "measured_vs_predicted.png"})
+      out.push_back({"--report", a.report + "/" + f});
+  CheckOutputsAreNotInputs(in, out);
+}
+
+// Video cases: displacements (and covariances) from their tag tracks.
+void MeasureVideoCases(const std::string& body_pose, calib::Experiment* ex) {
+  calib::VideoMeasurementOptions vm;
+  if (body_pose == "per-frame")
+    vm.body_pose = calib::VideoMeasurementOptions::BodyPose::kPerFrame;
+  else if (body_pose != "per-case")
+    throw UsageError("--body-pose: expected per-case or per-frame, got '" + body_pose + "'");
+  util::ThrowIfError(calib::MeasureFromTracks(vm, ex));
+}
+
+// util::Error (nothing written) when fitted parameters without a prior are not identifiable;
+// a parameter with a prior gets its value from the prior (reported, not an error).
+void ThrowIfUnidentifiable(const std::string& experiment_path, const calib::Experiment& ex,
+                           const calib::IdentifyOptions& opt, const calib::IdentifyResult& res) {
+  std::string names;
+  double worst = 0;
+  for (const calib::ParameterEstimate& p : res.parameters)
+    if (!p.fixed && !p.identifiable && !p.has_prior) {
+      names += (names.empty() ? "" : ", ") + p.name;
+      worst = std::max(worst, p.data_rel_std);
+    }
+  if (names.empty()) return;
+  const calib::FitQuality& q = res.fit_quality;
+  // Blame the experiment only when the Jacobian, not the model, is at fault.
+  const std::string cause =
+      q.ok ? "expected loads in several directions and configurations (all parallel?), see "
+             "fgc plan-experiment"
+           : "the model does not explain the measurements either (chi2/dof " +
+                 util::FormatDouble(q.chi2_per_dof, 3) + " > " +
+                 util::FormatDouble(opt.max_chi2_per_dof, 3) + ")" +
+                 (q.diagnosis.empty() ? std::string() : ": " + q.diagnosis);
+  throw util::Error(experiment_path + ": fitted parameters not identifiable from the " +
+                    std::to_string(ex.cases.size() + ex.sag_cases.size()) + " cases: " + names +
+                    " (relative std from the data up to " + util::FormatDouble(worst, 3) + " > " +
+                    util::FormatDouble(opt.identifiable_max_rel_std, 3) + "); " + cause +
+                    "; --allow-unidentifiable writes the fit anyway");
+}
+
+// --report: report.json, the CSV tables and the figure, into the staged folder.
+void WriteCalibrateReport(const std::string& report, const std::string& report_dir,
+                          const calib::IdentifyResult& res, const calib::Experiment& ex,
+                          const calib::IdentifyOptions& opt, const Outputs& outputs) {
+  outputs.ThrowIfError(calib::WriteReport(res, ex, opt, report_dir));
+  outputs.Writing([&] {
+    RunPython(ScriptsDir() + "/plots/calib_fit.py",
+              {report_dir + "/cases.csv", report_dir + "/report.json",
+               report_dir + "/measured_vs_predicted.png"},
+              report + "/measured_vs_predicted.png", "; nothing written");
+  });
+}
+
+void PrintCalibrateText(const CalibrateArgs& a, const calib::IdentifyResult& res) {
+  if (!res.fit_quality.ok)  // the verdict first, before the numbers it qualifies
+    std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
+  std::cout << "calibrate: " << res.summary.BriefReport() << "\n";
+  for (const calib::ParameterEstimate& p : res.parameters) {
+    std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
+    if (!p.fixed)
+      std::cout << "  (95% " << p.ci95_low << " .. " << p.ci95_high << ")";
+    else
+      std::cout << "  (fixed)";
+    if (!p.identifiable) std::cout << "  UNIDENTIFIABLE";
+    if (p.truth)
+      std::cout << "  truth " << *p.truth << " (" << 100.0 * (p.value - *p.truth) / *p.truth
+                << " %)";
+    std::cout << "\n";
+  }
+  // (warnings quote case names from the experiment file: no raw control bytes to the terminal)
+  for (const std::string& w : res.warnings) std::cout << "  warning: " << TerminalSafe(w) << "\n";
+  std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
+            << "\n";
+}
+
+int RunCalibrate(const CalibrateArgs& a) {
+  const calib::IdentifyOptions opt = IdentifyOptionsFromArgs(a);
   // The fitted robot and the report folder are committed together at the end (checked now).
   Outputs outputs;
   const std::string out_tmp = outputs.File(a.out);
@@ -69,100 +170,25 @@ int RunCalibrate(const CalibrateArgs& a) {
   std::string robot_path =
       a.robot.empty() ? (ex.robot_path.empty() ? DefaultRobotPath() : ex.robot_path) : a.robot;
   std::string truth_path = a.truth.empty() ? ex.truth_robot_path : a.truth;
-  {  // every file the fit reads vs every file it writes
-    std::vector<PathArg> in = {
-        {"--experiment", a.experiment},
-        {a.robot.empty() ? "robot (the experiment's robot:)" : "--robot", robot_path},
-        {a.truth.empty() ? "truth (the experiment's truth_robot:)" : "--truth", truth_path},
-        {"camera (the experiment's camera:)", ex.camera_path}};
-    if (ex.tags)
-      in.push_back({"body tag group (the experiment's tags:)", ex.tags->body_group_path});
-    for (const calib::BenchCase& c : ex.cases)
-      if (c.video) in.push_back({"tracks of case '" + c.name + "'", c.video->tracks_path});
-    for (const calib::SagCase& c : ex.sag_cases)
-      if (c.video) in.push_back({"tracks of sag case '" + c.name + "'", c.video->tracks_path});
-    std::vector<PathArg> out = {{"--out", a.out}, {"--report", a.report}};
-    if (!a.report.empty())
-      for (const char* f : {"report.json", "cases.csv", "sag_cases.csv", "parameters.csv",
-                            "correlation.csv", "singular_values.csv", "measured_vs_predicted.png"})
-        out.push_back({"--report", a.report + "/" + f});
-    CheckOutputsAreNotInputs(in, out);
-  }
+  CheckCalibrateOutputsAreNotInputs(a, ex, robot_path, truth_path);
   model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
   util::ThrowIfError(calib::ResolveExperiment(robot, &ex));
-  if (calib::NeedsVideoMeasurement(ex)) {
-    calib::VideoMeasurementOptions vm;
-    if (a.body_pose == "per-frame")
-      vm.body_pose = calib::VideoMeasurementOptions::BodyPose::kPerFrame;
-    else if (a.body_pose != "per-case")
-      throw UsageError("--body-pose: expected per-case or per-frame, got '" + a.body_pose + "'");
-    util::ThrowIfError(calib::MeasureFromTracks(vm, &ex));
-  }
+  if (calib::NeedsVideoMeasurement(ex)) MeasureVideoCases(a.body_pose, &ex);
   std::unique_ptr<model::RobotModel> truth;
   if (!truth_path.empty())
     truth = std::make_unique<model::RobotModel>(util::ValueOrThrow(model::LoadRobot(truth_path)));
 
   calib::IdentifyResult res = util::ValueOrThrow(calib::Identify(robot, ex, opt, truth.get()));
-  if (!a.allow_unidentifiable) {
-    std::string names;
-    double worst = 0;
-    for (const calib::ParameterEstimate& p : res.parameters)
-      if (!p.fixed && !p.identifiable && !p.has_prior) {
-        names += (names.empty() ? "" : ", ") + p.name;
-        worst = std::max(worst, p.data_rel_std);
-      }
-    if (!names.empty()) {  // (a parameter with a prior gets its value from the prior: reported)
-      const calib::FitQuality& q = res.fit_quality;
-      // Blame the experiment only when the Jacobian, not the model, is at fault.
-      const std::string cause =
-          q.ok ? "expected loads in several directions and configurations (all parallel?), see "
-                 "fgc plan-experiment"
-               : "the model does not explain the measurements either (chi2/dof " +
-                     util::FormatDouble(q.chi2_per_dof, 3) + " > " +
-                     util::FormatDouble(opt.max_chi2_per_dof, 3) + ")" +
-                     (q.diagnosis.empty() ? std::string() : ": " + q.diagnosis);
-      throw util::Error(a.experiment + ": fitted parameters not identifiable from the " +
-                        std::to_string(ex.cases.size() + ex.sag_cases.size()) + " cases: " + names +
-                        " (relative std from the data up to " + util::FormatDouble(worst, 3) +
-                        " > " + util::FormatDouble(opt.identifiable_max_rel_std, 3) + "); " +
-                        cause + "; --allow-unidentifiable writes the fit anyway");
-    }
-  }
+  if (!a.allow_unidentifiable) ThrowIfUnidentifiable(a.experiment, ex, opt, res);
   outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp));
-  if (!a.report.empty()) {
-    outputs.ThrowIfError(calib::WriteReport(res, ex, opt, report_dir));
-    outputs.Writing([&] {
-      RunPython(ScriptsDir() + "/plots/calib_fit.py",
-                {report_dir + "/cases.csv", report_dir + "/report.json",
-                 report_dir + "/measured_vs_predicted.png"},
-                a.report + "/measured_vs_predicted.png", "; nothing written");
-    });
-  }
+  if (!a.report.empty()) WriteCalibrateReport(a.report, report_dir, res, ex, opt, outputs);
   outputs.Commit();
   if (a.json) {
     if (!res.fit_quality.ok)
       std::cerr << "fgc calibrate: warning: " << res.warnings.front() << "\n";
     PrintJson(calib::ReportJson(res, ex, opt));
   } else {
-    if (!res.fit_quality.ok)  // the verdict first, before the numbers it qualifies
-      std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
-    std::cout << "calibrate: " << res.summary.BriefReport() << "\n";
-    for (const calib::ParameterEstimate& p : res.parameters) {
-      std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
-      if (!p.fixed)
-        std::cout << "  (95% " << p.ci95_low << " .. " << p.ci95_high << ")";
-      else
-        std::cout << "  (fixed)";
-      if (!p.identifiable) std::cout << "  UNIDENTIFIABLE";
-      if (p.truth)
-        std::cout << "  truth " << *p.truth << " (" << 100.0 * (p.value - *p.truth) / *p.truth
-                  << " %)";
-      std::cout << "\n";
-    }
-    // (warnings quote case names from the experiment file: no raw control bytes to the terminal)
-    for (const std::string& w : res.warnings) std::cout << "  warning: " << TerminalSafe(w) << "\n";
-    std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
-              << "\n";
+    PrintCalibrateText(a, res);
   }
   return res.summary.converged ? 0 : 1;
 }
@@ -176,7 +202,8 @@ struct PlanArgs {
   bool json = false;
 };
 
-int RunPlan(const PlanArgs& a) {
+// Flags -> planning options; UsageError naming the flag (not the option field) for a bad value.
+calib::PlanOptions PlanOptionsFromArgs(const PlanArgs& a) {
   calib::PlanOptions opt;
   opt.leg = a.leg;
   opt.num_cases = a.cases;
@@ -212,78 +239,45 @@ int RunPlan(const PlanArgs& a) {
       if (m.rfind(std::string(field) + ":", 0) == 0) m = flag + m.substr(std::string(field).size());
     throw UsageError(m);
   }
+  opt.gravity_mps2 = 9.81;
+  return opt;
+}
+
+void PrintPlanText(const calib::ExperimentPlan& plan, const calib::PlanOptions& opt,
+                   const std::string& out) {
+  const calib::PlanSummary& s = plan.summary;
+  std::cout << "plan-experiment: " << s.BriefReport() << "\n";
+  std::cout << "fitted parameters (--joints " << calib::ToString(opt.joints) << ", "
+            << (opt.rotation ? "displacement + rotation" : "displacement only") << "):\n";
+  for (std::size_t i = 0; i < s.fitted_names.size(); ++i)
+    std::cout << "  " << s.fitted_names[i] << ": predicted relative std "
+              << s.fitted_rel_std[i] * 100 << " %\n";
+  // Held joints: what fitting them too would give (why auto holds them).
+  for (std::size_t i = 0; i < s.joint_names.size(); ++i) {
+    if (s.joint_fitted[i]) continue;
+    std::cout << "  " << s.joint_names[i] << ": held at the robot file's value; relative std if "
+              << "fitted too " << s.joint_rel_std[i] * 100 << " %"
+              << (s.joint_rel_std[i] > calib::IdentifyOptions{}.identifiable_max_rel_std
+                      ? "  (unidentifiable: keep fixed)"
+                      : "")
+              << "\n";
+  }
+  std::cout << "wrote " << out << " (" << plan.cases.size() << " cases to film)\n";
+}
+
+int RunPlan(const PlanArgs& a) {
+  const calib::PlanOptions opt = PlanOptionsFromArgs(a);
   const std::string robot_path = a.robot.empty() ? DefaultRobotPath() : a.robot;
   CheckOutputsAreNotInputs({{"--robot", robot_path}}, {{"--out", a.out}});
   model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
-  opt.gravity_mps2 = 9.81;
   calib::ExperimentPlan plan = util::ValueOrThrow(calib::PlanExperiment(robot, opt));
   util::ThrowIfError(calib::SaveExperiment(plan.experiment, a.out));
-  nlohmann::json j;
-  j["out"] = a.out;
-  j["candidates"] = plan.summary.candidates;
-  j["rejected"] = plan.summary.rejected;
-  j["condition_number"] = plan.summary.condition_number;
-  j["singular_values"] = std::vector<double>(
-      plan.summary.singular_values.data(),
-      plan.summary.singular_values.data() + plan.summary.singular_values.size());
-  nlohmann::json params = nlohmann::json::object();
-  for (std::size_t i = 0; i < plan.summary.parameter_names.size(); ++i)
-    params[plan.summary.parameter_names[i]] = plan.summary.predicted_rel_std[i];
-  j["predicted_rel_std"] = params;
-  nlohmann::json joints = nlohmann::json::object();
-  for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
-    joints[plan.summary.joint_names[i]] = plan.summary.joint_rel_std[i];
-  j["joint_rel_std_if_fitted"] = joints;
-  nlohmann::json fitted = nlohmann::json::object();
-  for (std::size_t i = 0; i < plan.summary.fitted_names.size(); ++i)
-    fitted[plan.summary.fitted_names[i]] = plan.summary.fitted_rel_std[i];
-  j["fitted_parameters"] = fitted;
-  j["rotation"] = opt.rotation;
-  j["joints"] = calib::ToString(opt.joints);
-  if (opt.joints == calib::JointTreatment::kAuto) {  // why auto fitted or held each joint
-    nlohmann::json crit = nlohmann::json::object();
-    for (std::size_t i = 0; i < plan.summary.joint_names.size(); ++i)
-      crit[plan.summary.joint_names[i]] = plan.summary.joint_rel_std_all_candidates[i];
-    j["auto_joint_rel_std"] = crit;
-  }
-  nlohmann::json cases = nlohmann::json::array();
-  for (const calib::PlannedCase& pc : plan.cases) {
-    const Eigen::Vector3d d = pc.predicted_displacement_m * 1e3;
-    cases.push_back(
-        {{"name", pc.config.name},
-         {"q_cmd_rad",
-          std::vector<double>(pc.config.q_cmd_rad.data(),
-                              pc.config.q_cmd_rad.data() + pc.config.q_cmd_rad.size())},
-         {"force_N", {pc.config.force_N.x(), pc.config.force_N.y(), pc.config.force_N.z()}},
-         {"predicted_displacement_mm", {d.x(), d.y(), d.z()}},
-         {"predicted_rotation_deg",
-          {pc.predicted_rotation_rad.x() * util::kDegPerRad,
-           pc.predicted_rotation_rad.y() * util::kDegPerRad,
-           pc.predicted_rotation_rad.z() * util::kDegPerRad}},
-         {"min_singular_value_after", pc.min_singular_value_after}});
-  }
-  j["cases"] = cases;
   if (a.json) {
+    nlohmann::json j = calib::PlanJson(plan, opt);
+    j["out"] = a.out;
     PrintJson(j);
   } else {
-    const calib::PlanSummary& s = plan.summary;
-    std::cout << "plan-experiment: " << s.BriefReport() << "\n";
-    std::cout << "fitted parameters (--joints " << calib::ToString(opt.joints) << ", "
-              << (opt.rotation ? "displacement + rotation" : "displacement only") << "):\n";
-    for (std::size_t i = 0; i < s.fitted_names.size(); ++i)
-      std::cout << "  " << s.fitted_names[i] << ": predicted relative std "
-                << s.fitted_rel_std[i] * 100 << " %\n";
-    // Held joints: what fitting them too would give (why auto holds them).
-    for (std::size_t i = 0; i < s.joint_names.size(); ++i) {
-      if (s.joint_fitted[i]) continue;
-      std::cout << "  " << s.joint_names[i] << ": held at the robot file's value; relative std if "
-                << "fitted too " << s.joint_rel_std[i] * 100 << " %"
-                << (s.joint_rel_std[i] > calib::IdentifyOptions{}.identifiable_max_rel_std
-                        ? "  (unidentifiable: keep fixed)"
-                        : "")
-                << "\n";
-    }
-    std::cout << "wrote " << a.out << " (" << plan.cases.size() << " cases to film)\n";
+    PrintPlanText(plan, opt, a.out);
   }
   return 0;
 }

@@ -13,6 +13,7 @@
 #include "model/leg_statics.h"
 #include "model/robot_model.h"
 #include "model/robot_sag.h"
+#include "model/sag_csv.h"
 #include "model/util/csv.h"
 #include "model/util/units.h"
 
@@ -53,65 +54,6 @@ std::string VecText(const Eigen::Ref<const Eigen::VectorXd>& v, double scale = 1
   std::string s = "(";
   for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + Fmt(v[i] * scale, 7);
   return s + ")";
-}
-
-// --q-cmd CSV: header "leg,q1_rad,...,qm_rad", one row per leg of the robot.
-std::vector<Eigen::VectorXd> ReadQCmdCsv(const model::RobotModel& r, const std::string& path) {
-  util::CsvTable t = util::ValueOrThrow(util::ReadCsv(path));
-  const int cl = util::ValueOrThrow(t.Require("leg"));
-  std::vector<Eigen::VectorXd> q(r.num_legs());
-  std::vector<int> line(r.num_legs(), 0);
-  for (std::size_t row = 0; row < t.rows.size(); ++row) {
-    const std::string& name = t.rows[row][cl];
-    const int i = r.LegIndex(name);
-    const std::string where = path + ":" + std::to_string(t.line_numbers[row]);
-    if (i < 0)
-      throw util::Error(where + ": unknown leg '" + name + "' (robot has " + r.LegNames() + ")");
-    if (line[i])
-      throw util::Error(where + ": leg " + name + " given twice (also line " +
-                        std::to_string(line[i]) + ")");
-    line[i] = t.line_numbers[row];
-    const int m = r.legs[i].num_joints();
-    q[i].resize(m);
-    for (int j = 0; j < m; ++j) {
-      const int c = util::ValueOrThrow(t.Require("q" + std::to_string(j + 1) + "_rad"));
-      q[i][j] = util::ValueOrThrow(t.Number(row, c));
-      if (!std::isfinite(q[i][j]))
-        throw util::Error(where + ": column 'q" + std::to_string(j + 1) +
-                          "_rad': expected a finite angle (rad)");
-    }
-  }
-  for (int i = 0; i < r.num_legs(); ++i)
-    if (!line[i]) throw util::Error(path + ": missing a row for leg " + r.legs[i].name);
-  return q;
-}
-
-// --anchors CSV: header "leg,x_m,y_m,z_m" (nominal body frame), stance legs at least.
-std::vector<Eigen::Vector3d> ReadAnchorsCsv(const model::RobotModel& r, const std::string& path,
-                                            const std::vector<bool>& stance,
-                                            const std::vector<Eigen::VectorXd>& q_cmd) {
-  util::CsvTable t = util::ValueOrThrow(util::ReadCsv(path));
-  const int cl = util::ValueOrThrow(t.Require("leg")), cx = util::ValueOrThrow(t.Require("x_m")),
-            cy = util::ValueOrThrow(t.Require("y_m")), cz = util::ValueOrThrow(t.Require("z_m"));
-  std::vector<Eigen::Vector3d> a(r.num_legs());
-  std::vector<bool> given(r.num_legs(), false);
-  for (int i = 0; i < r.num_legs(); ++i)  // swing legs: rigid FK (unused)
-    a[i] = model::BodyFootPosition<double>(r.legs[i], r.bending, q_cmd[i].data(), nullptr);
-  for (std::size_t row = 0; row < t.rows.size(); ++row) {
-    const std::string& name = t.rows[row][cl];
-    const int i = r.LegIndex(name);
-    const std::string where = path + ":" + std::to_string(t.line_numbers[row]);
-    if (i < 0) throw util::Error(where + ": unknown leg '" + name + "'");
-    if (given[i]) throw util::Error(where + ": leg " + name + " given twice");
-    given[i] = true;
-    a[i] = Eigen::Vector3d(util::ValueOrThrow(t.Number(row, cx)),
-                           util::ValueOrThrow(t.Number(row, cy)),
-                           util::ValueOrThrow(t.Number(row, cz)));
-  }
-  for (int i = 0; i < r.num_legs(); ++i)
-    if (stance[i] && !given[i])
-      throw util::Error(path + ": missing an anchor for stance leg " + r.legs[i].name);
-  return a;
 }
 
 // ---------------------------------------------------------------- leg-solve
@@ -238,10 +180,11 @@ model::SagProblem SagProblemFromFlags(const SagArgs& a, const model::RobotModel&
   if (a.nominal) {
     for (const model::LegModel& l : r.legs) prob.q_cmd_rad.push_back(l.q_nominal_rad);
   } else {
-    prob.q_cmd_rad = ReadQCmdCsv(r, a.q_cmd);
+    prob.q_cmd_rad = util::ValueOrThrow(model::ReadQCmdCsv(r, a.q_cmd));
   }
   if (!a.anchors.empty())
-    prob.nominal_body_p_anchor_m = ReadAnchorsCsv(r, a.anchors, prob.stance, prob.q_cmd_rad);
+    prob.nominal_body_p_anchor_m =
+        util::ValueOrThrow(model::ReadAnchorsCsv(r, a.anchors, prob.stance, prob.q_cmd_rad));
   prob.payload_kg = a.payload_kg;
   return prob;
 }

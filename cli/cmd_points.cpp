@@ -104,7 +104,8 @@ void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double
                                   a.overlay.substr(a.overlay.find_last_of('.') + 1)));
 }
 
-int RunTrackPoints(PointsArgs a) {
+// The seeds of --seed; UsageError for a bad flag value (checked before anything is read).
+std::vector<vision::PointSeed> SeedsFromArgs(const PointsArgs& a) {
   std::vector<vision::PointSeed> seeds;
   for (const std::string& s : a.seeds) seeds.push_back(ParseSeed(s));
   if (a.rows != "all" && a.rows != "range")
@@ -117,38 +118,42 @@ int RunTrackPoints(PointsArgs a) {
   CheckOutputsAreNotInputs(
       {{"video", a.video}},
       {{"--out", a.out}, {"--overlay", a.overlay}, {"--diag", a.diag}, {"--plot", a.plot}});
-  {
-    util::Status st = vision::PointTracker::Check(a.opt, seeds, a.first, a.last);
-    if (!st.ok())
-      throw UsageError(st.message() + " (check --seed, --first, --last and the tuning flags)");
-  }
-  // The xypts CSV, --diag, --overlay and --plot are committed together at the end (checked now).
-  Outputs outputs;
-  const std::string out_tmp = outputs.File(a.out);
-  const std::string diag_tmp = a.diag.empty() ? "" : outputs.File(a.diag);
-  const std::string overlay_tmp = a.overlay.empty() ? "" : outputs.File(a.overlay);
-  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
+  util::Status st = vision::PointTracker::Check(a.opt, seeds, a.first, a.last);
+  if (!st.ok())
+    throw UsageError(st.message() + " (check --seed, --first, --last and the tuning flags)");
+  return seeds;
+}
+
+vision::VideoSource OpenGreyVideo(const PointsArgs& a) {
   vision::VideoSourceOptions vo;
   vo.fps = a.fps;
   vo.first_frame = a.first;
   vo.last_frame = a.last;
   vo.grey = true;
-  vision::VideoSource src = util::ValueOrThrow(vision::VideoSource::Open(a.video, vo));
-  // Fail early, not after reading the whole video, when a seed lies beyond it.
-  const int64_t announced = src.announced_frame_count();
+  return util::ValueOrThrow(vision::VideoSource::Open(a.video, vo));
+}
+
+// Fail early, not after reading the whole video, when a seed lies beyond it.
+void CheckSeedsInVideo(const std::string& video, const std::vector<vision::PointSeed>& seeds,
+                       int64_t announced) {
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     if (announced > 0 && seeds[i].frame >= announced)
-      throw util::Error(a.video + ": seed " + std::to_string(i + 1) + ": frame " +
+      throw util::Error(video + ": seed " + std::to_string(i + 1) + ": frame " +
                         std::to_string(seeds[i].frame) + " is beyond the video, which has " +
                         std::to_string(announced) + " frames (0.." + std::to_string(announced - 1) +
                         ")");
   }
+}
+
+// Every frame of `src` through the tracker, then the backward pass.
+vision::PointTracks TrackVideo(const PointsArgs& a, const std::vector<vision::PointSeed>& seeds,
+                               vision::VideoSource* src) {
   vision::PointTracker tracker(a.opt, seeds, a.first, a.last);
-  util::Progress progress("track-points", static_cast<std::size_t>(src.range_frame_count()));
+  util::Progress progress("track-points", static_cast<std::size_t>(src->range_frame_count()));
   vision::Frame f;
   std::size_t done = 0;
   while (true) {
-    util::Status st = src.Read(&f);
+    util::Status st = src->Read(&f);
     if (st.code() == util::StatusCode::kNotFound) break;
     if (!st.ok()) throw util::Error(st.message());
     st = tracker.AddFrame(f.index, f.image);
@@ -159,34 +164,35 @@ int RunTrackPoints(PointsArgs a) {
   progress.Finish();
   util::Expected<vision::PointTracks> tracks = tracker.Finish();
   if (!tracks.ok()) throw util::Error(a.video + ": " + tracks.status().message());
-  outputs.ThrowIfError(vision::WriteXyptsCsv(out_tmp, *tracks, a.rows == "all"));
+  return std::move(tracks).value();
+}
 
-  if (!a.diag.empty()) {
-    util::AtomicFileWriter w(diag_tmp);
-    w.stream() << "frame,time_s,point,x_px,y_px,state,corr,fb_error_px\n";
-    for (int p = 0; p < static_cast<int>(tracks->samples.size()); ++p) {
-      for (int64_t k = 0; k < tracks->num_frames(); ++k) {
-        const int64_t fr = tracks->first_frame + k;
-        const vision::PointSample& s = tracks->at(p, fr);
-        w.stream() << fr << ',' << util::FormatDouble(fr / src.fps()) << ',' << p + 1 << ','
-                   << util::FormatDouble(s.x_px) << ',' << util::FormatDouble(s.y_px) << ','
-                   << vision::ToString(s.state) << ',' << util::FormatDouble(s.corr) << ','
-                   << util::FormatDouble(s.fb_error_px) << '\n';
-      }
-    }
-    outputs.Writing([&] { util::ThrowIfError(w.Commit()); });
-  }
-  if (!a.overlay.empty()) WriteOverlay(a, *tracks, src.fps(), overlay_tmp);
+int RunTrackPoints(const PointsArgs& a) {
+  const std::vector<vision::PointSeed> seeds = SeedsFromArgs(a);
+  // The xypts CSV, --diag, --overlay and --plot are committed together at the end (checked now).
+  Outputs outputs;
+  const std::string out_tmp = outputs.File(a.out);
+  const std::string diag_tmp = a.diag.empty() ? "" : outputs.File(a.diag);
+  const std::string overlay_tmp = a.overlay.empty() ? "" : outputs.File(a.overlay);
+  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
+  vision::VideoSource src = OpenGreyVideo(a);
+  CheckSeedsInVideo(a.video, seeds, src.announced_frame_count());
+  const vision::PointTracks tracks = TrackVideo(a, seeds, &src);
+
+  outputs.ThrowIfError(vision::WriteXyptsCsv(out_tmp, tracks, a.rows == "all"));
+  if (!a.diag.empty())
+    outputs.ThrowIfError(vision::WritePointDiagnosticsCsv(diag_tmp, tracks, src.fps()));
+  if (!a.overlay.empty()) WriteOverlay(a, tracks, src.fps(), overlay_tmp);
   if (!a.plot.empty())
     outputs.Writing([&] {
       RunPython(ScriptsDir() + "/plots/points_track.py",
                 {out_tmp, plot_tmp, util::FormatDouble(src.fps()),
-                 a.rows == "all" ? "0" : std::to_string(tracks->first_frame)},
+                 a.rows == "all" ? "0" : std::to_string(tracks.first_frame)},
                 a.plot, "; nothing written");
     });
   outputs.Commit();
 
-  nlohmann::json j = vision::ToJson(tracks->summary);
+  nlohmann::json j = vision::ToJson(tracks.summary);
   j["video"] = a.video;
   j["out"] = a.out;
   j["fps"] = src.fps();

@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "calib/experiment.h"
 #include "calib/segments.h"
@@ -26,28 +25,31 @@ struct SegmentArgs {
   calib::SegmentOptions opt;
 };
 
-int RunFindSegments(SegmentArgs a) {
+// Flags -> segment options (the body tags may still come from the experiment's tags block).
+calib::SegmentOptions SegmentOptionsFromArgs(const SegmentArgs& a) {
+  calib::SegmentOptions opt = a.opt;
   if (a.foot_tag < 0) throw UsageError("--foot-tag: required (id of the tag on the foot)");
-  a.opt.foot_tag_id = a.foot_tag;
-  if (!a.body_tags.empty()) a.opt.body_tag_ids = ParseIdsFlag("--body-tags", a.body_tags);
-  if (!(a.opt.still_px > 0)) throw UsageError("--still-px: expected > 0 px");
-  if (a.opt.min_frames < 1) throw UsageError("--min-frames: expected >= 1");
-  if (a.opt.trim_frames < 0) throw UsageError("--trim-frames: expected >= 0");
+  opt.foot_tag_id = a.foot_tag;
+  if (!a.body_tags.empty()) opt.body_tag_ids = ParseIdsFlag("--body-tags", a.body_tags);
+  if (!(opt.still_px > 0)) throw UsageError("--still-px: expected > 0 px");
+  if (opt.min_frames < 1) throw UsageError("--min-frames: expected >= 1");
+  if (opt.trim_frames < 0) throw UsageError("--trim-frames: expected >= 0");
+  return opt;
+}
 
-  const std::string csv_path =
-      a.csv.empty()
-          ? (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_segments.csv"))
-                .string()
-          : a.csv;
-  CheckOutputsAreNotInputs(
-      {{"--experiment", a.experiment}, {"--tracks", a.tracks}, {"--camera", a.camera}},
-      {{"--out", a.out}, {"--segments-csv", csv_path}, {"--plot", a.plot}});
-  calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
+// --segments-csv, else <out>_segments.csv next to --out.
+std::string SegmentsCsvPath(const SegmentArgs& a) {
+  if (!a.csv.empty()) return a.csv;
+  return (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_segments.csv"))
+      .string();
+}
 
-  // The tags block calibrate needs for video cases (flags override the file's).
+// The tags block calibrate needs for video cases (flags override the file's).
+calib::TagSetup TagSetupFromArgs(const SegmentArgs& a, const calib::SegmentOptions& opt,
+                                 const calib::Experiment& ex) {
   calib::TagSetup tags = ex.tags.value_or(calib::TagSetup{});
   tags.foot_tag_id = a.foot_tag;
-  if (!a.opt.body_tag_ids.empty()) tags.body_tag_ids = a.opt.body_tag_ids;
+  if (!opt.body_tag_ids.empty()) tags.body_tag_ids = opt.body_tag_ids;
   if (a.foot_size_mm > 0) tags.tag_size_m = a.foot_size_mm * 1e-3;
   if (a.body_size_mm > 0) tags.body_tag_size_m = a.body_size_mm * 1e-3;
   if (!a.body_rpy.empty()) {
@@ -59,34 +61,36 @@ int RunFindSegments(SegmentArgs a) {
     throw UsageError("--foot-tag-size-mm: required (the experiment has no tags block)");
   if (tags.body_tag_ids.empty())
     throw UsageError("--body-tags: required (the experiment has no tags block)");
-  if (a.opt.body_tag_ids.empty()) a.opt.body_tag_ids = tags.body_tag_ids;  // the file's reference
+  return tags;
+}
+
+// --plot: the foot track with the segments shaded (a failed figure: exit 1, no experiment YAML).
+void PlotSegments(const SegmentArgs& a, const std::string& csv_path,
+                  const calib::SegmentOptions& opt) {
+  Outputs plot;
+  const std::string tmp = plot.File(a.plot);
+  std::vector<std::string> args = {a.tracks, csv_path, tmp, std::to_string(a.foot_tag)};
+  if (!opt.body_tag_ids.empty()) args.push_back(std::to_string(opt.body_tag_ids.front()));
+  plot.Writing([&] { RunPython(ScriptsDir() + "/plots/calib_segments.py", args, a.plot); });
+  plot.Commit();
+}
+
+int RunFindSegments(const SegmentArgs& a) {
+  calib::SegmentOptions opt = SegmentOptionsFromArgs(a);
+  const std::string csv_path = SegmentsCsvPath(a);
+  CheckOutputsAreNotInputs(
+      {{"--experiment", a.experiment}, {"--tracks", a.tracks}, {"--camera", a.camera}},
+      {{"--out", a.out}, {"--segments-csv", csv_path}, {"--plot", a.plot}});
+  calib::Experiment ex = util::ValueOrThrow(calib::LoadExperiment(a.experiment));
+  const calib::TagSetup tags = TagSetupFromArgs(a, opt, ex);
+  if (opt.body_tag_ids.empty()) opt.body_tag_ids = tags.body_tag_ids;  // the file's reference
   const auto tracks = util::ValueOrThrow(vision::ReadTracksCsv(a.tracks));
-  const calib::SegmentSummary sum = util::ValueOrThrow(calib::FindSteadySegments(tracks, a.opt));
+  const calib::SegmentSummary sum = util::ValueOrThrow(calib::FindSteadySegments(tracks, opt));
 
   // Per-frame diagnostics (and the figure) are written even when the count is
   // wrong: they are what the user needs to see why.
-  {
-    std::ostringstream s;
-    s << "segment,role,case,first_frame,last_frame,frames,mean_x_px,mean_y_px,max_step_px\n";
-    for (size_t i = 0; i < sum.segments.size(); ++i) {
-      const auto& g = sum.segments[i];
-      const size_t c = i / 2;
-      s << i << "," << (i % 2 ? "loaded" : "unloaded") << ","
-        << util::CsvField(c < ex.cases.size() ? ex.cases[c].name : std::string("-")) << ","
-        << g.frames.first << "," << g.frames.last << "," << g.frames.count() << ","
-        << util::FormatDouble(g.mean_px.x(), 6) << "," << util::FormatDouble(g.mean_px.y(), 6)
-        << "," << util::FormatDouble(g.max_step_px, 4) << "\n";
-    }
-    util::ThrowIfError(util::WriteFileAtomic(csv_path, s.str()));
-  }
-  if (!a.plot.empty()) {  // (a failed figure: exit 1, no experiment YAML)
-    Outputs plot;
-    const std::string tmp = plot.File(a.plot);
-    std::vector<std::string> args = {a.tracks, csv_path, tmp, std::to_string(a.foot_tag)};
-    if (!a.opt.body_tag_ids.empty()) args.push_back(std::to_string(a.opt.body_tag_ids.front()));
-    plot.Writing([&] { RunPython(ScriptsDir() + "/plots/calib_segments.py", args, a.plot); });
-    plot.Commit();
-  }
+  util::ThrowIfError(util::WriteFileAtomic(csv_path, calib::SegmentsCsv(sum, ex)));
+  if (!a.plot.empty()) PlotSegments(a, csv_path, opt);
   util::ThrowIfError(calib::AssignSegments(sum, fs::absolute(a.tracks).string(), &ex));
 
   ex.tags = tags;

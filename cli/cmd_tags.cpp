@@ -26,7 +26,8 @@ struct TagSheetArgs {
   bool no_labels = false;
 };
 
-int RunTagSheet(const TagSheetArgs& a) {
+// Flags -> page layout options; UsageError for a bad page, family or tag size.
+vision::TagSheetOptions SheetOptionsFromArgs(const TagSheetArgs& a) {
   vision::TagSheetOptions o;
   if (a.page == "a4") {
     o.page_width_m = 0.210, o.page_height_m = 0.297;
@@ -44,53 +45,67 @@ int RunTagSheet(const TagSheetArgs& a) {
   if (!vision::IsSupportedTagFamily(a.family))
     throw UsageError("--family: unknown tag family '" + a.family + "'");
   if (!(a.size_mm > 0)) throw UsageError("--tag-size-mm: must be positive");
+  return o;
+}
 
-  util::Expected<vision::TagSheetLayout> layout = util::InvalidArgument("no layout");
+// --grid COLSxROWS (+ --tag-size-mm, --spacing, --start-id, --family) -> the AprilGrid.
+vision::CalibrationBoard BoardFromArgs(const TagSheetArgs& a) {
+  const auto x = a.grid.find('x');
+  vision::CalibrationBoard b;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(a.grid);
+    b.tag_cols = std::stoi(a.grid.substr(0, x));
+    b.tag_rows = std::stoi(a.grid.substr(x + 1));
+  } catch (const std::exception&) {
+    throw UsageError("--grid: expected COLSxROWS, e.g. 6x6, got '" + a.grid + "'");
+  }
+  b.tag_size_m = a.size_mm * 1e-3;
+  b.tag_spacing = a.spacing;
+  b.start_id = a.start_id;
+  b.family = a.family;
+  return b;
+}
+
+// --ids at --tag-size-mm, with the --tag-size ID=MM overrides.
+std::vector<vision::TagRequest> TagRequestsFromArgs(const TagSheetArgs& a) {
+  std::vector<vision::TagRequest> req;
+  for (int id : ParseIdsFlag("--ids", a.ids)) req.push_back({id, a.size_mm * 1e-3});
+  for (const std::string& s : a.sizes) {  // ID=MM overrides
+    const auto eq = s.find('=');
+    std::vector<int> id;
+    double mm = 0;
+    try {
+      if (eq == std::string::npos) throw std::invalid_argument(s);
+      id = ParseIdsFlag("--tag-size", s.substr(0, eq));
+      mm = std::stod(s.substr(eq + 1));
+    } catch (const std::exception&) {
+      throw UsageError("--tag-size: expected ID=MM, e.g. 10=12, got '" + s + "'");
+    }
+    if (!(mm > 0)) throw UsageError("--tag-size: size must be positive in '" + s + "'");
+    bool found = false;
+    for (vision::TagRequest& r : req)
+      if (r.id == id.front()) r.size_m = mm * 1e-3, found = true;
+    if (!found)
+      throw UsageError("--tag-size: tag " + std::to_string(id.front()) + " is not in --ids");
+  }
+  return req;
+}
+
+// The calibration board (--grid) or the markers (--ids) laid out on the page.
+vision::TagSheetLayout LayoutFromArgs(const TagSheetArgs& a, const vision::TagSheetOptions& o) {
   if (!a.grid.empty()) {
     if (!a.ids.empty()) throw UsageError("--grid and --ids: give one of them");
-    const auto x = a.grid.find('x');
-    vision::CalibrationBoard b;
-    try {
-      if (x == std::string::npos) throw std::invalid_argument(a.grid);
-      b.tag_cols = std::stoi(a.grid.substr(0, x));
-      b.tag_rows = std::stoi(a.grid.substr(x + 1));
-    } catch (const std::exception&) {
-      throw UsageError("--grid: expected COLSxROWS, e.g. 6x6, got '" + a.grid + "'");
-    }
-    b.tag_size_m = a.size_mm * 1e-3;
-    b.tag_spacing = a.spacing;
-    b.start_id = a.start_id;
-    b.family = a.family;
-    layout = vision::LayoutAprilGrid(b, o);
-  } else {
-    if (a.ids.empty()) throw UsageError("give --ids (markers) or --grid (calibration board)");
-    if (!a.board_out.empty()) throw UsageError("--board-out: only with --grid");
-    std::vector<vision::TagRequest> req;
-    for (int id : ParseIdsFlag("--ids", a.ids)) req.push_back({id, a.size_mm * 1e-3});
-    for (const std::string& s : a.sizes) {  // ID=MM overrides
-      const auto eq = s.find('=');
-      std::vector<int> id;
-      double mm = 0;
-      try {
-        if (eq == std::string::npos) throw std::invalid_argument(s);
-        id = ParseIdsFlag("--tag-size", s.substr(0, eq));
-        mm = std::stod(s.substr(eq + 1));
-      } catch (const std::exception&) {
-        throw UsageError("--tag-size: expected ID=MM, e.g. 10=12, got '" + s + "'");
-      }
-      if (!(mm > 0)) throw UsageError("--tag-size: size must be positive in '" + s + "'");
-      bool found = false;
-      for (vision::TagRequest& r : req)
-        if (r.id == id.front()) r.size_m = mm * 1e-3, found = true;
-      if (!found)
-        throw UsageError("--tag-size: tag " + std::to_string(id.front()) + " is not in --ids");
-    }
-    layout = vision::LayoutTagSheet(a.family, req, o);
+    return util::ValueOrThrow(vision::LayoutAprilGrid(BoardFromArgs(a), o));
   }
-  const vision::TagSheetLayout l = util::ValueOrThrow(std::move(layout));
+  if (a.ids.empty()) throw UsageError("give --ids (markers) or --grid (calibration board)");
+  if (!a.board_out.empty()) throw UsageError("--board-out: only with --grid");
+  return util::ValueOrThrow(vision::LayoutTagSheet(a.family, TagRequestsFromArgs(a), o));
+}
+
+// The SVG, the PNG and the board YAML, committed together.
+void WriteSheetFiles(const TagSheetArgs& a, const vision::TagSheetLayout& l) {
   if (!fs::path(a.out).parent_path().empty())
     util::ThrowIfError(util::EnsureDirectory(fs::path(a.out).parent_path()));
-  // The SVG, the PNG and the board YAML are committed together at the end (checked now).
   Outputs outputs;
   const std::string svg_tmp = outputs.File(a.out);
   const std::string png_tmp = a.png.empty() ? "" : outputs.File(a.png);
@@ -103,6 +118,12 @@ int RunTagSheet(const TagSheetArgs& a) {
       util::ThrowIfError(util::WriteFileAtomic(board_tmp, vision::BoardYaml(l.board)));
   });
   outputs.Commit();
+}
+
+int RunTagSheet(const TagSheetArgs& a) {
+  const vision::TagSheetOptions o = SheetOptionsFromArgs(a);
+  const vision::TagSheetLayout l = LayoutFromArgs(a, o);
+  WriteSheetFiles(a, l);
   std::cout << "tag-sheet: " << l.items.size() << " tags -> " << a.out << " (print at 100 %)\n";
   if (!a.png.empty()) std::cout << "tag-sheet: " << a.png << " (" << a.dpi << " dpi)\n";
   if (!a.board_out.empty())

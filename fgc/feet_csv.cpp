@@ -21,11 +21,7 @@ util::Expected<FeetCsv> ReadFeetCsv(const std::string& path, const model::RobotM
   feet.feet_m = ZeroLegVectors();
   const std::vector<Eigen::Vector3d> nominal = NominalFeet(robot);
   for (int i = 0; i < robot.num_legs(); ++i) feet.feet_m[i] = nominal[i];
-  int col[4];  // leg, x_m, y_m, z_m
-  const char* names[4] = {"leg", "x_m", "y_m", "z_m"};
-  for (int k = 0; k < 4; ++k) {
-    FGC_ASSIGN_OR_RETURN(col[k], t.Require(names[k]));
-  }
+  FGC_ASSIGN_OR_RETURN(const std::vector<int> col, t.RequireColumns({"leg", "x_m", "y_m", "z_m"}));
   for (std::size_t row = 0; row < t.rows.size(); ++row) {
     const std::string& name = t.rows[row][col[0]];
     const int i = robot.LegIndex(name);

@@ -8,6 +8,7 @@ add_library(fgc_model
   leg_ik.cpp
   leg_statics.cpp
   robot_sag.cpp
+  sag_csv.cpp
 )
 add_library(fgc::model ALIAS fgc_model)
 target_include_directories(fgc_model PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -256,11 +257,8 @@ util::Expected<std::vector<TagObservation>> TracksFromReader(util::CsvReader& T)
   std::vector<TagObservation> rows;
   const char* names[] = {"frame",  "time_s", "tag_id", "cx_px",  "cy_px",  "c0x_px", "c0y_px",
                          "c1x_px", "c1y_px", "c2x_px", "c2y_px", "c3x_px", "c3y_px", "margin"};
-  std::vector<int> col;
-  for (const char* n : names) {
-    FGC_ASSIGN_OR_RETURN(const int c, T.Require(n));
-    col.push_back(c);
-  }
+  FGC_ASSIGN_OR_RETURN(const std::vector<int> col,
+                       T.RequireColumns({std::begin(names), std::end(names)}));
   const char* pose_names[] = {"tx_mm", "ty_mm", "tz_mm", "rx_rad", "ry_rad", "rz_rad", "reproj_px"};
   std::vector<int> pcol;
   for (const char* n : pose_names) pcol.push_back(T.Find(n));

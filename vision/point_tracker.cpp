@@ -9,6 +9,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "model/util/atomic_file.h"
+#include "model/util/csv.h"
 
 namespace fgc::vision {
 
@@ -494,6 +495,23 @@ util::Status WriteXyptsCsv(const std::string& path, const PointTracks& tracks,
                            bool rows_from_frame_zero) {
   FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, FormatXyptsCsv(tracks, rows_from_frame_zero)));
   return util::Status::Ok();
+}
+
+util::Status WritePointDiagnosticsCsv(const std::string& path, const PointTracks& tracks,
+                                      double fps) {
+  util::AtomicFileWriter w(path);
+  w.stream() << "frame,time_s,point,x_px,y_px,state,corr,fb_error_px\n";
+  for (int p = 0; p < static_cast<int>(tracks.samples.size()); ++p) {
+    for (int64_t k = 0; k < tracks.num_frames(); ++k) {
+      const int64_t fr = tracks.first_frame + k;
+      const PointSample& s = tracks.at(p, fr);
+      w.stream() << fr << ',' << util::FormatDouble(fr / fps) << ',' << p + 1 << ','
+                 << util::FormatDouble(s.x_px) << ',' << util::FormatDouble(s.y_px) << ','
+                 << ToString(s.state) << ',' << util::FormatDouble(s.corr) << ','
+                 << util::FormatDouble(s.fb_error_px) << '\n';
+    }
+  }
+  return w.Commit();
 }
 
 }  // namespace fgc::vision

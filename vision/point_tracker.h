@@ -186,4 +186,10 @@ util::Status WriteXyptsCsv(const std::string& path, const PointTracks& tracks,
                            bool rows_from_frame_zero = true);
 std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero = true);
 
+// Per-frame diagnostics of every point: header "frame,time_s,point,x_px,y_px,state,corr,
+// fb_error_px", one row per point (1-based) and tracked frame, point by point; time_s =
+// frame / fps. Written as it is formatted (one row in memory), atomically.
+util::Status WritePointDiagnosticsCsv(const std::string& path, const PointTracks& tracks,
+                                      double fps);
+
 }  // namespace fgc::vision

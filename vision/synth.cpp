@@ -268,16 +268,13 @@ util::Expected<std::vector<TagTruth>> ReadGroundTruthCsv(const std::string& path
   FGC_ASSIGN_OR_RETURN(const util::CsvTable table, util::ReadCsv(path));
   std::vector<TagTruth> rows;
   const auto& T = table;
-  const char* names[] = {"frame",  "time_s", "tag_id", "size_mm", "cx_px",  "cy_px",  "c0x_px",
-                         "c0y_px", "c1x_px", "c1y_px", "c2x_px",  "c2y_px", "c3x_px", "c3y_px",
-                         "tx_mm",  "ty_mm",  "tz_mm",  "rx_rad",  "ry_rad", "rz_rad", "in_view"};
-  std::vector<int> col;
-  for (const char* n : names) {
-    FGC_ASSIGN_OR_RETURN(const int c, T.Require(n));
-    col.push_back(c);
-  }
+  FGC_ASSIGN_OR_RETURN(
+      const std::vector<int> col,
+      T.RequireColumns({"frame",  "time_s", "tag_id", "size_mm", "cx_px",  "cy_px",  "c0x_px",
+                        "c0y_px", "c1x_px", "c1y_px", "c2x_px",  "c2y_px", "c3x_px", "c3y_px",
+                        "tx_mm",  "ty_mm",  "tz_mm",  "rx_rad",  "ry_rad", "rz_rad", "in_view"}));
   for (size_t i = 0; i < T.rows.size(); ++i) {
-    double v[21];  // the columns of `names`, in order
+    double v[21];  // the required columns, in order
     for (int k = 0; k < 21; ++k) {
       FGC_ASSIGN_OR_RETURN(v[k], T.Number(i, col[static_cast<size_t>(k)]));
     }
@@ -598,12 +595,9 @@ util::Status ApplyPosesCsv(const std::string& scene_path, const fs::path& pp, in
                            std::map<int, std::vector<Eigen::Isometry3d>>& motion,
                            SynthScene& scene) {
   FGC_ASSIGN_OR_RETURN(const util::CsvTable T, util::ReadCsv(pp.string()));
-  int c[8];  // frame, tag_id, tx, ty, tz, rx, ry, rz
-  const char* names[8] = {"frame", "tag_id", "tx_mm",  "ty_mm",
-                          "tz_mm", "rx_rad", "ry_rad", "rz_rad"};
-  for (int k = 0; k < 8; ++k) {
-    FGC_ASSIGN_OR_RETURN(c[k], T.Require(names[k]));
-  }
+  FGC_ASSIGN_OR_RETURN(const std::vector<int> c,
+                       T.RequireColumns({"frame", "tag_id", "tx_mm", "ty_mm", "tz_mm", "rx_rad",
+                                         "ry_rad", "rz_rad"}));
   std::map<int, bool> cleared;
   for (size_t i = 0; i < T.rows.size(); ++i) {
     double v[8];

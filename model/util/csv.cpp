@@ -129,6 +129,16 @@ Expected<int> CsvTable::Require(const std::string& name) const {
   return i;
 }
 
+Expected<std::vector<int>> CsvTable::RequireColumns(const std::vector<std::string>& names) const {
+  std::vector<int> cols;
+  cols.reserve(names.size());
+  for (const std::string& n : names) {
+    FGC_ASSIGN_OR_RETURN(const int c, Require(n));
+    cols.push_back(c);
+  }
+  return cols;
+}
+
 Expected<double> CsvTable::Number(std::size_t row, int col, bool allow_nan) const {
   FGC_CHECK(row < rows.size(), "row index out of range");
   const std::string colname =
@@ -545,6 +555,16 @@ Expected<int> CsvReader::Require(const std::string& name) const {
     return InvalidArgument(source_ + ": missing column '" + name + "' (found: " + HeaderList() +
                            ")");
   return i;
+}
+
+Expected<std::vector<int>> CsvReader::RequireColumns(const std::vector<std::string>& names) const {
+  std::vector<int> cols;
+  cols.reserve(names.size());
+  for (const std::string& n : names) {
+    FGC_ASSIGN_OR_RETURN(const int c, Require(n));
+    cols.push_back(c);
+  }
+  return cols;
 }
 
 // ---------------------------------------------------------------- tables

@@ -28,6 +28,9 @@ struct CsvTable {
   int Find(const std::string& name) const;
   // Index of a required column; InvalidArgument "file: missing column 'x' (found: a, b, c)".
   Expected<int> Require(const std::string& name) const;
+  // Indices of required columns, in the order of `names`; the error is Require's for the first
+  // missing one.
+  Expected<std::vector<int>> RequireColumns(const std::vector<std::string>& names) const;
   // Numeric cell; "nan"/"NaN"/"" give NaN when allow_nan, otherwise InvalidArgument
   // "file:line: column 'x': expected a number, got 'abc'".
   Expected<double> Number(std::size_t row, int col, bool allow_nan = false) const;
@@ -125,6 +128,8 @@ class CsvReader {
   int Find(const std::string& name) const;  // index of a header column, or -1
   // InvalidArgument "file: missing column 'x' (found: ...)".
   Expected<int> Require(const std::string& name) const;
+  // Indices of required columns, in the order of `names`; Require's error for the first missing.
+  Expected<std::vector<int>> RequireColumns(const std::vector<std::string>& names) const;
   std::string HeaderList() const;  // "a, b, c" for messages
 
   // The next data row (empty lines skipped unless options say otherwise). False at the end of

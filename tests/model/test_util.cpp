@@ -45,6 +45,21 @@ TEST(Csv, ErrorsNameFileLineAndColumn) {
   EXPECT_TRUE(std::isnan(*ParseCsv("x\nNaN\n", "n.csv")->Number(0, 0, true)));
 }
 
+TEST(Csv, RequireColumnsGivesIndicesInTheOrderAskedOrNamesTheFirstMissing) {
+  auto t = ParseCsv("leg,z_m,x_m,y_m\nLF,3,1,2\n", "feet.csv");
+  ASSERT_TRUE(t.ok());
+  const Expected<std::vector<int>> cols = t->RequireColumns({"leg", "x_m", "y_m", "z_m"});
+  ASSERT_TRUE(cols.ok()) << cols.status().message();
+  EXPECT_EQ(*cols, (std::vector<int>{0, 2, 3, 1}));
+  EXPECT_TRUE(t->RequireColumns({})->empty());
+  const Expected<std::vector<int>> bad = t->RequireColumns({"leg", "q1_rad", "w_m"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(bad.status().message(), t->Require("q1_rad").status().message());
+  EXPECT_EQ(bad.status().message(),
+            "feet.csv: missing column 'q1_rad' (found: leg, z_m, x_m, y_m)");
+}
+
 TEST(Csv, EmptyAndMissingFiles) {
   EXPECT_FALSE(ParseCsv("", "e.csv").ok());
   auto m = ReadCsv("/nonexistent/file.csv");
@@ -255,6 +270,14 @@ TEST(CsvReader, StreamsRowsAndStopsAtTheFirstBadCell) {
   EXPECT_EQ(r->status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(r->status().message(), p + ":5: binary data (NUL byte); expected a text CSV file");
   EXPECT_EQ(r->Require("z").status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(CsvReader, RequireColumnsLikeTheTable) {
+  auto r = CsvReader::FromString("b,a\n1,2\n", "r.csv");
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(*r->RequireColumns({"a", "b"}), (std::vector<int>{1, 0}));
+  EXPECT_EQ(r->RequireColumns({"a", "c", "d"}).status().message(),
+            "r.csv: missing column 'c' (found: b, a)");
 }
 
 TEST(CsvReader, ShortRowsQuotedCellsAndUnterminatedLastLine) {
