@@ -456,7 +456,8 @@ void ThrowIfInvalidOptions(const util::Status& status, std::initializer_list<Fie
   }
   if (!best) throw UsageError(m);
   const std::size_t colon = m.find(':');
-  throw UsageError(std::string(best->flag) + " (" + m.substr(0, colon) + ")" + m.substr(colon));
+  throw UsageError(std::string(best->flag) + m.substr(colon) + " (option " + m.substr(0, colon) +
+                   ")");
 }
 
 }  // namespace fgc::cli

@@ -109,6 +109,13 @@ an::AttitudeOptions AttitudeOptionsFrom(const AttitudeArgs& a) {
   o.period_min_s = a.pmin;
   o.period_max_s = a.pmax;
   o.rest_exclude_s = a.rest_exclude_s;
+  ThrowIfInvalidOptions(o.Validate(), {{"sample_rate_hz", "--rate-hz"},
+                                       {"gyro_threshold_rad_s", "--gyro-threshold"},
+                                       {"attitude_limit_rad", "--attitude-limit"},
+                                       {"period_s", "--period"},
+                                       {"period_min_s", "--period-min"},
+                                       {"period_max_s", "--period-max"},
+                                       {"rest_exclude_s", "--rest-exclude"}});
   return o;
 }
 
@@ -285,7 +292,6 @@ void WriteAttitudeOutputs(const std::string& dir, const std::vector<Input>& inpu
 
 int RunAttitude(const AttitudeArgs& a) {
   const an::AttitudeOptions o = AttitudeOptionsFrom(a);
-  if (auto st = o.Validate(); !st.ok()) throw UsageError("attitude options: " + st.message());
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
   CheckOutDir(InputPaths(inputs), a.out,
               {"attitude_series.csv", "attitude_cycles.csv", "attitude.json", "attitude_time.png",
@@ -343,11 +349,13 @@ double ParseScale(const std::string& s) {
 an::TrackReadOptions TrackReadOptionsFrom(const TrackArgs& a) {
   an::TrackReadOptions ro;
   ro.m_per_px = ParseScale(a.mm_per_px) * 1e-3;
-  if (a.fps < 0) throw UsageError("--fps: must be positive (frames/s)");
   ro.fps = a.fps;
   ro.tag_id = a.tag_id;
-  if (a.point < 1) throw UsageError("--point: must be >= 1");
   ro.point = a.point;
+  ThrowIfInvalidOptions(ro.Validate(), {{"fps", "--fps"},
+                                        {"m_per_px", "--mm-per-px"},
+                                        {"tag_id", "--tag-id"},
+                                        {"point", "--point"}});
   return ro;
 }
 
@@ -357,6 +365,9 @@ an::DisplacementOptions DisplacementOptionsFrom(const TrackArgs& a) {
   const std::vector<double> pc = ParseListFlag("--spread-percentiles", a.percentiles, 2);
   o.spread_low_percent = pc[0];
   o.spread_high_percent = pc[1];
+  ThrowIfInvalidOptions(o.Validate(), {{"period_s", "--period"},
+                                       {"spread_low_percent", "--spread-percentiles"},
+                                       {"spread_high_percent", "--spread-percentiles"}});
   return o;
 }
 
@@ -512,8 +523,6 @@ void WriteTrackSeries(const std::string& path, const std::vector<Input>& inputs,
 int RunTrack(const TrackArgs& a) {
   const an::TrackReadOptions ro = TrackReadOptionsFrom(a);
   const an::DisplacementOptions o = DisplacementOptionsFrom(a);
-  if (auto st = o.Validate(); !st.ok())
-    throw UsageError("--period/--spread-percentiles: " + st.message());
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
   CheckOutDir(InputPaths(inputs), a.out,
               {"track_series.csv", "track_bands.csv", "track.json", "track_displacement.png"});

@@ -47,12 +47,6 @@ calib::IdentifyOptions IdentifyOptionsFromArgs(const CalibrateArgs& a) {
     throw UsageError("--joints: expected auto, fix or fit, got '" + a.joints + "'");
   if (!calib::FromString(a.loss, &opt.loss))
     throw UsageError("--loss: expected huber, cauchy or none, got '" + a.loss + "'");
-  if (!(a.loss_scale_mm > 0)) throw UsageError("--loss-scale-mm: expected > 0 mm");
-  if (!(a.joint_prior_rel_sigma >= 0)) throw UsageError("--joint-prior-rel-sigma: expected >= 0");
-  if (!(a.identifiable_max_rel_std > 0)) throw UsageError("--identifiable-rel-std: expected > 0");
-  if (!(a.max_chi2_per_dof > 0) || !std::isfinite(a.max_chi2_per_dof))
-    throw UsageError("--max-chi2-per-dof: expected a finite value > 0");
-  if (!std::isfinite(a.prior_weight)) throw UsageError("--prior-weight: expected a finite number");
   opt.loss_scale_mm = a.loss_scale_mm;
   opt.prior_weight = a.prior_weight;
   opt.joint_prior_rel_sigma = a.joint_prior_rel_sigma;
@@ -61,6 +55,11 @@ calib::IdentifyOptions IdentifyOptionsFromArgs(const CalibrateArgs& a) {
   opt.linear_start = !a.no_linear_start;
   opt.estimate_static_bias = !a.fixed_static_bias;
   opt.max_chi2_per_dof = a.max_chi2_per_dof;
+  ThrowIfInvalidOptions(opt.Validate(), {{"loss_scale_mm", "--loss-scale-mm"},
+                                         {"prior_weight", "--prior-weight"},
+                                         {"joint_prior_rel_sigma", "--joint-prior-rel-sigma"},
+                                         {"identifiable_max_rel_std", "--identifiable-rel-std"},
+                                         {"max_chi2_per_dof", "--max-chi2-per-dof"}});
   return opt;
 }
 
@@ -93,6 +92,7 @@ void MeasureVideoCases(const std::string& body_pose, calib::Experiment* ex) {
     vm.body_pose = calib::VideoMeasurementOptions::BodyPose::kPerFrame;
   else if (body_pose != "per-case")
     throw UsageError("--body-pose: expected per-case or per-frame, got '" + body_pose + "'");
+  ThrowIfInvalidOptions(vm.Validate());
   util::ThrowIfError(calib::MeasureFromTracks(vm, ex));
 }
 
@@ -223,23 +223,16 @@ calib::PlanOptions PlanOptionsFromArgs(const PlanArgs& a) {
     for (std::size_t i = 0; i < v.size(); i += 3)
       opt.directions.emplace_back(v[i], v[i + 1], v[i + 2]);
   }
-  if (util::Status s = opt.Validate(); !s.ok()) {
-    // Name the flag, not the option field ("num_cases: expected >= 1" -> "--cases: ...").
-    static const std::pair<const char*, const char*> kFlags[] = {
-        {"num_cases", "--cases"},
-        {"mass_kg", "--mass-kg"},
-        {"sigma_mm", "--sigma-mm"},
-        {"sigma_deg", "--sigma-deg"},
-        {"grid_points", "--grid"},
-        {"joint_range_rad", "--range-deg"},
-        {"max_displacement_mm", "--max-displacement-mm"},
-        {"directions", "--directions"}};
-    std::string m = s.message();
-    for (const auto& [field, flag] : kFlags)
-      if (m.rfind(std::string(field) + ":", 0) == 0) m = flag + m.substr(std::string(field).size());
-    throw UsageError(m);
-  }
   opt.gravity_mps2 = 9.81;
+  ThrowIfInvalidOptions(opt.Validate(), {{"leg", "--leg"},
+                                         {"num_cases", "--cases"},
+                                         {"mass_kg", "--mass-kg"},
+                                         {"sigma_mm", "--sigma-mm"},
+                                         {"sigma_deg", "--sigma-deg"},
+                                         {"grid_points", "--grid"},
+                                         {"joint_range_rad", "--range-deg"},
+                                         {"max_displacement_mm", "--max-displacement-mm"},
+                                         {"directions", "--directions"}});
   return opt;
 }
 

@@ -68,6 +68,16 @@ calib::DemoOptions ChainOptions(const DemoArgs& a, const std::string& truth, con
   if (!a.start_robot.empty()) opt.start_robot_path = a.start_robot;
   if (a.plan_joint_stiffness >= 0) opt.plan_joint_stiffness_Nm_per_rad = a.plan_joint_stiffness;
   opt.log = [](const std::string& m) { std::cerr << "demo: " << m << std::endl; };
+  ThrowIfInvalidOptions(opt.Validate(), {{"num_cases", "--cases"},
+                                         {"video.frames_per_segment", "--frames"},
+                                         {"width", "--width"},
+                                         {"height", "--height"},
+                                         {"video.render.noise_sigma", "--noise"},
+                                         {"video.render.supersample", "--supersample"},
+                                         {"video.video_file", "--video"},
+                                         {"mass_kg", "--mass-kg"},
+                                         {"foot_tag_size_m", "--foot-tag-mm"},
+                                         {"out_dir", "--out"}});
   return opt;
 }
 

@@ -143,6 +143,8 @@ CompensationTableOptions TableOptions(const CompensateArgs& a) {
   to.samples_per_phase = a.samples_per_phase;
   to.online = a.online;
   to.tick_s = a.tick_s;
+  ThrowIfInvalidOptions(to.Validate(),
+                        {{"samples_per_phase", "--samples-per-phase"}, {"tick_s", "--tick"}});
   return to;
 }
 
@@ -219,6 +221,8 @@ int RunSimulate(const SimulateArgs& a) {
   so.table.samples_per_phase = a.samples_per_phase;
   so.tick_s = a.tick_s;
   so.fgc_enabled = !a.no_fgc;
+  ThrowIfInvalidOptions(so.Validate(),
+                        {{"tick_s", "--tick"}, {"table.samples_per_phase", "--samples-per-phase"}});
   const SimulationResult res = ValueOrThrow(SimulateGait(r, g, so));
   const std::string csv = dir + "/fgc_simulate.csv";
   outputs.Writing([&] { util::ThrowIfError(util::WriteFileAtomic(csv, res.Csv())); });
@@ -284,6 +288,10 @@ SweepOptions MakeSweepOptions(const SweepArgs& a) {
   so.dm_max_m = rg[1] * 1e-3;
   so.num_points = a.points;
   so.swing_leg = a.swing;
+  ThrowIfInvalidOptions(so.Validate(), {{"s_values[]", "--s-values"},
+                                        {"dm_min_m, dm_max_m", "--dm-range-mm"},
+                                        {"num_points", "--points"},
+                                        {"swing_leg", "--swing"}});
   return so;
 }
 

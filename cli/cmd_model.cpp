@@ -225,6 +225,7 @@ int RunSag(const SagArgs& a) {
   const model::SagProblem prob = SagProblemFromFlags(a, r);
   model::SagOptions opt;
   opt.climbing_angle_rad = a.angle_deg / util::kDegPerRad;
+  ThrowIfInvalidOptions(opt.Validate(), {{"climbing_angle_rad", "--angle-deg"}});
   auto res = model::SolveSag(r, prob, opt);
   if (!res.ok()) {
     if (a.json) PrintJson({{"converged", false}, {"status", res.status().ToString()}});

@@ -71,6 +71,12 @@ int FourccFor(const std::string& path) {
                    "'");
 }
 
+vision::PointOverlayOptions OverlayOptionsFrom(const PointsArgs& a) {
+  vision::PointOverlayOptions oo;
+  oo.trail_frames = a.trail_frames;
+  return oo;
+}
+
 // Writes the overlay video to `path` (the staged temporary of --overlay).
 void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double fps,
                   const std::string& path) {
@@ -83,8 +89,7 @@ void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double
                          true);
   if (!writer.isOpened())
     throw util::Error(a.overlay + ": cannot open the overlay video for writing");
-  vision::PointOverlayOptions oo;
-  oo.trail_frames = a.trail_frames;
+  const vision::PointOverlayOptions oo = OverlayOptionsFrom(a);
   util::Progress progress("overlay", static_cast<std::size_t>(tracks.num_frames()));
   vision::Frame f;
   std::size_t done = 0;
@@ -113,11 +118,23 @@ std::vector<vision::PointSeed> SeedsFromArgs(const PointsArgs& a) {
   if (a.fps != 0 && !(a.fps >= vision::kMinFps && a.fps <= vision::kMaxFps))
     throw UsageError("--fps: expected 0 (from the file) or 0.001..1e6 frames/s, got " +
                      util::FormatDouble(a.fps));
-  if (a.trail_frames < 0) throw UsageError("--trail-frames: must be >= 0");
+  ThrowIfInvalidOptions(OverlayOptionsFrom(a).Validate(), {{"trail_frames", "--trail-frames"}});
   if (!a.overlay.empty()) FourccFor(a.overlay);  // reject a bad name before the work
   CheckOutputsAreNotInputs(
       {{"video", a.video}},
       {{"--out", a.out}, {"--overlay", a.overlay}, {"--diag", a.diag}, {"--plot", a.plot}});
+  ThrowIfInvalidOptions(a.opt.Validate(),
+                        {{"lk_window_px", "--window-px"},
+                         {"lk_pyramid_levels", "--levels"},
+                         {"fb_max_error_px", "--fb-max-px"},
+                         {"template_half_px", "--template-half-px"},
+                         {"anchor_min_corr", "--anchor-min-corr"},
+                         {"anchor_max_correction_px", "--max-correction-px"},
+                         {"lost_corr", "--lost-corr"},
+                         {"reacquire_radius_px", "--reacquire-radius-px"},
+                         {"reacquire_growth_px_per_frame", "--reacquire-growth-px"},
+                         {"reacquire_max_radius_px", "--reacquire-max-radius-px"},
+                         {"reacquire_min_corr", "--reacquire-min-corr"}});
   util::Status st = vision::PointTracker::Check(a.opt, seeds, a.first, a.last);
   if (!st.ok())
     throw UsageError(st.message() + " (check --seed, --first, --last and the tuning flags)");

@@ -31,9 +31,9 @@ calib::SegmentOptions SegmentOptionsFromArgs(const SegmentArgs& a) {
   if (a.foot_tag < 0) throw UsageError("--foot-tag: required (id of the tag on the foot)");
   opt.foot_tag_id = a.foot_tag;
   if (!a.body_tags.empty()) opt.body_tag_ids = ParseIdsFlag("--body-tags", a.body_tags);
-  if (!(opt.still_px > 0)) throw UsageError("--still-px: expected > 0 px");
-  if (opt.min_frames < 1) throw UsageError("--min-frames: expected >= 1");
-  if (opt.trim_frames < 0) throw UsageError("--trim-frames: expected >= 0");
+  ThrowIfInvalidOptions(opt.Validate(), {{"still_px", "--still-px"},
+                                         {"min_frames", "--min-frames"},
+                                         {"trim_frames", "--trim-frames"}});
   return opt;
 }
 

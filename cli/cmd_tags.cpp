@@ -45,6 +45,11 @@ vision::TagSheetOptions SheetOptionsFromArgs(const TagSheetArgs& a) {
   if (!vision::IsSupportedTagFamily(a.family))
     throw UsageError("--family: unknown tag family '" + a.family + "'");
   if (!(a.size_mm > 0)) throw UsageError("--tag-size-mm: must be positive");
+  ThrowIfInvalidOptions(o.Validate(), {{"page_width_m", "--page"},
+                                       {"page_height_m", "--page"},
+                                       {"margin_m", "--margin-mm"},
+                                       {"gap_m", "--gap-mm"},
+                                       {"ruler_m", "--page"}});
   return o;
 }
 

@@ -58,7 +58,9 @@ vision::VideoSource OpenSource(const std::string& path, const SourceArgs& a) {
   o.first_frame = a.first;
   o.last_frame = a.last;
   o.grey = true;
-  if (a.last >= 0 && a.last < a.first) throw UsageError("--last-frame: must be >= --first-frame");
+  ThrowIfInvalidOptions(
+      o.Validate(),
+      {{"fps", "--fps"}, {"first_frame", "--first-frame"}, {"last_frame", "--last-frame"}});
   if (a.fps != 0 && !(a.fps >= vision::kMinFps && a.fps <= vision::kMaxFps))
     throw UsageError("--fps: expected 0 (from the video) or 0.001..1e6 frames/s, got " +
                      util::FormatDouble(a.fps));
@@ -118,6 +120,14 @@ vision::TagTrackerOptions TrackerOptions(const TrackArgs& a) {
   opt.roi_redetect = !a.no_roi;
   opt.detector.subpixel_refine = !a.no_subpixel;
   opt.detector.refine_edges = !a.no_refine_edges;
+  ThrowIfInvalidOptions(opt.Validate(), {{"detector.family", "--family"},
+                                         {"detector.quad_decimate", "--decimate"},
+                                         {"detector.quad_sigma", "--quad-sigma"},
+                                         {"detector.threads", "--threads"},
+                                         {"detector.min_margin", "--min-margin"},
+                                         {"tag_size_m", "--tag-size-mm"},
+                                         {"tag_size_by_id_m", "--tag-size"},
+                                         {"full_frame_interval", "--full-frame-every"}});
   return opt;
 }
 
@@ -331,8 +341,14 @@ int RunSynth(const SynthArgs& a) {
   vision::SynthScene scene = ValueOrThrow(vision::LoadSynthScene(a.scene));
   const std::string truth = a.truth.empty() ? Beside(a.out, "_truth.csv") : a.truth;
   CheckOutputsAreNotInputs({{"--scene", a.scene}}, {{"--out", a.out}, {"--truth", truth}});
-  util::Status s = a.opt.render.Validate();
-  if (!s.ok()) throw UsageError(s.message());
+  ThrowIfInvalidOptions(a.opt.Validate(), {{"codec", "--codec"},
+                                           {"render.noise_sigma", "--noise-sigma"},
+                                           {"render.blur_sigma_px", "--blur-sigma-px"},
+                                           {"render.supersample", "--supersample"},
+                                           {"render.black_level", "--black-level"},
+                                           {"render.white_level", "--white-level"},
+                                           {"render.background_level", "--background-level"},
+                                           {"render.white_border_cells", "--border-cells"}});
   PrintJson(vision::ToJson(ValueOrThrow(vision::WriteSynthVideo(scene, a.opt, a.out, truth))));
   return 0;
 }
@@ -397,6 +413,9 @@ int RunCalibrate(const CalibArgs& a) {
   vision::CalibrationBoard board = ValueOrThrow(vision::LoadBoard(a.board));
   vision::CameraCalibrationOptions opt = a.opt;
   opt.fix_k3 = !a.k3;
+  ThrowIfInvalidOptions(opt.Validate(), {{"frame_step", "--step"},
+                                         {"max_views", "--max-views"},
+                                         {"min_points_per_view", "--min-points"}});
   vision::VideoSource src = OpenSource(a.input, a.src);
   vision::CameraCalibrationSummary sum = ValueOrThrow(vision::CalibrateCamera(&src, board, opt));
   util::ThrowIfError(vision::SaveCalibration(a.out, sum));

@@ -134,6 +134,9 @@ calib::WalkFitOptions FitOptions(const WalkArgs& a) {
   o.fit_mount_yaw = a.fit_mount_yaw;
   o.mount_yaw_rad = a.mount_yaw_deg / util::kDegPerRad;
   o.fit_phase_shift = !a.no_phase_shift;
+  ThrowIfInvalidOptions(o.Validate(), {{"model.table.samples_per_phase", "--samples-per-phase"},
+                                       {"loss_scale_deg", "--loss-scale-deg"},
+                                       {"mount_yaw_rad", "--mount-yaw-deg"}});
   return o;
 }
 
@@ -149,6 +152,8 @@ Loaded Load(const WalkArgs& a, const calib::WalkFitOptions& fo) {
   ao.zero_rest = !a.no_rest_zeroing;
   an::PhaseFoldOptions po;
   po.bins = a.bins;
+  ThrowIfInvalidOptions(ao.Validate(), {{"period_s", "--period"}});
+  ThrowIfInvalidOptions(po.Validate(), {{"bins", "--bins"}});
   double period_sum = 0;
   util::Progress progress("fold", a.imu.size(), "logs");
   for (std::size_t k = 0; k < a.imu.size(); ++k) {

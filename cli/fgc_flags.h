@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "fgc/compensator.h"
 #include "fgc/force_distribution.h"
@@ -43,6 +44,10 @@ struct QpFlags {
     o.alpha = alpha;
     o.lower_N.setConstant(-bound_N);
     o.upper_N.setConstant(bound_N);
+    ThrowIfInvalidOptions(o.Validate(), {{"climbing_angle_rad", "--angle-deg"},
+                                         {"S", "--s"},
+                                         {"alpha", "--alpha"},
+                                         {"lower_N, upper_N", "--bound"}});
     return o;
   }
 };
@@ -85,6 +90,11 @@ struct GaitFlags {
     o.body_velocity_mps = velocity_mm_s * 1e-3;
     o.step_length_m = step_length_mm * 1e-3;
     o.step_height_m = step_height_mm * 1e-3;
+    ThrowIfInvalidOptions(o.Validate(), {{"period_s", "--period"},
+                                         {"duty_factor", "--duty"},
+                                         {"body_velocity_mps", "--velocity-mm-s"},
+                                         {"step_length_m", "--step-length-mm"},
+                                         {"step_height_m", "--step-height-mm"}});
     std::vector<std::string> names;
     for (const auto& leg : robot.legs) names.push_back(leg.name);
     auto g = Gait::Create(o, names, NominalFeet(robot));

@@ -62,7 +62,8 @@ OptionsCheck& OptionsCheck::InRange(const char* field, double value, double lo, 
 }
 
 OptionsCheck& OptionsCheck::AtLeast(const char* field, std::int64_t value, std::int64_t min) {
-  if (ok() && value < min) Fail(field, "an integer >= " + std::to_string(min), std::to_string(value));
+  if (ok() && value < min)
+    Fail(field, "an integer >= " + std::to_string(min), std::to_string(value));
   return *this;
 }
 
@@ -81,7 +82,8 @@ OptionsCheck& OptionsCheck::That(bool condition, const char* field, const std::s
 }
 
 OptionsCheck& OptionsCheck::Nested(const char* field, const Status& nested) {
-  if (ok() && !nested.ok()) status_ = Status(nested.code(), std::string(field) + "." + nested.message());
+  if (ok() && !nested.ok())
+    status_ = Status(nested.code(), std::string(field) + "." + nested.message());
   return *this;
 }
 

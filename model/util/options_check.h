@@ -32,8 +32,7 @@ class OptionsCheck {
                         const char* unit = "");
   // Integer fields: value >= min / lo <= value <= hi.
   OptionsCheck& AtLeast(const char* field, std::int64_t value, std::int64_t min);
-  OptionsCheck& IntInRange(const char* field, std::int64_t value, std::int64_t lo,
-                           std::int64_t hi);
+  OptionsCheck& IntInRange(const char* field, std::int64_t value, std::int64_t lo, std::int64_t hi);
   // Free-form rule: fails with "<field>: expected <expected>, got <got>" when !ok.
   OptionsCheck& That(bool ok, const char* field, const std::string& expected,
                      const std::string& got);
@@ -43,7 +42,7 @@ class OptionsCheck {
   bool ok() const { return status_.ok(); }
   const Status& status() const& { return status_; }
   Status status() && { return std::move(status_); }
-  operator Status() const& { return status_; }  // NOLINT: return the check from Validate()
+  operator Status() const& { return status_; }         // NOLINT: return the check from Validate()
   operator Status() && { return std::move(status_); }  // NOLINT
 
  private:

@@ -1,7 +1,7 @@
-// Every Options struct of the toolkit validates itself (issue 15 item 5): the defaults pass, and one
-// broken field per row fails with "<field>: expected <rule>, got <value>" naming that field. Then
-// each solver is checked to call Validate() first: the broken options come back as its error (or,
-// for constructors, as a programmer-error exception) before any work.
+// Every Options struct of the toolkit validates itself (issue 15 item 5): the defaults pass, and
+// one broken field per row fails with "<field>: expected <rule>, got <value>" naming that field.
+// Then each solver is checked to call Validate() first: the broken options come back as its error
+// (or, for constructors, as a programmer-error exception) before any work.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,14 +135,16 @@ std::vector<OptionsCase> AllCases() {
           "CompensationTableNested", [](auto& o) { o.compensator.forces.payload_kg = -1; },
           "compensator.forces.payload_kg: expected a finite value >= 0 kg, got -1"),
       Case<GaitOptions>(
-          "Gait", [](auto& o) { o.duty_factor = 1.0; }, "duty_factor: expected a stance fraction < 1"),
+          "Gait", [](auto& o) { o.duty_factor = 1.0; },
+          "duty_factor: expected a stance fraction < 1"),
       Case<SimulationOptions>(
           "Simulation", [](auto& o) { o.tick_s = 0; },
           "tick_s: expected a finite value > 0 s, got 0"),
       Case<SweepOptions>(
           "Sweep", [](auto& o) { o.dm_max_m = -0.05; }, "dm_min_m, dm_max_m: expected dm_min_m"),
       Case<analysis::AttitudeOptions>(
-          "Attitude", [](auto& o) { o.period_max_s = 5.0; }, "period_max_s: expected a finite period"),
+          "Attitude", [](auto& o) { o.period_max_s = 5.0; },
+          "period_max_s: expected a finite period"),
       Case<analysis::DisplacementOptions>(
           "Displacement", [](auto& o) { o.spread_high_percent = 101; },
           "spread_high_percent: expected a value in [0, 100] %, got 101"),
@@ -218,7 +220,9 @@ std::vector<OptionsCase> AllCases() {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllOptions, OptionsValidate, ::testing::ValuesIn(AllCases()),
-                         [](const ::testing::TestParamInfo<OptionsCase>& p) { return p.param.name; });
+                         [](const ::testing::TestParamInfo<OptionsCase>& p) {
+                           return p.param.name;
+                         });
 
 // SegmentOptions has a required field: its default fails, naming it.
 TEST(OptionsValidate, SegmentFootTagIsRequired) {
@@ -320,10 +324,10 @@ TEST(SolversValidateFirst, VisionAndAnalysis) {
 
   vision::TagGroupOptions go;
   go.layout_frames = -1;
-  ExpectNames(vision::ComputeGroupPoses({}, vision::CameraModel{}, vision::TagTrackerOptions{}, {},
-                                        go)
-                  .status(),
-              "layout_frames");
+  ExpectNames(
+      vision::ComputeGroupPoses({}, vision::CameraModel{}, vision::TagTrackerOptions{}, {}, go)
+          .status(),
+      "layout_frames");
 
   vision::AprilTagDetectorOptions d;
   d.max_bits_corrected = 4;

@@ -292,7 +292,7 @@ TEST(Reliability, TrackLastBeforeFirstFrame) {
   Scratch s("rel_range_flags");
   const CliResult r = Fgc("track " + Q(s.in("x.avi")) + " --first-frame 5 --last-frame 2 --out " +
                           Q(s.out("t.csv")));
-  ExpectError(r, 2, {"--last-frame", "must be >= --first-frame"});
+  ExpectError(r, 2, {"--last-frame: expected -1 (to the end) or a frame >= first_frame 5, got 2"});
   ExpectNoOutput(s.out());
 }
 
@@ -1134,13 +1134,17 @@ TEST(Reliability, CalibrateBadLossFlag) {
   Scratch s("rel_loss");
   ExpectError(Fgc("calibrate --experiment x.yaml --out " + Q(s.out("o.yaml")) + " --loss foo"), 2,
               {"--loss", "expected huber, cauchy or none", "foo"});
+  // Options::Validate() failures name the flag and the field (cli::ThrowIfInvalidOptions).
+  ExpectError(
+      Fgc("calibrate --experiment x.yaml --out " + Q(s.out("o.yaml")) + " --loss-scale-mm -0.5"), 2,
+      {"--loss-scale-mm: expected a finite value > 0 mm, got -0.5 (option loss_scale_mm)"});
   ExpectNoOutput(s.out());
 }
 
 TEST(Reliability, PlanExperimentZeroCases) {
   Scratch s("rel_plan");
   ExpectError(Fgc("plan-experiment --cases 0 --out " + Q(s.out("plan.yaml"))), 2,
-              {"--cases: expected >= 1"});
+              {"--cases: expected an integer >= 1, got 0 (option num_cases)"});
   ExpectNoOutput(s.out());
 }
 
