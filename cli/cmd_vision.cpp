@@ -127,7 +127,8 @@ vision::TagTrackerOptions TrackerOptions(const TrackArgs& a) {
                                          {"detector.min_margin", "--min-margin"},
                                          {"tag_size_m", "--tag-size-mm"},
                                          {"tag_size_by_id_m", "--tag-size"},
-                                         {"full_frame_interval", "--full-frame-every"}});
+                                         {"full_frame_interval", "--full-frame-every"},
+                                         {"prefetch_frames", "--prefetch"}});
   return opt;
 }
 
@@ -321,6 +322,10 @@ void RegisterTrack(CLI::App& app, Context& ctx) {
   sub->add_flag("--no-subpixel", a->no_subpixel,
                 "Disable the sub-pixel edge fit (library corners only)");
   sub->add_flag("--no-roi", a->no_roi, "Search every frame whole (no ROI re-detection)");
+  sub->add_option("--prefetch", a->opt.prefetch_frames,
+                  "Frames decoded ahead on a second thread, overlapping decoding and detection "
+                  "(0 = decode on the tracking thread; same results)")
+      ->capture_default_str();
   sub->add_option("--full-frame-every", a->opt.full_frame_interval,
                   "Also search the whole frame every N frames to pick up new tags (0 = only when a "
                   "tag is lost)")

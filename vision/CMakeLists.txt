@@ -14,9 +14,11 @@ add_library(fgc_vision
   point_synth.cpp
   tag_sheet.cpp
   summary_json.cpp
+  frame_prefetch.cpp
 )
 add_library(fgc::vision ALIAS fgc_vision)
 # Only the shared utilities of model/ (fgc::util): vision knows nothing of robots.
+find_package(Threads REQUIRED)
 target_link_libraries(fgc_vision PUBLIC fgc::util Eigen3::Eigen ${OpenCV_LIBS} apriltag::apriltag
-  PRIVATE yaml-cpp fgc_warnings)
+  Threads::Threads PRIVATE yaml-cpp fgc_warnings)
 target_include_directories(fgc_vision PUBLIC ${OpenCV_INCLUDE_DIRS})

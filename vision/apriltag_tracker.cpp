@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iterator>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -15,6 +16,7 @@
 #include "model/util/csv.h"
 #include "model/util/options_check.h"
 #include "model/util/progress.h"
+#include "vision/frame_prefetch.h"
 #include "vision/pose.h"
 #include "vision/synth.h"
 
@@ -39,7 +41,8 @@ util::Status TagTrackerOptions::Validate() const {
   return check.NonNegative("roi_grow", roi_grow)
       .AtLeast("roi_min_pad_px", roi_min_pad_px, 0)
       .AtLeast("full_frame_interval", full_frame_interval, 0)
-      .AtLeast("lost_search_frames", lost_search_frames, 0);
+      .AtLeast("lost_search_frames", lost_search_frames, 0)
+      .IntInRange("prefetch_frames", prefetch_frames, 0, 64);
 }
 
 double EstimateTagPose(const CameraModel& camera, const std::array<cv::Point2d, 4>& corners_px,
@@ -197,11 +200,14 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
   TrackSummary sum;
   util::Progress bar("track", static_cast<size_t>(source->range_frame_count()));
   if (!progress) bar.set_enabled(false);
+  std::optional<FramePrefetcher> prefetch;
+  if (options.prefetch_frames > 0)
+    prefetch.emplace(source, static_cast<std::size_t>(options.prefetch_frames));
   Frame f;
   cv::Mat grey;
   size_t done = 0;
   while (true) {
-    s = source->Read(&f);
+    s = prefetch ? prefetch->Next(&f) : source->Read(&f);
     if (s.code() == util::StatusCode::kNotFound) break;
     FGC_RETURN_IF_ERROR(s);
     if (f.image.channels() == 1)

@@ -43,6 +43,9 @@ struct TagTrackerOptions {
   // A tag seen within this many frames but missing now counts as lost: the
   // whole frame is searched until it is found again or the time runs out.
   int lost_search_frames = 30;
+  // TrackVideo: frames decoded ahead on a second thread (vision/frame_prefetch.h), so decoding
+  // overlaps detection; 0 = decode in the calling thread. Results are the same either way.
+  int prefetch_frames = 4;
   // Tags to keep (empty = all).
   std::vector<int> only_ids;
 

@@ -15,3 +15,4 @@ fgc_add_benchmark(bench_point_tracker SOURCES bench_point_tracker.cpp LIBS fgc::
 find_package(ZLIB REQUIRED)
 fgc_add_test(test_tag_sheet SOURCES test_tag_sheet.cpp LIBS fgc::vision ZLIB::ZLIB)
 fgc_add_test(test_vision_geometry SOURCES test_geometry.cpp LIBS fgc::vision)
+fgc_add_benchmark(bench_pipeline SOURCES bench_pipeline.cpp LIBS fgc::vision)

@@ -91,6 +91,24 @@ TEST(Synth, VideoTracksBackToGroundTruth) {
     auto ts = TrackVideo(&*src, to, &rows, false);
     ASSERT_TRUE(ts.ok()) << ts.status().message();
     ASSERT_EQ(rows.size(), 32u) << out;
+    {
+      // Decoding on the calling thread (no prefetch) gives the same rows to the last bit.
+      auto src0 = VideoSource::Open(out, so);
+      ASSERT_TRUE(src0.ok());
+      TagTrackerOptions to0 = to;
+      to0.prefetch_frames = 0;
+      std::vector<TagObservation> rows0;
+      ASSERT_TRUE(TrackVideo(&*src0, to0, &rows0, false).ok());
+      ASSERT_EQ(rows0.size(), rows.size());
+      for (size_t i = 0; i < rows.size(); ++i) {
+        EXPECT_EQ(rows0[i].frame, rows[i].frame);
+        for (int k = 0; k < 4; ++k) {
+          EXPECT_EQ(rows0[i].detection.corners_px[k].x, rows[i].detection.corners_px[k].x);
+          EXPECT_EQ(rows0[i].detection.corners_px[k].y, rows[i].detection.corners_px[k].y);
+        }
+        EXPECT_TRUE(rows0[i].camera_T_tag.matrix() == rows[i].camera_T_tag.matrix());
+      }
+    }
     const bool lossless = out.find(".avi") == std::string::npos;
     double ss = 0, tmax = 0;
     for (size_t i = 0; i < rows.size(); ++i) {

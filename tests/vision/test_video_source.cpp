@@ -1,5 +1,6 @@
 // VideoSource: videos and image folders, frame ranges, and the errors for
 // missing, non-video, truncated and unreadable inputs.
+#include "vision/frame_prefetch.h"
 #include "vision/video_source.h"
 
 #include <gtest/gtest.h>
@@ -151,6 +152,63 @@ TEST(VideoSource, TruncatedVideoNamesFileAndFrame) {
   ASSERT_EQ(s.code(), util::StatusCode::kIoError) << s.message() << " after " << n << " frames";
   EXPECT_NE(s.message().find("cut.avi"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("frame " + std::to_string(n)), std::string::npos) << s.message();
+  fs::remove_all(dir);
+}
+
+// The prefetcher hands out exactly what Read() gives in a loop: same frames, indices, times and
+// pixels, then the same final status (end of range, or the truncation error naming the frame);
+// for every queue size, and without hanging when the consumer stops early.
+TEST(FramePrefetcher, SameFramesAndStatusAsRead) {
+  std::string dir = TempDir("prefetch");
+  const std::string path = WriteMjpg(dir, 30, 25.0);
+  const std::string cut = dir + "/cut.avi";
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes(fs::file_size(path) / 2, '\0');
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(cut, std::ios::binary) << bytes;
+  }
+  for (const std::string& file : {path, cut}) {
+    VideoSourceOptions opt;
+    opt.first_frame = 2;
+    opt.grey = true;
+    std::vector<Frame> direct;
+    util::Status direct_end;
+    {
+      auto src = VideoSource::Open(file, opt);
+      ASSERT_TRUE(src.ok()) << src.status().message();
+      Frame f;
+      while ((direct_end = src->Read(&f)).ok())
+        direct.push_back(Frame{f.image.clone(), f.index, f.time_s});
+    }
+    ASSERT_GT(direct.size(), file == path ? 5u : 0u);
+    for (std::size_t capacity : {1u, 3u, 64u}) {
+      auto src = VideoSource::Open(file, opt);
+      ASSERT_TRUE(src.ok());
+      FramePrefetcher pre(&*src, capacity);
+      Frame f;
+      std::size_t n = 0;
+      util::Status end;
+      while ((end = pre.Next(&f)).ok()) {
+        ASSERT_LT(n, direct.size());
+        EXPECT_EQ(f.index, direct[n].index);
+        EXPECT_EQ(f.time_s, direct[n].time_s);
+        EXPECT_EQ(cv::norm(f.image, direct[n].image, cv::NORM_INF), 0.0) << "frame " << f.index;
+        ++n;
+      }
+      EXPECT_EQ(n, direct.size()) << file << " capacity " << capacity;
+      EXPECT_EQ(end.code(), direct_end.code());
+      EXPECT_EQ(end.message(), direct_end.message());
+      EXPECT_EQ(pre.Next(&f).code(), direct_end.code());  // stays at the end
+    }
+    {
+      auto src = VideoSource::Open(file, opt);
+      ASSERT_TRUE(src.ok());
+      FramePrefetcher pre(&*src, 2);
+      Frame f;
+      ASSERT_TRUE(pre.Next(&f).ok());  // consumer stops here: the destructor must not hang
+    }
+  }
   fs::remove_all(dir);
 }
 

@@ -1,0 +1,150 @@
+// The whole tracking pipeline on MJPG video files, per resolution: decode only (VideoSource,
+// grey) against TrackVideo (decode + AprilTag detection + sub-pixel fit + pose), with the decoder
+// on its own thread (prefetch, the default) and on the calling thread. Issue 16 target 1 asks for
+// track >= 0.9x decode.
+//
+//   bench_pipeline                      (all; the videos are rendered once into $TMPDIR)
+//   bench_pipeline --benchmark_filter=1080
+//
+// Counters: fps (frames/s of the run), track_over_decode (track fps / decode fps of the same
+// file, measured in the same process just before).
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "vision/apriltag_tracker.h"
+#include "vision/pose.h"
+#include "vision/synth.h"
+#include "vision/video_source.h"
+
+namespace fgc::vision {
+namespace {
+
+constexpr int kFrames = 90;  // 3 s at 30 fps
+
+struct Resolution {
+  int width, height;
+};
+const Resolution kResolutions[] = {{1280, 720}, {1920, 1080}, {3840, 2160}};
+
+Resolution ByHeight(int64_t height) {
+  for (const Resolution& r : kResolutions)
+    if (r.height == height) return r;
+  return kResolutions[0];
+}
+
+CameraModel Camera(const Resolution& r) { return CameraModel::FromFov(r.width, r.height, 60); }
+
+// Six 20-30 mm tags at ~300 mm (about 100-170 px at 1080p), moving slowly like feet on a bench.
+std::vector<TagPlacement> Tags(int frame) {
+  std::vector<TagPlacement> tags;
+  const double t = frame / 30.0;
+  for (int i = 0; i < 6; ++i) {
+    const double x = -120 + 48 * i + 3 * std::sin(t + i), y = (i % 2 ? 35 : -40);
+    tags.push_back({i, 0.020 + 0.002 * i,
+                    PoseFromRvecTvec({0.2 * std::sin(i + 0.3 * t), 0.25 * std::cos(i), 0.4 * i},
+                                     {x * 1e-3, y * 1e-3, (300 + 5 * i) * 1e-3})});
+  }
+  return tags;
+}
+
+TagTrackerOptions TrackerOptions(const Resolution& r, int prefetch) {
+  TagTrackerOptions o;
+  for (int i = 0; i < 6; ++i) o.tag_size_by_id_m[i] = 0.020 + 0.002 * i;
+  o.camera = Camera(r);
+  o.prefetch_frames = prefetch;
+  return o;
+}
+
+// Rendered once per resolution (supersample 2: the benchmark needs realistic frames, not
+// the renderer's best anti-aliasing) and kept in the temp folder for later runs.
+std::string Video(const Resolution& r) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("fgc_bench_pipeline_" + std::to_string(r.width) +
+                                                 "x" + std::to_string(r.height) + "_v1.avi"))
+          .string();
+  if (std::filesystem::exists(path)) return path;
+  SynthScene scene;
+  scene.camera = Camera(r);
+  scene.fps = 30;
+  for (int f = 0; f < kFrames; ++f) scene.frames.push_back(Tags(f));
+  SynthVideoOptions vo;
+  vo.render.supersample = 2;
+  vo.progress = false;
+  const std::string truth = path + ".truth." + std::to_string(::getpid()) + ".csv";
+  auto sum = WriteSynthVideo(scene, vo, path, truth);
+  std::filesystem::remove(truth);
+  if (!sum.ok()) return "";
+  return path;
+}
+
+std::map<int, double>& DecodeFps() {
+  static std::map<int, double> fps;  // by height
+  return fps;
+}
+
+void BM_Decode(benchmark::State& state) {
+  const Resolution r = ByHeight(state.range(0));
+  const std::string path = Video(r);
+  if (path.empty()) return state.SkipWithError("could not render the video");
+  int64_t frames = 0;
+  double seconds = 0;
+  for (auto _ : state) {
+    VideoSourceOptions so;
+    so.grey = true;
+    auto src = VideoSource::Open(path, so);
+    if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
+    const auto t0 = std::chrono::steady_clock::now();
+    Frame f;
+    while (src->Read(&f).ok()) ++frames;
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double fps = static_cast<double>(frames) / seconds;
+  DecodeFps()[r.height] = fps;
+  state.counters["fps"] = fps;
+}
+
+void Track(benchmark::State& state, int prefetch) {
+  const Resolution r = ByHeight(state.range(0));
+  const std::string path = Video(r);
+  if (path.empty()) return state.SkipWithError("could not render the video");
+  int64_t frames = 0;
+  double seconds = 0;
+  for (auto _ : state) {
+    auto src = VideoSource::Open(path);
+    if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
+    std::vector<TagObservation> rows;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto sum = TrackVideo(&*src, TrackerOptions(r, prefetch), &rows, false);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!sum.ok()) return state.SkipWithError(sum.status().message().c_str());
+    if (rows.size() != 6u * kFrames) return state.SkipWithError("not every tag tracked");
+    frames += kFrames;
+  }
+  const double fps = static_cast<double>(frames) / seconds;
+  state.counters["fps"] = fps;
+  if (DecodeFps().count(r.height))
+    state.counters["track_over_decode"] = fps / DecodeFps()[r.height];
+}
+void BM_TrackPrefetch(benchmark::State& state) { Track(state, 4); }
+void BM_TrackSerial(benchmark::State& state) { Track(state, 0); }
+
+void Resolutions(benchmark::internal::Benchmark* b) {
+  b->ArgName("height")->Arg(720)->Arg(1080)->Arg(2160)->Unit(benchmark::kMillisecond);
+  b->UseRealTime();
+  b->Iterations(2);
+}
+BENCHMARK(BM_Decode)->Apply(Resolutions);
+BENCHMARK(BM_TrackPrefetch)->Apply(Resolutions);
+BENCHMARK(BM_TrackSerial)->Apply(Resolutions);
+
+}  // namespace
+}  // namespace fgc::vision
+
+BENCHMARK_MAIN();
