@@ -7,13 +7,12 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/videoio.hpp>
-
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
 #include "model/util/progress.h"
+#include "vision/media_io.h"
 #include "vision/point_overlay.h"
 #include "vision/point_tracker.h"
 #include "vision/summary_json.h"
@@ -60,13 +59,13 @@ vision::PointSeed ParseSeed(const std::string& text) {
   return {static_cast<int64_t>(f), x, y};
 }
 
-int FourccFor(const std::string& path) {
+// The FourCC of the overlay's codec, from the file name.
+std::string FourccFor(const std::string& path) {
   auto ends = [&](const std::string& e) {
     return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
   };
-  if (ends(".avi") || ends(".AVI")) return cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  if (ends(".mp4") || ends(".MP4") || ends(".m4v") || ends(".mov"))
-    return cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+  if (ends(".avi") || ends(".AVI")) return "MJPG";
+  if (ends(".mp4") || ends(".MP4") || ends(".m4v") || ends(".mov")) return "mp4v";
   throw UsageError("--overlay: expected a .avi (MJPG) or .mp4 (mp4v) file name, got '" + path +
                    "'");
 }
@@ -79,10 +78,11 @@ void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double
   vo.first_frame = tracks.first_frame;
   vo.last_frame = tracks.first_frame + tracks.num_frames() - 1;
   vision::VideoSource src = util::ValueOrThrow(vision::VideoSource::Open(a.video, vo));
-  cv::VideoWriter writer(path, FourccFor(a.overlay), fps, cv::Size(src.width(), src.height()),
-                         true);
-  if (!writer.isOpened())
-    throw util::Error(a.overlay + ": cannot open the overlay video for writing");
+  const vision::MediaIo* media = util::ValueOrThrow(vision::Media());
+  std::unique_ptr<vision::VideoWriter> writer =
+      media->OpenVideoWriter(path, vision::VideoBackend::kAny, FourccFor(a.overlay), fps,
+                             cv::Size(src.width(), src.height()), true);
+  if (!writer) throw util::Error(a.overlay + ": cannot open the overlay video for writing");
   vision::PointOverlayOptions oo;
   oo.trail_frames = a.trail_frames;
   util::Progress progress("overlay", static_cast<std::size_t>(tracks.num_frames()));
@@ -93,11 +93,11 @@ void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double
     if (st.code() == util::StatusCode::kNotFound) break;
     if (!st.ok()) throw util::Error(st.message());  // (the OutputSet removes the file)
     vision::DrawPointOverlay(tracks, f.index, oo, &f.image);
-    writer.write(f.image);
+    writer->Write(f.image);
     progress.Update(++done);
   }
   progress.Finish();
-  writer.release();
+  writer->Close();
   // A nearly full disk leaves an unplayable mp4 ("moov atom not found") without an error.
   util::ThrowIfError(
       vision::CheckVideoReadsBack(path, static_cast<int64_t>(done), a.overlay,

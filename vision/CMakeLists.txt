@@ -14,9 +14,24 @@ add_library(fgc_vision
   point_synth.cpp
   tag_sheet.cpp
   summary_json.cpp
+  media_io.cpp
 )
 add_library(fgc::vision ALIAS fgc_vision)
 # Only the shared utilities of model/ (fgc::util): vision knows nothing of robots.
-target_link_libraries(fgc_vision PUBLIC fgc::util Eigen3::Eigen ${OpenCV_LIBS} apriltag::apriltag
-  PRIVATE yaml-cpp fgc_warnings)
+# Only the OpenCV modules the code calls: core, imgproc, calib3d (PnP, calibration) and video
+# (optical flow). Not videoio / imgcodecs: with FFmpeg, GDAL, HDF5, GDCM and the image codecs
+# they are ~200 shared libraries that every process would load and relocate at start-up (0.25 s,
+# ~50 MB). Video and image files go through vision/media_io.h to the plugin below instead.
+target_link_libraries(fgc_vision PUBLIC fgc::util Eigen3::Eigen opencv_core opencv_imgproc
+  opencv_calib3d opencv_video apriltag::apriltag PRIVATE yaml-cpp ${CMAKE_DL_LIBS} fgc_warnings)
 target_include_directories(fgc_vision PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# libfgc_media.so: vision/media_io.h on videoio + imgcodecs, loaded by vision::Media() with
+# dlopen from the folder of the running executable, so it is built into bin/ next to fgc, the
+# tests and the benchmarks. Built with every program that links fgc::vision.
+add_library(fgc_media MODULE media_plugin.cpp)
+target_include_directories(fgc_media PRIVATE ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(fgc_media PRIVATE opencv_core opencv_imgcodecs opencv_videoio fgc_warnings)
+set_target_properties(fgc_media PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+  CXX_VISIBILITY_PRESET hidden)
+add_dependencies(fgc_vision fgc_media)

@@ -11,9 +11,7 @@
 #include <numeric>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "model/util/atomic_file.h"
 #include "model/util/csv.h"
@@ -22,6 +20,7 @@
 #include "model/util/units.h"
 #include "model/util/yaml_reader.h"
 #include "vision/apriltag_detector.h"
+#include "vision/media_io.h"
 #include "vision/pose.h"
 
 namespace fgc::vision {
@@ -340,22 +339,22 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
   std::string folder_path = video_path;
   while (folder && folder_path.size() > 1 && folder_path.back() == '/') folder_path.pop_back();
   const std::string temp = util::TempPathFor(folder ? folder_path : video_path);
-  cv::VideoWriter writer;
+  FGC_ASSIGN_OR_RETURN(const MediaIo* media, Media());
+  std::unique_ptr<VideoWriter> writer;
   std::error_code ec;
   if (folder) {
     fs::remove_all(temp, ec);
     fs::create_directories(temp, ec);
     if (ec) return util::IoError(temp + ": cannot create folder: " + ec.message());
   } else {
-    writer.open(temp, cv::CAP_FFMPEG,
-                cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), scene.fps,
-                cv::Size(scene.camera.width, scene.camera.height), true);
-    if (!writer.isOpened())
+    writer = media->OpenVideoWriter(temp, VideoBackend::kFfmpeg, codec, scene.fps,
+                                    cv::Size(scene.camera.width, scene.camera.height), true);
+    if (!writer)
       return util::IoError(video_path + ": OpenCV/FFmpeg cannot write codec " + codec +
                            " to this file");
   }
   auto cleanup = [&]() {
-    writer.release();
+    if (writer) writer->Close();
     fs::remove_all(temp, ec);
   };
   std::vector<TagTruth> truth;
@@ -374,19 +373,19 @@ util::Expected<SynthSummary> WriteSynthVideo(const SynthScene& scene,
     if (folder) {
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%06zu.png", f);
-      if (!cv::imwrite(temp + name, img)) {
+      if (!media->WriteImage(temp + name, img)) {
         cleanup();
         return util::IoError(folder_path + name + ": cannot write image");
       }
     } else {
       cv::cvtColor(img, bgr, cv::COLOR_GRAY2BGR);
-      writer.write(bgr);
+      writer->Write(bgr);
     }
     progress.Update(f + 1);
   }
   progress.Finish();
   if (!folder) {
-    writer.release();
+    writer->Close();
     // Check the file reads back with as many frames as written, so a codec
     // that silently produces an unreadable file is caught here.
     if (util::Status rb =

@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "model/util/atomic_file.h"
 #include "vision/apriltag_detector.h"
+#include "vision/media_io.h"
 
 namespace fgc::vision {
 namespace {
@@ -314,8 +314,9 @@ void PutU32(std::vector<uint8_t>* v, uint32_t x) {
 }  // namespace
 
 util::Status WritePngWithDpi(const std::string& path, const cv::Mat& image, double dpi) {
+  FGC_ASSIGN_OR_RETURN(const MediaIo* media, Media());
   std::vector<uint8_t> png;
-  if (!cv::imencode(".png", image, png) || png.size() < 33)
+  if (!media->EncodePng(image, &png) || png.size() < 33)
     return util::IoError(path + ": PNG encoding failed");
   // pHYs goes right after IHDR (8-byte signature + 25-byte IHDR chunk).
   const uint32_t ppm = static_cast<uint32_t>(std::lround(dpi / 0.0254));

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace fgc::vision {
@@ -36,8 +35,9 @@ void ToRequested(const cv::Mat& in, bool grey, cv::Mat* out) {
 
 util::Status CheckVideoReadsBack(const std::string& path, int64_t frames,
                                  const std::string& shown_path, const std::string& codec) {
-  cv::VideoCapture cap(path, cv::CAP_FFMPEG);
-  const double n = cap.isOpened() ? cap.get(cv::CAP_PROP_FRAME_COUNT) : -1;
+  FGC_ASSIGN_OR_RETURN(const MediaIo* media, Media());
+  const std::unique_ptr<VideoReader> cap = media->OpenVideoReader(path);
+  const double n = cap ? cap->FrameCount() : -1;
   if (std::llround(n) == static_cast<long long>(frames)) return util::Status::Ok();
   return util::IoError(
       shown_path + ": the " + codec + " video does not read back (" +
@@ -90,7 +90,8 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
     if (!(src.fps_ > 0))
       return util::InvalidArgument(path + ": image folders need a frame rate > 0");
     const std::string& first = src.files_[static_cast<size_t>(options.first_frame)];
-    cv::Mat img = cv::imread(first, cv::IMREAD_UNCHANGED);
+    FGC_ASSIGN_OR_RETURN(const MediaIo* media, Media());
+    cv::Mat img = media->ReadImage(first);
     if (img.empty())
       return util::IoError(first + ": frame " + std::to_string(options.first_frame) +
                            ": cannot read image");
@@ -99,23 +100,24 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
     return src;
   }
 
-  src.cap_ = std::make_unique<cv::VideoCapture>();
-  if (!src.cap_->open(path, cv::CAP_FFMPEG)) {
+  FGC_ASSIGN_OR_RETURN(const MediaIo* media, Media());
+  src.cap_ = media->OpenVideoReader(path);
+  if (!src.cap_) {
     const bool empty = std::filesystem::file_size(path, ec) == 0 && !ec;
     return util::InvalidArgument(
         path + (empty ? ": empty file (0 bytes)" : ": not a video OpenCV can open") +
         "; expected a video file (mp4, avi, mkv, ...) or a folder of images");
   }
-  src.fps_ = options.fps > 0 ? options.fps : src.cap_->get(cv::CAP_PROP_FPS);
+  src.fps_ = options.fps > 0 ? options.fps : src.cap_->Fps();
   if (!(src.fps_ >= kMinFps && src.fps_ <= kMaxFps))
     return util::InvalidArgument(path + ": the video does not state a usable frame rate (" +
                                  std::to_string(src.fps_) + "); give one with --fps");
-  double n = src.cap_->get(cv::CAP_PROP_FRAME_COUNT);
+  double n = src.cap_->FrameCount();
   src.announced_count_ = (n > 0 && std::isfinite(n)) ? static_cast<int64_t>(std::llround(n)) : 0;
   // Skip to the first frame by decoding (seeking by frame number is not exact
   // for every codec, and a skipped frame that fails to decode is still an error).
   for (int64_t i = 0; i < options.first_frame; ++i) {
-    if (!src.cap_->grab()) {
+    if (!src.cap_->Grab()) {
       if (i == 0) return util::InvalidArgument(path + ": not a video (no decodable frame)");
       return util::IoError(path + ": frame " + std::to_string(i) +
                            ": cannot decode while seeking to frame " +
@@ -123,7 +125,7 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
                            std::to_string(src.announced_count_) + " frames)");
     }
   }
-  if (!src.cap_->read(src.pending_) || src.pending_.empty()) {
+  if (!src.cap_->Read(&src.pending_) || src.pending_.empty()) {
     if (options.first_frame == 0)
       return util::InvalidArgument(path + ": not a video (no decodable frame)");
     return util::IoError(path + ": frame " + std::to_string(options.first_frame) +
@@ -134,7 +136,7 @@ util::Expected<VideoSource> VideoSource::Open(const std::string& path,
   // Each frame's own time where the container has timestamps (variable-rate
   // video); a given --fps means "assume this constant rate".
   src.use_pts_ = !(options.fps > 0);
-  src.pending_time_s_ = src.cap_->get(cv::CAP_PROP_POS_MSEC) * 1e-3;
+  src.pending_time_s_ = src.cap_->PositionMs() * 1e-3;
   src.width_ = src.pending_.cols;
   src.height_ = src.pending_.rows;
   return src;
@@ -161,7 +163,8 @@ util::Status VideoSource::Read(Frame* frame) {
       return util::NotFound("end of images");
     }
     const std::string& file = files_[static_cast<size_t>(i)];
-    cv::Mat img = cv::imread(file, cv::IMREAD_UNCHANGED);
+    FGC_ASSIGN_OR_RETURN(const MediaIo* media, Media());
+    cv::Mat img = media->ReadImage(file);
     if (img.empty())
       return util::IoError(file + ": frame " + std::to_string(i) + ": cannot read image");
     if (img.cols != width_ || img.rows != height_)
@@ -181,7 +184,7 @@ util::Status VideoSource::Read(Frame* frame) {
     pending_.release();
     first_frame_pending_ = false;
     pts_s = pending_time_s_;
-  } else if (!cap_->read(img) || img.empty()) {
+  } else if (!cap_->Read(&img) || img.empty()) {
     // A stream that ends before the frames it announced (or before the
     // requested last frame) is truncated or corrupt, not a clean end.
     // Variable-rate streams announce duration x mean rate frames, an estimate:
@@ -201,7 +204,7 @@ util::Status VideoSource::Read(Frame* frame) {
           ") -- truncated or corrupt video");
     return util::NotFound("end of video");
   } else {
-    pts_s = cap_->get(cv::CAP_PROP_POS_MSEC) * 1e-3;
+    pts_s = cap_->PositionMs() * 1e-3;
   }
   frame->time_s = FrameTime(i, pts_s);
   ToRequested(img, options_.grey, &frame->image);

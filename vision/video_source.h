@@ -26,9 +26,9 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "model/util/status.h"
+#include "vision/media_io.h"
 
 namespace fgc::vision {
 
@@ -107,15 +107,13 @@ class VideoSource {
   VideoSourceOptions options_;
   bool is_folder_ = false;
   std::vector<std::string> files_;
-  // Held by pointer: cv::VideoCapture's implicit copy would share and then
-  // release the stream when a moved-from copy dies.
-  std::unique_ptr<cv::VideoCapture> cap_;
+  std::unique_ptr<VideoReader> cap_;  // video files (null for folders)
   double fps_ = 0;
   int width_ = 0, height_ = 0;
   int64_t announced_count_ = 0;
   int64_t next_index_ = 0;
   bool first_frame_pending_ = false;  // Open() already decoded the first frame of the range
-  bool use_pts_ = false;              // time_s from CAP_PROP_POS_MSEC
+  bool use_pts_ = false;              // time_s from the reader's PositionMs()
   double pending_time_s_ = 0;         // timestamp of the pending first frame
   double last_time_s_ = -1;           // of the previous frame read (-1: none)
   double min_dt_ = 0, max_dt_ = 0;

@@ -8,4 +8,8 @@ set_tests_properties(tutorial_script PROPERTIES LABELS slow TIMEOUT 300
   ENVIRONMENT "FGC_TUTORIAL_QUICK=1;FGC_NO_PROGRESS=1;FGC_BIN=$<TARGET_FILE:fgc>")
 # Bad inputs through the built fgc, one test per row of docs/reliability.md.
 fgc_add_test(test_reliability SOURCES test_reliability.cpp
-  LIBS fgc::calib fgc::vision nlohmann_json::nlohmann_json)
+  LIBS fgc::calib fgc::vision opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
+# The lean process: fgc itself does not link the codecs (docs/performance.md, "Lean process").
+add_test(NAME fgc_lean_needed COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_lean_needed.sh
+  $<TARGET_FILE:fgc> $<TARGET_FILE:fgc_media>)
+set_tests_properties(fgc_lean_needed PROPERTIES LABELS unit)
