@@ -11,6 +11,7 @@
 #include <numeric>
 #include <sstream>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "model/util/atomic_file.h"
@@ -63,21 +64,41 @@ TagRenderer::TagRenderer(const CameraModel& camera, const std::string& family,
     // Normalised coordinates of every pixel centre (plus a 2 px margin);
     // subsamples interpolate bilinearly (the map is smooth, error ~1e-6 px).
     const int w = camera.width + 4, h = camera.height + 4;
-    std::vector<cv::Point2d> px;
-    px.reserve(static_cast<size_t>(w) * h);
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u) px.emplace_back(u - 2, v - 2);
-    std::vector<cv::Point2d> n = camera.Undistort(px);
     norm_map_.create(h, w, CV_64FC2);
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u) {
-        const cv::Point2d& q = n[static_cast<size_t>(v) * w + u];
-        norm_map_.at<cv::Vec2d>(v, u) = cv::Vec2d(q.x, q.y);
+    // Bands of rows in parallel: undistortPoints treats every point alone, so the map is
+    // the same as from one call (it is most of fgc synth's start-up at 1080p).
+    constexpr int kBandRows = 32;
+    cv::parallel_for_(cv::Range(0, (h + kBandRows - 1) / kBandRows), [&](const cv::Range& bands) {
+      for (int b = bands.start; b < bands.end; ++b) {
+        const int va = b * kBandRows, vb = std::min(h, va + kBandRows);
+        std::vector<cv::Point2d> px;
+        px.reserve(static_cast<size_t>(w) * (vb - va));
+        for (int v = va; v < vb; ++v)
+          for (int u = 0; u < w; ++u) px.emplace_back(u - 2, v - 2);
+        const std::vector<cv::Point2d> n = camera.Undistort(px);
+        for (int v = va; v < vb; ++v) {
+          cv::Vec2d* row = norm_map_.ptr<cv::Vec2d>(v);
+          for (int u = 0; u < w; ++u) {
+            const cv::Point2d& q = n[static_cast<size_t>(v - va) * w + u];
+            row[u] = cv::Vec2d(q.x, q.y);
+          }
+        }
       }
+    });
   }
 }
 
-void TagRenderer::Draw(const PatternPlacement& p, bool /*is_tag*/, cv::Mat* canvas) const {
+namespace {
+
+// Pattern-plane coordinates (bitmap columns, rows) of a normalised image point, and the
+// homogeneous w (the point is on the camera's side of the plane's horizon iff w > 0).
+struct PlanePoint {
+  double col = 0, row = 0, w = 0;
+};
+
+}  // namespace
+
+void TagRenderer::Draw(const PatternPlacement& p, bool reference, cv::Mat* canvas) const {
   const cv::Mat& bm = p.bitmap;
   const double half_w = 0.5 * bm.cols * p.cell_m, half_h = 0.5 * bm.rows * p.cell_m;
   const Eigen::Isometry3d& T = p.camera_T_pattern;
@@ -125,48 +146,131 @@ void TagRenderer::Draw(const PatternPlacement& p, bool /*is_tag*/, cv::Mat* canv
   const bool distorted = !norm_map_.empty();
   const double black = options_.black_level, white = options_.white_level;
 
+  // Normalised coordinates of image point (us, vs): the map (bilinear) or the pinhole.
+  auto normalised = [&](double us, double vs, double* xn, double* yn) {
+    if (distorted) {
+      const double fx = us + 2, fy = vs + 2;
+      const int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
+      const double ax = fx - ix, ay = fy - iy;
+      const cv::Vec2d* r0 = norm_map_.ptr<cv::Vec2d>(iy);
+      const cv::Vec2d* r1 = norm_map_.ptr<cv::Vec2d>(iy + 1);
+      const cv::Vec2d q = (1 - ay) * ((1 - ax) * r0[ix] + ax * r0[ix + 1]) +
+                          ay * ((1 - ax) * r1[ix] + ax * r1[ix + 1]);
+      *xn = q[0];
+      *yn = q[1];
+    } else {
+      *xn = (us - camera_.cx) / camera_.fx;
+      *yn = (vs - camera_.cy) / camera_.fy;
+    }
+  };
+  // Every sample of pixel (u, v); returns the new value of the pixel (`current` if no
+  // sample hits the pattern).
+  auto sample_pixel = [&](int u, int v, float current) {
+    double sum = 0;
+    int hits = 0;
+    for (const cv::Point2d& o : off) {
+      double xn, yn;
+      normalised(u + o.x, v + o.y, &xn, &yn);
+      const double w = Minv(2, 0) * xn + Minv(2, 1) * yn + Minv(2, 2);
+      if (w <= 0) continue;
+      const double X = (Minv(0, 0) * xn + Minv(0, 1) * yn + Minv(0, 2)) / w;
+      const double Y = (Minv(1, 0) * xn + Minv(1, 1) * yn + Minv(1, 2)) / w;
+      const double cc = X * inv_cell + hc, rr = Y * inv_cell + hr;
+      if (cc < 0 || rr < 0) continue;
+      const int col = static_cast<int>(cc), r = static_cast<int>(rr);
+      if (col >= bm.cols || r >= bm.rows) continue;
+      ++hits;
+      sum += bm.at<uint8_t>(r, col) ? white : black;
+    }
+    return hits ? static_cast<float>((sum + (n - hits) * current) / n) : current;
+  };
+
+  if (reference) {
+    for (int v = v0; v <= v1; ++v) {
+      float* row = canvas->ptr<float>(v);
+      for (int u = u0; u <= u1; ++u) row[u] = sample_pixel(u, v, row[u]);
+    }
+    return;
+  }
+
+  // Fast path, same values: most pixels of a pattern see one bitmap cell colour with all
+  // their samples (or miss it with all of them). Every sample of pixel (u, v) lies within
+  // (u +- 0.5, v +- 0.5), so its normalised point is a convex combination of the
+  // normalised points at the 3 x 3 integer positions u-1..u+1, v-1..v+1 (the bilinear
+  // map's nodes; the pinhole is linear), and where w > 0 at all nine the plane map keeps
+  // the samples inside the hull of the nine mapped points. A pixel whose hull box, widened
+  // by kSlack_cells for rounding, lies in cells of one colour (or off the bitmap) gets the
+  // value the sample loop would give: the same sum of N equal terms, in the same order.
+  // Only the others (edge pixels) run the sample loop.
+  constexpr double kSlack_cells = 1e-6;
+  double sum_white = 0, sum_black = 0;
+  for (int i = 0; i < N; ++i) sum_white += white, sum_black += black;
+  const int gw = u1 - u0 + 3, gh = v1 - v0 + 3;  // nodes u0-1..u1+1, v0-1..v1+1
+  std::vector<PlanePoint> grid(static_cast<size_t>(gw) * gh);
+  double w_scale = 0;
+  for (int k = 0; k < 3; ++k) w_scale = std::max(w_scale, std::abs(Minv(2, k)));
+  const double w_min = 1e-3 * w_scale;  // well in front: no huge, ill-rounded coordinates
+  for (int j = 0; j < gh; ++j)
+    for (int i = 0; i < gw; ++i) {
+      const int u = u0 - 1 + i, v = v0 - 1 + j;
+      double xn, yn;
+      if (distorted) {
+        const cv::Vec2d& q = norm_map_.at<cv::Vec2d>(v + 2, u + 2);
+        xn = q[0], yn = q[1];
+      } else {
+        normalised(u, v, &xn, &yn);
+      }
+      PlanePoint& g = grid[static_cast<size_t>(j) * gw + i];
+      g.w = Minv(2, 0) * xn + Minv(2, 1) * yn + Minv(2, 2);
+      if (g.w > w_min) {
+        g.col = (Minv(0, 0) * xn + Minv(0, 1) * yn + Minv(0, 2)) / g.w * inv_cell + hc;
+        g.row = (Minv(1, 0) * xn + Minv(1, 1) * yn + Minv(1, 2)) / g.w * inv_cell + hr;
+      }
+    }
   for (int v = v0; v <= v1; ++v) {
     float* row = canvas->ptr<float>(v);
     for (int u = u0; u <= u1; ++u) {
-      double sum = 0;
-      int hits = 0;
-      for (const cv::Point2d& o : off) {
-        {
-          const double us = u + o.x, vs = v + o.y;
-          double xn, yn;
-          if (distorted) {
-            const double fx = us + 2, fy = vs + 2;
-            const int ix = static_cast<int>(std::floor(fx)), iy = static_cast<int>(std::floor(fy));
-            const double ax = fx - ix, ay = fy - iy;
-            const cv::Vec2d* r0 = norm_map_.ptr<cv::Vec2d>(iy);
-            const cv::Vec2d* r1 = norm_map_.ptr<cv::Vec2d>(iy + 1);
-            const cv::Vec2d q = (1 - ay) * ((1 - ax) * r0[ix] + ax * r0[ix + 1]) +
-                                ay * ((1 - ax) * r1[ix] + ax * r1[ix + 1]);
-            xn = q[0];
-            yn = q[1];
-          } else {
-            xn = (us - camera_.cx) / camera_.fx;
-            yn = (vs - camera_.cy) / camera_.fy;
-          }
-          const double w = Minv(2, 0) * xn + Minv(2, 1) * yn + Minv(2, 2);
-          if (w <= 0) continue;
-          const double X = (Minv(0, 0) * xn + Minv(0, 1) * yn + Minv(0, 2)) / w;
-          const double Y = (Minv(1, 0) * xn + Minv(1, 1) * yn + Minv(1, 2)) / w;
-          const double cc = X * inv_cell + hc, rr = Y * inv_cell + hr;
-          if (cc < 0 || rr < 0) continue;
-          const int col = static_cast<int>(cc), r = static_cast<int>(rr);
-          if (col >= bm.cols || r >= bm.rows) continue;
-          ++hits;
-          sum += bm.at<uint8_t>(r, col) ? white : black;
+      bool front = true;
+      double c_lo = 1e300, c_hi = -1e300, r_lo = 1e300, r_hi = -1e300;
+      for (int j = 0; j < 3; ++j) {
+        const PlanePoint* g = &grid[static_cast<size_t>(v - v0 + j) * gw + (u - u0)];
+        for (int i = 0; i < 3; ++i) {
+          front = front && g[i].w > w_min;
+          c_lo = std::min(c_lo, g[i].col), c_hi = std::max(c_hi, g[i].col);
+          r_lo = std::min(r_lo, g[i].row), r_hi = std::max(r_hi, g[i].row);
         }
       }
-      if (hits) row[u] = static_cast<float>((sum + (n - hits) * row[u]) / n);
+      if (front) {
+        c_lo -= kSlack_cells, r_lo -= kSlack_cells, c_hi += kSlack_cells, r_hi += kSlack_cells;
+        if (c_hi < 0 || r_hi < 0 || c_lo >= bm.cols || r_lo >= bm.rows) continue;  // all miss
+        if (c_lo >= 0 && r_lo >= 0 && c_hi < bm.cols && r_hi < bm.rows) {
+          const int ca = static_cast<int>(c_lo), cb = static_cast<int>(c_hi);
+          const int ra = static_cast<int>(r_lo), rb = static_cast<int>(r_hi);
+          const bool first_white = bm.at<uint8_t>(ra, ca) != 0;
+          bool uniform = true;
+          for (int r = ra; r <= rb && uniform; ++r)
+            for (int c = ca; c <= cb && uniform; ++c)
+              uniform = (bm.at<uint8_t>(r, c) != 0) == first_white;
+          if (uniform) {  // all N samples hit one colour: hits = N
+            row[u] =
+                static_cast<float>(((first_white ? sum_white : sum_black) + (n - n) * row[u]) / n);
+            continue;
+          }
+        }
+      }
+      row[u] = sample_pixel(u, v, row[u]);
     }
   }
 }
 
 cv::Mat TagRenderer::RenderIdeal(const std::vector<TagPlacement>& tags,
                                  const std::vector<PatternPlacement>& patterns) const {
+  return RenderIdeal(tags, patterns, false);
+}
+
+cv::Mat TagRenderer::RenderIdeal(const std::vector<TagPlacement>& tags,
+                                 const std::vector<PatternPlacement>& patterns,
+                                 bool reference) const {
   cv::Mat canvas(camera_.height, camera_.width, CV_32F, cv::Scalar(options_.background_level));
   // Painter's order: farthest first, so nearer planes cover farther ones.
   std::vector<PatternPlacement> all = patterns;
@@ -184,13 +288,11 @@ cv::Mat TagRenderer::RenderIdeal(const std::vector<TagPlacement>& tags,
   std::sort(all.begin(), all.end(), [](const PatternPlacement& a, const PatternPlacement& b) {
     return a.camera_T_pattern.translation().z() > b.camera_T_pattern.translation().z();
   });
-  for (const auto& p : all) Draw(p, true, &canvas);
+  for (const auto& p : all) Draw(p, reference, &canvas);
   return canvas;
 }
 
-cv::Mat TagRenderer::Render(const std::vector<TagPlacement>& tags, uint64_t frame_index,
-                            const std::vector<PatternPlacement>& patterns) const {
-  cv::Mat canvas = RenderIdeal(tags, patterns);
+cv::Mat TagRenderer::Finish(cv::Mat canvas, uint64_t frame_index) const {
   if (options_.blur_sigma_px > 0)
     cv::GaussianBlur(canvas, canvas, cv::Size(0, 0), options_.blur_sigma_px);
   if (options_.noise_sigma > 0) {
@@ -202,6 +304,16 @@ cv::Mat TagRenderer::Render(const std::vector<TagPlacement>& tags, uint64_t fram
   cv::Mat out;
   canvas.convertTo(out, CV_8U);  // rounds and saturates
   return out;
+}
+
+cv::Mat TagRenderer::Render(const std::vector<TagPlacement>& tags, uint64_t frame_index,
+                            const std::vector<PatternPlacement>& patterns) const {
+  return Finish(RenderIdeal(tags, patterns, false), frame_index);
+}
+
+cv::Mat TagRenderer::RenderReference(const std::vector<TagPlacement>& tags, uint64_t frame_index,
+                                     const std::vector<PatternPlacement>& patterns) const {
+  return Finish(RenderIdeal(tags, patterns, true), frame_index);
 }
 
 TagTruth ComputeTagTruth(const CameraModel& camera, const TagPlacement& tag) {

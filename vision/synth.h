@@ -60,7 +60,7 @@ struct SynthRenderOptions {
 };
 
 // Renders frames for a fixed camera (precomputes the undistortion of every
-// pixel once, so construction costs ~0.1 s per megapixel with distortion).
+// pixel once, so construction costs ~1 s at 1920x1080 with distortion on two cores).
 class TagRenderer {
  public:
   TagRenderer(const CameraModel& camera, const std::string& family,
@@ -71,10 +71,18 @@ class TagRenderer {
   // Noise-free float image (before blur/noise/rounding), for tests.
   cv::Mat RenderIdeal(const std::vector<TagPlacement>& tags,
                       const std::vector<PatternPlacement>& patterns = {}) const;
+  // Render's frame by the straightforward path (every sample of every pixel in each
+  // pattern's box; Render skips the samples of pixels inside one cell colour): the
+  // reference tests and bench_synth compare Render with, byte for byte. ~5x slower.
+  cv::Mat RenderReference(const std::vector<TagPlacement>& tags, uint64_t frame_index,
+                          const std::vector<PatternPlacement>& patterns = {}) const;
   const CameraModel& camera() const { return camera_; }
 
  private:
-  void Draw(const PatternPlacement& p, bool is_tag, cv::Mat* canvas) const;
+  cv::Mat RenderIdeal(const std::vector<TagPlacement>& tags,
+                      const std::vector<PatternPlacement>& patterns, bool reference) const;
+  void Draw(const PatternPlacement& p, bool reference, cv::Mat* canvas) const;
+  cv::Mat Finish(cv::Mat canvas, uint64_t frame_index) const;  // blur, noise, 8 bits
   CameraModel camera_;
   std::string family_;
   SynthRenderOptions options_;
