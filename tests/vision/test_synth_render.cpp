@@ -24,13 +24,13 @@ std::vector<TagPlacement> Scene(double t) {
   add(0, 30, {0, 0, 0}, {-60 + 3 * t, -20, 300});
   add(1, 30, {0.4, -0.5, 0.3 + 0.1 * t}, {60, 25, 280});
   add(2, 12, {0.1, 0.2, 1.0}, {10, 60, 500 + 20 * t});
-  add(3, 40, {0, 0.9, 0}, {-175 + t, 0, 260});  // beyond the left edge
-  add(4, 40, {-0.3, 0, 0.2}, {190, -40, 260});  // beyond the right edge
-  add(5, 30, {0.2, 0, 0}, {0, -125 - t, 280});  // beyond the top
-  add(6, 30, {0, 0.1, 0.7}, {-20, 130, 300});   // beyond the bottom
-  add(7, 25, {1.3, 0.1, 0}, {-10, 0, 200});     // ~75 deg tilt
+  add(3, 40, {0, 0.9, 0}, {-175 + t, 0, 260});       // beyond the left edge
+  add(4, 40, {-0.3, 0, 0.2}, {190, -40, 260});       // beyond the right edge
+  add(5, 30, {0.2, 0, 0}, {0, -125 - t, 280});       // beyond the top
+  add(6, 30, {0, 0.1, 0.7}, {-20, 130, 300});        // beyond the bottom
+  add(7, 25, {1.3, 0.1, 0}, {-10, 0, 200});          // ~75 deg tilt
   add(8, 20, {0, 0, 0.3}, {-55 + 3 * t, -15, 290});  // in front of tag 0
-  add(9, 6, {0, 0, 0}, {100, 80, 900});         // cells ~1 px
+  add(9, 6, {0, 0, 0}, {100, 80, 900});              // cells ~1 px
   return tags;
 }
 
@@ -55,10 +55,10 @@ struct Case {
 
 TEST(SynthRender, FastPathEqualsReference) {
   const std::vector<Case> cases = {
-      {"distorted ss4 sharp", true, 4, 0.0, 2.0},  {"distorted ss4 blur", true, 4, 1.2, 2.0},
-      {"distorted ss1 sharp", true, 1, 0.0, 2.0},  {"distorted ss1 blur", true, 1, 0.8, 0.0},
-      {"pinhole ss4 sharp", false, 4, 0.0, 2.0},   {"pinhole ss4 blur", false, 4, 1.5, 2.0},
-      {"pinhole ss1 sharp", false, 1, 0.0, 0.0},   {"pinhole ss3 blur", false, 3, 0.7, 2.0},
+      {"distorted ss4 sharp", true, 4, 0.0, 2.0}, {"distorted ss4 blur", true, 4, 1.2, 2.0},
+      {"distorted ss1 sharp", true, 1, 0.0, 2.0}, {"distorted ss1 blur", true, 1, 0.8, 0.0},
+      {"pinhole ss4 sharp", false, 4, 0.0, 2.0},  {"pinhole ss4 blur", false, 4, 1.5, 2.0},
+      {"pinhole ss1 sharp", false, 1, 0.0, 0.0},  {"pinhole ss3 blur", false, 3, 0.7, 2.0},
   };
   for (const Case& c : cases) {
     CameraModel cam = CameraModel::FromFov(640, 480, 60);
@@ -74,7 +74,8 @@ TEST(SynthRender, FastPathEqualsReference) {
     const TagRenderer renderer(cam, "tag36h11", ro);
     for (int f = 0; f < 3; ++f) {
       const std::vector<TagPlacement> tags = Scene(f);
-      const std::vector<PatternPlacement> patterns = f == 2 ? Patterns() : std::vector<PatternPlacement>{};
+      const std::vector<PatternPlacement> patterns =
+          f == 2 ? Patterns() : std::vector<PatternPlacement>{};
       const cv::Mat fast = renderer.Render(tags, static_cast<uint64_t>(f), patterns);
       const cv::Mat ref = renderer.RenderReference(tags, static_cast<uint64_t>(f), patterns);
       ASSERT_EQ(fast.type(), CV_8UC1);
