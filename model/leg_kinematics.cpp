@@ -11,7 +11,6 @@
 // Then dp/dx_u = sum_{j in u} f_j' v_j and
 //   d2(F.p)/dx_u dx_v = sum_{j in u, k in v} f_j' f_k' F.(d2p/ds_j ds_k)
 //                       + delta_uv sum_{j in u} f_j'' F.v_j.
-#include <array>
 #include <cmath>
 
 #include "model/leg_kinematics.h"
@@ -20,16 +19,8 @@
 namespace fgc::model {
 namespace {
 
-struct Motion {  // filled field by field (no initializers: the array is on every call's stack)
-  Eigen::Vector3d axis;    // world (shoulder) axis
-  Eigen::Vector3d origin;  // world origin (rotations only)
-  double d1;               // f'  (never 0)
-  double d2;               // f''
-  int var;                 // index into x = [omega; q]
-  bool rotation;
-};
-
-constexpr int kMaxMotions = 4 * kMaxLinks + kMaxJoints;
+using Motion = detail::ChainMotions::Motion;
+using detail::kMaxMotions;
 constexpr double kHalfPi = 1.5707963267948966;
 
 // sin/cos of a constant chain angle; exact for 0, +-pi/2, pi (no trig call).
@@ -92,13 +83,12 @@ void BendDerivatives(BendingModel bending, double w, double L, double sign, doub
 }  // namespace
 
 void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const double* q,
-                           const double* omega, const Eigen::Vector3d* body_force_N,
-                           LegDerivatives* out) {
+                           const double* omega, LegDerivatives* out, detail::ChainMotions* chain) {
   const int nw = leg.num_deflections();
   const int nq = leg.num_joints();
   const int n = nw + nq;
   FGC_CHECK(nq <= kMaxJoints && leg.num_links() <= kMaxLinks, "leg too large");
-  std::array<Motion, kMaxMotions> motions;
+  Motion* motions = chain->motion;
   int count = 0;
 
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -169,9 +159,12 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
     if (e.d_m != 0.0) p += R.col(2) * e.d_m;
   }
 
-  // Per-motion foot velocities (shoulder frame), weighted by f_j', as structure of
-  // arrays so the Hessian's dot products vectorize.
-  alignas(32) double wx[kMaxMotions], wy[kMaxMotions], wz[kMaxMotions];
+  // Per-motion foot velocities (shoulder frame), weighted by f_j'.
+  double* wx = chain->wx;
+  double* wy = chain->wy;
+  double* wz = chain->wz;
+  chain->count = count;
+  chain->num_variables = n;
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> Js(3, n), Jr(3, n);
   Js.setZero();
   Jr.setZero();
@@ -188,38 +181,51 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
   out->J_rot.noalias() = leg.body_R_shoulder * Jr;
   out->body_R_foot.noalias() = leg.body_R_shoulder * R;
 
-  if (body_force_N == nullptr) {
-    out->H.resize(0, 0);
-    return;
-  }
-  const Eigen::Vector3d F = leg.body_R_shoulder.transpose() * (*body_force_N);
-  // Accumulate in a fixed-stride local array, then copy the n x n block.
-  constexpr int kLd = kMaxLegVariables;
-  double Hm[kLd * kLd];
-  for (int u = 0; u < n; ++u)
-    for (int v = 0; v < n; ++v) Hm[u * kLd + v] = 0.0;
+  out->H.resize(0, 0);
+}
+
+void ComputeLegForceHessian(const LegModel& leg, const detail::ChainMotions& chain,
+                            const Eigen::Vector3d& body_force_N, LegDerivatives* out) {
+  const int n = chain.num_variables, count = chain.count;
+  const Motion* motions = chain.motion;
+  const double *wx = chain.wx, *wy = chain.wy, *wz = chain.wz;
+  const Eigen::Vector3d F = leg.body_R_shoulder.transpose() * body_force_N;
+  // H = G + G^T + diag(D): G(u, v) collects the pairs j < k (each pair once, the mirror
+  // comes from the transpose), D the j == k and f'' terms, so every term is added once.
+  auto& H = out->H;
+  H.setZero(n, n);
+  double* G = H.data();  // column-major, leading dimension n
+  double D[kMaxLegVariables] = {};
   alignas(32) double t[kMaxMotions];
   for (int j = 0; j < count; ++j) {
     const Motion& mj = motions[j];
     if (mj.d2 != 0.0)  // f'' term: F . v_j (v_j = w_j / f_j')
-      Hm[mj.var * kLd + mj.var] += mj.d2 / mj.d1 * (F.x() * wx[j] + F.y() * wy[j] + F.z() * wz[j]);
+      D[mj.var] += mj.d2 / mj.d1 * (F.x() * wx[j] + F.y() * wy[j] + F.z() * wz[j]);
     if (!mj.rotation) continue;
     // F . (a_j x v_k) = (F x a_j) . v_k, times f_j' f_k'.
     const Eigen::Vector3d c = mj.d1 * F.cross(mj.axis);
     const double cx = c.x(), cy = c.y(), cz = c.z();
     for (int k = j; k < count; ++k) t[k] = cx * wx[k] + cy * wy[k] + cz * wz[k];
     const int u = mj.var;
-    Hm[u * kLd + u] += t[j];
-    for (int k = j + 1; k < count; ++k) {  // symmetric: (u, v) and (v, u); u == v adds 2t
-      const int v = motions[k].var;
-      Hm[u * kLd + v] += t[k];
-      Hm[v * kLd + u] += t[k];
-    }
+    D[u] += t[j];
+    for (int k = j + 1; k < count; ++k) G[u + motions[k].var * n] += t[k];
   }
-  auto& H = out->H;
-  H.resize(n, n);
-  for (int v = 0; v < n; ++v)
-    for (int u = 0; u < n; ++u) H(u, v) = Hm[u * kLd + v];
+  for (int v = 0; v < n; ++v) {
+    for (int u = 0; u < v; ++u) {
+      const double s = G[u + v * n] + G[v + u * n];
+      G[u + v * n] = s;
+      G[v + u * n] = s;
+    }
+    G[v + v * n] = 2.0 * G[v + v * n] + D[v];
+  }
+}
+
+void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const double* q,
+                           const double* omega, const Eigen::Vector3d* body_force_N,
+                           LegDerivatives* out) {
+  detail::ChainMotions chain;
+  ComputeLegDerivatives(leg, bending, q, omega, out, &chain);
+  if (body_force_N != nullptr) ComputeLegForceHessian(leg, chain, *body_force_N, out);
 }
 
 void ComputeLegJacobians(const LegModel& leg, BendingModel bending, const double* q,

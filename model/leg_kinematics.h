@@ -84,6 +84,39 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
                            const double* omega, const Eigen::Vector3d* body_force_N,
                            LegDerivatives* out);
 
+namespace detail {
+inline constexpr int kMaxMotions = 4 * kMaxLinks + kMaxJoints;
+// The chain as elementary motions at one (q, omega), kept by the first pass of
+// the two-pass form below so the Hessian pass does not redo the kinematics.
+struct ChainMotions {
+  struct Motion {            // filled field by field (no initializers: large, often on the stack)
+    Eigen::Vector3d axis;    // world (shoulder) axis
+    Eigen::Vector3d origin;  // world origin (rotations only)
+    double d1;               // f'  (never 0)
+    double d2;               // f''
+    int var;                 // index into x = [omega; q]
+    bool rotation;
+  };
+  Motion motion[kMaxMotions];
+  // Foot velocity of each motion (shoulder frame) times f_j', as structure of arrays so the
+  // Hessian's dot products vectorize.
+  alignas(32) double wx[kMaxMotions];
+  alignas(32) double wy[kMaxMotions];
+  alignas(32) double wz[kMaxMotions];
+  int count = 0;
+  int num_variables = 0;
+};
+}  // namespace detail
+
+// Two-pass form of ComputeLegDerivatives, for Newton solvers that need H only
+// at some of the points they evaluate: the first pass fills everything but H
+// (left empty) and keeps the chain in `motions`; ComputeLegForceHessian then adds
+// H for a force from those motions. Same values as the one-call form.
+void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const double* q,
+                           const double* omega, LegDerivatives* out, detail::ChainMotions* motions);
+void ComputeLegForceHessian(const LegModel& leg, const detail::ChainMotions& motions,
+                            const Eigen::Vector3d& body_force_N, LegDerivatives* out);
+
 }  // namespace fgc::model
 
 #include "model/leg_kinematics_impl.h"

@@ -30,12 +30,14 @@ namespace {
 // A is column-major with leading dimension n (Eigen layout); B has nrhs columns
 // (column-major, leading dimension n) and is overwritten with the solution.
 // Returns false for a (numerically) singular A.
-template <int kN>  // kN > 0: compile-time size; 0: runtime n
-bool GaussSolveT(const double* A, int n_runtime, double* B, int nrhs) {
+template <int kN, int kRhs>  // > 0: compile-time size / number of right-hand sides; 0: runtime
+bool GaussSolveT(const double* A, int n_runtime, double* B, int nrhs_runtime) {
   const int n = kN > 0 ? kN : n_runtime;
-  constexpr int kMaxCols = detail::kMaxStaticsUnknowns + 3;
+  const int nrhs = kRhs > 0 ? kRhs : nrhs_runtime;
+  constexpr int kRows = kN > 0 ? kN : detail::kMaxStaticsUnknowns;
+  constexpr int kMaxCols = kN > 0 && kRhs > 0 ? kN + kRhs : detail::kMaxStaticsUnknowns + 3;
   const int cols = n + nrhs;
-  double m[detail::kMaxStaticsUnknowns][kMaxCols];
+  double m[kRows][kMaxCols];
   double scale = 0.0;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -69,11 +71,13 @@ bool GaussSolveT(const double* A, int n_runtime, double* B, int nrhs) {
   return true;
 }
 
-// EF-I sizes: 9 (inverse, forward: 6 deflections + 3 joints), 12 (foot force).
+// EF-I sizes: 9 (inverse, forward: 6 deflections + 3 joints), 12 (foot force); one
+// right-hand side (Newton step) or three (d force / d foot).
 bool GaussSolve(const double* A, int n, double* B, int nrhs) {
-  if (n == 9) return GaussSolveT<9>(A, 9, B, nrhs);
-  if (n == 12) return GaussSolveT<12>(A, 12, B, nrhs);
-  return GaussSolveT<0>(A, n, B, nrhs);
+  if (n == 9 && nrhs == 1) return GaussSolveT<9, 1>(A, 9, B, 1);
+  if (n == 12 && nrhs == 1) return GaussSolveT<12, 1>(A, 12, B, 1);
+  if (n == 12 && nrhs == 3) return GaussSolveT<12, 3>(A, 12, B, 3);
+  return GaussSolveT<0, 0>(A, n, B, nrhs);
 }
 
 }  // namespace
@@ -119,27 +123,25 @@ LegStaticsSolver::LegStaticsSolver(const RobotModel& robot, int leg_index,
 
 double LegStaticsSolver::Evaluate(Mode mode, const detail::StaticsVector& y,
                                   const Eigen::Vector3d& body_p_foot_m,
-                                  const Eigen::Vector3d& force_N, const double* q_cmd,
-                                  bool jacobian) {
+                                  const Eigen::Vector3d& force_N, const double* q_cmd) {
   const int nw = leg_->num_deflections(), nq = leg_->num_joints(), n = nw + nq;
   const bool has_pos = mode != Mode::kForward;
   const bool has_joint_rows = mode != Mode::kInverse;
   const bool has_force = mode == Mode::kFootForce;
   const Eigen::Vector3d F = has_force ? Eigen::Vector3d(y.segment<3>(n)) : force_N;
+  ws_.force_N = F;
   auto& d = ws_.deriv;
-  ComputeLegDerivatives(*leg_, robot_->bending, y.data() + nw, y.data(), &F, &d);
+  // First pass only (no H): most evaluations are line-search trials or the
+  // converged point, which need the residual alone; Linearize() adds H.
+  ComputeLegDerivatives(*leg_, robot_->bending, y.data() + nw, y.data(), &d, &ws_.motions);
   const int rows = (has_pos ? 3 : 0) + nw + (has_joint_rows ? nq : 0);
-  const int cols = n + (has_force ? 3 : 0);
   auto& r = ws_.r;
-  auto& A = ws_.A;
   r.resize(rows);
-  if (jacobian) A.setZero(rows, cols);
   double merit = 0.0;
   int row = 0;
   if (has_pos) {
     r.head<3>() = d.body_p_foot_m - body_p_foot_m;
     merit += r.head<3>().squaredNorm();
-    if (jacobian) A.topLeftCorner(3, n) = d.J;
     row = 3;
   }
   const int nv = has_joint_rows ? n : nw;  // variables with a spring row
@@ -153,15 +155,35 @@ double LegStaticsSolver::Evaluate(Mode mode, const detail::StaticsVector& y,
       r[row] = y[i] - q_cmd[i - nw] - c * g;
       merit += (length_scale_m_ * r[row]) * (length_scale_m_ * r[row]);
     }
-    if (jacobian) {
-      if (c != 0.0) {
-        A.row(row).head(n) = -c * d.H.row(i);
-        if (has_force) A.block<1, 3>(row, n) = -c * d.J.col(i).transpose();
-      }
-      A(row, i) += 1.0;
-    }
   }
   return merit;
+}
+
+void LegStaticsSolver::Linearize(Mode mode) {
+  const int nw = leg_->num_deflections(), nq = leg_->num_joints(), n = nw + nq;
+  const bool has_pos = mode != Mode::kForward;
+  const bool has_joint_rows = mode != Mode::kInverse;
+  const bool has_force = mode == Mode::kFootForce;
+  auto& d = ws_.deriv;
+  ComputeLegForceHessian(*leg_, ws_.motions, ws_.force_N, &d);
+  const int rows = (has_pos ? 3 : 0) + nw + (has_joint_rows ? nq : 0);
+  const int cols = n + (has_force ? 3 : 0);
+  auto& A = ws_.A;
+  A.setZero(rows, cols);
+  int row = 0;
+  if (has_pos) {
+    A.topLeftCorner(3, n) = d.J;
+    row = 3;
+  }
+  const int nv = has_joint_rows ? n : nw;
+  for (int i = 0; i < nv; ++i, ++row) {
+    const double c = compliance_[i];
+    if (c != 0.0) {
+      A.row(row).head(n) = -c * d.H.row(i);
+      if (has_force) A.block<1, 3>(row, n) = -c * d.J.col(i).transpose();
+    }
+    A(row, i) += 1.0;
+  }
 }
 
 bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
@@ -184,7 +206,7 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
       }
   };
   pin(&y);
-  double merit = Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+  double merit = Evaluate(mode, y, body_p_foot_m, force_N, q_cmd);
   sum->converged = false;
   sum->iterations = 0;
   for (int it = 0;; ++it) {
@@ -200,8 +222,16 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
     }
     sum->balance_residual = balance;
     if (has_pos) sum->residual_m = r.head<3>().norm();
+    // The inverse statics' test needs only the residual: a converged point is not
+    // linearised. (The foot-force mode goes on: its d r / d y gives dforce_dfoot.)
+    if (mode == Mode::kInverse && sum->residual_m < options_.tolerance_m &&
+        balance < options_.tolerance_N) {
+      sum->converged = true;
+      return true;
+    }
 
     // Newton step.
+    Linearize(mode);
     const auto& A = ws_.A;
     if (A.rows() == A.cols()) {
       dy = -r;
@@ -227,11 +257,11 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
       // Forward: take the (tiny) final step too, so the state is at least as good.
       yt = y + dy;
       pin(&yt);
-      const double m = Evaluate(mode, yt, body_p_foot_m, force_N, q_cmd, true);
+      const double m = Evaluate(mode, yt, body_p_foot_m, force_N, q_cmd);
       if (std::isfinite(m) && m <= merit)
         y = yt;
       else
-        Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+        Evaluate(mode, y, body_p_foot_m, force_N, q_cmd);
       return true;
     }
     if (it >= options_.max_iterations) return false;
@@ -241,7 +271,7 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
     for (int k = 0; k < 30; ++k, alpha *= 0.5) {
       yt = y + alpha * dy;
       pin(&yt);
-      const double m = Evaluate(mode, yt, body_p_foot_m, force_N, q_cmd, true);
+      const double m = Evaluate(mode, yt, body_p_foot_m, force_N, q_cmd);
       if (std::isfinite(m) && m < merit * (1.0 - 1e-4 * alpha)) {
         y = yt;
         merit = m;
@@ -252,7 +282,7 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
     ++sum->iterations;
     if (!accepted) {
       // No decrease (converged to rounding level or a singular point): re-evaluate at y.
-      merit = Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+      merit = Evaluate(mode, y, body_p_foot_m, force_N, q_cmd);
       const auto& r2 = ws_.r;
       double b2 = 0.0;
       for (int i = 0; i < nv; ++i)
@@ -261,6 +291,7 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
       if (has_pos) sum->residual_m = r2.head<3>().norm();
       sum->converged =
           has_pos && sum->residual_m < options_.tolerance_m && b2 < options_.tolerance_N;
+      if (sum->converged && mode == Mode::kFootForce) Linearize(mode);  // for dforce_dfoot
       return sum->converged;
     }
   }
@@ -342,7 +373,7 @@ LegStaticsSummary LegStaticsSolver::Solve(Mode mode, const Eigen::Vector3d& body
   }
   if (!y.allFinite()) {  // never hand out NaN: fall back to the cold start point
     cold_start();
-    Evaluate(mode, y, body_p_foot_m, force_N, q_cmd, true);
+    Evaluate(mode, y, body_p_foot_m, force_N, q_cmd);
     ok = false;
   }
 

@@ -59,6 +59,8 @@ using StaticsMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, k
 // with the solver, so copies never share state.
 struct LegStaticsWorkspace {
   LegDerivatives deriv;
+  ChainMotions motions;                                    // first pass of deriv (for H)
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();       // force of the last evaluation
   StaticsMatrix A;                                         // Newton matrix d r / d y
   StaticsVector r, y, dy, y_trial;                         // residual, unknowns, step, trial point
   StaticsMatrix lu;                                        // scratch right-hand sides / solutions
@@ -67,7 +69,7 @@ struct LegStaticsWorkspace {
 }  // namespace detail
 
 // Statics of one leg. Holds a pointer to `robot` (which must outlive it) and its
-// own workspace: allocation-free after construction, copyable (about 17 KB, no
+// own workspace: allocation-free after construction, copyable (about 23 KB, no
 // heap), and copies are independent. Not thread-safe per instance (use one solver per thread).
 //
 // Unknowns are solved by Newton's method with the exact Jacobian (analytic second
@@ -111,8 +113,10 @@ class LegStaticsSolver {
                           const Eigen::Vector3d& force_N, const double* q_cmd, LegState* state);
   bool Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m, const Eigen::Vector3d& force_N,
               const double* q_cmd, LegStaticsSummary* sum);
+  // Residual ws_.r at y (returns the merit); Linearize() then fills ws_.A = d r / d y there.
   double Evaluate(Mode mode, const detail::StaticsVector& y, const Eigen::Vector3d& body_p_foot_m,
-                  const Eigen::Vector3d& force_N, const double* q_cmd, bool jacobian);
+                  const Eigen::Vector3d& force_N, const double* q_cmd);
+  void Linearize(Mode mode);
 
   const RobotModel* robot_;
   const LegModel* leg_;

@@ -172,6 +172,39 @@ TEST(OnlineCompensator, EqualsOfflineTableAtSamplingInstants) {
   EXPECT_EQ(matched, 16);
 }
 
+// Warm starts only change where Newton starts: tick by tick through a gait cycle,
+// a warm-started compensator and one reset before every tick (cold: QP, IK and
+// statics from scratch) give the same commands and forces. Two equilibria that
+// both pass the default tolerances (1e-11 m, 1e-9 N) differ by up to 1.3e-10 rad
+// on this gait (on main too); a 1e-11 N balance tolerance brings that below 1e-10.
+TEST(OnlineCompensator, WarmAndColdStartsAgree) {
+  model::RobotModel r = Robot();
+  Gait g = MakeGait(r, 0.003);
+  CompensatorOptions o;
+  o.statics.tolerance_N = 1e-11;
+  OnlineCompensator warm(r, o), cold(r, o);
+  LegVectors feet = ZeroLegVectors();
+  for (int tick = 0; tick < 320; ++tick) {
+    const double t = tick * 0.025;
+    g.Feet(t, &feet);
+    const CompensatorSummary sw = warm.Update(g.Stance(t), feet);
+    cold.Reset();
+    const CompensatorSummary sc = cold.Update(g.Stance(t), feet);
+    ASSERT_TRUE(sw.converged) << sw.BriefReport();
+    ASSERT_TRUE(sc.converged) << sc.BriefReport();
+    EXPECT_LT(sw.max_statics_residual_m, 1e-10);
+    EXPECT_LT(sc.max_statics_residual_m, 1e-10);
+    for (int i = 0; i < r.num_legs(); ++i) {
+      const LegCommand &a = warm.command(i), &b = cold.command(i);
+      ASSERT_EQ(a.stance, b.stance) << "tick " << tick << " leg " << i;
+      EXPECT_LT((a.q_cmd_rad - b.q_cmd_rad).cwiseAbs().maxCoeff(), 1e-10)
+          << "tick " << tick << " leg " << i;
+      EXPECT_LT((a.q_rigid_rad - b.q_rigid_rad).cwiseAbs().maxCoeff(), 1e-10);
+      EXPECT_LT((a.force_N - b.force_N).cwiseAbs().maxCoeff(), 1e-9);
+    }
+  }
+}
+
 TEST(OnlineCompensator, NoHeapAllocationInSteadyState) {
   model::RobotModel r = Robot();
   Gait g = MakeGait(r, 0.003);
