@@ -82,6 +82,9 @@ struct DemoOptions {
   double foot_tag_size_m = 0.012;         // foot tag edge
   bool require_all_identifiable = false;  // acceptance: every parameter identifiable
   std::string out_dir = "demo";
+  // The folder out_dir becomes when it is a staging folder renamed at the end (the CLI's
+  // atomic output folder): report.json records its inputs under this name. Empty = out_dir.
+  std::string recorded_out_dir;
   std::string leg = "LF";
   int num_cases = 24;
   double mass_kg = 0.1;

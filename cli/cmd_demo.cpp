@@ -47,10 +47,11 @@ bool IsDefaultRobot(const std::string& path) {
 // Options of one chain: the EF-I chain from the flags, or the soft-servo chain
 // (calib::SoftServoDemoOptions) with the flags that were given on top.
 calib::DemoOptions ChainOptions(const DemoArgs& a, const std::string& truth, const std::string& out,
-                                bool soft) {
+                                const std::string& shown, bool soft) {
   calib::DemoOptions opt = soft ? calib::SoftServoDemoOptions(DataDir()) : calib::DemoOptions{};
   opt.truth_robot_path = truth;
   opt.out_dir = out;
+  opt.recorded_out_dir = shown;
   opt.num_cases = a.cases;
   if (!soft) {
     opt.mass_kg = a.mass_kg;
@@ -247,8 +248,8 @@ nlohmann::json RunSoftServoChain(const DemoArgs& a, const Outputs& outputs, cons
             << std::endl;
   calib::DemoSummary ss;
   outputs.Writing([&] {
-    ss = util::ValueOrThrow(calib::RunDemo(
-        ChainOptions(a, DataDir() + "/robots/soft_servo_example.yaml", soft_dir, true)));
+    ss = util::ValueOrThrow(calib::RunDemo(ChainOptions(
+        a, DataDir() + "/robots/soft_servo_example.yaml", soft_dir, a.out + "/soft_servo", true)));
   });
   *figures_ok = ReportChain(soft_dir, a.out + "/soft_servo", ss) && *figures_ok;
   *chains_ok = *chains_ok && ss.passed;
@@ -284,8 +285,9 @@ int RunDemoCommand(const DemoArgs& a) {
   Outputs outputs;
   const std::string dir = outputs.Folder(a.out, ReplacesOut(a.out));
   calib::DemoSummary s;  // (errors name DIR, not the staging folder)
-  outputs.Writing(
-      [&] { s = util::ValueOrThrow(calib::RunDemo(ChainOptions(a, truth, dir, soft_truth))); });
+  outputs.Writing([&] {
+    s = util::ValueOrThrow(calib::RunDemo(ChainOptions(a, truth, dir, a.out, soft_truth)));
+  });
   bool figures_ok = ReportChain(dir, a.out, s);
   bool chains_ok = s.passed;
   // Plain `fgc demo` also runs the soft-servo chain into DIR/soft_servo.

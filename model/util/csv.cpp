@@ -122,22 +122,38 @@ std::string CsvTable::HeaderList() const {
   return s;
 }
 
-Expected<int> CsvTable::Require(const std::string& name) const {
-  int i = Find(name);
+namespace {
+
+// Require / RequireColumns of both CsvTable and CsvReader (same header API, same messages).
+template <typename Csv>
+Expected<int> RequireColumn(const Csv& csv, const std::string& source, const std::string& name) {
+  const int i = csv.Find(name);
   if (i < 0)
-    return InvalidArgument(source + ": missing column '" + name + "' (found: " + HeaderList() +
+    return InvalidArgument(source + ": missing column '" + name + "' (found: " + csv.HeaderList() +
                            ")");
   return i;
 }
 
-Expected<std::vector<int>> CsvTable::RequireColumns(const std::vector<std::string>& names) const {
+template <typename Csv>
+Expected<std::vector<int>> RequireEachColumn(const Csv& csv,
+                                             const std::vector<std::string>& names) {
   std::vector<int> cols;
   cols.reserve(names.size());
   for (const std::string& n : names) {
-    FGC_ASSIGN_OR_RETURN(const int c, Require(n));
+    FGC_ASSIGN_OR_RETURN(const int c, csv.Require(n));
     cols.push_back(c);
   }
   return cols;
+}
+
+}  // namespace
+
+Expected<int> CsvTable::Require(const std::string& name) const {
+  return RequireColumn(*this, source, name);
+}
+
+Expected<std::vector<int>> CsvTable::RequireColumns(const std::vector<std::string>& names) const {
+  return RequireEachColumn(*this, names);
 }
 
 Expected<double> CsvTable::Number(std::size_t row, int col, bool allow_nan) const {
@@ -558,21 +574,11 @@ std::string CsvReader::HeaderList() const {
 }
 
 Expected<int> CsvReader::Require(const std::string& name) const {
-  const int i = Find(name);
-  if (i < 0)
-    return InvalidArgument(source_ + ": missing column '" + name + "' (found: " + HeaderList() +
-                           ")");
-  return i;
+  return RequireColumn(*this, source_, name);
 }
 
 Expected<std::vector<int>> CsvReader::RequireColumns(const std::vector<std::string>& names) const {
-  std::vector<int> cols;
-  cols.reserve(names.size());
-  for (const std::string& n : names) {
-    FGC_ASSIGN_OR_RETURN(const int c, Require(n));
-    cols.push_back(c);
-  }
-  return cols;
+  return RequireEachColumn(*this, names);
 }
 
 // ---------------------------------------------------------------- tables

@@ -24,6 +24,8 @@ TEST(DemoChain, ReducedChainMeetsTheAcceptance) {
   // link-2/3 z errors reach ~6 %), fewer cases and frames: ~16 s on 2 cores.
   o.video.frames_per_segment = 4;
   o.video.progress = false;
+  // As the CLI runs it: out_dir is a staging folder, renamed to recorded_out_dir at the end.
+  o.recorded_out_dir = "/final/demo";
   util::Expected<DemoSummary> s = RunDemo(o);
   ASSERT_TRUE(s.ok()) << s.status().message();
   nlohmann::json j = nlohmann::json::parse(std::ifstream((dir / "summary.json").string()));
@@ -36,6 +38,10 @@ TEST(DemoChain, ReducedChainMeetsTheAcceptance) {
   for (const char* f : {"fitted_robot.yaml", "experiment.yaml", "tracks.csv", "report/report.json",
                         "compensation_compare.csv", "compensation_true.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // The report names the experiment where it will be, not the staging copy.
+  nlohmann::json report =
+      nlohmann::json::parse(std::ifstream((dir / "report/report.json").string()));
+  EXPECT_EQ(report["experiment"].get<std::string>(), "/final/demo/experiment.yaml");
   // The fitted YAML loads as a robot.
   EXPECT_TRUE(model::LoadRobot((dir / "fitted_robot.yaml").string()).ok());
   fs::remove_all(dir);
