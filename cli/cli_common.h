@@ -28,8 +28,9 @@ std::string DefaultRobotPath();
 // An Options::Validate() failure as a command-line error (UsageError, exit 2) naming the flag
 // that set the field: with {"num_cases", "--cases"}, "num_cases: expected an integer >= 1, got 0"
 // becomes "--cases: expected an integer >= 1, got 0 (option num_cases)" (the rule and the value
-// are in the field's SI unit, which the field name states: --range-deg reports rad). The longest matching field wins ("identify.max_iterations"
-// before "identify"); an unmapped field keeps its name. No-op when `status` is ok.
+// are in the field's SI unit, which the field name states: --range-deg reports rad). The longest
+// matching field wins ("identify.max_iterations" before "identify"); an unmapped field keeps its
+// name. No-op when `status` is ok.
 struct FieldFlag {
   const char* field;
   const char* flag;

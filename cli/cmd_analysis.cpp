@@ -130,13 +130,16 @@ std::vector<AttitudeFile> AnalyseAttitudeFiles(const std::vector<Input>& inputs,
   std::vector<AttitudeFile> files;
   util::Progress progress("attitude", inputs.size(), "files");
   for (std::size_t k = 0; k < inputs.size(); ++k) {
-    an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(inputs[k].path));
+    // Read as a stream into the resampled series: the log itself is never held.
+    an::ImuLogInfo log;
+    an::AttitudeSummary summary =
+        util::ValueOrThrow(an::AnalyseAttitudeFile(inputs[k].path, o, &log));
     json info = {{"layout", an::ToString(log.layout)},
                  {"gyro_from_angles", log.gyro_from_angles},
-                 {"samples", log.time_s.size()},
+                 {"samples", log.samples},
                  {"dropped_samples", log.dropped_samples},
                  {"midnight_wraps", log.midnight_wraps}};
-    files.push_back({util::ValueOrThrow(an::AnalyseAttitude(log, o)), std::move(info)});
+    files.push_back({std::move(summary), std::move(info)});
     progress.Update(k + 1);
   }
   progress.Finish();
@@ -203,27 +206,31 @@ std::string AttitudeCyclesCsv(const std::vector<Input>& inputs,
   return cycles.str();
 }
 
-// attitude_series.csv: one row per file and resampled instant.
-std::string AttitudeSeriesCsv(const std::vector<Input>& inputs,
-                              const std::vector<AttitudeFile>& files) {
-  std::ostringstream series;
+// attitude_series.csv, one row per file and resampled instant. It goes straight to its file:
+// as one string it would be 75 bytes per row, twice over while the string is built.
+void WriteAttitudeSeries(const std::string& path, const std::vector<Input>& inputs,
+                         const std::vector<AttitudeFile>& files) {
+  util::AtomicFileWriter w(path, /*binary=*/true);
+  std::ostream& series = w.stream();
   series << "file,group,time_s,time_from_onset_s,roll_deg,pitch_deg,yaw_deg,gyro_norm_deg_s,"
             "cycle\n";
   for (std::size_t k = 0; k < inputs.size(); ++k) {
-    const Input& in = inputs[k];
     const an::AttitudeSummary& s = files[k].summary;
+    const std::string lead =
+        util::CsvField(inputs[k].name) + "," + util::CsvField(inputs[k].group) + ",";
+    std::size_t c = 0;  // CycleOf(i) for increasing i: the cycles are in time order
     for (std::size_t i = 0; i < s.grid.n; ++i) {
       const double t = s.grid.Time(i);
-      series << util::CsvField(in.name) << "," << util::CsvField(in.group) << ","
-             << FormatDouble(t, 10) << "," << FormatDouble(t - s.onset_s, 10) << ","
+      while (c < s.cycle.size() && t >= s.cycle[c].end_s) ++c;
+      const int cycle = c < s.cycle.size() && t >= s.cycle[c].start_s ? static_cast<int>(c) : -1;
+      series << lead << FormatDouble(t, 10) << "," << FormatDouble(t - s.onset_s, 10) << ","
              << FormatDouble(s.zeroed_rad[0][i] / util::kRadPerDeg, 7) << ","
              << FormatDouble(s.zeroed_rad[1][i] / util::kRadPerDeg, 7) << ","
              << FormatDouble(s.zeroed_rad[2][i] / util::kRadPerDeg, 7) << ","
-             << FormatDouble(s.gyro_norm_rad_s[i] / util::kRadPerDeg, 7) << "," << s.CycleOf(i)
-             << "\n";
+             << FormatDouble(s.gyro_norm_rad_s[i] / util::kRadPerDeg, 7) << "," << cycle << "\n";
     }
   }
-  return series.str();
+  util::ThrowIfError(w.Commit());
 }
 
 using PooledAxes = std::map<std::string, std::array<an::AxisStats, 3>>;
@@ -283,8 +290,7 @@ json AttitudeMethodJson(const an::AttitudeOptions& o) {
 // attitude_series.csv, attitude_cycles.csv and attitude.json (`result`) into the staged `dir`.
 void WriteAttitudeOutputs(const std::string& dir, const std::vector<Input>& inputs,
                           const std::vector<AttitudeFile>& files, const json& result) {
-  util::ThrowIfError(
-      util::WriteFileAtomic(dir + "/attitude_series.csv", AttitudeSeriesCsv(inputs, files)));
+  WriteAttitudeSeries(dir + "/attitude_series.csv", inputs, files);
   util::ThrowIfError(
       util::WriteFileAtomic(dir + "/attitude_cycles.csv", AttitudeCyclesCsv(inputs, files)));
   WriteJsonFile(dir + "/attitude.json", result);

@@ -83,6 +83,46 @@ struct AttitudeSummary {
 
 util::Expected<AttitudeSummary> AnalyseAttitude(const ImuLog& log, const AttitudeOptions& options);
 
+// Step 1 as the samples arrive: linear resampling onto the grid from the first sample's time
+// with step dt_s, straight into a summary's series (zeroed_rad holding the angles as resampled,
+// gyro_norm_rad_s), so that a log need not be held whole to be analysed. The values are
+// ResampleLinear's over the whole log, and the grid is MakeGrid's.
+class AttitudeResampler {
+ public:
+  AttitudeResampler(double dt_s, AttitudeSummary* out);
+  // `samples_left`: about how many samples are still to come (0 = unknown), so the series is
+  // reserved once rather than doubled.
+  void Add(const ImuSample& sample, std::size_t samples_left = 0);
+  void Finish();  // the grid's length set, points past the last sample hold its values
+
+ private:
+  void Emit(double t_s);
+  void Push(const std::array<double, 3>& angle_rad, const std::array<double, 3>& gyro_rad_s);
+  void Reserve(std::size_t samples_left);
+
+  AttitudeSummary* out_;
+  std::size_t samples_ = 0;
+  ImuSample first_, prev_, next_;  // the first, the previous and the newest sample
+};
+
+// Steps 2-6 on a summary whose series AttitudeResampler filled (angles as resampled).
+util::Expected<AttitudeSummary> AnalyseResampled(AttitudeSummary resampled,
+                                                 const AttitudeOptions& options);
+
+// What attitude.json reports of a log read as a stream.
+struct ImuLogInfo {
+  ImuLayout layout = ImuLayout::kWitMotionChinese;
+  bool gyro_from_angles = false;
+  std::size_t samples = 0;
+  int dropped_samples = 0, midnight_wraps = 0;
+};
+// ReadImuLog + AnalyseAttitude without holding the log: the file is read as a stream into the
+// resampled series, so memory is the summary's series (4 doubles per grid sample) and no more
+// per row. The same results and the same errors as the two calls.
+util::Expected<AttitudeSummary> AnalyseAttitudeFile(const std::string& path,
+                                                    const AttitudeOptions& options,
+                                                    ImuLogInfo* info = nullptr);
+
 // Pooled statistics: means over all cycles of all the given summaries.
 std::array<AxisStats, 3> PoolCycles(const std::vector<const AttitudeSummary*>& files);
 

@@ -79,138 +79,207 @@ int FindExact(const std::vector<std::string>& header, const char* name) {
 
 }  // namespace
 
-util::Expected<ImuLog> ParseImuLog(util::CsvReader& t) {
+util::Expected<ImuColumns> FindImuColumns(const util::CsvReader& t) {
   const std::vector<std::string>& header = t.header();
-  ImuLog log;
-  log.source = t.source();
-  int ct = -1;
-  std::array<int, 3> ca{-1, -1, -1}, cg{-1, -1, -1};
-  bool time_of_day = true;
+  ImuColumns c;
   // Plain layout first: its names are exact.
   const int pt = FindExact(header, "time_s"), pr = FindExact(header, "roll_deg"),
             pp = FindExact(header, "pitch_deg"), py = FindExact(header, "yaw_deg");
   if (pt >= 0 && pr >= 0 && pp >= 0 && py >= 0) {
-    log.layout = ImuLayout::kPlainAngles;
-    log.gyro_from_angles = true;
-    ct = pt;
-    ca = {pr, pp, py};
-    time_of_day = false;
-  } else {
-    ct = FindAny(header, {"时间", "time"});
-    if (ct < 0) ct = FindAny(header, {"片上时间", "chiptime"});
-    const char* axes[3] = {"x", "y", "z"};
-    for (int a = 0; a < 3; ++a) {
-      const std::string x = axes[a];
-      const std::string g1 = "角速度" + x, g2 = "angularvelocity" + x, g3 = "as" + x,
-                        g4 = "gyro" + x, g5 = "gyroscope" + x, a1 = "角度" + x, a2 = "angle" + x;
-      cg[a] = FindAny(header, {g1.c_str(), g2.c_str(), g3.c_str(), g4.c_str(), g5.c_str()});
-      ca[a] = FindAny(header, {a1.c_str(), a2.c_str()});
-    }
-    const bool complete =
-        ct >= 0 && cg[0] >= 0 && cg[1] >= 0 && cg[2] >= 0 && ca[0] >= 0 && ca[1] >= 0 && ca[2] >= 0;
-    if (!complete)
-      return util::InvalidArgument(
-          t.source() +
-          ": unknown IMU log layout; expected a WitMotion log (时间/Time, 角速度X(°/s)/Angular "
-          "velocity X(°/s) for X, Y, Z, 角度X(°)/Angle X(°) for X, Y, Z) or a plain CSV with "
-          "columns time_s, roll_deg, pitch_deg, yaw_deg (found: " +
-          t.HeaderList() + ")");
-    log.layout = detail::NormalizeHeader(header[ca[0]]).rfind("angle", 0) == 0
-                     ? ImuLayout::kWitMotionEnglish
-                     : ImuLayout::kWitMotionChinese;
+    c.layout = ImuLayout::kPlainAngles;
+    c.gyro_from_angles = true;
+    c.time = pt;
+    c.angle = {pr, pp, py};
+    c.time_of_day = false;
+    return c;
   }
+  c.time = FindAny(header, {"时间", "time"});
+  if (c.time < 0) c.time = FindAny(header, {"片上时间", "chiptime"});
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const std::string x = axes[a];
+    const std::string g1 = "角速度" + x, g2 = "angularvelocity" + x, g3 = "as" + x, g4 = "gyro" + x,
+                      g5 = "gyroscope" + x, a1 = "角度" + x, a2 = "angle" + x;
+    c.gyro[a] = FindAny(header, {g1.c_str(), g2.c_str(), g3.c_str(), g4.c_str(), g5.c_str()});
+    c.angle[a] = FindAny(header, {a1.c_str(), a2.c_str()});
+  }
+  const bool complete = c.time >= 0 && c.gyro[0] >= 0 && c.gyro[1] >= 0 && c.gyro[2] >= 0 &&
+                        c.angle[0] >= 0 && c.angle[1] >= 0 && c.angle[2] >= 0;
+  if (!complete)
+    return util::InvalidArgument(
+        t.source() +
+        ": unknown IMU log layout; expected a WitMotion log (时间/Time, 角速度X(°/s)/Angular "
+        "velocity X(°/s) for X, Y, Z, 角度X(°)/Angle X(°) for X, Y, Z) or a plain CSV with "
+        "columns time_s, roll_deg, pitch_deg, yaw_deg (found: " +
+        t.HeaderList() + ")");
+  c.layout = detail::NormalizeHeader(header[c.angle[0]]).rfind("angle", 0) == 0
+                 ? ImuLayout::kWitMotionEnglish
+                 : ImuLayout::kWitMotionChinese;
+  return c;
+}
 
-  std::vector<double> time;
-  std::array<std::vector<double>, 3> ang, gyr;
-  std::size_t rows = 0;
-  double prev_raw = std::nan(""), offset = 0;
-  util::CsvRow row;
-  while (t.Next(&row)) {
-    ++rows;
-    // A last line without a line end and with fewer fields than the header was cut while the
-    // logger wrote it; its last field may be a truncated number, so do not use it.
-    if (row.unterminated() && row.fields_on_line() < header.size())
-      return util::InvalidArgument(
-          row.where() + ": the last line stops after " + std::to_string(row.fields_on_line()) +
-          " of " + std::to_string(header.size()) +
-          " fields without a line end (file cut mid-line?); expected complete "
-          "rows");
-    double ts = 0;
-    if (static_cast<std::size_t>(ct) >= row.size())
-      return util::InvalidArgument(row.where() + ": time column missing (file cut mid-line?)");
-    if (time_of_day) {
-      const std::string cell = row.cell(static_cast<std::size_t>(ct));
-      if (!ParseTimeOfDay(cell, &ts)) {
-        if (!util::ParseDouble(cell, &ts))  // a numeric time column (seconds)
-          return util::InvalidArgument(row.where() + ": column '" + header[ct] +
-                                       "': expected a time of day HH:MM:SS.mmm, got '" + cell +
-                                       "'");
-      }
-      // Time of day runs over midnight: a backwards jump of more than half a day.
-      if (!std::isnan(prev_raw) && ts < prev_raw - kDay_s / 2) {
-        offset += kDay_s;
-        ++log.midnight_wraps;
-      }
-      prev_raw = ts;
-      ts += offset;
-    } else {
-      FGC_ASSIGN_OR_RETURN(ts, row.Number(ct));
+ImuSampleReader::ImuSampleReader(util::CsvReader& reader, const ImuColumns& columns)
+    : reader_(reader), columns_(columns) {}
+
+bool ImuSampleReader::Fail(util::Status s) {
+  failed_ = true;
+  status_ = std::move(s);
+  return false;
+}
+
+util::Status ImuSampleReader::ParseRow(const util::CsvRow& row, double* time_s,
+                                       std::array<double, 3>* angle_rad,
+                                       std::array<double, 3>* gyro_rad_s) {
+  const std::vector<std::string>& header = reader_.header();
+  // A last line without a line end and with fewer fields than the header was cut while the
+  // logger wrote it; its last field may be a truncated number, so do not use it.
+  if (row.unterminated() && row.fields_on_line() < header.size())
+    return util::InvalidArgument(
+        row.where() + ": the last line stops after " + std::to_string(row.fields_on_line()) +
+        " of " + std::to_string(header.size()) +
+        " fields without a line end (file cut mid-line?); expected complete "
+        "rows");
+  const int ct = columns_.time;
+  double ts = 0;
+  if (static_cast<std::size_t>(ct) >= row.size())
+    return util::InvalidArgument(row.where() + ": time column missing (file cut mid-line?)");
+  if (columns_.time_of_day) {
+    const std::string cell = row.cell(static_cast<std::size_t>(ct));
+    if (!ParseTimeOfDay(cell, &ts)) {
+      if (!util::ParseDouble(cell, &ts))  // a numeric time column (seconds)
+        return util::InvalidArgument(row.where() + ": column '" + header[ct] +
+                                     "': expected a time of day HH:MM:SS.mmm, got '" + cell + "'");
     }
-    std::array<double, 3> a{}, g{};
-    for (int k = 0; k < 3; ++k) {
-      FGC_ASSIGN_OR_RETURN(const double angle_deg, row.Number(ca[k]));
-      a[k] = angle_deg * util::kRadPerDeg;
-      if (!(std::abs(a[k]) <= kMaxAngle_deg * util::kRadPerDeg))
-        return util::InvalidArgument(row.where() + ": column '" + header[ca[k]] + "': angle " +
-                                     row.cell(static_cast<std::size_t>(ca[k])) +
-                                     " out of range (|angle| <= 1e6 deg)");
-      if (!log.gyro_from_angles) {
-        FGC_ASSIGN_OR_RETURN(const double rate_deg_s, row.Number(cg[k]));
-        g[k] = rate_deg_s * util::kRadPerDeg;
-      }
+    // Time of day runs over midnight: a backwards jump of more than half a day.
+    if (have_raw_ && ts < prev_raw_ - kDay_s / 2) {
+      offset_ += kDay_s;
+      ++wraps_;
     }
-    if (!std::isfinite(ts)) return util::InvalidArgument(row.where() + ": time is not finite");
-    if (!time.empty() && !(ts > time.back())) {  // repeated PC stamp: keep the first
-      ++log.dropped_samples;
+    prev_raw_ = ts;
+    have_raw_ = true;
+    ts += offset_;
+  } else {
+    FGC_ASSIGN_OR_RETURN(ts, row.Number(ct));
+  }
+  for (int k = 0; k < 3; ++k) {
+    FGC_ASSIGN_OR_RETURN(const double angle_deg, row.Number(columns_.angle[k]));
+    (*angle_rad)[k] = angle_deg * util::kRadPerDeg;
+    if (!(std::abs((*angle_rad)[k]) <= kMaxAngle_deg * util::kRadPerDeg))
+      return util::InvalidArgument(row.where() + ": column '" + header[columns_.angle[k]] +
+                                   "': angle " +
+                                   row.cell(static_cast<std::size_t>(columns_.angle[k])) +
+                                   " out of range (|angle| <= 1e6 deg)");
+    (*gyro_rad_s)[k] = 0;
+    if (!columns_.gyro_from_angles) {
+      FGC_ASSIGN_OR_RETURN(const double rate_deg_s, row.Number(columns_.gyro[k]));
+      (*gyro_rad_s)[k] = rate_deg_s * util::kRadPerDeg;
+    }
+  }
+  if (!std::isfinite(ts)) return util::InvalidArgument(row.where() + ": time is not finite");
+  *time_s = ts;
+  return util::Status::Ok();
+}
+
+bool ImuSampleReader::ReadKept(ImuSample* s) {
+  std::array<double, 3> a{}, g{};
+  double ts = 0;
+  while (reader_.Next(&row_)) {
+    ++rows_;
+    if (util::Status st = ParseRow(row_, &ts, &a, &g); !st.ok()) return Fail(std::move(st));
+    if (kept_ > 0 && !(ts > last_.time_s)) {  // repeated PC stamp: keep the first
+      ++dropped_;
       continue;
     }
-    util::ReserveForRows(time, t);
-    time.push_back(ts);
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 3 && kept_ > 0; ++k) {
       // Unwrap: the logger reports angles in (-180, 180].
-      double v = a[k];
-      if (!ang[k].empty()) {
-        const double prev = ang[k].back();
-        if (std::abs(v - prev) > 3 * util::kPi)
-          v -= 2 * util::kPi * std::round((v - prev) / (2 * util::kPi));
-        while (v - prev > util::kPi) v -= 2 * util::kPi;
-        while (v - prev < -util::kPi) v += 2 * util::kPi;
-      }
-      util::ReserveForRows(ang[k], t);
-      util::ReserveForRows(gyr[k], t);
-      ang[k].push_back(v);
-      gyr[k].push_back(g[k]);
+      double& v = a[k];
+      const double prev = last_.angle_rad[k];
+      if (std::abs(v - prev) > 3 * util::kPi)
+        v -= 2 * util::kPi * std::round((v - prev) / (2 * util::kPi));
+      while (v - prev > util::kPi) v -= 2 * util::kPi;
+      while (v - prev < -util::kPi) v += 2 * util::kPi;
+    }
+    s->time_s = ts;
+    s->angle_rad = a;
+    s->gyro_rad_s = g;
+    if (kept_ == 0) t0_ = ts;
+    ++kept_;
+    last_ = *s;
+    return true;
+  }
+  if (!reader_.status().ok()) return Fail(reader_.status());
+  return false;
+}
+
+util::Status ImuSampleReader::EndChecks() const {
+  if (rows_ == 0)
+    return util::InvalidArgument(reader_.source() + ": no data rows after the header");
+  if (kept_ < 2)
+    return util::InvalidArgument(reader_.source() + ": fewer than 2 samples with increasing time");
+  return util::Status::Ok();
+}
+
+namespace {
+// The plain layout's gyro of sample `at`: central difference between `before` and `after`
+// (the sample itself at either end of the log), as Euler-angle rates.
+void DifferentiateAngles(const ImuSample& before, const ImuSample& after, ImuSample* at) {
+  for (int k = 0; k < 3; ++k)
+    at->gyro_rad_s[k] = (after.angle_rad[k] - before.angle_rad[k]) / (after.time_s - before.time_s);
+}
+}  // namespace
+
+bool ImuSampleReader::Next(ImuSample* out) {
+  if (failed_ || done_) return false;
+  for (;;) {
+    ImuSample s;
+    if (!ReadKept(&s)) {
+      if (failed_) return false;
+      done_ = true;
+      if (util::Status e = EndChecks(); !e.ok()) return Fail(std::move(e));
+      if (!columns_.gyro_from_angles) return false;
+      *out = held_;  // the last sample: backward difference
+      DifferentiateAngles(before_, held_, out);
+      return true;
+    }
+    // WitMotion: seconds since the first sample.
+    if (columns_.time_of_day) s.time_s -= t0_;
+    if (!columns_.gyro_from_angles) {
+      *out = s;
+      return true;
+    }
+    if (held_count_++ == 0) {
+      held_ = s;
+      continue;
+    }
+    *out = held_;
+    DifferentiateAngles(held_count_ == 2 ? held_ : before_, s, out);
+    before_ = held_;
+    held_ = s;
+    return true;
+  }
+}
+
+util::Expected<ImuLog> ParseImuLog(util::CsvReader& t) {
+  FGC_ASSIGN_OR_RETURN(const ImuColumns columns, FindImuColumns(t));
+  ImuLog log;
+  log.source = t.source();
+  log.layout = columns.layout;
+  log.gyro_from_angles = columns.gyro_from_angles;
+  ImuSampleReader samples(t, columns);
+  ImuSample s;
+  while (samples.Next(&s)) {
+    util::ReserveForRows(log.time_s, t);
+    log.time_s.push_back(s.time_s);
+    for (int k = 0; k < 3; ++k) {
+      util::ReserveForRows(log.angle_rad[k], t);
+      util::ReserveForRows(log.gyro_rad_s[k], t);
+      log.angle_rad[k].push_back(s.angle_rad[k]);
+      log.gyro_rad_s[k].push_back(s.gyro_rad_s[k]);
     }
   }
-  FGC_RETURN_IF_ERROR(t.status());
-  if (rows == 0) return util::InvalidArgument(t.source() + ": no data rows after the header");
-  if (time.size() < 2)
-    return util::InvalidArgument(t.source() + ": fewer than 2 samples with increasing time");
-  if (time_of_day) {
-    const double t0 = time.front();
-    for (double& x : time) x -= t0;
-  }
-  if (log.gyro_from_angles) {
-    const std::size_t n = time.size();
-    for (int k = 0; k < 3; ++k)
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? n - 1 : i + 1;
-        gyr[k][i] = (ang[k][b] - ang[k][a]) / (time[b] - time[a]);
-      }
-  }
-  log.time_s = std::move(time);
-  log.angle_rad = std::move(ang);
-  log.gyro_rad_s = std::move(gyr);
+  FGC_RETURN_IF_ERROR(samples.status());
+  log.dropped_samples = samples.dropped_samples();
+  log.midnight_wraps = samples.midnight_wraps();
   return log;
 }
 
@@ -220,11 +289,15 @@ util::Expected<ImuLog> ParseImuLogText(const std::string& text, const std::strin
   return ParseImuLog(*reader);
 }
 
-util::Expected<ImuLog> ReadImuLog(const std::string& path) {
+util::Expected<util::CsvReader> OpenImuLog(const std::string& path) {
   util::CsvReadOptions ro;
   ro.what = "an IMU log (CSV)";
   ro.progress_label = "read " + std::filesystem::path(path).filename().string();
-  auto reader = util::CsvReader::Open(path, ro);
+  return util::CsvReader::Open(path, ro);
+}
+
+util::Expected<ImuLog> ReadImuLog(const std::string& path) {
+  auto reader = OpenImuLog(path);
   FGC_RETURN_IF_ERROR(reader);
   return ParseImuLog(*reader);
 }

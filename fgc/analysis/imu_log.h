@@ -34,6 +34,65 @@ struct ImuLog {
   int midnight_wraps = 0;
 };
 
+// One sample of a log as ImuLog holds it: time (s, the ImuLog time base), unwrapped angles
+// (rad) and body rates (rad/s).
+struct ImuSample {
+  double time_s = 0;
+  std::array<double, 3> angle_rad{}, gyro_rad_s{};
+};
+
+// Which columns of a log's header hold the time, angles and rates.
+struct ImuColumns {
+  ImuLayout layout = ImuLayout::kWitMotionChinese;
+  int time = -1;
+  std::array<int, 3> angle{{-1, -1, -1}}, gyro{{-1, -1, -1}};
+  bool time_of_day = true;        // WitMotion: HH:MM:SS.mmm (or seconds); plain: time_s
+  bool gyro_from_angles = false;  // plain layout
+};
+// The layout of an open reader's header; InvalidArgument listing the columns found if unknown.
+util::Expected<ImuColumns> FindImuColumns(const util::CsvReader& reader);
+
+// The samples of a log one at a time, as ReadImuLog would store them (same checks, same
+// messages, same values), in constant memory: a whole log need not be held to be analysed
+// (AttitudeResampler). The plain layout's differentiated gyro needs the next sample, so each
+// sample is handed out when the next one has been read.
+//   ImuSampleReader r(reader, columns);
+//   ImuSample s;
+//   while (r.Next(&s)) ...;
+//   FGC_RETURN_IF_ERROR(r.status());  // a bad row, or fewer than 2 samples at the end
+class ImuSampleReader {
+ public:
+  ImuSampleReader(util::CsvReader& reader, const ImuColumns& columns);
+  bool Next(ImuSample* sample);
+  const util::Status& status() const { return status_; }
+  const ImuColumns& columns() const { return columns_; }
+  std::size_t samples() const { return kept_; }  // kept so far
+  int dropped_samples() const { return dropped_; }
+  int midnight_wraps() const { return wraps_; }
+  const util::CsvReader& reader() const { return reader_; }
+
+ private:
+  // The next kept sample (gyro as logged, time not yet shifted); false at the end or on error.
+  bool ReadKept(ImuSample* sample);
+  util::Status ParseRow(const util::CsvRow& row, double* time_s, std::array<double, 3>* angle_rad,
+                        std::array<double, 3>* gyro_rad_s);
+  bool Fail(util::Status s);
+  util::Status EndChecks() const;
+
+  util::CsvReader& reader_;
+  ImuColumns columns_;
+  util::CsvRow row_;
+  util::Status status_;
+  std::size_t rows_ = 0, kept_ = 0;
+  int dropped_ = 0, wraps_ = 0;
+  double prev_raw_ = 0, offset_ = 0, t0_ = 0;
+  bool have_raw_ = false, failed_ = false, done_ = false;
+  ImuSample last_;  // the last kept sample (time unshifted): the drop test and the unwrap
+  // Plain layout: the samples before and at the one to hand out next.
+  ImuSample before_, held_;
+  std::size_t held_count_ = 0;
+};
+
 // Reads and detects the layout. The file is read as a stream (util::CsvReader: memory is the
 // parsed samples, 7 doubles per row; a progress bar for files over 8 MB) after the up-front
 // checks (missing, not a regular file, over 2 GiB: util::CheckInputFile). Unknown layout ->
@@ -41,6 +100,8 @@ struct ImuLog {
 // naming file:line and the column, at once. A last line cut without a line end (fewer fields
 // than the header) is an error, not a sample.
 util::Expected<ImuLog> ReadImuLog(const std::string& path);
+// The reader ReadImuLog reads with (its checks, header read), for ImuSampleReader.
+util::Expected<util::CsvReader> OpenImuLog(const std::string& path);
 // The same from an open reader (its header read), and from text (`source` names it in messages).
 util::Expected<ImuLog> ParseImuLog(util::CsvReader& reader);
 util::Expected<ImuLog> ParseImuLogText(const std::string& text, const std::string& source);

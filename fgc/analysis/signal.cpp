@@ -50,23 +50,13 @@ double InterpolateAt(const std::vector<double>& t, const std::vector<double>& v,
 
 Line FitLine(const double* t, const double* v, std::size_t n) {
   FGC_CHECK(n >= 2, "a line needs at least 2 samples");
-  double mt = 0, mv = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mt += t[i];
-    mv += v[i];
-  }
+  double mt = 0;
+  for (std::size_t i = 0; i < n; ++i) mt += t[i];
   mt /= static_cast<double>(n);
-  mv /= static_cast<double>(n);
-  double stt = 0, stv = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    stt += (t[i] - mt) * (t[i] - mt);
-    stv += (t[i] - mt) * (v[i] - mv);
-  }
+  double stt = 0;
+  for (std::size_t i = 0; i < n; ++i) stt += (t[i] - mt) * (t[i] - mt);
   FGC_CHECK(stt > 0, "a line needs at least 2 distinct abscissae");
-  Line l;
-  l.slope = stv / stt;
-  l.intercept = mv - l.slope * mt;
-  return l;
+  return FitLineOf([t](std::size_t i) { return t[i]; }, [v](std::size_t i) { return v[i]; }, n);
 }
 
 Line FitLine(const std::vector<double>& t, const std::vector<double>& v) {
@@ -105,13 +95,59 @@ std::vector<double> Autocorrelation(const std::vector<double>& x, std::size_t k_
   return r;
 }
 
+namespace {
+// The least-squares line of x over the sample index (as a double), DetrendLinear's.
+Line IndexLine(const double* x, std::size_t n) {
+  return FitLineOf([](std::size_t i) { return static_cast<double>(i); },
+                   [x](std::size_t i) { return x[i]; }, n);
+}
+}  // namespace
+
 std::vector<double> DetrendLinear(const std::vector<double>& x) {
-  std::vector<double> idx(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) idx[i] = static_cast<double>(i);
-  const Line l = FitLine(idx, x);
+  FGC_CHECK(x.size() >= 2, "a line needs at least 2 samples");
+  const Line l = IndexLine(x.data(), x.size());
   std::vector<double> out(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) out[i] = x[i] - l.At(idx[i]);
+  for (std::size_t i = 0; i < x.size(); ++i) out[i] = x[i] - l.At(static_cast<double>(i));
   return out;
+}
+
+std::vector<double> DetrendedAutocorrelation(const double* x, std::size_t n, std::size_t k_min,
+                                             std::size_t k_max) {
+  FGC_CHECK(k_max >= k_min, "k_max < k_min");
+  FGC_CHECK(n >= 2, "a line needs at least 2 samples");
+  const Line l = IndexLine(x, n);
+  auto d = [x, &l](std::size_t i) { return x[i] - l.At(static_cast<double>(i)); };
+  std::vector<double> r(k_max - k_min + 1, 0.0);
+  double e = 0;
+  for (std::size_t i = 0; i < n; ++i) e += d(i) * d(i);
+  if (e <= 0) return r;
+  // Four lags per sweep: four independent sums, each added up in Autocorrelation's order (so
+  // the same numbers), in a quarter of the sweeps.
+  std::size_t k = k_min;
+  for (; k + 3 <= k_max && k + 3 < n; k += 4) {
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    std::size_t i = 0;
+    for (; i + k + 3 < n; ++i) {
+      const double di = d(i);
+      s0 += di * d(i + k);
+      s1 += di * d(i + k + 1);
+      s2 += di * d(i + k + 2);
+      s3 += di * d(i + k + 3);
+    }
+    // The tails: lag k + j ends 3 - j samples later than lag k + 3.
+    for (std::size_t t = i; t + k + 2 < n; ++t) s2 += d(t) * d(t + k + 2);
+    for (std::size_t t = i; t + k + 1 < n; ++t) s1 += d(t) * d(t + k + 1);
+    for (std::size_t t = i; t + k < n; ++t) s0 += d(t) * d(t + k);
+    const double sums[4] = {s0, s1, s2, s3};
+    for (std::size_t j = 0; j < 4; ++j)
+      r[k + j - k_min] = (sums[j] / static_cast<double>(n - k - j)) / (e / static_cast<double>(n));
+  }
+  for (; k <= k_max && k < n; ++k) {
+    double s = 0;
+    for (std::size_t i = 0; i + k < n; ++i) s += d(i) * d(i + k);
+    r[k - k_min] = (s / static_cast<double>(n - k)) / (e / static_cast<double>(n));
+  }
+  return r;
 }
 
 double Mean(const std::vector<double>& v) {

@@ -34,6 +34,10 @@ struct Line {
 };
 // Precondition: at least 2 samples and not all t equal.
 Line FitLine(const double* t, const double* v, std::size_t n);
+// The same over values given by t(i) and v(i), i = 0..n-1 (no arrays needed; the same
+// arithmetic, so the same result as over arrays holding them).
+template <typename T, typename V>
+Line FitLineOf(T t, V v, std::size_t n);
 Line FitLine(const std::vector<double>& t, const std::vector<double>& v);
 
 // Percentile with linear interpolation between order statistics (numpy's default
@@ -53,7 +57,32 @@ std::vector<double> Autocorrelation(const std::vector<double>& x, std::size_t k_
 // x minus its least-squares line over the sample index.
 std::vector<double> DetrendLinear(const std::vector<double>& x);
 
+// Autocorrelation(DetrendLinear(x)) of x[0..n) without either copy: the detrended values are
+// recomputed where they are used (the same expression, so the same numbers).
+std::vector<double> DetrendedAutocorrelation(const double* x, std::size_t n, std::size_t k_min,
+                                             std::size_t k_max);
+
 double Mean(const std::vector<double>& v);
 double StdDev(const std::vector<double>& v);  // population (divide by n)
+
+template <typename T, typename V>
+Line FitLineOf(T t, V v, std::size_t n) {
+  double mt = 0, mv = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mt += t(i);
+    mv += v(i);
+  }
+  mt /= static_cast<double>(n);
+  mv /= static_cast<double>(n);
+  double stt = 0, stv = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    stt += (t(i) - mt) * (t(i) - mt);
+    stv += (t(i) - mt) * (v(i) - mv);
+  }
+  Line l;
+  l.slope = stv / stt;
+  l.intercept = mv - l.slope * mt;
+  return l;
+}
 
 }  // namespace fgc::analysis
