@@ -55,10 +55,9 @@ namespace fgc::analysis {
 namespace {
 
 TEST(AttitudeMemory, StreamedLogPeaksBelow100BytesPerRow) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() /
-       ("fgc_memory_" + std::to_string(::getpid()) + ".csv"))
-          .string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("fgc_memory_" + std::to_string(::getpid()) + ".csv"))
+                               .string();
   std::size_t rows = 0;
   {
     testing::SynthImu s;
