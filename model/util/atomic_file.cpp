@@ -30,10 +30,15 @@ TempRegistry& Registry() {
 }
 using Lock = std::lock_guard<std::recursive_mutex>;
 
+// Under the registry's lock: an interrupt's RemoveRegisteredTemps() (the CLI's signal thread)
+// must not walk the same tree at the same time. Two concurrent remove_all() each stop at the
+// first entry the other removed (ENOENT), which left a half-removed staging folder behind
+// (Reliability.DemoInterruptedKeepsTheOldFolder, ~1 run in 6).
 void RemoveTemp(const std::string& path) {
+  Lock lock(Registry().mutex);
   std::error_code ec;
   fs::remove_all(path, ec);
-  UnregisterTemp(path);
+  Registry().paths.erase(path);
 }
 
 // "dir/" -> "dir"; "." / ".." / "x/." -> the absolute folder (so it has a name to stage beside).
@@ -64,8 +69,12 @@ void UnregisterTemp(const std::string& path) {
 void RemoveRegisteredTemps() {
   Lock lock(Registry().mutex);
   for (const std::string& p : Registry().paths) {
-    std::error_code ec;
-    fs::remove_all(p, ec);
+    // The main thread may still be adding a file to a staging folder (remove_all then fails
+    // with "directory not empty"): try again a few times.
+    std::error_code ec, exists_ec;
+    for (int attempt = 0; attempt < 5 && (fs::remove_all(p, ec), fs::exists(p, exists_ec));
+         ++attempt) {
+    }
   }
   Registry().paths.clear();
 }
@@ -113,9 +122,7 @@ AtomicFileWriter::AtomicFileWriter(std::string path, bool binary)
 AtomicFileWriter::~AtomicFileWriter() {
   if (!committed_) {
     out_.close();
-    std::error_code ec;
-    fs::remove(temp_path_, ec);
-    UnregisterTemp(temp_path_);
+    RemoveTemp(temp_path_);
   }
 }
 
