@@ -89,13 +89,16 @@ inline constexpr int kMaxMotions = 4 * kMaxLinks + kMaxJoints;
 // The chain as elementary motions at one (q, omega), kept by the first pass of
 // the two-pass form below so the Hessian pass does not redo the kinematics.
 struct ChainMotions {
-  struct Motion {            // filled field by field (no initializers: large, often on the stack)
+  // Filled field by field (no initializers: large, often on the stack), except the bool: the
+  // workspace is copied when a vector of solvers grows, and copying an indeterminate bool is
+  // undefined behaviour (UBSan: "load of value 39 ... for type 'bool'").
+  struct Motion {
     Eigen::Vector3d axis;    // world (shoulder) axis
     Eigen::Vector3d origin;  // world origin (rotations only)
     double d1;               // f'  (never 0)
     double d2;               // f''
     int var;                 // index into x = [omega; q]
-    bool rotation;
+    bool rotation = false;
   };
   Motion motion[kMaxMotions];
   // Foot velocity of each motion (shoulder frame) times f_j', as structure of arrays so the
