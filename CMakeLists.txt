@@ -74,6 +74,18 @@ endif()
 set(FGC_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 set(FGC_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared")
 
+# Public headers are included as "fgc/..." both here and when installed (include/fgc/...):
+# fgc/ is a source folder already; the other modules are mapped under it in the build tree
+# (model/util/ is fgc/util/, its own target fgc::util).
+set(FGC_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${FGC_BUILD_INCLUDE_DIR}/fgc)
+foreach(map model:model vision:vision calib:calib util:model/util)
+  string(REPLACE ":" ";" map "${map}")
+  list(GET map 0 link)
+  list(GET map 1 target)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${target} ${FGC_BUILD_INCLUDE_DIR}/fgc/${link} SYMBOLIC)
+endforeach()
+
 add_subdirectory(model)
 add_subdirectory(fgc)
 add_subdirectory(vision)

@@ -1,4 +1,4 @@
-#include "calib/bench_prediction.h"
+#include "fgc/calib/bench_prediction.h"
 
 #include <ceres/dynamic_autodiff_cost_function.h>
 

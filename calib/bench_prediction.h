@@ -21,11 +21,11 @@
 #include <cmath>
 #include <vector>
 
-#include "calib/experiment.h"
-#include "model/leg_kinematics.h"
-#include "model/leg_statics.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/model/leg_statics.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
 
 namespace fgc::calib {
 

@@ -1,4 +1,4 @@
-#include "calib/demo.h"
+#include "fgc/calib/demo.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,18 +7,18 @@
 #include <random>
 #include <sstream>
 
-#include "calib/bench_prediction.h"
-#include "calib/report.h"
-#include "calib/video_measurement.h"
+#include "fgc/calib/bench_prediction.h"
+#include "fgc/calib/report.h"
+#include "fgc/calib/video_measurement.h"
 #include "fgc/compensation_table.h"
 #include "fgc/gait.h"
-#include "model/leg_kinematics.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
-#include "vision/apriltag_tracker.h"
-#include "vision/video_source.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::calib {
 namespace {

@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "calib/experiment.h"
-#include "calib/identify.h"
-#include "calib/plan.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
-#include "vision/camera.h"
-#include "vision/synth.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/identify.h"
+#include "fgc/calib/plan.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/camera.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::calib {
 

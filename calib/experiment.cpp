@@ -1,4 +1,4 @@
-#include "calib/experiment.h"
+#include "fgc/calib/experiment.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -9,12 +9,12 @@
 #include <map>
 #include <sstream>
 
-#include "model/leg_ik.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/input_file.h"
-#include "model/util/units.h"
-#include "model/util/yaml_reader.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/units.h"
+#include "fgc/util/yaml_reader.h"
 
 namespace fgc::calib {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_model.h"
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 

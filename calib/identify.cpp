@@ -7,7 +7,7 @@
 // Bench and sag cases are one kind of measurement block: a cost function over
 // some log-parameters with a whitening matrix; bench blocks have 3 rows
 // (displacement) or 6 (displacement + rotation), sag blocks 6.
-#include "calib/identify.h"
+#include "fgc/calib/identify.h"
 
 #include <ceres/ceres.h>
 #include <glog/logging.h>
@@ -22,13 +22,13 @@
 #include <mutex>
 #include <sstream>
 
-#include "calib/bench_prediction.h"
-#include "calib/linear_algebra.h"
-#include "calib/sag_prediction.h"
-#include "calib/solver_options.h"
-#include "model/leg_kinematics.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
+#include "fgc/calib/bench_prediction.h"
+#include "fgc/calib/linear_algebra.h"
+#include "fgc/calib/sag_prediction.h"
+#include "fgc/calib/solver_options.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 

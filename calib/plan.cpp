@@ -1,4 +1,4 @@
-#include "calib/plan.h"
+#include "fgc/calib/plan.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -10,11 +10,11 @@
 #include <memory>
 #include <sstream>
 
-#include "calib/bench_prediction.h"
-#include "calib/stiffness_parameters.h"
-#include "model/util/options_check.h"
-#include "model/util/progress.h"
-#include "model/util/units.h"
+#include "fgc/calib/bench_prediction.h"
+#include "fgc/calib/stiffness_parameters.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/progress.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "calib/experiment.h"
-#include "calib/identify.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/identify.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
 
 namespace fgc::calib {
 

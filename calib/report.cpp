@@ -1,13 +1,13 @@
-#include "calib/report.h"
+#include "fgc/calib/report.h"
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/json_text.h"
-#include "model/util/units.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/json_text.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

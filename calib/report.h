@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "calib/experiment.h"
-#include "calib/identify.h"
-#include "model/util/status.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/identify.h"
+#include "fgc/util/status.h"
 
 namespace fgc::calib {
 

@@ -1,5 +1,5 @@
-#include "calib/sag_prediction.h"
-#include "model/util/units.h"
+#include "fgc/calib/sag_prediction.h"
+#include "fgc/util/units.h"
 
 #include <cmath>
 #include <limits>

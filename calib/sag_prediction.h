@@ -19,11 +19,11 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "calib/experiment.h"
-#include "calib/stiffness_parameters.h"
-#include "model/robot_model.h"
-#include "model/robot_sag.h"
-#include "model/util/status.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/stiffness_parameters.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/model/robot_sag.h"
+#include "fgc/util/status.h"
 
 namespace fgc::calib {
 

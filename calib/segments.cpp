@@ -1,5 +1,5 @@
-#include "calib/segments.h"
-#include "model/util/options_check.h"
+#include "fgc/calib/segments.h"
+#include "fgc/util/options_check.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "model/util/csv.h"
+#include "fgc/util/csv.h"
 
 namespace fgc::calib {
 

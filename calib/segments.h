@@ -16,9 +16,9 @@
 
 #include <Eigen/Core>
 
-#include "calib/experiment.h"
-#include "model/util/status.h"
-#include "vision/apriltag_tracker.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_tracker.h"
 
 namespace fgc::calib {
 

@@ -1,6 +1,6 @@
-#include "calib/stiffness_parameters.h"
+#include "fgc/calib/stiffness_parameters.h"
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::calib {
 

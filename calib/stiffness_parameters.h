@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 namespace fgc::calib {
 

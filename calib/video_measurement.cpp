@@ -1,4 +1,4 @@
-#include "calib/video_measurement.h"
+#include "fgc/calib/video_measurement.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -7,12 +7,12 @@
 #include <memory>
 #include <optional>
 
-#include "calib/bench_prediction.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
-#include "vision/apriltag_tracker.h"
-#include "vision/camera.h"
-#include "vision/tag_groups.h"
+#include "fgc/calib/bench_prediction.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/camera.h"
+#include "fgc/vision/tag_groups.h"
 
 namespace fgc::calib {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "calib/experiment.h"
-#include "model/util/status.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/util/status.h"
 
 namespace fgc::calib {
 

@@ -6,7 +6,7 @@
 //   EvaluateStage (whitened residuals and Jacobian, no loss) -> covariance ->
 //   identifiability at the solution (refit when the fitted set changes) ->
 //   fit quality and diagnosis -> per-log results.
-#include "calib/walk_fit.h"
+#include "fgc/calib/walk_fit.h"
 
 #include <ceres/ceres.h>
 
@@ -20,13 +20,13 @@
 #include <random>
 #include <sstream>
 
-#include "calib/linear_algebra.h"
-#include "calib/solver_options.h"
-#include "model/leg_ik.h"
-#include "model/robot_sag.h"
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
+#include "fgc/calib/linear_algebra.h"
+#include "fgc/calib/solver_options.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/model/robot_sag.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 

@@ -48,15 +48,15 @@
 #include <string>
 #include <vector>
 
-#include "calib/identify.h"
-#include "calib/stiffness_parameters.h"
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/phase_attitude.h"
+#include "fgc/calib/identify.h"
+#include "fgc/calib/stiffness_parameters.h"
 #include "fgc/compensation_table.h"
 #include "fgc/gait.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 

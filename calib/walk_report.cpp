@@ -1,14 +1,14 @@
-#include "calib/walk_report.h"
+#include "fgc/calib/walk_report.h"
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "calib/report.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/json_text.h"
-#include "model/util/units.h"
+#include "fgc/calib/report.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/json_text.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "calib/walk_fit.h"
-#include "model/util/status.h"
+#include "fgc/calib/walk_fit.h"
+#include "fgc/util/status.h"
 
 namespace fgc::calib {
 

@@ -18,10 +18,10 @@
 #include <thread>
 
 #include "cli/commands.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/input_file.h"
-#include "model/util/json_text.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/json_text.h"
 
 namespace fgc::cli {
 

@@ -13,8 +13,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/status.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/status.h"
 
 namespace fgc::cli {
 

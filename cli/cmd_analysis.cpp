@@ -16,10 +16,10 @@
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/track.h"
 #include "fgc/analysis/trials.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/progress.h"
-#include "model/util/units.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/progress.h"
+#include "fgc/util/units.h"
 
 namespace fgc::cli {
 

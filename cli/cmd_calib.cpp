@@ -6,18 +6,18 @@
 #include <iostream>
 #include <memory>
 
-#include "calib/experiment.h"
-#include "calib/identify.h"
-#include "calib/plan.h"
-#include "calib/report.h"
-#include "calib/video_measurement.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/robot_model.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/identify.h"
+#include "fgc/calib/plan.h"
+#include "fgc/calib/report.h"
+#include "fgc/calib/video_measurement.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::cli {
 namespace {

@@ -16,11 +16,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "calib/demo.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/util/atomic_file.h"
-#include "model/util/status.h"
+#include "fgc/calib/demo.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/status.h"
 
 namespace fgc::cli {
 namespace {

@@ -14,11 +14,11 @@
 #include "fgc/feet_csv.h"
 #include "fgc/force_distribution.h"
 #include "fgc/gait.h"
+#include "fgc/model/robot_model.h"
 #include "fgc/simulate.h"
-#include "model/robot_model.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/units.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/units.h"
 
 namespace fgc::cli {
 

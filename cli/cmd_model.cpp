@@ -8,14 +8,14 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/leg_ik.h"
-#include "model/leg_kinematics.h"
-#include "model/leg_statics.h"
-#include "model/robot_model.h"
-#include "model/robot_sag.h"
-#include "model/sag_csv.h"
-#include "model/util/csv.h"
-#include "model/util/units.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/model/leg_statics.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/model/robot_sag.h"
+#include "fgc/model/sag_csv.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/units.h"
 
 namespace fgc::cli {
 namespace {

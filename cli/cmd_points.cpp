@@ -9,14 +9,14 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/progress.h"
-#include "vision/media_io.h"
-#include "vision/point_overlay.h"
-#include "vision/point_tracker.h"
-#include "vision/summary_json.h"
-#include "vision/video_source.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/progress.h"
+#include "fgc/vision/media_io.h"
+#include "fgc/vision/point_overlay.h"
+#include "fgc/vision/point_tracker.h"
+#include "fgc/vision/summary_json.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::cli {
 namespace {

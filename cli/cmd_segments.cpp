@@ -5,14 +5,14 @@
 #include <iostream>
 #include <memory>
 
-#include "calib/experiment.h"
-#include "calib/segments.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/status.h"
-#include "vision/apriltag_tracker.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/segments.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_tracker.h"
 
 namespace fgc::cli {
 namespace {

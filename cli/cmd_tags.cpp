@@ -9,10 +9,10 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/util/atomic_file.h"
-#include "model/util/status.h"
-#include "vision/apriltag_detector.h"
-#include "vision/tag_sheet.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_detector.h"
+#include "fgc/vision/tag_sheet.h"
 
 namespace fgc::cli {
 namespace {

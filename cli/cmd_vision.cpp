@@ -11,17 +11,17 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/status.h"
-#include "vision/apriltag_tracker.h"
-#include "vision/calibration.h"
-#include "vision/camera.h"
-#include "vision/scale.h"
-#include "vision/summary_json.h"
-#include "vision/synth.h"
-#include "vision/tag_groups.h"
-#include "vision/video_source.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/calibration.h"
+#include "fgc/vision/camera.h"
+#include "fgc/vision/scale.h"
+#include "fgc/vision/summary_json.h"
+#include "fgc/vision/synth.h"
+#include "fgc/vision/tag_groups.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::cli {
 namespace {

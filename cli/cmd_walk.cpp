@@ -8,19 +8,19 @@
 #include <map>
 #include <memory>
 
-#include "calib/report.h"
-#include "calib/walk_fit.h"
-#include "calib/walk_report.h"
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "cli/fgc_flags.h"
 #include "fgc/analysis/attitude.h"
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/phase_attitude.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/progress.h"
-#include "model/util/units.h"
+#include "fgc/calib/report.h"
+#include "fgc/calib/walk_fit.h"
+#include "fgc/calib/walk_report.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/progress.h"
+#include "fgc/util/units.h"
 
 namespace fgc::cli {
 namespace {

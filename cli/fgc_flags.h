@@ -12,8 +12,8 @@
 #include "fgc/compensator.h"
 #include "fgc/force_distribution.h"
 #include "fgc/gait.h"
-#include "model/robot_model.h"
-#include "model/util/units.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/units.h"
 
 namespace fgc::cli {
 

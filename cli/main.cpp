@@ -10,7 +10,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc {
 

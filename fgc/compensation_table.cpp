@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "model/leg_kinematics.h"
-#include "model/util/csv.h"
-#include "model/util/json_text.h"
-#include "model/util/options_check.h"
-#include "model/util/progress.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/json_text.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/progress.h"
 
 namespace fgc {
 

@@ -16,8 +16,8 @@
 
 #include "fgc/compensator.h"
 #include "fgc/gait.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
 
 namespace fgc {
 

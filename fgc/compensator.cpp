@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include "model/leg_kinematics.h"
-#include "model/util/options_check.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/options_check.h"
 
 namespace fgc {
 

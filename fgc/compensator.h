@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "fgc/force_distribution.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/model/leg_statics.h"
+#include "fgc/model/robot_model.h"
 #include "fgc/stance.h"
-#include "model/leg_ik.h"
-#include "model/leg_statics.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc {
 

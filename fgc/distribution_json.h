@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fgc/force_distribution.h"
+#include "fgc/model/robot_model.h"
 #include "fgc/stance.h"
-#include "model/robot_model.h"
 
 namespace fgc {
 

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "fgc/compensator.h"
-#include "model/util/csv.h"
+#include "fgc/util/csv.h"
 
 namespace fgc {
 

@@ -5,9 +5,9 @@
 
 #include <string>
 
+#include "fgc/model/robot_model.h"
 #include "fgc/stance.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc {
 

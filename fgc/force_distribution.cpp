@@ -1,5 +1,5 @@
 #include "fgc/force_distribution.h"
-#include "model/util/options_check.h"
+#include "fgc/util/options_check.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>

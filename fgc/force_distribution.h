@@ -15,10 +15,10 @@
 #include <string>
 
 #include "fgc/box_qp.h"
+#include "fgc/model/robot_model.h"
 #include "fgc/stance.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc {
 

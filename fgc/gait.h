@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "fgc/stance.h"
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc {
 

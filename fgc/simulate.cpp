@@ -4,12 +4,12 @@
 #include <cmath>
 #include <sstream>
 
-#include "model/leg_ik.h"
-#include "model/robot_sag.h"
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
-#include "model/util/progress.h"
-#include "model/util/units.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/model/robot_sag.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/progress.h"
+#include "fgc/util/units.h"
 
 namespace fgc {
 

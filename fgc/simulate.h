@@ -12,8 +12,8 @@
 
 #include "fgc/compensation_table.h"
 #include "fgc/gait.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
 
 namespace fgc {
 

@@ -2,10 +2,10 @@
 // apart from SimulateGait so that it does not pull in the whole-robot sag.
 #include <sstream>
 
+#include "fgc/model/leg_kinematics.h"
 #include "fgc/simulate.h"
-#include "model/leg_kinematics.h"
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
 
 namespace fgc {
 

@@ -1,6 +1,6 @@
 // Rigid inverse kinematics: EF-I closed form and a generic Levenberg-Marquardt
 // (damped least squares) IK with deterministic restarts.
-#include "model/leg_ik.h"
+#include "fgc/model/leg_ik.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 
 #include <Eigen/Dense>
 
-#include "model/leg_kinematics.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
 
 namespace fgc::model {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
 
 namespace fgc::model {
 

@@ -13,8 +13,8 @@
 //                       + delta_uv sum_{j in u} f_j'' F.v_j.
 #include <cmath>
 
-#include "model/leg_kinematics.h"
-#include "model/util/status.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/status.h"
 
 namespace fgc::model {
 namespace {

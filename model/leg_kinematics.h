@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 namespace fgc::model {
 
@@ -122,4 +122,4 @@ void ComputeLegForceHessian(const LegModel& leg, const detail::ChainMotions& mot
 
 }  // namespace fgc::model
 
-#include "model/leg_kinematics_impl.h"
+#include "fgc/model/leg_kinematics_impl.h"

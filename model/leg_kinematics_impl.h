@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 namespace fgc::model {
 namespace detail {

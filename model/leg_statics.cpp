@@ -10,15 +10,15 @@
 // 3 joints (EF-I); otherwise the step is the least-squares / minimum-norm one.
 // d(J^T F)/dy is the Hessian H of F . foot (ComputeLegDerivatives) plus J^T for
 // the force columns.
-#include "model/leg_statics.h"
+#include "fgc/model/leg_statics.h"
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-#include "model/leg_ik.h"
-#include "model/util/options_check.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/util/options_check.h"
 
 namespace fgc::model {
 namespace {

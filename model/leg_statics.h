@@ -11,9 +11,9 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "model/leg_kinematics.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
 
 namespace fgc::model {
 

@@ -1,6 +1,6 @@
 // Robot description: YAML loading with validation, saving, gravity helper.
 // Format: docs/robot-format.md.
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -12,13 +12,13 @@
 #include <set>
 #include <sstream>
 
-#include "model/leg_ik.h"
-#include "model/leg_kinematics.h"
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/input_file.h"
-#include "model/util/units.h"
-#include "model/util/yaml_reader.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/units.h"
+#include "fgc/util/yaml_reader.h"
 
 namespace fgc::model {
 

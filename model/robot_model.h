@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::model {
 

@@ -10,9 +10,9 @@
 // Perturbation R <- R Exp(dth), t <- t + dt:
 //   dp_i = [p_i]x dth - R^T dt,  d(R^T W) = [R^T W]x dth,  dF_i = K_i dp_i,
 //   dM = sum (-[F_i]x dp_i + [p_i - c]x K_i dp_i).
-#include "model/robot_sag.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
+#include "fgc/model/robot_sag.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "model/leg_statics.h"
-#include "model/robot_model.h"
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/model/leg_statics.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::model {
 

@@ -1,9 +1,9 @@
-#include "model/sag_csv.h"
+#include "fgc/model/sag_csv.h"
 
 #include <cmath>
 
-#include "model/leg_kinematics.h"
-#include "model/util/csv.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/csv.h"
 
 namespace fgc::model {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "model/robot_model.h"
-#include "model/util/status.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/status.h"
 
 namespace fgc::model {
 

@@ -33,7 +33,8 @@ target_include_directories(fgc_vision PUBLIC ${OpenCV_INCLUDE_DIRS})
 # dlopen from the folder of the running executable, so it is built into bin/ next to fgc, the
 # tests and the benchmarks. Built with every program that links fgc::vision.
 add_library(fgc_media MODULE media_plugin.cpp)
-target_include_directories(fgc_media PRIVATE ${PROJECT_SOURCE_DIR} ${OpenCV_INCLUDE_DIRS})
+target_include_directories(fgc_media PRIVATE ${PROJECT_SOURCE_DIR} ${FGC_BUILD_INCLUDE_DIR}
+  ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(fgc_media PRIVATE opencv_core opencv_imgcodecs opencv_videoio fgc_warnings)
 set_target_properties(fgc_media PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
   CXX_VISIBILITY_PRESET hidden)

@@ -1,4 +1,4 @@
-#include "vision/apriltag_detector.h"
+#include "fgc/vision/apriltag_detector.h"
 
 #include <unistd.h>
 
@@ -22,8 +22,8 @@ extern "C" {
 #include <apriltag/tagStandard52h13.h>
 }
 
-#include "model/util/options_check.h"
-#include "model/util/status.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/status.h"
 
 namespace fgc::vision {
 namespace {

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 struct apriltag_detector;
 struct apriltag_family;

@@ -1,4 +1,4 @@
-#include "vision/apriltag_tracker.h"
+#include "fgc/vision/apriltag_tracker.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,13 +12,13 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
-#include "model/util/progress.h"
-#include "vision/frame_prefetch.h"
-#include "vision/pose.h"
-#include "vision/synth.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/progress.h"
+#include "fgc/vision/frame_prefetch.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::vision {
 

@@ -18,10 +18,10 @@
 
 #include <Eigen/Geometry>
 
-#include "model/util/status.h"
-#include "vision/apriltag_detector.h"
-#include "vision/camera.h"
-#include "vision/video_source.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_detector.h"
+#include "fgc/vision/camera.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/calibration.h"
+#include "fgc/vision/calibration.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +8,12 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/input_file.h"
-#include "model/util/options_check.h"
-#include "model/util/progress.h"
-#include "model/util/yaml_reader.h"
-#include "vision/apriltag_detector.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/progress.h"
+#include "fgc/util/yaml_reader.h"
+#include "fgc/vision/apriltag_detector.h"
 
 namespace fgc::vision {
 

@@ -26,11 +26,11 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
-#include "vision/apriltag_detector.h"
-#include "vision/camera.h"
-#include "vision/synth.h"
-#include "vision/video_source.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_detector.h"
+#include "fgc/vision/camera.h"
+#include "fgc/vision/synth.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::vision {
 

@@ -1,14 +1,14 @@
-#include "vision/camera.h"
+#include "fgc/vision/camera.h"
 
 #include <cmath>
 #include <filesystem>
 
 #include <opencv2/calib3d.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/input_file.h"
-#include "model/util/units.h"
-#include "model/util/yaml_keys.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/units.h"
+#include "fgc/util/yaml_keys.h"
 
 namespace fgc::vision {
 

@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::vision {
 

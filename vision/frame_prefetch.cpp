@@ -1,4 +1,4 @@
-#include "vision/frame_prefetch.h"
+#include "fgc/vision/frame_prefetch.h"
 
 #include <utility>
 

@@ -19,8 +19,8 @@
 #include <mutex>
 #include <thread>
 
-#include "model/util/status.h"
-#include "vision/video_source.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/media_io.h"
+#include "fgc/vision/media_io.h"
 
 #include <dlfcn.h>
 #include <unistd.h>

@@ -23,7 +23,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::vision {
 

@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "vision/media_io.h"
+#include "fgc/vision/media_io.h"
 
 namespace fgc::vision {
 namespace {

@@ -1,5 +1,5 @@
-#include "vision/point_overlay.h"
-#include "model/util/options_check.h"
+#include "fgc/vision/point_overlay.h"
+#include "fgc/util/options_check.h"
 
 #include <string>
 

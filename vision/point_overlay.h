@@ -6,8 +6,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
-#include "vision/point_tracker.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/point_tracker.h"
 
 namespace fgc::vision {
 

@@ -1,6 +1,6 @@
-#include "vision/point_synth.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
+#include "fgc/vision/point_synth.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
 
 #include <cmath>
 

@@ -18,7 +18,7 @@
 #include <cstdint>
 
 #include <opencv2/core.hpp>
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/point_tracker.h"
+#include "fgc/vision/point_tracker.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
 
 namespace fgc::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/pose.h"
+#include "fgc/vision/pose.h"
 
 namespace fgc::vision {
 

@@ -1,10 +1,10 @@
-#include "vision/scale.h"
+#include "fgc/vision/scale.h"
 
 #include <cmath>
 #include <map>
 
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
 
 namespace fgc::vision {
 

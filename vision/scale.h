@@ -9,8 +9,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
-#include "vision/apriltag_tracker.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_tracker.h"
 
 namespace fgc::vision {
 

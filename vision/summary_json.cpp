@@ -1,4 +1,4 @@
-#include "vision/summary_json.h"
+#include "fgc/vision/summary_json.h"
 
 #include <string>
 

@@ -5,12 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "vision/apriltag_tracker.h"
-#include "vision/calibration.h"
-#include "vision/point_tracker.h"
-#include "vision/scale.h"
-#include "vision/synth.h"
-#include "vision/tag_groups.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/calibration.h"
+#include "fgc/vision/point_tracker.h"
+#include "fgc/vision/scale.h"
+#include "fgc/vision/synth.h"
+#include "fgc/vision/tag_groups.h"
 
 namespace fgc::vision {
 

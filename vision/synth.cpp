@@ -1,7 +1,7 @@
-#include "vision/synth.h"
+#include "fgc/vision/synth.h"
 
-#include "vision/calibration.h"
-#include "vision/video_source.h"
+#include "fgc/vision/calibration.h"
+#include "fgc/vision/video_source.h"
 
 #include <algorithm>
 #include <chrono>
@@ -14,16 +14,16 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/input_file.h"
-#include "model/util/options_check.h"
-#include "model/util/progress.h"
-#include "model/util/units.h"
-#include "model/util/yaml_reader.h"
-#include "vision/apriltag_detector.h"
-#include "vision/media_io.h"
-#include "vision/pose.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/progress.h"
+#include "fgc/util/units.h"
+#include "fgc/util/yaml_reader.h"
+#include "fgc/vision/apriltag_detector.h"
+#include "fgc/vision/media_io.h"
+#include "fgc/vision/pose.h"
 
 namespace fgc::vision {
 namespace fs = std::filesystem;

@@ -24,8 +24,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
-#include "vision/camera.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/camera.h"
 
 namespace fgc::vision {
 

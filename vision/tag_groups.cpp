@@ -1,15 +1,15 @@
-#include "vision/tag_groups.h"
+#include "fgc/vision/tag_groups.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include <opencv2/calib3d.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
-#include "vision/pose.h"
-#include "vision/synth.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::vision {
 

@@ -21,9 +21,9 @@
 
 #include <Eigen/Geometry>
 
-#include "model/util/status.h"
-#include "vision/apriltag_tracker.h"
-#include "vision/camera.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/camera.h"
 
 namespace fgc::vision {
 

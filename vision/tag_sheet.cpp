@@ -1,4 +1,4 @@
-#include "vision/tag_sheet.h"
+#include "fgc/vision/tag_sheet.h"
 
 #include <algorithm>
 #include <array>
@@ -9,10 +9,10 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "model/util/atomic_file.h"
-#include "model/util/options_check.h"
-#include "vision/apriltag_detector.h"
-#include "vision/media_io.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/options_check.h"
+#include "fgc/vision/apriltag_detector.h"
+#include "fgc/vision/media_io.h"
 
 namespace fgc::vision {
 namespace {

@@ -19,8 +19,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
-#include "vision/calibration.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/calibration.h"
 
 namespace fgc::vision {
 

@@ -1,5 +1,5 @@
-#include "vision/video_source.h"
-#include "model/util/options_check.h"
+#include "fgc/vision/video_source.h"
+#include "fgc/util/options_check.h"
 
 #include <algorithm>
 #include <cctype>

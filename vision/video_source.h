@@ -27,8 +27,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "model/util/status.h"
-#include "vision/media_io.h"
+#include "fgc/util/status.h"
+#include "fgc/vision/media_io.h"
 
 namespace fgc::vision {
 

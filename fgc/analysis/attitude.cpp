@@ -1,6 +1,6 @@
 #include "fgc/analysis/attitude.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
 
 #include <algorithm>
 #include <cmath>

@@ -18,8 +18,8 @@
 
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/signal.h"
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::analysis {
 

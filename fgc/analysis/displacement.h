@@ -11,7 +11,7 @@
 
 #include "fgc/analysis/signal.h"
 #include "fgc/analysis/track.h"
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::analysis {
 

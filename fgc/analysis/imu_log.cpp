@@ -1,5 +1,5 @@
 #include "fgc/analysis/imu_log.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 
 #include <cmath>
 #include <cstdlib>

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "model/util/csv.h"
-#include "model/util/status.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/status.h"
 
 namespace fgc::analysis {
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
-#include "model/util/units.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
+#include "fgc/util/units.h"
 
 namespace fgc::analysis {
 

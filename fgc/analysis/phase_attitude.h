@@ -30,8 +30,8 @@
 #include <nlohmann/json.hpp>
 
 #include "fgc/analysis/attitude.h"
-#include "model/util/status.h"
-#include "model/util/units.h"
+#include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::analysis {
 

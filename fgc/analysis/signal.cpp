@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::analysis {
 

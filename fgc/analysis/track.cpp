@@ -1,5 +1,5 @@
 #include "fgc/analysis/track.h"
-#include "model/util/options_check.h"
+#include "fgc/util/options_check.h"
 
 #include <algorithm>
 #include <climits>

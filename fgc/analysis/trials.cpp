@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "model/util/input_file.h"
-#include "model/util/yaml_reader.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/yaml_reader.h"
 
 namespace fgc::analysis {
 

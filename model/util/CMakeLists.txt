@@ -14,6 +14,6 @@ add_library(fgc_util
   options_check.cpp
 )
 add_library(fgc::util ALIAS fgc_util)
-target_include_directories(fgc_util PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fgc_util PUBLIC ${PROJECT_SOURCE_DIR} ${FGC_BUILD_INCLUDE_DIR})
 target_link_libraries(fgc_util PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE fgc_warnings)

@@ -1,4 +1,4 @@
-#include "model/util/atomic_file.h"
+#include "fgc/util/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <set>
 #include <system_error>
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::util {
 namespace fs = std::filesystem;

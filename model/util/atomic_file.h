@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::util {
 

@@ -1,5 +1,5 @@
-#include "model/util/csv.h"
-#include "model/util/options_check.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/options_check.h"
 
 #include <unistd.h>
 

@@ -12,9 +12,9 @@
 #include <string_view>
 #include <vector>
 
-#include "model/util/input_file.h"
-#include "model/util/progress.h"
-#include "model/util/status.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/progress.h"
+#include "fgc/util/status.h"
 
 namespace fgc::util {
 

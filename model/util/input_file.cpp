@@ -1,4 +1,4 @@
-#include "model/util/input_file.h"
+#include "fgc/util/input_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <string>
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::util {
 

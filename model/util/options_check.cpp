@@ -1,4 +1,4 @@
-#include "model/util/options_check.h"
+#include "fgc/util/options_check.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "model/util/progress.h"
+#include "fgc/util/progress.h"
 
 #include <unistd.h>
 

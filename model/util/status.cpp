@@ -1,4 +1,4 @@
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::util {
 

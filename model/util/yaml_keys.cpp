@@ -1,4 +1,4 @@
-#include "model/util/yaml_keys.h"
+#include "fgc/util/yaml_keys.h"
 
 #include <algorithm>
 

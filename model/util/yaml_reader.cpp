@@ -1,12 +1,12 @@
-#include "model/util/yaml_reader.h"
+#include "fgc/util/yaml_reader.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 
-#include "model/util/csv.h"
-#include "model/util/input_file.h"
-#include "model/util/yaml_keys.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/yaml_keys.h"
 
 namespace fgc::util {
 namespace {

@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/util/status.h"
+#include "fgc/util/status.h"
 
 namespace fgc::util {
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "fgc/analysis/imu_log.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 
 namespace fgc::analysis::testing {
 

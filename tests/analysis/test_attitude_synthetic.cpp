@@ -8,7 +8,7 @@
 
 #include "fgc/analysis/attitude.h"
 #include "fgc/analysis/signal.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {

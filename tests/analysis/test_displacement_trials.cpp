@@ -7,8 +7,8 @@
 #include "fgc/analysis/displacement.h"
 #include "fgc/analysis/track.h"
 #include "fgc/analysis/trials.h"
-#include "model/util/csv.h"
-#include "model/util/units.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {

@@ -9,7 +9,7 @@
 
 #include "fgc/analysis/attitude.h"
 #include "fgc/analysis/phase_attitude.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {

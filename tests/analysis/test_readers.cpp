@@ -8,8 +8,8 @@
 #include "fgc/analysis/attitude.h"
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/track.h"
-#include "model/util/csv.h"
-#include "model/util/units.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/units.h"
 #include "tests/analysis/synthetic.h"
 
 namespace fgc::analysis {

@@ -10,7 +10,7 @@
 #include "fgc/analysis/displacement.h"
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/track.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 
 namespace fgc::analysis {
 namespace {

@@ -18,13 +18,13 @@
 #include <map>
 #include <random>
 
-#include "calib/bench_prediction.h"
-#include "calib/demo.h"
-#include "calib/identify.h"
-#include "calib/walk_fit.h"
 #include "fgc/analysis/attitude.h"
+#include "fgc/calib/bench_prediction.h"
+#include "fgc/calib/demo.h"
+#include "fgc/calib/identify.h"
+#include "fgc/calib/walk_fit.h"
 #include "fgc/compensator.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

@@ -5,9 +5,9 @@
 #include <random>
 #include <string>
 
-#include "calib/bench_prediction.h"
-#include "calib/experiment.h"
-#include "model/robot_model.h"
+#include "fgc/calib/bench_prediction.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/model/robot_model.h"
 
 namespace fgc::calib::testing {
 

@@ -10,9 +10,9 @@
 #include <random>
 
 #include "../cli_runner.h"
-#include "calib/experiment.h"
 #include "calib_test_helpers.h"
-#include "model/util/units.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

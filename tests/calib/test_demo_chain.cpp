@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "calib/demo.h"
+#include "fgc/calib/demo.h"
 
 namespace fgc::calib {
 namespace {

@@ -1,9 +1,9 @@
 // Experiment file: parsing, validation messages (file:line: key), round trip.
 #include <gtest/gtest.h>
 
-#include "calib/experiment.h"
 #include "calib_test_helpers.h"
-#include "model/util/units.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

@@ -8,9 +8,9 @@
 
 #include <memory>
 
-#include "calib/identify.h"
 #include "calib_test_helpers.h"
-#include "model/leg_kinematics.h"
+#include "fgc/calib/identify.h"
+#include "fgc/model/leg_kinematics.h"
 
 namespace fgc::calib {
 namespace {

@@ -10,9 +10,9 @@
 #include <limits>
 #include <set>
 
-#include "calib/plan.h"
 #include "calib_test_helpers.h"
-#include "model/util/units.h"
+#include "fgc/calib/plan.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

@@ -20,11 +20,11 @@
 #include <iostream>
 #include <map>
 
-#include "calib/bench_prediction.h"
-#include "calib/experiment.h"
-#include "calib/identify.h"
 #include "calib_test_helpers.h"
-#include "model/util/units.h"
+#include "fgc/calib/bench_prediction.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/identify.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

@@ -8,10 +8,10 @@
 #include <memory>
 #include <string>
 
-#include "calib/identify.h"
-#include "calib/sag_prediction.h"
 #include "calib_test_helpers.h"
-#include "model/util/units.h"
+#include "fgc/calib/identify.h"
+#include "fgc/calib/sag_prediction.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

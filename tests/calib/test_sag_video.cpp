@@ -9,13 +9,13 @@
 #include <fstream>
 #include <string>
 
-#include "calib/experiment.h"
-#include "calib/video_measurement.h"
-#include "model/util/units.h"
-#include "vision/apriltag_tracker.h"
-#include "vision/camera.h"
-#include "vision/pose.h"
-#include "vision/synth.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/calib/video_measurement.h"
+#include "fgc/util/units.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/camera.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::calib {
 namespace {

@@ -1,6 +1,6 @@
 // Steady-segment detection of a filmed bench test (calib/segments.h) on
 // synthetic tracks whose still runs are known by construction.
-#include "calib/segments.h"
+#include "fgc/calib/segments.h"
 
 #include "../cli_runner.h"
 

@@ -7,10 +7,10 @@
 #include <memory>
 #include <random>
 
-#include "calib/identify.h"
 #include "calib_test_helpers.h"
-#include "model/leg_kinematics.h"
-#include "model/util/units.h"
+#include "fgc/calib/identify.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_runner.h"
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 namespace fgc {
 namespace {

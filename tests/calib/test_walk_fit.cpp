@@ -10,12 +10,12 @@
 #include <iostream>
 #include <string>
 
-#include "calib/walk_fit.h"
 #include "calib_test_helpers.h"
 #include "fgc/analysis/attitude.h"
+#include "fgc/calib/walk_fit.h"
 #include "fgc/compensator.h"
 #include "fgc/simulate.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 
 namespace fgc::calib {
 namespace {

@@ -23,8 +23,8 @@
 #include "../calib/calib_test_helpers.h"
 #include "../cli_runner.h"
 #include "../rfc4180.h"
-#include "calib/experiment.h"
-#include "vision/camera.h"
+#include "fgc/calib/experiment.h"
+#include "fgc/vision/camera.h"
 
 namespace fgc {
 namespace {

@@ -5,7 +5,7 @@
 #include "fgc/compensator.h"
 #include "fgc/force_distribution.h"
 #include "fgc/gait.h"
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 using namespace fgc;
 

@@ -24,9 +24,9 @@
 #include "fgc/compensation_table.h"
 #include "fgc/compensator.h"
 #include "fgc/gait.h"
+#include "fgc/model/robot_model.h"
 #include "fgc/simulate.h"
-#include "model/robot_model.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 #include "sweep_reference.h"
 
 // Counting replacement of the global allocation functions (whole binary).

@@ -8,7 +8,7 @@
 
 #include "fgc/compensator.h"
 #include "fgc/feet_csv.h"
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 namespace fgc {
 namespace {

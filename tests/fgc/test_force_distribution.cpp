@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "fgc/force_distribution.h"
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 
 using namespace fgc;
 

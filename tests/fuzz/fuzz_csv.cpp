@@ -8,7 +8,7 @@
 
 #include "fgc/analysis/imu_log.h"
 #include "fgc/analysis/track.h"
-#include "model/util/csv.h"
+#include "fgc/util/csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "calib/experiment.h"
+#include "fgc/calib/experiment.h"
 
 namespace {
 const fgc::model::RobotModel& Ef1() {

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "model/leg_statics.h"
-#include "model/robot_model.h"
+#include "fgc/model/leg_statics.h"
+#include "fgc/model/robot_model.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "model/leg_kinematics.h"
-#include "model/leg_statics.h"
-#include "model/robot_sag.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/model/leg_statics.h"
+#include "fgc/model/robot_sag.h"
 
 namespace {
 std::atomic<long> g_allocs{0};

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_runner.h"
-#include "model/robot_sag.h"
-#include "model/util/units.h"
+#include "fgc/model/robot_sag.h"
+#include "fgc/util/units.h"
 #include "test_helpers.h"
 
 namespace fgc::model {

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "model/robot_model.h"
+#include "fgc/model/robot_model.h"
 
 namespace fgc::model::testing {
 

@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "model/leg_ik.h"
-#include "model/leg_kinematics.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/model/leg_kinematics.h"
 #include "test_helpers.h"
 
 namespace fgc::model {

@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "model/leg_kinematics.h"
+#include "fgc/model/leg_kinematics.h"
 #include "test_helpers.h"
 
 namespace fgc::model {

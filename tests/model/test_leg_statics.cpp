@@ -7,9 +7,9 @@
 #include <limits>
 #include <random>
 
-#include "model/leg_ik.h"
-#include "model/leg_kinematics.h"
-#include "model/leg_statics.h"
+#include "fgc/model/leg_ik.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/model/leg_statics.h"
 #include "test_helpers.h"
 
 namespace fgc::model {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "../cli_runner.h"
-#include "model/util/atomic_file.h"
-#include "model/util/status.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/status.h"
 
 namespace fgc::util {
 namespace {

@@ -6,9 +6,9 @@
 #include <limits>
 #include <random>
 
-#include "model/leg_kinematics.h"
-#include "model/robot_model.h"
-#include "model/util/units.h"
+#include "fgc/model/leg_kinematics.h"
+#include "fgc/model/robot_model.h"
+#include "fgc/util/units.h"
 #include "test_helpers.h"
 
 namespace fgc::model {

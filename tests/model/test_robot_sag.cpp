@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "model/robot_sag.h"
-#include "model/util/units.h"
+#include "fgc/model/robot_sag.h"
+#include "fgc/util/units.h"
 #include "test_helpers.h"
 
 namespace fgc::model {

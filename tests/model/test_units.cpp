@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "model/util/units.h"
+#include "fgc/util/units.h"
 
 namespace fgc::util {
 namespace {

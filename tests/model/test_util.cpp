@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "model/util/atomic_file.h"
-#include "model/util/csv.h"
-#include "model/util/input_file.h"
-#include "model/util/status.h"
+#include "fgc/util/atomic_file.h"
+#include "fgc/util/csv.h"
+#include "fgc/util/input_file.h"
+#include "fgc/util/status.h"
 
 namespace fs = std::filesystem;
 using namespace fgc::util;

@@ -1,7 +1,7 @@
 // util::YamlReader: key paths and lines in messages, typed getters with ranges and units,
 // the inf/NaN policy, strict keys, wrong types, syntax errors. Expected messages are
 // written out by hand from the documented format "file:line: key.path: what".
-#include "model/util/yaml_reader.h"
+#include "fgc/util/yaml_reader.h"
 
 #include <gtest/gtest.h>
 

@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "vision/apriltag_tracker.h"
-#include "vision/pose.h"
-#include "vision/synth.h"
-#include "vision/video_source.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::vision {
 namespace {

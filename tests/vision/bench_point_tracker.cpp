@@ -11,8 +11,8 @@
 #include <cmath>
 #include <vector>
 
-#include "vision/point_synth.h"
-#include "vision/point_tracker.h"
+#include "fgc/vision/point_synth.h"
+#include "fgc/vision/point_tracker.h"
 
 namespace fgc::vision {
 namespace {

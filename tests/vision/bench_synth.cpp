@@ -14,8 +14,8 @@
 #include <cmath>
 #include <vector>
 
-#include "vision/pose.h"
-#include "vision/synth.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::vision {
 namespace {

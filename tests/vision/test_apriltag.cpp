@@ -6,9 +6,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "vision/apriltag_tracker.h"
-#include "vision/pose.h"
-#include "vision/synth.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::vision {
 namespace {

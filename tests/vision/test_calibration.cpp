@@ -7,9 +7,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "vision/calibration.h"
-#include "vision/pose.h"
-#include "vision/synth.h"
+#include "fgc/vision/calibration.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::vision {
 namespace {

@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "model/util/units.h"
-#include "vision/camera.h"
-#include "vision/pose.h"
-#include "vision/scale.h"
+#include "fgc/util/units.h"
+#include "fgc/vision/camera.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/scale.h"
 
 namespace fgc::vision {
 namespace {

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <vector>
 
-#include "model/util/csv.h"
-#include "vision/point_synth.h"
-#include "vision/point_tracker.h"
+#include "fgc/util/csv.h"
+#include "fgc/vision/point_synth.h"
+#include "fgc/vision/point_tracker.h"
 
 namespace fgc::vision {
 namespace {

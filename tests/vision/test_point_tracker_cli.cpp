@@ -14,8 +14,8 @@
 
 #include <opencv2/videoio.hpp>
 
-#include "model/util/csv.h"
-#include "vision/point_synth.h"
+#include "fgc/util/csv.h"
+#include "fgc/vision/point_synth.h"
 
 namespace fgc::vision {
 namespace {

@@ -20,8 +20,8 @@
 #include <cmath>
 #include <string>
 
-#include "vision/point_tracker.h"
-#include "vision/video_source.h"
+#include "fgc/vision/point_tracker.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::vision {
 namespace {

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "vision/apriltag_tracker.h"
-#include "vision/synth.h"
-#include "vision/video_source.h"
+#include "fgc/vision/apriltag_tracker.h"
+#include "fgc/vision/synth.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::vision {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "vision/pose.h"
-#include "vision/synth.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
 
 namespace fgc::vision {
 namespace {

@@ -3,9 +3,9 @@
 // a known geometry.
 #include <gtest/gtest.h>
 
-#include "vision/pose.h"
-#include "vision/synth.h"
-#include "vision/tag_groups.h"
+#include "fgc/vision/pose.h"
+#include "fgc/vision/synth.h"
+#include "fgc/vision/tag_groups.h"
 
 namespace fgc::vision {
 namespace {

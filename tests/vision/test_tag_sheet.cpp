@@ -1,7 +1,7 @@
 // Printable tag sheets (vision/tag_sheet.h): the printed tags must be
 // detected with their nominal size and, for an AprilGrid, with the board
 // geometry calibrate-camera assumes for the board YAML written beside it.
-#include "vision/tag_sheet.h"
+#include "fgc/vision/tag_sheet.h"
 
 #include <gtest/gtest.h>
 #include <zlib.h>
@@ -14,8 +14,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "vision/apriltag_detector.h"
-#include "vision/calibration.h"
+#include "fgc/vision/apriltag_detector.h"
+#include "fgc/vision/calibration.h"
 
 namespace fgc::vision {
 namespace {

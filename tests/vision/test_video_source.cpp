@@ -1,7 +1,7 @@
 // VideoSource: videos and image folders, frame ranges, and the errors for
 // missing, non-video, truncated and unreadable inputs.
-#include "vision/frame_prefetch.h"
-#include "vision/video_source.h"
+#include "fgc/vision/frame_prefetch.h"
+#include "fgc/vision/video_source.h"
 
 #include <gtest/gtest.h>
 

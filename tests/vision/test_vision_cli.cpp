@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "../cli_runner.h"
-#include "model/util/csv.h"
-#include "vision/camera.h"
+#include "fgc/util/csv.h"
+#include "fgc/vision/camera.h"
 
 namespace fgc::vision {
 namespace {
