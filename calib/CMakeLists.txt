@@ -14,5 +14,5 @@ add_library(fgc_calib
   walk_fit.cpp
   walk_report.cpp
 )
-add_library(fgc::calib ALIAS fgc_calib)
-target_link_libraries(fgc_calib PUBLIC fgc::model fgc::fgc fgc::analysis fgc::vision Ceres::ceres PRIVATE fgc_warnings)
+fgc_library(fgc_calib calib)
+target_link_libraries(fgc_calib PUBLIC fgc::model fgc::fgc fgc::analysis fgc::vision Ceres::ceres PRIVATE $<BUILD_INTERFACE:fgc_warnings>)

@@ -487,11 +487,13 @@ util::Expected<DemoSummary> RunDemo(const DemoOptions& opt) {
   log("calibrate: fitting " + std::to_string(ex.cases.size()) + " cases");
   FGC_ASSIGN_OR_RETURN(sum.fit, Identify(start, ex, opt.identify, &truth));
   log("calibrate: " + sum.fit.summary.BriefReport());
-  FGC_RETURN_IF_ERROR(model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml")));
+  FGC_RETURN_IF_ERROR(
+      model::SaveRobot(sum.fit.fitted, Join(dir, "fitted_robot.yaml"), opt.provenance));
   Experiment recorded = ex;  // the report names the file where it will be, not the staging copy
   recorded.source_path =
       Join(opt.recorded_out_dir.empty() ? dir : opt.recorded_out_dir, "experiment.yaml");
-  FGC_RETURN_IF_ERROR(WriteReport(sum.fit, recorded, opt.identify, Join(dir, "report")));
+  FGC_RETURN_IF_ERROR(
+      WriteReport(sum.fit, recorded, opt.identify, Join(dir, "report"), opt.provenance));
   stage_time("fit", t0);
   const bool params_ok = CheckParameters(opt, &sum);
 

@@ -17,6 +17,7 @@
 #include "fgc/calib/identify.h"
 #include "fgc/calib/plan.h"
 #include "fgc/model/robot_model.h"
+#include "fgc/util/provenance.h"
 #include "fgc/util/status.h"
 #include "fgc/vision/camera.h"
 #include "fgc/vision/synth.h"
@@ -85,6 +86,8 @@ struct DemoOptions {
   // The folder out_dir becomes when it is a staging folder renamed at the end (the CLI's
   // atomic output folder): report.json records its inputs under this name. Empty = out_dir.
   std::string recorded_out_dir;
+  // Recorded in the fitted robot and report.json of the chain (the CLI's run record).
+  util::Provenance provenance;
   std::string leg = "LF";
   int num_cases = 24;
   double mass_kg = 0.1;

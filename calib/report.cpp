@@ -175,10 +175,11 @@ nlohmann::json ReportJson(const IdentifyResult& r, const Experiment& ex,
 }
 
 util::Status WriteReport(const IdentifyResult& r, const Experiment& ex, const IdentifyOptions& opt,
-                         const std::string& dir) {
+                         const std::string& dir, const util::Provenance& provenance) {
   FGC_RETURN_IF_ERROR(util::EnsureDirectory(dir));
-  FGC_RETURN_IF_ERROR(
-      util::WriteFileAtomic(dir + "/report.json", util::JsonText(ReportJson(r, ex, opt))));
+  nlohmann::json report = ReportJson(r, ex, opt);
+  if (!provenance.empty()) report["provenance"] = util::ProvenanceJson(provenance);
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/report.json", util::JsonText(report)));
   std::ostringstream cs;
   // Displacement rows (axis x, y, z; mm) and, for cases with a rotation, rotation rows
   // (axis rx, ry, rz) whose values are in degrees (unit column).

@@ -10,6 +10,7 @@
 
 #include "fgc/calib/experiment.h"
 #include "fgc/calib/identify.h"
+#include "fgc/util/provenance.h"
 #include "fgc/util/status.h"
 
 namespace fgc::calib {
@@ -29,9 +30,11 @@ nlohmann::json ReportJson(const IdentifyResult& result, const Experiment& experi
 
 // Writes DIR/report.json, DIR/cases.csv (measured vs predicted, mm),
 // DIR/parameters.csv, DIR/correlation.csv, DIR/singular_values.csv (atomic
-// files; creates DIR). The figure is made by the caller from cases.csv.
+// files; creates DIR). The figure is made by the caller from cases.csv. A non-empty `provenance`
+// becomes report.json's "provenance" object.
 util::Status WriteReport(const IdentifyResult& result, const Experiment& experiment,
-                         const IdentifyOptions& options, const std::string& dir);
+                         const IdentifyOptions& options, const std::string& dir,
+                         const util::Provenance& provenance = {});
 
 // Per-parameter std_log (parameters[].std_log, keyed by name) of a report.json as WriteReport
 // writes it; entries without a name or a numeric std_log are left out. For priors from a bench

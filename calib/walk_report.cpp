@@ -158,10 +158,11 @@ std::string CombinationsCsv(const WalkFitResult& r) {
 
 util::Status WriteWalkReport(const WalkFitResult& r, const WalkFitOptions& opt,
                              const WalkReportInputs& in, const std::vector<WalkLog>& logs,
-                             const std::string& dir) {
+                             const std::string& dir, const util::Provenance& provenance) {
   FGC_RETURN_IF_ERROR(util::EnsureDirectory(dir));
-  FGC_RETURN_IF_ERROR(
-      util::WriteFileAtomic(dir + "/report.json", util::JsonText(WalkReportJson(r, opt, in))));
+  nlohmann::json report = WalkReportJson(r, opt, in);
+  if (!provenance.empty()) report["provenance"] = util::ProvenanceJson(provenance);
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/report.json", util::JsonText(report)));
   FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/parameters.csv", ParametersCsv(r.parameters)));
   FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/phase_fit.csv", PhaseFitCsv(r)));
   FGC_RETURN_IF_ERROR(util::WriteFileAtomic(dir + "/combinations.csv", CombinationsCsv(r)));

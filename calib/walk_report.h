@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fgc/calib/walk_fit.h"
+#include "fgc/util/provenance.h"
 #include "fgc/util/status.h"
 
 namespace fgc::calib {
@@ -44,7 +45,7 @@ std::string CombinationsCsv(const WalkFitResult& result);
 // phase_attitude.csv (the folded logs), atomically; creates DIR.
 util::Status WriteWalkReport(const WalkFitResult& result, const WalkFitOptions& options,
                              const WalkReportInputs& inputs, const std::vector<WalkLog>& logs,
-                             const std::string& dir);
+                             const std::string& dir, const util::Provenance& provenance = {});
 
 // The IMU mounting yaw, deg, of a calibrate-walk report.json (its imu_mount_yaw parameter):
 // `fgc validate --walk-report`.

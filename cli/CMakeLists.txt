@@ -16,7 +16,4 @@ add_executable(fgc
 )
 target_link_libraries(fgc PRIVATE fgc::model fgc::fgc fgc::analysis fgc::vision fgc::calib
   CLI11::CLI11 nlohmann_json::nlohmann_json fgc_warnings)
-# Source-tree defaults of the data and figure-script folders: only the executable needs them, so
-# the libraries compile the same in every checkout (and ccache shares them).
-target_compile_definitions(fgc PRIVATE FGC_VERSION="${PROJECT_VERSION}"
-  FGC_DEFAULT_DATA_DIR="${FGC_DATA_DIR}" FGC_DEFAULT_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+# No paths compiled in: fgc finds share/fgc relative to itself (cli::DataDir()).

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -14,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -22,20 +24,70 @@
 #include "fgc/util/csv.h"
 #include "fgc/util/input_file.h"
 #include "fgc/util/json_text.h"
+#include "fgc/util/runtime_paths.h"
 
 namespace fgc::cli {
 
-std::string DataDir() {
-  if (const char* env = std::getenv("FGC_DATA_DIR")) return env;
-  return FGC_DEFAULT_DATA_DIR;
-}
+std::string DataDir() { return util::ShareDir(); }
 
 std::string ScriptsDir() {
-  if (const char* env = std::getenv("FGC_SCRIPTS_DIR")) return env;
-  return FGC_DEFAULT_SCRIPTS_DIR;
+  if (const char* env = std::getenv("FGC_SCRIPTS_DIR"); env != nullptr && *env != '\0') return env;
+  return util::InstalledShareDir();
 }
 
 std::string DefaultRobotPath() { return DataDir() + "/robots/ef1.yaml"; }
+
+model::RobotModel LoadRobotFile(const std::string& path) {
+  model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(path));
+  RecordInput(path);
+  return robot;
+}
+
+namespace {
+
+// One record per process: the CLI is the edge that knows the command line; library functions
+// take the record as an argument.
+struct RunRecord {
+  std::mutex mutex;
+  std::vector<std::string> command_line;
+  std::vector<std::string> inputs;
+  std::map<std::string, util::InputRecord> hashed;
+};
+
+RunRecord& Record() {
+  static RunRecord record;
+  return record;
+}
+
+}  // namespace
+
+void RecordCommandLine(int argc, char** argv) {
+  RunRecord& r = Record();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.command_line.assign(argv, argv + argc);
+}
+
+void RecordInput(const std::string& path) {
+  RunRecord& r = Record();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  if (std::find(r.inputs.begin(), r.inputs.end(), path) == r.inputs.end()) r.inputs.push_back(path);
+}
+
+util::Provenance RunProvenance() {
+  RunRecord& r = Record();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  util::Provenance p = util::CurrentProvenance(r.command_line);
+  for (const std::string& path : r.inputs) {
+    auto it = r.hashed.find(path);
+    if (it == r.hashed.end()) {
+      util::Provenance one;
+      util::AddInput(one, path);
+      it = r.hashed.emplace(path, one.inputs.front()).first;
+    }
+    if (!it->second.sha256.empty()) p.inputs.push_back(it->second);
+  }
+  return p;
+}
 
 std::vector<double> ParseListFlag(const std::string& flag, const std::string& value,
                                   std::size_t expected_count) {
@@ -87,6 +139,7 @@ CLI::Validator InputFile(InputKind kind, const std::string& what) {
         const auto max_bytes = util::MaxInputBytes(limit);
         if (!max_bytes.ok()) return max_bytes.status().message();
         const util::Status s = util::CheckInputFile(path, *max_bytes, what);
+        if (s.ok()) RecordInput(path);
         return s.ok() || s.code() == util::StatusCode::kNotFound ? std::string() : s.message();
       },
       "", "input file");
@@ -234,6 +287,12 @@ std::string Outputs::Check(util::Expected<std::string>&& staged) const {
 }
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
+  if (j.is_object() && !j.contains("provenance")) {
+    nlohmann::json with = j;
+    with["provenance"] = util::ProvenanceJson(RunProvenance());
+    util::ThrowIfError(util::WriteFileAtomic(path, util::JsonText(with)));
+    return;
+  }
   util::ThrowIfError(util::WriteFileAtomic(path, util::JsonText(j)));
 }
 

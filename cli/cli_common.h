@@ -13,17 +13,30 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "fgc/model/robot_model.h"
 #include "fgc/util/atomic_file.h"
+#include "fgc/util/provenance.h"
 #include "fgc/util/status.h"
 
 namespace fgc::cli {
 
-// Root of the bundled data: $FGC_DATA_DIR, else the source tree's data/.
+// Root of the bundled data (robots/, scenes/, experiments/, samples/): $FGC_DATA_DIR, else
+// share/fgc relative to the program (util::ShareDir()).
 std::string DataDir();
-// Plot scripts: $FGC_SCRIPTS_DIR, else the source tree's scripts/ (scripts/plots/*.py).
+// The folder holding plots/*.py: $FGC_SCRIPTS_DIR, else share/fgc relative to the program.
 std::string ScriptsDir();
-// data/robots/ef1.yaml
+// DataDir()/robots/ef1.yaml.
 std::string DefaultRobotPath();
+// model::LoadRobot or util::Error; the file is recorded as an input of the run (RecordInput).
+model::RobotModel LoadRobotFile(const std::string& path);
+
+// Provenance of this run (util/provenance.h): the command line, set once by main(), and every
+// input file: those named by flags checked with InputFile() and the bundled defaults used.
+// JSON reports (WriteJsonFile, the calibration reports) and fitted robot files record it.
+void RecordCommandLine(int argc, char** argv);
+void RecordInput(const std::string& path);
+// The record with each input's SHA-256 (each file hashed once per run).
+util::Provenance RunProvenance();
 
 // An Options::Validate() failure as a command-line error (UsageError, exit 2) naming the flag
 // that set the field: with {"num_cases", "--cases"}, "num_cases: expected an integer >= 1, got 0"
@@ -101,6 +114,7 @@ class Outputs {
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);
 // JSON to a file, atomically.
+// Adds the run's "provenance" object to an object that has none.
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);
 
 // Text that is safe to show on a terminal: control bytes (< 0x20, line ends included, and 0x7f),

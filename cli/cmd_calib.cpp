@@ -128,7 +128,7 @@ void ThrowIfUnidentifiable(const std::string& experiment_path, const calib::Expe
 void WriteCalibrateReport(const std::string& report, const std::string& report_dir,
                           const calib::IdentifyResult& res, const calib::Experiment& ex,
                           const calib::IdentifyOptions& opt, const Outputs& outputs) {
-  outputs.ThrowIfError(calib::WriteReport(res, ex, opt, report_dir));
+  outputs.ThrowIfError(calib::WriteReport(res, ex, opt, report_dir, RunProvenance()));
   outputs.Writing([&] {
     RunPython(ScriptsDir() + "/plots/calib_fit.py",
               {report_dir + "/cases.csv", report_dir + "/report.json",
@@ -171,16 +171,15 @@ int RunCalibrate(const CalibrateArgs& a) {
       a.robot.empty() ? (ex.robot_path.empty() ? DefaultRobotPath() : ex.robot_path) : a.robot;
   std::string truth_path = a.truth.empty() ? ex.truth_robot_path : a.truth;
   CheckCalibrateOutputsAreNotInputs(a, ex, robot_path, truth_path);
-  model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
+  model::RobotModel robot = LoadRobotFile(robot_path);
   util::ThrowIfError(calib::ResolveExperiment(robot, &ex));
   if (calib::NeedsVideoMeasurement(ex)) MeasureVideoCases(a.body_pose, &ex);
   std::unique_ptr<model::RobotModel> truth;
-  if (!truth_path.empty())
-    truth = std::make_unique<model::RobotModel>(util::ValueOrThrow(model::LoadRobot(truth_path)));
+  if (!truth_path.empty()) truth = std::make_unique<model::RobotModel>(LoadRobotFile(truth_path));
 
   calib::IdentifyResult res = util::ValueOrThrow(calib::Identify(robot, ex, opt, truth.get()));
   if (!a.allow_unidentifiable) ThrowIfUnidentifiable(a.experiment, ex, opt, res);
-  outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp));
+  outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp, RunProvenance()));
   if (!a.report.empty()) WriteCalibrateReport(a.report, report_dir, res, ex, opt, outputs);
   outputs.Commit();
   if (a.json) {
@@ -262,7 +261,7 @@ int RunPlan(const PlanArgs& a) {
   const calib::PlanOptions opt = PlanOptionsFromArgs(a);
   const std::string robot_path = a.robot.empty() ? DefaultRobotPath() : a.robot;
   CheckOutputsAreNotInputs({{"--robot", robot_path}}, {{"--out", a.out}});
-  model::RobotModel robot = util::ValueOrThrow(model::LoadRobot(robot_path));
+  model::RobotModel robot = LoadRobotFile(robot_path);
   calib::ExperimentPlan plan = util::ValueOrThrow(calib::PlanExperiment(robot, opt));
   util::ThrowIfError(calib::SaveExperiment(plan.experiment, a.out));
   if (a.json) {

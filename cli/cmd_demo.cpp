@@ -52,6 +52,7 @@ calib::DemoOptions ChainOptions(const DemoArgs& a, const std::string& truth, con
   opt.truth_robot_path = truth;
   opt.out_dir = out;
   opt.recorded_out_dir = shown;
+  opt.provenance = RunProvenance();
   opt.num_cases = a.cases;
   if (!soft) {
     opt.mass_kg = a.mass_kg;

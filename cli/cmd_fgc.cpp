@@ -26,9 +26,7 @@ namespace {
 
 using util::ValueOrThrow;
 
-model::RobotModel LoadRobotOrThrow(const std::string& path) {
-  return ValueOrThrow(model::LoadRobot(path));
-}
+model::RobotModel LoadRobotOrThrow(const std::string& path) { return LoadRobotFile(path); }
 
 // Work limits of flags that multiply the run time (a typo like --tick 1e-7 must not run for hours
 // or exhaust the memory): UsageError naming the flag when `count` exceeds `max`.

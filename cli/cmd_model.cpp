@@ -35,7 +35,7 @@ Eigen::Vector3d Vec3OrUsage(const std::string& flag, const std::string& value) {
 
 // Loads the robot; applies --bending when given.
 model::RobotModel LoadRobotForCli(const std::string& path, const std::string& bending) {
-  model::RobotModel r = util::ValueOrThrow(model::LoadRobot(path));
+  model::RobotModel r = LoadRobotFile(path);
   if (!bending.empty() && !model::FromString(bending, &r.bending))
     throw UsageError("--bending: expected paper_atan or euler_bernoulli, got '" + bending + "'");
   return r;

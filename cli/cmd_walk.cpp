@@ -144,9 +144,8 @@ calib::WalkFitOptions FitOptions(const WalkArgs& a) {
 Loaded Load(const WalkArgs& a, const calib::WalkFitOptions& fo) {
   Loaded L;
   const std::string robot_path = a.robot.empty() ? DefaultRobotPath() : a.robot;
-  L.robot = util::ValueOrThrow(model::LoadRobot(robot_path));
-  L.table_robot =
-      a.table_robot.empty() ? L.robot : util::ValueOrThrow(model::LoadRobot(a.table_robot));
+  L.robot = LoadRobotFile(robot_path);
+  L.table_robot = a.table_robot.empty() ? L.robot : LoadRobotFile(a.table_robot);
   an::AttitudeOptions ao;
   ao.period_s = a.period_option->count() > 0 ? a.gait.period_s : 0.0;
   ao.zero_rest = !a.no_rest_zeroing;
@@ -236,7 +235,7 @@ calib::WalkFitOptions CalibrateWalkOptionsFrom(const CalibrateWalkArgs& a) {
 std::unique_ptr<calib::WalkPrior> LoadPrior(const CalibrateWalkArgs& a) {
   if (a.prior_robot.empty()) return nullptr;
   auto prior = std::make_unique<calib::WalkPrior>();
-  prior->robot = util::ValueOrThrow(model::LoadRobot(a.prior_robot));
+  prior->robot = LoadRobotFile(a.prior_robot);
   prior->source = a.prior_robot;
   if (!a.prior_report.empty())
     prior->std_log = util::ValueOrThrow(calib::ReadParameterStdLog(a.prior_report));
@@ -323,9 +322,9 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
   calib::WalkFitResult res =
       util::ValueOrThrow(calib::FitWalk(L.robot, *L.model, L.logs, fo, prior.get()));
   const calib::WalkReportInputs in = ReportInputsOf(a, L);
-  outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp));
+  outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp, RunProvenance()));
   if (!a.report.empty()) {
-    outputs.ThrowIfError(calib::WriteWalkReport(res, fo, in, L.logs, report_dir));
+    outputs.ThrowIfError(calib::WriteWalkReport(res, fo, in, L.logs, report_dir, RunProvenance()));
     if (!a.no_plot)
       Figure(outputs, report_dir, a.report, "report.json", "measured_vs_predicted.png",
              "calibrate-walk: measured vs fitted model");

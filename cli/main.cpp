@@ -11,6 +11,7 @@
 #include "cli/cli_common.h"
 #include "cli/commands.h"
 #include "fgc/util/status.h"
+#include "fgc/util/version.h"
 
 namespace {
 
@@ -133,7 +134,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "fgc -- stiffness calibration and feedforward gravity compensation (FGC) for "
       "small legged climbing robots.\nSI units (m, N, rad, s) unless a flag says mm/deg."};
-  app.set_version_flag("--version", FGC_VERSION);
+  app.set_version_flag(
+      "--version", "fgc " + fgc::util::ToolVersion() + " (git " + fgc::util::GitRevision() + ")");
+  fgc::cli::RecordCommandLine(argc, argv);
   app.require_subcommand(1);
   fgc::cli::Context ctx;
   fgc::cli::RegisterModelCommands(app, ctx);

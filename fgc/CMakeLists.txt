@@ -11,7 +11,7 @@ add_library(fgc_fgc
   distribution_json.cpp
   sweep.cpp
 )
-add_library(fgc::fgc ALIAS fgc_fgc)
-target_link_libraries(fgc_fgc PUBLIC fgc::model PRIVATE fgc_warnings)
+fgc_library(fgc_fgc fgc)
+target_link_libraries(fgc_fgc PUBLIC fgc::model PRIVATE $<BUILD_INTERFACE:fgc_warnings>)
 
 add_subdirectory(analysis)

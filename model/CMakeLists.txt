@@ -10,7 +10,6 @@ add_library(fgc_model
   robot_sag.cpp
   sag_csv.cpp
 )
-add_library(fgc::model ALIAS fgc_model)
-target_include_directories(fgc_model PUBLIC ${PROJECT_SOURCE_DIR})
+fgc_library(fgc_model model)
 target_link_libraries(fgc_model PUBLIC fgc::util Eigen3::Eigen yaml-cpp
-  PRIVATE fgc_warnings)
+  PRIVATE $<BUILD_INTERFACE:fgc_warnings>)

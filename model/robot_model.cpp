@@ -293,9 +293,14 @@ util::Status ParseBody(const YamlReader& root, RobotModel* robot) {
 }
 
 util::Expected<RobotModel> ParseRoot(const YamlReader& root) {
-  FGC_RETURN_IF_ERROR(root.RequireKeys({"format_version", "name", "mass_kg", "gravity_mps2",
-                                        "body_p_com_m", "bending_model", "body_size_m", "legs"},
-                                       "a map of keys"));
+  FGC_RETURN_IF_ERROR(
+      root.RequireKeys({"format_version", "name", "mass_kg", "gravity_mps2", "body_p_com_m",
+                        "bending_model", "body_size_m", "legs", "provenance"},
+                       "a map of keys"));
+  // Written by SaveRobot for fitted files; a record for people, not a model parameter.
+  if (root.Has("provenance"))
+    FGC_RETURN_IF_ERROR(root["provenance"].RequireMap(
+        "a map (tool, tool_version, git_revision, command_line, inputs)"));
   RobotModel robot;
   FGC_RETURN_IF_ERROR(ParseBody(root, &robot));
   FGC_ASSIGN_OR_RETURN(const YamlReader legs, root.NonEmptyList("legs", "legs"));
@@ -459,8 +464,11 @@ std::string RobotToYaml(const RobotModel& robot) {
   return o.str();
 }
 
-util::Status SaveRobot(const RobotModel& robot, const std::string& path) {
-  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, RobotToYaml(robot)));
+util::Status SaveRobot(const RobotModel& robot, const std::string& path,
+                       const util::Provenance& provenance) {
+  std::string text = RobotToYaml(robot);
+  if (!provenance.empty()) text += util::ProvenanceYaml(provenance);
+  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, text));
   return util::Status::Ok();
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fgc/util/provenance.h"
 #include "fgc/util/status.h"
 #include "fgc/util/units.h"
 
@@ -127,8 +128,11 @@ bool IsValidName(const std::string& name);
 // expected a positive number, got -0.06".
 util::Expected<RobotModel> LoadRobot(const std::string& path);
 util::Expected<RobotModel> ParseRobotYaml(const std::string& yaml_text, const std::string& source);
-// Writes a robot file in the same format (atomically).
-util::Status SaveRobot(const RobotModel& robot, const std::string& path);
+// Writes a robot file in the same format (atomically); a non-empty `provenance` is appended as
+// the file's `provenance:` mapping (which tool, command line and inputs fitted it; the loader
+// accepts and ignores it).
+util::Status SaveRobot(const RobotModel& robot, const std::string& path,
+                       const util::Provenance& provenance = {});
 std::string RobotToYaml(const RobotModel& robot);
 
 // Gravity acceleration in the body frame for a climbing angle (0 floor, 90 wall

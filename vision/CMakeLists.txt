@@ -17,7 +17,7 @@ add_library(fgc_vision
   media_io.cpp
   frame_prefetch.cpp
 )
-add_library(fgc::vision ALIAS fgc_vision)
+fgc_library(fgc_vision vision)
 # Only the shared utilities of model/ (fgc::util): vision knows nothing of robots.
 # Only the OpenCV modules the code calls: core, imgproc, calib3d (PnP, calibration) and video
 # (optical flow). Not videoio / imgcodecs: with FFmpeg, GDAL, HDF5, GDCM and the image codecs
@@ -26,8 +26,8 @@ add_library(fgc::vision ALIAS fgc_vision)
 find_package(Threads REQUIRED)
 target_link_libraries(fgc_vision PUBLIC fgc::util Eigen3::Eigen opencv_core opencv_imgproc
   opencv_calib3d opencv_video apriltag::apriltag Threads::Threads PRIVATE yaml-cpp ${CMAKE_DL_LIBS}
-  fgc_warnings)
-target_include_directories(fgc_vision PUBLIC ${OpenCV_INCLUDE_DIRS})
+  $<BUILD_INTERFACE:fgc_warnings>)
+target_include_directories(fgc_vision PUBLIC $<BUILD_INTERFACE:${OpenCV_INCLUDE_DIRS}>)
 
 # libfgc_media.so: vision/media_io.h on videoio + imgcodecs, loaded by vision::Media() with
 # dlopen from the folder of the running executable, so it is built into bin/ next to fgc, the

@@ -4,19 +4,23 @@
 #include <unistd.h>
 
 #include <climits>
+#include <cstdlib>
+
+#include "fgc/util/runtime_paths.h"
 
 namespace fgc::vision {
 
 std::string MediaLibraryPath() {
-  char exe[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  std::string dir = ".";
-  if (n > 0) {
-    const std::string path(exe, static_cast<size_t>(n));
-    const size_t slash = path.find_last_of('/');
-    if (slash != std::string::npos) dir = path.substr(0, slash);
-  }
-  return dir + "/libfgc_media.so";
+  if (const char* env = std::getenv("FGC_MEDIA_LIBRARY"); env != nullptr && *env != '\0')
+    return env;
+  // The build tree keeps it beside the programs; an install in PREFIX/lib/fgc/, found from
+  // PREFIX/bin/ or, for a program of the user linking a shared libfgc_util, from PREFIX/lib/.
+  const std::string exe = util::ExecutableDir();
+  const std::string candidates[] = {exe + "/libfgc_media.so", exe + "/../lib/fgc/libfgc_media.so",
+                                    util::LibraryDir() + "/fgc/libfgc_media.so"};
+  for (const std::string& path : candidates)
+    if (::access(path.c_str(), R_OK) == 0) return path;
+  return candidates[0];
 }
 
 namespace {
@@ -29,7 +33,9 @@ util::Expected<const MediaIo*> LoadMedia() {
     const char* why = dlerror();
     return util::IoError(
         "cannot load the video/image library " + path +
-        " (built with fgc as the CMake target fgc_media): " + (why ? why : "unknown error"));
+        " (built with fgc as the CMake target fgc_media, installed in PREFIX/lib/fgc/; "
+        "$FGC_MEDIA_LIBRARY names it elsewhere): " +
+        (why ? why : "unknown error"));
   }
   auto entry = reinterpret_cast<MediaEntryPoint>(dlsym(handle, kMediaEntryPoint));
   const MediaIo* media = entry ? entry() : nullptr;

@@ -84,7 +84,9 @@ class MediaIo {
 // library's path when it is missing or does not load.
 util::Expected<const MediaIo*> Media();
 
-// Where Media() looks for the plugin: libfgc_media.so in the folder of the running executable.
+// Where Media() looks for the plugin: $FGC_MEDIA_LIBRARY when set, else the first readable of
+// libfgc_media.so beside the running executable (build tree), EXE/../lib/fgc/ (installed
+// programs) and LIB/fgc/ beside a shared libfgc_util (programs of users).
 std::string MediaLibraryPath();
 
 // Name of the function the plugin exports (extern "C", returns its const MediaIo*), and its

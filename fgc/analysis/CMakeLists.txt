@@ -8,6 +8,6 @@ add_library(fgc_analysis
   trials.cpp
   phase_attitude.cpp
 )
-add_library(fgc::analysis ALIAS fgc_analysis)
+fgc_library(fgc_analysis analysis)
 # Experiment analysis needs only the shared utilities (fgc::util), not the robot model.
-target_link_libraries(fgc_analysis PUBLIC fgc::util PRIVATE yaml-cpp fgc_warnings)
+target_link_libraries(fgc_analysis PUBLIC fgc::util PRIVATE yaml-cpp $<BUILD_INTERFACE:fgc_warnings>)

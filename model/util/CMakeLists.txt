@@ -12,8 +12,16 @@ add_library(fgc_util
   yaml_keys.cpp
   yaml_reader.cpp
   options_check.cpp
+  version.cpp
+  provenance.cpp
+  runtime_paths.cpp
 )
-add_library(fgc::util ALIAS fgc_util)
-target_include_directories(fgc_util PUBLIC ${PROJECT_SOURCE_DIR} ${FGC_BUILD_INCLUDE_DIR})
+fgc_library(fgc_util util)
+target_include_directories(fgc_util PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${FGC_BUILD_INCLUDE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${FGC_GENERATED_DIR})
+add_dependencies(fgc_util fgc_revision)
+set_source_files_properties(version.cpp PROPERTIES
+  COMPILE_DEFINITIONS FGC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(fgc_util PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE fgc_warnings)
+  PRIVATE ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:fgc_warnings>)

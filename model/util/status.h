@@ -110,12 +110,18 @@ inline void ThrowIfError(const Status& s) {
 }  // namespace fgc::util
 
 // Precondition check for programmer errors: throws std::logic_error with the
-// location so tests can see it and the CLI reports it loudly.
-#define FGC_CHECK(cond, msg)                                                          \
-  do {                                                                                \
-    if (!(cond))                                                                      \
-      throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
-                             ": check failed: " #cond ": " + std::string(msg));       \
+// location so tests can see it and the CLI reports it loudly. The file's name only
+// (__FILE_NAME__, GCC 12 / clang 9): no build-machine path ends up in the binaries.
+#ifdef __FILE_NAME__
+#define FGC_SOURCE_FILE_NAME __FILE_NAME__
+#else
+#define FGC_SOURCE_FILE_NAME __FILE__
+#endif
+#define FGC_CHECK(cond, msg)                                                                      \
+  do {                                                                                            \
+    if (!(cond))                                                                                  \
+      throw std::logic_error(std::string(FGC_SOURCE_FILE_NAME) + ":" + std::to_string(__LINE__) + \
+                             ": check failed: " #cond ": " + std::string(msg));                   \
   } while (0)
 
 // Error propagation without hand-written `if (!s.ok()) return s;`.

@@ -13,3 +13,7 @@ fgc_add_test(test_reliability SOURCES test_reliability.cpp
 add_test(NAME fgc_lean_needed COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_lean_needed.sh
   $<TARGET_FILE:fgc> $<TARGET_FILE:fgc_media>)
 set_tests_properties(fgc_lean_needed PROPERTIES LABELS unit)
+# `fgc --version` and the provenance of reports and fitted robots.
+fgc_add_test(test_provenance_cli SOURCES test_provenance_cli.cpp
+  LIBS fgc::model nlohmann_json::nlohmann_json)
+add_dependencies(test_provenance_cli fgc)

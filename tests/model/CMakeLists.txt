@@ -1,6 +1,7 @@
 fgc_add_test(test_util SOURCES test_util.cpp LIBS fgc::util)
 fgc_add_test(test_units SOURCES test_units.cpp LIBS fgc::util Ceres::ceres)
 fgc_add_test(test_yaml_reader SOURCES test_yaml_reader.cpp LIBS fgc::util)
+fgc_add_test(test_provenance SOURCES test_provenance.cpp LIBS fgc::model)
 fgc_add_test(test_output_set SOURCES test_output_set.cpp LIBS fgc::model)
 fgc_add_test(test_robot_model SOURCES test_robot_model.cpp LIBS fgc::model)
 fgc_add_test(test_leg_kinematics SOURCES test_leg_kinematics.cpp LIBS fgc::model Ceres::ceres)
