@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -42,6 +43,8 @@ util::Status TagTrackerOptions::Validate() const {
       .AtLeast("roi_min_pad_px", roi_min_pad_px, 0)
       .AtLeast("full_frame_interval", full_frame_interval, 0)
       .AtLeast("lost_search_frames", lost_search_frames, 0)
+      .AtLeast("lost_search_interval", lost_search_interval, 1)
+      .InRange("lost_search_decimate", lost_search_decimate, 1.0, 8.0)
       .IntInRange("prefetch_frames", prefetch_frames, 0, 64);
 }
 
@@ -75,12 +78,16 @@ AprilTagTracker::AprilTagTracker(const TagTrackerOptions& options)
   // Callers validate first (TrackTags returns the error); here it is a programmer error.
   const util::Status valid = options.Validate();
   FGC_CHECK(valid.ok(), valid.message());
+  AprilTagDetectorOptions coarse = options.detector;
+  coarse.quad_decimate = std::min(64.0, coarse.quad_decimate * options.lost_search_decimate);
+  coarse_detector_ = std::make_unique<AprilTagDetector>(coarse);
 }
 
-std::vector<TagDetection> AprilTagTracker::DetectRois(const cv::Mat& grey) const {
+std::vector<TagDetection> AprilTagTracker::DetectRois(
+    const cv::Mat& grey, const std::vector<TagDetection>& around) const {
   const cv::Rect image(0, 0, grey.cols, grey.rows);
   std::vector<cv::Rect> rois;
-  for (const auto& d : previous_) {
+  for (const auto& d : around) {
     double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
     for (const auto& c : d.corners_px) {
       x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x),
@@ -112,21 +119,56 @@ std::vector<TagDetection> AprilTagTracker::DetectRois(const cv::Mat& grey) const
   return all;
 }
 
+std::vector<TagDetection> AprilTagTracker::SearchLost(const cv::Mat& grey,
+                                                      const std::set<int>& found) {
+  if (frames_to_lost_search_ > 0) {
+    --frames_to_lost_search_;
+    return {};
+  }
+  frames_to_lost_search_ = options_.lost_search_interval - 1;
+  ++stats_.lost_searches;
+  std::vector<TagDetection> coarse;
+  for (TagDetection& d : coarse_detector_->Detect(grey))
+    if (!found.count(d.id)) coarse.push_back(std::move(d));
+  if (coarse.empty()) return {};
+  // The same detector as every other frame in the regions found: the same precision.
+  std::vector<TagDetection> fine = DetectRois(grey, coarse);
+  std::vector<TagDetection> out;
+  for (TagDetection& d : fine)
+    if (!found.count(d.id)) out.push_back(std::move(d));
+  return out;
+}
+
 std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey_in, int64_t frame,
                                                      double time_s) {
   cv::Mat grey = grey_in;
   if (grey.channels() == 3) cv::cvtColor(grey_in, grey, cv::COLOR_BGR2GRAY);
   FGC_CHECK(grey.type() == CV_8UC1, "AprilTagTracker needs 8-bit frames");
   std::vector<TagDetection> dets;
-  bool full = !options_.roi_redetect || previous_.empty() ||
-              (options_.full_frame_interval > 0 && frame % options_.full_frame_interval == 0);
+  const bool full = !options_.roi_redetect || last_seen_.empty() ||
+                    (options_.full_frame_interval > 0 && frame % options_.full_frame_interval == 0);
   if (!full) {
-    dets = DetectRois(grey);
+    // Around the tags of the previous frame and where each lost tag was last seen.
+    std::vector<TagDetection> around = previous_;
+    std::set<int> previous_ids;
+    for (const auto& d : previous_) previous_ids.insert(d.id);
+    bool any_lost = previous_.empty();  // nothing tracked: keep looking, bounded
+    for (const auto& [id, seen] : last_seen_)
+      if (!previous_ids.count(id) && frame - seen <= options_.lost_search_frames) {
+        around.push_back(last_detection_.at(id));
+        any_lost = true;
+      }
+    dets = DetectRois(grey, around);
     std::set<int> found;
     for (const auto& d : dets) found.insert(d.id);
     for (const auto& [id, seen] : last_seen_)
-      if (!found.count(id) && frame - seen <= options_.lost_search_frames)
-        full = true;  // lost: search everywhere
+      if (!found.count(id) && frame - seen <= options_.lost_search_frames) any_lost = true;
+    if (any_lost) {
+      std::vector<TagDetection> more = SearchLost(grey, found);
+      dets.insert(dets.end(), more.begin(), more.end());
+    } else {
+      frames_to_lost_search_ = 0;  // the next loss is searched for at once
+    }
   }
   if (full) {
     dets = detector_.Detect(grey);
@@ -148,7 +190,10 @@ std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey_in, int
     unique.push_back(d);
   }
   previous_ = unique;
-  for (const auto& d : unique) last_seen_[d.id] = frame;
+  for (const auto& d : unique) {
+    last_seen_[d.id] = frame;
+    last_detection_[d.id] = d;
+  }
   std::vector<TagObservation> out;
   out.reserve(unique.size());
   for (const auto& d : unique) {
@@ -179,8 +224,8 @@ std::string TrackSummary::BriefReport() const {
   std::ostringstream os;
   os << "track: " << stats.frames << " frames, " << stats.observations << " tag observations, "
      << frames_without_tags << " frames without tags, " << stats.full_frame_detections
-     << " full-frame + " << stats.roi_detections << " ROI searches, " << fps()
-     << " frames/s; tags:";
+     << " full-frame + " << stats.roi_detections << " ROI searches (" << stats.lost_searches
+     << " for lost tags), " << fps() << " frames/s; tags:";
   for (const auto& [id, n] : frames_per_tag) os << " " << id << "(" << n << ")";
   return os.str();
 }

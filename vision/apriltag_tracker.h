@@ -12,7 +12,9 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -40,9 +42,15 @@ struct TagTrackerOptions {
   double roi_grow = 0.3;  // ROI = tag bounding box grown by this fraction of its size on each side
   int roi_min_pad_px = 16;  // ... and by at least this many pixels
   int full_frame_interval = 0;
-  // A tag seen within this many frames but missing now counts as lost: the
-  // whole frame is searched until it is found again or the time runs out.
-  int lost_search_frames = 30;
+  // A tag seen within this many frames but missing now counts as lost. A lost tag is looked
+  // for in its last region of interest every frame (a tag a leg hid reappears there), and in the
+  // whole frame on every lost_search_interval-th frame only, first at a coarser quad
+  // decimation (detector.quad_decimate * lost_search_decimate: ~4x fewer pixels at 2), then at
+  // the normal settings in the regions it found. Bounded so that a tag hidden for seconds, or a
+  // camera covered, costs a fraction of the frame time instead of a full search per frame.
+  int lost_search_frames = 600;
+  int lost_search_interval = 4;
+  double lost_search_decimate = 2.0;
   // TrackVideo: frames decoded ahead on a second thread (vision/frame_prefetch.h), so decoding
   // overlaps detection; 0 = decode in the calling thread. Results are the same either way.
   int prefetch_frames = 4;
@@ -75,6 +83,7 @@ struct TrackStats {
   int64_t frames = 0;
   int64_t full_frame_detections = 0;  // frames searched whole
   int64_t roi_detections = 0;         // frames searched in ROIs only
+  int64_t lost_searches = 0;          // bounded whole-frame searches for lost tags (coarse)
   int64_t observations = 0;
 };
 
@@ -87,16 +96,25 @@ class AprilTagTracker {
   void Reset() {
     previous_.clear();
     last_seen_.clear();
+    last_detection_.clear();
+    frames_to_lost_search_ = 0;
   }
   const TrackStats& stats() const { return stats_; }
   const TagTrackerOptions& options() const { return options_; }
 
  private:
-  std::vector<TagDetection> DetectRois(const cv::Mat& grey) const;
+  std::vector<TagDetection> DetectRois(const cv::Mat& grey,
+                                       const std::vector<TagDetection>& around) const;
+  // The bounded search for lost tags (see lost_search_interval): detections of tags not in
+  // `found`, at the normal settings.
+  std::vector<TagDetection> SearchLost(const cv::Mat& grey, const std::set<int>& found);
   TagTrackerOptions options_;
   AprilTagDetector detector_;
+  std::unique_ptr<AprilTagDetector> coarse_detector_;  // for lost tags
   std::vector<TagDetection> previous_;
-  std::map<int, int64_t> last_seen_;  // tag id -> last frame it was detected in
+  std::map<int, int64_t> last_seen_;            // tag id -> last frame it was detected in
+  std::map<int, TagDetection> last_detection_;  // tag id -> where it was then
+  int frames_to_lost_search_ = 0;
   TrackStats stats_;
 };
 

@@ -11,6 +11,7 @@ nlohmann::json ToJson(const TrackSummary& summary) {
   j["frames_without_tags"] = summary.frames_without_tags;
   j["full_frame_searches"] = summary.stats.full_frame_detections;
   j["roi_searches"] = summary.stats.roi_detections;
+  j["lost_tag_searches"] = summary.stats.lost_searches;
   j["frames_per_s"] = summary.fps();
   for (const auto& [id, n] : summary.frames_per_tag) j["frames_per_tag"][std::to_string(id)] = n;
   return j;

@@ -23,8 +23,8 @@ struct InputRecord {
 
 struct Provenance {
   std::string tool = "fgc";
-  std::string tool_version;  // util::ToolVersion()
-  std::string git_revision;  // util::GitRevision()
+  std::string tool_version;               // util::ToolVersion()
+  std::string git_revision;               // util::GitRevision()
   std::vector<std::string> command_line;  // argv, unquoted
   std::vector<InputRecord> inputs;        // in the order they were named, each once
 

@@ -1,8 +1,8 @@
 // `fgc --version` and the provenance every JSON report and fitted robot file records: tool
 // version, command line and the SHA-256 of each input (checked against coreutils' sha256sum).
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -27,7 +27,8 @@ std::string Sha256sum(const std::string& path) {
 }
 
 fs::path Temp(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fgc_prov_cli." + std::to_string(::getpid())) / name;
+  const fs::path d =
+      fs::temp_directory_path() / ("fgc_prov_cli." + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
@@ -45,8 +46,9 @@ TEST(ProvenanceCli, AnalysisJsonNamesItsInputsWithTheirHashes) {
   const std::string a = std::string(FGC_TEST_DATA_DIR) + "/samples/imu/XYZ_forwardNew_2.csv";
   const std::string b = std::string(FGC_TEST_DATA_DIR) + "/samples/imu/XYZ_no_1.csv";
   const fs::path out = Temp("att");
-  const fgc::cli_test::CliResult r = fgc::cli_test::Run("analyse attitude --fgc '" + a + "' --no-fgc '" + b +
-                                              "' --out '" + out.string() + "' --no-plot");
+  const fgc::cli_test::CliResult r =
+      fgc::cli_test::Run("analyse attitude --fgc '" + a + "' --no-fgc '" + b + "' --out '" +
+                         out.string() + "' --no-plot");
   ASSERT_EQ(r.code, 0) << r.all();
   const json p = json::parse(std::ifstream(out / "attitude.json"))["provenance"];
   EXPECT_EQ(p["tool"], "fgc");
@@ -64,10 +66,9 @@ TEST(ProvenanceCli, CalibrationReportAndFittedRobotRecordTheRun) {
   const std::string experiment = data + "/experiments/ef1_lf_bench_virtual.yaml";
   const fs::path out = Temp("cal");
   fs::create_directories(out);
-  const fgc::cli_test::CliResult r =
-      fgc::cli_test::Run("calibrate --robot '" + data + "/robots/ef1.yaml' --experiment '" + experiment +
-                    "' --out '" + (out / "fit.yaml").string() + "' --report '" +
-                    (out / "rep").string() + "'");
+  const fgc::cli_test::CliResult r = fgc::cli_test::Run(
+      "calibrate --robot '" + data + "/robots/ef1.yaml' --experiment '" + experiment + "' --out '" +
+      (out / "fit.yaml").string() + "' --report '" + (out / "rep").string() + "'");
   ASSERT_EQ(r.code, 0) << r.all();
   const json p = json::parse(std::ifstream(out / "rep" / "report.json"))["provenance"];
   const YAML::Node y = YAML::LoadFile((out / "fit.yaml").string())["provenance"];

@@ -95,7 +95,8 @@ TEST(Provenance, RobotFilesCarryItAndStillLoad) {
   AddInput(p, source);
   ASSERT_EQ(p.inputs.size(), 1u);
   EXPECT_EQ(p.inputs[0].sha256.size(), 64u);
-  const fs::path out = fs::temp_directory_path() / ("fgc_prov." + std::to_string(::getpid()) + ".yaml");
+  const fs::path out =
+      fs::temp_directory_path() / ("fgc_prov." + std::to_string(::getpid()) + ".yaml");
   ASSERT_TRUE(model::SaveRobot(*robot, out.string(), p).ok());
   auto back = model::LoadRobot(out.string());
   ASSERT_TRUE(back.ok()) << back.status().message();

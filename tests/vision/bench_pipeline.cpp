@@ -8,6 +8,11 @@
 //
 // Counters: fps (frames/s of the run), track_over_decode (track fps / decode fps of the same
 // file, measured in the same process just before).
+//
+// BM_TrackHidden: the same video with tag 3 hidden for 1 s (frames 30-59) and back elsewhere:
+// the bounded lost-tag searches (default options) against a search of the whole frame every
+// frame while it is lost (lost_search_interval 1, no coarse pass: the behaviour before);
+// over_visible = fps / fps of the all-visible video, over_real_time = fps / 30.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -26,7 +31,8 @@
 namespace fgc::vision {
 namespace {
 
-constexpr int kFrames = 90;  // 3 s at 30 fps
+constexpr int kFrames = 90;                      // 3 s at 30 fps
+constexpr int kHiddenFrom = 30, kHiddenTo = 60;  // tag 3 in BM_TrackHidden
 
 struct Resolution {
   int width, height;
@@ -42,11 +48,15 @@ Resolution ByHeight(int64_t height) {
 CameraModel Camera(const Resolution& r) { return CameraModel::FromFov(r.width, r.height, 60); }
 
 // Six 20-30 mm tags at ~300 mm (about 100-170 px at 1080p), moving slowly like feet on a bench.
-std::vector<TagPlacement> Tags(int frame) {
+std::vector<TagPlacement> Tags(int frame, bool hide = false) {
   std::vector<TagPlacement> tags;
   const double t = frame / 30.0;
+  const bool hidden = hide && frame >= kHiddenFrom && frame < kHiddenTo;
   for (int i = 0; i < 6; ++i) {
-    const double x = -120 + 48 * i + 3 * std::sin(t + i), y = (i % 2 ? 35 : -40);
+    if (i == 3 && hidden) continue;
+    // Back 25 mm higher than where it vanished: out of its last region of interest.
+    const double back = hide && i == 3 && frame >= kHiddenTo ? 25 : 0;
+    const double x = -120 + 48 * i + 3 * std::sin(t + i), y = (i % 2 ? 35 : -40) + back;
     tags.push_back({i, 0.020 + 0.002 * i,
                     PoseFromRvecTvec({0.2 * std::sin(i + 0.3 * t), 0.25 * std::cos(i), 0.4 * i},
                                      {x * 1e-3, y * 1e-3, (300 + 5 * i) * 1e-3})});
@@ -64,16 +74,16 @@ TagTrackerOptions TrackerOptions(const Resolution& r, int prefetch) {
 
 // Rendered once per resolution (supersample 2: the benchmark needs realistic frames, not
 // the renderer's best anti-aliasing) and kept in the temp folder for later runs.
-std::string Video(const Resolution& r) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("fgc_bench_pipeline_" + std::to_string(r.width) +
-                                                 "x" + std::to_string(r.height) + "_v1.avi"))
-          .string();
+std::string Video(const Resolution& r, bool hide = false) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("fgc_bench_pipeline_" + std::to_string(r.width) + "x" +
+                             std::to_string(r.height) + (hide ? "_hidden_v1.avi" : "_v1.avi")))
+                               .string();
   if (std::filesystem::exists(path)) return path;
   SynthScene scene;
   scene.camera = Camera(r);
   scene.fps = 30;
-  for (int f = 0; f < kFrames; ++f) scene.frames.push_back(Tags(f));
+  for (int f = 0; f < kFrames; ++f) scene.frames.push_back(Tags(f, hide));
   SynthVideoOptions vo;
   vo.render.supersample = 2;
   vo.progress = false;
@@ -110,9 +120,15 @@ void BM_Decode(benchmark::State& state) {
   state.counters["fps"] = fps;
 }
 
-void Track(benchmark::State& state, int prefetch) {
+std::map<int, double>& VisibleTrackFps() {
+  static std::map<int, double> fps;  // by height, BM_TrackPrefetch
+  return fps;
+}
+
+// hidden: 0 all visible, 1 tag 3 hidden (bounded searches), 2 hidden (search every frame).
+void Track(benchmark::State& state, int prefetch, int hidden = 0) {
   const Resolution r = ByHeight(state.range(0));
-  const std::string path = Video(r);
+  const std::string path = Video(r, hidden > 0);
   if (path.empty()) return state.SkipWithError("could not render the video");
   int64_t frames = 0;
   double seconds = 0;
@@ -121,19 +137,32 @@ void Track(benchmark::State& state, int prefetch) {
     if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
     std::vector<TagObservation> rows;
     const auto t0 = std::chrono::steady_clock::now();
-    auto sum = TrackVideo(&*src, TrackerOptions(r, prefetch), &rows, false);
+    TagTrackerOptions options = TrackerOptions(r, prefetch);
+    if (hidden == 2) options.lost_search_interval = 1, options.lost_search_decimate = 1;
+    auto sum = TrackVideo(&*src, options, &rows, false);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!sum.ok()) return state.SkipWithError(sum.status().message().c_str());
-    if (rows.size() != 6u * kFrames) return state.SkipWithError("not every tag tracked");
+    // Hidden: found again within the search interval of its return.
+    const std::size_t least = hidden ? 6u * kFrames - (kHiddenTo - kHiddenFrom) - 4 : 6u * kFrames;
+    if (rows.size() < least || rows.size() > 6u * kFrames)
+      return state.SkipWithError("not every tag tracked");
     frames += kFrames;
   }
   const double fps = static_cast<double>(frames) / seconds;
   state.counters["fps"] = fps;
   if (DecodeFps().count(r.height))
     state.counters["track_over_decode"] = fps / DecodeFps()[r.height];
+  if (hidden == 0 && prefetch > 0) VisibleTrackFps()[r.height] = fps;
+  if (hidden > 0) {
+    state.counters["over_real_time"] = fps / 30.0;
+    if (VisibleTrackFps().count(r.height))
+      state.counters["over_visible"] = fps / VisibleTrackFps()[r.height];
+  }
 }
 void BM_TrackPrefetch(benchmark::State& state) { Track(state, 4); }
 void BM_TrackSerial(benchmark::State& state) { Track(state, 0); }
+void BM_TrackHidden(benchmark::State& state) { Track(state, 4, 1); }
+void BM_TrackHiddenEveryFrame(benchmark::State& state) { Track(state, 4, 2); }
 
 void Resolutions(benchmark::internal::Benchmark* b) {
   b->ArgName("height")->Arg(720)->Arg(1080)->Arg(2160)->Unit(benchmark::kMillisecond);
@@ -143,6 +172,8 @@ void Resolutions(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Decode)->Apply(Resolutions);
 BENCHMARK(BM_TrackPrefetch)->Apply(Resolutions);
 BENCHMARK(BM_TrackSerial)->Apply(Resolutions);
+BENCHMARK(BM_TrackHidden)->Apply(Resolutions);
+BENCHMARK(BM_TrackHiddenEveryFrame)->Apply(Resolutions);
 
 }  // namespace
 }  // namespace fgc::vision

@@ -102,7 +102,7 @@ TEST(AprilTag, TiltedTagsWithDistortionMatchTruth) {
 }
 
 // ROI re-detection gives the same answers as full-frame detection, searches
-// the whole frame only when a tag is lost, and finds it again.
+// the whole frame only on the first frame, and finds a hidden tag again where it was.
 TEST(AprilTag, RoiRedetectionMatchesFullFrame) {
   CameraModel cam = CameraModel::FromFov(640, 480, 60);
   SynthRenderOptions ro;
@@ -125,11 +125,55 @@ TEST(AprilTag, RoiRedetectionMatchesFullFrame) {
           << "frame " << f;
     }
   }
-  // Full searches: frame 0, frame 6 (tag 2 lost) and frame 7 (still lost after
-  // the ROI search, found by the full search).
+  // One full search (frame 0); tag 2, hidden in frame 6, is looked for by one bounded search
+  // there and found in frame 7 in the region where it was last seen.
   EXPECT_EQ(full.stats().full_frame_detections, 12);
-  EXPECT_EQ(roi.stats().full_frame_detections, 3);
-  EXPECT_EQ(roi.stats().roi_detections, 9);
+  EXPECT_EQ(roi.stats().full_frame_detections, 1);
+  EXPECT_EQ(roi.stats().roi_detections, 11);
+  EXPECT_EQ(roi.stats().lost_searches, 1);
+}
+
+// A tag hidden for longer than the old 30-frame limit and reappearing far from where it
+// vanished is found again by the bounded whole-frame searches (every lost_search_interval-th
+// frame, coarse first), within that many frames, at the precision of normal tracking; the
+// searches stay bounded while it is away.
+TEST(AprilTag, HiddenTagIsFoundAgainByBoundedSearches) {
+  CameraModel cam = CameraModel::FromFov(640, 480, 60);
+  TagRenderer r(cam, "tag36h11", SynthRenderOptions{});
+  TagTrackerOptions opt;  // defaults: interval 4, decimate x2
+  TagTrackerOptions full_opt;
+  full_opt.roi_redetect = false;
+  AprilTagTracker roi(opt), full(full_opt);
+  constexpr int kHiddenFrom = 5, kHiddenTo = 65;  // 60 frames: 1 s at 60 fps
+  int first_seen_again = -1;
+  for (int f = 0; f < 80; ++f) {
+    std::vector<TagPlacement> tags = {{1, 0.04, Pose(-60, 0, 350, 0, 0.2, 0)}};
+    const bool visible = f < kHiddenFrom || f >= kHiddenTo;
+    // Reappears on the other side of the image from where it vanished.
+    if (visible)
+      tags.push_back(
+          {2, 0.04,
+           Pose(f < kHiddenFrom ? 70 : -10, f < kHiddenFrom ? 60 : -70, 330, 0.1, 0, 0.3)});
+    cv::Mat img = r.Render(tags, static_cast<uint64_t>(f));
+    auto a = roi.Process(img, f, f / 60.0);
+    auto b = full.Process(img, f, f / 60.0);
+    ASSERT_EQ(b.size(), tags.size()) << "frame " << f;
+    if (f >= kHiddenTo && a.size() == 2 && first_seen_again < 0) first_seen_again = f;
+    if (first_seen_again >= 0) {
+      ASSERT_EQ(a.size(), 2u) << "frame " << f;
+      for (size_t i = 0; i < a.size(); ++i)
+        EXPECT_LT(cv::norm(a[i].detection.centre_px - b[i].detection.centre_px), 0.02)
+            << "frame " << f;
+    }
+  }
+  ASSERT_GE(first_seen_again, kHiddenTo);
+  EXPECT_LT(first_seen_again, kHiddenTo + opt.lost_search_interval);
+  // One coarse search per 4 frames while it was away (60 frames) and until it was found.
+  const int64_t away = first_seen_again - kHiddenFrom + 1;
+  EXPECT_LE(roi.stats().lost_searches,
+            (away + opt.lost_search_interval - 1) / opt.lost_search_interval);
+  EXPECT_GE(roi.stats().lost_searches, away / opt.lost_search_interval);
+  EXPECT_EQ(roi.stats().full_frame_detections, 1);
 }
 
 // tracks.csv from text (fuzzed in tests/fuzz): frame and tag_id must be integers that
