@@ -15,3 +15,10 @@ add_library(fgc::fgc ALIAS fgc_fgc)
 target_link_libraries(fgc_fgc PUBLIC fgc::model PRIVATE fgc_warnings)
 
 add_subdirectory(analysis)
+
+# Python bindings (fgc/python/, the Python package `fgc`): FGC_BUILD_PYTHON, default ON when
+# pybind11 is found.
+include(python/detect.cmake)
+if(FGC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

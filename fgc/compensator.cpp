@@ -1,6 +1,8 @@
 #include "fgc/compensator.h"
 
+#include <memory>
 #include <sstream>
+#include <utility>
 
 #include "fgc/model/leg_kinematics.h"
 #include "fgc/util/options_check.h"
@@ -34,7 +36,22 @@ util::Status CompensatorOptions::Validate() const {
 }
 
 OnlineCompensator::OnlineCompensator(const model::RobotModel& robot, CompensatorOptions options)
-    : robot_(&robot), options_(options), distributor_(robot, options.forces) {
+    : OnlineCompensator(std::make_shared<const model::RobotModel>(robot), std::move(options)) {}
+
+namespace {
+std::shared_ptr<const model::RobotModel> NonNull(std::shared_ptr<const model::RobotModel> robot) {
+  FGC_CHECK(robot != nullptr, "OnlineCompensator: null robot");
+  return robot;
+}
+}  // namespace
+
+// The distributor and the statics solvers keep pointers to *robot_ (owned), never to a caller's.
+OnlineCompensator::OnlineCompensator(std::shared_ptr<const model::RobotModel> robot_ptr,
+                                     CompensatorOptions options)
+    : robot_(NonNull(std::move(robot_ptr))),
+      options_(options),
+      distributor_(*robot_, options.forces) {
+  const model::RobotModel& robot = *robot_;
   const util::Status valid = options_.Validate();
   FGC_CHECK(valid.ok(), "CompensatorOptions: " + valid.message());
   const int n = robot.num_legs();

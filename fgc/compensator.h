@@ -12,7 +12,7 @@
 // from the previous Update(); no heap allocation in the steady state (tested).
 
 #include <Eigen/Core>
-#include <memory>  // model/leg_statics.h uses std::shared_ptr
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -59,8 +59,14 @@ struct CompensatorSummary {
   std::string BriefReport() const;
 };
 
+// Shares ownership of its robot: the solvers inside point into it, so it must stay at one address
+// for the compensator's lifetime (a temporary passed in used to dangle). Copies of the compensator
+// share the same const robot.
 class OnlineCompensator {
  public:
+  OnlineCompensator(std::shared_ptr<const model::RobotModel> robot,
+                    CompensatorOptions options = {});
+  // Copies `robot` into an owned one (later changes to the caller's robot are not seen).
   OnlineCompensator(const model::RobotModel& robot, CompensatorOptions options = {});
 
   // One control tick. body_p_foot_m: desired feet of all legs (body frame, m).
@@ -68,12 +74,13 @@ class OnlineCompensator {
 
   const LegCommand& command(int leg) const { return commands_[leg]; }
   const model::RobotModel& robot() const { return *robot_; }
+  const std::shared_ptr<const model::RobotModel>& shared_robot() const { return robot_; }
   const CompensatorOptions& options() const { return options_; }
   // Forget warm starts (next Update() is a cold start).
   void Reset();
 
  private:
-  const model::RobotModel* robot_;
+  std::shared_ptr<const model::RobotModel> robot_;  // never null
   CompensatorOptions options_;
   ForceDistributor distributor_;
   std::vector<model::LegStaticsSolver> statics_;

@@ -1,13 +1,29 @@
 #include "fgc/vision/media_io.h"
 
 #include <dlfcn.h>
+#include <link.h>
 #include <unistd.h>
 
 #include <climits>
 
 namespace fgc::vision {
 
+// The shared object this code is linked into, when it is not the executable (the Python module
+// fgc/_fgc*.so carries its own copy of the plugin next to it; its process is python3).
+static std::string SharedObjectDir() {
+  Dl_info info;
+  struct link_map* map = nullptr;
+  if (dladdr1(reinterpret_cast<void*>(&SharedObjectDir), &info, reinterpret_cast<void**>(&map),
+              RTLD_DL_LINKMAP) == 0 ||
+      map == nullptr || map->l_name == nullptr || map->l_name[0] != '/')
+    return "";  // the main program (empty l_name) or unknown
+  const std::string path(map->l_name);
+  return path.substr(0, path.find_last_of('/'));
+}
+
 std::string MediaLibraryPath() {
+  if (const std::string so_dir = SharedObjectDir(); !so_dir.empty())
+    return so_dir + "/libfgc_media.so";
   char exe[PATH_MAX];
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
   std::string dir = ".";

@@ -84,7 +84,8 @@ class MediaIo {
 // library's path when it is missing or does not load.
 util::Expected<const MediaIo*> Media();
 
-// Where Media() looks for the plugin: libfgc_media.so in the folder of the running executable.
+// Where Media() looks for the plugin: libfgc_media.so in the folder of the running executable, or
+// of the shared object this library is linked into (the Python module fgc/_fgc*.so).
 std::string MediaLibraryPath();
 
 // Name of the function the plugin exports (extern "C", returns its const MediaIo*), and its

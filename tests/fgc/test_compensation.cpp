@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <new>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -243,6 +244,36 @@ TEST(OnlineCompensator, NoFgcCommandsAreRigidIk) {
     EXPECT_TRUE(comp.command(i).dq_rad.isZero(0.0));
     EXPECT_EQ(comp.command(i).q_cmd_rad, comp.command(i).q_rigid_rad);
   }
+}
+
+// The compensator owns (shares) its robot: built from a temporary, or from a shared robot the
+// caller then drops, it still updates (it used to keep a pointer to the caller's object, which
+// dangled; ASan reports that as a heap-use-after-free) and matches one built from a live robot.
+TEST(OnlineCompensator, OwnsItsRobotSoATemporaryDoesNotDangle) {
+  const model::RobotModel r = Robot();
+  const Gait g = MakeGait(r, 0.003);
+  OnlineCompensator reference(r);
+  OnlineCompensator from_temporary(Robot());  // the temporary is gone after this line
+  auto shared = std::make_shared<model::RobotModel>(Robot());
+  OnlineCompensator from_shared(shared);
+  EXPECT_EQ(&from_shared.robot(), shared.get());  // shared, not copied
+  shared.reset();                                 // the compensator keeps it alive
+  std::vector<OnlineCompensator> moved;
+  moved.push_back(OnlineCompensator(Robot()));  // moved and copied while the vector grows
+  moved.push_back(moved.front());
+  LegVectors feet = ZeroLegVectors();
+  for (int tick = 0; tick < 40; ++tick) {
+    const double t = tick * 0.2;
+    g.Feet(t, &feet);
+    const StanceSet st = g.Stance(t);
+    ASSERT_TRUE(reference.Update(st, feet).converged);
+    for (OnlineCompensator* c : {&from_temporary, &from_shared, &moved[0], &moved[1]}) {
+      ASSERT_TRUE(c->Update(st, feet).converged) << "tick " << tick;
+      for (int i = 0; i < r.num_legs(); ++i)
+        EXPECT_EQ(c->command(i).q_cmd_rad, reference.command(i).q_cmd_rad) << "leg " << i;
+    }
+  }
+  EXPECT_EQ(from_temporary.robot().name, r.name);
 }
 
 TEST(Simulation, FgcRemovesPredictedTiltWhenBalanceIsExact) {
