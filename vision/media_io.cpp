@@ -14,10 +14,11 @@ std::string MediaLibraryPath() {
   if (const char* env = std::getenv("FGC_MEDIA_LIBRARY"); env != nullptr && *env != '\0')
     return env;
   // The build tree keeps it beside the programs; an install in PREFIX/lib/fgc/, found from
-  // PREFIX/bin/ or, for a program of the user linking a shared libfgc_util, from PREFIX/lib/.
-  const std::string exe = util::ExecutableDir();
+  // PREFIX/bin/ or, for a program of the user linking a shared libfgc_util, from PREFIX/lib/;
+  // the Python module fgc/_fgc*.so (its process is python3) has a copy beside it.
+  const std::string exe = util::ExecutableDir(), lib = util::LibraryDir();
   const std::string candidates[] = {exe + "/libfgc_media.so", exe + "/../lib/fgc/libfgc_media.so",
-                                    util::LibraryDir() + "/fgc/libfgc_media.so"};
+                                    lib + "/libfgc_media.so", lib + "/fgc/libfgc_media.so"};
   for (const std::string& path : candidates)
     if (::access(path.c_str(), R_OK) == 0) return path;
   return candidates[0];

@@ -60,4 +60,14 @@ grep -q '"tool_version"' demo/summary.json || fail "demo/summary.json has no pro
 grep -q 'provenance:' demo/chain/fitted_robot.yaml 2>/dev/null ||
   grep -rq 'provenance:' demo --include=fitted_robot.yaml || fail "no fitted robot records its provenance"
 ls demo/*.png >/dev/null 2>&1 || ls demo/*/*.png >/dev/null 2>&1 || fail "the demo drew no figure"
+# The Python package of the moved prefix finds its data there.
+site=$(find "$work/moved/lib" -path '*-packages/fgc/__init__.py' 2>/dev/null | head -1)
+if [ -n "$site" ]; then
+  env -u FGC_DATA_DIR PYTHONPATH="$(dirname "$(dirname "$site")")" python3 -c "
+import os, fgc
+d = fgc.data_dir()
+assert d.startswith('$work/moved/'), d
+r = fgc.load_robot(d + '/robots/ef1.yaml')
+print('python: fgc', fgc.__version__, 'data', d)" || fail "the installed Python package does not work"
+fi
 echo "ok: installed, consumer built and ran, moved prefix ran fgc demo ($version)"
