@@ -1,8 +1,10 @@
 #include "cli/cli_common.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +12,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -253,6 +256,7 @@ pid_t g_child = 0;                // the running child (under g_child_mutex)
 sigset_t g_handled;               // the signals the watcher takes
 sigset_t g_original_mask;         // restored in children
 bool g_installed = false;
+std::atomic<int> g_message_fd{2};  // where the interruption line goes (RedirectedOutput)
 
 const char* SignalName(int sig) {
   switch (sig) {
@@ -295,7 +299,7 @@ void StopChild(pid_t pid) {
   util::RemoveRegisteredTemps();  // waits for a commit in progress
   const std::string msg =
       std::string("fgc: interrupted by ") + SignalName(sig) + "; unfinished outputs removed\n";
-  (void)!::write(2, msg.data(), msg.size());
+  (void)!::write(g_message_fd, msg.data(), msg.size());
   ::_exit(128 + sig);
 }
 
@@ -326,6 +330,57 @@ void InstallInterruptHandling() {
   std::thread(WatchSignals).detach();  // threads made later inherit the blocked mask
 }
 
+namespace {
+
+// posix_spawnp of argv with the signal mask fgc started with (none taken by the watcher), unless
+// interrupted already; the new process becomes the running child the watcher stops when
+// `running_child`. 0 or the errno.
+int Spawn(char* const* argv, const posix_spawn_file_actions_t* fa, bool running_child, pid_t* pid) {
+  posix_spawnattr_t at;
+  posix_spawnattr_init(&at);
+  if (g_installed) {  // the child gets the signal mask fgc started with
+    posix_spawnattr_setsigmask(&at, &g_original_mask);
+    posix_spawnattr_setsigdefault(&at, &g_handled);
+    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  }
+  int err = 0;
+  {
+    std::lock_guard<std::mutex> lock(g_child_mutex);
+    if (g_interrupt) AwaitInterruptExit();
+    err = ::posix_spawnp(pid, argv[0], fa, &at, argv, ::environ);
+    if (err == 0 && running_child) g_child = *pid;
+  }
+  posix_spawnattr_destroy(&at);
+  return err;
+}
+
+void SetRunningChild(pid_t pid) {
+  std::lock_guard<std::mutex> lock(g_child_mutex);
+  if (g_interrupt) AwaitInterruptExit();
+  g_child = pid;
+}
+
+// Waits for `pid` (reaped by the watcher: interrupted) into res->exit_code / res->signal; throws
+// Interrupted as RunProcess does.
+void WaitForChild(pid_t pid, ProcessResult* res) {
+  int status = 0;
+  pid_t r;
+  while ((r = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  }
+  {
+    std::lock_guard<std::mutex> lock(g_child_mutex);
+    if (g_child == pid) g_child = 0;
+  }
+  if (g_interrupt || r != pid) AwaitInterruptExit();  // (the watcher reaped it)
+  if (WIFEXITED(status)) res->exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) res->signal = WTERMSIG(status);
+  if (IsInterruptSignal(res->signal)) throw Interrupted(res->signal);
+  if (res->exit_code > 128 && IsInterruptSignal(res->exit_code - 128))
+    throw Interrupted(res->exit_code - 128);
+}
+
+}  // namespace
+
 ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string& log_path) {
   ProcessResult res;
   std::vector<char*> cargv;
@@ -343,23 +398,9 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
     posix_spawn_file_actions_addopen(&fa, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
   }
-  posix_spawnattr_t at;
-  posix_spawnattr_init(&at);
-  if (g_installed) {  // the child gets the signal mask fgc started with
-    posix_spawnattr_setsigmask(&at, &g_original_mask);
-    posix_spawnattr_setsigdefault(&at, &g_handled);
-    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  }
   pid_t pid = 0;
-  int err = 0;
-  {
-    std::lock_guard<std::mutex> lock(g_child_mutex);
-    if (g_interrupt) AwaitInterruptExit();
-    err = ::posix_spawnp(&pid, cargv[0], &fa, &at, cargv.data(), ::environ);
-    if (err == 0) g_child = pid;
-  }
+  const int err = Spawn(cargv.data(), &fa, /*running_child=*/true, &pid);
   posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&at);
   if (pipe_fd[1] >= 0) ::close(pipe_fd[1]);
   if (err != 0) {
     if (pipe_fd[0] >= 0) ::close(pipe_fd[0]);
@@ -374,20 +415,146 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
     }
     ::close(pipe_fd[0]);
   }
-  int status = 0;
-  pid_t r;
-  while ((r = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  WaitForChild(pid, &res);
+  return res;
+}
+
+// ---- one python3 for many figures -----------------------------------------------------------
+
+namespace {
+
+SharedFigureProcess* g_shared_figures = nullptr;  // (main thread only)
+
+// `fd` moved above 3 (close-on-exec), so the child's dup2 onto 0..3 never meets itself.
+int AboveThree(int fd) {
+  if (fd > 3) return fd;
+  const int high = ::fcntl(fd, F_DUPFD_CLOEXEC, 4);
+  ::close(fd);
+  return high;
+}
+
+void CloseFd(int* fd) {
+  if (*fd >= 0) ::close(*fd);
+  *fd = -1;
+}
+
+// Appends what `fd` has to `out`; false at end of file (or an error).
+bool ReadSome(int fd, std::string* out) {
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n > 0) {
+      out->append(buf, static_cast<std::size_t>(n));
+      return true;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    return false;
   }
-  {
-    std::lock_guard<std::mutex> lock(g_child_mutex);
-    g_child = 0;
+}
+
+}  // namespace
+
+SharedFigureProcess::SharedFigureProcess() {
+  FGC_CHECK(g_shared_figures == nullptr, "one SharedFigureProcess at a time");
+  g_shared_figures = this;
+}
+
+SharedFigureProcess::~SharedFigureProcess() {
+  g_shared_figures = nullptr;
+  if (pid_ > 0) {
+    try {
+      Stop();
+    } catch (const std::exception&) {  // (an interruption: the watcher is exiting)
+    }
   }
-  if (g_interrupt || r != pid) AwaitInterruptExit();  // (the watcher reaped it)
-  if (WIFEXITED(status)) res.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) res.signal = WTERMSIG(status);
-  if (IsInterruptSignal(res.signal)) throw Interrupted(res.signal);
-  if (res.exit_code > 128 && IsInterruptSignal(res.exit_code - 128))
-    throw Interrupted(res.exit_code - 128);
+}
+
+void SharedFigureProcess::Start(const std::string& python, const std::string& driver) {
+  int jobs[2], answers[2], output[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, jobs) != 0)
+    throw util::Error(python + ": cannot create a socket pair: " + std::strerror(errno));
+  if (::pipe2(answers, O_CLOEXEC) != 0 || ::pipe2(output, O_CLOEXEC) != 0)
+    throw util::Error(python + ": cannot create a pipe: " + std::strerror(errno));
+  for (int* fd : {&jobs[0], &jobs[1], &answers[0], &answers[1], &output[0], &output[1]})
+    *fd = AboveThree(*fd);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, jobs[1], 0);
+  posix_spawn_file_actions_adddup2(&fa, output[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, output[1], 2);
+  posix_spawn_file_actions_adddup2(&fa, answers[1], 3);
+  std::vector<std::string> argv = {python, driver, "--serve"};
+  std::vector<char*> cargv;
+  for (const std::string& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  pid_t pid = 0;
+  const int err = Spawn(cargv.data(), &fa, /*running_child=*/false, &pid);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(jobs[1]);
+  ::close(answers[1]);
+  ::close(output[1]);
+  if (err != 0) {
+    ::close(jobs[0]);
+    ::close(answers[0]);
+    ::close(output[0]);
+    throw util::Error("cannot run " + python + ": " + std::strerror(err));
+  }
+  pid_ = pid;
+  jobs_fd_ = jobs[0];
+  answers_fd_ = answers[0];
+  output_fd_ = output[0];
+}
+
+ProcessResult SharedFigureProcess::Stop() {
+  ProcessResult res;
+  CloseFd(&jobs_fd_);  // end of its jobs: it exits
+  CloseFd(&answers_fd_);
+  while (output_fd_ >= 0 && ReadSome(output_fd_, &res.output)) {
+  }
+  CloseFd(&output_fd_);
+  const pid_t pid = pid_;
+  pid_ = 0;
+  WaitForChild(pid, &res);
+  return res;
+}
+
+ProcessResult SharedFigureProcess::Run(const std::string& python, const std::string& driver,
+                                       const std::string& script_path,
+                                       const std::vector<std::string>& args) {
+  if (pid_ <= 0) Start(python, driver);
+  const std::string job = nlohmann::json{{"script", script_path}, {"args", args}}.dump() + "\n";
+  SetRunningChild(pid_);  // the watcher stops it while it draws
+  // A server that has exited already shows as the end of its answers (no SIGPIPE here).
+  for (std::size_t sent = 0; sent < job.size();) {
+    const ssize_t n = ::send(jobs_fd_, job.data() + sent, job.size() - sent, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    sent += static_cast<std::size_t>(n);
+  }
+  std::string answer, output;
+  bool answered = false, open = true, output_open = true;
+  while (open && !answered) {
+    pollfd fds[2] = {{answers_fd_, POLLIN, 0}, {output_open ? output_fd_ : -1, POLLIN, 0}};
+    if (::poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    if (fds[1].revents & (POLLIN | POLLHUP)) output_open = ReadSome(output_fd_, &output);
+    if (fds[0].revents & (POLLIN | POLLHUP)) {
+      open = ReadSome(answers_fd_, &answer);
+      answered = answer.find('\n') != std::string::npos;
+    }
+  }
+  if (!answered) {  // it exited: that is this figure's process
+    ProcessResult res = Stop();
+    res.output = output + res.output;
+    return res;
+  }
+  SetRunningChild(0);
+  const nlohmann::json a = nlohmann::json::parse(answer, nullptr, /*allow_exceptions=*/false);
+  ProcessResult res;
+  res.exit_code = a.is_object() ? a.value("status", 1) : 1;
+  res.output = output + (a.is_object() ? a.value("output", std::string()) : answer);
   return res;
 }
 
@@ -422,12 +589,18 @@ void RunPython(const std::string& script_path, const std::vector<std::string>& a
   const char* env = std::getenv("FGC_PYTHON");
   std::string python =
       env ? env : (::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
-  std::vector<std::string> argv = {python, script_path};
-  argv.insert(argv.end(), args.begin(), args.end());
+  const std::string driver =
+      (std::filesystem::path(script_path).parent_path() / "render_all.py").string();
   const std::string script = std::filesystem::path(script_path).filename().string();
   ProcessResult r;
   try {
-    r = RunProcess(argv);
+    if (g_shared_figures) {
+      r = g_shared_figures->Run(python, driver, script_path, args);
+    } else {
+      std::vector<std::string> argv = {python, driver, script_path};
+      argv.insert(argv.end(), args.begin(), args.end());
+      r = RunProcess(argv);
+    }
   } catch (const util::Error& e) {
     throw util::Error("figure " + figure + ": " + e.what() + hint);
   }
@@ -440,6 +613,31 @@ void RunPython(const std::string& script_path, const std::vector<std::string>& a
                    : "exit status " + std::to_string(r.exit_code);
   throw util::Error("figure " + figure + ": " + script + " failed: " + why +
                     " (FGC_VERBOSE=1 shows its output)" + hint);
+}
+
+RedirectedOutput::RedirectedOutput(const std::string& log_path) {
+  const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw util::Error(log_path + ": cannot write: " + std::strerror(errno));
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  saved_out_ = ::fcntl(1, F_DUPFD_CLOEXEC, 4);
+  saved_err_ = ::fcntl(2, F_DUPFD_CLOEXEC, 4);
+  g_message_fd = saved_err_;
+  ::dup2(fd, 1);
+  ::dup2(fd, 2);
+  ::close(fd);
+}
+
+RedirectedOutput::~RedirectedOutput() {
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  ::dup2(saved_out_, 1);
+  ::dup2(saved_err_, 2);
+  g_message_fd = 2;
+  ::close(saved_out_);
+  ::close(saved_err_);
 }
 
 void ThrowIfInvalidOptions(const util::Status& status, std::initializer_list<FieldFlag> flags) {

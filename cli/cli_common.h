@@ -171,7 +171,50 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
 // only with FGC_VERBOSE=1. Throws util::Error "figure <figure>: <script> failed: <last line of
 // its output>" + `hint` when the script fails (missing matplotlib, unwritable file, ...), and
 // Interrupted as RunProcess.
+// The script runs through scripts/plots/render_all.py (beside it), the one entry of every figure:
+// `python3 render_all.py SCRIPT ARGS...`, or a job for the SharedFigureProcess when one is alive.
 void RunPython(const std::string& script_path, const std::vector<std::string>& args,
                const std::string& figure, const std::string& hint = "");
+
+// While alive, RunPython draws every figure in one python3 process (render_all.py --serve, started
+// at the first figure, jobs in on its stdin, answers out on its descriptor 3) instead of one
+// process per figure: the interpreter and matplotlib load once (`fgc demo`: 10 figures). Messages,
+// FGC_VERBOSE and interruption are as with one process per figure: the server is the running
+// child while it draws. An interpreter that exits instead of answering (a stand-in FGC_PYTHON)
+// is that figure's process: its exit status and output count, the next figure starts a new one.
+// One at a time, on the main thread.
+class SharedFigureProcess {
+ public:
+  SharedFigureProcess();
+  ~SharedFigureProcess();  // closes the server's stdin and waits for it
+  SharedFigureProcess(const SharedFigureProcess&) = delete;
+  SharedFigureProcess& operator=(const SharedFigureProcess&) = delete;
+
+  // One figure: `python` runs `driver` --serve (started when not running); the answer as a
+  // ProcessResult. Throws as RunProcess.
+  ProcessResult Run(const std::string& python, const std::string& driver,
+                    const std::string& script_path, const std::vector<std::string>& args);
+
+ private:
+  void Start(const std::string& python, const std::string& driver);
+  ProcessResult Stop();  // closes its stdin, reads what is left, waits for it
+  int pid_ = 0;
+  int jobs_fd_ = -1, answers_fd_ = -1, output_fd_ = -1;
+};
+
+// While alive, this process's stdout and stderr (descriptors 1 and 2: std::cout, std::cerr and
+// C stdio alike) go to `log_path`, as those of a child started with RunProcess(argv, log_path)
+// would (not a terminal, so no progress bars); the interruption line still reaches the original
+// stderr. util::Error when the log cannot be opened.
+class RedirectedOutput {
+ public:
+  explicit RedirectedOutput(const std::string& log_path);
+  ~RedirectedOutput();  // flushes and restores descriptors 1 and 2
+  RedirectedOutput(const RedirectedOutput&) = delete;
+  RedirectedOutput& operator=(const RedirectedOutput&) = delete;
+
+ private:
+  int saved_out_ = -1, saved_err_ = -1;
+};
 
 }  // namespace fgc::cli

@@ -4,9 +4,6 @@
 // jobs of the toolkit on the bundled defaults: the FGC table (C header) and the
 // predicted attitude of EF-I, the paper's analysis of the bundled real logs, and
 // the stiffness from the bundled No FGC walking log validated on the FGC log.
-#include <unistd.h>
-
-#include <climits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -118,13 +115,76 @@ bool ReportChain(const std::string& out, const std::string& shown, const calib::
   return figures_ok;
 }
 
-// Path of this executable, so the demo runs the very same subcommands a user would.
-std::string SelfPath() {
-  char buf[PATH_MAX];
-  ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw util::Error("demo: cannot locate the fgc executable (/proc/self/exe)");
-  buf[n] = '\0';
-  return buf;
+// `fgc ARGS` run in this process as main() runs it -- a fresh CLI::App with every subcommand, the
+// same parsing, error lines ("fgc: error: ...") and exit codes -- with its stdout and stderr in
+// `log_path`: the very subcommand a user would run, without starting another fgc. Its figures go
+// to the demo's SharedFigureProcess. Interrupted propagates (the demo stops).
+int RunStep(const std::vector<std::string>& args, const std::string& log_path) {
+  const RedirectedOutput log(log_path);
+  CLI::App app{"fgc"};
+  app.require_subcommand(1);
+  Context ctx;
+  RegisterModelCommands(app, ctx);
+  RegisterFgcCommands(app, ctx);
+  RegisterVisionCommands(app, ctx);
+  RegisterPointsCommands(app, ctx);
+  RegisterAnalysisCommands(app, ctx);
+  RegisterCalibCommands(app, ctx);
+  RegisterDemoCommands(app, ctx);
+  RegisterTagCommands(app, ctx);
+  RegisterSegmentCommands(app, ctx);
+  RegisterWalkCommands(app, ctx);
+  std::vector<std::string> words = {"fgc"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  auto error = [](const std::string& what, bool usage) {  // as main()'s PrintError
+    std::cerr << "fgc: error: " << TerminalSafe(what) << "\n"
+              << (usage ? "Run with --help for usage.\n" : "");
+    return usage ? 2 : 1;
+  };
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& e) {
+    return error(e.what(), /*usage=*/true);
+  } catch (const UsageError& e) {
+    return error(e.what(), /*usage=*/true);
+  }
+  try {
+    return ctx.run();
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const UsageError& e) {
+    return error(e.what(), /*usage=*/true);
+  } catch (const std::exception& e) {
+    return error(e.what(), /*usage=*/false);
+  }
+}
+
+// Paths under `out` (a step's view of the staging folder) in a step's JSON product, recorded as
+// under `shown`, where they will be once the folder is swapped in (validate.json's robot and
+// mount_yaw_source; DemoOptions::recorded_out_dir does the same for the chain's report.json).
+void RecordFinalPaths(const std::string& json_path, const std::string& out,
+                      const std::string& shown) {
+  if (out == shown) return;
+  std::ifstream in(json_path);
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return;  // (the step failed; its log says why)
+  bool changed = false;
+  const std::string prefix = out + "/";
+  auto walk = [&](auto&& self, nlohmann::json& v) -> void {
+    if (v.is_string()) {
+      const std::string& text = v.get_ref<const std::string&>();
+      if (text.rfind(prefix, 0) == 0) {
+        v = shown + "/" + text.substr(prefix.size());
+        changed = true;
+      }
+    } else if (v.is_structured()) {
+      for (nlohmann::json& item : v) self(self, item);
+    }
+  };
+  walk(walk, j);
+  if (changed) WriteJsonFile(json_path, j);
 }
 
 struct Step {
@@ -133,8 +193,8 @@ struct Step {
   std::string output;             // main product, relative to DIR
 };
 
-// The remaining jobs of the toolkit on the bundled defaults, run as subcommands (into `out`,
-// shown as `shown`). A step interrupted by SIGINT/SIGTERM throws Interrupted.
+// The remaining jobs of the toolkit on the bundled defaults, run as subcommands in this process
+// (into `out`, shown as `shown`). A step interrupted by SIGINT/SIGTERM throws Interrupted.
 nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
                                const std::string& robot, bool* all_ok) {
   const std::string s = DataDir() + "/samples";
@@ -182,16 +242,15 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
         out + "/samples/markerless_overlay.mp4"},
        "samples/markerless_xypts.csv"},
   };
-  const std::string self = SelfPath();
   util::ThrowIfError(util::EnsureDirectory(out + "/logs"));
   nlohmann::json products = nlohmann::json::array();
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const Step& st = steps[k];
     std::cerr << "demo: [" << k + 1 << "/" << steps.size() << "] " << st.name << std::endl;
-    std::vector<std::string> argv = {self};
-    argv.insert(argv.end(), st.args.begin(), st.args.end());
     const std::string log_name = "/logs/" + std::to_string(k + 1) + "_" + st.args[0] + ".log";
-    const bool ok = RunProcess(argv, out + log_name).exit_code == 0;
+    const bool ok = RunStep(st.args, out + log_name) == 0;
+    if (ok && st.output.size() > 5 && st.output.compare(st.output.size() - 5, 5, ".json") == 0)
+      RecordFinalPaths(out + "/" + st.output, out, shown);
     if (!ok) {
       *all_ok = false;
       std::cerr << "demo: step failed (" << st.name << "), see " << shown + log_name << "\n";
@@ -282,6 +341,7 @@ int RunDemoCommand(const DemoArgs& a) {
   CheckDemoArgs(a);
   const std::string truth = a.robot.empty() ? DefaultRobotPath() : a.robot;
   const bool soft_truth = !IsDefaultRobot(truth);  // another robot: fit it from EF-I's file
+  const SharedFigureProcess figures;               // every figure of the demo in one python3
   Outputs outputs;
   const std::string dir = outputs.Folder(a.out, ReplacesOut(a.out));
   calib::DemoSummary s;  // (errors name DIR, not the staging folder)
