@@ -21,6 +21,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "cli/commands.h"
 #include "fgc/util/atomic_file.h"
@@ -30,6 +31,38 @@
 #include "fgc/util/runtime_paths.h"
 
 namespace fgc::cli {
+
+void RegisterAllCommands(CLI::App& app, Context& ctx) {
+  RegisterModelCommands(app, ctx);
+  RegisterFgcCommands(app, ctx);
+  RegisterVisionCommands(app, ctx);
+  RegisterPointsCommands(app, ctx);
+  RegisterAnalysisCommands(app, ctx);
+  RegisterCalibCommands(app, ctx);
+  RegisterDemoCommands(app, ctx);
+  RegisterTagCommands(app, ctx);
+  RegisterSegmentCommands(app, ctx);
+  RegisterWalkCommands(app, ctx);
+}
+
+// Text from data files is quoted (no raw control bytes, one line).
+int PrintError(const std::string& what, bool usage) {
+  std::cerr << "fgc: error: " << TerminalSafe(what) << "\n"
+            << (usage ? "Run with --help for usage.\n" : "");
+  return usage ? 2 : 1;
+}
+
+void RejectEmptyValues(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_items_expected_max() == 0) continue;  // not given, or a flag
+    for (const std::string& v : o->results())
+      if (v.empty())
+        throw UsageError(o->get_name() +
+                         ": got an empty value (an unset shell variable?); expected a file name "
+                         "or value");
+  }
+  for (const CLI::App* sub : app.get_subcommands()) RejectEmptyValues(*sub);
+}
 
 std::string DataDir() { return util::ShareDir(); }
 
@@ -74,6 +107,20 @@ void RecordInput(const std::string& path) {
   RunRecord& r = Record();
   const std::lock_guard<std::mutex> lock(r.mutex);
   if (std::find(r.inputs.begin(), r.inputs.end(), path) == r.inputs.end()) r.inputs.push_back(path);
+}
+
+ScopedRunRecord::ScopedRunRecord(int argc, char** argv) {
+  RunRecord& r = Record();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  command_line_ = std::exchange(r.command_line, std::vector<std::string>(argv, argv + argc));
+  inputs_ = std::exchange(r.inputs, {});
+}
+
+ScopedRunRecord::~ScopedRunRecord() {
+  RunRecord& r = Record();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.command_line = std::move(command_line_);
+  r.inputs = std::move(inputs_);
 }
 
 util::Provenance RunProvenance() {

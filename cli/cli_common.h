@@ -37,6 +37,18 @@ void RecordCommandLine(int argc, char** argv);
 void RecordInput(const std::string& path);
 // The record with each input's SHA-256 (each file hashed once per run).
 util::Provenance RunProvenance();
+// A command run inside this process (the demo's steps): its own command line and inputs while
+// it lives, the previous record again afterwards.
+class ScopedRunRecord {
+ public:
+  ScopedRunRecord(int argc, char** argv);
+  ~ScopedRunRecord();
+  ScopedRunRecord(const ScopedRunRecord&) = delete;
+  ScopedRunRecord& operator=(const ScopedRunRecord&) = delete;
+
+ private:
+  std::vector<std::string> command_line_, inputs_;
+};
 
 // An Options::Validate() failure as a command-line error (UsageError, exit 2) naming the flag
 // that set the field: with {"num_cases", "--cases"}, "num_cases: expected an integer >= 1, got 0"

@@ -125,25 +125,14 @@ int RunStep(const std::vector<std::string>& args, const std::string& log_path) {
   CLI::App app{"fgc"};
   app.require_subcommand(1);
   Context ctx;
-  RegisterModelCommands(app, ctx);
-  RegisterFgcCommands(app, ctx);
-  RegisterVisionCommands(app, ctx);
-  RegisterPointsCommands(app, ctx);
-  RegisterAnalysisCommands(app, ctx);
-  RegisterCalibCommands(app, ctx);
-  RegisterDemoCommands(app, ctx);
-  RegisterTagCommands(app, ctx);
-  RegisterSegmentCommands(app, ctx);
-  RegisterWalkCommands(app, ctx);
+  RegisterAllCommands(app, ctx);
   std::vector<std::string> words = {"fgc"};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& w : words) argv.push_back(w.data());
-  auto error = [](const std::string& what, bool usage) {  // as main()'s PrintError
-    std::cerr << "fgc: error: " << TerminalSafe(what) << "\n"
-              << (usage ? "Run with --help for usage.\n" : "");
-    return usage ? 2 : 1;
-  };
+  // The step's reports record the step's own command line and inputs, then the demo's again.
+  const ScopedRunRecord record(static_cast<int>(argv.size()), argv.data());
+  auto error = PrintError;
   try {
     app.parse(static_cast<int>(argv.size()), argv.data());
   } catch (const CLI::ParseError& e) {
@@ -152,6 +141,7 @@ int RunStep(const std::vector<std::string>& args, const std::string& log_path) {
     return error(e.what(), /*usage=*/true);
   }
   try {
+    RejectEmptyValues(app);
     return ctx.run();
   } catch (const Interrupted&) {
     throw;

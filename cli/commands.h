@@ -31,5 +31,14 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx);      // demo, bench
 void RegisterTagCommands(CLI::App& app, Context& ctx);       // tag-sheet
 void RegisterSegmentCommands(CLI::App& app, Context& ctx);   // find-segments
 void RegisterWalkCommands(CLI::App& app, Context& ctx);      // calibrate-walk, validate
+// Every subcommand above, in --help order (main() and the demo's in-process steps).
+void RegisterAllCommands(CLI::App& app, Context& ctx);
+
+// The one error line of a failed command, "fgc: error: <what>" (terminal-safe) and, for a bad
+// command line, "Run with --help for usage."; returns the exit code, 2 (usage) or 1.
+int PrintError(const std::string& what, bool usage);
+// An empty value (`--out ""`, `--robot "$UNSET"`) is never what was meant: a UsageError naming
+// the flag, before anything runs.
+void RejectEmptyValues(const CLI::App& app);
 
 }  // namespace fgc::cli

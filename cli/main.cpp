@@ -97,31 +97,14 @@ void AddHelpFooters(CLI::App& app) {
       "(the message names the file, line, frame or key and what was expected; no "
       "complete-looking output is left); 2 bad command line; 130 / 143 interrupted by SIGINT "
       "(Ctrl-C) / SIGTERM (unfinished outputs removed).\n"
-      "Bundled data: $FGC_DATA_DIR, default the source tree's data/.");
-}
-
-// An empty value (`--out ""`, `--robot "$UNSET"`) is never what was meant: a UsageError naming
-// the flag, before anything runs (it used to reach the writers as the path "").
-void RejectEmptyValues(const CLI::App& app) {
-  for (const CLI::Option* o : app.get_options()) {
-    if (o->count() == 0 || o->get_items_expected_max() == 0) continue;  // not given, or a flag
-    for (const std::string& v : o->results())
-      if (v.empty())
-        throw fgc::cli::UsageError(o->get_name() +
-                                   ": got an empty value (an unset shell variable?); expected a "
-                                   "file name or value");
-  }
-  for (const CLI::App* sub : app.get_subcommands()) RejectEmptyValues(*sub);
-}
-
-// The one error line: text from data files is quoted (no raw control bytes, one line).
-int PrintError(const std::string& what, bool usage) {
-  std::cerr << "fgc: error: " << fgc::cli::TerminalSafe(what) << "\n"
-            << (usage ? "Run with --help for usage.\n" : "");
-  return usage ? 2 : 1;
+      "Bundled data: $FGC_DATA_DIR, default share/fgc beside the program (../share/fgc; in the "
+      "build tree build/share/fgc, links to data/ and scripts/plots/).");
 }
 
 }  // namespace
+
+using fgc::cli::PrintError;
+using fgc::cli::RejectEmptyValues;
 
 int main(int argc, char** argv) {
   // Every line on stderr (errors, warnings, reports quoting file contents) is terminal-safe.
@@ -139,16 +122,7 @@ int main(int argc, char** argv) {
   fgc::cli::RecordCommandLine(argc, argv);
   app.require_subcommand(1);
   fgc::cli::Context ctx;
-  fgc::cli::RegisterModelCommands(app, ctx);
-  fgc::cli::RegisterFgcCommands(app, ctx);
-  fgc::cli::RegisterVisionCommands(app, ctx);
-  fgc::cli::RegisterPointsCommands(app, ctx);
-  fgc::cli::RegisterAnalysisCommands(app, ctx);
-  fgc::cli::RegisterCalibCommands(app, ctx);
-  fgc::cli::RegisterDemoCommands(app, ctx);
-  fgc::cli::RegisterTagCommands(app, ctx);
-  fgc::cli::RegisterSegmentCommands(app, ctx);
-  fgc::cli::RegisterWalkCommands(app, ctx);
+  fgc::cli::RegisterAllCommands(app, ctx);
   AddHelpFooters(app);
   try {
     app.parse(argc, argv);

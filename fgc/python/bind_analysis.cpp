@@ -214,8 +214,7 @@ void BindAnalysis(py::module_& m) {
         CheckOptions(fold);
         util::Expected<an::PhaseAttitude> f = [&]() -> util::Expected<an::PhaseAttitude> {
           py::gil_scoped_release free;
-          FGC_ASSIGN_OR_RETURN(const an::AttitudeSummary s,
-                               an::AnalyseAttitudeFile(path, options));
+          FGC_ASSIGN_OR_RETURN(const an::AttitudeSummary s, an::AnalyseAttitudeFile(path, options));
           return an::FoldAttitude(s, fold);
         }();
         return JsonToPy(an::PhaseAttitudeJson(Value(std::move(f))));
@@ -248,7 +247,8 @@ void BindAnalysis(py::module_& m) {
       "m; NaN where not digitized.");
 
   OptionsClass<an::DisplacementOptions>(m, "DisplacementOptions", "Track displacement settings.")
-      .def_readwrite("period_s", &an::DisplacementOptions::period_s, "gait period (s, default 8.04)")
+      .def_readwrite("period_s", &an::DisplacementOptions::period_s,
+                     "gait period (s, default 8.04)")
       .def_readwrite("spread_low_percent", &an::DisplacementOptions::spread_low_percent, "5 %")
       .def_readwrite("spread_high_percent", &an::DisplacementOptions::spread_high_percent, "95 %");
   m.def(

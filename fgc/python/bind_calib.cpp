@@ -88,10 +88,11 @@ py::tuple Calibrate(const py::object& experiment, const py::object& robot, const
 }
 
 template <typename Enum>
-void EnumProperty(py::class_<calib::IdentifyOptions>& c, const char* name, Enum calib::IdentifyOptions::*field,
-                  const char* expected, const char* doc) {
+void EnumProperty(py::class_<calib::IdentifyOptions>& c, const char* name,
+                  Enum calib::IdentifyOptions::*field, const char* expected, const char* doc) {
   c.def_property(
-      name, [field](const calib::IdentifyOptions& o) { return std::string(calib::ToString(o.*field)); },
+      name,
+      [field](const calib::IdentifyOptions& o) { return std::string(calib::ToString(o.*field)); },
       [field, name, expected](calib::IdentifyOptions& o, const std::string& s) {
         if (!calib::FromString(s, &(o.*field)))
           throw py::value_error(std::string(name) + ": expected " + expected + ", got '" + s + "'");
@@ -122,8 +123,8 @@ void BindCalib(py::module_& m) {
                              })
       .def("to_yaml", [](const calib::Experiment& e) { return calib::ExperimentToYaml(e); })
       .def("__repr__", [](const calib::Experiment& e) {
-        return "<fgc.Experiment '" + e.name + "', " + std::to_string(e.cases.size()) +
-               " bench + " + std::to_string(e.sag_cases.size()) + " sag cases>";
+        return "<fgc.Experiment '" + e.name + "', " + std::to_string(e.cases.size()) + " bench + " +
+               std::to_string(e.sag_cases.size()) + " sag cases>";
       });
   m.def(
       "load_experiment", [](const std::string& path) { return Value(calib::LoadExperiment(path)); },
@@ -136,14 +137,17 @@ void BindCalib(py::module_& m) {
       py::arg("text"), py::arg("source") = "<string>", py::arg("base_dir") = ".");
   m.def(
       "save_experiment",
-      [](const calib::Experiment& e, const std::string& path) { Check(calib::SaveExperiment(e, path)); },
+      [](const calib::Experiment& e, const std::string& path) {
+        Check(calib::SaveExperiment(e, path));
+      },
       py::arg("experiment"), py::arg("path"));
 
   auto o = OptionsClass<calib::IdentifyOptions>(m, "IdentifyOptions",
                                                 "Stiffness identification settings (`fgc "
                                                 "calibrate` flags).");
   o.def_property(
-      "scope", [](const calib::IdentifyOptions& x) { return std::string(calib::ToString(x.scope)); },
+      "scope",
+      [](const calib::IdentifyOptions& x) { return std::string(calib::ToString(x.scope)); },
       [](calib::IdentifyOptions& x, const std::string& s) {
         if (!calib::FromString(s, &x.scope))
           throw py::value_error("scope: expected shared or per-leg, got '" + s + "'");

@@ -161,7 +161,9 @@ void BindFgc(py::module_& m) {
         "Rigid FK at each leg's q_nominal_rad: (n, 3) feet, body frame (m).");
   m.def(
       "stance_mask",
-      [](const model::RobotModel& r, const py::object& stance) { return ToStance(r, stance).bits(); },
+      [](const model::RobotModel& r, const py::object& stance) {
+        return ToStance(r, stance).bits();
+      },
       py::arg("robot"), py::arg("stance"),
       "Leg names / bools -> the bit mask of OnlineCompensator.update_mask (bit i = leg i).");
 
@@ -209,8 +211,7 @@ void BindFgc(py::module_& m) {
                      "body velocity along +x (m/s, default 0.003)")
       .def_readwrite("step_length_m", &GaitOptions::step_length_m,
                      "stance stroke (m); > 0 overrides the velocity")
-      .def_readwrite("step_height_m", &GaitOptions::step_height_m,
-                     "swing lift (m, default 0.015)")
+      .def_readwrite("step_height_m", &GaitOptions::step_height_m, "swing lift (m, default 0.015)")
       .def_readwrite("order", &GaitOptions::order, "swing order by leg index (empty = robot's)")
       .def_readwrite("trot_pairs", &GaitOptions::trot_pairs);
 
@@ -259,15 +260,14 @@ void BindFgc(py::module_& m) {
           "stance_mask", [](const PyGait& g, double t_s) { return g.gait.Stance(t_s).bits(); },
           py::arg("t_s"), "Stance at time t as a bit mask (bit i = leg i).")
       .def("phase_index", [](const PyGait& g, double t_s) { return g.gait.PhaseIndex(t_s); })
-      .def(
-          "swing_start_s", [](const PyGait& g, const py::object& leg) {
-            return g.gait.SwingStart(LegIndex(*g.robot, leg));
-          })
+      .def("swing_start_s",
+           [](const PyGait& g, const py::object& leg) {
+             return g.gait.SwingStart(LegIndex(*g.robot, leg));
+           })
       .def_property_readonly("swing_duration_s",
                              [](const PyGait& g) { return g.gait.SwingDuration(); })
       .def(
-          "sampling_instants",
-          [](const PyGait& g, int k) { return g.gait.SamplingInstants(k); },
+          "sampling_instants", [](const PyGait& g, int k) { return g.gait.SamplingInstants(k); },
           py::arg("samples_per_phase") = 1, "Offline sampling instants in [0, T) (s).");
 
   OptionsClass<CompensatorOptions>(m, "CompensatorOptions", "Online compensator settings.")
@@ -354,7 +354,8 @@ void BindFgc(py::module_& m) {
           "dq_rad", [](const PyCompensator& c) { return c.Joints(2); }, "(n, m) q_cmd - q_rigid")
       .def_property_readonly("force_N", &PyCompensator::Forces, "(n, 3) surface on foot (N)")
       .def("command", &PyCompensator::Command, py::arg("leg"), "One leg's command as a dict.")
-      .def("reset", [](PyCompensator& c) { c.comp().Reset(); }, "Forget the warm starts.");
+      .def(
+          "reset", [](PyCompensator& c) { c.comp().Reset(); }, "Forget the warm starts.");
 }
 
 }  // namespace fgc::python

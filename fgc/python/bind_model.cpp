@@ -65,9 +65,9 @@ class LegSolver {
   // The inverse solve alone, for timing loops: q_cmd (rad) or fgc.Error when not converged.
   Eigen::VectorXd QCmd(const Vector3& target_m, const Vector3& force_N) {
     const model::LegStaticsSummary s = solver_.SolveInverse(target_m, force_N, &state_);
-    if (!s.converged) Check(s.status.ok() ? util::Status(util::StatusCode::kNoConvergence,
-                                                         s.BriefReport())
-                                          : s.status);
+    if (!s.converged)
+      Check(s.status.ok() ? util::Status(util::StatusCode::kNoConvergence, s.BriefReport())
+                          : s.status);
     return state_.q_cmd_rad;
   }
   void Reset() { state_ = {}; }
@@ -116,9 +116,8 @@ py::dict LegSolve(const model::RobotModel& robot, const py::object& leg, const V
   return d;
 }
 
-py::dict SolveSag(const model::RobotModel& robot, const py::object& q_cmd,
-                  const py::object& stance, const py::object& anchors, double payload_kg,
-                  const model::SagOptions& options) {
+py::dict SolveSag(const model::RobotModel& robot, const py::object& q_cmd, const py::object& stance,
+                  const py::object& anchors, double payload_kg, const model::SagOptions& options) {
   model::SagProblem prob;
   const StanceSet st = ToStance(robot, stance);
   for (int i = 0; i < robot.num_legs(); ++i) prob.stance.push_back(st.Has(i));
@@ -187,8 +186,7 @@ void BindModel(py::module_& m) {
       .def_readwrite("body_p_shoulder_m", &model::LegModel::body_p_shoulder_m,
                      "shoulder position in the body frame (m)")
       .def_readwrite("body_R_shoulder", &model::LegModel::body_R_shoulder)
-      .def_readwrite("q_nominal_rad", &model::LegModel::q_nominal_rad,
-                     "nominal joint angles (rad)")
+      .def_readwrite("q_nominal_rad", &model::LegModel::q_nominal_rad, "nominal joint angles (rad)")
       .def_readwrite("ankle_stiffness_Nm_per_rad", &model::LegModel::ankle_stiffness_Nm_per_rad)
       .def_property_readonly("num_joints", &model::LegModel::num_joints)
       .def_property_readonly("num_links", &model::LegModel::num_links)
@@ -197,20 +195,20 @@ void BindModel(py::module_& m) {
           py::return_value_policy::reference_internal, "Link i (a live reference: edit in place).")
       .def(
           "joint", [](model::LegModel& l, int i) -> model::Joint& { return l.joints.at(i); },
-          py::return_value_policy::reference_internal,
-          "Joint i (a live reference: edit in place).")
-      .def_property_readonly("links",
-                             [](const model::LegModel& l) { return l.links; },
-                             "copies of the links (edit through link(i))")
-      .def_property_readonly("joints",
-                             [](const model::LegModel& l) { return l.joints; },
-                             "copies of the joints (edit through joint(i))");
+          py::return_value_policy::reference_internal, "Joint i (a live reference: edit in place).")
+      .def_property_readonly(
+          "links", [](const model::LegModel& l) { return l.links; },
+          "copies of the links (edit through link(i))")
+      .def_property_readonly(
+          "joints", [](const model::LegModel& l) { return l.joints; },
+          "copies of the joints (edit through joint(i))");
 
   py::class_<model::RobotModel, RobotPtr>(
       m, "RobotModel",
       "A robot description (docs/robot-format.md). Solvers built from it take their own copy, so "
       "edits made later do not reach them.")
-      .def(py::init([](const model::RobotModel& r) { return std::make_shared<model::RobotModel>(r); }),
+      .def(py::init(
+               [](const model::RobotModel& r) { return std::make_shared<model::RobotModel>(r); }),
            "A copy.")
       .def_readwrite("name", &model::RobotModel::name)
       .def_readonly("source_path", &model::RobotModel::source_path)
@@ -236,7 +234,8 @@ void BindModel(py::module_& m) {
           "Leg by name or index (a live reference: edit in place).")
       .def("leg_index", &model::RobotModel::LegIndex, py::arg("name"), "index of a leg, or -1")
       .def("to_yaml", &model::RobotToYaml, "The robot file text (docs/robot-format.md).")
-      .def("copy", [](const model::RobotModel& r) { return std::make_shared<model::RobotModel>(r); })
+      .def("copy",
+           [](const model::RobotModel& r) { return std::make_shared<model::RobotModel>(r); })
       .def("__repr__", [](const model::RobotModel& r) {
         return "<fgc.RobotModel '" + r.name + "', legs " + r.LegNames() + ", " +
                std::to_string(r.mass_kg) + " kg>";
@@ -244,7 +243,9 @@ void BindModel(py::module_& m) {
 
   m.def(
       "load_robot",
-      [](const std::string& path) { return std::make_shared<model::RobotModel>(Value(model::LoadRobot(path))); },
+      [](const std::string& path) {
+        return std::make_shared<model::RobotModel>(Value(model::LoadRobot(path)));
+      },
       py::arg("path"),
       "Loads and validates a robot YAML file; fgc.Error names the file and key path.");
   m.def(
@@ -254,7 +255,8 @@ void BindModel(py::module_& m) {
       },
       py::arg("text"), py::arg("source") = "<string>", "A robot from YAML text.");
   m.def(
-      "save_robot", [](const model::RobotModel& r, const std::string& path) { Check(model::SaveRobot(r, path)); },
+      "save_robot",
+      [](const model::RobotModel& r, const std::string& path) { Check(model::SaveRobot(r, path)); },
       py::arg("robot"), py::arg("path"), "Writes a robot file (atomically).");
   m.def("gravity_in_body", &model::GravityInBody, py::arg("climbing_angle_rad"),
         py::arg("g_mps2") = 9.8,

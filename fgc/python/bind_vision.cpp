@@ -25,7 +25,7 @@ struct TrackRow {
   double margin;
   std::int32_t hamming;
   bool has_pose;
-  double tx_m, ty_m, tz_m;     // camera_T_tag translation (NaN without a pose)
+  double tx_m, ty_m, tz_m;        // camera_T_tag translation (NaN without a pose)
   double rx_rad, ry_rad, rz_rad;  // its rotation vector (Rodrigues)
   double reproj_px;
 };

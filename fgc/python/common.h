@@ -72,8 +72,9 @@ py::class_<T> OptionsClass(py::module_& m, const char* name, const char* doc) {
           return o.cast<T>();
         }),
         "Every field may be given as a keyword argument; the others keep their defaults.");
-  c.def("validate", [](const T& o) { Check(o.Validate()); },
-        "Raises fgc.Error naming the field, the allowed range and the value when invalid.");
+  c.def(
+      "validate", [](const T& o) { Check(o.Validate()); },
+      "Raises fgc.Error naming the field, the allowed range and the value when invalid.");
   c.def("__repr__", [name](const py::object& self) {
     std::string s = std::string(name) + "(";
     bool first = true;
