@@ -1,5 +1,6 @@
 #include "fgc/compensator.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "fgc/model/leg_kinematics.h"
@@ -57,12 +58,15 @@ OnlineCompensator::OnlineCompensator(const model::RobotModel& robot, Compensator
     commands_.push_back(c);
   }
   state_valid_.assign(n, false);
+  previous_states_ = states_;
+  smooth_history_.assign(n, 0);
   forces_ = ZeroLegVectors();
 }
 
 void OnlineCompensator::Reset() {
   for (int i = 0; i < robot_->num_legs(); ++i) {
     state_valid_[i] = false;
+    smooth_history_[i] = 0;
     const model::LegModel& leg = robot_->legs[i];
     if (leg.q_nominal_rad.size() == leg.num_joints())
       q_ik_[i] = leg.q_nominal_rad;
@@ -70,6 +74,32 @@ void OnlineCompensator::Reset() {
       q_ik_[i].setZero();
   }
   distributor_ = ForceDistributor(*robot_, options_.forces);
+}
+
+void OnlineCompensator::PredictWarmStart(int leg) {
+  model::LegState& st = states_[leg];
+  model::LegState& prev = previous_states_[leg];
+  // Linear extrapolation of the last two equilibria: along a smooth gait the warm
+  // start then needs one Newton iteration instead of two. Only over small changes
+  // (an irregular caller gets the plain warm start from the last solution).
+  constexpr double kMaxChange = 0.1;  // rad (joints), m (deflections)
+  bool predict = smooth_history_[leg] >= 2 && prev.q_actual_rad.size() == st.q_actual_rad.size() &&
+                 prev.deflection_m.size() == st.deflection_m.size();
+  prev.q_actual_rad.resize(st.q_actual_rad.size());  // fixed capacity: no allocation
+  prev.deflection_m.resize(st.deflection_m.size());
+  if (predict)
+    predict = (st.q_actual_rad - prev.q_actual_rad).cwiseAbs().maxCoeff() <= kMaxChange &&
+              (st.deflection_m - prev.deflection_m).cwiseAbs().maxCoeff() <= kMaxChange;
+  for (int k = 0; k < st.q_actual_rad.size(); ++k) {
+    const double now = st.q_actual_rad[k];
+    if (predict) st.q_actual_rad[k] = 2.0 * now - prev.q_actual_rad[k];
+    prev.q_actual_rad[k] = now;
+  }
+  for (int k = 0; k < st.deflection_m.size(); ++k) {
+    const double now = st.deflection_m[k];
+    if (predict) st.deflection_m[k] = 2.0 * now - prev.deflection_m[k];
+    prev.deflection_m[k] = now;
+  }
 }
 
 CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
@@ -90,6 +120,10 @@ CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
   } else {
     for (int i = 0; i < n; ++i) forces_[i].setZero();
   }
+  if (stance != last_stance_) {
+    for (int i = 0; i < n; ++i) smooth_history_[i] = 0;
+    last_stance_ = stance;
+  }
   for (int i = 0; i < n; ++i) {
     LegCommand& c = commands_[i];
     c.stance = stance.Has(i);
@@ -98,12 +132,14 @@ CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
     util::Status ik =
         model::SolveRigidIk(robot_->legs[i], body_p_foot_m[i], options_.ik, &q_ik_[i]);
     if (!ik.ok()) {
+      smooth_history_[i] = 0;
       if (sum.status.ok()) sum.status = ik;
       q_ik_[i] = c.q_rigid_rad;  // keep the last good guess
       continue;
     }
     c.q_rigid_rad = q_ik_[i];
     if (!options_.enabled || !c.stance) {
+      smooth_history_[i] = 0;
       c.q_cmd_rad = c.q_rigid_rad;
       c.dq_rad.setZero();
       continue;
@@ -114,12 +150,16 @@ CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
       st.q_cmd_rad = c.q_rigid_rad;
       st.q_actual_rad = c.q_rigid_rad;
       st.deflection_m.setZero();
+      smooth_history_[i] = 0;
+    } else {
+      PredictWarmStart(i);
     }
     model::LegStaticsSummary ls = statics_[i].SolveInverse(body_p_foot_m[i], c.force_N, &st);
     sum.statics_iterations += ls.iterations;
     sum.max_statics_residual_m = std::max(sum.max_statics_residual_m, ls.residual_m);
     if (!ls.converged) {
       state_valid_[i] = false;
+      smooth_history_[i] = 0;
       if (sum.status.ok())
         sum.status =
             ls.status.ok()
@@ -131,6 +171,7 @@ CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,
       continue;
     }
     state_valid_[i] = true;
+    smooth_history_[i] = std::min(smooth_history_[i] + 1, 2);
     c.q_cmd_rad = st.q_cmd_rad;
     c.dq_rad = c.q_cmd_rad - c.q_rigid_rad;
   }

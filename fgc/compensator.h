@@ -73,12 +73,21 @@ class OnlineCompensator {
   void Reset();
 
  private:
+  // Turns states_[leg] (the last solution) into the next warm start; keeps it in previous_states_.
+  void PredictWarmStart(int leg);
+
   const model::RobotModel* robot_;
   CompensatorOptions options_;
   ForceDistributor distributor_;
   std::vector<model::LegStaticsSolver> statics_;
   std::vector<model::LegState> states_;
   std::vector<bool> state_valid_;
+  // Predictor: the solution one tick before states_ (deflection, q_actual), and how
+  // many of the leg's last solves (0..2) converged in a row under the current stance
+  // set (the foot forces change smoothly only while the stance set holds).
+  std::vector<model::LegState> previous_states_;
+  std::vector<int> smooth_history_;
+  StanceSet last_stance_;
   std::vector<Eigen::VectorXd> q_ik_;  // IK guesses (sized once)
   std::vector<LegCommand> commands_;
   LegVectors forces_;

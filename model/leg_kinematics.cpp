@@ -83,7 +83,8 @@ void BendDerivatives(BendingModel bending, double w, double L, double sign, doub
 }  // namespace
 
 void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const double* q,
-                           const double* omega, LegDerivatives* out, detail::ChainMotions* chain) {
+                           const double* omega, LegDerivatives* out, detail::ChainMotions* chain,
+                           bool rotation_jacobian) {
   const int nw = leg.num_deflections();
   const int nq = leg.num_joints();
   const int n = nw + nq;
@@ -165,20 +166,28 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
   double* wz = chain->wz;
   chain->count = count;
   chain->num_variables = n;
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxLegVariables> Js(3, n), Jr(3, n);
-  Js.setZero();
-  Jr.setZero();
+  // Fixed-size accumulators (the variable count only bounds the loops below).
+  Eigen::Matrix<double, 3, kMaxLegVariables> Js, Jr;
+  Js.leftCols(n).setZero();
   for (int j = 0; j < count; ++j) {
     const Motion& m = motions[j];
     const Eigen::Vector3d vj = m.rotation ? Eigen::Vector3d(m.axis.cross(p - m.origin)) : m.axis;
     const Eigen::Vector3d w = m.d1 * vj;
     wx[j] = w.x(), wy[j] = w.y(), wz[j] = w.z();
     Js.col(m.var) += w;
-    if (m.rotation) Jr.col(m.var) += m.d1 * m.axis;
   }
   out->body_p_foot_m = leg.body_R_shoulder * p + leg.body_p_shoulder_m;
-  out->J.noalias() = leg.body_R_shoulder * Js;
-  out->J_rot.noalias() = leg.body_R_shoulder * Jr;
+  out->J.resize(3, n);
+  for (int v = 0; v < n; ++v) out->J.col(v).noalias() = leg.body_R_shoulder * Js.col(v);
+  if (rotation_jacobian) {
+    Jr.leftCols(n).setZero();
+    for (int j = 0; j < count; ++j)
+      if (motions[j].rotation) Jr.col(motions[j].var) += motions[j].d1 * motions[j].axis;
+    out->J_rot.resize(3, n);
+    for (int v = 0; v < n; ++v) out->J_rot.col(v).noalias() = leg.body_R_shoulder * Jr.col(v);
+  } else {
+    out->J_rot.resize(3, 0);
+  }
   out->body_R_foot.noalias() = leg.body_R_shoulder * R;
 
   out->H.resize(0, 0);

@@ -115,8 +115,10 @@ struct ChainMotions {
 // at some of the points they evaluate: the first pass fills everything but H
 // (left empty) and keeps the chain in `motions`; ComputeLegForceHessian then adds
 // H for a force from those motions. Same values as the one-call form.
+// `rotation_jacobian` false leaves J_rot empty (the statics never read it).
 void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const double* q,
-                           const double* omega, LegDerivatives* out, detail::ChainMotions* motions);
+                           const double* omega, LegDerivatives* out, detail::ChainMotions* motions,
+                           bool rotation_jacobian = true);
 void ComputeLegForceHessian(const LegModel& leg, const detail::ChainMotions& motions,
                             const Eigen::Vector3d& body_force_N, LegDerivatives* out);
 

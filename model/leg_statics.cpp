@@ -80,6 +80,97 @@ bool GaussSolve(const double* A, int n, double* B, int nrhs) {
   return GaussSolveT<0, 0>(A, n, B, nrhs);
 }
 
+// Newton step of the square inverse statics (3 joints) by block elimination, for
+// compile-time sizes. Unknowns [dw (kNw); dq (kNq)]; rows
+//   springs  (I - C H_ww) dw - C H_wq dq = -r_s   (kNw rows, B = I - C H_ww)
+//   position J_w dw + J_q dq            = -r_p   (3 rows)
+// B is close to the identity (C H_ww is the load's geometric stiffness over the
+// link stiffness) and needs no pivoting: eliminating it leaves the 3x3 Schur
+// complement S = J_q - J_w B^-1 C' (C' = -C H_wq), solved with partial pivoting.
+// About 3x faster than the pivoted elimination of the whole matrix, same step to
+// rounding. Returns false (caller falls back to GaussSolve) on a small pivot or
+// a large multiplier in B, or a singular S.
+// H: n x n column-major (n = kNw + kNq, symmetric); J: 3 x n column-major;
+// c: compliances [w; q]; r: residual [r_p (3); r_s (kNw)]; dy: the step.
+template <int kNw, int kNq>
+bool InverseStepBlock(const double* H, const double* J, const double* c, const double* r,
+                      double* dy) {
+  static_assert(kNq == 3, "square only for 3 joints");
+  constexpr int n = kNw + kNq;
+  constexpr int kCols = kNq + 1;  // right-hand sides: the kNq columns of C', then -r_s
+  double B[kNw][kNw];
+  double X[kNw][kCols];
+  for (int i = 0; i < kNw; ++i) {
+    // Row i of H is its column i (symmetric, contiguous).
+    const double* h = H + i * n;
+    for (int j = 0; j < kNw; ++j) B[i][j] = -c[i] * h[j];
+    B[i][i] += 1.0;
+    for (int j = 0; j < kNq; ++j) X[i][j] = -c[i] * h[kNw + j];
+    X[i][kNq] = -r[3 + i];
+  }
+  // Forward elimination without pivoting (multipliers bounded: see above).
+  for (int k = 0; k < kNw; ++k) {
+    const double piv = B[k][k];
+    if (!(std::abs(piv) > 1e-8)) return false;
+    const double inv = 1.0 / piv;
+    for (int i = k + 1; i < kNw; ++i) {
+      const double f = B[i][k] * inv;
+      if (!(std::abs(f) <= 100.0)) return false;
+      for (int j = k + 1; j < kNw; ++j) B[i][j] -= f * B[k][j];
+      for (int j = 0; j < kCols; ++j) X[i][j] -= f * X[k][j];
+    }
+  }
+  for (int k = kNw - 1; k >= 0; --k) {
+    const double inv = 1.0 / B[k][k];
+    for (int j = 0; j < kCols; ++j) {
+      double v = X[k][j];
+      for (int m = k + 1; m < kNw; ++m) v -= B[k][m] * X[m][j];
+      X[k][j] = v * inv;
+    }
+  }
+  // Schur complement [S | t] = [J_q | -r_p] - J_w X.
+  double S[3][4];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < kNq; ++j) S[i][j] = J[i + 3 * (kNw + j)];
+    S[i][3] = -r[i];
+    for (int m = 0; m < kNw; ++m) {
+      const double jw = J[i + 3 * m];
+      for (int j = 0; j < kCols; ++j) S[i][j] -= jw * X[m][j];
+    }
+  }
+  double scale = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) scale = std::max(scale, std::abs(S[i][j]));
+  if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+  for (int k = 0; k < 3; ++k) {
+    int p = k;
+    for (int i = k + 1; i < 3; ++i)
+      if (std::abs(S[i][k]) > std::abs(S[p][k])) p = i;
+    if (!(std::abs(S[p][k]) > 1e-14 * scale)) return false;
+    if (p != k)
+      for (int j = k; j < 4; ++j) std::swap(S[k][j], S[p][j]);
+    const double inv = 1.0 / S[k][k];
+    for (int i = k + 1; i < 3; ++i) {
+      const double f = S[i][k] * inv;
+      for (int j = k + 1; j < 4; ++j) S[i][j] -= f * S[k][j];
+    }
+  }
+  double dq[3];
+  for (int k = 2; k >= 0; --k) {
+    double v = S[k][3];
+    for (int j = k + 1; j < 3; ++j) v -= S[k][j] * dq[j];
+    dq[k] = v / S[k][k];
+  }
+  // Back to the deflections: dw = B^-1 (-r_s) - (B^-1 C') dq, both held in X.
+  for (int i = 0; i < kNw; ++i) {
+    double v = X[i][kNq];
+    for (int j = 0; j < kNq; ++j) v -= X[i][j] * dq[j];
+    dy[i] = v;
+  }
+  for (int j = 0; j < kNq; ++j) dy[kNw + j] = dq[j];
+  return true;
+}
+
 }  // namespace
 
 std::string LegStaticsSummary::BriefReport() const {
@@ -133,7 +224,8 @@ double LegStaticsSolver::Evaluate(Mode mode, const detail::StaticsVector& y,
   auto& d = ws_.deriv;
   // First pass only (no H): most evaluations are line-search trials or the
   // converged point, which need the residual alone; Linearize() adds H.
-  ComputeLegDerivatives(*leg_, robot_->bending, y.data() + nw, y.data(), &d, &ws_.motions);
+  ComputeLegDerivatives(*leg_, robot_->bending, y.data() + nw, y.data(), &d, &ws_.motions,
+                        /*rotation_jacobian=*/false);
   const int rows = (has_pos ? 3 : 0) + nw + (has_joint_rows ? nq : 0);
   auto& r = ws_.r;
   r.resize(rows);
@@ -159,13 +251,13 @@ double LegStaticsSolver::Evaluate(Mode mode, const detail::StaticsVector& y,
   return merit;
 }
 
-void LegStaticsSolver::Linearize(Mode mode) {
+void LegStaticsSolver::Linearize(Mode mode, bool hessian_ready) {
   const int nw = leg_->num_deflections(), nq = leg_->num_joints(), n = nw + nq;
   const bool has_pos = mode != Mode::kForward;
   const bool has_joint_rows = mode != Mode::kInverse;
   const bool has_force = mode == Mode::kFootForce;
   auto& d = ws_.deriv;
-  ComputeLegForceHessian(*leg_, ws_.motions, ws_.force_N, &d);
+  if (!hessian_ready) ComputeLegForceHessian(*leg_, ws_.motions, ws_.force_N, &d);
   const int rows = (has_pos ? 3 : 0) + nw + (has_joint_rows ? nq : 0);
   const int cols = n + (has_force ? 3 : 0);
   auto& A = ws_.A;
@@ -230,10 +322,23 @@ bool LegStaticsSolver::Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m,
       return true;
     }
 
-    // Newton step.
-    Linearize(mode);
+    // Newton step. EF-I's inverse statics (6 deflections, 3 joints) by block
+    // elimination straight from H and J; the general matrix otherwise or when that
+    // declines (small pivot).
+    bool stepped = false;
+    if (mode == Mode::kInverse && nw == 6 && nq == 3) {
+      ComputeLegForceHessian(*leg_, ws_.motions, ws_.force_N, &ws_.deriv);
+      dy.resize(n);
+      stepped = InverseStepBlock<6, 3>(ws_.deriv.H.data(), ws_.deriv.J.data(), compliance_.data(),
+                                       r.data(), dy.data());
+      if (!stepped) Linearize(mode, /*hessian_ready=*/true);
+    } else {
+      Linearize(mode);
+    }
     const auto& A = ws_.A;
-    if (A.rows() == A.cols()) {
+    if (stepped) {
+      // dy holds the step.
+    } else if (A.rows() == A.cols()) {
       dy = -r;
       if (!GaussSolve(A.data(), static_cast<int>(A.rows()), dy.data(), 1))
         return false;                  // singular (e.g. a rigid leg asked for a foot force)
@@ -332,9 +437,11 @@ LegStaticsSummary LegStaticsSolver::Solve(Mode mode, const Eigen::Vector3d& body
           // Predictor: deflect the rigid pose under F (omega = C J_w^T F), then re-aim the
           // rigid IK at the target shifted back by that deflection (exact FK: the first-order
           // J_w omega is too crude here). Saves about one Newton iteration.
-          ComputeLegDerivatives(*leg_, robot_->bending, qc, nullptr, nullptr, &ws_.deriv);
+          ComputeLegDerivatives(*leg_, robot_->bending, qc, nullptr, &ws_.deriv, &ws_.motions,
+                                /*rotation_jacobian=*/false);
           for (int i = 0; i < nw; ++i) y[i] = compliance_[i] * ws_.deriv.J.col(i).dot(force_N);
-          ComputeLegDerivatives(*leg_, robot_->bending, qc, y.data(), nullptr, &ws_.deriv);
+          ComputeLegDerivatives(*leg_, robot_->bending, qc, y.data(), &ws_.deriv, &ws_.motions,
+                                /*rotation_jacobian=*/false);
           const Eigen::Vector3d d = ws_.deriv.body_p_foot_m - body_p_foot_m;
           double qp[3];
           if (y.head(nw).allFinite() &&

@@ -113,10 +113,11 @@ class LegStaticsSolver {
                           const Eigen::Vector3d& force_N, const double* q_cmd, LegState* state);
   bool Newton(Mode mode, const Eigen::Vector3d& body_p_foot_m, const Eigen::Vector3d& force_N,
               const double* q_cmd, LegStaticsSummary* sum);
-  // Residual ws_.r at y (returns the merit); Linearize() then fills ws_.A = d r / d y there.
+  // Residual ws_.r at y (returns the merit); Linearize() then fills ws_.A = d r / d y there
+  // (hessian_ready: ws_.deriv.H already holds the force Hessian at y).
   double Evaluate(Mode mode, const detail::StaticsVector& y, const Eigen::Vector3d& body_p_foot_m,
                   const Eigen::Vector3d& force_N, const double* q_cmd);
-  void Linearize(Mode mode);
+  void Linearize(Mode mode, bool hessian_ready = false);
 
   const RobotModel* robot_;
   const LegModel* leg_;
