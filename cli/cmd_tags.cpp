@@ -145,7 +145,9 @@ void RegisterTagCommands(CLI::App& app, Context& ctx) {
       "Printable AprilTags: markers for the robot (--ids, sizes per tag) or a camera-calibration "
       "AprilGrid (--grid, + --board-out for calibrate-camera). Writes an SVG in mm (print at "
       "100 % / actual size) and optionally a PNG at --dpi; a ruler on the page checks the print "
-      "scale. Tag size = black-square edge.");
+      "scale. Tag size = black-square edge. The grid's board YAML uses Kalibr's key names, but the "
+      "sheet is not Kalibr's AprilGrid (no 2-bit tag border, no black corner squares, tag 0 at "
+      "the top-left): Kalibr cannot use it (docs/vision.md#kalibr-boards).");
   sub->add_option("--out", a->out, "SVG to write")->required();
   sub->add_option("--png", a->png, "Also write this PNG (dpi stored in the file)");
   sub->add_option("--ids", a->ids, "Marker ids, e.g. 0,1,10 or 0-5");
@@ -159,7 +161,8 @@ void RegisterTagCommands(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   sub->add_option("--start-id", a->start_id, "AprilGrid first id")->capture_default_str();
   sub->add_option("--board-out", a->board_out,
-                  "AprilGrid: board YAML for fgc calibrate-camera --board");
+                  "AprilGrid: board YAML for fgc calibrate-camera --board (Kalibr's keys; "
+                  "not a Kalibr target)");
   sub->add_option("--family", a->family, "Tag family")->capture_default_str();
   sub->add_option("--page", a->page, "a4, a3, letter or W,H in mm")->capture_default_str();
   sub->add_option("--margin-mm", a->margin_mm, "Page margin [mm]")->capture_default_str();

@@ -289,8 +289,10 @@ void RegisterTrack(CLI::App& app, Context& ctx) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--tag-size", a->tag_sizes,
                   "Per-tag size override ID=MM (repeatable), e.g. --tag-size 4=30");
-  sub->add_option("--camera", a->camera,
-                  "Camera YAML (fgc calibrate-camera / OpenCV FileStorage): enables poses")
+  sub->add_option(
+         "--camera", a->camera,
+         "Camera YAML (fgc calibrate-camera: OpenCV FileStorage, ROS camera_info or Kalibr "
+         "camchain, told apart by content): enables poses")
       ->check(InputFile(InputKind::kYaml, "a camera file (YAML)"));
   sub->add_option("--group", a->groups,
                   "Rigid group NAME=ID,ID,... (repeatable), e.g. --group body=0,1,2: one pose per "
@@ -407,7 +409,7 @@ void RegisterSynth(CLI::App& app, Context& ctx) {
 // ---- calibrate-camera --------------------------------------------------------
 
 struct CalibArgs {
-  std::string input, board, out;
+  std::string input, board, out, model = "pinhole", export_format = "opencv";
   SourceArgs src;
   bool k3 = false;
   vision::CameraCalibrationOptions opt;
@@ -418,12 +420,22 @@ int RunCalibrate(const CalibArgs& a) {
   vision::CalibrationBoard board = ValueOrThrow(vision::LoadBoard(a.board));
   vision::CameraCalibrationOptions opt = a.opt;
   opt.fix_k3 = !a.k3;
+  const util::Expected<vision::LensModel> lens = vision::ParseLensModel(a.model);
+  if (!lens.ok()) throw UsageError("--model: expected pinhole or fisheye, got '" + a.model + "'");
+  opt.lens = *lens;
+  const util::Expected<vision::CameraFileFormat> format =
+      vision::ParseCameraFileFormat(a.export_format);
+  if (!format.ok())
+    throw UsageError("--export: expected ros, kalibr or opencv, got '" + a.export_format + "'");
+  if (opt.lens == vision::LensModel::kFisheye && (a.k3 || opt.zero_tangent || opt.fix_aspect_ratio))
+    throw UsageError(
+        "--k3, --zero-tangent, --fix-aspect: pinhole only (--model fisheye has k1..k4)");
   ThrowIfInvalidOptions(opt.Validate(), {{"frame_step", "--step"},
                                          {"max_views", "--max-views"},
                                          {"min_points_per_view", "--min-points"}});
   vision::VideoSource src = OpenSource(a.input, a.src);
   vision::CameraCalibrationSummary sum = ValueOrThrow(vision::CalibrateCamera(&src, board, opt));
-  util::ThrowIfError(vision::SaveCalibration(a.out, sum));
+  util::ThrowIfError(vision::SaveCalibration(a.out, sum, *format));
   nlohmann::json j = vision::ToJson(sum);
   j["camera_yaml"] = a.out;
   PrintJson(j);
@@ -436,9 +448,11 @@ void RegisterCalibrate(CLI::App& app, Context& ctx) {
       "calibrate-camera",
       "Camera intrinsics and distortion from views of a board (Kalibr-style aprilgrid or "
       "checkerboard YAML, see "
-      "docs/vision.md) with cv::calibrateCamera. Writes an OpenCV FileStorage YAML (camera_matrix, "
-      "distortion_coefficients, image_width, image_height, rms, per_view_errors) and prints RMS "
-      "and per-view errors.");
+      "docs/vision.md) with cv::calibrateCamera (--model fisheye: cv::fisheye::calibrate). Writes "
+      "an OpenCV FileStorage YAML (camera_matrix, distortion_coefficients, image_width, "
+      "image_height, rms, per_view_errors), or with --export ros|kalibr a ROS camera_info or "
+      "Kalibr camchain YAML, and prints RMS and per-view errors. The aprilgrid is fgc's layout "
+      "(fgc tag-sheet --grid), not Kalibr's printed target: see docs/vision.md#kalibr-boards.");
   sub->add_option("input", a->input, "Video or folder of images of the board")->required();
   sub->add_option("--board", a->board, "Board YAML (target_type: aprilgrid | checkerboard)")
       ->required()
@@ -452,6 +466,14 @@ void RegisterCalibrate(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   sub->add_option("--min-points", a->opt.min_points_per_view, "Board points a view needs")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--model", a->model,
+                  "Lens model: pinhole (OpenCV k1, k2, p1, p2[, k3]) or fisheye (equidistant "
+                  "k1..k4)")
+      ->capture_default_str();
+  sub->add_option("--export", a->export_format,
+                  "Camera file format: opencv (FileStorage, with per-view errors), ros "
+                  "(camera_info YAML) or kalibr (camchain YAML)")
       ->capture_default_str();
   sub->add_flag("--k3", a->k3, "Also estimate k3 (default: k1, k2, p1, p2 only)");
   sub->add_flag("--zero-tangent", a->opt.zero_tangent, "Fix p1 = p2 = 0");

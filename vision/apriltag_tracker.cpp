@@ -53,12 +53,13 @@ double EstimateTagPose(const CameraModel& camera, const std::array<cv::Point2d, 
     obj.emplace_back(c.x(), c.y(), c.z());
   }
   std::vector<cv::Point2d> img(corners_px.begin(), corners_px.end());
-  cv::Mat K(camera.K()), D = camera.D();
+  // A fisheye lens's corners are solved as ideal pinhole pixels (ForPnp), its error measured
+  // in its own pixels.
+  const CameraModel::PnpInput in = camera.ForPnp(img);
   cv::Mat rvec, tvec;
-  cv::solvePnP(obj, img, K, D, rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
-  cv::solvePnPRefineLM(obj, img, K, D, rvec, tvec);
-  std::vector<cv::Point2d> proj;
-  cv::projectPoints(obj, rvec, tvec, K, D, proj);
+  cv::solvePnP(obj, in.points_px, in.K, in.D, rvec, tvec, false, cv::SOLVEPNP_IPPE_SQUARE);
+  cv::solvePnPRefineLM(obj, in.points_px, in.K, in.D, rvec, tvec);
+  const std::vector<cv::Point2d> proj = camera.ProjectPoints(obj, rvec, tvec);
   double ss = 0;
   for (int k = 0; k < 4; ++k) {
     const cv::Point2d d = proj[static_cast<size_t>(k)] - img[static_cast<size_t>(k)];

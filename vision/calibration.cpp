@@ -160,8 +160,63 @@ util::Status CameraCalibrationOptions::Validate() const {
       .AtLeast("frame_step", frame_step, 1)
       .AtLeast("max_views", max_views, 3)  // the fewest views a calibration accepts
       .AtLeast("min_points_per_view", min_points_per_view, 4)
+      .That(lens == LensModel::kPinhole || (!zero_tangent && !fix_aspect_ratio), "lens",
+            "pinhole with zero_tangent or fix_aspect_ratio (a fisheye has neither)", "fisheye")
       .Nested("detector", detector.Validate());
 }
+
+namespace {
+
+// cv::fisheye::calibrate has no standard deviations and no per-view errors: the errors are
+// measured here by reprojecting each view, and the overall RMS is over all points (as
+// cv::calibrateCamera's).
+util::Expected<CameraCalibrationSummary> CalibrateFisheye(
+    const std::vector<std::vector<cv::Point3f>>& object_points,
+    const std::vector<std::vector<cv::Point2f>>& image_points, const std::vector<int64_t>& frames,
+    cv::Size image_size) {
+  cv::Mat K = cv::Mat::eye(3, 3, CV_64F), D = cv::Mat::zeros(1, 4, CV_64F);
+  std::vector<cv::Mat> rvecs, tvecs;
+  try {
+    cv::fisheye::calibrate(
+        object_points, image_points, image_size, K, D, rvecs, tvecs,
+        cv::fisheye::CALIB_RECOMPUTE_EXTRINSIC | cv::fisheye::CALIB_FIX_SKEW,
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
+  } catch (const cv::Exception& e) {
+    return util::Status(util::StatusCode::kNoConvergence,
+                        "cv::fisheye::calibrate failed: " + e.msg);
+  }
+  CameraCalibrationSummary sum;
+  CameraModel& c = sum.camera;
+  c.lens = LensModel::kFisheye;
+  c.width = image_size.width;
+  c.height = image_size.height;
+  c.fx = K.at<double>(0, 0);
+  c.fy = K.at<double>(1, 1);
+  c.cx = K.at<double>(0, 2);
+  c.cy = K.at<double>(1, 2);
+  D = D.reshape(1, 1);
+  for (int i = 0; i < D.cols; ++i) c.distortion.push_back(D.at<double>(0, i));
+  double ss_all = 0;
+  size_t n_all = 0;
+  for (size_t i = 0; i < object_points.size(); ++i) {
+    std::vector<cv::Point3d> obj(object_points[i].begin(), object_points[i].end());
+    const std::vector<cv::Point2d> proj = c.ProjectPoints(obj, rvecs[i], tvecs[i]);
+    double ss = 0;
+    for (size_t k = 0; k < proj.size(); ++k) {
+      const cv::Point2d d = proj[k] - cv::Point2d(image_points[i][k]);
+      ss += d.dot(d);
+    }
+    ss_all += ss;
+    n_all += proj.size();
+    sum.views.push_back({frames[i], static_cast<int>(obj.size()),
+                         std::sqrt(ss / static_cast<double>(std::max<size_t>(1, proj.size())))});
+  }
+  sum.rms_px = std::sqrt(ss_all / static_cast<double>(std::max<size_t>(1, n_all)));
+  c.rms_px = sum.rms_px;
+  return sum;
+}
+
+}  // namespace
 
 util::Expected<CameraCalibrationSummary> CalibrateFromViews(
     const std::vector<std::vector<cv::Point3f>>& object_points,
@@ -171,6 +226,8 @@ util::Expected<CameraCalibrationSummary> CalibrateFromViews(
   if (object_points.size() < 3)
     return util::InvalidArgument("calibration needs >= 3 views with the board, got " +
                                  std::to_string(object_points.size()));
+  if (options.lens == LensModel::kFisheye)
+    return CalibrateFisheye(object_points, image_points, frames, image_size);
   int flags = 0;
   if (options.fix_k3) flags |= cv::CALIB_FIX_K3;
   if (options.zero_tangent) flags |= cv::CALIB_ZERO_TANGENT_DIST;
@@ -279,13 +336,16 @@ std::string CameraCalibrationSummary::BriefReport() const {
   return os.str();
 }
 
-util::Status SaveCalibration(const std::string& path, const CameraCalibrationSummary& summary) {
+util::Status SaveCalibration(const std::string& path, const CameraCalibrationSummary& summary,
+                             CameraFileFormat format) {
+  if (format != CameraFileFormat::kOpenCv) return SaveCamera(path, summary.camera, format);
   FGC_RETURN_IF_ERROR(summary.camera.Validate(path));
   cv::FileStorage fs(
       ".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   fs << "image_width" << summary.camera.width << "image_height" << summary.camera.height;
   fs << "camera_matrix" << cv::Mat(summary.camera.K());
   fs << "distortion_coefficients" << summary.camera.D();
+  if (summary.camera.lens == LensModel::kFisheye) fs << "fisheye_model" << 1;
   fs << "rms" << summary.rms_px;
   fs << "std_fx_px" << summary.std_fx << "std_fy_px" << summary.std_fy << "std_cx_px"
      << summary.std_cx << "std_cy_px" << summary.std_cy;

@@ -1,6 +1,8 @@
 #pragma once
 // Camera calibration (intrinsics + distortion) from views of a planar board:
-// a Kalibr-style AprilTag grid or a chessboard, solved with cv::calibrateCamera.
+// a Kalibr-style AprilTag grid or a chessboard, solved with cv::calibrateCamera (pinhole)
+// or cv::fisheye::calibrate (fisheye). The AprilGrid is our own layout, not Kalibr's printed
+// target (no black corner squares between the tags; docs/vision.md#kalibr-boards).
 //
 // Board file (YAML, Kalibr's keys; lengths in metres as in Kalibr):
 //   target_type: aprilgrid      # or checkerboard
@@ -64,9 +66,12 @@ struct CameraCalibrationOptions {
   int frame_step = 1;            // use every n-th frame of the input
   int max_views = 60;            // keep at most this many views (evenly spread)
   int min_points_per_view = 16;  // views with fewer board points are skipped
-  bool fix_k3 = true;            // k1, k2, p1, p2 only (k3 = 0): stabler on few views
-  bool zero_tangent = false;     // fix p1 = p2 = 0
-  bool fix_aspect_ratio = false;
+  // pinhole: cv::calibrateCamera (OpenCV's distortion); fisheye: cv::fisheye::calibrate
+  // (equidistant k1..k4, no skew; no standard deviations: std_* are 0).
+  LensModel lens = LensModel::kPinhole;
+  bool fix_k3 = true;                // pinhole: k1, k2, p1, p2 only (k3 = 0): stabler on few views
+  bool zero_tangent = false;         // pinhole: fix p1 = p2 = 0
+  bool fix_aspect_ratio = false;     // pinhole: fix fx/fy
   AprilTagDetectorOptions detector;  // family is taken from the board
   bool progress = true;
   util::Status Validate() const;  // names the field, the allowed range and the value
@@ -103,9 +108,11 @@ util::Expected<CameraCalibrationSummary> CalibrateFromViews(
     const std::vector<std::vector<cv::Point2f>>& image_points, const std::vector<int64_t>& frames,
     cv::Size image_size, const CameraCalibrationOptions& options);
 
-// Writes the camera YAML (LoadCamera reads it; cv::FileStorage keys
-// camera_matrix, distortion_coefficients, image_width, image_height, rms) plus
-// per-view errors (per_view_errors, view_frames) and the intrinsics' std devs.
-util::Status SaveCalibration(const std::string& path, const CameraCalibrationSummary& summary);
+// Writes the camera YAML (LoadCamera reads it). opencv: cv::FileStorage keys
+// camera_matrix, distortion_coefficients, image_width, image_height, rms (fisheye_model: 1 for a
+// fisheye) plus per-view errors (per_view_errors, view_frames) and the intrinsics' std devs.
+// ros / kalibr: the camera alone in that format (SaveCamera; they have no key for the rest).
+util::Status SaveCalibration(const std::string& path, const CameraCalibrationSummary& summary,
+                             CameraFileFormat format = CameraFileFormat::kOpenCv);
 
 }  // namespace fgc::vision

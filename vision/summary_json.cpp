@@ -44,6 +44,8 @@ nlohmann::json ToJson(const CameraCalibrationSummary& summary) {
                         {"cx", summary.std_cx},
                         {"cy", summary.std_cy}}},
                       {"distortion", c.distortion}};
+  // Only for a fisheye, so a pinhole calibration's JSON keeps its keys.
+  if (c.lens == LensModel::kFisheye) j["lens_model"] = LensModelName(c.lens);
   for (const CalibrationView& v : summary.views)
     j["per_view"].push_back({{"frame", v.frame}, {"points", v.points}, {"rms_px", v.rms_px}});
   return j;

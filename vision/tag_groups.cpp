@@ -154,10 +154,9 @@ util::Expected<GroupPose> EstimateGroupPose(const CameraModel& camera,
   cv::Vec3d rv, tv;
   PoseToRvecTvec(init, &rv, &tv);
   cv::Mat rvec(rv), tvec(tv);
-  cv::Mat K(camera.K()), D = camera.D();
-  cv::solvePnPRefineLM(obj, img, K, D, rvec, tvec);
-  std::vector<cv::Point2d> proj;
-  cv::projectPoints(obj, rvec, tvec, K, D, proj);
+  const CameraModel::PnpInput in = camera.ForPnp(img);  // fisheye: ideal pinhole pixels
+  cv::solvePnPRefineLM(obj, in.points_px, in.K, in.D, rvec, tvec);
+  const std::vector<cv::Point2d> proj = camera.ProjectPoints(obj, rvec, tvec);
   double ss = 0;
   for (size_t k = 0; k < img.size(); ++k) ss += (proj[k] - img[k]).dot(proj[k] - img[k]);
   gp.reproj_px = std::sqrt(ss / static_cast<double>(img.size()));

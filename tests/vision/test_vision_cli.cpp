@@ -136,6 +136,55 @@ TEST(VisionCli, ErrorsAndExitCodes) {
   fs::remove_all(dir);
 }
 
+// calibrate-camera --export ros | kalibr writes that format (read back by content), and
+// --model / --export take only their documented values.
+TEST(VisionCli, CalibrateCameraExportsRosAndKalibr) {
+  std::string dir = TempDir("calib_export");
+  std::ofstream(dir + "/board.yaml")
+      << "target_type: aprilgrid\ntagCols: 4\ntagRows: 3\ntagSize: 0.03\ntagSpacing: 0.3\n";
+  std::ofstream(dir + "/scene.yaml")
+      << "camera: {width: 480, height: 360, fx: 450, fy: 448, cx: 241, cy: 178, "
+         "distortion: [-0.1, 0.03, 0, 0, 0]}\nfps: 2\n"
+         "board: {file: board.yaml, views: 6, distance_mm: 330, tilt_deg: 30}\n";
+  std::string out;
+  ASSERT_EQ(
+      RunFgc("synth --scene " + dir + "/scene.yaml --out " + dir + "/views --supersample 2", &out),
+      0)
+      << out;
+  for (const std::string format : {"ros", "kalibr"}) {
+    const std::string cam = dir + "/cam_" + format + ".yaml";
+    ASSERT_EQ(RunFgc("calibrate-camera " + dir + "/views --board " + dir + "/board.yaml --out " +
+                         cam + " --export " + format,
+                     &out),
+              0)
+        << out;
+    std::ifstream in(cam);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(CameraFileFormatName(DetectCameraFileFormat(text.str())), format);
+    auto c = LoadCamera(cam);
+    ASSERT_TRUE(c.ok()) << c.status().message();
+    EXPECT_NEAR(c->fx, 450, 0.01 * 450) << format;
+  }
+  EXPECT_EQ(RunFgc("calibrate-camera " + dir + "/views --board " + dir + "/board.yaml --out " +
+                       dir + "/c.yaml --model wide",
+                   &out),
+            2);
+  EXPECT_NE(out.find("--model: expected pinhole or fisheye, got 'wide'"), std::string::npos) << out;
+  EXPECT_EQ(RunFgc("calibrate-camera " + dir + "/views --board " + dir + "/board.yaml --out " +
+                       dir + "/c.yaml --export json",
+                   &out),
+            2);
+  EXPECT_NE(out.find("--export: expected ros, kalibr or opencv, got 'json'"), std::string::npos)
+      << out;
+  EXPECT_EQ(RunFgc("calibrate-camera " + dir + "/views --board " + dir + "/board.yaml --out " +
+                       dir + "/c.yaml --model fisheye --k3",
+                   &out),
+            2);
+  EXPECT_FALSE(fs::exists(dir + "/c.yaml"));
+  fs::remove_all(dir);
+}
+
 TEST(VisionCli, ScaleFromTwoPoints) {
   std::string out;
   // The paper's calibration: 490 mm = 1733 px -> 490 / 1733 = 0.28274668 mm/px (by hand).
