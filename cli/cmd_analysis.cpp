@@ -97,8 +97,16 @@ struct AttitudeArgs {
   std::string out;
   double period_s = 0, rate_hz = 100, gyro_deg_s = 10, limit_deg = 12, pmin = 6, pmax = 10,
          rest_exclude_s = 0.5;
+  std::string quat_order;  // --quat-order: wxyz | xyzw; empty = from the header
   bool no_plot = false;
 };
+
+an::ImuReadOptions ImuReadOptionsFrom(const AttitudeArgs& a) {
+  an::ImuReadOptions r;
+  if (!a.quat_order.empty() && !an::FromString(a.quat_order, &r.quat_order))
+    throw UsageError("--quat-order: expected wxyz or xyzw, got '" + a.quat_order + "'");
+  return r;
+}
 
 an::AttitudeOptions AttitudeOptionsFrom(const AttitudeArgs& a) {
   an::AttitudeOptions o;
@@ -126,19 +134,21 @@ struct AttitudeFile {
 };
 
 std::vector<AttitudeFile> AnalyseAttitudeFiles(const std::vector<Input>& inputs,
-                                               const an::AttitudeOptions& o) {
+                                               const an::AttitudeOptions& o,
+                                               const an::ImuReadOptions& read) {
   std::vector<AttitudeFile> files;
   util::Progress progress("attitude", inputs.size(), "files");
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     // Read as a stream into the resampled series: the log itself is never held.
     an::ImuLogInfo log;
     an::AttitudeSummary summary =
-        util::ValueOrThrow(an::AnalyseAttitudeFile(inputs[k].path, o, &log));
-    json info = {{"layout", an::ToString(log.layout)},
-                 {"gyro_from_angles", log.gyro_from_angles},
-                 {"samples", log.samples},
-                 {"dropped_samples", log.dropped_samples},
-                 {"midnight_wraps", log.midnight_wraps}};
+        util::ValueOrThrow(an::AnalyseAttitudeFile(inputs[k].path, o, &log, read));
+    json info = {
+        {"layout", an::ToString(log.layout)},       {"attitude", an::ToString(log.attitude)},
+        {"gyro_from_angles", log.gyro_from_angles}, {"samples", log.samples},
+        {"dropped_samples", log.dropped_samples},   {"midnight_wraps", log.midnight_wraps}};
+    if (log.attitude == an::ImuAttitude::kQuaternion)
+      info["quat_order"] = an::ToString(log.quat_order);
     files.push_back({std::move(summary), std::move(info)});
     progress.Update(k + 1);
   }
@@ -298,6 +308,7 @@ void WriteAttitudeOutputs(const std::string& dir, const std::vector<Input>& inpu
 
 int RunAttitude(const AttitudeArgs& a) {
   const an::AttitudeOptions o = AttitudeOptionsFrom(a);
+  const an::ImuReadOptions read = ImuReadOptionsFrom(a);
   const std::vector<Input> inputs = CollectInputs(a.fgc, a.no_fgc);
   CheckOutDir(InputPaths(inputs), a.out,
               {"attitude_series.csv", "attitude_cycles.csv", "attitude.json", "attitude_time.png",
@@ -305,7 +316,7 @@ int RunAttitude(const AttitudeArgs& a) {
   Outputs outputs;  // --out's files are committed together at the end
   const std::string dir = outputs.Folder(a.out);
 
-  const std::vector<AttitudeFile> files = AnalyseAttitudeFiles(inputs, o);
+  const std::vector<AttitudeFile> files = AnalyseAttitudeFiles(inputs, o, read);
   json files_json = json::object();
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     PrintFileReport(inputs[k], files[k].summary.BriefReport(), files[k].summary.warnings);
@@ -606,7 +617,9 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
   CLI::App* a = analyse->add_subcommand(
       "attitude",
       "Roll/pitch/yaw statistics per gait cycle from IMU logs (WitMotion CSV with Chinese or "
-      "English header, or plain time_s,roll_deg,pitch_deg,yaw_deg). Writes DIR/attitude.json, "
+      "English header, Euler angles or quaternion; or a generic CSV: time_s + roll_deg,pitch_deg,"
+      "yaw_deg (or _rad) or time_s + quaternion qw,qx,qy,qz / q0..q3; formats: docs/analysis.md). "
+      "Writes DIR/attitude.json, "
       "attitude_series.csv, attitude_cycles.csv, attitude_time.png, attitude_violin.png.");
   a->add_option("--fgc", att->fgc, "IMU logs recorded with FGC")
       ->expected(1, -1)
@@ -630,6 +643,9 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
   a->add_option("--rest-exclude", att->rest_exclude_s,
                 "rest attitude excludes this much time before onset, s")
       ->capture_default_str();
+  a->add_option("--quat-order", att->quat_order,
+                "order of numbered quaternion columns (q0..q3): wxyz (scalar first) or xyzw; "
+                "named ones (qw, qx, ...) must agree; default: from the header (WitMotion: wxyz)");
   a->add_flag("--no-plot", att->no_plot, "write JSON/CSV only, no PNG");
   a->callback([att, &ctx] { ctx.run = [att] { return RunAttitude(*att); }; });
 

@@ -32,6 +32,7 @@ using nlohmann::json;
 struct WalkArgs {
   std::string robot, table_robot;
   std::vector<std::string> imu;
+  std::string quat_order;  // --quat-order: wxyz | xyzw; empty = from the header
   bool fgc = false, no_fgc = false;
   GaitFlags gait;
   QpFlags qp;
@@ -48,9 +49,13 @@ struct WalkArgs {
   void Add(CLI::App* c) {
     c->add_option("--robot", robot, robot_help);
     c->add_option("--imu", imu,
-                  "IMU log(s): WitMotion CSV or time_s,roll_deg,pitch_deg,yaw_deg "
-                  "(docs/analysis.md); all recorded in the condition --fgc/--no-fgc")
+                  "IMU log(s): WitMotion CSV, or a generic CSV time_s + roll_deg,pitch_deg,yaw_deg "
+                  "(or _rad) or + quaternion columns (docs/analysis.md); all recorded in the "
+                  "condition --fgc/--no-fgc")
         ->required();
+    c->add_option("--quat-order", quat_order,
+                  "order of numbered quaternion columns (q0..q3) in --imu: wxyz or xyzw "
+                  "(default: from the header; as analyse attitude)");
     c->add_flag("--fgc", fgc,
                 "the logs were recorded with FGC (the model applies the table's offsets)");
     c->add_flag("--no-fgc", no_fgc, "the logs were recorded without FGC (default)");
@@ -112,6 +117,9 @@ void CheckFlags(const WalkArgs& a) {
   calib::RobustLoss l;
   if (!calib::FromString(a.loss, &l))
     throw UsageError("--loss: expected huber, cauchy or none, got '" + a.loss + "'");
+  an::QuatOrder order;
+  if (!a.quat_order.empty() && !an::FromString(a.quat_order, &order))
+    throw UsageError("--quat-order: expected wxyz or xyzw, got '" + a.quat_order + "'");
   (void)a.qp.Options();  // throws on bad --s/--alpha/--bound/--angle-deg
   std::map<std::string, std::string> seen;
   for (const std::string& p : a.imu) {
@@ -154,10 +162,12 @@ Loaded Load(const WalkArgs& a, const calib::WalkFitOptions& fo) {
   po.bins = a.bins;
   ThrowIfInvalidOptions(ao.Validate(), {{"period_s", "--period"}});
   ThrowIfInvalidOptions(po.Validate(), {{"bins", "--bins"}});
+  an::ImuReadOptions read;
+  if (!a.quat_order.empty()) an::FromString(a.quat_order, &read.quat_order);  // CheckFlags'd
   double period_sum = 0;
   util::Progress progress("fold", a.imu.size(), "logs");
   for (std::size_t k = 0; k < a.imu.size(); ++k) {
-    const an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(a.imu[k]));
+    const an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(a.imu[k], read));
     const an::AttitudeSummary s = util::ValueOrThrow(an::AnalyseAttitude(log, ao));
     an::PhaseAttitude f = util::ValueOrThrow(an::FoldAttitude(s, po));
     for (const std::string& w : s.warnings)

@@ -297,10 +297,11 @@ util::Expected<AttitudeSummary> AnalyseAttitude(const ImuLog& log, const Attitud
 }
 
 util::Expected<AttitudeSummary> AnalyseAttitudeFile(const std::string& path,
-                                                    const AttitudeOptions& o, ImuLogInfo* info) {
+                                                    const AttitudeOptions& o, ImuLogInfo* info,
+                                                    const ImuReadOptions& read) {
   FGC_RETURN_IF_ERROR(o.Validate());
   FGC_ASSIGN_OR_RETURN(util::CsvReader reader, OpenImuLog(path));
-  FGC_ASSIGN_OR_RETURN(const ImuColumns columns, FindImuColumns(reader));
+  FGC_ASSIGN_OR_RETURN(const ImuColumns columns, FindImuColumns(reader, read));
   ImuSampleReader samples(reader, columns);
   AttitudeSummary s;
   s.source = reader.source();
@@ -311,6 +312,8 @@ util::Expected<AttitudeSummary> AnalyseAttitudeFile(const std::string& path,
   resampler.Finish();
   if (info) {
     info->layout = columns.layout;
+    info->attitude = columns.attitude;
+    if (columns.attitude == ImuAttitude::kQuaternion) info->quat_order = columns.quat_order;
     info->gyro_from_angles = columns.gyro_from_angles;
     info->samples = samples.samples();
     info->dropped_samples = samples.dropped_samples();

@@ -112,16 +112,19 @@ util::Expected<AttitudeSummary> AnalyseResampled(AttitudeSummary resampled,
 // What attitude.json reports of a log read as a stream.
 struct ImuLogInfo {
   ImuLayout layout = ImuLayout::kWitMotionChinese;
+  ImuAttitude attitude = ImuAttitude::kEulerDeg;
+  QuatOrder quat_order = QuatOrder::kFromHeader;  // the column order read (quaternions only)
   bool gyro_from_angles = false;
   std::size_t samples = 0;
   int dropped_samples = 0, midnight_wraps = 0;
 };
 // ReadImuLog + AnalyseAttitude without holding the log: the file is read as a stream into the
 // resampled series, so memory is the summary's series (4 doubles per grid sample) and no more
-// per row. The same results and the same errors as the two calls.
+// per row. The same results and the same errors as the two calls; `read` as ReadImuLog's.
 util::Expected<AttitudeSummary> AnalyseAttitudeFile(const std::string& path,
                                                     const AttitudeOptions& options,
-                                                    ImuLogInfo* info = nullptr);
+                                                    ImuLogInfo* info = nullptr,
+                                                    const ImuReadOptions& read = {});
 
 // Pooled statistics: means over all cycles of all the given summaries.
 std::array<AxisStats, 3> PoolCycles(const std::vector<const AttitudeSummary*>& files);

@@ -8,3 +8,4 @@ fgc_add_test(test_analysis_cli SOURCES test_analysis_cli.cpp LIBS nlohmann_json:
 fgc_add_benchmark(bench_analysis SOURCES bench_analysis.cpp LIBS fgc::analysis)
 fgc_add_test(test_analysis_phase SOURCES test_phase_attitude.cpp LIBS fgc::analysis)
 fgc_add_test(test_analysis_memory SOURCES test_memory.cpp LIBS fgc::analysis)
+fgc_add_test(test_analysis_imu_formats SOURCES test_imu_formats.cpp LIBS fgc::analysis nlohmann_json::nlohmann_json)
