@@ -143,13 +143,7 @@ std::vector<AttitudeFile> AnalyseAttitudeFiles(const std::vector<Input>& inputs,
     an::ImuLogInfo log;
     an::AttitudeSummary summary =
         util::ValueOrThrow(an::AnalyseAttitudeFile(inputs[k].path, o, &log, read));
-    json info = {
-        {"layout", an::ToString(log.layout)},       {"attitude", an::ToString(log.attitude)},
-        {"gyro_from_angles", log.gyro_from_angles}, {"samples", log.samples},
-        {"dropped_samples", log.dropped_samples},   {"midnight_wraps", log.midnight_wraps}};
-    if (log.attitude == an::ImuAttitude::kQuaternion)
-      info["quat_order"] = an::ToString(log.quat_order);
-    files.push_back({std::move(summary), std::move(info)});
+    files.push_back({std::move(summary), an::ImuLogInfoJson(log)});
     progress.Update(k + 1);
   }
   progress.Finish();

@@ -79,9 +79,11 @@ AprilTagTracker::AprilTagTracker(const TagTrackerOptions& options)
   // Callers validate first (TrackTags returns the error); here it is a programmer error.
   const util::Status valid = options.Validate();
   FGC_CHECK(valid.ok(), valid.message());
-  AprilTagDetectorOptions coarse = options.detector;
-  coarse.quad_decimate = std::min(64.0, coarse.quad_decimate * options.lost_search_decimate);
-  coarse_detector_ = std::make_unique<AprilTagDetector>(coarse);
+  if (options.lost_search_decimate > 1.0) {
+    AprilTagDetectorOptions coarse = options.detector;
+    coarse.quad_decimate = std::min(64.0, coarse.quad_decimate * options.lost_search_decimate);
+    coarse_detector_ = std::make_unique<AprilTagDetector>(coarse);
+  }
 }
 
 std::vector<TagDetection> AprilTagTracker::DetectRois(
@@ -129,9 +131,9 @@ std::vector<TagDetection> AprilTagTracker::SearchLost(const cv::Mat& grey,
   frames_to_lost_search_ = options_.lost_search_interval - 1;
   ++stats_.lost_searches;
   std::vector<TagDetection> coarse;
-  for (TagDetection& d : coarse_detector_->Detect(grey))
+  for (TagDetection& d : (coarse_detector_ ? *coarse_detector_ : detector_).Detect(grey))
     if (!found.count(d.id)) coarse.push_back(std::move(d));
-  if (coarse.empty()) return {};
+  if (coarse.empty() || !coarse_detector_) return coarse;
   // The same detector as every other frame in the regions found: the same precision.
   std::vector<TagDetection> fine = DetectRois(grey, coarse);
   std::vector<TagDetection> out;

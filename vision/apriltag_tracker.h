@@ -44,13 +44,15 @@ struct TagTrackerOptions {
   int full_frame_interval = 0;
   // A tag seen within this many frames but missing now counts as lost. A lost tag is looked
   // for in its last region of interest every frame (a tag a leg hid reappears there), and in the
-  // whole frame on every lost_search_interval-th frame only, first at a coarser quad
-  // decimation (detector.quad_decimate * lost_search_decimate: ~4x fewer pixels at 2), then at
-  // the normal settings in the regions it found. Bounded so that a tag hidden for seconds, or a
-  // camera covered, costs a fraction of the frame time instead of a full search per frame.
+  // whole frame at once when it goes missing (a tag that jumped), then only on every
+  // lost_search_interval-th frame: a tag hidden for seconds, or a covered camera, costs a
+  // fraction of the frame time instead of a full search per frame. lost_search_decimate > 1
+  // makes those searches coarse (quad decimation multiplied by it: a quarter of the pixels at 2;
+  // the tags found are then detected again at the normal settings in their regions, so the
+  // precision is the normal one): cheaper, but tags under ~40 px are missed.
   int lost_search_frames = 600;
   int lost_search_interval = 4;
-  double lost_search_decimate = 2.0;
+  double lost_search_decimate = 1.0;
   // TrackVideo: frames decoded ahead on a second thread (vision/frame_prefetch.h), so decoding
   // overlaps detection; 0 = decode in the calling thread. Results are the same either way.
   int prefetch_frames = 4;

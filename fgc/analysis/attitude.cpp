@@ -344,4 +344,13 @@ std::array<AxisStats, 3> PoolCycles(const std::vector<const AttitudeSummary*>& f
   return out;
 }
 
+nlohmann::json ImuLogInfoJson(const ImuLogInfo& info) {
+  nlohmann::json j = {
+      {"layout", ToString(info.layout)},           {"attitude", ToString(info.attitude)},
+      {"gyro_from_angles", info.gyro_from_angles}, {"samples", info.samples},
+      {"dropped_samples", info.dropped_samples},   {"midnight_wraps", info.midnight_wraps}};
+  if (info.attitude == ImuAttitude::kQuaternion) j["quat_order"] = ToString(info.quat_order);
+  return j;
+}
+
 }  // namespace fgc::analysis

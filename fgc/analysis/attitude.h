@@ -13,6 +13,7 @@
 //  6. per cycle max and min of each angle; means over cycles.
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,9 @@ struct ImuLogInfo {
   std::size_t samples = 0;
   int dropped_samples = 0, midnight_wraps = 0;
 };
+// attitude.json's files.*.log: layout, attitude, gyro_from_angles, samples, dropped_samples,
+// midnight_wraps and, for quaternion logs, quat_order (the CLI and the Python binding).
+nlohmann::json ImuLogInfoJson(const ImuLogInfo& info);
 // ReadImuLog + AnalyseAttitude without holding the log: the file is read as a stream into the
 // resampled series, so memory is the summary's series (4 doubles per grid sample) and no more
 // per row. The same results and the same errors as the two calls; `read` as ReadImuLog's.

@@ -95,13 +95,7 @@ py::dict AttitudeDict(const an::AttitudeSummary& s, const an::ImuLogInfo& info) 
   d["zeroed_rad"] = Columns(s.zeroed_rad);
   d["gyro_norm_rad_s"] = Array(s.gyro_norm_rad_s);
   d["cycle"] = py::array_t<int>(static_cast<py::ssize_t>(cycle.size()), cycle.data());
-  py::dict log;
-  log["layout"] = an::ToString(info.layout);
-  log["gyro_from_angles"] = info.gyro_from_angles;
-  log["samples"] = info.samples;
-  log["dropped_samples"] = info.dropped_samples;
-  log["midnight_wraps"] = info.midnight_wraps;
-  d["log"] = log;
+  d["log"] = JsonToPy(an::ImuLogInfoJson(info));
   return d;
 }
 

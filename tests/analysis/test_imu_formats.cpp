@@ -107,8 +107,8 @@ std::string Write(const ImuLog& log, Variant v) {
           << Num(g[0][i] * deg) << "," << Num(g[1][i] * deg) << "," << Num(g[2][i] * deg) << "\n";
         break;
       case Variant::kGenericRad:
-        o << Num(y) << "," << Num(g[2][i]) << "," << Num(t) << "," << Num(p) << "," << Num(r)
-          << "," << Num(g[0][i]) << "," << Num(g[1][i]) << "\n";
+        o << Num(y) << "," << Num(g[2][i]) << "," << Num(t) << "," << Num(p) << "," << Num(r) << ","
+          << Num(g[0][i]) << "," << Num(g[1][i]) << "\n";
         break;
       case Variant::kQuatWxyzNamed:
         o << Num(t) << "," << Num(g[0][i] * deg) << "," << Num(g[1][i] * deg) << ","
@@ -124,8 +124,8 @@ std::string Write(const ImuLog& log, Variant v) {
         // Time of day from midnight: minutes and seconds are exact (Sterbenz), so the
         // reader's seconds since the first row are t to the last bit.
         const int m = static_cast<int>(t / 60);
-        const std::string stamp = " 00:" + std::string(m < 10 ? "0" : "") + std::to_string(m) +
-                                  ":" + Num(t - 60.0 * m);
+        const std::string stamp =
+            " 00:" + std::string(m < 10 ? "0" : "") + std::to_string(m) + ":" + Num(t - 60.0 * m);
         // Scaled by 2: the reader normalises.
         o << stamp << ",COM9," << Num(g[0][i] * deg) << "," << Num(g[1][i] * deg) << ","
           << Num(g[2][i] * deg) << "," << Num(2 * q.w()) << "," << Num(2 * q.x()) << ","
@@ -228,7 +228,7 @@ TEST(ImuFormats, EveryFormatOfTheRealLogsGivesTheWitMotionResults) {
       EXPECT_FALSE(info.gyro_from_angles) << what;
       const bool quat = v == Variant::kQuatWxyzNamed || v == Variant::kQuatXyzwNumbered ||
                         v == Variant::kWitMotionQuat;
-      EXPECT_EQ(info.attitude, quat                          ? ImuAttitude::kQuaternion
+      EXPECT_EQ(info.attitude, quat                        ? ImuAttitude::kQuaternion
                                : v == Variant::kGenericRad ? ImuAttitude::kEulerRad
                                                            : ImuAttitude::kEulerDeg)
           << what;
@@ -260,8 +260,8 @@ TEST(ImuFormats, GenericCsvWithoutGyroDifferentiatesTheConvertedAngles) {
     euler += Num(t) + "," + Num(r) + "," + Num(p) + "," + Num(y) + "\n";
     const Eigen::Quaterniond q =
         QuatOf(r * util::kRadPerDeg, p * util::kRadPerDeg, y * util::kRadPerDeg);
-    quat += Num(t) + "," + Num(q.x()) + "," + Num(q.y()) + "," + Num(q.z()) + "," + Num(q.w()) +
-            "\n";
+    quat +=
+        Num(t) + "," + Num(q.x()) + "," + Num(q.y()) + "," + Num(q.z()) + "," + Num(q.w()) + "\n";
   }
   auto a = ParseImuLogText(euler, "euler.csv");
   auto b = ParseImuLogText(quat, "quat.csv");
@@ -283,19 +283,21 @@ std::string ErrorOf(const std::string& text, const ImuReadOptions& o = {}) {
   return log.ok() ? std::string() : log.status().message();
 }
 
-#define EXPECT_HAS(haystack, needle)                                  \
+#define EXPECT_HAS(haystack, needle) \
   EXPECT_NE((haystack).find(needle), std::string::npos) << (haystack)
 
 TEST(ImuFormats, BadQuaternionRowsNameTheFileAndLine) {
   const std::string head = "time_s,qw,qx,qy,qz\n0,1,0,0,0\n";
   const std::string zero = ErrorOf(head + "0.1,0,0,0,0\n0.2,1,0,0,0\n");
-  EXPECT_HAS(zero, "log.csv:3: quaternion (w, x, y, z) = (0, 0, 0, 0) is zero; expected a "
-                   "rotation (a finite quaternion of norm > 1e-9)");
+  EXPECT_HAS(zero,
+             "log.csv:3: quaternion (w, x, y, z) = (0, 0, 0, 0) is zero; expected a "
+             "rotation (a finite quaternion of norm > 1e-9)");
   EXPECT_HAS(ErrorOf(head + "0.1,1e-10,0,0,0\n"), "log.csv:3: quaternion");
   EXPECT_HAS(ErrorOf(head + "0.1,inf,0,0,0\n"),
              "log.csv:3: quaternion (w, x, y, z) = (inf, 0, 0, 0) is not finite");
-  EXPECT_HAS(ErrorOf(head + "0.1,NaN,0,0,0\n"), "log.csv:3: column 'qw': expected a number, got "
-                                                "'NaN'");
+  EXPECT_HAS(ErrorOf(head + "0.1,NaN,0,0,0\n"),
+             "log.csv:3: column 'qw': expected a number, got "
+             "'NaN'");
   EXPECT_HAS(ErrorOf(head + "0.1,1,0,0\n"), "log.csv:3: column 'qz' missing");
   // The same in a WitMotion export.
   EXPECT_HAS(ErrorOf("时间,角速度X(°/s),角速度Y(°/s),角速度Z(°/s),四元数0(),四元数1(),四元数2(),"
@@ -305,8 +307,9 @@ TEST(ImuFormats, BadQuaternionRowsNameTheFileAndLine) {
 
 TEST(ImuFormats, BadHeadersSayWhatIsMissingAndListTheLayouts) {
   const std::string missing = ErrorOf("time_s,qw,qx,qy\n0,1,0,0\n");
-  EXPECT_HAS(missing, "log.csv: unknown IMU log layout; quaternion columns incomplete (no qz); "
-                      "expected one of:");
+  EXPECT_HAS(missing,
+             "log.csv: unknown IMU log layout; quaternion columns incomplete (no qz); "
+             "expected one of:");
   EXPECT_HAS(missing, "time_s, roll_deg, pitch_deg, yaw_deg");
   EXPECT_HAS(missing, "qw, qx, qy, qz");
   EXPECT_HAS(missing, "(found: time_s, qw, qx, qy)");
@@ -336,9 +339,10 @@ std::string ReadText(const fs::path& p) {
 }
 
 // Every number of `ref` equals `got`'s within kTolDeg (the JSON holds full doubles); strings
-// and booleans equal; keys in `skip` (the input path, the log's own description) not compared.
+// and booleans equal; keys in `skip` (the input path, the log's own description, the run's
+// provenance) not compared.
 void ExpectSameJson(const json& got, const json& ref, const std::string& where) {
-  static const std::vector<std::string> skip = {"path", "log", "out"};
+  static const std::vector<std::string> skip = {"path", "log", "out", "provenance"};
   if (ref.is_object()) {
     ASSERT_TRUE(got.is_object()) << where;
     for (auto it = ref.begin(); it != ref.end(); ++it) {
@@ -411,7 +415,7 @@ TEST(ImuFormats, AnalyseAttitudeGivesTheSameOutputsForEveryFormat) {
     const json& log = got["files"][kLogs[0]]["log"];
     const bool quat = v == Variant::kQuatWxyzNamed || v == Variant::kQuatXyzwNumbered ||
                       v == Variant::kWitMotionQuat;
-    EXPECT_EQ(log["attitude"], quat                          ? "quaternion"
+    EXPECT_EQ(log["attitude"], quat                        ? "quaternion"
                                : v == Variant::kGenericRad ? "euler_rad"
                                                            : "euler_deg")
         << Name(v);

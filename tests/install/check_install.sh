@@ -63,7 +63,10 @@ ls demo/*.png >/dev/null 2>&1 || ls demo/*/*.png >/dev/null 2>&1 || fail "the de
 # The Python package of the moved prefix finds its data there.
 site=$(find "$work/moved/lib" -path '*-packages/fgc/__init__.py' 2>/dev/null | head -1)
 if [ -n "$site" ]; then
-  env -u FGC_DATA_DIR PYTHONPATH="$(dirname "$(dirname "$site")")" python3 -c "
+  # Debian's interpreter (numpy, as scripts/setup installs it), not a pyenv one first on PATH.
+  py=python3
+  [ -x /usr/bin/python3 ] && py=/usr/bin/python3
+  env -u FGC_DATA_DIR PYTHONPATH="$(dirname "$(dirname "$site")")" "$py" -c "
 import os, fgc
 d = fgc.data_dir()
 assert d.startswith('$work/moved/'), d

@@ -10,8 +10,9 @@
 // file, measured in the same process just before).
 //
 // BM_TrackHidden: the same video with tag 3 hidden for 1 s (frames 30-59) and back elsewhere:
-// the bounded lost-tag searches (default options) against a search of the whole frame every
-// frame while it is lost (lost_search_interval 1, no coarse pass: the behaviour before);
+// the bounded lost-tag searches (default options), the same with coarse searches
+// (BM_TrackHiddenCoarse, lost_search_decimate 2), against a search of the whole frame every frame
+// while it is lost (lost_search_interval 1: the behaviour before);
 // over_visible = fps / fps of the all-visible video, over_real_time = fps / 30.
 #include <benchmark/benchmark.h>
 
@@ -125,7 +126,8 @@ std::map<int, double>& VisibleTrackFps() {
   return fps;
 }
 
-// hidden: 0 all visible, 1 tag 3 hidden (bounded searches), 2 hidden (search every frame).
+// hidden: 0 all visible, 1 tag 3 hidden (bounded searches), 2 hidden (search every frame),
+// 3 hidden (bounded coarse searches).
 void Track(benchmark::State& state, int prefetch, int hidden = 0) {
   const Resolution r = ByHeight(state.range(0));
   const std::string path = Video(r, hidden > 0);
@@ -138,7 +140,8 @@ void Track(benchmark::State& state, int prefetch, int hidden = 0) {
     std::vector<TagObservation> rows;
     const auto t0 = std::chrono::steady_clock::now();
     TagTrackerOptions options = TrackerOptions(r, prefetch);
-    if (hidden == 2) options.lost_search_interval = 1, options.lost_search_decimate = 1;
+    if (hidden == 2) options.lost_search_interval = 1;
+    if (hidden == 3) options.lost_search_decimate = 2;
     auto sum = TrackVideo(&*src, options, &rows, false);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!sum.ok()) return state.SkipWithError(sum.status().message().c_str());
@@ -163,6 +166,7 @@ void BM_TrackPrefetch(benchmark::State& state) { Track(state, 4); }
 void BM_TrackSerial(benchmark::State& state) { Track(state, 0); }
 void BM_TrackHidden(benchmark::State& state) { Track(state, 4, 1); }
 void BM_TrackHiddenEveryFrame(benchmark::State& state) { Track(state, 4, 2); }
+void BM_TrackHiddenCoarse(benchmark::State& state) { Track(state, 4, 3); }
 
 void Resolutions(benchmark::internal::Benchmark* b) {
   b->ArgName("height")->Arg(720)->Arg(1080)->Arg(2160)->Unit(benchmark::kMillisecond);
@@ -174,6 +178,7 @@ BENCHMARK(BM_TrackPrefetch)->Apply(Resolutions);
 BENCHMARK(BM_TrackSerial)->Apply(Resolutions);
 BENCHMARK(BM_TrackHidden)->Apply(Resolutions);
 BENCHMARK(BM_TrackHiddenEveryFrame)->Apply(Resolutions);
+BENCHMARK(BM_TrackHiddenCoarse)->Apply(Resolutions);
 
 }  // namespace
 }  // namespace fgc::vision

@@ -140,10 +140,12 @@ TEST(AprilTag, RoiRedetectionMatchesFullFrame) {
 TEST(AprilTag, HiddenTagIsFoundAgainByBoundedSearches) {
   CameraModel cam = CameraModel::FromFov(640, 480, 60);
   TagRenderer r(cam, "tag36h11", SynthRenderOptions{});
-  TagTrackerOptions opt;  // defaults: interval 4, decimate x2
+  TagTrackerOptions opt;  // defaults: interval 4
+  TagTrackerOptions coarse_opt;
+  coarse_opt.lost_search_decimate = 2;
   TagTrackerOptions full_opt;
   full_opt.roi_redetect = false;
-  AprilTagTracker roi(opt), full(full_opt);
+  AprilTagTracker roi(opt), full(full_opt), coarse(coarse_opt);
   constexpr int kHiddenFrom = 5, kHiddenTo = 65;  // 60 frames: 1 s at 60 fps
   int first_seen_again = -1;
   for (int f = 0; f < 80; ++f) {
@@ -157,7 +159,12 @@ TEST(AprilTag, HiddenTagIsFoundAgainByBoundedSearches) {
     cv::Mat img = r.Render(tags, static_cast<uint64_t>(f));
     auto a = roi.Process(img, f, f / 60.0);
     auto b = full.Process(img, f, f / 60.0);
+    auto c = coarse.Process(img, f, f / 60.0);
     ASSERT_EQ(b.size(), tags.size()) << "frame " << f;
+    if (f >= kHiddenTo + opt.lost_search_interval) {  // the coarse searches find it too
+      ASSERT_EQ(c.size(), 2u) << "frame " << f;
+      EXPECT_LT(cv::norm(c[1].detection.centre_px - b[1].detection.centre_px), 0.02);
+    }
     if (f >= kHiddenTo && a.size() == 2 && first_seen_again < 0) first_seen_again = f;
     if (first_seen_again >= 0) {
       ASSERT_EQ(a.size(), 2u) << "frame " << f;
@@ -174,6 +181,7 @@ TEST(AprilTag, HiddenTagIsFoundAgainByBoundedSearches) {
             (away + opt.lost_search_interval - 1) / opt.lost_search_interval);
   EXPECT_GE(roi.stats().lost_searches, away / opt.lost_search_interval);
   EXPECT_EQ(roi.stats().full_frame_detections, 1);
+  EXPECT_EQ(coarse.stats().lost_searches, roi.stats().lost_searches);
 }
 
 // tracks.csv from text (fuzzed in tests/fuzz): frame and tag_id must be integers that

@@ -22,7 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string TempDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("fgc_camfmt_" + name + "_" + std::to_string(::getpid()));
+  fs::path p =
+      fs::temp_directory_path() / ("fgc_camfmt_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
@@ -78,10 +79,9 @@ TEST(CameraFormats, RoundTripEachFormat) {
     CameraModel camera;
     std::vector<CameraFileFormat> formats;
   };
-  const std::vector<Case> cases = {
-      {Pinhole5(), {kFormats[0], kFormats[1], kFormats[2]}},
-      {Fisheye(), {kFormats[0], kFormats[1], kFormats[2]}},
-      {rational, {CameraFileFormat::kOpenCv, CameraFileFormat::kRos}}};
+  const std::vector<Case> cases = {{Pinhole5(), {kFormats[0], kFormats[1], kFormats[2]}},
+                                   {Fisheye(), {kFormats[0], kFormats[1], kFormats[2]}},
+                                   {rational, {CameraFileFormat::kOpenCv, CameraFileFormat::kRos}}};
   for (const Case& c : cases)
     for (CameraFileFormat f : c.formats) {
       const std::string what = std::string(CameraFileFormatName(f)) + " " +
@@ -339,9 +339,10 @@ TEST(CameraFormats, FisheyeSceneTracksTruePoses) {
   pinhole.distortion.clear();
   const std::vector<TagObservation> wrong = Track(dir + "/frames", pinhole);
   ASSERT_EQ(wrong.size(), rows.size());
-  EXPECT_GT(wrong[0].reproj_px + (wrong[0].camera_T_tag.translation() -
-                                  rows[0].camera_T_tag.translation()).norm() * 1e3,
-            1.0);
+  EXPECT_GT(
+      wrong[0].reproj_px +
+          (wrong[0].camera_T_tag.translation() - rows[0].camera_T_tag.translation()).norm() * 1e3,
+      1.0);
   fs::remove_all(dir);
 }
 
@@ -361,9 +362,8 @@ TEST(CameraFormats, FisheyeCalibrationRecoversIntrinsics) {
   std::vector<std::vector<cv::Point3f>> obj;
   std::vector<std::vector<cv::Point2f>> img;
   std::vector<int64_t> frames;
-  const double tilts[][2] = {{0.0, 0.0},   {0.5, 0.0},  {-0.5, 0.0}, {0.0, 0.5},
-                             {0.0, -0.5},  {0.4, 0.4},  {-0.4, 0.3}, {0.3, -0.4},
-                             {-0.3, -0.3}, {0.15, 0.55}};
+  const double tilts[][2] = {{0.0, 0.0}, {0.5, 0.0},  {-0.5, 0.0}, {0.0, 0.5},   {0.0, -0.5},
+                             {0.4, 0.4}, {-0.4, 0.3}, {0.3, -0.4}, {-0.3, -0.3}, {0.15, 0.55}};
   int k = 0;
   for (const auto& t : tilts) {
     // Off-centre views too: the edge of a fisheye image is where k1..k4 show.
