@@ -1,7 +1,9 @@
 // Subcommands of the fgc module: distribute, compensate, simulate, sweep.
 // Each is an XxxArgs struct (the flags), RegisterXxx (binds the flags) and RunXxx (flags ->
 // options -> library call -> outputs).
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "fgc/simulate.h"
 #include "fgc/util/atomic_file.h"
 #include "fgc/util/csv.h"
+#include "fgc/util/sha256.h"
 #include "fgc/util/units.h"
 
 namespace fgc::cli {
@@ -123,7 +126,7 @@ void RegisterDistribute(CLI::App& app, Context& ctx) {
 struct CompensateArgs {
   std::string robot = DefaultRobotPath(), out, format = "csv";
   int samples_per_phase = 1;
-  bool no_fgc = false, online = false;
+  bool no_fgc = false, online = false, header_int16 = false, header_degrees = false;
   double tick_s = 0.05;
   GaitFlags gait;
   QpFlags qp;
@@ -132,6 +135,11 @@ struct CompensateArgs {
 CompensationTableOptions TableOptions(const CompensateArgs& a) {
   if (a.format != "csv" && a.format != "json" && a.format != "c-header")
     throw UsageError("--format: expected csv, json or c-header, got '" + a.format + "'");
+  for (const auto& [flag, given] : {std::pair<const char*, bool>{"--header-int16", a.header_int16},
+                                    {"--header-degrees", a.header_degrees}})
+    if (given && a.format != "c-header")
+      throw UsageError(std::string(flag) + ": only with --format c-header, got --format " +
+                       a.format);
   if (a.samples_per_phase < 1) throw UsageError("--samples-per-phase: expected an integer >= 1");
   if (!(a.tick_s > 0)) throw UsageError("--tick: expected a positive time (s)");
   CheckCount("--samples-per-phase", a.samples_per_phase, 1e4, "sampling instants per phase");
@@ -148,15 +156,31 @@ CompensationTableOptions TableOptions(const CompensateArgs& a) {
   return to;
 }
 
+// The firmware header records the robot file's SHA-256 (its bytes as read now, after the
+// loader accepted them) and the tool version.
+CHeaderOptions HeaderOptions(const CompensateArgs& a) {
+  CHeaderOptions o;
+  o.int16 = a.header_int16;
+  o.degrees = a.header_degrees;
+  std::ifstream in(a.robot, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof())
+    throw util::Error(a.robot + ": cannot read the robot file to hash it");
+  o.robot_file_sha256 = util::Sha256Hex(bytes);
+  o.tool_version = FGC_VERSION;
+  return o;
+}
+
 int RunCompensate(const CompensateArgs& a) {
   const CompensationTableOptions to = TableOptions(a);
   CheckOutputsAreNotInputs({{"--robot", a.robot}}, {{"--out", a.out}});
   model::RobotModel r = LoadRobotOrThrow(a.robot);
   Gait g = a.gait.Make(r);
   CompensationTable table = ValueOrThrow(BuildCompensationTable(r, g, to));
-  const std::string text = a.format == "csv"    ? CompensationTableCsv(table)
-                           : a.format == "json" ? CompensationTableJson(table)
-                                                : CompensationTableCHeader(table);
+  const std::string text = a.format == "csv" ? CompensationTableCsv(table)
+                           : a.format == "json"
+                               ? CompensationTableJson(table)
+                               : ValueOrThrow(CompensationTableCHeader(table, HeaderOptions(a)));
   util::ThrowIfError(util::WriteFileAtomic(a.out, text));
   for (const std::string& w : table.warnings) std::cerr << "warning: " << w << "\n";
   std::cout << "wrote " << a.out << " (" << table.samples.size() << " samples x " << r.num_legs()
@@ -180,6 +204,11 @@ void RegisterCompensate(CLI::App& app, Context& ctx) {
   c->add_flag("--no-fgc", a->no_fgc, "basic controller: same pipeline, all offsets zero");
   c->add_option("--out", a->out, "output file")->required();
   c->add_option("--format", a->format, "csv|json|c-header (default csv)");
+  c->add_flag("--header-int16", a->header_int16,
+              "c-header: offsets as int16 fixed point, offset = value * FGC_OFFSET_SCALE (1e-4 "
+              "rad or 1e-2 deg per count)");
+  c->add_flag("--header-degrees", a->header_degrees,
+              "c-header: offsets in degrees (fgc_dq_deg) instead of radians (fgc_dq_rad)");
   c->add_flag("--online", a->online,
               "replay the whole cycle through the online compensator, one row per tick");
   c->add_option("--tick", a->tick_s, "online replay tick (s, default 0.05)");

@@ -43,6 +43,16 @@ struct CompensationTable {
   int num_joints = 0;  // per leg (all legs equal)
   GaitType gait = GaitType::kAmbling;
   double period_s = 0.0;
+  // The rest of the gait, for the firmware header's macros (Gait's resolved values).
+  double duty_factor = 0.0;
+  double body_velocity_mps = 0.0;
+  double stroke_m = 0.0;
+  double step_height_m = 0.0;
+  double swing_duration_s = 0.0;
+  std::vector<double> swing_start_s;  // per leg index, in [0, period)
+  int num_phases = 0;
+  int samples_per_phase = 0;  // 0 for an online replay
+  double tick_s = 0.0;        // online replay tick; 0 for a sampled table
   bool fgc_enabled = true;
   bool online = false;               // rows are control ticks of an online replay
   std::vector<TableSample> samples;  // increasing t_s in [0, period)
@@ -69,6 +79,26 @@ util::Expected<CompensationTable> BuildCompensationTable(const model::RobotModel
 
 std::string CompensationTableCsv(const CompensationTable& table);
 std::string CompensationTableJson(const CompensationTable& table);
+
+// The C header for a microcontroller (docs/fgc.md "Firmware header"): gait macros, the arrays,
+// and `static inline int fgc_offsets_at(double t_s, fgc_offset_t* out)`, the zero-order hold.
+struct CHeaderOptions {
+  // Offsets in degrees (array fgc_dq_deg) instead of radians (fgc_dq_rad). Default radians.
+  bool degrees = false;
+  // Offsets as int16 fixed point: offset = value * FGC_OFFSET_SCALE (kInt16ScaleRad rad or
+  // kInt16ScaleDeg deg per count, so any |offset| <= pi fits). Default float.
+  bool int16 = false;
+  // Recorded as FGC_ROBOT_FILE_SHA256 / FGC_TOOL_VERSION when not empty (default: left out).
+  std::string robot_file_sha256;  // util::Sha256Hex of the robot file's bytes
+  std::string tool_version;
+};
+constexpr double kInt16ScaleRad = 1e-4;  // rad per count: +-3.2767 rad
+constexpr double kInt16ScaleDeg = 1e-2;  // deg per count: +-327.67 deg
+
+// InvalidArgument naming sample, leg and joint when an int16 offset does not fit.
+util::Expected<std::string> CompensationTableCHeader(const CompensationTable& table,
+                                                     const CHeaderOptions& options);
+// Float radians, no hash or version.
 std::string CompensationTableCHeader(const CompensationTable& table);
 
 }  // namespace fgc

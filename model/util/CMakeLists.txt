@@ -12,6 +12,7 @@ add_library(fgc_util
   yaml_keys.cpp
   yaml_reader.cpp
   options_check.cpp
+  sha256.cpp
 )
 add_library(fgc::util ALIAS fgc_util)
 target_include_directories(fgc_util PUBLIC ${PROJECT_SOURCE_DIR} ${FGC_BUILD_INCLUDE_DIR})

@@ -7,3 +7,5 @@ fgc_add_test(test_feet_csv SOURCES test_feet_csv.cpp LIBS fgc::fgc)
 fgc_add_benchmark(bench_fgc SOURCES bench_fgc.cpp LIBS fgc::fgc)
 fgc_add_test(test_cli_fgc SOURCES test_cli_fgc.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_fgc fgc)  # runs the built CLI
+fgc_add_test(test_firmware_header SOURCES test_firmware_header.cpp)
+add_dependencies(test_firmware_header fgc)  # runs the built CLI, compiles its header with gcc/g++

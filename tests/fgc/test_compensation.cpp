@@ -137,6 +137,22 @@ TEST(Compensation, FormatsCarryTheTable) {
   EXPECT_NE(CompensationTableJson(t).find("\"samples\""), std::string::npos);
 }
 
+TEST(Compensation, Int16HeaderRefusesAnOffsetOutOfRange) {
+  model::RobotModel r = Robot();
+  CompensationTable t = util::ValueOrThrow(BuildCompensationTable(r, MakeGait(r, 0.003), {}));
+  CHeaderOptions o;
+  o.int16 = true;
+  ASSERT_TRUE(CompensationTableCHeader(t, o).ok());
+  t.samples[2].legs[1].dq_rad(2) = 3.3;  // beyond 32767 * 1e-4 rad
+  const auto h = CompensationTableCHeader(t, o);
+  ASSERT_FALSE(h.ok());
+  EXPECT_NE(h.status().message().find("sample 2, leg " + t.leg_names[1] + ", joint 3"),
+            std::string::npos)
+      << h.status().message();
+  o.degrees = true;  // 189 deg fits at 1e-2 deg per count
+  EXPECT_TRUE(CompensationTableCHeader(t, o).ok());
+}
+
 TEST(OnlineCompensator, EqualsOfflineTableAtSamplingInstants) {
   model::RobotModel r = Robot();
   Gait g = MakeGait(r, 0.003);
@@ -393,11 +409,20 @@ TEST(Compensation, HostileNamesBuiltInCodeGiveAHarmlessHeaderCsvAndJson) {
   const std::string d = "'" + dir.string() + "'";
   std::string out = Shell("cc -fsyntax-only -Wall -Werror " + d + "/main.c", &code);
   EXPECT_EQ(code, 0) << out << "\n" << header;
+  // What <math.h> (for fmod) brings is allowed; beyond it only the header's own names.
+  std::ofstream(dir / "math_only.h") << "#include <math.h>\n";
+  out = Shell("cc -E -P -x c " + d + "/math_only.h", &code);
+  ASSERT_EQ(code, 0) << out;
+  std::set<std::string> allowed = Identifiers(out);
   out = Shell("cc -E -P -x c " + d + "/table.h", &code);
   ASSERT_EQ(code, 0) << out;
-  const std::set<std::string> allowed = {"static",  "const",      "char",
-                                         "float",   "unsigned",   "fgc_leg_names",
-                                         "fgc_t_s", "fgc_stance", "fgc_dq_rad"};
+  for (const char* id : {"static",  "const",      "char",       "float",        "unsigned",
+                         "int",     "double",     "typedef",    "inline",       "if",
+                         "else",    "while",      "for",        "return",       "fgc_leg_names",
+                         "fgc_t_s", "fgc_stance", "fgc_dq_rad", "fgc_offset_t", "fgc_offsets_at",
+                         "t_s",     "out",        "tau",        "lo",           "hi",
+                         "mid",     "k",          "leg",        "joint",        "fmod"})
+    allowed.insert(id);
   for (const std::string& id : Identifiers(out))
     EXPECT_TRUE(allowed.count(id)) << "the header declares or uses '" << id << "':\n" << out;
   out = Shell("cc -std=c99 -o " + d + "/main " + d + "/main.c && " + d + "/main", &code);

@@ -12,6 +12,7 @@
 #include "fgc/util/atomic_file.h"
 #include "fgc/util/csv.h"
 #include "fgc/util/input_file.h"
+#include "fgc/util/sha256.h"
 #include "fgc/util/status.h"
 
 namespace fs = std::filesystem;
@@ -467,4 +468,29 @@ TEST(InputFile, SizeLimitsAndTheirOverride) {
   EXPECT_EQ(DescribeBytes(kMaxCsvStreamBytes), "2 GiB");
   EXPECT_EQ(DescribeBytes(kMaxYamlBytes), "16 MiB");
   EXPECT_EQ(DescribeBytes(3 * kMiB / 2), "1.5 MiB");
+}
+
+// FIPS 180-4 / NIST examples, plus the padding edges (55, 56 and 64 bytes put the length in the
+// first block, a second block and after a full block) against `sha256sum`.
+TEST(Sha256, KnownDigests) {
+  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(Sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  for (const std::size_t n : {55u, 56u, 63u, 64u, 65u, 119u, 120u}) {
+    const std::string s(n, 'x');
+    int code = 0;
+    const std::string path = ::testing::TempDir() + "/sha_" + std::to_string(n);
+    std::ofstream(path, std::ios::binary) << s;
+    FILE* p = ::popen(("sha256sum '" + path + "'").c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    char buf[65] = {};
+    const std::size_t got = std::fread(buf, 1, 64, p);
+    code = ::pclose(p);
+    std::remove(path.c_str());
+    if (code != 0 || got != 64) GTEST_SKIP() << "no sha256sum";
+    EXPECT_EQ(Sha256Hex(s), std::string(buf)) << n << " bytes";
+  }
 }
