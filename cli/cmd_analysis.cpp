@@ -333,6 +333,12 @@ struct TrackArgs {
   int tag_id = -1, point = 1;
   std::string percentiles = "5,95";
   bool no_plot = false;
+  // xypts pixel convention (fgc/analysis/track.h): 0-based, y down unless the flags say.
+  int dltdv_origin = 0;
+  bool y_up = false, y_down = false;
+  // Flags given on the command line (from CLI11's counts): the others are defaults, which
+  // track.json lists and stderr warns about.
+  bool scale_given = false, period_given = false, origin_given = false;
 };
 
 double ParseScale(const std::string& s) {
@@ -358,10 +364,13 @@ an::TrackReadOptions TrackReadOptionsFrom(const TrackArgs& a) {
   ro.fps = a.fps;
   ro.tag_id = a.tag_id;
   ro.point = a.point;
+  ro.xypts_origin_px = a.dltdv_origin;
+  ro.xypts_y_up = a.y_up;
   ThrowIfInvalidOptions(ro.Validate(), {{"fps", "--fps"},
                                         {"m_per_px", "--mm-per-px"},
                                         {"tag_id", "--tag-id"},
-                                        {"point", "--point"}});
+                                        {"point", "--point"},
+                                        {"xypts_origin_px", "--dltdv-origin"}});
   return ro;
 }
 
@@ -488,12 +497,52 @@ TrackGroups TrackGroupsOf(const std::vector<Input>& inputs, const std::vector<Tr
   return out;
 }
 
-json TrackMethodJson(const an::TrackReadOptions& ro, double fps, const an::DisplacementOptions& o) {
+// The settings the numbers rest on that were defaults rather than flags (the scale and period
+// are the paper's, the pixel convention that of the bundled DLTdv files), each with a warning on
+// stderr. A default counts only where a file used it: the scale for a track in pixels, origin
+// and y direction for an xypts track.
+std::vector<std::string> TrackDefaultsUsed(const TrackArgs& a,
+                                           const std::vector<TrackFile>& files) {
+  bool pixels = false, xypts = false;
+  for (const TrackFile& f : files) {
+    pixels = pixels || !f.metric_from_file;
+    xypts = xypts || f.format == an::TrackFormat::kXypts;
+  }
+  std::vector<std::string> used;
+  if (!a.scale_given && pixels) {
+    used.push_back("scale_mm_per_px");
+    std::cerr << "warning: analyse track: --mm-per-px not given: the paper's scale 490/1733 "
+                 "mm/px (0.28275); give your camera's\n";
+  }
+  if (!a.origin_given && xypts) {
+    used.push_back("dltdv_origin");
+    std::cerr << "warning: analyse track: --dltdv-origin not given: xypts pixels read as 0-based "
+                 "(DLTdv8 exports are 1-based: --dltdv-origin 1)\n";
+  }
+  if (!a.y_up && !a.y_down && xypts) {
+    used.push_back("y_axis");
+    std::cerr << "warning: analyse track: --y-up/--y-down not given: xypts y read as growing "
+                 "downwards, as in the bundled DLTdv files (DLTdv8's own export: --y-up)\n";
+  }
+  if (!a.period_given) {
+    used.push_back("period_s");
+    std::cerr << "warning: analyse track: --period not given: the paper's gait period 8.04 s\n";
+  }
+  return used;
+}
+
+json TrackMethodJson(const an::TrackReadOptions& ro, double fps, const an::DisplacementOptions& o,
+                     const std::vector<std::string>& defaults_used) {
   return {{"mm_per_px", ro.m_per_px * 1e3},
+          {"scale_mm_per_px", ro.m_per_px * 1e3},
+          {"dltdv_origin", ro.xypts_origin_px},
+          {"y_axis", ro.xypts_y_up ? "up" : "down"},
           {"fps", fps > 0 ? json(fps) : json(nullptr)},
           {"period_s", o.period_s},
+          {"defaults_used", defaults_used},
           {"spread_percentiles", {o.spread_low_percent, o.spread_high_percent}},
-          {"vertical", "positive up (image y negated)"},
+          {"vertical", ro.xypts_y_up ? "positive up (xypts y as is, fgc track image y negated)"
+                                     : "positive up (image y negated)"},
           {"reference", "docs/analysis.md"}};
 }
 
@@ -543,8 +592,8 @@ int RunTrack(const TrackArgs& a) {
     files_json[inputs[k].name] = TrackFileJson(inputs[k], files[k]);
   }
   const TrackGroups groups = TrackGroupsOf(inputs, files, o.period_s);
-  const json out = {
-      {"method", TrackMethodJson(ro, a.fps, o)}, {"files", files_json}, {"groups", groups.groups}};
+  const json method = TrackMethodJson(ro, a.fps, o, TrackDefaultsUsed(a, files));
+  const json out = {{"method", method}, {"files", files_json}, {"groups", groups.groups}};
   outputs.Writing([&] {
     WriteTrackSeries(dir + "/track_series.csv", inputs, files, o.period_s);
     util::ThrowIfError(util::WriteFileAtomic(dir + "/track_bands.csv", groups.bands_csv));
@@ -552,7 +601,7 @@ int RunTrack(const TrackArgs& a) {
   });
   RunFigure("analysis_track.py", "track_displacement.png", dir, a.out, outputs, !a.no_plot);
   outputs.Commit();
-  PrintJson({{"groups", groups.groups}, {"out", a.out}});
+  PrintJson({{"groups", groups.groups}, {"method", method}, {"out", a.out}});
   return 0;
 }
 
@@ -658,11 +707,27 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
   t->add_option("--tag-id", trk->tag_id, "`fgc track` files: tag to use (default: the only one)");
   t->add_option("--point", trk->point, "xypts files: point number N of ptN_cam1_X/Y")
       ->capture_default_str();
+  t->add_option("--dltdv-origin", trk->dltdv_origin,
+                "xypts files: pixel index of the first pixel centre, 0 (OpenCV, `fgc "
+                "track-points`) or 1 (MATLAB/DLTdv8 exports)")
+      ->capture_default_str();
+  CLI::Option* y_up =
+      t->add_flag("--y-up", trk->y_up,
+                  "xypts files: y grows upwards (DLTdv8's own export, origin bottom-left)");
+  CLI::Option* y_down =
+      t->add_flag("--y-down", trk->y_down,
+                  "xypts files: y grows downwards (image rows; default, the bundled DLTdv files)");
+  y_up->excludes(y_down);
   t->add_option("--spread-percentiles", trk->percentiles,
                 "vertical spread = percentile range LOW,HIGH of the detrended vertical, %")
       ->capture_default_str();
   t->add_flag("--no-plot", trk->no_plot, "write JSON/CSV only, no PNG");
-  t->callback([trk, &ctx] { ctx.run = [trk] { return RunTrack(*trk); }; });
+  t->callback([trk, t, &ctx] {
+    trk->scale_given = t->count("--mm-per-px") > 0;
+    trk->period_given = t->count("--period") > 0;
+    trk->origin_given = t->count("--dltdv-origin") > 0;
+    ctx.run = [trk] { return RunTrack(*trk); };
+  });
 
   auto tri = std::make_shared<TrialsArgs>();
   CLI::App* tr = analyse->add_subcommand(

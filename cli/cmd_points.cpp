@@ -32,6 +32,9 @@ struct PointsArgs {
   double fps = 0;
   int64_t first = 0, last = -1;
   int trail_frames = 24;
+  // The written xypts CSV's pixel convention (seeds, --diag and the overlay stay OpenCV's).
+  int dltdv_origin = 0;
+  bool y_up = false, y_down = false;
   vision::PointTrackerOptions opt;
 };
 
@@ -119,6 +122,9 @@ std::vector<vision::PointSeed> SeedsFromArgs(const PointsArgs& a) {
     throw UsageError("--fps: expected 0 (from the file) or 0.001..1e6 frames/s, got " +
                      util::FormatDouble(a.fps));
   ThrowIfInvalidOptions(OverlayOptionsFrom(a).Validate(), {{"trail_frames", "--trail-frames"}});
+  vision::XyptsConvention origin_only;  // the image height is known once the video is open
+  origin_only.origin_px = a.dltdv_origin;
+  ThrowIfInvalidOptions(origin_only.Validate(), {{"origin_px", "--dltdv-origin"}});
   if (!a.overlay.empty()) FourccFor(a.overlay);  // reject a bad name before the work
   CheckOutputsAreNotInputs(
       {{"video", a.video}},
@@ -196,16 +202,21 @@ int RunTrackPoints(const PointsArgs& a) {
   CheckSeedsInVideo(a.video, seeds, src.announced_frame_count());
   const vision::PointTracks tracks = TrackVideo(a, seeds, &src);
 
-  outputs.ThrowIfError(vision::WriteXyptsCsv(out_tmp, tracks, a.rows == "all"));
+  vision::XyptsConvention convention;
+  convention.origin_px = a.dltdv_origin;
+  convention.y_up = a.y_up;
+  convention.image_height_px = src.height();
+  outputs.ThrowIfError(vision::WriteXyptsCsv(out_tmp, tracks, a.rows == "all", convention));
   if (!a.diag.empty())
     outputs.ThrowIfError(vision::WritePointDiagnosticsCsv(diag_tmp, tracks, src.fps()));
   if (!a.overlay.empty()) WriteOverlay(a, tracks, src.fps(), overlay_tmp);
   if (!a.plot.empty())
     outputs.Writing([&] {
-      RunPython(ScriptsDir() + "/plots/points_track.py",
-                {out_tmp, plot_tmp, util::FormatDouble(src.fps()),
-                 a.rows == "all" ? "0" : std::to_string(tracks.first_frame)},
-                a.plot, "; nothing written");
+      RunPython(
+          ScriptsDir() + "/plots/points_track.py",
+          {out_tmp, plot_tmp, util::FormatDouble(src.fps()),
+           a.rows == "all" ? "0" : std::to_string(tracks.first_frame), a.y_up ? "up" : "down"},
+          a.plot, "; nothing written");
     });
   outputs.Commit();
 
@@ -213,6 +224,8 @@ int RunTrackPoints(const PointsArgs& a) {
   j["video"] = a.video;
   j["out"] = a.out;
   j["fps"] = src.fps();
+  j["dltdv_origin"] = convention.origin_px;
+  j["y_axis"] = convention.y_up ? "up" : "down";
   PrintJson(j);
   return 0;
 }
@@ -227,8 +240,9 @@ void RegisterPointsCommands(CLI::App& app, Context& ctx) {
       "Lucas-Kanade re-anchored to each point's seed template (no drift), forward-backward\n"
       "check, NaN when lost, re-acquisition by template search. Output: DLTdv xypts CSV\n"
       "(pt1_cam1_X,pt1_cam1_Y,pt2_cam1_X,...; one row per frame, NaN = not tracked).\n"
-      "Pixels in OpenCV's convention: 0-based, pixel centres at integers, y down\n"
-      "(add 1 to x and y for MATLAB/DLTdv 1-based image axes). See docs/markerless.md.");
+      "Pixels in OpenCV's convention by default: 0-based, pixel centres at integers, y down;\n"
+      "--dltdv-origin 1 --y-up writes DLTdv8's own (1-based, y up from the bottom row).\n"
+      "Seeds, --diag and the overlay are always OpenCV's. See docs/markerless.md.");
   c->add_option("video", a->video, "Video file (mp4, avi, ...) or folder of images")->required();
   c->add_option("--seed", a->seeds,
                 "Point to track, FRAME:X:Y (0-based frame; x, y in px); repeat for more points. "
@@ -248,6 +262,14 @@ void RegisterPointsCommands(CLI::App& app, Context& ctx) {
                 "--first..--last only")
       ->capture_default_str();
   c->add_option("--fps", a->fps, "Frame rate [frames/s]; 0 = from the file")->capture_default_str();
+  c->add_option("--dltdv-origin", a->dltdv_origin,
+                "Output xypts: index of the first pixel centre, 0 (OpenCV) or 1 (MATLAB/DLTdv8)")
+      ->capture_default_str();
+  CLI::Option* y_up = c->add_flag(
+      "--y-up", a->y_up, "Output xypts: y grows upwards from the bottom row (DLTdv8's own files)");
+  CLI::Option* y_down =
+      c->add_flag("--y-down", a->y_down, "Output xypts: y grows downwards (image rows; default)");
+  y_up->excludes(y_down);
   c->add_option("--first", a->first, "First frame to track (0-based)")->capture_default_str();
   c->add_option("--last", a->last, "Last frame to track (0-based, inclusive; -1 = to the end)")
       ->capture_default_str();

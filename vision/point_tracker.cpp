@@ -459,7 +459,21 @@ util::Expected<PointTracks> TrackPoints(const std::vector<cv::Mat>& frames,
   return tracker.Finish();
 }
 
-std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero) {
+util::Status XyptsConvention::Validate() const {
+  return util::OptionsCheck()
+      .IntInRange("origin_px", origin_px, 0, 1)
+      .That(!y_up || image_height_px > 0, "image_height_px",
+            "an image height > 0 px when y_up is set", std::to_string(image_height_px));
+}
+
+std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero,
+                           const XyptsConvention& convention) {
+  const util::Status valid = convention.Validate();
+  FGC_CHECK(valid.ok(), valid.message());
+  const double x0 = convention.origin_px;
+  // y_up: row r (0 = top) becomes H - 1 - r, so the bottom row is y = origin.
+  const double y_sign = convention.y_up ? -1.0 : 1.0;
+  const double y0 = convention.origin_px + (convention.y_up ? convention.image_height_px - 1 : 0);
   std::string out;
   const std::size_t n = tracks.samples.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -475,7 +489,7 @@ std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero)
       if (i) out += ",";
       const PointSample* s = f >= tracks.first_frame ? &tracks.at(int(i), f) : nullptr;
       if (s && s->valid()) {
-        std::snprintf(buf, sizeof buf, "%.6f,%.6f", s->x_px, s->y_px);
+        std::snprintf(buf, sizeof buf, "%.6f,%.6f", s->x_px + x0, y0 + y_sign * s->y_px);
         out += buf;
       } else {
         out += "NaN,NaN";
@@ -487,8 +501,10 @@ std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero)
 }
 
 util::Status WriteXyptsCsv(const std::string& path, const PointTracks& tracks,
-                           bool rows_from_frame_zero) {
-  FGC_RETURN_IF_ERROR(util::WriteFileAtomic(path, FormatXyptsCsv(tracks, rows_from_frame_zero)));
+                           bool rows_from_frame_zero, const XyptsConvention& convention) {
+  FGC_RETURN_IF_ERROR(convention.Validate());
+  FGC_RETURN_IF_ERROR(
+      util::WriteFileAtomic(path, FormatXyptsCsv(tracks, rows_from_frame_zero, convention)));
   return util::Status::Ok();
 }
 

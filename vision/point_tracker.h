@@ -178,13 +178,27 @@ util::Expected<PointTracks> TrackPoints(const std::vector<cv::Mat>& frames,
                                         const PointTrackerOptions& options = {},
                                         int64_t first_frame = 0);
 
+// Pixel convention of a written xypts file (the tracker works in OpenCV's, above). Defaults:
+// OpenCV's, 0-based with y down, as earlier versions wrote. DLTdv8's own files are 1-based with
+// y up from the bottom row: origin_px 1, y_up, and the image height.
+struct XyptsConvention {
+  int origin_px = 0;        // index of the first pixel centre: 0 (OpenCV) or 1 (MATLAB/DLTdv8)
+  bool y_up = false;        // y = (image_height_px - 1 - y_opencv) + origin_px
+  int image_height_px = 0;  // rows of the image; needed (> 0) for y_up
+  util::Status Validate() const;  // names the field, the allowed range and the value
+};
+
 // DLTdv xypts layout: header "pt1_cam1_X,pt1_cam1_Y,pt2_cam1_X,...", one row
 // per frame, "NaN" where the point is not tracked. rows_from_frame_zero: rows
 // start at frame 0 (DLTdv: row i is frame i), frames before the tracked range
-// are NaN; otherwise the first row is tracks.first_frame. Atomic write.
+// are NaN; otherwise the first row is tracks.first_frame. Pixels in `convention`
+// (x = x_opencv + origin_px). Atomic write; an invalid convention is an error (Write) or a
+// programmer error (Format, std::logic_error).
 util::Status WriteXyptsCsv(const std::string& path, const PointTracks& tracks,
-                           bool rows_from_frame_zero = true);
-std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero = true);
+                           bool rows_from_frame_zero = true,
+                           const XyptsConvention& convention = {});
+std::string FormatXyptsCsv(const PointTracks& tracks, bool rows_from_frame_zero = true,
+                           const XyptsConvention& convention = {});
 
 // Per-frame diagnostics of every point: header "frame,time_s,point,x_px,y_px,state,corr,
 // fb_error_px", one row per point (1-based) and tracked frame, point by point; time_s =

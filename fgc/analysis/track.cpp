@@ -44,8 +44,9 @@ util::Expected<Track> ParseXypts(util::CsvReader& t, const TrackReadOptions& o) 
     util::ReserveForRows(tr.x_m, t);
     util::ReserveForRows(tr.y_up_m, t);
     tr.time_s.push_back(static_cast<double>(tr.x_m.size()) / o.fps);
-    tr.x_m.push_back(x * o.m_per_px);
-    tr.y_up_m.push_back(-y * o.m_per_px);
+    tr.x_m.push_back((x - o.xypts_origin_px) * o.m_per_px);
+    const double y_from_origin = y - o.xypts_origin_px;
+    tr.y_up_m.push_back((o.xypts_y_up ? y_from_origin : -y_from_origin) * o.m_per_px);
   }
   FGC_RETURN_IF_ERROR(t.status());
   return tr;
@@ -158,7 +159,8 @@ util::Status TrackReadOptions::Validate() const {
       .NonNegative("fps", fps, "frames/s (0 = not given)")
       .Positive("m_per_px", m_per_px, "m/px")
       .AtLeast("tag_id", tag_id, -1)
-      .AtLeast("point", point, 1);
+      .AtLeast("point", point, 1)
+      .IntInRange("xypts_origin_px", xypts_origin_px, 0, 1);
 }
 
 util::Expected<Track> ParseTrack(util::CsvReader& t, const TrackReadOptions& o) {

@@ -2,8 +2,15 @@
 // Reading 2-D position tracks of the robot body: DLTdv "xypts" CSVs (and the
 // toolkit's `fgc track-points`, same layout) and `fgc track` CSVs (one row per
 // frame and tag, pixel centre and optionally the metric pose tx_mm, ty_mm, tz_mm).
-// Positions are converted to metres with the vertical axis pointing UP
-// (image y grows downwards).
+// Positions are converted to metres with the vertical axis pointing UP.
+//
+// Pixel conventions of xypts files (TrackReadOptions::xypts_origin_px, xypts_y_up): DLTdv8
+// itself exports MATLAB image axes (1-based, pixel centres at integers) with y flipped to point
+// up (origin at the bottom-left); `fgc track-points` writes OpenCV's 0-based y-down by default.
+// The defaults, 0-based y down, are how the bundled DLTdv files (data/samples/dltdv) are
+// described by their provider (y grows downwards) and keep earlier results. The origin shifts
+// absolute positions only; the y direction flips the sign of the vertical displacement.
+// `fgc track` files (cx_px, cy_px, tx_mm, ty_mm) are always 0-based with y down.
 
 #include <string>
 #include <vector>
@@ -29,6 +36,11 @@ struct TrackReadOptions {
   int tag_id = -1;
   // xypts files: which point (1-based, pt<N>_cam1_X/Y). Default 1.
   int point = 1;
+  // xypts files: the pixel index of the first pixel centre (0 = OpenCV, 1 = MATLAB/DLTdv8)
+  // and whether the file's y grows upwards (DLTdv8's own export) or downwards (image rows).
+  // Defaults 0 and down (see the top of this file).
+  int xypts_origin_px = 0;
+  bool xypts_y_up = false;
   // `fgc track` files: use tx_mm/ty_mm when the file has them (metric pose), else pixels.
   bool prefer_metric = true;
   util::Status Validate() const;  // names the field, the allowed range and the value

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Figure of markerless point tracks from an xypts CSV (DLTdv layout).
 
-usage: points_track.py XYPTS.csv OUT.png FPS [ROW0_FRAME]
+usage: points_track.py XYPTS.csv OUT.png FPS [ROW0_FRAME [down|up]]
 
 XYPTS.csv: header pt1_cam1_X,pt1_cam1_Y,...; one row per frame, NaN = not
-tracked; ROW0_FRAME is the video frame of the first row (0 for `--rows all`).
-Left: x and y [px] over video time [s]; right: the paths in the image (y down).
+tracked; ROW0_FRAME is the video frame of the first row (0 for `--rows all`);
+down|up: the file's y direction (default down; `track-points --y-up` writes up).
+Left: x and y [px] over video time [s]; right: the paths as seen in the image.
 Reads only the CSV, so the figure is reproducible from the data.
 """
 import csv
@@ -23,6 +24,7 @@ def main():
         sys.exit(__doc__)
     path, out, fps = sys.argv[1], sys.argv[2], float(sys.argv[3])
     row0 = int(sys.argv[4]) if len(sys.argv) > 4 else 0
+    y_up = len(sys.argv) > 5 and sys.argv[5] == "up"
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header, data = rows[0], rows[1:]
@@ -47,8 +49,9 @@ def main():
     ax1.grid(alpha=0.3)
     ax1.legend(fontsize=7, ncol=2)
     ax2.set_xlabel("x [px]")
-    ax2.set_ylabel("y [px] (down)")
-    ax2.invert_yaxis()
+    ax2.set_ylabel("y [px] (up)" if y_up else "y [px] (down)")
+    if not y_up:
+        ax2.invert_yaxis()
     ax2.set_aspect("equal", adjustable="datalim")
     ax2.grid(alpha=0.3)
     ax2.legend(fontsize=7)

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -155,6 +156,116 @@ TEST(AnalysisCli, TrackJsonContractAndFpsRequired) {
   EXPECT_EQ(bad_scale.code, 2);
   EXPECT_NE(bad_scale.output.find("--mm-per-px"), std::string::npos);
   fs::remove_all(out);
+}
+
+// One track_series.csv column per frame (the file name is plain, so a comma split is enough).
+std::vector<double> SeriesColumn(const fs::path& csv, const std::string& name) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> head;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  const auto col = std::find(head.begin(), head.end(), name) - head.begin();
+  std::vector<double> out;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (long i = 0; i <= col; ++i) std::getline(ls, c, ',');
+    out.push_back(std::stod(c));
+  }
+  return out;
+}
+
+// --dltdv-origin and --y-up/--y-down on a synthetic xypts track (30 fps, 12 s, a vertical wobble
+// on a slope): origin 1 moves every position by one pixel, --y-up flips the vertical, and
+// track.json records scale, origin, y axis, period and which of them were defaults (warned
+// about on stderr).
+TEST(AnalysisCli, TrackPixelConventionIsAFlagAndRecorded) {
+  const fs::path dir = TempDir("conv");
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "syn.csv");
+    f << "pt1_cam1_X,pt1_cam1_Y\n";
+    for (int k = 0; k < 360; ++k)
+      f << 800 - 0.3 * k << "," << 400 + 0.05 * k + 6 * std::sin(2 * M_PI * k / 90.0) << "\n";
+  }
+  auto run = [&](const std::string& name, const std::string& flags, json* j) {
+    const fs::path out = dir / name;
+    const fgc::cli_test::CliResult r =
+        fgc::cli_test::Run("analyse track --no-fgc '" + (dir / "syn.csv").string() +
+                           "' --fps 30 --no-plot " + flags + " --out '" + out.string() + "'");
+    EXPECT_EQ(r.code, 0) << r.all();
+    *j = Load(out / "track.json");
+    return r;
+  };
+  json def, down, shifted, up;
+  const fgc::cli_test::CliResult r0 = run("def", "", &def);
+  const json& m0 = def["method"];
+  EXPECT_NEAR(m0["scale_mm_per_px"].get<double>(), 490.0 / 1733.0, 1e-12);
+  EXPECT_EQ(m0["dltdv_origin"], 0);
+  EXPECT_EQ(m0["y_axis"], "down");
+  EXPECT_EQ(m0["period_s"], 8.04);
+  EXPECT_EQ(m0["defaults_used"], json({"scale_mm_per_px", "dltdv_origin", "y_axis", "period_s"}));
+  for (const char* flag : {"--mm-per-px not given", "--dltdv-origin not given",
+                           "--y-up/--y-down not given", "--period not given"})
+    EXPECT_NE(r0.err.find(std::string("warning: analyse track: ") + flag), std::string::npos)
+        << r0.err;
+
+  const std::string fixed = "--mm-per-px 0.5 --period 3 ";
+  const fgc::cli_test::CliResult r1 = run("down", fixed + "--dltdv-origin 0 --y-down", &down);
+  EXPECT_EQ(down["method"]["defaults_used"], json::array());
+  EXPECT_EQ(r1.err.find("warning: analyse track"), std::string::npos) << r1.err;
+  EXPECT_EQ(down["method"]["scale_mm_per_px"], 0.5);
+  EXPECT_EQ(down["method"]["period_s"], 3.0);
+  run("shifted", fixed + "--dltdv-origin 1 --y-down", &shifted);
+  EXPECT_EQ(shifted["method"]["dltdv_origin"], 1);
+  run("up", fixed + "--dltdv-origin 0 --y-up", &up);
+  EXPECT_EQ(up["method"]["y_axis"], "up");
+  EXPECT_EQ(up["method"]["defaults_used"], json::array());
+  // A flag left out is a default even when others are given.
+  json partial;
+  run("partial", "--mm-per-px 0.5 --y-up", &partial);
+  EXPECT_EQ(partial["method"]["defaults_used"], json({"dltdv_origin", "period_s"}));
+
+  const auto series = [&](const char* run_name, const char* col) {
+    return SeriesColumn(dir / run_name / "track_series.csv", col);
+  };
+  const std::vector<double> x0 = series("down", "x_mm"), x1 = series("shifted", "x_mm");
+  const std::vector<double> y0 = series("down", "y_up_mm"), y1 = series("shifted", "y_up_mm");
+  const std::vector<double> v0 = series("down", "vertical_detrended_mm"),
+                            vu = series("up", "vertical_detrended_mm"),
+                            yu = series("up", "y_up_mm");
+  ASSERT_EQ(x0.size(), 360u);
+  ASSERT_EQ(x1.size(), x0.size());
+  ASSERT_EQ(vu.size(), v0.size());
+  double max_v = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    EXPECT_NEAR(x1[i], x0[i] - 0.5, 1e-6) << i;  // one pixel of 0.5 mm
+    EXPECT_NEAR(y1[i], y0[i] + 0.5, 1e-6) << i;  // y down: up = -(y - origin)
+    EXPECT_NEAR(yu[i], -y0[i], 1e-6) << i;
+    EXPECT_NEAR(vu[i], -v0[i], 1e-6) << i;  // the y flip reverses the vertical displacement
+    max_v = std::max(max_v, std::abs(v0[i]));
+  }
+  EXPECT_GT(max_v, 2.0);  // the wobble is there (6 px = 3 mm)
+  // Speed and spread do not depend on the convention.
+  for (const char* k : {"speed_mm_s", "vertical_spread_mm"}) {
+    EXPECT_NEAR(shifted["groups"]["no_fgc"][k].get<double>(),
+                down["groups"]["no_fgc"][k].get<double>(), 1e-6)
+        << k;
+    EXPECT_NEAR(up["groups"]["no_fgc"][k].get<double>(), down["groups"]["no_fgc"][k].get<double>(),
+                1e-6)
+        << k;
+  }
+  const CliRun bad =
+      Exec("analyse track --no-fgc '" + (dir / "syn.csv").string() +
+           "' --fps 30 --no-plot --dltdv-origin 2 --out '" + (dir / "bad").string() + "'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--dltdv-origin: expected an integer in [0, 1], got 2"),
+            std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(dir / "bad" / "track.json"));
+  fs::remove_all(dir);
 }
 
 TEST(AnalysisCli, TrialsFromTheSampleManifest) {

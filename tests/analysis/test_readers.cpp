@@ -130,6 +130,35 @@ TEST(TrackReader, XyptsNeedsFpsAndFlipsY) {
   EXPECT_NE(Message(missing.status()).find("pt2_cam1_X"), std::string::npos);
 }
 
+// DLTdv8 exports 1-based, y-up pixels; the defaults read 0-based, y-down ones (track.h).
+TEST(TrackReader, XyptsOriginAndYDirection) {
+  TrackReadOptions o;
+  o.fps = 60;
+  o.m_per_px = 1e-3;
+  const std::string text = "pt1_cam1_X,pt1_cam1_Y\n10,20\n11,25\n";
+  auto down0 = TrackFromText(text, o);
+  ASSERT_TRUE(down0.ok()) << Message(down0.status());
+  o.xypts_origin_px = 1;
+  auto down1 = TrackFromText(text, o);
+  ASSERT_TRUE(down1.ok());
+  for (std::size_t i = 0; i < 2; ++i) {  // origin 1: one pixel less from the first pixel centre
+    EXPECT_NEAR(down1->x_m[i], down0->x_m[i] - 1e-3, 1e-15);
+    EXPECT_NEAR(down1->y_up_m[i], down0->y_up_m[i] + 1e-3, 1e-15);  // y down: up = -(y - 1)
+  }
+  o.xypts_origin_px = 0;
+  o.xypts_y_up = true;
+  auto up = TrackFromText(text, o);
+  ASSERT_TRUE(up.ok());
+  EXPECT_NEAR(up->y_up_m[1], 0.025, 1e-15);
+  EXPECT_NEAR(up->x_m[1], down0->x_m[1], 1e-15);
+  // The flip reverses the vertical displacement: +5 px in the file is up, not down.
+  EXPECT_NEAR(up->y_up_m[1] - up->y_up_m[0], -(down0->y_up_m[1] - down0->y_up_m[0]), 1e-15);
+  o.xypts_origin_px = 2;
+  EXPECT_NE(Message(o.Validate()).find("xypts_origin_px: expected an integer in [0, 1], got 2"),
+            std::string::npos)
+      << Message(o.Validate());
+}
+
 TEST(TrackReader, FgcTrackUsesTagAndMetricColumns) {
   const std::string text =
       "frame,time_s,tag_id,cx_px,cy_px,tx_mm,ty_mm,tz_mm,reproj_px\n"

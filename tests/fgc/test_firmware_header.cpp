@@ -21,7 +21,6 @@
 namespace fs = std::filesystem;
 using fgc::cli_test::ReadFileText;
 
-
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -112,7 +111,8 @@ std::string ProbeProgram(const std::vector<double>& times) {
      << "  for (i = 0; i < sizeof kTimes / sizeof kTimes[0]; ++i) {\n"
      << "    const int k = fgc_offsets_at(kTimes[i], out);\n"
      << "    printf(\"%d\", k);\n"
-     << "    for (j = 0; j < FGC_NUM_LEGS * FGC_NUM_JOINTS; ++j) printf(\" %.9g\", out[j] * SCALE);\n"
+     << "    for (j = 0; j < FGC_NUM_LEGS * FGC_NUM_JOINTS; ++j) printf(\" %.9g\", out[j] * "
+        "SCALE);\n"
      << "    printf(\"\\n\");\n  }\n  return 0;\n}\n";
   return os.str();
 }
@@ -131,7 +131,8 @@ void CheckCase(const Case& c) {
   const std::string common = "compensate --robot " + Q(robot) + " " + c.flags;
   auto r = fgc::cli_test::Run(common + " --out " + Q(d / "t.csv"));
   ASSERT_EQ(r.code, 0) << r.all();
-  r = fgc::cli_test::Run(common + " --format c-header " + c.header_flags + " --out " + Q(d / "table.h"));
+  r = fgc::cli_test::Run(common + " --format c-header " + c.header_flags + " --out " +
+                         Q(d / "table.h"));
   ASSERT_EQ(r.code, 0) << r.all();
   const CsvTable table = ReadTable(ReadFileText(d / "t.csv"));
   const bool degrees = c.header_flags.find("--header-degrees") != std::string::npos;
@@ -150,8 +151,8 @@ void CheckCase(const Case& c) {
   for (const auto& [lang, cc] : compilers) {
     SCOPED_TRACE(lang);
     const fs::path exe = d / ("probe_" + std::string(lang == "C99" ? "c" : "cpp"));
-    std::string out = Shell(cc + " -I" + Q(d) + " " + Q(d / "probe.c") + " -o " + Q(exe) + " -lm",
-                            &code);
+    std::string out =
+        Shell(cc + " -I" + Q(d) + " " + Q(d / "probe.c") + " -o " + Q(exe) + " -lm", &code);
     ASSERT_EQ(code, 0) << out << "\n" << ReadFileText(d / "table.h");
     out = Shell(Q(exe), &code);
     ASSERT_EQ(code, 0) << out;
@@ -213,8 +214,8 @@ TEST(FirmwareHeader, OnlineReplayTable) {
 TEST(FirmwareHeader, HeaderFlagsNeedTheCHeaderFormat) {
   const fgc::cli_test::ScratchDir scratch("fw_flags");
   for (const char* flag : {"--header-int16", "--header-degrees"}) {
-    const auto r = fgc::cli_test::Run(std::string("compensate --gait ambling --period 8 ") + flag + " --out " +
-                       Q(scratch.path() / "t.csv"));
+    const auto r = fgc::cli_test::Run(std::string("compensate --gait ambling --period 8 ") + flag +
+                                      " --out " + Q(scratch.path() / "t.csv"));
     EXPECT_EQ(r.code, 2) << r.all();
     EXPECT_NE(r.err.find(std::string(flag) + ": only with --format c-header"), std::string::npos)
         << r.err;

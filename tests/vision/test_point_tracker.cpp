@@ -196,6 +196,31 @@ TEST(PointTracker, XyptsLayoutIsDltdv) {
   EXPECT_TRUE(std::isnan(*table->Number(0, *table->Require("pt2_cam1_X"), true)));
 }
 
+// DLTdv8's own convention: 1-based, y up from the bottom row (image height 100: the top row
+// y_opencv = 0 becomes 100, the bottom row 99 becomes 1). The default is OpenCV's, unchanged.
+TEST(PointTracker, XyptsOriginAndYDirection) {
+  PointTracks t;
+  t.samples.assign(1, std::vector<PointSample>(2));
+  t.samples[0][0] = {10.5, 0.0, TrackState::kSeed, 1, 0};
+  t.samples[0][1] = {11.0, 99.0, TrackState::kAnchored, 0.9f, 0.1f};
+  const std::string head = "pt1_cam1_X,pt1_cam1_Y\n";
+  EXPECT_EQ(FormatXyptsCsv(t, true, {}), head + "10.500000,0.000000\n11.000000,99.000000\n");
+  XyptsConvention c;
+  c.origin_px = 1;
+  EXPECT_EQ(FormatXyptsCsv(t, true, c), head + "11.500000,1.000000\n12.000000,100.000000\n");
+  c.y_up = true;
+  c.image_height_px = 100;
+  EXPECT_EQ(FormatXyptsCsv(t, true, c), head + "11.500000,100.000000\n12.000000,1.000000\n");
+  c.origin_px = 0;
+  EXPECT_EQ(FormatXyptsCsv(t, true, c), head + "10.500000,99.000000\n11.000000,0.000000\n");
+  c.image_height_px = 0;
+  const util::Status st = WriteXyptsCsv(::testing::TempDir() + "/never.csv", t, true, c);
+  EXPECT_NE(st.message().find("image_height_px: expected an image height > 0 px"),
+            std::string::npos)
+      << st.message();
+  EXPECT_THROW(FormatXyptsCsv(t, true, c), std::logic_error);
+}
+
 TEST(PointTracker, BadSeedsAreClearErrors) {
   TexturedTargetClip clip(SmallClip());
   std::vector<cv::Mat> frames = Render(clip, 5);

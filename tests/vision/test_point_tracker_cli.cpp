@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -70,6 +71,39 @@ class TrackPointsCli : public ::testing::Test {
 fs::path TrackPointsCli::dir_;
 std::string TrackPointsCli::video_;
 TexturedTargetClip* TrackPointsCli::clip_ = nullptr;
+
+// --dltdv-origin 1 --y-up: x + 1, y = (240 - 1 - y_opencv) + 1 against the default file of the
+// same run; the printed JSON records the convention.
+TEST_F(TrackPointsCli, DltdvOriginAndYUp) {
+  const std::string plain = (dir_ / "plain.csv").string(), dlt = (dir_ / "dlt.csv").string();
+  CliResult r = Fgc("track-points " + video_ + " --seed 5:150:110 --out " + plain, dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Fgc("track-points " + video_ + " --seed 5:150:110 --dltdv-origin 1 --y-up --out " + dlt,
+          dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream js(dir_ / "stdout.txt");
+  const std::string json((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"dltdv_origin\": 1"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"y_axis\": \"up\""), std::string::npos) << json;
+  auto a = util::ReadCsv(plain), b = util::ReadCsv(dlt);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->rows.size(), b->rows.size());
+  int compared = 0;
+  for (std::size_t k = 0; k < a->rows.size(); ++k) {
+    const double x = *a->Number(k, 0, true), y = *a->Number(k, 1, true);
+    if (!std::isfinite(x)) continue;
+    EXPECT_NEAR(*b->Number(k, 0, true), x + 1, 1e-6) << "frame " << k;
+    EXPECT_NEAR(*b->Number(k, 1, true), 240 - y, 1e-6) << "frame " << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 30);
+  r = Fgc("track-points " + video_ + " --seed 5:150:110 --dltdv-origin 2 --out " + plain, dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--dltdv-origin: expected an integer in [0, 1], got 2"), std::string::npos)
+      << r.err;
+  r = Fgc("track-points " + video_ + " --seed 5:150:110 --y-up --y-down --out " + plain, dir_);
+  EXPECT_EQ(r.code, 2) << r.err;
+}
 
 TEST_F(TrackPointsCli, WritesXyptsAndOverlay) {
   const cv::Point2d p5 = clip_->TruePoint(5);
