@@ -15,6 +15,7 @@ add_library(fgc_util
   version.cpp
   provenance.cpp
   runtime_paths.cpp
+  sha256.cpp
 )
 fgc_library(fgc_util util)
 target_include_directories(fgc_util PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

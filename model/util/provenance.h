@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fgc/util/sha256.h"
 #include "fgc/util/status.h"
 
 namespace fgc::util {
@@ -30,12 +31,6 @@ struct Provenance {
 
   bool empty() const { return tool_version.empty(); }
 };
-
-// SHA-256 (FIPS 180-4) of bytes, 64 lower-case hex digits.
-std::string Sha256Hex(std::string_view bytes);
-
-// SHA-256 of a file's contents, read in 1 MiB blocks (IoError naming the file on failure).
-Expected<std::string> Sha256OfFile(const std::string& path, std::uint64_t* size_bytes = nullptr);
 
 // The version and revision of this build, the command line, no inputs yet.
 Provenance CurrentProvenance(const std::vector<std::string>& command_line);
