@@ -10,6 +10,8 @@
 #include "fgc/force_distribution.h"
 #include "fgc/gait.h"
 #include "fgc/python/common.h"
+#include "fgc/util/sha256.h"
+#include "fgc/util/version.h"
 
 namespace fgc::python {
 namespace {
@@ -305,7 +307,21 @@ void BindFgc(py::module_& m) {
            "q_rigid_rad, q_cmd_rad (S, n, m; rad), force_N, foot_rigid_m, foot_cmd_m (S, n, 3).")
       .def("csv", &CompensationTableCsv, "The `fgc compensate --format csv` text.")
       .def("json", &CompensationTableJson, "The `fgc compensate --format json` text.")
-      .def("c_header", &CompensationTableCHeader, "The `fgc compensate --format c-header` text.");
+      .def(
+          "c_header",
+          [](const CompensationTable& t, bool int16, bool degrees, const std::string& robot_file) {
+            CHeaderOptions o;
+            o.int16 = int16;
+            o.degrees = degrees;
+            if (!robot_file.empty()) {
+              o.robot_file_sha256 = Value(util::Sha256OfFile(robot_file));
+              o.tool_version = util::ToolVersion();
+            }
+            return Value(CompensationTableCHeader(t, o));
+          },
+          py::arg("int16") = false, py::arg("degrees") = false, py::arg("robot_file") = "",
+          "The `fgc compensate --format c-header` text (--header-int16, --header-degrees; with "
+          "robot_file, its SHA-256 and the tool version as macros).");
   m.def(
       "build_compensation_table",
       [](const model::RobotModel& robot, const PyGait& gait,
