@@ -27,6 +27,7 @@
 #include "fgc/calib/sag_prediction.h"
 #include "fgc/calib/solver_options.h"
 #include "fgc/model/leg_kinematics.h"
+#include "fgc/util/csv.h"
 #include "fgc/util/options_check.h"
 #include "fgc/util/units.h"
 
@@ -1034,6 +1035,33 @@ util::Expected<IdentifyResult> Identify(const model::RobotModel& initial, const 
   out.summary.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+util::Status CheckIdentifiable(const std::string& experiment_path, const Experiment& ex,
+                               const IdentifyOptions& opt, const IdentifyResult& res) {
+  std::string names;
+  double worst = 0;
+  for (const ParameterEstimate& p : res.parameters)
+    if (!p.fixed && !p.identifiable && !p.has_prior) {
+      names += (names.empty() ? "" : ", ") + p.name;
+      worst = std::max(worst, p.data_rel_std);
+    }
+  if (names.empty()) return util::Status::Ok();
+  const FitQuality& q = res.fit_quality;
+  // Blame the experiment only when the Jacobian, not the model, is at fault.
+  const std::string cause =
+      q.ok ? "expected loads in several directions and configurations (all parallel?), see "
+             "fgc plan-experiment"
+           : "the model does not explain the measurements either (chi2/dof " +
+                 util::FormatDouble(q.chi2_per_dof, 3) + " > " +
+                 util::FormatDouble(opt.max_chi2_per_dof, 3) + ")" +
+                 (q.diagnosis.empty() ? std::string() : ": " + q.diagnosis);
+  return util::InvalidArgument(experiment_path + ": fitted parameters not identifiable from the " +
+                               std::to_string(ex.cases.size() + ex.sag_cases.size()) +
+                               " cases: " + names + " (relative std from the data up to " +
+                               util::FormatDouble(worst, 3) + " > " +
+                               util::FormatDouble(opt.identifiable_max_rel_std, 3) + "); " + cause +
+                               "; --allow-unidentifiable writes the fit anyway");
 }
 
 }  // namespace fgc::calib

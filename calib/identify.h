@@ -197,4 +197,10 @@ namespace detail {
 void QuietCeresLogging();
 }  // namespace detail
 
+// InvalidArgument naming the fitted parameters that are neither identifiable from the data nor
+// held by a prior (the CLI and the Python binding refuse to write such a fit unless asked:
+// `--allow-unidentifiable`), with the cause: a poor experiment, or a model that does not fit.
+util::Status CheckIdentifiable(const std::string& experiment_path, const Experiment& experiment,
+                               const IdentifyOptions& options, const IdentifyResult& result);
+
 }  // namespace fgc::calib

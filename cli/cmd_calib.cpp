@@ -96,34 +96,6 @@ void MeasureVideoCases(const std::string& body_pose, calib::Experiment* ex) {
   util::ThrowIfError(calib::MeasureFromTracks(vm, ex));
 }
 
-// util::Error (nothing written) when fitted parameters without a prior are not identifiable;
-// a parameter with a prior gets its value from the prior (reported, not an error).
-void ThrowIfUnidentifiable(const std::string& experiment_path, const calib::Experiment& ex,
-                           const calib::IdentifyOptions& opt, const calib::IdentifyResult& res) {
-  std::string names;
-  double worst = 0;
-  for (const calib::ParameterEstimate& p : res.parameters)
-    if (!p.fixed && !p.identifiable && !p.has_prior) {
-      names += (names.empty() ? "" : ", ") + p.name;
-      worst = std::max(worst, p.data_rel_std);
-    }
-  if (names.empty()) return;
-  const calib::FitQuality& q = res.fit_quality;
-  // Blame the experiment only when the Jacobian, not the model, is at fault.
-  const std::string cause =
-      q.ok ? "expected loads in several directions and configurations (all parallel?), see "
-             "fgc plan-experiment"
-           : "the model does not explain the measurements either (chi2/dof " +
-                 util::FormatDouble(q.chi2_per_dof, 3) + " > " +
-                 util::FormatDouble(opt.max_chi2_per_dof, 3) + ")" +
-                 (q.diagnosis.empty() ? std::string() : ": " + q.diagnosis);
-  throw util::Error(experiment_path + ": fitted parameters not identifiable from the " +
-                    std::to_string(ex.cases.size() + ex.sag_cases.size()) + " cases: " + names +
-                    " (relative std from the data up to " + util::FormatDouble(worst, 3) + " > " +
-                    util::FormatDouble(opt.identifiable_max_rel_std, 3) + "); " + cause +
-                    "; --allow-unidentifiable writes the fit anyway");
-}
-
 // --report: report.json, the CSV tables and the figure, into the staged folder.
 void WriteCalibrateReport(const std::string& report, const std::string& report_dir,
                           const calib::IdentifyResult& res, const calib::Experiment& ex,
@@ -178,7 +150,8 @@ int RunCalibrate(const CalibrateArgs& a) {
   if (!truth_path.empty()) truth = std::make_unique<model::RobotModel>(LoadRobotFile(truth_path));
 
   calib::IdentifyResult res = util::ValueOrThrow(calib::Identify(robot, ex, opt, truth.get()));
-  if (!a.allow_unidentifiable) ThrowIfUnidentifiable(a.experiment, ex, opt, res);
+  if (!a.allow_unidentifiable)
+    util::ThrowIfError(calib::CheckIdentifiable(a.experiment, ex, opt, res));
   outputs.ThrowIfError(model::SaveRobot(res.fitted, out_tmp, RunProvenance()));
   if (!a.report.empty()) WriteCalibrateReport(a.report, report_dir, res, ex, opt, outputs);
   outputs.Commit();

@@ -34,33 +34,6 @@ std::optional<model::RobotModel> RobotArg(const py::object& r, const std::string
   return Value(model::LoadRobot(path));
 }
 
-// The CLI's refusal to write an unidentifiable fit (cli/cmd_calib.cpp ThrowIfUnidentifiable; the
-// same message, with the CLI's flag named, so that scripts and the CLI agree).
-void CheckIdentifiable(const std::string& experiment_path, const calib::Experiment& ex,
-                       const calib::IdentifyOptions& opt, const calib::IdentifyResult& res) {
-  std::string names;
-  double worst = 0;
-  for (const calib::ParameterEstimate& p : res.parameters)
-    if (!p.fixed && !p.identifiable && !p.has_prior) {
-      names += (names.empty() ? "" : ", ") + p.name;
-      worst = std::max(worst, p.data_rel_std);
-    }
-  if (names.empty()) return;
-  const calib::FitQuality& q = res.fit_quality;
-  const std::string cause =
-      q.ok ? "expected loads in several directions and configurations (all parallel?), see "
-             "fgc plan-experiment"
-           : "the model does not explain the measurements either (chi2/dof " +
-                 util::FormatDouble(q.chi2_per_dof, 3) + " > " +
-                 util::FormatDouble(opt.max_chi2_per_dof, 3) + ")" +
-                 (q.diagnosis.empty() ? std::string() : ": " + q.diagnosis);
-  throw util::Error(experiment_path + ": fitted parameters not identifiable from the " +
-                    std::to_string(ex.cases.size() + ex.sag_cases.size()) + " cases: " + names +
-                    " (relative std from the data up to " + util::FormatDouble(worst, 3) + " > " +
-                    util::FormatDouble(opt.identifiable_max_rel_std, 3) + "); " + cause +
-                    "; --allow-unidentifiable writes the fit anyway");
-}
-
 py::tuple Calibrate(const py::object& experiment, const py::object& robot, const py::object& truth,
                     const calib::IdentifyOptions& options, const std::string& body_pose,
                     bool allow_unidentifiable) {
@@ -82,7 +55,7 @@ py::tuple Calibrate(const py::object& experiment, const py::object& robot, const
     return calib::Identify(initial, ex, options, truth_robot ? &*truth_robot : nullptr);
   }();
   calib::IdentifyResult r = Value(std::move(res));
-  if (!allow_unidentifiable) CheckIdentifiable(ex.source_path, ex, options, r);
+  if (!allow_unidentifiable) Check(calib::CheckIdentifiable(ex.source_path, ex, options, r));
   py::object report = JsonToPy(calib::ReportJson(r, ex, options));
   return py::make_tuple(std::make_shared<model::RobotModel>(std::move(r.fitted)), report);
 }
