@@ -7,7 +7,9 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python 3.8 COMPONENTS Interpreter Development.Module QUIET)
 set(fgc_python_default OFF)
-if(Python_FOUND)
+# Not in the sanitizer and fuzzing builds: an ASan-instrumented module cannot load into Debian's
+# uninstrumented python3 (the ASan runtime must come first), and those builds test the C++.
+if(Python_FOUND AND NOT FGC_SANITIZE AND NOT FGC_BUILD_FUZZERS)
   find_package(pybind11 2.6 CONFIG QUIET)
   if(pybind11_FOUND)
     set(fgc_python_default ON)
