@@ -107,16 +107,16 @@ void OnlineCompensator::PredictWarmStart(int leg) {
   if (predict)
     predict = (st.q_actual_rad - prev.q_actual_rad).cwiseAbs().maxCoeff() <= kMaxChange &&
               (st.deflection_m - prev.deflection_m).cwiseAbs().maxCoeff() <= kMaxChange;
-  for (int k = 0; k < st.q_actual_rad.size(); ++k) {
-    const double now = st.q_actual_rad[k];
-    if (predict) st.q_actual_rad[k] = 2.0 * now - prev.q_actual_rad[k];
-    prev.q_actual_rad[k] = now;
-  }
-  for (int k = 0; k < st.deflection_m.size(); ++k) {
-    const double now = st.deflection_m[k];
-    if (predict) st.deflection_m[k] = 2.0 * now - prev.deflection_m[k];
-    prev.deflection_m[k] = now;
-  }
+  // start <- 2 now - prev (when predicting), prev <- now.
+  auto step = [predict](auto& start, auto& previous) {
+    for (int k = 0; k < start.size(); ++k) {
+      const double now = start[k];
+      if (predict) start[k] = 2.0 * now - previous[k];
+      previous[k] = now;
+    }
+  };
+  step(st.q_actual_rad, prev.q_actual_rad);
+  step(st.deflection_m, prev.deflection_m);
 }
 
 CompensatorSummary OnlineCompensator::Update(const StanceSet& stance,

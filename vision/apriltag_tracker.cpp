@@ -130,12 +130,12 @@ std::vector<TagDetection> AprilTagTracker::SearchLost(const cv::Mat& grey,
   }
   frames_to_lost_search_ = options_.lost_search_interval - 1;
   ++stats_.lost_searches;
-  std::vector<TagDetection> coarse;
+  std::vector<TagDetection> missing;  // from the coarse detector when there is one
   for (TagDetection& d : (coarse_detector_ ? *coarse_detector_ : detector_).Detect(grey))
-    if (!found.count(d.id)) coarse.push_back(std::move(d));
-  if (coarse.empty() || !coarse_detector_) return coarse;
+    if (!found.count(d.id)) missing.push_back(std::move(d));
+  if (missing.empty() || !coarse_detector_) return missing;
   // The same detector as every other frame in the regions found: the same precision.
-  std::vector<TagDetection> fine = DetectRois(grey, coarse);
+  std::vector<TagDetection> fine = DetectRois(grey, missing);
   std::vector<TagDetection> out;
   for (TagDetection& d : fine)
     if (!found.count(d.id)) out.push_back(std::move(d));
