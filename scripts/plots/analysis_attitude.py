@@ -8,10 +8,9 @@ import json
 import os
 import sys
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import fgc_style as st
+import matplotlib.pyplot as plt
+import numpy as np
 
 AXES = ['roll', 'pitch', 'yaw']
 COLORS = {'fgc': '#1f77b4', 'no_fgc': '#d62728'}
@@ -19,9 +18,7 @@ LABELS = {'fgc': 'FGC', 'no_fgc': 'No FGC'}
 
 
 def save(fig, path):
-    tmp = path + '.tmp.png'  # never leave a half-written PNG under the final name
-    fig.savefig(tmp, dpi=130)
-    os.replace(tmp, path)
+    st.save(fig, path)
     plt.close(fig)
 
 
@@ -40,8 +37,7 @@ def main(d):
     files = sorted(res['files'], key=lambda n: (res['files'][n]['group'] != 'no_fgc', n))
 
     # Fig. 6c
-    fig, axs = plt.subplots(3, len(files), figsize=(5.5 * len(files), 7), squeeze=False,
-                            sharey='row')
+    fig, axs = st.figure(3, len(files), height_mm=125, sharex='col', sharey='row')
     for j, name in enumerate(files):
         info, s = res['files'][name], series[name]
         grp = info['group']
@@ -64,21 +60,19 @@ def main(d):
             if j == 0:
                 ax.set_ylabel('%s (deg)' % a + ('\n(detrended)' if a == 'yaw' else ''))
             if i == 0:
-                ax.set_title('%s: %s\nT = %.2f s, %d cycles, end: %s' %
+                ax.set_title('%s: %s\nT = %.2f s, %d cycles\nend: %s' %
                              (LABELS[grp], name, info['period_s'], info['cycles'],
-                              info['end_reason']), fontsize=9)
+                              st.pretty(info['end_reason'])))
             if i == 2:
                 ax.set_xlabel('time from gait onset (s)')
-    fig.suptitle('Attitude vs time (black: cycle boundaries, orange: gait end, dotted: mean '
-                 'max/min)', fontsize=10)
-    fig.tight_layout()
+    fig.suptitle('black: cycle boundaries, orange: gait end,\ndotted: mean max/min')
     save(fig, os.path.join(d, 'attitude_time.png'))
 
     # Fig. 6d
     groups = [g for g in ['no_fgc', 'fgc'] if g in res['groups']]
-    fig, axs = plt.subplots(1, 3, figsize=(11, 4))
+    fig, axs = st.figure(3, 1, height_mm=130, sharex=True)
     for i, a in enumerate(AXES):
-        ax = axs[i]
+        ax = axs[i][0]
         data = []
         for g in groups:
             vals = np.concatenate([series[n][a][series[n]['cycle'] >= 0]
@@ -90,25 +84,20 @@ def main(d):
             body.set_facecolor(COLORS[g])
             body.set_alpha(0.45)
         for p, g, v in zip(pos, groups, data):
-            st = res['groups'][g][a]
-            ax.plot(p, np.mean(v), 's', color='k', ms=5)
-            ax.hlines([st['mean_max_deg'], st['mean_min_deg']], p - 0.3, p + 0.3,
-                      colors=COLORS[g], lw=2)
-            ax.text(p + 0.32, st['mean_max_deg'], '%.2f' % st['mean_max_deg'], va='center',
-                    fontsize=8)
-            ax.text(p + 0.32, st['mean_min_deg'], '%.2f' % st['mean_min_deg'], va='center',
-                    fontsize=8)
+            gs = res['groups'][g][a]
+            ax.plot(p, np.mean(v), 's', color='k', ms=3)
+            ax.hlines([gs['mean_max_deg'], gs['mean_min_deg']], p - 0.3, p + 0.3,
+                      colors=COLORS[g], lw=1.5)
         ax.set_xticks(pos)
         ax.set_xticklabels([LABELS[g] for g in groups])
-        ax.set_title(a + (' (detrended)' if a == 'yaw' else ''))
-        ax.set_ylabel('deg')
-        ax.grid(alpha=0.3, axis='y')
+        ax.set_ylabel(a + (', detrended' if a == 'yaw' else '') + ' (deg)')
+        if i == 2:
+            ax.set_xlabel('group (unitless)')
+        ax.grid(True, axis='y')
     r = res['ratios']
     if r.get('roll_p2p') is not None:
-        fig.suptitle('Attitude over the analysed cycles (bars: mean max / mean min, square: mean)'
-                     '\nNo FGC / FGC peak-to-peak: roll %.2fx, pitch %.2fx, yaw %.2fx' %
-                     (r['roll_p2p'], r['pitch_p2p'], r['yaw_p2p']), fontsize=10)
-    fig.tight_layout()
+        fig.suptitle('bars: mean max / min, square: mean\nNo FGC / FGC p-p: roll %.2fx, '
+                     'pitch %.2fx, yaw %.2fx' % (r['roll_p2p'], r['pitch_p2p'], r['yaw_p2p']))
     save(fig, os.path.join(d, 'attitude_violin.png'))
 
 

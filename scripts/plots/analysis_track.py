@@ -8,10 +8,8 @@ import json
 import os
 import sys
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import fgc_style as st
+import numpy as np
 
 COLORS = {'fgc': '#1f77b4', 'no_fgc': '#d62728'}
 LABELS = {'fgc': 'FGC', 'no_fgc': 'No FGC'}
@@ -38,37 +36,36 @@ def main(d):
             b['vs'].append(float(r['vertical_std_mm']))
             b['n'] = int(r['cycles'])
     T = res['method']['period_s']
-    fig, axs = plt.subplots(2, 2, figsize=(11, 6.5))
+    fig, axs = st.figure(4, 1, height_mm=190)
+    axs = axs[:, 0]
     for name, s in series.items():
         g, t = s['group'], np.array(s['t'])
         info = res['files'][name]
-        lab = '%s: %s (%.2f mm/s)' % (LABELS[g], name, info['speed_mm_s'])
-        axs[0][0].plot(t, s['fw'], color=COLORS[g], lw=0.9, label=lab)
-        axs[1][0].plot(t, s['v'], color=COLORS[g], lw=0.8,
-                       label='%s: spread %.1f mm (5-95 %%)' % (LABELS[g], info['vertical_spread_mm']))
+        axs[0].plot(t, s['fw'], color=COLORS[g], lw=0.9,
+                    label='%s: %s (%.2f mm/s)' % (LABELS[g], name, info['speed_mm_s']))
+        axs[1].plot(t, s['v'], color=COLORS[g], lw=0.8,
+                    label='%s: spread %.1f mm (5-95 %%)' % (LABELS[g], info['vertical_spread_mm']))
         for k in range(info['cycles'] + 1):
-            for ax in (axs[0][0], axs[1][0]):
-                ax.axvline(k * T, color=COLORS[g], lw=0.4, alpha=0.5)
+            for ax in (axs[0], axs[1]):
+                ax.axvline(k * T, color=COLORS[g], lw=0.3, alpha=0.5)
     for g, b in bands.items():
         p = np.array(b['p'])
-        for ax, m, sd in ((axs[0][1], b['fm'], b['fs']), (axs[1][1], b['vm'], b['vs'])):
+        for ax, m, sd in ((axs[2], b['fm'], b['fs']), (axs[3], b['vm'], b['vs'])):
             m, sd = np.array(m), np.array(sd)
-            ax.plot(p, m, color=COLORS[g], label='%s (%d cycles)' % (LABELS[g], b['n']))
-            ax.fill_between(p, m - sd, m + sd, color=COLORS[g], alpha=0.25)
-    axs[0][0].set_ylabel('horizontal (forward) displacement (mm)')
-    axs[1][0].set_ylabel('vertical displacement, detrended,\npositive up (mm)')
-    axs[1][0].set_xlabel('time from run start (s)')
-    axs[1][1].set_xlabel('time within cycle (s), T = %.2f s' % T)
-    axs[0][0].set_title('whole valid run (thin lines: cycle boundaries)', fontsize=10)
-    axs[0][1].set_title('per-cycle mean ± std over all cycles of the group', fontsize=10)
-    for row in axs:
-        for ax in row:
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
-    fig.tight_layout()
-    out = os.path.join(d, 'track_displacement.png')
-    fig.savefig(out + '.tmp.png', dpi=130)
-    os.replace(out + '.tmp.png', out)
+            ax.plot(p, m, color=COLORS[g], label='%s: mean ± std, %d cycles' % (LABELS[g], b['n']))
+            ax.fill_between(p, m - sd, m + sd, color=COLORS[g], alpha=0.25, lw=0)
+    axs[0].set_ylabel('forward displacement (mm)')
+    axs[1].set_ylabel('vertical, detrended,\npositive up (mm)')
+    axs[2].set_ylabel('forward, per cycle (mm)')
+    axs[3].set_ylabel('vertical, per cycle (mm)')
+    for ax in axs[:2]:
+        ax.set_xlabel('time from run start (s); thin lines: cycle boundaries')
+    for ax in axs[2:]:
+        ax.set_xlabel('time within cycle (s), T = %.2f s' % T)
+    for ax in axs:
+        ax.grid(True)
+        st.legend(ax, ncol=1)
+    st.save(fig, os.path.join(d, 'track_displacement.png'))
 
 
 if __name__ == '__main__':

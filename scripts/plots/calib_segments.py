@@ -6,10 +6,7 @@ Usage: calib_segments.py tracks.csv segments.csv out.png FOOT_ID [REF_ID]"""
 import csv
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import fgc_style as st
 
 
 def main():
@@ -33,23 +30,25 @@ def main():
         ys.append(y)
     with open(segments, newline="") as f:
         segs = list(csv.DictReader(f))
-    fig, ax = plt.subplots(2, 1, figsize=(11, 5.5), sharex=True)
+    fig, axs = st.figure(2, 1, height_mm=95, sharex=True)
+    ax = axs[:, 0]
     for a, v, name in ((ax[0], xs, "x"), (ax[1], ys, "y")):
-        a.plot(frames, v, ".-", ms=2, lw=0.7, color="k")
-        a.set_ylabel(f"foot {name} [px]" + (f" (minus tag {ref})" if ref is not None else ""))
-        a.grid(alpha=0.3)
+        a.plot(frames, v, ".-", ms=1.5, lw=0.6, color="k")
+        a.set_ylabel(f"foot tag {name} (px)" + (f"\nminus tag {ref}" if ref is not None else ""))
+        a.grid(True)
         for s in segs:
             lo, hi = int(s["first_frame"]), int(s["last_frame"])
             color = "tab:blue" if s["role"] == "unloaded" else "tab:orange"
             a.axvspan(lo - 0.5, hi + 0.5, color=color, alpha=0.25, lw=0)
-    for s in segs:
-        if s["role"] == "loaded":
-            ax[0].annotate(s["case"], (int(s["first_frame"]), 1.0), xycoords=("data", "axes fraction"),
-                           fontsize=6, ha="left", va="bottom", rotation=90)
-    ax[1].set_xlabel("frame")
-    ax[0].set_title(f"{len(segs)} steady segments: blue unloaded, orange loaded", fontsize=10, pad=18)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    # The case of each loaded segment as a tick label above the top panel (outside the data).
+    loaded = [s for s in segs if s["role"] == "loaded"]
+    top = ax[0].secondary_xaxis("top")
+    top.set_xticks([(int(s["first_frame"]) + int(s["last_frame"])) / 2 for s in loaded],
+                   [s["case"] for s in loaded], rotation=90)
+    top.tick_params(length=0)
+    ax[1].set_xlabel("video frame (unitless)")
+    fig.suptitle(f"{len(segs)} steady segments: blue unloaded,\norange loaded (case above)")
+    st.save(fig, out)
 
 
 if __name__ == "__main__":

@@ -1,13 +1,12 @@
 #!/usr/bin/env python3
 """Predicted body roll, pitch and CoM height over a gait cycle, with and
-without FGC, from the CSV written by `fgc simulate`.
+without FGC, from the CSV written by `fgc simulate`. Grey bands: phases with a
+swing leg, named above the top panel; p-p: peak-to-peak without -> with FGC.
 Usage: fgc_simulate.py fgc_simulate.csv out.png"""
 import csv
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+import fgc_style as st
 
 
 def main():
@@ -18,28 +17,43 @@ def main():
             for k, v in row.items():
                 cols.setdefault(k, []).append(v)
     t = [float(v) for v in cols["t_s"]]
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.5), sharex=True)
+    fig, axes = st.figure(3, 1, height_mm=120, sharex=True)
+    axes = axes[:, 0]
     specs = [("roll", "deg", "roll (deg)"), ("pitch", "deg", "pitch (deg)"),
              ("com_dz", "mm", "CoM height change (mm)")]
     for ax, (name, unit, label) in zip(axes, specs):
-        for tag, style, legend in (("nofgc", "-", "No FGC"), ("fgc", "-", "FGC")):
+        p2p = []
+        for tag, legend in (("nofgc", "No FGC"), ("fgc", "FGC")):
             y = [float(v) for v in cols[f"{name}_{tag}_{unit}"]]
-            p2p = max(y) - min(y)
-            ax.plot(t, y, style, label=f"{legend} (p-p {p2p:.3g} {unit})")
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="best", fontsize=8)
-    # Shade the phases with a swing leg (stance lists with fewer legs).
-    stance = cols["stance"]
-    full = max(len(s.split(",")) for s in stance)
+            ax.plot(t, y, "-", label=legend)
+            p2p.append(f"{max(y) - min(y):.3g}")
+        ax.set_ylabel(f"{label}\np-p {p2p[0]} → {p2p[1]}")
+        ax.grid(True)
+    st.figure_legend(fig, axes[0], ncol=2)
+    # Shade the phases with a swing leg (stance lists with fewer legs) and name that leg.
+    stance = [s.split(",") for s in cols["stance"]]
+    legs = []
+    for s in stance:
+        legs += [leg for leg in s if leg not in legs]
+    bands = []  # [start, end, swinging legs]
     for i in range(len(t) - 1):
-        if len(stance[i].split(",")) < full:
-            for ax in axes:
-                ax.axvspan(t[i], t[i + 1], color="0.9", lw=0)
-    axes[-1].set_xlabel("time in cycle (s); grey = a leg swings")
-    axes[0].set_title("Predicted body attitude (whole-robot sag model)")
-    fig.tight_layout()
-    fig.savefig(dst, dpi=120)
+        swing = ",".join(leg for leg in legs if leg not in stance[i])
+        if not swing:
+            continue
+        if bands and bands[-1][2] == swing and bands[-1][1] == t[i]:
+            bands[-1][1] = t[i + 1]
+        else:
+            bands.append([t[i], t[i + 1], swing])
+    for lo, hi, swing in bands:
+        for ax in axes:
+            ax.axvspan(lo, hi, color="0.9", lw=0)
+    # The swinging leg of each band as a tick label above the top panel (outside the data).
+    top = axes[0].secondary_xaxis("top")
+    top.set_xticks([(lo + hi) / 2 for lo, hi, _ in bands], [swing for _, _, swing in bands])
+    top.tick_params(length=0)
+    top.set_xlabel("swing leg (grey bands)")
+    axes[-1].set_xlabel("time in cycle (s)")
+    st.save(fig, dst)
 
 
 if __name__ == "__main__":

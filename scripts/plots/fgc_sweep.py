@@ -1,13 +1,11 @@
 #!/usr/bin/env python3
 """Analogue of the paper's Fig. comp(b): z-compensation of the stance legs vs
-D_m for several S, from the CSV written by `fgc sweep`.
+D_m for several S, from the CSV written by `fgc sweep` (one panel per leg).
 Usage: fgc_sweep.py fgc_sweep.csv out.png"""
 import csv
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+import fgc_style as st
 
 
 def main():
@@ -20,21 +18,18 @@ def main():
             data[key][0].append(float(row["D_m_mm"]))
             data[key][1].append(float(row["dz_mm"]))
     legs = sorted({k[0] for k in data})
-    fig, axes = plt.subplots(1, len(legs), figsize=(4 * len(legs), 3.8), sharey=True)
-    if len(legs) == 1:
-        axes = [axes]
-    for ax, leg in zip(axes, legs):
+    fig, axes = st.figure(len(legs), 1, height_mm=20 + 32 * len(legs), sharex=True, sharey=True)
+    flat = list(axes.flat)
+    for ax, leg in zip(flat, legs):
         for (lg, s), (x, y) in sorted(data.items()):
             if lg == leg:
-                ax.plot(x, y, label=f"s = {s:g}")
-        ax.set_title(f"{leg}")
-        ax.set_xlabel("D_m (mm)")
-        ax.grid(True, alpha=0.3)
-    axes[0].set_ylabel("z compensation (mm, + towards body)")
-    axes[-1].legend(fontsize=8)
-    fig.suptitle("Stance-leg z compensation vs D_m (S = s I6)")
-    fig.tight_layout()
-    fig.savefig(dst, dpi=120)
+                ax.plot(x, y, label=f"S = {s:g} I6")
+        ax.set_ylabel(f"{leg}: z comp. (mm)")
+        ax.grid(True)
+    flat[-1].set_xlabel("CoM offset $D_m$ (mm)")
+    st.legend(flat[0], ncol=3)
+    fig.suptitle("stance-leg z compensation (+ towards the body)")
+    st.save(fig, dst)
 
 
 if __name__ == "__main__":

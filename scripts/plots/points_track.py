@@ -11,12 +11,10 @@ Reads only the CSV, so the figure is reproducible from the data.
 """
 import csv
 import math
+import re
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import fgc_style as st
 
 
 def main():
@@ -31,33 +29,34 @@ def main():
     npts = len(header) // 2
     cols = [[float(r[c]) for r in data] for c in range(2 * npts)]
     t = [(row0 + i) / fps for i in range(len(data))]
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axs = st.figure(2, 1, height_mm=150, height_ratios=[1.0, 1.6])
+    ax1, ax2 = axs[:, 0]
     for p in range(npts):
         x, y = cols[2 * p], cols[2 * p + 1]
         keep = [i for i in range(len(t)) if not math.isnan(x[i])]
         if not keep:
             continue
         name = header[2 * p].replace("_cam1_X", "")
+        name = re.sub(r"^pt(\d+)$", r"point \1", name)
         c = "C%d" % (p % 10)
         # Full arrays: matplotlib breaks the lines at NaN (lost frames stay gaps).
-        ax1.plot(t, x, "-", lw=1.2, color=c, label=name + " x")
-        ax1.plot(t, y, "--", lw=1.2, color=c, label=name + " y")
-        ax2.plot(x, y, "-", lw=1.2, color=c, label=name)
-        ax2.plot(x[keep[0]], y[keep[0]], "o", ms=4, color=c)
-    ax1.set_xlabel("video time [s]")
-    ax1.set_ylabel("position [px]")
-    ax1.grid(alpha=0.3)
-    ax1.legend(fontsize=7, ncol=2)
-    ax2.set_xlabel("x [px]")
-    ax2.set_ylabel("y [px] (up)" if y_up else "y [px] (down)")
+        ax1.plot(t, x, "-", color=c, label=name + ", x")
+        ax1.plot(t, y, "--", color=c, label=name + ", y")
+        ax2.plot(x, y, "-", color=c, label=name)
+        ax2.plot(x[keep[0]], y[keep[0]], "o", ms=3, color=c)
+    ax1.set_xlabel("video time (s)")
+    ax1.set_ylabel("image position (px)")
+    ax1.grid(True)
+    st.legend(ax1, ncol=4)
+    ax2.set_xlabel("image x (px)")
+    ax2.set_ylabel("image y, up (px)" if y_up else "image y, down (px)")
     if not y_up:
         ax2.invert_yaxis()
+    # Equal aspect: the paths keep their true shape in the image.
     ax2.set_aspect("equal", adjustable="datalim")
-    ax2.grid(alpha=0.3)
-    ax2.legend(fontsize=7)
-    ax2.set_title("paths (o = first tracked frame)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(out, dpi=90)
+    ax2.grid(True)
+    ax2.set_title("paths in the image (o: first tracked frame)")
+    st.save(fig, out, dpi=300)
 
 
 if __name__ == "__main__":

@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """Figure of `fgc track` output: per tag, centre displacement from its first
 observation [px] over time, and (if the CSV has poses) the translation
-displacement [mm]. Usage: vision_tracks.py tracks.csv out.png [title]"""
+displacement [mm]. One colour per tag, one line style per component, the same
+in both panels; a component that stays at zero is left out (named in the panel).
+Usage: vision_tracks.py tracks.csv out.png [title]"""
 import csv
 import sys
 
-import matplotlib
+import fgc_style as st
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+STYLES = {"x": "-", "y": "--", "z": ":"}
 
 
 def main():
@@ -23,28 +24,38 @@ def main():
     for r in rows:
         tags.setdefault(int(r["tag_id"]), []).append(r)
     n = 2 if has_pose else 1
-    fig, axes = plt.subplots(n, 1, figsize=(8, 3.2 * n), sharex=True, squeeze=False)
+    fig, axes = st.figure(n, 1, height_mm=25 + 50 * n, sharex=True)
+    axes = axes[:, 0]
+    flat = [[], []]  # components left out because they stay at zero, per panel
+
+    def draw(ax, k, t, values, tag_id, comp):
+        if max(abs(v) for v in values) < 1e-9:
+            flat[k].append(f"tag {tag_id} {comp}")
+            return
+        ax.plot(t, values, STYLES[comp], color=f"C{sorted(tags).index(tag_id) % 10}",
+                label=f"tag {tag_id}, {comp}")
+
     for tag_id, rs in sorted(tags.items()):
         t = [float(r["time_s"]) for r in rs]
-        x0, y0 = float(rs[0]["cx_px"]), float(rs[0]["cy_px"])
-        axes[0][0].plot(t, [float(r["cx_px"]) - x0 for r in rs], label=f"tag {tag_id} x")
-        axes[0][0].plot(t, [float(r["cy_px"]) - y0 for r in rs], "--", label=f"tag {tag_id} y")
+        for comp, key in (("x", "cx_px"), ("y", "cy_px")):
+            v0 = float(rs[0][key])
+            draw(axes[0], 0, t, [float(r[key]) - v0 for r in rs], tag_id, comp)
         if has_pose:
-            p0 = [float(rs[0][k]) for k in ("tx_mm", "ty_mm", "tz_mm")]
-            for k, name, style in ((0, "tx", "-"), (1, "ty", "--"), (2, "tz", ":")):
-                key = ("tx_mm", "ty_mm", "tz_mm")[k]
-                axes[1][0].plot(t, [float(r[key]) - p0[k] for r in rs], style, label=f"tag {tag_id} {name}")
-    axes[0][0].set_ylabel("centre displacement [px]")
-    axes[0][0].legend(fontsize=7, ncol=4)
-    axes[0][0].grid(alpha=0.3)
+            for comp, key in (("x", "tx_mm"), ("y", "ty_mm"), ("z", "tz_mm")):
+                v0 = float(rs[0][key])
+                draw(axes[1], 1, t, [float(r[key]) - v0 for r in rs], tag_id, comp)
+    axes[0].set_ylabel("image centre\ndisplacement (px)")
     if has_pose:
-        axes[1][0].set_ylabel("camera_T_tag translation\ndisplacement [mm]")
-        axes[1][0].legend(fontsize=7, ncol=4)
-        axes[1][0].grid(alpha=0.3)
-    axes[-1][0].set_xlabel("time [s]")
+        axes[1].set_ylabel("camera-frame translation\ndisplacement (mm)")
+    for k, ax in enumerate(axes):
+        ax.grid(True)
+        leg = st.legend(ax, ncol=3, title=("not drawn, constant 0: " + ", ".join(flat[k]))
+                        if flat[k] else None)
+        if leg is not None:
+            leg._legend_box.align = "left"  # the title over the first column
+    axes[-1].set_xlabel("time (s)")
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(out, dpi=120)
+    st.save(fig, out)
 
 
 if __name__ == "__main__":
