@@ -195,6 +195,60 @@ CLI::Validator InputFile(InputKind kind, const std::string& what) {
       "", "input file");
 }
 
+namespace {
+std::vector<std::string>& FigureFormatsStore() {
+  static std::vector<std::string> formats = {"png"};
+  return formats;
+}
+bool DefaultFigureFormat() { return FigureFormats() == std::vector<std::string>{"png"}; }
+}  // namespace
+
+const std::vector<std::string>& FigureFormats() { return FigureFormatsStore(); }
+
+std::string JoinedFigureFormats() {
+  std::string s;
+  for (const std::string& f : FigureFormats()) s += (s.empty() ? "" : ",") + f;
+  return s;
+}
+
+void AddFigureFormatFlag(CLI::App* sub) {
+  sub->add_option("--figure-format",
+                  "Figure file format: png, pdf or svg, or a comma list "
+                  "(png,pdf); every figure FOO.png is then written as "
+                  "FOO.<format> for each (default png)")
+      ->type_name("FMT[,FMT...]")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            std::vector<std::string> formats;
+            std::size_t begin = 0;
+            while (true) {
+              const std::size_t comma = value.find(',', begin);
+              const std::string f = value.substr(begin, comma - begin);
+              if (f != "png" && f != "pdf" && f != "svg")
+                return "expected png, pdf or svg, or a comma list of them (png,pdf), got '" +
+                       value + "'";
+              if (std::find(formats.begin(), formats.end(), f) == formats.end())
+                formats.push_back(f);
+              if (comma == std::string::npos) break;
+              begin = comma + 1;
+            }
+            FigureFormatsStore() = formats;
+            return "";
+          },
+          "", "figure format"));
+}
+
+std::string FigureFile(Outputs& outputs, const std::string& path) {
+  if (DefaultFigureFormat()) return outputs.File(path);
+  std::string first;
+  for (const std::string& f : FigureFormats()) {
+    const std::string staged =
+        outputs.File(std::filesystem::path(path).replace_extension(f).string());
+    if (first.empty()) first = staged;
+  }
+  return first;
+}
+
 void CheckOutputsAreNotInputs(const std::vector<PathArg>& inputs,
                               const std::vector<PathArg>& outputs) {
   // stat() follows symlinks and resolves ., .. and relative paths, so (st_dev, st_ino) is the
@@ -628,7 +682,9 @@ ProcessResult SharedFigureProcess::Run(const std::string& python, const std::str
                                        const std::string& script_path,
                                        const std::vector<std::string>& args) {
   if (pid_ <= 0) Start(python, driver);
-  const std::string job = nlohmann::json{{"script", script_path}, {"args", args}}.dump() + "\n";
+  nlohmann::json request = {{"script", script_path}, {"args", args}};
+  if (!DefaultFigureFormat()) request["figure_format"] = JoinedFigureFormats();
+  const std::string job = request.dump() + "\n";
   SetRunningChild(pid_);  // the watcher stops it while it draws
   // A server that has exited already shows as the end of its answers (no SIGPIPE here).
   for (std::size_t sent = 0; sent < job.size();) {
@@ -703,7 +759,11 @@ void RunPython(const std::string& script_path, const std::vector<std::string>& a
     if (g_shared_figures) {
       r = g_shared_figures->Run(python, driver, script_path, args);
     } else {
-      std::vector<std::string> argv = {python, driver, script_path};
+      // The formats go to render_all.py only when chosen, so a default run's command is as before.
+      std::vector<std::string> argv = {python, driver};
+      if (!DefaultFigureFormat())
+        argv.insert(argv.end(), {"--figure-format", JoinedFigureFormats()});
+      argv.push_back(script_path);
       argv.insert(argv.end(), args.begin(), args.end());
       r = RunProcess(argv);
     }

@@ -123,6 +123,20 @@ class Outputs {
   util::OutputSet set_;
 };
 
+// ---- figure formats ----
+// --figure-format png|pdf|svg, or a comma list ("png,pdf"; default png): every figure the
+// command draws, FOO.png, is written as FOO.<format> for each listed format. A bad value is a
+// usage error (exit 2) naming the flag. One setting per run (the demo's steps share it).
+void AddFigureFormatFlag(CLI::App* sub);
+// The chosen formats, in the order given, duplicates dropped ({"png"} by default).
+const std::vector<std::string>& FigureFormats();
+// They joined by commas ("png", "pdf,svg"), for messages.
+std::string JoinedFigureFormats();
+// A figure named by a flag (--plot PATH): stages PATH with its extension replaced by each chosen
+// format (only PATH itself with the default) and returns one staged temporary to pass to the
+// script; the script's style.save() writes each format beside it by extension.
+std::string FigureFile(Outputs& outputs, const std::string& path);
+
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);
 // JSON to a file, atomically.

@@ -690,6 +690,7 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
                 "order of numbered quaternion columns (q0..q3): wxyz (scalar first) or xyzw; "
                 "named ones (qw, qx, ...) must agree; default: from the header (WitMotion: wxyz)");
   a->add_flag("--no-plot", att->no_plot, "write JSON/CSV only, no PNG");
+  AddFigureFormatFlag(a);
   a->callback([att, &ctx] { ctx.run = [att] { return RunAttitude(*att); }; });
 
   auto trk = std::make_shared<TrackArgs>();
@@ -732,6 +733,7 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
                 "vertical spread = percentile range LOW,HIGH of the detrended vertical, %")
       ->capture_default_str();
   t->add_flag("--no-plot", trk->no_plot, "write JSON/CSV only, no PNG");
+  AddFigureFormatFlag(t);
   t->callback([trk, t, &ctx] {
     trk->scale_given = t->count("--mm-per-px") > 0;
     trk->period_given = t->count("--period") > 0;
@@ -751,6 +753,7 @@ void RegisterAnalysisCommands(CLI::App& app, Context& ctx) {
       ->check(InputFile(InputKind::kYaml, "a trial manifest (YAML)"));
   tr->add_option("--out", tri->out, "output directory")->required();
   tr->add_flag("--no-plot", tri->no_plot, "write JSON only, no PNG");
+  AddFigureFormatFlag(tr);
   tr->callback([tri, &ctx] { ctx.run = [tri] { return RunTrials(*tri); }; });
 }
 

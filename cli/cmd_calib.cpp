@@ -273,6 +273,7 @@ void RegisterCalibCommands(CLI::App& app, Context& ctx) {
   c->add_option("--report", ca->report,
                 "Folder for report.json, cases.csv, parameters.csv, correlation.csv, "
                 "singular_values.csv, measured_vs_predicted.png (+ sag_cases.csv for sag cases)");
+  AddFigureFormatFlag(c);
   c->add_option(
       "--truth", ca->truth,
       "Ground-truth robot YAML (synthetic tests): adds truth and error_pct to the report");

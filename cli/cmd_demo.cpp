@@ -370,6 +370,7 @@ void RegisterDemoCommands(CLI::App& app, Context& ctx) {
   d->add_option("--out", a->out,
                 "Output folder (default demo), written at the end: an earlier demo's folder (one "
                 "with summary.json) is replaced, another folder gets the files added");
+  AddFigureFormatFlag(d);
   d->add_option("--robot", a->robot, "Robot with the TRUE stiffness (default data/robots/ef1.yaml)")
       ->check(InputFile(InputKind::kYaml, "a robot file (YAML)"));
   d->add_option("--cases", a->cases, "Bench cases to plan and film (default 24)");

@@ -261,7 +261,7 @@ int RunSimulate(const SimulateArgs& a) {
   });
   outputs.Commit();
   std::cout << res.BriefReport() << "\nwrote " << a.out << "/fgc_simulate.{csv,json"
-            << (a.no_plot ? "" : ",png") << "}\n";
+            << (a.no_plot ? "" : "," + JoinedFigureFormats()) << "}\n";
   return 0;
 }
 
@@ -284,6 +284,7 @@ void RegisterSimulate(CLI::App& app, Context& ctx) {
   c->add_option("--tick", a->tick_s, "prediction step (s, default 0.05)");
   c->add_option("--out", a->out, "output directory")->required();
   c->add_flag("--no-plot", a->no_plot, "no figure (no python3/matplotlib needed)");
+  AddFigureFormatFlag(c);
   a->qp.Add(c);
   c->callback([a, &ctx] { ctx.run = [a] { return RunSimulate(*a); }; });
 }
@@ -336,8 +337,9 @@ int RunSweep(const SweepArgs& a) {
     if (!a.no_plot) RunPlot("fgc_sweep", csv, dir, a.out);
   });
   outputs.Commit();
-  std::cout << "wrote " << a.out << "/fgc_sweep." << (a.no_plot ? "csv" : "{csv,png}") << " ("
-            << rows.size() << " rows)\n";
+  std::cout << "wrote " << a.out << "/fgc_sweep."
+            << (a.no_plot ? "csv" : "{csv," + JoinedFigureFormats() + "}") << " (" << rows.size()
+            << " rows)\n";
   return 0;
 }
 
@@ -357,6 +359,7 @@ void RegisterSweep(CLI::App& app, Context& ctx) {
   c->add_option("--swing", a->swing, "swing leg (default LF)");
   c->add_option("--out", a->out, "output directory")->required();
   c->add_flag("--no-plot", a->no_plot, "no figure (no python3/matplotlib needed)");
+  AddFigureFormatFlag(c);
   a->qp.Add(c);
   c->callback([a, &ctx] { ctx.run = [a] { return RunSweep(*a); }; });
 }

@@ -197,7 +197,7 @@ int RunTrackPoints(const PointsArgs& a) {
   const std::string out_tmp = outputs.File(a.out);
   const std::string diag_tmp = a.diag.empty() ? "" : outputs.File(a.diag);
   const std::string overlay_tmp = a.overlay.empty() ? "" : outputs.File(a.overlay);
-  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
+  const std::string plot_tmp = a.plot.empty() ? "" : FigureFile(outputs, a.plot);
   vision::VideoSource src = OpenGreyVideo(a);
   CheckSeedsInVideo(a.video, seeds, src.announced_frame_count());
   const vision::PointTracks tracks = TrackVideo(a, seeds, &src);
@@ -257,6 +257,7 @@ void RegisterPointsCommands(CLI::App& app, Context& ctx) {
                 "Optional per-frame diagnostics CSV: frame,time_s,point,x_px,y_px,state,corr,"
                 "fb_error_px");
   c->add_option("--plot", a->plot, "Optional PNG of x, y [px] over time [s]");
+  AddFigureFormatFlag(c);
   c->add_option("--rows", a->rows,
                 "'all': rows from frame 0 like DLTdv (NaN before --first); 'range': rows "
                 "--first..--last only")

@@ -68,7 +68,7 @@ calib::TagSetup TagSetupFromArgs(const SegmentArgs& a, const calib::SegmentOptio
 void PlotSegments(const SegmentArgs& a, const std::string& csv_path,
                   const calib::SegmentOptions& opt) {
   Outputs plot;
-  const std::string tmp = plot.File(a.plot);
+  const std::string tmp = FigureFile(plot, a.plot);
   std::vector<std::string> args = {a.tracks, csv_path, tmp, std::to_string(a.foot_tag)};
   if (!opt.body_tag_ids.empty()) args.push_back(std::to_string(opt.body_tag_ids.front()));
   plot.Writing([&] { RunPython(ScriptsDir() + "/plots/calib_segments.py", args, a.plot); });
@@ -140,6 +140,7 @@ void RegisterSegmentCommands(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   sub->add_option("--segments-csv", a->csv, "Segments CSV (default <out>_segments.csv)");
   sub->add_option("--plot", a->plot, "PNG of the foot track with the segments shaded");
+  AddFigureFormatFlag(sub);
   sub->callback([&ctx, a] { ctx.run = [a] { return RunFindSegments(*a); }; });
 }
 

@@ -237,7 +237,7 @@ int RunTrack(const TrackArgs& a) {
   Outputs outputs;
   const std::string out_tmp = outputs.File(a.out);
   const std::string gout_tmp = groups.empty() ? "" : outputs.File(gout);
-  const std::string plot_tmp = a.plot.empty() ? "" : outputs.File(a.plot);
+  const std::string plot_tmp = a.plot.empty() ? "" : FigureFile(outputs, a.plot);
   vision::VideoSource src = OpenSource(a.video, a.src);
   const int64_t first_frame = src.next_index();
   std::vector<vision::TagObservation> rows;
@@ -303,6 +303,7 @@ void RegisterTrack(CLI::App& app, Context& ctx) {
   sub->add_option("--groups-out", a->groups_out, "Group CSV (default: <out>_groups.csv)");
   sub->add_option("--plot", a->plot,
                   "Also write a PNG of the tag displacements (scripts/plots/vision_tracks.py)");
+  AddFigureFormatFlag(sub);
   sub->add_option("--layout-frames", a->layout_frames,
                   "Frames averaged for group layouts (0 = all)")
       ->check(CLI::NonNegativeNumber);

@@ -86,6 +86,7 @@ struct WalkArgs {
     c->add_option("--loss-scale-deg", loss_scale_deg,
                   "robust-loss scale, deg of attitude error per bin (default 1)");
     c->add_flag("--no-plot", no_plot, "no figure (no python3/matplotlib needed)");
+    AddFigureFormatFlag(c);
   }
   std::string robot_help = "robot YAML (default bundled EF-I)";
 };

@@ -380,3 +380,12 @@ def test_cli_figure_format(cli, tmp_path):
     assert p.returncode == 2, p.stderr
     assert "--figure-format" in p.stderr and "jpg" in p.stderr
     assert not (tmp_path / "bad").exists()
+
+
+def test_cli_plot_path_in_each_format(cli, tmp_path):
+    # A figure named by --plot: each format beside it, by extension, committed with the CSV.
+    clip = SOURCE_DIR / "data" / "samples" / "video" / "ef1_fgc_underside.mp4"
+    cli("track-points", clip, "--seed", "72:366:178", "--first", "72", "--last", "91", "--out",
+        tmp_path / "xypts.csv", "--plot", tmp_path / "xypts.png", "--figure-format", "svg,pdf")
+    assert sorted(os.listdir(tmp_path)) == ["xypts.csv", "xypts.pdf", "xypts.svg"]
+    check_files([str(tmp_path / "xypts.pdf"), str(tmp_path / "xypts.svg")], ["pdf", "svg"])
