@@ -287,6 +287,7 @@ util::Expected<ExperimentPlan> PlanDemo(const DemoOptions& opt, const model::Rob
   po.mass_kg = opt.mass_kg;
   po.grid_points = opt.grid_points;
   po.joint_range_rad = opt.joint_range_rad;
+  po.progress = opt.video.progress;  // (the demo's one progress switch)
   FGC_ASSIGN_OR_RETURN(const int li, truth.RequireLeg(opt.leg));
   po.accept = [&](const BenchCase& c) {
     const Eigen::Vector3d f =
@@ -340,6 +341,7 @@ util::Expected<double> CompareCompensation(const DemoOptions& opt, const model::
   FGC_ASSIGN_OR_RETURN(const Gait gait, Gait::Create(go, names, nominal));
   CompensationTableOptions to;
   to.samples_per_phase = opt.samples_per_phase;
+  to.progress = opt.video.progress;
   to.compensator.forces.climbing_angle_rad = opt.climbing_angle_deg * util::kRadPerDeg;
   FGC_ASSIGN_OR_RETURN(const CompensationTable tab_fit, BuildCompensationTable(fitted, gait, to));
   FGC_ASSIGN_OR_RETURN(const CompensationTable tab_true, BuildCompensationTable(truth, gait, to));

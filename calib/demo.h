@@ -56,7 +56,7 @@ struct BenchVideoOptions {
   double fps = 10.0;
   vision::SynthRenderOptions render;     // noise, supersampling, seed
   std::string video_file = "bench.avi";  // extension picks the codec (.avi: MJPG compression)
-  bool progress = true;
+  bool progress = true;           // progress bars: render, track, and RunDemo's plan and tables
   util::Status Validate() const;  // names the field, the allowed range and the value
 };
 

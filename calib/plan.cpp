@@ -173,6 +173,7 @@ std::vector<Candidate> FeasibleCandidates(const model::RobotModel& robot, int li
   const double sigma_m = opt.sigma_mm * 1e-3, sigma_rad = opt.sigma_deg * util::kRadPerDeg;
   std::vector<Candidate> cands;
   util::Progress progress("plan-experiment", configs.size() * dirs.size(), "candidates");
+  if (!opt.progress) progress.set_enabled(false);
   std::size_t done = 0;
   for (const Eigen::VectorXd& q : configs) {
     if (opt.min_foot_height_m != -1.0) {

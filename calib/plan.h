@@ -57,6 +57,7 @@ struct PlanOptions {
   // Extra feasibility test of a candidate (e.g. the foot tag stays in the camera view); empty =
   // all.
   std::function<bool(const BenchCase&)> accept;
+  bool progress = true;  // util::Progress bar on a terminal (false: never)
   util::Status Validate() const;
 };
 

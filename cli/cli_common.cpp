@@ -327,6 +327,76 @@ TerminalSafeStderr::~TerminalSafeStderr() {
 
 void PrintJson(const nlohmann::json& j) { std::cout << util::JsonText(j) << std::flush; }
 
+// ---- output levels ------------------------------------------------------------------------
+
+namespace {
+
+std::atomic<OutputLevel> g_output_level{OutputLevel::kNormal};
+
+// Takes everything, keeps nothing (an ostream without a buffer would set badbit instead).
+class NullBuffer : public std::streambuf {
+ protected:
+  int_type overflow(int_type ch) override { return traits_type::not_eof(ch); }
+  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+
+std::ostream& Dropped() {
+  static NullBuffer buffer;
+  static std::ostream stream(&buffer);
+  return stream;
+}
+
+void SetOutputLevel(OutputLevel level) {
+  const OutputLevel other =
+      level == OutputLevel::kQuiet ? OutputLevel::kVerbose : OutputLevel::kQuiet;
+  if (g_output_level.load() == other)
+    throw CLI::ValidationError("--quiet and --verbose",
+                               "expected at most one of them (--quiet: errors only; --verbose: "
+                               "more detail)");
+  g_output_level = level;
+}
+
+}  // namespace
+
+OutputLevel CurrentOutputLevel() { return g_output_level.load(); }
+
+void AddOutputLevelFlags(CLI::App& app) {
+  app.add_flag_callback(
+         "--quiet", [] { SetOutputLevel(OutputLevel::kQuiet); },
+         "Errors only: no progress bars, summaries, 'wrote' lines or warnings (a result asked "
+         "for with --json still prints)")
+      ->trigger_on_parse();
+  app.add_flag_callback(
+         "--verbose", [] { SetOutputLevel(OutputLevel::kVerbose); },
+         "More detail on stderr: figure scripts' output, inputs with their SHA-256, time taken")
+      ->trigger_on_parse();
+  for (CLI::App* sub : app.get_subcommands({})) AddOutputLevelFlags(*sub);
+}
+
+ScopedOutputLevel::ScopedOutputLevel(OutputLevel level) : previous_(g_output_level.load()) {
+  g_output_level = level;
+}
+
+ScopedOutputLevel::~ScopedOutputLevel() { g_output_level = previous_; }
+
+std::ostream& Info() { return CurrentOutputLevel() == OutputLevel::kQuiet ? Dropped() : std::cout; }
+
+std::ostream& Warn() { return CurrentOutputLevel() == OutputLevel::kQuiet ? Dropped() : std::cerr; }
+
+std::ostream& Verbose() {
+  return CurrentOutputLevel() == OutputLevel::kVerbose ? std::cerr : Dropped();
+}
+
+bool ShowProgress() { return CurrentOutputLevel() != OutputLevel::kQuiet; }
+
+void PrintSummaryJson(const nlohmann::json& j) {
+  if (CurrentOutputLevel() != OutputLevel::kQuiet) PrintJson(j);
+}
+
+void QuietFailure(const std::string& what) {
+  if (CurrentOutputLevel() == OutputLevel::kQuiet) PrintError(what, /*usage=*/false);
+}
+
 void Outputs::ThrowIfError(const util::Status& s) const {
   if (!s.ok()) throw util::Error(Destinations(s.message()));
 }
@@ -711,14 +781,15 @@ void RunPython(const std::string& script_path, const std::vector<std::string>& a
     throw util::Error("figure " + figure + ": " + e.what() + hint);
   }
   const char* verbose = std::getenv("FGC_VERBOSE");
-  if (verbose && std::string(verbose) == "1") std::cerr << r.output << std::flush;
+  if (CurrentOutputLevel() == OutputLevel::kVerbose || (verbose && std::string(verbose) == "1"))
+    std::cerr << r.output << std::flush;
   if (r.exit_code == 0) return;
   std::string why = LastLine(r.output);
   if (why.empty())
     why = r.signal ? "killed by signal " + std::to_string(r.signal)
                    : "exit status " + std::to_string(r.exit_code);
   throw util::Error("figure " + figure + ": " + script + " failed: " + why +
-                    " (FGC_VERBOSE=1 shows its output)" + hint);
+                    " (--verbose shows its output)" + hint);
 }
 
 RedirectedOutput::RedirectedOutput(const std::string& log_path) {

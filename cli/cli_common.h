@@ -5,6 +5,7 @@
 #include <array>
 #include <initializer_list>
 #include <memory>
+#include <ostream>
 #include <stdexcept>
 #include <streambuf>
 #include <string>
@@ -123,6 +124,46 @@ class Outputs {
   util::OutputSet set_;
 };
 
+// ---- output levels: --quiet / --verbose (docs/developing.md "Output levels") ----------------
+// What a command prints besides its errors. stdout carries the result a user asked to be printed
+// (--json, or the answer of a command that writes no file: leg-solve, sag, distribute, validate
+// without --out) at every level. --quiet drops everything else: progress bars, "wrote ..." and
+// summary lines, notes and warnings; errors (PrintError) always show. --verbose adds detail on
+// stderr (figure scripts' output, the run's inputs with their SHA-256, the time taken). Files
+// and exit codes never depend on the level.
+enum class OutputLevel { kQuiet, kNormal, kVerbose };
+OutputLevel CurrentOutputLevel();
+// Adds --quiet and --verbose to `app` and every subcommand below it (nested ones included), so
+// either may follow any word of the command line. Both given: a CLI::ParseError (exit 2) as
+// soon as the second is parsed, before the subcommand's own checks.
+void AddOutputLevelFlags(CLI::App& app);
+// The level while alive (the demo's in-process steps run at kNormal: their logs are files, and
+// files do not depend on the level), the previous one again afterwards.
+class ScopedOutputLevel {
+ public:
+  explicit ScopedOutputLevel(OutputLevel level);
+  ~ScopedOutputLevel();
+  ScopedOutputLevel(const ScopedOutputLevel&) = delete;
+  ScopedOutputLevel& operator=(const ScopedOutputLevel&) = delete;
+
+ private:
+  OutputLevel previous_;
+};
+// The one printer of everything but results and errors; each is a stream that drops what it is
+// given when the level is below its own.
+std::ostream& Info();     // stdout: "wrote ...", summaries of written files (not with --quiet)
+std::ostream& Warn();     // stderr: warnings and notes (not with --quiet)
+std::ostream& Verbose();  // stderr: extra detail (only with --verbose)
+// Whether progress bars may show (not with --quiet; util::Progress still needs a terminal):
+// the value for the library's Options::progress fields and util::Progress::set_enabled.
+bool ShowProgress();
+// A summary of written files as JSON on stdout (PrintJson), not with --quiet.
+void PrintSummaryJson(const nlohmann::json& j);
+// A run that ends with exit 1 without an exception (no convergence, a failed acceptance) says why
+// in its own summary lines, which --quiet drops: with --quiet, the error line "fgc: error: <what>"
+// instead (PrintError); nothing at the other levels.
+void QuietFailure(const std::string& what);
+
 // Pretty JSON to stdout (with a trailing newline).
 void PrintJson(const nlohmann::json& j);
 // JSON to a file, atomically.
@@ -194,11 +235,11 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
 
 // Runs python3 ($FGC_PYTHON, else /usr/bin/python3, else python3 on PATH) on a plotting
 // script that makes `figure` (the name shown in messages). Its output is captured and shown
-// only with FGC_VERBOSE=1. Throws util::Error "figure <figure>: <script> failed: <last line of
-// its output>" + `hint` when the script fails (missing matplotlib, unwritable file, ...), and
-// Interrupted as RunProcess.
-// The script runs through scripts/plots/render_all.py (beside it), the one entry of every figure:
-// `python3 render_all.py SCRIPT ARGS...`, or a job for the SharedFigureProcess when one is alive.
+// with --verbose (or FGC_VERBOSE=1). Throws util::Error "figure <figure>: <script> failed: <last
+// line of its output>" + `hint` when the script fails (missing matplotlib, unwritable file, ...),
+// and Interrupted as RunProcess. The script runs through scripts/plots/render_all.py (beside it),
+// the one entry of every figure: `python3 render_all.py SCRIPT ARGS...`, or a job for the
+// SharedFigureProcess when one is alive.
 void RunPython(const std::string& script_path, const std::vector<std::string>& args,
                const std::string& figure, const std::string& hint = "");
 

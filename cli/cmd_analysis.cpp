@@ -138,6 +138,7 @@ std::vector<AttitudeFile> AnalyseAttitudeFiles(const std::vector<Input>& inputs,
                                                const an::ImuReadOptions& read) {
   std::vector<AttitudeFile> files;
   util::Progress progress("attitude", inputs.size(), "files");
+  if (!ShowProgress()) progress.set_enabled(false);
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     // Read as a stream into the resampled series: the log itself is never held.
     an::ImuLogInfo log;
@@ -153,8 +154,8 @@ std::vector<AttitudeFile> AnalyseAttitudeFiles(const std::vector<Input>& inputs,
 // A file's one-line report and its warnings, on stderr.
 void PrintFileReport(const Input& in, const std::string& brief,
                      const std::vector<std::string>& warnings) {
-  std::cerr << brief << "\n";
-  for (const std::string& w : warnings) std::cerr << "warning: " << in.name << ": " << w << "\n";
+  Warn() << brief << "\n";
+  for (const std::string& w : warnings) Warn() << "warning: " << in.name << ": " << w << "\n";
 }
 
 json DegreesJson(const std::array<double, 3>& rad) {
@@ -326,7 +327,7 @@ int RunAttitude(const AttitudeArgs& a) {
   outputs.Writing([&] { WriteAttitudeOutputs(dir, inputs, files, out); });
   RunFigure("analysis_attitude.py", "attitude_{time,violin}.png", dir, a.out, outputs, !a.no_plot);
   outputs.Commit();
-  PrintJson({{"groups", groups}, {"ratios", ratios}, {"out", a.out}});
+  PrintSummaryJson({{"groups", groups}, {"ratios", ratios}, {"out", a.out}});
   return 0;
 }
 
@@ -418,6 +419,7 @@ std::vector<TrackFile> AnalyseTrackFiles(const std::vector<Input>& inputs,
                                          const an::DisplacementOptions& o) {
   std::vector<TrackFile> files;
   util::Progress progress("track", inputs.size(), "files");
+  if (!ShowProgress()) progress.set_enabled(false);
   for (const Input& in : inputs) {
     an::Track track = util::ValueOrThrow(an::ReadTrack(in.path, ro));
     const an::TrackFormat format = track.format;
@@ -516,22 +518,22 @@ std::vector<std::string> TrackDefaultsUsed(const TrackArgs& a,
   std::vector<std::string> used;
   if (!a.scale_given && pixels) {
     used.push_back("scale_mm_per_px");
-    std::cerr << "warning: analyse track: --mm-per-px not given: the paper's scale 490/1733 "
-                 "mm/px (0.28275); give your camera's\n";
+    Warn() << "warning: analyse track: --mm-per-px not given: the paper's scale 490/1733 "
+              "mm/px (0.28275); give your camera's\n";
   }
   if (!a.origin_given && xypts) {
     used.push_back("dltdv_origin");
-    std::cerr << "warning: analyse track: --dltdv-origin not given: xypts pixels read as 0-based "
-                 "(DLTdv8 exports are 1-based: --dltdv-origin 1)\n";
+    Warn() << "warning: analyse track: --dltdv-origin not given: xypts pixels read as 0-based "
+              "(DLTdv8 exports are 1-based: --dltdv-origin 1)\n";
   }
   if (!a.y_up && !a.y_down && xypts) {
     used.push_back("y_axis");
-    std::cerr << "warning: analyse track: --y-up/--y-down not given: xypts y read as growing "
-                 "downwards, as in the bundled DLTdv files (DLTdv8's own export: --y-up)\n";
+    Warn() << "warning: analyse track: --y-up/--y-down not given: xypts y read as growing "
+              "downwards, as in the bundled DLTdv files (DLTdv8's own export: --y-up)\n";
   }
   if (!a.period_given) {
     used.push_back("period_s");
-    std::cerr << "warning: analyse track: --period not given: the paper's gait period 8.04 s\n";
+    Warn() << "warning: analyse track: --period not given: the paper's gait period 8.04 s\n";
   }
   return used;
 }
@@ -606,7 +608,7 @@ int RunTrack(const TrackArgs& a) {
   });
   RunFigure("analysis_track.py", "track_displacement.png", dir, a.out, outputs, !a.no_plot);
   outputs.Commit();
-  PrintJson({{"groups", groups.groups}, {"method", method}, {"out", a.out}});
+  PrintSummaryJson({{"groups", groups.groups}, {"method", method}, {"out", a.out}});
   return 0;
 }
 
@@ -640,10 +642,10 @@ int RunTrials(const TrialsArgs& a) {
             {"order", order},
             {"fisher_exact_p", std::isnan(s.fisher_p) ? json(nullptr) : json(s.fisher_p)}};
   outputs.Writing([&] { WriteJsonFile(dir + "/trials.json", j); });
-  std::cerr << s.BriefReport() << "\n";
+  Warn() << s.BriefReport() << "\n";
   RunFigure("analysis_trials.py", "trials.png", dir, out, outputs, !a.no_plot);
   outputs.Commit();
-  PrintJson(j);
+  PrintSummaryJson(j);
   return 0;
 }
 

@@ -111,24 +111,23 @@ void WriteCalibrateReport(const std::string& report, const std::string& report_d
 
 void PrintCalibrateText(const CalibrateArgs& a, const calib::IdentifyResult& res) {
   if (!res.fit_quality.ok)  // the verdict first, before the numbers it qualifies
-    std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
-  std::cout << "calibrate: " << res.summary.BriefReport() << "\n";
+    Info() << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
+  Info() << "calibrate: " << res.summary.BriefReport() << "\n";
   for (const calib::ParameterEstimate& p : res.parameters) {
-    std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
+    Info() << "  " << p.name << " = " << p.value << " " << p.unit;
     if (!p.fixed)
-      std::cout << "  (95% " << p.ci95_low << " .. " << p.ci95_high << ")";
+      Info() << "  (95% " << p.ci95_low << " .. " << p.ci95_high << ")";
     else
-      std::cout << "  (fixed)";
-    if (!p.identifiable) std::cout << "  UNIDENTIFIABLE";
+      Info() << "  (fixed)";
+    if (!p.identifiable) Info() << "  UNIDENTIFIABLE";
     if (p.truth)
-      std::cout << "  truth " << *p.truth << " (" << 100.0 * (p.value - *p.truth) / *p.truth
-                << " %)";
-    std::cout << "\n";
+      Info() << "  truth " << *p.truth << " (" << 100.0 * (p.value - *p.truth) / *p.truth << " %)";
+    Info() << "\n";
   }
   // (warnings quote case names from the experiment file: no raw control bytes to the terminal)
-  for (const std::string& w : res.warnings) std::cout << "  warning: " << TerminalSafe(w) << "\n";
-  std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
-            << "\n";
+  for (const std::string& w : res.warnings) Info() << "  warning: " << TerminalSafe(w) << "\n";
+  Info() << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
+         << "\n";
 }
 
 int RunCalibrate(const CalibrateArgs& a) {
@@ -156,12 +155,12 @@ int RunCalibrate(const CalibrateArgs& a) {
   if (!a.report.empty()) WriteCalibrateReport(a.report, report_dir, res, ex, opt, outputs);
   outputs.Commit();
   if (a.json) {
-    if (!res.fit_quality.ok)
-      std::cerr << "fgc calibrate: warning: " << res.warnings.front() << "\n";
+    if (!res.fit_quality.ok) Warn() << "fgc calibrate: warning: " << res.warnings.front() << "\n";
     PrintJson(calib::ReportJson(res, ex, opt));
   } else {
     PrintCalibrateText(a, res);
   }
+  if (!res.summary.converged) QuietFailure("calibrate: " + res.summary.BriefReport());
   return res.summary.converged ? 0 : 1;
 }
 
@@ -196,6 +195,7 @@ calib::PlanOptions PlanOptionsFromArgs(const PlanArgs& a) {
       opt.directions.emplace_back(v[i], v[i + 1], v[i + 2]);
   }
   opt.gravity_mps2 = 9.81;
+  opt.progress = ShowProgress();
   ThrowIfInvalidOptions(opt.Validate(), {{"leg", "--leg"},
                                          {"num_cases", "--cases"},
                                          {"mass_kg", "--mass-kg"},
@@ -211,23 +211,23 @@ calib::PlanOptions PlanOptionsFromArgs(const PlanArgs& a) {
 void PrintPlanText(const calib::ExperimentPlan& plan, const calib::PlanOptions& opt,
                    const std::string& out) {
   const calib::PlanSummary& s = plan.summary;
-  std::cout << "plan-experiment: " << s.BriefReport() << "\n";
-  std::cout << "fitted parameters (--joints " << calib::ToString(opt.joints) << ", "
-            << (opt.rotation ? "displacement + rotation" : "displacement only") << "):\n";
+  Info() << "plan-experiment: " << s.BriefReport() << "\n";
+  Info() << "fitted parameters (--joints " << calib::ToString(opt.joints) << ", "
+         << (opt.rotation ? "displacement + rotation" : "displacement only") << "):\n";
   for (std::size_t i = 0; i < s.fitted_names.size(); ++i)
-    std::cout << "  " << s.fitted_names[i] << ": predicted relative std "
-              << s.fitted_rel_std[i] * 100 << " %\n";
+    Info() << "  " << s.fitted_names[i] << ": predicted relative std " << s.fitted_rel_std[i] * 100
+           << " %\n";
   // Held joints: what fitting them too would give (why auto holds them).
   for (std::size_t i = 0; i < s.joint_names.size(); ++i) {
     if (s.joint_fitted[i]) continue;
-    std::cout << "  " << s.joint_names[i] << ": held at the robot file's value; relative std if "
-              << "fitted too " << s.joint_rel_std[i] * 100 << " %"
-              << (s.joint_rel_std[i] > calib::IdentifyOptions{}.identifiable_max_rel_std
-                      ? "  (unidentifiable: keep fixed)"
-                      : "")
-              << "\n";
+    Info() << "  " << s.joint_names[i] << ": held at the robot file's value; relative std if "
+           << "fitted too " << s.joint_rel_std[i] * 100 << " %"
+           << (s.joint_rel_std[i] > calib::IdentifyOptions{}.identifiable_max_rel_std
+                   ? "  (unidentifiable: keep fixed)"
+                   : "")
+           << "\n";
   }
-  std::cout << "wrote " << out << " (" << plan.cases.size() << " cases to film)\n";
+  Info() << "wrote " << out << " (" << plan.cases.size() << " cases to film)\n";
 }
 
 int RunPlan(const PlanArgs& a) {

@@ -66,7 +66,8 @@ calib::DemoOptions ChainOptions(const DemoArgs& a, const std::string& truth, con
   if (a.foot_tag_mm > 0) opt.foot_tag_size_m = a.foot_tag_mm * 1e-3;
   if (!a.start_robot.empty()) opt.start_robot_path = a.start_robot;
   if (a.plan_joint_stiffness >= 0) opt.plan_joint_stiffness_Nm_per_rad = a.plan_joint_stiffness;
-  opt.log = [](const std::string& m) { std::cerr << "demo: " << m << std::endl; };
+  opt.log = [](const std::string& m) { Warn() << "demo: " << m << std::endl; };
+  opt.video.progress = ShowProgress();
   ThrowIfInvalidOptions(opt.Validate(), {{"num_cases", "--cases"},
                                          {"video.frames_per_segment", "--frames"},
                                          {"width", "--width"},
@@ -97,22 +98,22 @@ bool ReportChain(const std::string& out, const std::string& shown, const calib::
                           out + "/report/measured_vs_predicted.png"});
   figure("calib_compensation.py", {out + "/compensation_compare.csv", out + "/summary.json",
                                    out + "/compensation_compare.png"});
-  std::cout << "demo: " << s.fit.summary.BriefReport() << "\n";
-  if (!s.fit.fit_quality.ok) std::cout << "  WARNING: " << s.fit.warnings.front() << "\n";
+  Info() << "demo: " << s.fit.summary.BriefReport() << "\n";
+  if (!s.fit.fit_quality.ok) Info() << "  WARNING: " << s.fit.warnings.front() << "\n";
   for (const auto& [name, e] : s.parameter_errors_pct)
-    std::cout << "  " << name << ": error " << e << " %"
-              << (s.truth_in_ci95.at(name) ? "" : "  (truth outside 95% CI)") << "\n";
+    Info() << "  " << name << ": error " << e << " %"
+           << (s.truth_in_ci95.at(name) ? "" : "  (truth outside 95% CI)") << "\n";
   for (const calib::ParameterEstimate& p : s.fit.parameters)
     if (!p.identifiable)
-      std::cout << "  " << p.name << ": not identifiable (held at " << p.value << " " << p.unit
-                << ")\n";
+      Info() << "  " << p.name << ": not identifiable (held at " << p.value << " " << p.unit
+             << ")\n";
   if (s.rotation_noise_deg_per_frame > 0)
-    std::cout << "  foot rotation noise per frame: " << s.rotation_noise_deg_per_frame << " deg\n";
-  std::cout << "  compensation max diff (fitted vs true table): " << s.compensation_max_diff_mm
-            << " mm\n";
-  std::cout << "demo: " << (s.passed ? "PASSED" : "FAILED")
-            << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in "
-            << shown << "/summary.json\n";
+    Info() << "  foot rotation noise per frame: " << s.rotation_noise_deg_per_frame << " deg\n";
+  Info() << "  compensation max diff (fitted vs true table): " << s.compensation_max_diff_mm
+         << " mm\n";
+  Info() << "demo: " << (s.passed ? "PASSED" : "FAILED")
+         << " (identifiable parameters within 5 %, compensation within 0.2 mm); report in " << shown
+         << "/summary.json\n";
   return figures_ok;
 }
 
@@ -122,6 +123,7 @@ bool ReportChain(const std::string& out, const std::string& shown, const calib::
 // to the demo's SharedFigureProcess. Interrupted propagates (the demo stops).
 int RunStep(const std::vector<std::string>& args, const std::string& log_path) {
   const RedirectedOutput log(log_path);
+  const ScopedOutputLevel level(OutputLevel::kNormal);  // the log is the same at every level
   CLI::App app{"fgc"};
   app.require_subcommand(1);
   Context ctx;
@@ -237,7 +239,7 @@ nlohmann::json RunProductSteps(const std::string& out, const std::string& shown,
   nlohmann::json products = nlohmann::json::array();
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const Step& st = steps[k];
-    std::cerr << "demo: [" << k + 1 << "/" << steps.size() << "] " << st.name << std::endl;
+    Warn() << "demo: [" << k + 1 << "/" << steps.size() << "] " << st.name << std::endl;
     const std::string log_name = "/logs/" + std::to_string(k + 1) + "_" + st.args[0] + ".log";
     const bool ok = RunStep(st.args, out + log_name) == 0;
     if (ok && st.output.size() > 5 && st.output.compare(st.output.size() - 5, 5, ".json") == 0)
@@ -294,8 +296,8 @@ nlohmann::json ReadSummary(const std::string& path) {
 nlohmann::json RunSoftServoChain(const DemoArgs& a, const Outputs& outputs, const std::string& dir,
                                  bool* figures_ok, bool* chains_ok) {
   const std::string soft_dir = dir + "/soft_servo";
-  std::cerr << "demo: soft-servo chain (data/robots/soft_servo_example.yaml from ef1.yaml)"
-            << std::endl;
+  Warn() << "demo: soft-servo chain (data/robots/soft_servo_example.yaml from ef1.yaml)"
+         << std::endl;
   calib::DemoSummary ss;
   outputs.Writing([&] {
     ss = util::ValueOrThrow(calib::RunDemo(ChainOptions(
@@ -323,9 +325,9 @@ void AddProductsToSummary(const std::string& summary_path, const nlohmann::json&
 
 void PrintProducts(const std::string& shown, const nlohmann::json& products) {
   for (const auto& p : products)
-    std::cout << "  " << (p["ok"].get<bool>() ? "ok    " : "FAILED") << " "
-              << p["step"].get<std::string>() << ": " << shown << "/"
-              << p["output"].get<std::string>() << "\n";
+    Info() << "  " << (p["ok"].get<bool>() ? "ok    " : "FAILED") << " "
+           << p["step"].get<std::string>() << ": " << shown << "/" << p["output"].get<std::string>()
+           << "\n";
 }
 
 int RunDemoCommand(const DemoArgs& a) {
@@ -353,6 +355,7 @@ int RunDemoCommand(const DemoArgs& a) {
     PrintProducts(a.out, products);
   }
   outputs.Commit();  // (after the products, if any)
+  if (!chains_ok) QuietFailure("demo: FAILED (acceptance); see " + a.out + "/summary.json");
   return chains_ok && products_ok && figures_ok ? 0 : 1;
 }
 

@@ -150,6 +150,7 @@ CompensationTableOptions TableOptions(const CompensateArgs& a) {
   to.samples_per_phase = a.samples_per_phase;
   to.online = a.online;
   to.tick_s = a.tick_s;
+  to.progress = ShowProgress();
   ThrowIfInvalidOptions(to.Validate(),
                         {{"samples_per_phase", "--samples-per-phase"}, {"tick_s", "--tick"}});
   return to;
@@ -177,9 +178,9 @@ int RunCompensate(const CompensateArgs& a) {
                                ? CompensationTableJson(table)
                                : ValueOrThrow(CompensationTableCHeader(table, HeaderOptions(a)));
   util::ThrowIfError(util::WriteFileAtomic(a.out, text));
-  for (const std::string& w : table.warnings) std::cerr << "warning: " << w << "\n";
-  std::cout << "wrote " << a.out << " (" << table.samples.size() << " samples x " << r.num_legs()
-            << " legs, " << (table.fgc_enabled ? "FGC" : "No FGC") << ")\n";
+  for (const std::string& w : table.warnings) Warn() << "warning: " << w << "\n";
+  Info() << "wrote " << a.out << " (" << table.samples.size() << " samples x " << r.num_legs()
+         << " legs, " << (table.fgc_enabled ? "FGC" : "No FGC") << ")\n";
   return 0;
 }
 
@@ -245,6 +246,7 @@ int RunSimulate(const SimulateArgs& a) {
   so.table.samples_per_phase = a.samples_per_phase;
   so.tick_s = a.tick_s;
   so.fgc_enabled = !a.no_fgc;
+  so.progress = so.table.progress = ShowProgress();
   ThrowIfInvalidOptions(so.Validate(),
                         {{"tick_s", "--tick"}, {"table.samples_per_phase", "--samples-per-phase"}});
   const SimulationResult res = ValueOrThrow(SimulateGait(r, g, so));
@@ -260,8 +262,8 @@ int RunSimulate(const SimulateArgs& a) {
     if (!a.no_plot) RunPlot("fgc_simulate", csv, dir, a.out);
   });
   outputs.Commit();
-  std::cout << res.BriefReport() << "\nwrote " << a.out << "/fgc_simulate.{csv,json"
-            << (a.no_plot ? "" : ",png") << "}\n";
+  Info() << res.BriefReport() << "\nwrote " << a.out << "/fgc_simulate.{csv,json"
+         << (a.no_plot ? "" : ",png") << "}\n";
   return 0;
 }
 
@@ -336,8 +338,8 @@ int RunSweep(const SweepArgs& a) {
     if (!a.no_plot) RunPlot("fgc_sweep", csv, dir, a.out);
   });
   outputs.Commit();
-  std::cout << "wrote " << a.out << "/fgc_sweep." << (a.no_plot ? "csv" : "{csv,png}") << " ("
-            << rows.size() << " rows)\n";
+  Info() << "wrote " << a.out << "/fgc_sweep." << (a.no_plot ? "csv" : "{csv,png}") << " ("
+         << rows.size() << " rows)\n";
   return 0;
 }
 

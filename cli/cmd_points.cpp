@@ -94,6 +94,7 @@ void WriteOverlay(const PointsArgs& a, const vision::PointTracks& tracks, double
   if (!writer) throw util::Error(a.overlay + ": cannot open the overlay video for writing");
   const vision::PointOverlayOptions oo = OverlayOptionsFrom(a);
   util::Progress progress("overlay", static_cast<std::size_t>(tracks.num_frames()));
+  if (!ShowProgress()) progress.set_enabled(false);
   vision::Frame f;
   std::size_t done = 0;
   while (true) {
@@ -173,6 +174,7 @@ vision::PointTracks TrackVideo(const PointsArgs& a, const std::vector<vision::Po
                                vision::VideoSource* src) {
   vision::PointTracker tracker(a.opt, seeds, a.first, a.last);
   util::Progress progress("track-points", static_cast<std::size_t>(src->range_frame_count()));
+  if (!ShowProgress()) progress.set_enabled(false);
   vision::Frame f;
   std::size_t done = 0;
   while (true) {
@@ -226,7 +228,7 @@ int RunTrackPoints(const PointsArgs& a) {
   j["fps"] = src.fps();
   j["dltdv_origin"] = convention.origin_px;
   j["y_axis"] = convention.y_up ? "up" : "down";
-  PrintJson(j);
+  PrintSummaryJson(j);
   return 0;
 }
 

@@ -96,8 +96,8 @@ int RunFindSegments(const SegmentArgs& a) {
   ex.tags = tags;
   if (!a.camera.empty()) ex.camera_path = fs::absolute(a.camera).string();
   util::ThrowIfError(calib::SaveExperiment(ex, a.out));
-  std::cout << "find-segments: " << sum.BriefReport() << " -> " << ex.cases.size() << " cases in "
-            << a.out << " (segments: " << csv_path << ")\n";
+  Info() << "find-segments: " << sum.BriefReport() << " -> " << ex.cases.size() << " cases in "
+         << a.out << " (segments: " << csv_path << ")\n";
   return 0;
 }
 

@@ -129,10 +129,10 @@ int RunTagSheet(const TagSheetArgs& a) {
   const vision::TagSheetOptions o = SheetOptionsFromArgs(a);
   const vision::TagSheetLayout l = LayoutFromArgs(a, o);
   WriteSheetFiles(a, l);
-  std::cout << "tag-sheet: " << l.items.size() << " tags -> " << a.out << " (print at 100 %)\n";
-  if (!a.png.empty()) std::cout << "tag-sheet: " << a.png << " (" << a.dpi << " dpi)\n";
+  Info() << "tag-sheet: " << l.items.size() << " tags -> " << a.out << " (print at 100 %)\n";
+  if (!a.png.empty()) Info() << "tag-sheet: " << a.png << " (" << a.dpi << " dpi)\n";
   if (!a.board_out.empty())
-    std::cout << "tag-sheet: board for calibrate-camera -> " << a.board_out << "\n";
+    Info() << "tag-sheet: board for calibrate-camera -> " << a.board_out << "\n";
   return 0;
 }
 

@@ -157,21 +157,21 @@ void CheckTrackFlags(const TrackArgs& a, const vision::TagTrackerOptions& opt,
 bool WarnAboutTracking(const TrackArgs& a, const vision::VideoSource& src,
                        const vision::TrackSummary& sum, const std::map<int, std::string>& lost) {
   for (const auto& [id, ranges] : lost)
-    std::cerr << "warning: " << a.video << ": tag " << id << " not detected in frames "
-              << (ranges.size() > 80 ? ranges.substr(0, ranges.find(',', 60)) + ",..." : ranges)
-              << " (" << sum.stats.frames - sum.frames_per_tag.at(id) << " of " << sum.stats.frames
-              << " frames)\n";
+    Warn() << "warning: " << a.video << ": tag " << id << " not detected in frames "
+           << (ranges.size() > 80 ? ranges.substr(0, ranges.find(',', 60)) + ",..." : ranges)
+           << " (" << sum.stats.frames - sum.frames_per_tag.at(id) << " of " << sum.stats.frames
+           << " frames)\n";
   const double mean_dt = sum.stats.frames > 1 ? 1.0 / src.fps() : 0.0;
   const bool variable_rate =
       mean_dt > 0 && src.max_frame_interval_s() - src.min_frame_interval_s() > 0.01 * mean_dt;
   if (variable_rate)
-    std::cerr << "warning: " << a.video << ": variable frame rate (frame intervals "
-              << util::FormatDouble(src.min_frame_interval_s() * 1e3, 4) << "-"
-              << util::FormatDouble(src.max_frame_interval_s() * 1e3, 4) << " ms, nominal "
-              << util::FormatDouble(mean_dt * 1e3, 4) << " ms): time_s is "
-              << (src.timestamps_from_container() ? "each frame's container timestamp"
-                                                  : "frame / fps (the timestamps were unusable)")
-              << "\n";
+    Warn() << "warning: " << a.video << ": variable frame rate (frame intervals "
+           << util::FormatDouble(src.min_frame_interval_s() * 1e3, 4) << "-"
+           << util::FormatDouble(src.max_frame_interval_s() * 1e3, 4) << " ms, nominal "
+           << util::FormatDouble(mean_dt * 1e3, 4) << " ms): time_s is "
+           << (src.timestamps_from_container() ? "each frame's container timestamp"
+                                               : "frame / fps (the timestamps were unusable)")
+           << "\n";
   return variable_rate;
 }
 
@@ -187,7 +187,7 @@ void CheckGroupTagSizes(const vision::TagTrackerOptions& opt,
 vision::TrackSummary TrackAtLeastOneTag(const TrackArgs& a, const vision::TagTrackerOptions& opt,
                                         vision::VideoSource* src,
                                         std::vector<vision::TagObservation>* rows) {
-  vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(src, opt, rows));
+  vision::TrackSummary sum = ValueOrThrow(vision::TrackVideo(src, opt, rows, ShowProgress()));
   if (rows->empty())
     throw util::Error(a.video + ": no " + opt.detector.family + " tags detected in any of the " +
                       std::to_string(sum.stats.frames) + " frames" +
@@ -262,7 +262,7 @@ int RunTrack(const TrackArgs& a) {
     j["plot"] = a.plot;
   }
   outputs.Commit();
-  PrintJson(j);
+  PrintSummaryJson(j);
   return 0;
 }
 
@@ -356,7 +356,9 @@ int RunSynth(const SynthArgs& a) {
                                            {"render.white_level", "--white-level"},
                                            {"render.background_level", "--background-level"},
                                            {"render.white_border_cells", "--border-cells"}});
-  PrintJson(vision::ToJson(ValueOrThrow(vision::WriteSynthVideo(scene, a.opt, a.out, truth))));
+  vision::SynthVideoOptions opt = a.opt;
+  opt.progress = ShowProgress();
+  PrintSummaryJson(vision::ToJson(ValueOrThrow(vision::WriteSynthVideo(scene, opt, a.out, truth))));
   return 0;
 }
 
@@ -420,6 +422,7 @@ int RunCalibrate(const CalibArgs& a) {
   vision::CalibrationBoard board = ValueOrThrow(vision::LoadBoard(a.board));
   vision::CameraCalibrationOptions opt = a.opt;
   opt.fix_k3 = !a.k3;
+  opt.progress = ShowProgress();
   const util::Expected<vision::LensModel> lens = vision::ParseLensModel(a.model);
   if (!lens.ok()) throw UsageError("--model: expected pinhole or fisheye, got '" + a.model + "'");
   opt.lens = *lens;
@@ -438,7 +441,7 @@ int RunCalibrate(const CalibArgs& a) {
   util::ThrowIfError(vision::SaveCalibration(a.out, sum, *format));
   nlohmann::json j = vision::ToJson(sum);
   j["camera_yaml"] = a.out;
-  PrintJson(j);
+  PrintSummaryJson(j);
   return 0;
 }
 
@@ -511,7 +514,7 @@ int RunScale(const ScaleArgs& a) {
     vision::TagTrackerOptions to;
     to.detector.family = a.family;
     vision::VideoSource src = OpenSource(a.video, a.src);
-    ValueOrThrow(vision::TrackVideo(&src, to, &rows));
+    ValueOrThrow(vision::TrackVideo(&src, to, &rows, ShowProgress()));
     scale = ValueOrThrow(vision::ScaleFromTag(rows, a.tag_id, a.tag_size_mm));
   } else {
     throw UsageError(
@@ -524,7 +527,7 @@ int RunScale(const ScaleArgs& a) {
       vision::VideoSource src = OpenSource(a.video, a.src);
       vision::TagTrackerOptions to;
       to.detector.family = a.family;
-      ValueOrThrow(vision::TrackVideo(&src, to, &rows));
+      ValueOrThrow(vision::TrackVideo(&src, to, &rows, ShowProgress()));
     }
     util::ThrowIfError(vision::WritePlanarTracksCsv(a.tracks_out, rows, scale));
     j["tracks_csv"] = a.tracks_out;

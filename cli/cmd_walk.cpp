@@ -165,15 +165,14 @@ Loaded Load(const WalkArgs& a, const calib::WalkFitOptions& fo) {
   if (!a.quat_order.empty()) an::FromString(a.quat_order, &read.quat_order);  // CheckFlags'd
   double period_sum = 0;
   util::Progress progress("fold", a.imu.size(), "logs");
+  if (!ShowProgress()) progress.set_enabled(false);
   for (std::size_t k = 0; k < a.imu.size(); ++k) {
     const an::ImuLog log = util::ValueOrThrow(an::ReadImuLog(a.imu[k], read));
     const an::AttitudeSummary s = util::ValueOrThrow(an::AnalyseAttitude(log, ao));
     an::PhaseAttitude f = util::ValueOrThrow(an::FoldAttitude(s, po));
-    for (const std::string& w : s.warnings)
-      std::cerr << "warning: " << a.imu[k] << ": " << w << "\n";
-    for (const std::string& w : f.warnings)
-      std::cerr << "warning: " << a.imu[k] << ": " << w << "\n";
-    std::cerr << s.BriefReport() << "\n";
+    for (const std::string& w : s.warnings) Warn() << "warning: " << a.imu[k] << ": " << w << "\n";
+    for (const std::string& w : f.warnings) Warn() << "warning: " << a.imu[k] << ": " << w << "\n";
+    Warn() << s.BriefReport() << "\n";
     period_sum += s.period_s;
     L.period_detected = L.period_detected || s.period_detected;
     calib::WalkLog wl;
@@ -274,51 +273,50 @@ void PrintCombinations(const calib::WalkFitResult& res) {
       ++hidden;
       continue;
     }
-    std::cout << "  combination (singular value " << c.singular_value << ", log std " << c.log_std
-              << (c.identifiable ? "" : ", NOT identifiable") << "): factor "
-              << std::exp(c.shift_log);
+    Info() << "  combination (singular value " << c.singular_value << ", log std " << c.log_std
+           << (c.identifiable ? "" : ", NOT identifiable") << "): factor " << std::exp(c.shift_log);
     if (std::isfinite(c.shift_log_std))
-      std::cout << " (95% " << std::exp(c.shift_log - 1.96 * c.shift_log_std) << " .. "
-                << std::exp(c.shift_log + 1.96 * c.shift_log_std) << ")";
-    std::cout << " along";
+      Info() << " (95% " << std::exp(c.shift_log - 1.96 * c.shift_log_std) << " .. "
+             << std::exp(c.shift_log + 1.96 * c.shift_log_std) << ")";
+    Info() << " along";
     for (std::size_t k = 0; k < 3 && k < c.components.size(); ++k)
-      std::cout << (k ? " +" : "") << " " << c.components[k].second << "*log("
-                << c.components[k].first << ")";
-    std::cout << "\n";
+      Info() << (k ? " +" : "") << " " << c.components[k].second << "*log(" << c.components[k].first
+             << ")";
+    Info() << "\n";
   }
   if (hidden > 0)
-    std::cout << "  (" << hidden << " more stiffness directions not identifiable"
-              << (res.summary.prior ? ": their values come from the prior" : ": held at the start")
-              << "; see report.json stiffness_combinations)\n";
+    Info() << "  (" << hidden << " more stiffness directions not identifiable"
+           << (res.summary.prior ? ": their values come from the prior" : ": held at the start")
+           << "; see report.json stiffness_combinations)\n";
 }
 
 void PrintParameters(const std::vector<calib::ParameterEstimate>& parameters) {
   for (const calib::ParameterEstimate& p : parameters) {
-    std::cout << "  " << p.name << " = " << p.value << " " << p.unit;
+    Info() << "  " << p.name << " = " << p.value << " " << p.unit;
     if (p.fixed)
-      std::cout << "  (held)";
+      Info() << "  (held)";
     else
-      std::cout << "  (95% " << p.ci95_low << " .. " << p.ci95_high
-                << (p.note.empty() ? ")" : ", conditional)");
+      Info() << "  (95% " << p.ci95_low << " .. " << p.ci95_high
+             << (p.note.empty() ? ")" : ", conditional)");
     if (!p.fixed && !p.identifiable && p.unit.rfind("N m", 0) == 0)
-      std::cout << "  not identifiable alone";
-    std::cout << "\n";
+      Info() << "  not identifiable alone";
+    Info() << "\n";
   }
 }
 
 // The text report of calibrate-walk (without --json) on stdout.
 void PrintCalibrateWalk(const CalibrateWalkArgs& a, const calib::WalkFitResult& res) {
-  if (!res.fit_quality.ok) std::cout << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
-  std::cout << "calibrate-walk: " << res.summary.BriefReport() << "\n";
+  if (!res.fit_quality.ok) Info() << "WARNING: " << TerminalSafe(res.warnings.front()) << "\n";
+  Info() << "calibrate-walk: " << res.summary.BriefReport() << "\n";
   PrintCombinations(res);
   PrintParameters(res.parameters);
-  std::cout << "  phase rms roll " << res.phase_rms_rad[0] * util::kDegPerRad << " pitch "
-            << res.phase_rms_rad[1] * util::kDegPerRad << " deg; chi2/dof "
-            << res.fit_quality.chi2_per_dof << (res.fit_quality.ok ? " (ok)" : " (NOT ok)") << "\n";
+  Info() << "  phase rms roll " << res.phase_rms_rad[0] * util::kDegPerRad << " pitch "
+         << res.phase_rms_rad[1] * util::kDegPerRad << " deg; chi2/dof "
+         << res.fit_quality.chi2_per_dof << (res.fit_quality.ok ? " (ok)" : " (NOT ok)") << "\n";
   for (std::size_t k = res.fit_quality.ok ? 0 : 1; k < res.warnings.size(); ++k)
-    std::cout << "  warning: " << TerminalSafe(res.warnings[k]) << "\n";
-  std::cout << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
-            << "\n";
+    Info() << "  warning: " << TerminalSafe(res.warnings[k]) << "\n";
+  Info() << "wrote " << a.out << (a.report.empty() ? "" : " and " + a.report + "/report.json")
+         << "\n";
 }
 
 int RunCalibrateWalk(const CalibrateWalkArgs& a) {
@@ -342,11 +340,12 @@ int RunCalibrateWalk(const CalibrateWalkArgs& a) {
   outputs.Commit();
   if (a.json) {
     if (!res.fit_quality.ok)
-      std::cerr << "fgc calibrate-walk: warning: " << res.warnings.front() << "\n";
+      Warn() << "fgc calibrate-walk: warning: " << res.warnings.front() << "\n";
     PrintJson(calib::WalkReportJson(res, fo, in));
   } else {
     PrintCalibrateWalk(a, res);
   }
+  if (!res.summary.converged) QuietFailure("calibrate-walk: " + res.summary.BriefReport());
   return res.summary.converged ? 0 : 1;
 }
 
@@ -426,24 +425,25 @@ void WriteValidateOutputs(const std::string& dir, const json& j, const calib::Wa
 // The text report of validate (without --json) on stdout.
 void PrintValidate(const ValidateArgs& a, const calib::WalkFitResult& res,
                    const std::string& mount_source) {
+  // Without --out these lines are the answer (every level); with it, a summary of validate.json.
+  std::ostream& out = a.out.empty() ? std::cout : Info();
   for (const calib::WalkLogFit& l : res.logs) {
-    std::cout << l.name << " (" << (l.fgc ? "FGC" : "No FGC") << "): phase rms roll "
-              << l.phase_rms_rad[0] * util::kDegPerRad << " pitch "
-              << l.phase_rms_rad[1] * util::kDegPerRad << " deg; p2p measured "
-              << l.measured_p2p_rad[0] * util::kDegPerRad << " / "
-              << l.measured_p2p_rad[1] * util::kDegPerRad << ", predicted "
-              << l.predicted_p2p_rad[0] * util::kDegPerRad << " / "
-              << l.predicted_p2p_rad[1] * util::kDegPerRad << " deg (error "
-              << (l.predicted_p2p_rad[0] - l.measured_p2p_rad[0]) * util::kDegPerRad << " / "
-              << (l.predicted_p2p_rad[1] - l.measured_p2p_rad[1]) * util::kDegPerRad
-              << "); phase shift " << l.phase_shift_s << " s\n";
+    out << l.name << " (" << (l.fgc ? "FGC" : "No FGC") << "): phase rms roll "
+        << l.phase_rms_rad[0] * util::kDegPerRad << " pitch "
+        << l.phase_rms_rad[1] * util::kDegPerRad << " deg; p2p measured "
+        << l.measured_p2p_rad[0] * util::kDegPerRad << " / "
+        << l.measured_p2p_rad[1] * util::kDegPerRad << ", predicted "
+        << l.predicted_p2p_rad[0] * util::kDegPerRad << " / "
+        << l.predicted_p2p_rad[1] * util::kDegPerRad << " deg (error "
+        << (l.predicted_p2p_rad[0] - l.measured_p2p_rad[0]) * util::kDegPerRad << " / "
+        << (l.predicted_p2p_rad[1] - l.measured_p2p_rad[1]) * util::kDegPerRad << "); phase shift "
+        << l.phase_shift_s << " s\n";
   }
-  std::cout << "chi2/dof " << res.fit_quality.chi2_per_dof << " ("
-            << (res.fit_quality.ok ? "ok" : "NOT ok") << "); mount yaw "
-            << res.parameters.back().value << " deg ("
-            << (a.fit_mount_yaw ? "fitted" : mount_source) << ")\n";
-  if (!res.fit_quality.ok) std::cout << "  " << TerminalSafe(res.fit_quality.diagnosis) << "\n";
-  if (!a.out.empty()) std::cout << "wrote " << a.out << "/validate.json\n";
+  out << "chi2/dof " << res.fit_quality.chi2_per_dof << " ("
+      << (res.fit_quality.ok ? "ok" : "NOT ok") << "); mount yaw " << res.parameters.back().value
+      << " deg (" << (a.fit_mount_yaw ? "fitted" : mount_source) << ")\n";
+  if (!res.fit_quality.ok) out << "  " << TerminalSafe(res.fit_quality.diagnosis) << "\n";
+  if (!a.out.empty()) Info() << "wrote " << a.out << "/validate.json\n";
 }
 
 int RunValidate(const ValidateArgs& a) {

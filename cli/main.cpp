@@ -2,6 +2,8 @@
 // Exit codes: 0 ok, 1 runtime failure (bad file, no convergence, ...), 2 bad
 // command-line usage.
 
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -101,6 +103,24 @@ void AddHelpFooters(CLI::App& app) {
       "build tree build/share/fgc, links to data/ and scripts/plots/).");
 }
 
+// --verbose: what ran, on which inputs (SHA-256, as the reports record them) and how long it took.
+void ReportRun(const CLI::App& app, double seconds, int code) {
+  if (fgc::cli::CurrentOutputLevel() != fgc::cli::OutputLevel::kVerbose) return;
+  std::string command = "fgc";
+  for (const CLI::App* a = &app; !a->get_subcommands().empty();) {
+    a = a->get_subcommands().front();
+    command += " " + a->get_name();
+  }
+  std::ostream& out = fgc::cli::Verbose();
+  for (const fgc::util::InputRecord& in : fgc::cli::RunProvenance().inputs)
+    out << command << ": input " << in.path << " sha256 " << in.sha256 << " (" << in.size_bytes
+        << " bytes)\n";
+  char took[64];
+  std::snprintf(took, sizeof took, "%.3f", seconds);
+  out << command << ": exit " << code << " after " << took << " s (fgc " << fgc::util::ToolVersion()
+      << ", git " << fgc::util::GitRevision() << ")\n";
+}
+
 }  // namespace
 
 using fgc::cli::PrintError;
@@ -123,6 +143,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fgc::cli::Context ctx;
   fgc::cli::RegisterAllCommands(app, ctx);
+  fgc::cli::AddOutputLevelFlags(app);  // --quiet / --verbose on every (nested) subcommand
   AddHelpFooters(app);
   try {
     app.parse(argc, argv);
@@ -143,7 +164,11 @@ int main(int argc, char** argv) {
   }
   try {
     RejectEmptyValues(app);
-    return ctx.run();
+    const auto start = std::chrono::steady_clock::now();
+    const int code = ctx.run();
+    ReportRun(app, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+              code);
+    return code;
   } catch (const fgc::cli::Interrupted& e) {  // a child got the signal (staged outputs removed)
     if (!fgc::cli::ClaimInterruptReport()) fgc::cli::AwaitInterruptExit();
     std::cerr << "fgc: " << e.what() << "; unfinished outputs removed\n";

@@ -70,6 +70,7 @@ util::Expected<CompensationTable> BuildCompensationTable(const model::RobotModel
   OnlineCompensator comp(robot, options.compensator);
   LegVectors feet = ZeroLegVectors();
   util::Progress progress("compensation", times.size(), "samples");
+  if (!options.progress) progress.set_enabled(false);
   for (std::size_t k = 0; k < times.size(); ++k) {
     const double t = times[k];
     TableSample s;

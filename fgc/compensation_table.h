@@ -70,6 +70,7 @@ struct CompensationTableOptions {
   // Online replay instead: run the compensator every tick_s over one cycle.
   bool online = false;
   double tick_s = 0.05;           // 20 Hz as the authors' gait thread
+  bool progress = true;           // util::Progress bar on a terminal (false: never)
   util::Status Validate() const;  // names the field, the allowed range and the value
 };
 

@@ -67,6 +67,7 @@ util::Expected<SimulationResult> SimulateGait(const model::RobotModel& robot, co
   std::vector<Eigen::VectorXd> q_ik(n);
   for (int i = 0; i < n; ++i) q_ik[i] = Eigen::VectorXd::Zero(robot.legs[i].num_joints());
   util::Progress progress("simulate", ticks, "ticks");
+  if (!options.progress) progress.set_enabled(false);
   for (int tick = 0; tick < ticks; ++tick) {
     const double t = tick * options.tick_s;
     SimulationRow row;

@@ -23,6 +23,7 @@ struct SimulationOptions {
   // false: only the uncompensated robot is predicted (no FGC table is built); the FGC
   // columns and peak-to-peak values repeat the No-FGC ones.
   bool fgc_enabled = true;
+  bool progress = true;  // bar on a terminal (false: never); the table's bar: table.progress
   util::Status Validate() const;  // names the field, the allowed range and the value
 };
 

@@ -17,3 +17,6 @@ set_tests_properties(fgc_lean_needed PROPERTIES LABELS unit)
 fgc_add_test(test_provenance_cli SOURCES test_provenance_cli.cpp
   LIBS fgc::model nlohmann_json::nlohmann_json)
 add_dependencies(test_provenance_cli fgc)
+# --quiet / --verbose on every subcommand (read from fgc --help), and what each level prints.
+fgc_add_test(test_output_levels SOURCES test_output_levels.cpp LIBS fgc::model)
+add_dependencies(test_output_levels fgc)
