@@ -105,15 +105,27 @@ cv::Vec3d LineThrough(const cv::Point2d& p, const cv::Point2d& q) {
   return cv::Vec3d(p.x, p.y, 1).cross(cv::Vec3d(q.x, q.y, 1));
 }
 
+// Bilinear interpolation; -1 outside the image. For x, y >= 0 the int conversion is floor()
+// (libm's floor is a call per sample without SSE4.1, and this runs ~10^5 times per frame).
 double Bilinear(const cv::Mat& img, double x, double y) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return -1;
+  if (!(x >= 0) || !(y >= 0)) return -1;
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  if (x0 + 1 >= img.cols || y0 + 1 >= img.rows) return -1;
   const double fx = x - x0, fy = y - y0;
   const uint8_t* r0 = img.ptr<uint8_t>(y0);
   const uint8_t* r1 = img.ptr<uint8_t>(y0 + 1);
   return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
          fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
 }
+
+// Buffers of SubpixelRefine, kept between edges and calls (one set per thread) so that a frame
+// allocates nothing.
+struct RefineScratch {
+  std::vector<double> profiles;  // stations x nprof
+  std::vector<double> off_x, off_y;
+  std::vector<cv::Point2d> origins, pts;
+  std::vector<double> lows, highs;
+};
 
 // Refines the four edges of a quad: along each edge, at many stations, the
 // grey profile across the edge is sampled and its sub-pixel edge position
@@ -123,6 +135,10 @@ double Bilinear(const cv::Mat& img, double x, double y) {
 // intersections of adjacent lines. Returns false (corners unchanged) when an
 // edge has too few usable stations.
 bool SubpixelRefine(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners) {
+  thread_local RefineScratch scratch;
+  std::vector<double>& profiles = scratch.profiles;
+  std::vector<cv::Point2d>& origins = scratch.origins;
+  std::vector<double>&lows = scratch.lows, &highs = scratch.highs;
   const std::array<cv::Point2d, 4> c = *corners;
   const cv::Point2d centre = DiagonalIntersection(c);
   std::array<cv::Vec3d, 4> lines;
@@ -144,49 +160,63 @@ bool SubpixelRefine(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners) {
     const int nprof = static_cast<int>(std::round(2 * half / 0.25)) + 1;
     const double step = 2 * half / (nprof - 1);  // samples span exactly [-half, half]
     const int stations = std::max(4, static_cast<int>(len));
-    std::vector<double> profiles;  // stations x nprof
-    std::vector<cv::Point2d> origins;
-    std::vector<double> lows, highs;
+    profiles.clear();
+    origins.clear();
+    lows.clear();
+    highs.clear();
+    const auto np = static_cast<size_t>(nprof);
+    // Offsets of the samples from the station, the same for every station of the edge.
+    scratch.off_x.resize(np);
+    scratch.off_y.resize(np);
+    for (int k = 0; k < nprof; ++k) {
+      const double off = -half + k * step;
+      scratch.off_x[static_cast<size_t>(k)] = off * n.x;
+      scratch.off_y[static_cast<size_t>(k)] = off * n.y;
+    }
+    const double* off_x = scratch.off_x.data();
+    const double* off_y = scratch.off_y.data();
+    profiles.resize(static_cast<size_t>(stations) * np);
+    size_t kept = 0;  // stations whose whole profile is inside the image
     const int q = std::max(2, static_cast<int>(std::round(0.75 / step)));  // plateau: outer 0.75 px
     for (int s = 0; s < stations; ++s) {
       // Stay away from the corners, where the neighbouring edge mixes in.
       const double t = 0.12 + 0.76 * (s + 0.5) / stations;
       const cv::Point2d p0 = a + t * d;
-      std::vector<double> prof(static_cast<size_t>(nprof));
+      double* prof = &profiles[kept * np];
       bool ok = true;
       for (int k = 0; k < nprof && ok; ++k) {
-        const double off = -half + k * step;
-        const double v = Bilinear(grey, p0.x + off * n.x, p0.y + off * n.y);
+        const double v = Bilinear(grey, p0.x + off_x[k], p0.y + off_y[k]);
         if (v < 0) ok = false;
-        prof[static_cast<size_t>(k)] = v;
+        prof[k] = v;
       }
       if (!ok) continue;
       double lo = 0, hi = 0;
       for (int k = 0; k < q; ++k) {
-        lo += prof[static_cast<size_t>(k)];
-        hi += prof[static_cast<size_t>(nprof - 1 - k)];
+        lo += prof[k];
+        hi += prof[nprof - 1 - k];
       }
       lows.push_back(lo / q);
       highs.push_back(hi / q);
-      profiles.insert(profiles.end(), prof.begin(), prof.end());
       origins.push_back(p0);
+      ++kept;
     }
     if (origins.size() < 4) return false;
     // Dark and bright levels of the whole edge (medians: robust to noise and
     // to a station that touches something else).
-    auto median = [](std::vector<double> v) {
+    auto median = [](std::vector<double>& v) {  // reorders v (not needed afterwards)
       std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
       return v[v.size() / 2];
     };
     const double lo = median(lows), hi = median(highs);
     if (hi - lo < 20) return false;  // no clear dark->bright edge
-    std::vector<cv::Point2d> pts;
+    std::vector<cv::Point2d>& pts = scratch.pts;
+    pts.clear();
     for (size_t s = 0; s < origins.size(); ++s) {
       // Edge position from the area under the normalised profile: for a step
       // from lo to hi at offset x0 on [-h, h], integral((v - lo)/(hi - lo)) =
       // h - x0, for any symmetric blur. Uses the whole profile, so it averages
       // the noise better than a single threshold crossing.
-      const double* prof = &profiles[s * static_cast<size_t>(nprof)];
+      const double* prof = &profiles[s * np];
       double area = 0;
       for (int k = 0; k < nprof; ++k) {
         const double w = (k == 0 || k == nprof - 1) ? 0.5 : 1.0;

@@ -250,7 +250,7 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
   if (!progress) bar.set_enabled(false);
   std::optional<FramePrefetcher> prefetch;
   if (options.prefetch_frames > 0)
-    prefetch.emplace(source, static_cast<std::size_t>(options.prefetch_frames));
+    prefetch.emplace(source, static_cast<std::size_t>(options.prefetch_frames), /*to_grey=*/true);
   Frame f;
   cv::Mat grey;
   size_t done = 0;

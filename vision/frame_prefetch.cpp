@@ -2,10 +2,12 @@
 
 #include <utility>
 
+#include <opencv2/imgproc.hpp>
+
 namespace fgc::vision {
 
-FramePrefetcher::FramePrefetcher(VideoSource* source, std::size_t capacity)
-    : source_(source), capacity_(capacity) {
+FramePrefetcher::FramePrefetcher(VideoSource* source, std::size_t capacity, bool to_grey)
+    : source_(source), capacity_(capacity), to_grey_(to_grey) {
   FGC_CHECK(source != nullptr, "FramePrefetcher: source is null");
   FGC_CHECK(capacity >= 1, "FramePrefetcher: capacity must be >= 1");
   thread_ = std::thread([this] { Decode(); });
@@ -30,6 +32,11 @@ void FramePrefetcher::Decode() {
     Frame f;
     util::Status s = source_->Read(&f);  // outside the lock: this is the work to overlap
     const bool ok = s.ok();
+    if (ok && to_grey_ && f.image.channels() != 1) {
+      cv::Mat grey;
+      cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
+      f.image = grey;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (ok) {

@@ -27,8 +27,10 @@ namespace fgc::vision {
 class FramePrefetcher {
  public:
   // capacity >= 1 frames decoded ahead (memory: capacity frames). The source must outlive this
-  // object and is used only by the decoder thread until it is destroyed.
-  FramePrefetcher(VideoSource* source, std::size_t capacity);
+  // object and is used only by the decoder thread until it is destroyed. to_grey: colour frames
+  // are turned into 8-bit grey on the decoder thread (cv::COLOR_BGR2GRAY, the conversion a grey
+  // VideoSource makes), so a consumer that wants grey does not pay for it.
+  FramePrefetcher(VideoSource* source, std::size_t capacity, bool to_grey = false);
   ~FramePrefetcher();  // stops the decoder (a frame being decoded is finished first)
   FramePrefetcher(const FramePrefetcher&) = delete;
   FramePrefetcher& operator=(const FramePrefetcher&) = delete;
@@ -42,6 +44,7 @@ class FramePrefetcher {
 
   VideoSource* source_;
   const std::size_t capacity_;
+  const bool to_grey_;
   std::mutex mutex_;
   std::condition_variable not_empty_, not_full_;
   std::deque<Frame> queue_;

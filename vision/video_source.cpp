@@ -184,7 +184,10 @@ util::Status VideoSource::Read(Frame* frame) {
     ++next_index_;
     return util::Status::Ok();
   }
-  cv::Mat img;
+  // Grey output: decode into the same colour buffer every frame (no 6 MB allocation and page
+  // faults per 1080p frame); colour output hands the decoded Mat itself to the caller.
+  cv::Mat local;
+  cv::Mat& img = options_.grey ? decoded_ : local;
   double pts_s = 0;
   if (first_frame_pending_) {
     img = pending_;
@@ -215,6 +218,7 @@ util::Status VideoSource::Read(Frame* frame) {
   }
   frame->time_s = FrameTime(i, pts_s);
   ToRequested(img, options_.grey, &frame->image);
+  if (frame->image.data == decoded_.data) decoded_.release();  // already grey: the caller's now
   ++next_index_;
   return util::Status::Ok();
 }

@@ -121,6 +121,7 @@ class VideoSource {
   // Frame time: the container's timestamp when usable (finite, increasing), else index / fps.
   double FrameTime(int64_t index, double pts_s);
   cv::Mat pending_;
+  cv::Mat decoded_;  // colour buffer reused by Read() when frames are converted to grey
 };
 
 // Lists the image files of a folder, sorted by name (helper of Open(); exposed for tests).

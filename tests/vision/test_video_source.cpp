@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -209,6 +210,69 @@ TEST(FramePrefetcher, SameFramesAndStatusAsRead) {
       Frame f;
       ASSERT_TRUE(pre.Next(&f).ok());  // consumer stops here: the destructor must not hang
     }
+  }
+  fs::remove_all(dir);
+}
+
+// Grey frames, however they are made, are the colour frames through cv::COLOR_BGR2GRAY: from a
+// grey VideoSource (which decodes into one reused colour buffer: every frame kept here must stay
+// intact) and from the prefetcher's to_grey on a colour source.
+TEST(FramePrefetcher, GreyFramesAreTheColourFramesConverted) {
+  std::string dir = TempDir("prefetch_grey");
+  const std::string path = dir + "/colour.avi";
+  {
+    cv::VideoWriter w(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25,
+                      cv::Size(64, 48));
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 12; ++i) {
+      cv::Mat m(48, 64, CV_8UC3, cv::Scalar(200 - 10 * i, 30 + 12 * i, 90));
+      cv::rectangle(m, cv::Rect(4 * i, 8, 12, 20), cv::Scalar(20, 220, 250 - 15 * i), -1);
+      w.write(m);
+    }
+  }
+  std::vector<cv::Mat> expected;
+  {
+    auto src = VideoSource::Open(path);  // colour
+    ASSERT_TRUE(src.ok()) << src.status().message();
+    Frame f;
+    while (src->Read(&f).ok()) {
+      ASSERT_EQ(f.image.channels(), 3);
+      cv::Mat g;
+      cv::cvtColor(f.image, g, cv::COLOR_BGR2GRAY);
+      expected.push_back(g);
+    }
+  }
+  ASSERT_EQ(expected.size(), 12u);
+  // Distinct frames, so a buffer shared between frames would show.
+  EXPECT_GT(cv::norm(expected[0], expected[11], cv::NORM_INF), 50.0);
+  VideoSourceOptions grey;
+  grey.grey = true;
+  {
+    auto src = VideoSource::Open(path, grey);
+    ASSERT_TRUE(src.ok());
+    std::vector<Frame> kept;  // shallow: the Mats as Read() handed them out
+    Frame f;
+    while (src->Read(&f).ok()) {
+      kept.push_back(f);
+      f = Frame();
+    }
+    ASSERT_EQ(kept.size(), expected.size());
+    for (size_t i = 0; i < kept.size(); ++i)
+      EXPECT_EQ(cv::norm(kept[i].image, expected[i], cv::NORM_INF), 0.0) << "frame " << i;
+  }
+  for (bool grey_source : {false, true}) {
+    auto src = grey_source ? VideoSource::Open(path, grey) : VideoSource::Open(path);
+    ASSERT_TRUE(src.ok());
+    FramePrefetcher pre(&*src, 3, /*to_grey=*/true);
+    Frame f;
+    size_t n = 0;
+    while (pre.Next(&f).ok()) {
+      ASSERT_LT(n, expected.size());
+      ASSERT_EQ(f.image.type(), CV_8UC1);
+      EXPECT_EQ(cv::norm(f.image, expected[n], cv::NORM_INF), 0.0) << "frame " << n;
+      ++n;
+    }
+    EXPECT_EQ(n, expected.size());
   }
   fs::remove_all(dir);
 }
