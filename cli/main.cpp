@@ -12,6 +12,7 @@
 
 #include "cli/cli_common.h"
 #include "cli/commands.h"
+#include "fgc/util/heap_tuning.h"
 #include "fgc/util/status.h"
 #include "fgc/util/version.h"
 
@@ -140,6 +141,7 @@ int main(int argc, char** argv) {
   app.set_version_flag(
       "--version", "fgc " + fgc::util::ToolVersion() + " (git " + fgc::util::GitRevision() + ")");
   fgc::cli::RecordCommandLine(argc, argv);
+  fgc::util::RetainFreedHeapMemory();  // tracking: no page faults per detection
   app.require_subcommand(1);
   fgc::cli::Context ctx;
   fgc::cli::RegisterAllCommands(app, ctx);

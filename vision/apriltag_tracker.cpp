@@ -10,10 +10,6 @@
 #include <set>
 #include <sstream>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -237,30 +233,10 @@ std::string TrackSummary::BriefReport() const {
   return os.str();
 }
 
-namespace {
-// The AprilTag library allocates its images (decimated frame, threshold, clusters) for every call
-// and frees them; glibc gave that memory back to the kernel each time, so every detection paid
-// page faults on fresh pages (~12 % of the tracking thread at 1080p). Keeping freed memory in the
-// process (trim threshold, top pad; large blocks from the heap) removes them. Process-wide and
-// once; it changes where memory comes from, never what is computed.
-void KeepFreedMemory() {
-#if defined(__GLIBC__)
-  static const bool done = [] {
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum on 64-bit
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    mallopt(M_TOP_PAD, 64 << 20);
-    return true;
-  }();
-  (void)done;
-#endif
-}
-}  // namespace
-
 util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOptions& options,
                                         std::vector<TagObservation>* rows, bool progress) {
   util::Status s = options.Validate();
   FGC_RETURN_IF_ERROR(s);
-  KeepFreedMemory();
   if (options.camera &&
       (options.camera->width != source->width() || options.camera->height != source->height()))
     return util::InvalidArgument(

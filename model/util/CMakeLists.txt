@@ -16,6 +16,7 @@ add_library(fgc_util
   provenance.cpp
   runtime_paths.cpp
   sha256.cpp
+  heap_tuning.cpp
 )
 fgc_library(fgc_util util)
 target_include_directories(fgc_util PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

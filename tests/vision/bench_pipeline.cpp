@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "fgc/util/heap_tuning.h"
 #include "fgc/vision/apriltag_tracker.h"
 #include "fgc/vision/pose.h"
 #include "fgc/vision/synth.h"
@@ -183,4 +184,12 @@ BENCHMARK(BM_TrackHiddenCoarse)->Apply(Resolutions);
 }  // namespace
 }  // namespace fgc::vision
 
-BENCHMARK_MAIN();
+// As `fgc` does at start (fgc/util/heap_tuning.h), so the benchmark measures what the CLI runs.
+int main(int argc, char** argv) {
+  fgc::util::RetainFreedHeapMemory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
