@@ -57,8 +57,8 @@ std::vector<std::string> AllSubcommands(const std::string& prefix = "") {
 }
 
 fs::path Scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("fgc_output_levels." + std::to_string(::getpid())) / name;
+  const fs::path d =
+      fs::temp_directory_path() / ("fgc_output_levels." + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -86,7 +86,8 @@ TEST(OutputLevels, EverySubcommandAcceptsQuietAndVerbose) {
   const std::set<std::string> found(subs.begin(), subs.end());
   // The list comes from the app; these few prove the walk reached the top level, a nested
   // subcommand and the demo.
-  for (const char* expected : {"compensate", "analyse", "analyse attitude", "analyse track", "demo"})
+  for (const char* expected :
+       {"compensate", "analyse", "analyse attitude", "analyse track", "demo"})
     EXPECT_EQ(found.count(expected), 1u) << expected;
   EXPECT_GE(subs.size(), 20u);
   for (const std::string& sub : subs) {
