@@ -1,6 +1,6 @@
 // Subcommands of the model module: leg-solve (inverse compliant statics of one
-// leg) and sag (whole-robot static sag). Flags are parsed into options here; the
-// work is done by model/leg_statics.h and model/robot_sag.h.
+// leg), sag (whole-robot static sag) and import-urdf (robot file from a URDF). Flags are parsed
+// into options here; the work is done by model/leg_statics.h and model/robot_sag.h.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -14,6 +14,7 @@
 #include "fgc/model/robot_model.h"
 #include "fgc/model/robot_sag.h"
 #include "fgc/model/sag_csv.h"
+#include "fgc/model/urdf_import.h"
 #include "fgc/util/csv.h"
 #include "fgc/util/units.h"
 
@@ -277,11 +278,74 @@ void RegisterSag(CLI::App& app, Context& ctx) {
   c->callback([a, &ctx] { ctx.run = [a] { return RunSag(*a); }; });
 }
 
+// ---------------------------------------------------------------- import-urdf
+
+struct ImportUrdfArgs {
+  std::string urdf, stiffness, out;
+  bool json = false;
+};
+
+int RunImportUrdf(const ImportUrdfArgs& a) {
+  CheckOutputsAreNotInputs({{"ROBOT.urdf", a.urdf}, {"--stiffness", a.stiffness}},
+                           {{"--out", a.out}});
+  Outputs outputs;
+  const std::string out_tmp = outputs.File(a.out);
+  const model::RobotModel r = util::ValueOrThrow(model::ImportUrdf(a.urdf, a.stiffness));
+  outputs.ThrowIfError(model::SaveRobot(r, out_tmp, RunProvenance()));
+  outputs.Commit();
+  if (a.json) {
+    nlohmann::json legs = nlohmann::json::array();
+    for (const model::LegModel& l : r.legs)
+      legs.push_back({{"name", l.name},
+                      {"joints", l.num_joints()},
+                      {"links", l.num_links()},
+                      {"chain_elements", l.chain.size()}});
+    PrintJson({{"robot", r.name},
+               {"out", a.out},
+               {"mass_kg", r.mass_kg},
+               {"body_p_com_m", Array(r.body_p_com_m)},
+               {"legs", legs}});
+    return 0;
+  }
+  std::cout << TerminalSafe(r.name) << ": " << r.num_legs() << " legs (" << r.LegNames()
+            << "), mass " << Fmt(r.mass_kg, 6) << " kg, CoM " << VecText(r.body_p_com_m, 1e3)
+            << " mm (body frame)\n";
+  for (const model::LegModel& l : r.legs)
+    std::cout << "  " << l.name << ": " << l.num_joints() << " joints, " << l.num_links()
+              << " links, " << l.chain.size() << " chain elements\n";
+  std::cout << "wrote " << a.out << "\n";
+  return 0;
+}
+
+void RegisterImportUrdf(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<ImportUrdfArgs>();
+  auto* c = app.add_subcommand(
+      "import-urdf",
+      "Robot file from a URDF and a side file (docs/robot-format.md, \"Importing a URDF\"): "
+      "legs are the chains from the base link to each foot link the side file names, joint "
+      "origins and axes become transform and joint elements, mass and CoM come from the "
+      "inertials; link lengths, bending placement, stiffnesses, q_nominal, closed-form IK signs, "
+      "bending model and gravity from the side file.");
+  c->add_option("urdf", a->urdf, "ROBOT.urdf: the URDF file (XML)")
+      ->required()
+      ->check(InputFile(InputKind::kYaml, "a URDF file (XML)"));
+  c->add_option("--stiffness", a->stiffness,
+                "SIDE.yaml: feet, link lengths, bending placement and stiffness (YAML)")
+      ->required()
+      ->check(InputFile(InputKind::kYaml, "a URDF side file (YAML)"));
+  c->add_option("--out", a->out, "robot file to write (YAML, docs/robot-format.md)")->required();
+  c->add_flag("--json", a->json,
+              "print JSON: robot, out, mass_kg, body_p_com_m [x,y,z] (m), legs [{name, joints, "
+              "links, chain_elements}]");
+  c->callback([a, &ctx] { ctx.run = [a] { return RunImportUrdf(*a); }; });
+}
+
 }  // namespace
 
 void RegisterModelCommands(CLI::App& app, Context& ctx) {
   RegisterLegSolve(app, ctx);
   RegisterSag(app, ctx);
+  RegisterImportUrdf(app, ctx);
 }
 
 }  // namespace fgc::cli

@@ -23,6 +23,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& Examples() 
       {"leg-solve",
        {"fgc leg-solve --leg RF --target 0.115,-0.090,-0.030 --force 0,0,-2.3608 --json"}},
       {"sag", {"fgc sag --nominal --stance RF,LH,RH --json"}},
+      {"import-urdf",
+       {"fgc import-urdf data/robots/ef1.urdf --stiffness data/robots/ef1_urdf_side.yaml --out "
+        "ef1_from_urdf.yaml"}},
       {"distribute", {"fgc distribute --stance RF,LH,RH --nominal --json"}},
       {"compensate",
        {"fgc compensate --gait ambling --period 8 --format c-header --out fgc_table.h",

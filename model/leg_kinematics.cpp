@@ -15,6 +15,7 @@
 
 #include "fgc/model/leg_kinematics.h"
 #include "fgc/util/status.h"
+#include "fgc/util/units.h"
 
 namespace fgc::model {
 namespace {
@@ -132,6 +133,22 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       m4.d1 = 1.0;
       m4.d2 = 0.0;
       p += R.col(2) * wz;
+      continue;
+    }
+    if (e.type == ChainElement::Type::kTransform) {  // TransXYZ(xyz) Rot(rpy): no motion
+      p += R * e.xyz_m;
+      R = R * util::RotationFromRpy<double>(e.rpy_rad);
+      continue;
+    }
+    if (e.type == ChainElement::Type::kJoint && e.about_axis) {  // Rot(axis, q)
+      Motion& m = motions[count++];
+      m.rotation = true;
+      m.axis = R * e.axis;
+      m.origin = p;
+      m.var = nw + e.joint;
+      m.d1 = 1.0;
+      m.d2 = 0.0;
+      R = R * Eigen::AngleAxisd(q[e.joint], e.axis).toRotationMatrix();
       continue;
     }
     double sn, cs;

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "fgc/model/robot_model.h"
+#include "fgc/util/units.h"
 
 namespace fgc::model {
 namespace detail {
@@ -47,6 +48,22 @@ void RightRotZ(const T& angle, Eigen::Matrix<T, 3, 3>* R) {
   }
 }
 
+// R <- R * Rot(axis, angle) for a unit axis (Rodrigues).
+template <typename T>
+void RightRotAxis(const Eigen::Vector3d& axis, const T& angle, Eigen::Matrix<T, 3, 3>* R) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(angle), s = sin(angle);
+  const T v = T(1.0) - c;
+  const double x = axis.x(), y = axis.y(), z = axis.z();
+  Eigen::Matrix<T, 3, 3> A;
+  A << c + v * (x * x), v * (x * y) - s * z, v * (x * z) + s * y,  //
+      v * (x * y) + s * z, c + v * (y * y), v * (y * z) - s * x,   //
+      v * (x * z) - s * y, v * (y * z) + s * x, c + v * (z * z);
+  const Eigen::Matrix<T, 3, 3> M = *R * A;
+  *R = M;
+}
+
 }  // namespace detail
 
 template <typename T>
@@ -69,6 +86,16 @@ void ShoulderFootPose(const LegModel& leg, BendingModel bending, const T* q, con
       p += R.col(0) * wx;
       detail::RightRotZ(detail::BendAngle(bending, wx, L, link.slope_sign_x), &R);
       p += R.col(2) * wz;
+      continue;
+    }
+    if (e.type == ChainElement::Type::kTransform) {  // TransXYZ(xyz) Rot(rpy)
+      p += R * e.xyz_m.cast<T>();
+      const Eigen::Matrix<T, 3, 3> M = R * util::RotationFromRpy<double>(e.rpy_rad).cast<T>();
+      R = M;
+      continue;
+    }
+    if (e.type == ChainElement::Type::kJoint && e.about_axis) {  // Rot(axis, q)
+      detail::RightRotAxis(e.axis, q[e.joint], &R);
       continue;
     }
     // Modified DH: RotX(alpha) TransX(a) RotZ(theta + q) TransZ(d)

@@ -45,6 +45,15 @@ void OrientLinkSlopes(LegModel* leg) {
       root = p;
       continue;
     }
+    if (e.type == ChainElement::Type::kTransform) {
+      p += R * e.xyz_m;
+      R = R * util::RotationFromRpy<double>(e.rpy_rad);
+      continue;
+    }
+    if (e.type == ChainElement::Type::kJoint && e.about_axis) {  // identity at q = 0
+      root = p;
+      continue;
+    }
     R = R * rot_x(e.alpha_rad);
     p += R.col(0) * e.a_m;
     R = R * rot_z(e.theta_rad);  // joint angle 0: the beam is fixed in the joint's frame
@@ -118,50 +127,49 @@ util::Expected<ChainElement> ParseElement(const YamlReader& n, int num_joints, i
     FGC_ASSIGN_OR_RETURN(e.link, n.Int("link", NumberSpec::Index(num_links, "links")));
     return e;
   }
+  if (type == "transform") {
+    e.type = ChainElement::Type::kTransform;
+    FGC_RETURN_IF_ERROR(n.CheckKeys({"type", "xyz_m", "rpy_rad"}));
+    if (n.Has("xyz_m")) {
+      FGC_ASSIGN_OR_RETURN(e.xyz_m, Vec3(n["xyz_m"]));
+    }
+    if (n.Has("rpy_rad")) {
+      FGC_ASSIGN_OR_RETURN(e.rpy_rad, Vec3(n["rpy_rad"]));
+    }
+    return e;
+  }
   if (type != "fixed" && type != "joint")
-    return n["type"].ErrorExpected("one of fixed, joint, deflection");
+    return n["type"].ErrorExpected("one of fixed, joint, transform, deflection");
   e.type = type == "fixed" ? ChainElement::Type::kFixed : ChainElement::Type::kJoint;
   if (type == "fixed")
     FGC_RETURN_IF_ERROR(n.CheckKeys({"type", "alpha_rad", "a_m", "theta_rad", "d_m"}));
   else
-    FGC_RETURN_IF_ERROR(n.CheckKeys({"type", "joint", "alpha_rad", "a_m", "theta_rad", "d_m"}));
+    FGC_RETURN_IF_ERROR(
+        n.CheckKeys({"type", "joint", "axis", "alpha_rad", "a_m", "theta_rad", "d_m"}));
   FGC_ASSIGN_OR_RETURN(e.alpha_rad, n.DoubleOr("alpha_rad", 0.0));
   FGC_ASSIGN_OR_RETURN(e.a_m, n.DoubleOr("a_m", 0.0));
   FGC_ASSIGN_OR_RETURN(e.theta_rad, n.DoubleOr("theta_rad", 0.0));
   FGC_ASSIGN_OR_RETURN(e.d_m, n.DoubleOr("d_m", 0.0));
   if (type == "joint") {
     FGC_ASSIGN_OR_RETURN(e.joint, n.Int("joint", NumberSpec::Index(num_joints, "joints")));
+    if (n.Has("axis")) {
+      // A joint about its own axis (URDF) has no DH part: put the offset in a transform.
+      for (const char* dh : {"alpha_rad", "a_m", "theta_rad", "d_m"})
+        if (n.Has(dh))
+          return n[dh].Error(std::string("not allowed with 'axis' (a joint about an axis is ") +
+                             "Rot(axis, q) only; use a 'transform' element before it)");
+      FGC_ASSIGN_OR_RETURN(e.axis, Vec3(n["axis"]));
+      if (std::abs(e.axis.norm() - 1.0) > 1e-9)
+        return n["axis"].ErrorExpected("a unit vector [x, y, z] (norm 1 within 1e-9)");
+      e.about_axis = true;
+    }
   }
   return e;
 }
 
 util::Status CheckClosedForm(const LegModel& leg, const YamlReader& node) {
-  if (leg.num_joints() != 3 || leg.num_links() < 3)
-    return node.Error("the closed-form IK needs exactly 3 joints and at least 3 links");
-  // The sign set must invert this chain: FK -> closed form -> FK on sample angles.
-  const double samples[][3] = {{0.0, 0.0, 0.0}, {0.3, -0.2, 0.4},    {-0.4, 0.35, -0.3},
-                               {0.2, 0.5, 0.6}, {-0.25, -0.45, 0.2}, {0.45, 0.1, -0.55}};
-  for (const auto& dq : samples) {
-    double q[3];
-    for (int i = 0; i < 3; ++i)
-      q[i] = (leg.q_nominal_rad.size() == 3 ? leg.q_nominal_rad[i] : 0.0) + dq[i];
-    const Eigen::Vector3d s =
-        ShoulderFootPosition<double>(leg, BendingModel::kPaperAtan, q, nullptr);
-    double qc[3];
-    util::Status st = detail::ClosedFormIkShoulder(leg, s, qc);
-    double err = std::numeric_limits<double>::infinity();
-    if (st.ok())
-      err = (ShoulderFootPosition<double>(leg, BendingModel::kPaperAtan, qc, nullptr) - s).norm();
-    if (!(err < 1e-9)) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "this sign set does not invert the leg's chain (foot error %.3g m at q = "
-                    "(%.3g, %.3g, %.3g) rad)",
-                    err, q[0], q[1], q[2]);
-      return node.Error(buf);
-    }
-  }
-  return util::Status::Ok();
+  const util::Status s = CheckClosedFormIk(leg);
+  return s.ok() ? s : node.Error(s.message());
 }
 
 util::Status ParseShoulderRotation(const YamlReader& rn, LegModel* leg) {
@@ -337,6 +345,35 @@ std::string Str(const std::string& s) {
 
 }  // namespace
 
+util::Status CheckClosedFormIk(const LegModel& leg) {
+  if (leg.num_joints() != 3 || leg.num_links() < 3)
+    return util::InvalidArgument("the closed-form IK needs exactly 3 joints and at least 3 links");
+  // The sign set must invert this chain: FK -> closed form -> FK on sample angles.
+  const double samples[][3] = {{0.0, 0.0, 0.0}, {0.3, -0.2, 0.4},    {-0.4, 0.35, -0.3},
+                               {0.2, 0.5, 0.6}, {-0.25, -0.45, 0.2}, {0.45, 0.1, -0.55}};
+  for (const auto& dq : samples) {
+    double q[3];
+    for (int i = 0; i < 3; ++i)
+      q[i] = (leg.q_nominal_rad.size() == 3 ? leg.q_nominal_rad[i] : 0.0) + dq[i];
+    const Eigen::Vector3d s =
+        ShoulderFootPosition<double>(leg, BendingModel::kPaperAtan, q, nullptr);
+    double qc[3];
+    util::Status st = detail::ClosedFormIkShoulder(leg, s, qc);
+    double err = std::numeric_limits<double>::infinity();
+    if (st.ok())
+      err = (ShoulderFootPosition<double>(leg, BendingModel::kPaperAtan, qc, nullptr) - s).norm();
+    if (!(err < 1e-9)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "this sign set does not invert the leg's chain (foot error %.3g m at q = "
+                    "(%.3g, %.3g, %.3g) rad)",
+                    err, q[0], q[1], q[2]);
+      return util::InvalidArgument(buf);
+    }
+  }
+  return util::Status::Ok();
+}
+
 bool IsValidName(const std::string& name) {
   if (name.empty() || name.size() > static_cast<std::size_t>(kMaxNameLength)) return false;
   for (const char c : name)
@@ -450,6 +487,15 @@ std::string RobotToYaml(const RobotModel& robot) {
     for (const ChainElement& e : leg.chain) {
       if (e.type == ChainElement::Type::kLinkDeflection) {
         o << "      - {type: deflection, link: " << e.link << "}\n";
+        continue;
+      }
+      if (e.type == ChainElement::Type::kTransform) {
+        o << "      - {type: transform, xyz_m: " << Vec(e.xyz_m) << ", rpy_rad: " << Vec(e.rpy_rad)
+          << "}\n";
+        continue;
+      }
+      if (e.type == ChainElement::Type::kJoint && e.about_axis) {
+        o << "      - {type: joint, joint: " << e.joint << ", axis: " << Vec(e.axis) << "}\n";
         continue;
       }
       o << "      - {type: " << (e.type == ChainElement::Type::kJoint ? "joint" : "fixed");

@@ -27,17 +27,26 @@ bool FromString(const std::string& s, BendingModel* m);
 // One element of a leg chain, shoulder -> foot.
 //  kFixed / kJoint: modified DH  RotX(alpha) TransX(a) RotZ(theta + q) TransZ(d)
 //                   (q = 0 for kFixed, q = joint variable for kJoint).
+//  kJoint with about_axis: Rot(axis, q) about the unit `axis` of the current frame (a URDF
+//                   joint; the DH fields are not used and stay 0).
+//  kTransform:      general fixed transform TransXYZ(xyz_m) Rot(rpy_rad), the rotation
+//                   R = Rz(yaw) Ry(pitch) Rx(roll) (URDF's origin convention,
+//                   util::RotationFromRpy).
 //  kLinkDeflection: pseudo-joint of link `link` with length L, deflections (wx, wz):
 //                   RotX(phi(wz)) TransX(wx) RotZ(phi(wx)) TransZ(wz), phi from BendingModel.
 struct ChainElement {
-  enum class Type { kFixed, kJoint, kLinkDeflection };
+  enum class Type { kFixed, kJoint, kLinkDeflection, kTransform };
   Type type = Type::kFixed;
   double alpha_rad = 0.0;
   double a_m = 0.0;
   double theta_rad = 0.0;
   double d_m = 0.0;
-  int joint = -1;  // kJoint: index into LegModel::joints
-  int link = -1;   // kLinkDeflection: index into LegModel::links
+  int joint = -1;                                     // kJoint: index into LegModel::joints
+  int link = -1;                                      // kLinkDeflection: index into LegModel::links
+  bool about_axis = false;                            // kJoint: Rot(axis, q) instead of DH
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();    // kJoint with about_axis: unit vector
+  Eigen::Vector3d xyz_m = Eigen::Vector3d::Zero();    // kTransform: translation (m)
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();  // kTransform: roll, pitch, yaw (rad)
 };
 
 struct Link {
@@ -97,6 +106,11 @@ struct LegModel {
 // are across it), x-bending turns about z by -sign(y) phi and z-bending about x
 // by +sign(y) phi. Other layouts keep +1 (the paper's). The loader calls it.
 void OrientLinkSlopes(LegModel* leg);
+
+// The closed-form IK sign set of `leg` (closed_form_ik.valid) inverts its rigid chain: FK ->
+// closed form -> FK reproduces the foot to 1e-9 m at six poses around q_nominal. InvalidArgument
+// saying where it fails otherwise (the loader adds file and key).
+util::Status CheckClosedFormIk(const LegModel& leg);
 
 struct RobotModel {
   std::string name;

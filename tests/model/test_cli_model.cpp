@@ -1,4 +1,4 @@
-// CLI of the model module (fgc leg-solve, fgc sag): the JSON contract, agreement
+// CLI of the model module (fgc leg-solve, fgc sag, fgc import-urdf): the JSON contract, agreement
 // with the library, exit code 2 + flag name for bad arguments, 1 for runtime errors.
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../cli_runner.h"
+#include "fgc/model/leg_kinematics.h"
 #include "fgc/model/robot_sag.h"
 #include "fgc/util/units.h"
 #include "test_helpers.h"
@@ -172,6 +173,77 @@ TEST(CliModel, RuntimeFailuresExit1) {
             std::string::npos)
       << r.out;
   std::filesystem::remove(bad_robot);
+}
+
+// import-urdf end to end: the bundled EF-I URDF + side file -> a robot file that loads and has
+// ef1.yaml's foot positions; the written file records its provenance.
+TEST(CliModel, ImportUrdfWritesARobotFileWithEf1Kinematics) {
+  cli_test::ScratchDir dir("import_urdf");
+  const std::string data = FGC_TEST_DATA_DIR;
+  const std::string out = (dir.path() / "ef1_from_urdf.yaml").string();
+  const CliRun r = Fgc("import-urdf " + data + "/robots/ef1.urdf --stiffness " + data +
+                       "/robots/ef1_urdf_side.yaml --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("EF-I: 4 legs (LF, RF, LH, RH), mass 0.487 kg"), std::string::npos) << r.out;
+  const RobotModel imp = util::ValueOrThrow(LoadRobot(out));
+  const RobotModel ref = testing::LoadEf1();
+  const double q[3] = {0.3, -0.4, 0.5}, w[6] = {0.001, -0.002, 0.003, 0.0, -0.001, 0.002};
+  for (int l = 0; l < 4; ++l)
+    EXPECT_LT((BodyFootPosition<double>(imp.legs[l], imp.bending, q, w) -
+               BodyFootPosition<double>(ref.legs[l], ref.bending, q, w))
+                  .norm(),
+              1e-9);
+  const std::string text = testing::ReadText(out);
+  EXPECT_NE(text.find("type: transform"), std::string::npos);
+  EXPECT_NE(text.find("provenance:"), std::string::npos);
+  EXPECT_NE(text.find("ef1_urdf_side.yaml"), std::string::npos);  // an input of the run
+
+  nlohmann::json j = Json("import-urdf " + data + "/robots/ef1.urdf --stiffness " + data +
+                          "/robots/ef1_urdf_side.yaml --out " + out + " --json");
+  EXPECT_EQ(j["robot"], "EF-I");
+  EXPECT_NEAR(j["mass_kg"].get<double>(), 0.487, 1e-12);
+  EXPECT_EQ(j["legs"].size(), 4u);
+  EXPECT_EQ(j["legs"][0]["joints"], 3);
+}
+
+TEST(CliModel, ImportUrdfBadInputsExitNonZeroNamingTheFileAndKey) {
+  cli_test::ScratchDir dir("import_urdf_bad");
+  const std::string data = FGC_TEST_DATA_DIR;
+  const std::string urdf = data + "/robots/ef1.urdf";
+  const std::string side_text = testing::ReadText(data + "/robots/ef1_urdf_side.yaml");
+  const std::string out = (dir.path() / "out.yaml").string();
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string p = (dir.path() / name).string();
+    std::ofstream(p) << text;
+    return p;
+  };
+  auto expect_error = [&](const std::string& args, int code, const std::string& needle) {
+    const CliRun r = Fgc("import-urdf " + args + " --out " + out);
+    EXPECT_EQ(r.code, code) << r.out;
+    EXPECT_NE(r.out.find(needle), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  };
+  // Missing files.
+  expect_error(
+      dir.path().string() + "/nope.urdf --stiffness " + data + "/robots/ef1_urdf_side.yaml", 1,
+      "nope.urdf: cannot open URDF file");
+  expect_error(urdf + " --stiffness " + dir.path().string() + "/nope.yaml", 1,
+               "nope.yaml: cannot open side file");
+  // A bad side-file key and an unknown foot link.
+  const std::string bad_key =
+      write("bad_key.yaml", testing::ReplaceNth(side_text, "shoulder_link:", "shoulder_lnk:"));
+  expect_error(urdf + " --stiffness " + bad_key, 1,
+               "bad_key.yaml:18: legs[0].shoulder_lnk: unknown key");
+  const std::string bad_foot = write(
+      "bad_foot.yaml", testing::ReplaceNth(side_text, "foot_link: RF_foot", "foot_link: RF_toe"));
+  expect_error(urdf + " --stiffness " + bad_foot, 1,
+               "bad_foot.yaml:31: legs[1].foot_link: unknown link 'RF_toe' (");
+  // Not a URDF.
+  const std::string not_urdf = write("not.urdf", "<robot name='x'><joint name='j'/></robot>");
+  expect_error(not_urdf + " --stiffness " + data + "/robots/ef1_urdf_side.yaml", 1,
+               "not.urdf: not a valid URDF file");
+  // Missing flags: usage errors.
+  expect_error(urdf, 2, "--stiffness");
 }
 
 }  // namespace

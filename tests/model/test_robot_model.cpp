@@ -172,7 +172,7 @@ TEST(RobotModel, ErrorsNameFileAndKeyPath) {
   EXPECT_CONTAINS(m, "legs[0].links[1].k_zz_N_per_m: unknown key");
 
   m = ErrorOf(ReplaceNth(base, "{type: joint, joint: 2}", "{type: hinge, joint: 2}", 1));
-  EXPECT_CONTAINS(m, "legs[1].chain[5].type: expected one of fixed, joint, deflection");
+  EXPECT_CONTAINS(m, "legs[1].chain[5].type: expected one of fixed, joint, transform, deflection");
 
   m = ErrorOf(ReplaceNth(base, "{type: joint, joint: 2}", "{type: joint, joint: 3}", 0));
   EXPECT_CONTAINS(m, "legs[0].chain[5].joint: expected an index into joints (0..2)");
