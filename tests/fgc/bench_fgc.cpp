@@ -78,12 +78,16 @@ static void BM_OnlineUpdateWarm(benchmark::State& state) {
   OnlineCompensator comp(Robot());
   LegVectors feet = ZeroLegVectors();
   int tick = 0;
+  long iterations = 0;
   for (auto _ : state) {
     const double t = (tick++ % 160) * 0.05;
     TheGait().Feet(t, &feet);
     CompensatorSummary s = comp.Update(TheGait().Stance(t), feet);
+    iterations += s.statics_iterations;
     benchmark::DoNotOptimize(s.statics_iterations);
   }
+  // Newton iterations summed over the stance legs, per update.
+  state.counters["iterations"] = tick > 0 ? double(iterations) / tick : 0.0;
 }
 BENCHMARK(BM_OnlineUpdateWarm);
 
@@ -92,6 +96,7 @@ static void BM_OnlineUpdateCold(benchmark::State& state) {
   OnlineCompensator comp(Robot());
   LegVectors feet = ZeroLegVectors();
   int tick = 0;
+  long iterations = 0;
   for (auto _ : state) {
     const double t = (tick++ % 160) * 0.05;
     TheGait().Feet(t, &feet);
@@ -99,9 +104,22 @@ static void BM_OnlineUpdateCold(benchmark::State& state) {
     comp.Reset();
     state.ResumeTiming();
     CompensatorSummary s = comp.Update(TheGait().Stance(t), feet);
+    iterations += s.statics_iterations;
     benchmark::DoNotOptimize(s.statics_iterations);
   }
+  // Newton iterations summed over the stance legs, per update.
+  state.counters["iterations"] = tick > 0 ? double(iterations) / tick : 0.0;
 }
 BENCHMARK(BM_OnlineUpdateCold);
+
+// The harness's share of the cold number: PauseTiming/ResumeTiming around nothing (both read
+// the CPU clock, a system call on this VM; part of that lands inside the timed region).
+static void BM_OnlineUpdateColdPauseOverhead(benchmark::State& state) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    state.ResumeTiming();
+  }
+}
+BENCHMARK(BM_OnlineUpdateColdPauseOverhead);
 
 BENCHMARK_MAIN();
