@@ -90,7 +90,7 @@ void OnlineCompensator::Reset() {
     else
       q_ik_[i].setZero();
   }
-  distributor_ = ForceDistributor(*robot_, options_.forces);
+  distributor_.Reset();  // cold QP start without rebuilding its workspace
 }
 
 void OnlineCompensator::PredictWarmStart(int leg) {

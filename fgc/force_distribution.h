@@ -79,6 +79,9 @@ class ForceDistributor {
   // previous solution warm-starts the QP when the stance set is unchanged.
   ForceDistributionSummary Solve(const StanceSet& stance, const LegVectors& body_p_foot_m,
                                  LegVectors* forces_N);
+  // Forgets the previous solution: the next Solve() starts cold, as a new distributor's first
+  // would (same result to the bit), without reallocating the workspace.
+  void Reset() { have_last_ = false; }
 
   const ForceDistributionOptions& options() const { return options_; }
   const model::RobotModel& robot() const { return *robot_; }

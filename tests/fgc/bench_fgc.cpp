@@ -122,4 +122,30 @@ static void BM_OnlineUpdateColdPauseOverhead(benchmark::State& state) {
 }
 BENCHMARK(BM_OnlineUpdateColdPauseOverhead);
 
+// Cold without the harness in the timed region: Reset() + Update() timed together, so this is an
+// upper bound of a cold update (Reset's own cost, BM_OnlineReset, is included).
+static void BM_OnlineUpdateColdNoPause(benchmark::State& state) {
+  OnlineCompensator comp(Robot());
+  LegVectors feet = ZeroLegVectors();
+  int tick = 0;
+  for (auto _ : state) {
+    const double t = (tick++ % 160) * 0.05;
+    TheGait().Feet(t, &feet);
+    comp.Reset();
+    CompensatorSummary s = comp.Update(TheGait().Stance(t), feet);
+    benchmark::DoNotOptimize(s.statics_iterations);
+  }
+}
+BENCHMARK(BM_OnlineUpdateColdNoPause);
+
+// Reset() alone (what BM_OnlineUpdateColdNoPause adds to a cold update).
+static void BM_OnlineReset(benchmark::State& state) {
+  OnlineCompensator comp(Robot());
+  for (auto _ : state) {
+    comp.Reset();
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_OnlineReset);
+
 BENCHMARK_MAIN();

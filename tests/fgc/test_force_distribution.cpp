@@ -181,3 +181,30 @@ TEST(ForceDistribution, TwoFeetOffTheCoMCannotBalanceAtAll) {
   EXPECT_TRUE(d.status.ok()) << d.status.message();
   EXPECT_NEAR(f[1].z(), -0.487 * 9.8 / 2, 0.01);
 }
+
+// Reset() must make the next solve the cold solve of a new distributor, to the bit, also after
+// solves that left bounds active and a warm start on another stance set.
+TEST(ForceDistribution, ResetGivesTheColdSolveOfANewDistributor) {
+  model::RobotModel robot = Ef1();
+  ForceDistributionOptions o;
+  o.lower_N.setConstant(-2.0);  // tight enough that some bounds are active
+  o.upper_N.setConstant(2.0);
+  ForceDistributor used(robot, o);
+  LegVectors f_used, f_new;
+  LegVectors feet = NominalFeet();
+  used.Solve(Stance({1, 2, 3}), feet, &f_used);
+  used.Solve(Stance({1, 2, 3}), feet, &f_used);  // warm
+  used.Solve(StanceSet::All(4), feet, &f_used);
+  for (const StanceSet& stance : {Stance({0, 2, 3}), StanceSet::All(4), Stance({0, 1, 3})}) {
+    used.Reset();
+    ForceDistributor fresh(robot, o);
+    ForceDistributionSummary a = used.Solve(stance, feet, &f_used);
+    ForceDistributionSummary b = fresh.Solve(stance, feet, &f_new);
+    EXPECT_EQ(a.qp.iterations, b.qp.iterations);
+    EXPECT_EQ(a.kkt_residual, b.kkt_residual);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(f_used[i], f_new[i]) << "leg " << i;
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(a.active[i][k], b.active[i][k]);
+    }
+  }
+}
