@@ -15,7 +15,6 @@
 
 #include "fgc/model/leg_kinematics.h"
 #include "fgc/util/status.h"
-#include "fgc/util/units.h"
 
 namespace fgc::model {
 namespace {
@@ -81,6 +80,29 @@ void BendDerivatives(BendingModel bending, double w, double L, double sign, doub
   *d2 = -2.0 * u / (L * L * den * den);
 }
 
+// A kTransform (TransXYZ(xyz) Rot(rpy), precomputed; no motion) or a joint about an axis
+// (Rot(axis, q)). Out of line and cold: the DH loop then compiles as without it (inlined, the
+// URDF cases made the DH legs 5 % slower).
+[[gnu::noinline, gnu::cold]] void GeneralStep(const GeneralElement& g, const ChainElement& e,
+                                              int nw, const double* q, Eigen::Matrix3d* R,
+                                              Eigen::Vector3d* p, Motion* motions, int* count) {
+  if (e.type == ChainElement::Type::kTransform) {
+    *p += *R * g.xyz_m;
+    const Eigen::Matrix3d M = *R * g.R;
+    *R = M;
+    return;
+  }
+  Motion& m = motions[(*count)++];
+  m.rotation = true;
+  m.axis = *R * g.axis;
+  m.origin = *p;
+  m.var = nw + e.joint;
+  m.d1 = 1.0;
+  m.d2 = 0.0;
+  const Eigen::Matrix3d M = *R * Eigen::AngleAxisd(q[e.joint], g.axis).toRotationMatrix();
+  *R = M;
+}
+
 }  // namespace
 
 void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const double* q,
@@ -135,20 +157,8 @@ void ComputeLegDerivatives(const LegModel& leg, BendingModel bending, const doub
       p += R.col(2) * wz;
       continue;
     }
-    if (e.type == ChainElement::Type::kTransform) {  // TransXYZ(xyz) Rot(rpy): no motion
-      p += R * e.xyz_m;
-      R = R * util::RotationFromRpy<double>(e.rpy_rad);
-      continue;
-    }
-    if (e.type == ChainElement::Type::kJoint && e.about_axis) {  // Rot(axis, q)
-      Motion& m = motions[count++];
-      m.rotation = true;
-      m.axis = R * e.axis;
-      m.origin = p;
-      m.var = nw + e.joint;
-      m.d1 = 1.0;
-      m.d2 = 0.0;
-      R = R * Eigen::AngleAxisd(q[e.joint], e.axis).toRotationMatrix();
+    if (e.general >= 0) {  // not DH (URDF)
+      GeneralStep(leg.general[e.general], e, nw, q, &R, &p, motions, &count);
       continue;
     }
     double sn, cs;

@@ -8,7 +8,6 @@
 #include <Eigen/Core>
 
 #include "fgc/model/robot_model.h"
-#include "fgc/util/units.h"
 
 namespace fgc::model {
 namespace detail {
@@ -64,6 +63,21 @@ void RightRotAxis(const Eigen::Vector3d& axis, const T& angle, Eigen::Matrix<T, 
   *R = M;
 }
 
+// A kTransform (TransXYZ(xyz) Rot(rpy), precomputed) or a joint about an axis (Rot(axis, q)).
+// Out of line and cold: the DH loop of ShoulderFootPose then compiles as without it.
+template <typename T>
+[[gnu::noinline, gnu::cold]] void GeneralStep(const GeneralElement& g, const ChainElement& e,
+                                              const T* q, Eigen::Matrix<T, 3, 3>* R,
+                                              Eigen::Matrix<T, 3, 1>* p) {
+  if (e.type == ChainElement::Type::kTransform) {
+    *p += *R * g.xyz_m.cast<T>();
+    const Eigen::Matrix<T, 3, 3> M = *R * g.R.cast<T>();
+    *R = M;
+  } else {
+    RightRotAxis(g.axis, q[e.joint], R);
+  }
+}
+
 }  // namespace detail
 
 template <typename T>
@@ -88,14 +102,8 @@ void ShoulderFootPose(const LegModel& leg, BendingModel bending, const T* q, con
       p += R.col(2) * wz;
       continue;
     }
-    if (e.type == ChainElement::Type::kTransform) {  // TransXYZ(xyz) Rot(rpy)
-      p += R * e.xyz_m.cast<T>();
-      const Eigen::Matrix<T, 3, 3> M = R * util::RotationFromRpy<double>(e.rpy_rad).cast<T>();
-      R = M;
-      continue;
-    }
-    if (e.type == ChainElement::Type::kJoint && e.about_axis) {  // Rot(axis, q)
-      detail::RightRotAxis(e.axis, q[e.joint], &R);
+    if (e.general >= 0) {  // not DH (URDF)
+      detail::GeneralStep(leg.general[e.general], e, q, &R, &p);
       continue;
     }
     // Modified DH: RotX(alpha) TransX(a) RotZ(theta + q) TransZ(d)

@@ -22,6 +22,29 @@
 
 namespace fgc::model {
 
+void AppendTransform(LegModel* leg, const Eigen::Vector3d& xyz_m, const Eigen::Vector3d& rpy_rad) {
+  GeneralElement g;
+  g.xyz_m = xyz_m;
+  g.rpy_rad = rpy_rad;
+  g.R = util::RotationFromRpy<double>(rpy_rad);
+  ChainElement e;
+  e.type = ChainElement::Type::kTransform;
+  e.general = static_cast<int>(leg->general.size());
+  leg->general.push_back(g);
+  leg->chain.push_back(e);
+}
+
+void AppendAxisJoint(LegModel* leg, int joint, const Eigen::Vector3d& axis) {
+  GeneralElement g;
+  g.axis = axis;
+  ChainElement e;
+  e.type = ChainElement::Type::kJoint;
+  e.joint = joint;
+  e.general = static_cast<int>(leg->general.size());
+  leg->general.push_back(g);
+  leg->chain.push_back(e);
+}
+
 void OrientLinkSlopes(LegModel* leg) {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), root = Eigen::Vector3d::Zero();
@@ -45,13 +68,14 @@ void OrientLinkSlopes(LegModel* leg) {
       root = p;
       continue;
     }
-    if (e.type == ChainElement::Type::kTransform) {
-      p += R * e.xyz_m;
-      R = R * util::RotationFromRpy<double>(e.rpy_rad);
-      continue;
-    }
-    if (e.type == ChainElement::Type::kJoint && e.about_axis) {  // identity at q = 0
-      root = p;
+    if (e.general >= 0) {
+      const GeneralElement& g = leg->general[e.general];
+      if (e.type == ChainElement::Type::kTransform) {
+        p += R * g.xyz_m;
+        R = R * g.R;
+      } else {  // joint about an axis: identity at q = 0
+        root = p;
+      }
       continue;
     }
     R = R * rot_x(e.alpha_rad);
@@ -117,7 +141,10 @@ util::Expected<Joint> ParseJoint(const YamlReader& n) {
   return j;
 }
 
-util::Expected<ChainElement> ParseElement(const YamlReader& n, int num_joints, int num_links) {
+// A transform or a joint about an axis also fills *general and returns general = 0 (the caller
+// appends *general to LegModel::general and sets the index).
+util::Expected<ChainElement> ParseElement(const YamlReader& n, int num_joints, int num_links,
+                                          GeneralElement* general) {
   FGC_RETURN_IF_ERROR(n.RequireMap());
   ChainElement e;
   FGC_ASSIGN_OR_RETURN(const std::string type, n.String("type"));
@@ -131,11 +158,13 @@ util::Expected<ChainElement> ParseElement(const YamlReader& n, int num_joints, i
     e.type = ChainElement::Type::kTransform;
     FGC_RETURN_IF_ERROR(n.CheckKeys({"type", "xyz_m", "rpy_rad"}));
     if (n.Has("xyz_m")) {
-      FGC_ASSIGN_OR_RETURN(e.xyz_m, Vec3(n["xyz_m"]));
+      FGC_ASSIGN_OR_RETURN(general->xyz_m, Vec3(n["xyz_m"]));
     }
     if (n.Has("rpy_rad")) {
-      FGC_ASSIGN_OR_RETURN(e.rpy_rad, Vec3(n["rpy_rad"]));
+      FGC_ASSIGN_OR_RETURN(general->rpy_rad, Vec3(n["rpy_rad"]));
     }
+    general->R = util::RotationFromRpy<double>(general->rpy_rad);
+    e.general = 0;
     return e;
   }
   if (type != "fixed" && type != "joint")
@@ -158,10 +187,10 @@ util::Expected<ChainElement> ParseElement(const YamlReader& n, int num_joints, i
         if (n.Has(dh))
           return n[dh].Error(std::string("not allowed with 'axis' (a joint about an axis is ") +
                              "Rot(axis, q) only; use a 'transform' element before it)");
-      FGC_ASSIGN_OR_RETURN(e.axis, Vec3(n["axis"]));
-      if (std::abs(e.axis.norm() - 1.0) > 1e-9)
+      FGC_ASSIGN_OR_RETURN(general->axis, Vec3(n["axis"]));
+      if (std::abs(general->axis.norm() - 1.0) > 1e-9)
         return n["axis"].ErrorExpected("a unit vector [x, y, z] (norm 1 within 1e-9)");
-      e.about_axis = true;
+      e.general = 0;
     }
   }
   return e;
@@ -227,13 +256,18 @@ util::Status ParseChain(const YamlReader& n, LegModel* leg) {
   FGC_ASSIGN_OR_RETURN(const YamlReader chain, n.NonEmptyList("chain", "chain elements"));
   std::vector<int> joint_uses(leg->num_joints(), 0), link_uses(leg->num_links(), 0);
   for (std::size_t i = 0; i < chain.size(); ++i) {
-    FGC_ASSIGN_OR_RETURN(const ChainElement e,
-                         ParseElement(chain[i], leg->num_joints(), leg->num_links()));
+    GeneralElement general;
+    FGC_ASSIGN_OR_RETURN(ChainElement e,
+                         ParseElement(chain[i], leg->num_joints(), leg->num_links(), &general));
     if (e.type == ChainElement::Type::kJoint && joint_uses[e.joint]++ > 0)
       return chain[i]["joint"].Error("joint " + std::to_string(e.joint) + " appears twice");
     if (e.type == ChainElement::Type::kLinkDeflection && link_uses[e.link]++ > 0)
       return chain[i]["link"].Error("deflection of link " + std::to_string(e.link) +
                                     " appears twice");
+    if (e.general >= 0) {
+      e.general = static_cast<int>(leg->general.size());
+      leg->general.push_back(general);
+    }
     leg->chain.push_back(e);
   }
   for (int j = 0; j < leg->num_joints(); ++j)
@@ -490,12 +524,14 @@ std::string RobotToYaml(const RobotModel& robot) {
         continue;
       }
       if (e.type == ChainElement::Type::kTransform) {
-        o << "      - {type: transform, xyz_m: " << Vec(e.xyz_m) << ", rpy_rad: " << Vec(e.rpy_rad)
+        const GeneralElement& g = leg.general[e.general];
+        o << "      - {type: transform, xyz_m: " << Vec(g.xyz_m) << ", rpy_rad: " << Vec(g.rpy_rad)
           << "}\n";
         continue;
       }
-      if (e.type == ChainElement::Type::kJoint && e.about_axis) {
-        o << "      - {type: joint, joint: " << e.joint << ", axis: " << Vec(e.axis) << "}\n";
+      if (e.about_axis()) {
+        o << "      - {type: joint, joint: " << e.joint
+          << ", axis: " << Vec(leg.general[e.general].axis) << "}\n";
         continue;
       }
       o << "      - {type: " << (e.type == ChainElement::Type::kJoint ? "joint" : "fixed");

@@ -27,26 +27,36 @@ bool FromString(const std::string& s, BendingModel* m);
 // One element of a leg chain, shoulder -> foot.
 //  kFixed / kJoint: modified DH  RotX(alpha) TransX(a) RotZ(theta + q) TransZ(d)
 //                   (q = 0 for kFixed, q = joint variable for kJoint).
-//  kJoint with about_axis: Rot(axis, q) about the unit `axis` of the current frame (a URDF
-//                   joint; the DH fields are not used and stay 0).
-//  kTransform:      general fixed transform TransXYZ(xyz_m) Rot(rpy_rad), the rotation
-//                   R = Rz(yaw) Ry(pitch) Rx(roll) (URDF's origin convention,
-//                   util::RotationFromRpy).
+//  kJoint with general >= 0: Rot(axis, q) about the unit axis LegModel::general[general].axis
+//                   of the current frame (a URDF joint; the DH fields are not used and stay 0).
+//  kTransform:      general fixed transform TransXYZ(xyz_m) Rot(rpy_rad) (LegModel::general
+//                   [general]), the rotation R = Rz(yaw) Ry(pitch) Rx(roll) (URDF's origin
+//                   convention, util::RotationFromRpy).
 //  kLinkDeflection: pseudo-joint of link `link` with length L, deflections (wx, wz):
 //                   RotX(phi(wz)) TransX(wx) RotZ(phi(wx)) TransZ(wz), phi from BendingModel.
+// The non-DH data lives in LegModel::general so that the DH elements stay 48 bytes; the
+// kinematics evaluate those elements out of line, which keeps the DH loop as fast as before.
+// Build such elements with AppendTransform / AppendAxisJoint.
 struct ChainElement {
   enum class Type { kFixed, kJoint, kLinkDeflection, kTransform };
   Type type = Type::kFixed;
+  int general = -1;  // kTransform, kJoint about an axis: index into LegModel::general
   double alpha_rad = 0.0;
   double a_m = 0.0;
   double theta_rad = 0.0;
   double d_m = 0.0;
-  int joint = -1;                                     // kJoint: index into LegModel::joints
-  int link = -1;                                      // kLinkDeflection: index into LegModel::links
-  bool about_axis = false;                            // kJoint: Rot(axis, q) instead of DH
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();    // kJoint with about_axis: unit vector
+  int joint = -1;  // kJoint: index into LegModel::joints
+  int link = -1;   // kLinkDeflection: index into LegModel::links
+
+  bool about_axis() const { return type == Type::kJoint && general >= 0; }
+};
+
+// Data of a kTransform element or of a joint about an axis (see ChainElement).
+struct GeneralElement {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();    // kTransform: RotationFromRpy(rpy_rad)
   Eigen::Vector3d xyz_m = Eigen::Vector3d::Zero();    // kTransform: translation (m)
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();  // kTransform: roll, pitch, yaw (rad)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();    // joint about an axis: unit vector
 };
 
 struct Link {
@@ -88,6 +98,7 @@ struct LegModel {
   Eigen::Vector3d body_p_shoulder_m = Eigen::Vector3d::Zero();
   Eigen::Matrix3d body_R_shoulder = Eigen::Matrix3d::Identity();
   std::vector<ChainElement> chain;
+  std::vector<GeneralElement> general;  // referenced by ChainElement::general
   std::vector<Link> links;
   std::vector<Joint> joints;
   // Passive ankle (x, y, z) stiffness, N m/rad. It cannot move the foot point.
@@ -99,6 +110,11 @@ struct LegModel {
   int num_links() const { return static_cast<int>(links.size()); }
   int num_deflections() const { return 2 * num_links(); }  // per link [wx, wz]
 };
+
+// Append a kTransform element TransXYZ(xyz_m) Rot(rpy_rad) (its rotation matrix computed here,
+// once), and a joint `joint` about the unit `axis`, to leg->chain.
+void AppendTransform(LegModel* leg, const Eigen::Vector3d& xyz_m, const Eigen::Vector3d& rpy_rad);
+void AppendAxisJoint(LegModel* leg, int joint, const Eigen::Vector3d& axis);
 
 // Sets every link's slope_sign_x/z from the chain: the beam runs from the
 // previous joint or deflection element to the link's deflection element; when it

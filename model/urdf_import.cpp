@@ -114,7 +114,8 @@ class CaptureErrors : public console_bridge::OutputHandler {
   CaptureErrors(const CaptureErrors&) = delete;
   CaptureErrors& operator=(const CaptureErrors&) = delete;
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) text_ += (text_.empty() ? "" : "; ") + text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      text_ += (text_.empty() ? "" : "; ") + text;
   }
   const std::string& text() const { return text_; }
 
@@ -163,9 +164,9 @@ struct LegContext {
 
 // Joints from `base` down to `tip`, base first; error (at `node`) when tip is not below base.
 util::Expected<std::vector<urdf::JointConstSharedPtr>> PathBetween(const LegContext& c,
-                                                                    const std::string& base,
-                                                                    const std::string& tip,
-                                                                    const YamlReader& node) {
+                                                                   const std::string& base,
+                                                                   const std::string& tip,
+                                                                   const YamlReader& node) {
   std::vector<urdf::JointConstSharedPtr> path;
   urdf::LinkConstSharedPtr link = c.urdf.getLink(tip);
   while (link && link->name != base) {
@@ -198,9 +199,9 @@ struct SideLink {
 };
 
 util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
-  FGC_RETURN_IF_ERROR(n.RequireKeys({"name", "foot_link", "shoulder_link", "q_nominal_rad",
-                                     "closed_form_ik", "ankle_stiffness_Nm_per_rad", "joints",
-                                     "links"}));
+  FGC_RETURN_IF_ERROR(
+      n.RequireKeys({"name", "foot_link", "shoulder_link", "q_nominal_rad", "closed_form_ik",
+                     "ankle_stiffness_Nm_per_rad", "joints", "links"}));
   LegModel leg;
   FGC_ASSIGN_OR_RETURN(leg.name, NameAt(n, "name"));
   FGC_ASSIGN_OR_RETURN(const YamlReader foot_node, n.Required("foot_link"));
@@ -233,8 +234,9 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
     const urdf::Joint& j = *path[i];
     if (!Movable(j)) continue;
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS)
-      return foot_node.Error("the chain to '" + foot + "' passes joint '" + j.name + "', which is " +
-                             TypeName(j) + "; expected only revolute, continuous or fixed joints");
+      return foot_node.Error("the chain to '" + foot + "' passes joint '" + j.name +
+                             "', which is " + TypeName(j) +
+                             "; expected only revolute, continuous or fixed joints");
     if (j.mimic)
       return foot_node.Error("the chain to '" + foot + "' passes joint '" + j.name +
                              "', which mimics another joint; expected independent joints");
@@ -259,8 +261,8 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
     const auto it = std::find(movable_names.begin(), movable_names.end(), uj);
     if (it == movable_names.end())
       return jn["urdf_joint"].Error("'" + uj + "' is not a movable joint of the chain from '" +
-                                    shoulder + "' to '" + foot + "' (its joints: " +
-                                    Quoted(movable_names) + ")");
+                                    shoulder + "' to '" + foot +
+                                    "' (its joints: " + Quoted(movable_names) + ")");
     const std::size_t idx = static_cast<std::size_t>(it - movable_names.begin());
     if (joint_line[idx] != 0)
       return jn["urdf_joint"].Error("'" + uj + "' is listed twice (also at line " +
@@ -306,8 +308,8 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
   std::map<std::size_t, int> used_at;
   for (std::size_t k = 0; k < links.size(); ++k) {
     const YamlReader ln = links[k];
-    FGC_RETURN_IF_ERROR(ln.RequireKeys({"name", "at_joint", "length_m", "k_x_N_per_m",
-                                        "k_z_N_per_m", "bending_rpy_rad"}));
+    FGC_RETURN_IF_ERROR(ln.RequireKeys(
+        {"name", "at_joint", "length_m", "k_x_N_per_m", "k_z_N_per_m", "bending_rpy_rad"}));
     SideLink s;
     FGC_ASSIGN_OR_RETURN(s.link.name, NameAt(ln, "name"));
     FGC_ASSIGN_OR_RETURN(s.link.length_m, ln.Double("length_m", NumberSpec::Positive()));
@@ -343,42 +345,34 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
     const urdf::Joint& j = *path[i];
     const Pose origin = OriginOf(j);
     if (!origin.IsIdentity()) {
-      ChainElement t;
-      t.type = ChainElement::Type::kTransform;
-      t.xyz_m = origin.p;
-      t.rpy_rad = TidyAngles(RpyFromRotationExact(origin.R));
-      leg.chain.push_back(t);
+      AppendTransform(&leg, origin.p, TidyAngles(RpyFromRotationExact(origin.R)));
     }
     if (link_at[i] >= 0) {
       const SideLink& s = side_links[static_cast<std::size_t>(link_at[i])];
       const bool turned = !s.bending_rpy_rad.isZero(0.0);
-      ChainElement t;
-      t.type = ChainElement::Type::kTransform;
-      if (turned) {
-        t.rpy_rad = s.bending_rpy_rad;
-        leg.chain.push_back(t);
-      }
+      if (turned) AppendTransform(&leg, Eigen::Vector3d::Zero(), s.bending_rpy_rad);
       ChainElement d;
       d.type = ChainElement::Type::kLinkDeflection;
       d.link = link_at[i];
       leg.chain.push_back(d);
       if (turned) {  // back to the joint's frame
-        t.rpy_rad = TidyAngles(
-            RpyFromRotationExact(util::RotationFromRpy<double>(s.bending_rpy_rad).transpose()));
-        leg.chain.push_back(t);
+        AppendTransform(&leg, Eigen::Vector3d::Zero(),
+                        TidyAngles(RpyFromRotationExact(
+                            util::RotationFromRpy<double>(s.bending_rpy_rad).transpose())));
       }
     }
     if (!Movable(j)) continue;
-    ChainElement e;
-    e.type = ChainElement::Type::kJoint;
-    e.joint = joint_index++;
+    const int joint = joint_index++;
     const Eigen::Vector3d axis = AxisOf(j).normalized();
     // About +z exactly: today's DH joint (RotZ(q)), the fast path; any other axis: Rot(axis, q).
     if (axis != Eigen::Vector3d::UnitZ()) {
-      e.about_axis = true;
-      e.axis = axis;
+      AppendAxisJoint(&leg, joint, axis);
+    } else {
+      ChainElement e;
+      e.type = ChainElement::Type::kJoint;
+      e.joint = joint;
+      leg.chain.push_back(e);
     }
-    leg.chain.push_back(e);
   }
 
   leg.q_nominal_rad = Eigen::VectorXd::Zero(leg.num_joints());
@@ -388,9 +382,8 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
       leg.q_nominal_rad[i] = v[static_cast<std::size_t>(i)];
       if (v[static_cast<std::size_t>(i)] < leg.joints[static_cast<std::size_t>(i)].lower_rad ||
           v[static_cast<std::size_t>(i)] > leg.joints[static_cast<std::size_t>(i)].upper_rad)
-        return qn[static_cast<std::size_t>(i)].Error("outside the joint limits of '" +
-                                                     movable_names[static_cast<std::size_t>(i)] +
-                                                     "'");
+        return qn[static_cast<std::size_t>(i)].Error(
+            "outside the joint limits of '" + movable_names[static_cast<std::size_t>(i)] + "'");
     }
   }
   for (int i = 0; i < leg.num_joints(); ++i)
@@ -484,8 +477,7 @@ util::Expected<RobotModel> ImportUrdfText(const std::string& urdf_xml,
       return root["bending_model"].ErrorExpected("paper_atan or euler_bernoulli");
   }
   if (root.Has("body_size_m")) {
-    FGC_ASSIGN_OR_RETURN(robot.body_size_m,
-                         Vec3At(root, "body_size_m", NumberSpec::NonNegative()));
+    FGC_ASSIGN_OR_RETURN(robot.body_size_m, Vec3At(root, "body_size_m", NumberSpec::NonNegative()));
   }
 
   std::map<std::string, double> q_for_com;
@@ -527,9 +519,9 @@ util::Expected<RobotModel> ImportUrdfText(const std::string& urdf_xml,
 }
 
 util::Expected<RobotModel> ImportUrdf(const std::string& urdf_path, const std::string& side_path) {
-  FGC_ASSIGN_OR_RETURN(const std::string xml,
-                       util::ReadYamlFile(urdf_path, "a URDF file (XML)",
-                                          urdf_path + ": cannot open URDF file"));
+  FGC_ASSIGN_OR_RETURN(
+      const std::string xml,
+      util::ReadYamlFile(urdf_path, "a URDF file (XML)", urdf_path + ": cannot open URDF file"));
   FGC_ASSIGN_OR_RETURN(const std::string side,
                        util::ReadYamlFile(side_path, "a URDF side file (YAML)",
                                           side_path + ": cannot open side file"));

@@ -148,7 +148,8 @@ TEST(UrdfImport, ImportedRobotRoundTripsThroughTheRobotFile) {
   const RobotModel imp = ImportEf1();
   const std::string text = RobotToYaml(imp);
   // Quarter turns come out exact (urdfdom's quaternions leave 1e-16 of noise).
-  EXPECT_CONTAINS(text, "{type: transform, xyz_m: [0.06, 0, 0], rpy_rad: [0, 0, -1.5707963267948966]}");
+  EXPECT_CONTAINS(text,
+                  "{type: transform, xyz_m: [0.06, 0, 0], rpy_rad: [0, 0, -1.5707963267948966]}");
   EXPECT_CONTAINS(text, "rpy_rad: [-1.5707963267948966, 1.5707963267948966, 0]}");
   auto back = ParseRobotYaml(text, "imported.yaml");
   ASSERT_TRUE(back.ok()) << back.status().ToString();
@@ -407,15 +408,15 @@ TEST(UrdfImport, MassAndCenterOfMassFromTheInertialsAtNominal) {
   EXPECT_EQ(r->legs[0].joints[0].lower_rad, -2.0);
   EXPECT_EQ(r->legs[0].joints[0].upper_rad, 2.0);
   const double q = 0.0;
-  const Eigen::Vector3d foot =
-      BodyFootPosition<double>(r->legs[0], r->bending, &q, nullptr);
+  const Eigen::Vector3d foot = BodyFootPosition<double>(r->legs[0], r->bending, &q, nullptr);
   EXPECT_LT((foot - Eigen::Vector3d(0.1, 0.1, 0)).norm(), 1e-15);
 }
 
 TEST(UrdfImport, SideFileErrorsNameFileKeyAndWhatWasExpected) {
   const std::string side = kTinySide;
   EXPECT_CONTAINS(ImportError(kTinyUrdf, ReplaceNth(side, "foot_link: foot", "foot_link: fot")),
-                  "side.yaml:4: legs[0].foot_link: unknown link 'fot' (robot.urdf has links 'base', 'foot', 'slider', 'upper')");
+                  "side.yaml:4: legs[0].foot_link: unknown link 'fot' (robot.urdf has links "
+                  "'base', 'foot', 'slider', 'upper')");
   EXPECT_CONTAINS(ImportError(kTinyUrdf, ReplaceNth(side, "foot_link: foot", "foot_link: slider")),
                   "legs[0].foot_link: the chain to 'slider' passes joint 'slide', which is "
                   "prismatic; expected only revolute, continuous or fixed joints");
@@ -434,8 +435,9 @@ TEST(UrdfImport, SideFileErrorsNameFileKeyAndWhatWasExpected) {
                   "legs[0].q_nominal_rad[0]: outside the joint limits of 'hip'");
   EXPECT_CONTAINS(ImportError(kTinyUrdf, ReplaceNth(side, "legs:", "leggs:")),
                   "side.yaml:2: leggs: unknown key");
-  EXPECT_CONTAINS(ImportError(kTinyUrdf, ReplaceNth(side, "format_version: 1", "format_version: 2")),
-                  "format_version: unsupported version");
+  EXPECT_CONTAINS(
+      ImportError(kTinyUrdf, ReplaceNth(side, "format_version: 1", "format_version: 2")),
+      "format_version: unsupported version");
   // A revolute joint of the chain without an entry: its stiffness is missing.
   const std::string urdf2 = ReplaceNth(kTinyUrdf, R"(<joint name="ankle" type="fixed">)",
                                        R"(<joint name="ankle" type="continuous">)");
@@ -473,9 +475,8 @@ TEST(UrdfImport, UrdfErrorsNameTheFile) {
   const std::string massless = R"(<robot name="m"><link name="base"/><link name="foot"/>
     <joint name="hip" type="revolute"><parent link="base"/><child link="foot"/>
     <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
-  EXPECT_CONTAINS(
-      ImportError(massless, ReplaceNth(kTinySide, "at_joint: ankle", "at_joint: hip")),
-      "robot.urdf: no link has an <inertial> mass");
+  EXPECT_CONTAINS(ImportError(massless, ReplaceNth(kTinySide, "at_joint: ankle", "at_joint: hip")),
+                  "robot.urdf: no link has an <inertial> mass");
 }
 
 }  // namespace
