@@ -345,42 +345,34 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
     const urdf::Joint& j = *path[i];
     const Pose origin = OriginOf(j);
     if (!origin.IsIdentity()) {
-      ChainElement t;
-      t.type = ChainElement::Type::kTransform;
-      t.xyz_m = origin.p;
-      t.rpy_rad = TidyAngles(RpyFromRotationExact(origin.R));
-      leg.chain.push_back(t);
+      AppendTransform(&leg, origin.p, TidyAngles(RpyFromRotationExact(origin.R)));
     }
     if (link_at[i] >= 0) {
       const SideLink& s = side_links[static_cast<std::size_t>(link_at[i])];
       const bool turned = !s.bending_rpy_rad.isZero(0.0);
-      ChainElement t;
-      t.type = ChainElement::Type::kTransform;
-      if (turned) {
-        t.rpy_rad = s.bending_rpy_rad;
-        leg.chain.push_back(t);
-      }
+      if (turned) AppendTransform(&leg, Eigen::Vector3d::Zero(), s.bending_rpy_rad);
       ChainElement d;
       d.type = ChainElement::Type::kLinkDeflection;
       d.link = link_at[i];
       leg.chain.push_back(d);
       if (turned) {  // back to the joint's frame
-        t.rpy_rad = TidyAngles(
-            RpyFromRotationExact(util::RotationFromRpy<double>(s.bending_rpy_rad).transpose()));
-        leg.chain.push_back(t);
+        AppendTransform(&leg, Eigen::Vector3d::Zero(),
+                        TidyAngles(RpyFromRotationExact(
+                            util::RotationFromRpy<double>(s.bending_rpy_rad).transpose())));
       }
     }
     if (!Movable(j)) continue;
-    ChainElement e;
-    e.type = ChainElement::Type::kJoint;
-    e.joint = joint_index++;
+    const int joint = joint_index++;
     const Eigen::Vector3d axis = AxisOf(j).normalized();
     // About +z exactly: today's DH joint (RotZ(q)), the fast path; any other axis: Rot(axis, q).
     if (axis != Eigen::Vector3d::UnitZ()) {
-      e.about_axis = true;
-      e.axis = axis;
+      AppendAxisJoint(&leg, joint, axis);
+    } else {
+      ChainElement e;
+      e.type = ChainElement::Type::kJoint;
+      e.joint = joint;
+      leg.chain.push_back(e);
     }
-    leg.chain.push_back(e);
   }
 
   leg.q_nominal_rad = Eigen::VectorXd::Zero(leg.num_joints());
