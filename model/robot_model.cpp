@@ -524,6 +524,9 @@ std::string RobotToYaml(const RobotModel& robot) {
         continue;
       }
       if (e.type == ChainElement::Type::kTransform) {
+        // Built without AppendTransform (programmer error): no table entry to write.
+        FGC_CHECK(e.general >= 0 && e.general < static_cast<int>(leg.general.size()),
+                  "transform element without a LegModel::general entry");
         const GeneralElement& g = leg.general[e.general];
         o << "      - {type: transform, xyz_m: " << Vec(g.xyz_m) << ", rpy_rad: " << Vec(g.rpy_rad)
           << "}\n";
