@@ -1,5 +1,7 @@
 #include "fgc/util/heap_tuning.h"
 
+#include <cstdlib>  // any C library header: it defines __GLIBC__ on glibc
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif

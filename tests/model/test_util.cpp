@@ -11,9 +11,15 @@
 
 #include "fgc/util/atomic_file.h"
 #include "fgc/util/csv.h"
+#include "fgc/util/heap_tuning.h"
 #include "fgc/util/input_file.h"
 #include "fgc/util/sha256.h"
 #include "fgc/util/status.h"
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)  // ASan has its own allocator
+#include <malloc.h>
+#define FGC_TEST_GLIBC_MALLOC 1
+#endif
 
 namespace fs = std::filesystem;
 using namespace fgc::util;
@@ -494,3 +500,19 @@ TEST(Sha256, KnownDigests) {
     EXPECT_EQ(Sha256Hex(s), std::string(buf)) << n << " bytes";
   }
 }
+
+#if defined(FGC_TEST_GLIBC_MALLOC)
+// RetainFreedHeapMemory must take effect (it once compiled to nothing: __GLIBC__ was tested before
+// any C library header defined it). With it, a 20 MB block comes from the heap (glibc's default
+// serves anything over 128 KB by mmap, which is what cost a page fault per page per detection).
+TEST(HeapTuning, RetainFreedHeapMemoryServesLargeBlocksFromTheHeap) {
+  fgc::util::RetainFreedHeapMemory();
+  const struct mallinfo2 before = mallinfo2();
+  void* block = std::malloc(20u << 20);
+  ASSERT_NE(block, nullptr);
+  const struct mallinfo2 during = mallinfo2();
+  std::free(block);
+  EXPECT_EQ(during.hblkhd, before.hblkhd) << "the block was mmapped";
+  EXPECT_GE(during.arena, before.arena + (20u << 20) - (1u << 20)) << "the heap did not grow";
+}
+#endif
