@@ -307,13 +307,13 @@ int RunImportUrdf(const ImportUrdfArgs& a) {
                {"legs", legs}});
     return 0;
   }
-  std::cout << TerminalSafe(r.name) << ": " << r.num_legs() << " legs (" << r.LegNames()
-            << "), mass " << Fmt(r.mass_kg, 6) << " kg, CoM " << VecText(r.body_p_com_m, 1e3)
-            << " mm (body frame)\n";
+  Info() << TerminalSafe(r.name) << ": " << r.num_legs() << " legs (" << r.LegNames() << "), mass "
+         << Fmt(r.mass_kg, 6) << " kg, CoM " << VecText(r.body_p_com_m, 1e3)
+         << " mm (body frame)\n";
   for (const model::LegModel& l : r.legs)
-    std::cout << "  " << l.name << ": " << l.num_joints() << " joints, " << l.num_links()
-              << " links, " << l.chain.size() << " chain elements\n";
-  std::cout << "wrote " << a.out << "\n";
+    Info() << "  " << l.name << ": " << l.num_joints() << " joints, " << l.num_links() << " links, "
+           << l.chain.size() << " chain elements\n";
+  Info() << "wrote " << a.out << "\n";
   return 0;
 }
 

@@ -14,6 +14,7 @@
 
 #include "fgc/model/leg_ik.h"
 #include "fgc/model/leg_kinematics.h"
+#include "fgc/model/robot_yaml_fields.h"
 #include "fgc/util/atomic_file.h"
 #include "fgc/util/csv.h"
 #include "fgc/util/input_file.h"
@@ -88,22 +89,10 @@ void OrientLinkSlopes(LegModel* leg) {
 
 namespace {
 
-constexpr double kMinStiffness = 1e-9;  // N/m and N m/rad
-
 constexpr int kFormatVersion = 1;
 
 using util::NumberSpec;
 using util::YamlReader;
-
-// A stiffness: positive, .inf allowed (rigid), and not so small that its
-// compliance overflows the statics (1e-300 N/m gave a silent 0-iteration failure).
-util::Expected<double> Stiffness(const YamlReader& map, const std::string& key) {
-  FGC_ASSIGN_OR_RETURN(const double v, map.Double(key, NumberSpec::Positive().AllowInf()));
-  if (v < kMinStiffness)
-    return map[key].ErrorExpected(
-        "a stiffness >= 1e-9 (N/m or N m/rad; physical values are 1..1e5)");
-  return v;
-}
 
 // Robot, leg, link and joint names end up in generated C headers, CSV columns and file
 // names: 1-32 letters, digits, '_' or '-' (docs/robot-format.md), nothing else.
@@ -125,8 +114,8 @@ util::Expected<Link> ParseLink(const YamlReader& n) {
   Link l;
   FGC_ASSIGN_OR_RETURN(l.name, Name(n));
   FGC_ASSIGN_OR_RETURN(l.length_m, n.Double("length_m", NumberSpec::Positive()));
-  FGC_ASSIGN_OR_RETURN(l.k_x_N_per_m, Stiffness(n, "k_x_N_per_m"));
-  FGC_ASSIGN_OR_RETURN(l.k_z_N_per_m, Stiffness(n, "k_z_N_per_m"));
+  FGC_ASSIGN_OR_RETURN(l.k_x_N_per_m, ReadStiffness(n, "k_x_N_per_m"));
+  FGC_ASSIGN_OR_RETURN(l.k_z_N_per_m, ReadStiffness(n, "k_z_N_per_m"));
   return l;
 }
 
@@ -134,7 +123,7 @@ util::Expected<Joint> ParseJoint(const YamlReader& n) {
   FGC_RETURN_IF_ERROR(n.RequireKeys({"name", "stiffness_Nm_per_rad", "lower_rad", "upper_rad"}));
   Joint j;
   FGC_ASSIGN_OR_RETURN(j.name, Name(n));
-  FGC_ASSIGN_OR_RETURN(j.stiffness_Nm_per_rad, Stiffness(n, "stiffness_Nm_per_rad"));
+  FGC_ASSIGN_OR_RETURN(j.stiffness_Nm_per_rad, ReadStiffness(n, "stiffness_Nm_per_rad"));
   FGC_ASSIGN_OR_RETURN(j.lower_rad, n.DoubleOr("lower_rad", j.lower_rad));
   FGC_ASSIGN_OR_RETURN(j.upper_rad, n.DoubleOr("upper_rad", j.upper_rad));
   if (!(j.lower_rad < j.upper_rad)) return n.Error("lower_rad must be below upper_rad");
@@ -378,6 +367,15 @@ std::string Str(const std::string& s) {
 }
 
 }  // namespace
+
+util::Expected<double> ReadStiffness(const util::YamlReader& map, const std::string& key) {
+  constexpr double kMinStiffness = 1e-9;  // N/m and N m/rad
+  FGC_ASSIGN_OR_RETURN(const double v, map.Double(key, util::NumberSpec::Positive().AllowInf()));
+  if (v < kMinStiffness)
+    return map[key].ErrorExpected(
+        "a stiffness >= 1e-9 (N/m or N m/rad; physical values are 1..1e5)");
+  return v;
+}
 
 util::Status CheckClosedFormIk(const LegModel& leg) {
   if (leg.num_joints() != 3 || leg.num_links() < 3)

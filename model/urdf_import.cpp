@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 
+#include "fgc/model/robot_yaml_fields.h"
 #include "fgc/util/csv.h"
 #include "fgc/util/input_file.h"
 #include "fgc/util/units.h"
@@ -36,7 +37,6 @@ using util::NumberSpec;
 using util::YamlReader;
 
 constexpr int kSideFormatVersion = 1;
-constexpr double kMinStiffness = 1e-9;  // as the robot file (N/m and N m/rad)
 
 struct Pose {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -122,14 +122,6 @@ class CaptureErrors : public console_bridge::OutputHandler {
  private:
   std::string text_;
 };
-
-util::Expected<double> Stiffness(const YamlReader& map, const std::string& key) {
-  FGC_ASSIGN_OR_RETURN(const double v, map.Double(key, NumberSpec::Positive().AllowInf()));
-  if (v < kMinStiffness)
-    return map[key].ErrorExpected(
-        "a stiffness >= 1e-9 (N/m or N m/rad; physical values are 1..1e5)");
-  return v;
-}
 
 util::Expected<std::string> NameAt(const YamlReader& map, const std::string& key) {
   FGC_ASSIGN_OR_RETURN(std::string s, map.String(key));
@@ -278,7 +270,7 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
       return jn.Error("the URDF joint name '" + uj + "' is not a valid robot-file name; " +
                       "expected a 'name' key (1-32 letters, digits, '_' or '-')");
     }
-    FGC_ASSIGN_OR_RETURN(joint.stiffness_Nm_per_rad, Stiffness(jn, "stiffness_Nm_per_rad"));
+    FGC_ASSIGN_OR_RETURN(joint.stiffness_Nm_per_rad, ReadStiffness(jn, "stiffness_Nm_per_rad"));
     // Limits: the URDF's for a revolute joint, +-pi for a continuous one; the side file may
     // override either.
     if (u.type == urdf::Joint::REVOLUTE && u.limits) {
@@ -313,8 +305,8 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
     SideLink s;
     FGC_ASSIGN_OR_RETURN(s.link.name, NameAt(ln, "name"));
     FGC_ASSIGN_OR_RETURN(s.link.length_m, ln.Double("length_m", NumberSpec::Positive()));
-    FGC_ASSIGN_OR_RETURN(s.link.k_x_N_per_m, Stiffness(ln, "k_x_N_per_m"));
-    FGC_ASSIGN_OR_RETURN(s.link.k_z_N_per_m, Stiffness(ln, "k_z_N_per_m"));
+    FGC_ASSIGN_OR_RETURN(s.link.k_x_N_per_m, ReadStiffness(ln, "k_x_N_per_m"));
+    FGC_ASSIGN_OR_RETURN(s.link.k_z_N_per_m, ReadStiffness(ln, "k_z_N_per_m"));
     FGC_ASSIGN_OR_RETURN(const std::string at, ln.String("at_joint"));
     const auto it = std::find(path_names.begin(), path_names.end(), at);
     if (it == path_names.end())
