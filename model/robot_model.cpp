@@ -185,11 +185,6 @@ util::Expected<ChainElement> ParseElement(const YamlReader& n, int num_joints, i
   return e;
 }
 
-util::Status CheckClosedForm(const LegModel& leg, const YamlReader& node) {
-  const util::Status s = CheckClosedFormIk(leg);
-  return s.ok() ? s : node.Error(s.message());
-}
-
 util::Status ParseShoulderRotation(const YamlReader& rn, LegModel* leg) {
   if (!rn.IsSequence() || rn.size() != 3)
     return rn.ErrorExpected("3 rows of 3 numbers (a rotation matrix)");
@@ -283,13 +278,8 @@ util::Expected<LegModel> ParseLeg(const YamlReader& n) {
   FGC_RETURN_IF_ERROR(ParseLinksAndJoints(n, &leg));
   FGC_RETURN_IF_ERROR(ParseChain(n, &leg));
   OrientLinkSlopes(&leg);
-  if (const YamlReader cf = n["closed_form_ik"]; cf.IsDefined()) {
-    FGC_ASSIGN_OR_RETURN(const std::vector<double> s, cf.AsDoubles(6));
-    for (std::size_t i = 0; i < 6; ++i)
-      if (s[i] != 1.0 && s[i] != -1.0) return cf[i].ErrorExpected("+1 or -1");
-    leg.closed_form_ik = {true, s[0], s[1], s[2], s[3], s[4], s[5]};
-    FGC_RETURN_IF_ERROR(CheckClosedForm(leg, cf));
-  }
+  if (const YamlReader cf = n["closed_form_ik"]; cf.IsDefined())
+    FGC_RETURN_IF_ERROR(ReadClosedFormIk(cf, &leg));
   return leg;
 }
 
@@ -367,6 +357,15 @@ std::string Str(const std::string& s) {
 }
 
 }  // namespace
+
+util::Status ReadClosedFormIk(const util::YamlReader& cf, LegModel* leg) {
+  FGC_ASSIGN_OR_RETURN(const std::vector<double> s, cf.AsDoubles(6));
+  for (std::size_t i = 0; i < 6; ++i)
+    if (s[i] != 1.0 && s[i] != -1.0) return cf[i].ErrorExpected("+1 or -1");
+  leg->closed_form_ik = {true, s[0], s[1], s[2], s[3], s[4], s[5]};
+  const util::Status st = CheckClosedFormIk(*leg);
+  return st.ok() ? st : cf.Error(st.message());
+}
 
 util::Expected<double> ReadStiffness(const util::YamlReader& map, const std::string& key) {
   constexpr double kMinStiffness = 1e-9;  // N/m and N m/rad

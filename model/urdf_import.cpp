@@ -385,14 +385,8 @@ util::Expected<LegModel> ImportLeg(const LegContext& c, const YamlReader& n) {
                          Vec3At(n, "ankle_stiffness_Nm_per_rad", NumberSpec::NonNegative()));
   }
   OrientLinkSlopes(&leg);
-  if (const YamlReader cf = n["closed_form_ik"]; cf.IsDefined()) {
-    FGC_ASSIGN_OR_RETURN(const std::vector<double> s, cf.AsDoubles(6));
-    for (std::size_t i = 0; i < 6; ++i)
-      if (s[i] != 1.0 && s[i] != -1.0) return cf[i].ErrorExpected("+1 or -1");
-    leg.closed_form_ik = {true, s[0], s[1], s[2], s[3], s[4], s[5]};
-    const util::Status st = CheckClosedFormIk(leg);
-    if (!st.ok()) return cf.Error(st.message());
-  }
+  if (const YamlReader cf = n["closed_form_ik"]; cf.IsDefined())
+    FGC_RETURN_IF_ERROR(ReadClosedFormIk(cf, &leg));
   return leg;
 }
 
