@@ -326,8 +326,8 @@ void RegisterTrack(CLI::App& app, Context& ctx) {
                 "Disable the sub-pixel edge fit (library corners only)");
   sub->add_flag("--no-roi", a->no_roi, "Search every frame whole (no ROI re-detection)");
   sub->add_option("--prefetch", a->opt.prefetch_frames,
-                  "Frames decoded ahead on a second thread, overlapping decoding and detection "
-                  "(0 = decode on the tracking thread; same results)")
+                  "Frames decoded ahead on a second thread, overlapping decoding and detection, "
+                  "poses made on a third (0 = all on the tracking thread; same results)")
       ->capture_default_str();
   sub->add_option("--full-frame-every", a->opt.full_frame_interval,
                   "Also search the whole frame every N frames to pick up new tags (0 = only when a "

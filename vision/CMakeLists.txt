@@ -16,6 +16,7 @@ add_library(fgc_vision
   summary_json.cpp
   media_io.cpp
   frame_prefetch.cpp
+  edge_profile.cpp
 )
 fgc_library(fgc_vision vision)
 # Only the shared utilities of model/ (fgc::util): vision knows nothing of robots.

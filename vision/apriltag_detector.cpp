@@ -24,6 +24,7 @@ extern "C" {
 
 #include "fgc/util/options_check.h"
 #include "fgc/util/status.h"
+#include "fgc/vision/edge_profile.h"
 
 namespace fgc::vision {
 namespace {
@@ -105,19 +106,6 @@ cv::Vec3d LineThrough(const cv::Point2d& p, const cv::Point2d& q) {
   return cv::Vec3d(p.x, p.y, 1).cross(cv::Vec3d(q.x, q.y, 1));
 }
 
-// Bilinear interpolation; -1 outside the image. For x, y >= 0 the int conversion is floor()
-// (libm's floor is a call per sample without SSE4.1, and this runs ~10^5 times per frame).
-double Bilinear(const cv::Mat& img, double x, double y) {
-  if (!(x >= 0) || !(y >= 0)) return -1;
-  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  if (x0 + 1 >= img.cols || y0 + 1 >= img.rows) return -1;
-  const double fx = x - x0, fy = y - y0;
-  const uint8_t* r0 = img.ptr<uint8_t>(y0);
-  const uint8_t* r1 = img.ptr<uint8_t>(y0 + 1);
-  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) +
-         fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
-}
-
 // Buffers of SubpixelRefine, kept between edges and calls (one set per thread) so that a frame
 // allocates nothing.
 struct RefineScratch {
@@ -178,18 +166,19 @@ bool SubpixelRefine(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners) {
     profiles.resize(static_cast<size_t>(stations) * np);
     size_t kept = 0;  // stations whose whole profile is inside the image
     const int q = std::max(2, static_cast<int>(std::round(0.75 / step)));  // plateau: outer 0.75 px
+    const uint8_t* data = grey.data;
+    const size_t stride = grey.step[0];
     for (int s = 0; s < stations; ++s) {
       // Stay away from the corners, where the neighbouring edge mixes in.
       const double t = 0.12 + 0.76 * (s + 0.5) / stations;
       const cv::Point2d p0 = a + t * d;
+      // The samples lie in order on a segment (x and y monotonic in k): when both ends can be
+      // interpolated, every sample can. A station with a sample outside the image is dropped.
+      if (!InsideForBilinear(grey, p0.x + off_x[0], p0.y + off_y[0]) ||
+          !InsideForBilinear(grey, p0.x + off_x[nprof - 1], p0.y + off_y[nprof - 1]))
+        continue;
       double* prof = &profiles[kept * np];
-      bool ok = true;
-      for (int k = 0; k < nprof && ok; ++k) {
-        const double v = Bilinear(grey, p0.x + off_x[k], p0.y + off_y[k]);
-        if (v < 0) ok = false;
-        prof[k] = v;
-      }
-      if (!ok) continue;
+      SampleProfile(data, stride, p0.x, p0.y, off_x, off_y, nprof, prof);
       double lo = 0, hi = 0;
       for (int k = 0; k < q; ++k) {
         lo += prof[k];
@@ -211,20 +200,19 @@ bool SubpixelRefine(const cv::Mat& grey, std::array<cv::Point2d, 4>* corners) {
     if (hi - lo < 20) return false;  // no clear dark->bright edge
     std::vector<cv::Point2d>& pts = scratch.pts;
     pts.clear();
-    for (size_t s = 0; s < origins.size(); ++s) {
-      // Edge position from the area under the normalised profile: for a step
-      // from lo to hi at offset x0 on [-h, h], integral((v - lo)/(hi - lo)) =
-      // h - x0, for any symmetric blur. Uses the whole profile, so it averages
-      // the noise better than a single threshold crossing.
-      const double* prof = &profiles[s * np];
-      double area = 0;
-      for (int k = 0; k < nprof; ++k) {
-        const double w = (k == 0 || k == nprof - 1) ? 0.5 : 1.0;
-        area += w * (prof[k] - lo) / (hi - lo);
+    // Edge position from the area under the normalised profile: for a step from lo to hi at
+    // offset x0 on [-h, h], integral((v - lo)/(hi - lo)) = h - x0, for any symmetric blur. Uses
+    // the whole profile, so it averages the noise better than a single threshold crossing.
+    const double range = hi - lo;
+    for (size_t s = 0; s < kept; s += 4) {
+      const size_t count = std::min<size_t>(4, kept - s);
+      double areas[4];
+      ProfileAreas(&profiles[s * np], np, count, lo, range, areas);
+      for (size_t j = 0; j < count; ++j) {
+        const double x0 = half - areas[j] * step;
+        if (std::abs(x0) > half - 0.75) continue;
+        pts.push_back(origins[s + j] + x0 * n);
       }
-      const double x0 = half - area * step;
-      if (std::abs(x0) > half - 0.75) continue;
-      pts.push_back(origins[s] + x0 * n);
     }
     if (static_cast<int>(pts.size()) < std::max(4, stations / 3)) return false;
     // Total least squares line.
@@ -278,12 +266,38 @@ util::Status AprilTagDetectorOptions::Validate() const {
       .Finite("min_margin", min_margin);
 }
 
+namespace {
+
+// The C library keeps a family's decoding table in the family object (fam->impl, built by
+// apriltag_detector_add_family_bits for the first detector it is added to; 36 MB and 60-80 ms
+// for tag36h11 with 2 bits corrected, most of it page faults) and frees it when a detector
+// holding the family is destroyed. Here one family object per (family, bits corrected) is
+// built once per process and shared by every detector: the table is only read while
+// detecting, so sharing is safe across threads. Kept until exit (reachable, not a leak).
+apriltag_family_t* SharedFamily(const std::string& name, int bits_corrected) {
+  static std::mutex mutex;
+  static auto* families = new std::map<std::pair<std::string, int>, apriltag_family_t*>();
+  const std::lock_guard<std::mutex> lock(mutex);
+  apriltag_family_t*& family = (*families)[{name, bits_corrected}];
+  if (!family) {
+    family = Families().at(name).create();
+    // Builds the table; the detector is released without clearing its families (below).
+    apriltag_detector_t* td = apriltag_detector_create();
+    apriltag_detector_add_family_bits(td, family, bits_corrected);
+    zarray_clear(td->tag_families);
+    apriltag_detector_destroy(td);
+  }
+  return family;
+}
+
+}  // namespace
+
 AprilTagDetector::AprilTagDetector(const AprilTagDetectorOptions& options) : options_(options) {
   const util::Status valid = options.Validate();
   FGC_CHECK(valid.ok(), "AprilTagDetectorOptions: " + valid.message());
-  family_ = Families().at(options.family).create();
+  family_ = SharedFamily(options.family, options.max_bits_corrected);
   td_ = apriltag_detector_create();
-  apriltag_detector_add_family_bits(td_, family_, options.max_bits_corrected);
+  apriltag_detector_add_family_bits(td_, family_, options.max_bits_corrected);  // table exists
   td_->quad_decimate = static_cast<float>(options.quad_decimate);
   td_->quad_sigma = static_cast<float>(options.quad_sigma);
   td_->nthreads = options.threads;
@@ -292,31 +306,42 @@ AprilTagDetector::AprilTagDetector(const AprilTagDetectorOptions& options) : opt
 }
 
 AprilTagDetector::~AprilTagDetector() {
-  if (td_) apriltag_detector_destroy(td_);
-  if (family_) Families().at(options_.family).destroy(family_);
+  // Not apriltag_detector_clear_families: that would free the shared family's table.
+  zarray_clear(td_->tag_families);
+  apriltag_detector_destroy(td_);
 }
 
 int AprilTagDetector::black_width_cells() const { return family_->width_at_border; }
 int AprilTagDetector::total_width_cells() const { return family_->total_width; }
 int AprilTagDetector::family_size() const { return static_cast<int>(family_->ncodes); }
 
+std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey, const cv::Rect& roi) const {
+  return Detect(grey, std::vector<cv::Rect>{roi});
+}
+
 std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey,
-                                                   const cv::Rect& roi_in) const {
+                                                   const std::vector<cv::Rect>& rois) const {
   FGC_CHECK(grey.type() == CV_8UC1, "AprilTagDetector::Detect needs an 8-bit grey image");
+  std::vector<TagDetection> out;
+  if (rois.empty()) return out;
+  // One redirection for all regions (it costs ~6 system calls).
+  const ScopedStderrToScratch quiet;
+  for (const cv::Rect& roi : rois) DetectInside(grey, roi, &out);
+  return out;
+}
+
+void AprilTagDetector::DetectInside(const cv::Mat& grey, const cv::Rect& roi_in,
+                                    std::vector<TagDetection>* all) const {
   cv::Rect roi = roi_in.area() > 0 ? (roi_in & cv::Rect(0, 0, grey.cols, grey.rows))
                                    : cv::Rect(0, 0, grey.cols, grey.rows);
-  std::vector<TagDetection> out;
-  if (roi.width < 16 || roi.height < 16) return out;
+  if (roi.width < 16 || roi.height < 16) return;
   cv::Mat sub = grey(roi);
   // image_u8_t over the Mat's own buffer (stride = row step); the library only
   // reads it. Built here because image_u8_* helpers are not exported by the
   // Debian build.
   image_u8_t im = {sub.cols, sub.rows, static_cast<int32_t>(sub.step[0]), sub.data};
-  zarray_t* dets = nullptr;
-  {
-    const ScopedStderrToScratch quiet;
-    dets = apriltag_detector_detect(td_, &im);
-  }
+  zarray_t* dets = apriltag_detector_detect(td_, &im);
+  std::vector<TagDetection> out;
   for (int i = 0; i < zarray_size(dets); ++i) {
     apriltag_detection_t* det;
     zarray_get(dets, i, &det);
@@ -333,9 +358,10 @@ std::vector<TagDetection> AprilTagDetector::Detect(const cv::Mat& grey,
     out.push_back(t);
   }
   apriltag_detections_destroy(dets);
+  // Sorted by id within the region (the library's order is its own).
   std::sort(out.begin(), out.end(),
             [](const TagDetection& a, const TagDetection& b) { return a.id < b.id; });
-  return out;
+  all->insert(all->end(), out.begin(), out.end());
 }
 
 namespace {

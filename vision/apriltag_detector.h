@@ -65,6 +65,10 @@ bool IsSupportedTagFamily(const std::string& name);
 // Intersection of the diagonals c0-c2 and c1-c3.
 cv::Point2d DiagonalIntersection(const std::array<cv::Point2d, 4>& c);
 
+// Detectors of the same family and max_bits_corrected share the family's decoding table: the
+// first one in a process builds it (tag36h11 with 2 bits: 36 MB, 60-80 ms), later ones take
+// ~1 us; it stays until the process exits. Detectors may be used on several threads at once
+// (their Detect calls take turns while the C library's stderr is redirected, see the .cpp).
 class AprilTagDetector {
  public:
   // FGC_CHECKs that the family is supported (validate user input with
@@ -77,6 +81,10 @@ class AprilTagDetector {
   // Detects tags in an 8-bit grey image, optionally only inside roi (results
   // are in full-image coordinates). No copy of the pixels is made.
   std::vector<TagDetection> Detect(const cv::Mat& grey, const cv::Rect& roi = cv::Rect()) const;
+  // The same for several regions in one call: each region's detections (sorted by id) in the
+  // order of the regions, a tag seen by two overlapping regions twice. Cheaper than a call per
+  // region (the C library's stderr is redirected once).
+  std::vector<TagDetection> Detect(const cv::Mat& grey, const std::vector<cv::Rect>& rois) const;
 
   const AprilTagDetectorOptions& options() const { return options_; }
   // The family's bitmap (family total width square, 0 black / 255 white,
@@ -88,6 +96,8 @@ class AprilTagDetector {
   int family_size() const;
 
  private:
+  void DetectInside(const cv::Mat& grey, const cv::Rect& roi, std::vector<TagDetection>* all) const;
+
   AprilTagDetectorOptions options_;
   apriltag_family* family_ = nullptr;
   apriltag_detector* td_ = nullptr;

@@ -3,12 +3,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <iterator>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -114,12 +119,7 @@ std::vector<TagDetection> AprilTagTracker::DetectRois(
           merged = true;
         }
   }
-  std::vector<TagDetection> all;
-  for (const auto& r : rois) {
-    std::vector<TagDetection> d = detector_.Detect(grey, r);
-    all.insert(all.end(), d.begin(), d.end());
-  }
-  return all;
+  return detector_.Detect(grey, rois);
 }
 
 std::vector<TagDetection> AprilTagTracker::SearchLost(const cv::Mat& grey,
@@ -142,10 +142,27 @@ std::vector<TagDetection> AprilTagTracker::SearchLost(const cv::Mat& grey,
   return out;
 }
 
-std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey_in, int64_t frame,
+std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey, int64_t frame,
                                                      double time_s) {
-  cv::Mat grey = grey_in;
-  if (grey.channels() == 3) cv::cvtColor(grey_in, grey, cv::COLOR_BGR2GRAY);
+  std::vector<TagObservation> out = Detect(grey, frame, time_s);
+  AddPoses(&out);
+  return out;
+}
+
+void AprilTagTracker::AddPoses(std::vector<TagObservation>* observations) const {
+  if (!options_.camera) return;
+  for (TagObservation& o : *observations) {
+    const double size = options_.TagSize(o.detection.id);
+    if (size <= 0) continue;
+    o.reproj_px = EstimateTagPose(*options_.camera, o.detection.corners_px, size, &o.camera_T_tag);
+    o.has_pose = true;
+  }
+}
+
+std::vector<TagObservation> AprilTagTracker::Detect(const cv::Mat& grey_in, int64_t frame,
+                                                    double time_s) {
+  cv::Mat grey;
+  ConvertToGrey(grey_in, &grey);
   FGC_CHECK(grey.type() == CV_8UC1, "AprilTagTracker needs 8-bit frames");
   std::vector<TagDetection> dets;
   const bool full = !options_.roi_redetect || last_seen_.empty() ||
@@ -204,7 +221,6 @@ std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey_in, int
     o.frame = frame;
     o.time_s = time_s;
     o.detection = d;
-    const double size = options_.TagSize(d.id);
     if (options_.camera && options_.camera->has_distortion()) {
       // The projective centre in the undistorted image, distorted back: the
       // diagonals of the distorted corners do not meet at the centre's image.
@@ -212,10 +228,6 @@ std::vector<TagObservation> AprilTagTracker::Process(const cv::Mat& grey_in, int
       std::vector<cv::Point2d> n = options_.camera->Undistort(c);
       const cv::Point2d m = DiagonalIntersection({n[0], n[1], n[2], n[3]});
       o.detection.centre_px = options_.camera->Project(Eigen::Vector3d(m.x, m.y, 1.0));
-    }
-    if (options_.camera && size > 0) {
-      o.reproj_px = EstimateTagPose(*options_.camera, d.corners_px, size, &o.camera_T_tag);
-      o.has_pose = true;
     }
     out.push_back(o);
   }
@@ -233,6 +245,74 @@ std::string TrackSummary::BriefReport() const {
   return os.str();
 }
 
+namespace {
+
+// Poses on a third thread: they are not needed to track the next frame (only the corners are),
+// and on two cores the decoder thread has idle time to share. Frames' observations are
+// appended to rows in frame order, as the tracker gave them.
+class PoseStage {
+ public:
+  PoseStage(const AprilTagTracker* tracker, std::vector<TagObservation>* rows)
+      : tracker_(tracker), rows_(rows), thread_([this] { Run(); }) {}
+  ~PoseStage() { Finish(); }
+  PoseStage(const PoseStage&) = delete;
+  PoseStage& operator=(const PoseStage&) = delete;
+
+  void Push(std::vector<TagObservation> frame_observations) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    not_full_.wait(lock, [this] { return queue_.size() < kCapacity; });
+    queue_.push_back(std::move(frame_observations));
+    lock.unlock();
+    not_empty_.notify_one();
+  }
+  // Waits until every frame pushed is in rows; rethrows what the pose thread threw.
+  void Finish() {
+    if (!thread_.joinable()) return;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    not_empty_.notify_one();
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  static constexpr std::size_t kCapacity = 64;  // frames (a few kB each)
+  void Run() {
+    while (true) {
+      std::vector<TagObservation> obs;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        not_empty_.wait(lock, [this] { return !queue_.empty() || done_; });
+        if (queue_.empty()) return;
+        obs = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      not_full_.notify_one();
+      if (error_) continue;  // drain the queue so Push never blocks
+      try {
+        tracker_->AddPoses(&obs);
+      } catch (...) {
+        error_ = std::current_exception();
+        continue;
+      }
+      rows_->insert(rows_->end(), obs.begin(), obs.end());
+    }
+  }
+
+  const AprilTagTracker* tracker_;
+  std::vector<TagObservation>* rows_;  // written by the pose thread only, until Finish
+  std::mutex mutex_;
+  std::condition_variable not_empty_, not_full_;
+  std::deque<std::vector<TagObservation>> queue_;
+  bool done_ = false;
+  std::exception_ptr error_;  // pose thread only, read after join
+  std::thread thread_;
+};
+
+}  // namespace
+
 util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOptions& options,
                                         std::vector<TagObservation>* rows, bool progress) {
   util::Status s = options.Validate();
@@ -244,13 +324,16 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
         std::to_string(source->height()) + " but the camera was calibrated at " +
         std::to_string(options.camera->width) + "x" + std::to_string(options.camera->height));
   const auto t0 = std::chrono::steady_clock::now();
+  std::optional<FramePrefetcher> prefetch;
+  if (options.prefetch_frames > 0)
+    prefetch.emplace(source, static_cast<std::size_t>(options.prefetch_frames), /*to_grey=*/true);
   AprilTagTracker tracker(options);
   TrackSummary sum;
   util::Progress bar("track", static_cast<size_t>(source->range_frame_count()));
   if (!progress) bar.set_enabled(false);
-  std::optional<FramePrefetcher> prefetch;
-  if (options.prefetch_frames > 0)
-    prefetch.emplace(source, static_cast<std::size_t>(options.prefetch_frames), /*to_grey=*/true);
+  // Threads allowed (prefetch > 0) and poses to make: poses on their own thread.
+  std::optional<PoseStage> poses;
+  if (prefetch && options.camera) poses.emplace(&tracker, rows);
   Frame f;
   cv::Mat grey;
   size_t done = 0;
@@ -258,16 +341,19 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
     s = prefetch ? prefetch->Next(&f) : source->Read(&f);
     if (s.code() == util::StatusCode::kNotFound) break;
     FGC_RETURN_IF_ERROR(s);
-    if (f.image.channels() == 1)
-      grey = f.image;
-    else
-      cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
-    std::vector<TagObservation> obs = tracker.Process(grey, f.index, f.time_s);
+    ConvertToGrey(f.image, &grey);
+    std::vector<TagObservation> obs = tracker.Detect(grey, f.index, f.time_s);
     if (obs.empty()) ++sum.frames_without_tags;
     for (const auto& o : obs) ++sum.frames_per_tag[o.detection.id];
-    rows->insert(rows->end(), obs.begin(), obs.end());
+    if (poses) {
+      poses->Push(std::move(obs));
+    } else {
+      tracker.AddPoses(&obs);
+      rows->insert(rows->end(), obs.begin(), obs.end());
+    }
     bar.Update(++done);
   }
+  if (poses) poses->Finish();
   bar.Finish();
   sum.stats = tracker.stats();
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -54,7 +54,8 @@ struct TagTrackerOptions {
   int lost_search_interval = 4;
   double lost_search_decimate = 1.0;
   // TrackVideo: frames decoded ahead on a second thread (vision/frame_prefetch.h), so decoding
-  // overlaps detection; 0 = decode in the calling thread. Results are the same either way.
+  // overlaps detection, and poses (with a camera) made on a third; 0 = everything in the calling
+  // thread. Results are the same either way, to the bit.
   int prefetch_frames = 4;
   // Tags to keep (empty = all).
   std::vector<int> only_ids;
@@ -94,6 +95,11 @@ class AprilTagTracker {
   explicit AprilTagTracker(const TagTrackerOptions& options);
   // Detects (and, with a camera, poses) the tags of one 8-bit grey frame.
   std::vector<TagObservation> Process(const cv::Mat& grey, int64_t frame, double time_s);
+  // Process in two steps: Detect (no poses: has_pose false) then AddPoses gives what Process
+  // gives. AddPoses reads only the options, so it may run on another thread while the next
+  // frames are detected (TrackVideo does: poses are not needed to track).
+  std::vector<TagObservation> Detect(const cv::Mat& grey, int64_t frame, double time_s);
+  void AddPoses(std::vector<TagObservation>* observations) const;
   // Forget the previous detections (next frame is searched whole).
   void Reset() {
     previous_.clear();

@@ -284,10 +284,7 @@ util::Expected<CameraCalibrationSummary> CalibrateCamera(VideoSource* source,
     if (!s.ok()) return s;
     bar.Update(static_cast<size_t>(++read));
     if ((read - 1) % options.frame_step != 0) continue;
-    if (f.image.channels() == 1)
-      grey = f.image;
-    else
-      cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
+    ConvertToGrey(f.image, &grey);
     std::vector<cv::Point3f> o;
     std::vector<cv::Point2f> p;
     if (DetectBoard(board, grey, &detector, &o, &p) < options.min_points_per_view) {

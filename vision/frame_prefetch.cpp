@@ -2,8 +2,6 @@
 
 #include <utility>
 
-#include <opencv2/imgproc.hpp>
-
 namespace fgc::vision {
 
 FramePrefetcher::FramePrefetcher(VideoSource* source, std::size_t capacity, bool to_grey)
@@ -32,11 +30,7 @@ void FramePrefetcher::Decode() {
     Frame f;
     util::Status s = source_->Read(&f);  // outside the lock: this is the work to overlap
     const bool ok = s.ok();
-    if (ok && to_grey_ && f.image.channels() != 1) {
-      cv::Mat grey;
-      cv::cvtColor(f.image, grey, cv::COLOR_BGR2GRAY);
-      f.image = grey;
-    }
+    if (ok && to_grey_) ConvertToGrey(f.image, &f.image);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (ok) {

@@ -11,6 +11,7 @@
 #include "fgc/util/atomic_file.h"
 #include "fgc/util/csv.h"
 #include "fgc/util/options_check.h"
+#include "fgc/vision/video_source.h"
 
 namespace fgc::vision {
 
@@ -307,7 +308,7 @@ struct TrackerImpl {
     }
     cv::Mat grey;
     if (image.channels() == 3)
-      cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+      ConvertToGrey(image, &grey);
     else
       grey = image.clone();
     if (frame == first) {

@@ -23,16 +23,35 @@ bool IsImageExtension(std::string ext) {
 }
 
 void ToRequested(const cv::Mat& in, bool grey, cv::Mat* out) {
-  if (grey && in.channels() == 3) {
-    cv::cvtColor(in, *out, cv::COLOR_BGR2GRAY);
-  } else if (grey && in.channels() == 4) {
-    cv::cvtColor(in, *out, cv::COLOR_BGRA2GRAY);
-  } else {
+  if (grey && (in.channels() == 3 || in.channels() == 4))
+    ConvertToGrey(in, out);
+  else
     *out = in;
-  }
 }
 
 }  // namespace
+
+void ConvertToGrey(const cv::Mat& in, cv::Mat* out) {
+  if (in.channels() == 1) {
+    *out = in;
+    return;
+  }
+  FGC_CHECK(in.depth() == CV_8U && (in.channels() == 3 || in.channels() == 4),
+            "ConvertToGrey needs 8-bit BGR or BGRA");
+  const cv::Mat src = in;  // keeps the pixels if `out` is `in`
+  const int code = in.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY;
+  out->create(src.rows, src.cols, CV_8UC1);
+  // OpenCV asks for w*h/2^16 parallel stripes: bands of at most 2^16 pixels are converted as one
+  // stripe, in place, by the same kernel (tests/vision/test_video_source.cpp compares all 2^24
+  // colours with the whole-frame call).
+  const int band = std::max(1, (1 << 16) / std::max(1, src.cols));
+  for (int y = 0; y < src.rows; y += band) {
+    const cv::Range rows(y, std::min(src.rows, y + band));
+    cv::Mat dst = (*out)(rows, cv::Range::all());
+    cv::cvtColor(src(rows, cv::Range::all()), dst, code);
+    FGC_CHECK(dst.data == out->ptr(y), "cvtColor reallocated a band");
+  }
+}
 
 util::Status CheckVideoReadsBack(const std::string& path, int64_t frames,
                                  const std::string& shown_path, const std::string& codec) {

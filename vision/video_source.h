@@ -43,6 +43,12 @@ inline constexpr double kMaxFps = 1e6;
 util::Status CheckVideoReadsBack(const std::string& path, int64_t frames,
                                  const std::string& shown_path, const std::string& codec);
 
+// 8-bit BGR (or BGRA) to 8-bit grey, exactly cv::cvtColor(COLOR_BGR2GRAY / COLOR_BGRA2GRAY),
+// computed on the calling thread: a whole frame would be split over OpenCV's worker threads,
+// whose hand-offs cost a tracking pipeline that keeps both cores busy more than they gain
+// (docs/performance.md). Grey input is shared, not copied. `in` and `*out` may be the same Mat.
+void ConvertToGrey(const cv::Mat& in, cv::Mat* out);
+
 struct VideoSourceOptions {
   // Frame rate [frames/s]. 0 = take it from the file; image folders (which have
   // none) then use default_image_fps. A value > 0 overrides the file's rate.

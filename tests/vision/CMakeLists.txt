@@ -2,6 +2,7 @@
 # make or check their video and image files with OpenCV link videoio / imgcodecs themselves.
 fgc_add_test(test_video_source SOURCES test_video_source.cpp LIBS fgc::vision opencv_imgcodecs opencv_videoio)
 fgc_add_test(test_apriltag SOURCES test_apriltag.cpp LIBS fgc::vision)
+fgc_add_test(test_edge_profile SOURCES test_edge_profile.cpp LIBS fgc::vision)
 fgc_add_test(test_tag_groups SOURCES test_tag_groups.cpp LIBS fgc::vision)
 fgc_add_test(test_synth SOURCES test_synth.cpp LIBS fgc::vision)
 fgc_add_test(test_synth_render SOURCES test_synth_render.cpp LIBS fgc::vision)

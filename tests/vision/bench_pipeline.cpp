@@ -7,7 +7,14 @@
 //   bench_pipeline --benchmark_filter=1080
 //
 // Counters: fps (frames/s of the run), track_over_decode (track fps / decode fps of the same
-// file, measured in the same process just before).
+// file, measured in the same process just before). Both open the file as `fgc track` does (grey).
+//
+// BM_TrackOverDecode: the same ratio with decoding and tracking alternated within each iteration,
+// so a machine whose speed drifts between benchmarks (shared VMs: decode-only varied 560-615 fps
+// at 720p between runs) does not skew it. BM_ProcessDecoded: the tracking thread's own cost
+// (AprilTagTracker::Process on frames decoded beforehand; without:1 no poses, without:2 neither
+// poses nor the sub-pixel fit). BM_TrackerSetupFirst / BM_TrackerSetup: what a TrackVideo call
+// pays before its first frame, the first in a process (the family's decoding table) and later.
 //
 // BM_TrackHidden: the same video with tag 3 hidden for 1 s (frames 30-59) and back elsewhere:
 // the bounded lost-tag searches (default options), the same with coarse searches
@@ -96,6 +103,21 @@ std::string Video(const Resolution& r, bool hide = false) {
   return path;
 }
 
+// What TrackVideo pays before its first frame: the tracker and its AprilTag detector. The first
+// detector of a family in a process also builds the family's decoding table (kept and shared
+// after that): BM_TrackerSetupFirst is that first one (registered first, one iteration: run it
+// in its own process, e.g. --benchmark_filter=SetupFirst, for the cold cost).
+void BM_TrackerSetupFirst(benchmark::State& state) {
+  const TagTrackerOptions options = TrackerOptions(kResolutions[0], 4);
+  for (auto _ : state) {
+    AprilTagTracker tracker(options);
+    benchmark::DoNotOptimize(&tracker);
+  }
+}
+BENCHMARK(BM_TrackerSetupFirst)->Iterations(1)->Unit(benchmark::kMillisecond);
+void BM_TrackerSetup(benchmark::State& state) { BM_TrackerSetupFirst(state); }
+BENCHMARK(BM_TrackerSetup)->Unit(benchmark::kMillisecond);
+
 std::map<int, double>& DecodeFps() {
   static std::map<int, double> fps;  // by height
   return fps;
@@ -136,7 +158,9 @@ void Track(benchmark::State& state, int prefetch, int hidden = 0) {
   int64_t frames = 0;
   double seconds = 0;
   for (auto _ : state) {
-    auto src = VideoSource::Open(path);
+    VideoSourceOptions so;
+    so.grey = true;  // as `fgc track` opens it (the conversion on the decoder thread)
+    auto src = VideoSource::Open(path, so);
     if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
     std::vector<TagObservation> rows;
     const auto t0 = std::chrono::steady_clock::now();
@@ -164,10 +188,81 @@ void Track(benchmark::State& state, int prefetch, int hidden = 0) {
   }
 }
 void BM_TrackPrefetch(benchmark::State& state) { Track(state, 4); }
+
+// The ratio on a machine whose speed drifts (shared VMs): each iteration decodes the file
+// (grey VideoSource, as BM_Decode) and then tracks it (TrackVideo, as BM_TrackPrefetch), so
+// both see the same conditions; track_over_decode = total decode time / total track time.
+void BM_TrackOverDecode(benchmark::State& state) {
+  const Resolution r = ByHeight(state.range(0));
+  const std::string path = Video(r);
+  if (path.empty()) return state.SkipWithError("could not render the video");
+  double decode_s = 0, track_s = 0;
+  int64_t frames = 0;
+  for (auto _ : state) {
+    int64_t n = 0;
+    {
+      VideoSourceOptions so;
+      so.grey = true;
+      auto grey = VideoSource::Open(path, so);
+      if (!grey.ok()) return state.SkipWithError(grey.status().message().c_str());
+      const auto t0 = std::chrono::steady_clock::now();
+      Frame f;
+      while (grey->Read(&f).ok()) ++n;
+      decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }  // closed before tracking: an open second decoder slowed tracking by a fifth at 1080p
+    VideoSourceOptions so;
+    so.grey = true;  // as `fgc track`
+    auto src = VideoSource::Open(path, so);
+    if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
+    std::vector<TagObservation> rows;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto sum = TrackVideo(&*src, TrackerOptions(r, 4), &rows, false);
+    track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!sum.ok() || n != kFrames || rows.size() != 6u * kFrames)
+      return state.SkipWithError("not every frame decoded or every tag tracked");
+    frames += n;
+  }
+  state.counters["decode_fps"] = static_cast<double>(frames) / decode_s;
+  state.counters["track_fps"] = static_cast<double>(frames) / track_s;
+  state.counters["track_over_decode"] = decode_s / track_s;
+}
 void BM_TrackSerial(benchmark::State& state) { Track(state, 0); }
 void BM_TrackHidden(benchmark::State& state) { Track(state, 4, 1); }
 void BM_TrackHiddenEveryFrame(benchmark::State& state) { Track(state, 4, 2); }
 void BM_TrackHiddenCoarse(benchmark::State& state) { Track(state, 4, 3); }
+
+// The tracking thread's share alone: AprilTagTracker::Process over frames decoded to grey
+// beforehand (no decoding in the timed loop). Arg 1: 0 everything (as TrackVideo), 1 without
+// poses, 2 without poses and sub-pixel refinement.
+void BM_ProcessDecoded(benchmark::State& state) {
+  const Resolution r = ByHeight(state.range(0));
+  const std::string path = Video(r);
+  if (path.empty()) return state.SkipWithError("could not render the video");
+  VideoSourceOptions so;
+  so.grey = true;
+  auto src = VideoSource::Open(path, so);
+  if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
+  std::vector<Frame> frames;
+  for (Frame f; src->Read(&f).ok();) frames.push_back(f);
+  TagTrackerOptions options = TrackerOptions(r, 0);
+  if (state.range(1) >= 1) options.camera.reset();
+  if (state.range(1) >= 2) options.detector.subpixel_refine = false;
+  int64_t n = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    AprilTagTracker tracker(options);
+    state.ResumeTiming();
+    for (const Frame& f : frames)
+      benchmark::DoNotOptimize(tracker.Process(f.image, f.index, f.time_s));
+    n += static_cast<int64_t>(frames.size());
+  }
+  state.counters["ms_per_frame"] = benchmark::Counter(
+      static_cast<double>(n) * 1e-3, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ProcessDecoded)
+    ->ArgNames({"height", "without"})
+    ->ArgsProduct({{720, 1080}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 void Resolutions(benchmark::internal::Benchmark* b) {
   b->ArgName("height")->Arg(720)->Arg(1080)->Arg(2160)->Unit(benchmark::kMillisecond);
@@ -177,6 +272,14 @@ void Resolutions(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Decode)->Apply(Resolutions);
 BENCHMARK(BM_TrackPrefetch)->Apply(Resolutions);
 BENCHMARK(BM_TrackSerial)->Apply(Resolutions);
+BENCHMARK(BM_TrackOverDecode)
+    ->ArgName("height")
+    ->Arg(720)
+    ->Arg(1080)
+    ->Arg(2160)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(6);
 BENCHMARK(BM_TrackHidden)->Apply(Resolutions);
 BENCHMARK(BM_TrackHiddenEveryFrame)->Apply(Resolutions);
 BENCHMARK(BM_TrackHiddenCoarse)->Apply(Resolutions);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "fgc/vision/apriltag_tracker.h"
 #include "fgc/vision/pose.h"
@@ -47,6 +48,61 @@ TEST(AprilTag, PixelConventionAndCornerOrderOnHeadOnTag) {
           << "corner " << k << " refine " << refine << " got " << d[0].corners_px[k];
     EXPECT_NEAR(cv::norm(d[0].centre_px - cv::Point2d(319.5, 239.5)), 0, refine ? 0.02 : 0.2);
   }
+}
+
+// Tags 5 (40 mm, x = x5_mm) and 9 (30 mm, x = -60 mm) at ~400 mm from a 640x480 camera.
+cv::Mat TwoTags(double x5_mm, double noise_sigma, uint64_t seed) {
+  SynthRenderOptions ro;
+  ro.noise_sigma = noise_sigma;
+  TagRenderer r(CameraModel::FromFov(640, 480, 60), "tag36h11", ro);
+  return r.Render({{5, 0.040, Pose(x5_mm, -5, 400)}, {9, 0.030, Pose(-60, 20, 380)}}, seed);
+}
+
+// Detectors of one family share its decoding table (built once per process): one destroyed
+// first leaves the others working (a freed table would be a use-after-free under ASan), and a
+// detector with other bits corrected has its own.
+TEST(AprilTag, DetectorsShareTheFamilyTableSafely) {
+  const cv::Mat img = TwoTags(10, 0, 0);
+  auto first = std::make_unique<AprilTagDetector>();
+  AprilTagDetector second;
+  AprilTagDetectorOptions exact;
+  exact.max_bits_corrected = 0;
+  AprilTagDetector third(exact);
+  const std::vector<TagDetection> before = first->Detect(img);
+  ASSERT_EQ(before.size(), 2u);
+  first.reset();
+  for (const AprilTagDetector* d : {&second, &third}) {
+    const std::vector<TagDetection> after = d->Detect(img);
+    ASSERT_EQ(after.size(), 2u);
+    for (size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(after[i].id, before[i].id);
+      EXPECT_EQ(after[i].corners_px[0], before[i].corners_px[0]);
+    }
+  }
+  AprilTagDetector fourth;  // after a detector of the family was destroyed
+  EXPECT_EQ(fourth.Detect(img).size(), 2u);
+}
+
+// Several regions in one call: each region's detections in region order, the same as one call
+// per region.
+TEST(AprilTag, SeveralRegionsInOneCallEqualOneCallEach) {
+  const cv::Mat img = TwoTags(60, 1, 3);
+  const AprilTagDetector det;
+  const std::vector<cv::Rect> rois = {cv::Rect(0, 0, 320, 480), cv::Rect(300, 0, 340, 480),
+                                      cv::Rect(0, 0, 640, 480), cv::Rect(5, 5, 10, 10)};
+  std::vector<TagDetection> one_by_one;
+  for (const cv::Rect& roi : rois) {
+    const std::vector<TagDetection> d = det.Detect(img, roi);
+    one_by_one.insert(one_by_one.end(), d.begin(), d.end());
+  }
+  const std::vector<TagDetection> together = det.Detect(img, rois);
+  ASSERT_EQ(together.size(), 4u);  // each tag in its half and in the whole frame; none in 10x10
+  ASSERT_EQ(together.size(), one_by_one.size());
+  for (size_t i = 0; i < together.size(); ++i) {
+    EXPECT_EQ(together[i].id, one_by_one[i].id);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(together[i].corners_px[k], one_by_one[i].corners_px[k]);
+  }
+  EXPECT_TRUE(det.Detect(img, std::vector<cv::Rect>{}).empty());
 }
 
 // The library's raw coordinates are +0.5 px from OpenCV's: undoing our shift

@@ -106,7 +106,11 @@ TEST(Synth, VideoTracksBackToGroundTruth) {
           EXPECT_EQ(rows0[i].detection.corners_px[k].x, rows[i].detection.corners_px[k].x);
           EXPECT_EQ(rows0[i].detection.corners_px[k].y, rows[i].detection.corners_px[k].y);
         }
+        // Poses: made inline here, on TrackVideo's pose thread above.
+        EXPECT_TRUE(rows[i].has_pose);
+        EXPECT_EQ(rows0[i].has_pose, rows[i].has_pose);
         EXPECT_TRUE(rows0[i].camera_T_tag.matrix() == rows[i].camera_T_tag.matrix());
+        EXPECT_EQ(rows0[i].reproj_px, rows[i].reproj_px);
       }
     }
     const bool lossless = out.find(".avi") == std::string::npos;

@@ -319,3 +319,71 @@ TEST(VideoSource, ImageFolderSortedAndUnreadableImage) {
 
 }  // namespace
 }  // namespace fgc::vision
+
+namespace fgc::vision {
+namespace {
+
+// Every 8-bit colour once: 4096 x 4096 pixels, B, G, R from the pixel's index.
+cv::Mat AllColours() {
+  cv::Mat bgr(4096, 4096, CV_8UC3);
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const int i = y * bgr.cols + x;
+      bgr.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<uchar>(i & 255), static_cast<uchar>((i >> 8) & 255),
+                    static_cast<uchar>((i >> 16) & 255));
+    }
+  return bgr;
+}
+
+TEST(ConvertToGrey, EqualsCvtColorForEveryColour) {
+  const cv::Mat bgr = AllColours();
+  cv::Mat expected, got;
+  cv::cvtColor(bgr, expected, cv::COLOR_BGR2GRAY);
+  ConvertToGrey(bgr, &got);
+  ASSERT_EQ(got.type(), CV_8UC1);
+  ASSERT_EQ(got.size(), bgr.size());
+  EXPECT_EQ(cv::countNonZero(got != expected), 0);
+  // And both are OpenCV's documented Y = 0.299 R + 0.587 G + 0.114 B in 15-bit fixed point
+  // (weights rounded to sum to 2^15), rounded to nearest, checked on a sample of colours.
+  for (int i = 0; i < (1 << 24); i += 4099) {
+    const int b = i & 255, g = (i >> 8) & 255, r = (i >> 16) & 255;
+    const int y = (b * 3735 + g * 19235 + r * 9798 + (1 << 14)) >> 15;
+    ASSERT_EQ(got.at<uchar>(i / 4096, i % 4096), y) << "b " << b << " g " << g << " r " << r;
+  }
+}
+
+TEST(ConvertToGrey, OddSizesRegionsBgraAndInPlace) {
+  cv::RNG rng(7);
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(7, 3), cv::Size(1281, 721),
+                              cv::Size(70000, 2), cv::Size(3, 40000)}) {
+    cv::Mat bgr(size, CV_8UC3), bgra(size, CV_8UC4);
+    rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(bgra, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat expected, got;
+    cv::cvtColor(bgr, expected, cv::COLOR_BGR2GRAY);
+    ConvertToGrey(bgr, &got);
+    EXPECT_EQ(cv::countNonZero(got != expected), 0) << size;
+    cv::cvtColor(bgra, expected, cv::COLOR_BGRA2GRAY);
+    ConvertToGrey(bgra, &got);
+    EXPECT_EQ(cv::countNonZero(got != expected), 0) << size;
+    cv::Mat same = bgr.clone();
+    cv::cvtColor(bgr, expected, cv::COLOR_BGR2GRAY);
+    ConvertToGrey(same, &same);
+    EXPECT_EQ(cv::countNonZero(same != expected), 0) << size;
+  }
+  // A region (rows not contiguous) of a larger frame.
+  cv::Mat frame(720, 1280, CV_8UC3);
+  rng.fill(frame, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat roi = frame(cv::Rect(3, 5, 901, 333));
+  cv::Mat expected, got;
+  cv::cvtColor(roi, expected, cv::COLOR_BGR2GRAY);
+  ConvertToGrey(roi, &got);
+  EXPECT_EQ(cv::countNonZero(got != expected), 0);
+  // Grey is shared, not copied.
+  ConvertToGrey(expected, &got);
+  EXPECT_EQ(got.data, expected.data);
+}
+
+}  // namespace
+}  // namespace fgc::vision
