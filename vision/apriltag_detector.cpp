@@ -270,7 +270,7 @@ namespace {
 
 // The C library keeps a family's decoding table in the family object (fam->impl, built by
 // apriltag_detector_add_family_bits for the first detector it is added to; 36 MB and 60-80 ms
-// for tag36h11 with 2 bits corrected, most of it page faults) and frees it when a detector
+// for tag36h11 with 2 bits corrected, half of it page faults) and frees it when a detector
 // holding the family is destroyed. Here one family object per (family, bits corrected) is
 // built once per process and shared by every detector: the table is only read while
 // detecting, so sharing is safe across threads. Kept until exit (reachable, not a leak).

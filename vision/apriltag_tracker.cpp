@@ -254,7 +254,7 @@ class PoseStage {
  public:
   PoseStage(const AprilTagTracker* tracker, std::vector<TagObservation>* rows)
       : tracker_(tracker), rows_(rows), thread_([this] { Run(); }) {}
-  ~PoseStage() { Finish(); }
+  ~PoseStage() { Stop(); }  // also on an early return or exception: joins, never throws
   PoseStage(const PoseStage&) = delete;
   PoseStage& operator=(const PoseStage&) = delete;
 
@@ -267,6 +267,12 @@ class PoseStage {
   }
   // Waits until every frame pushed is in rows; rethrows what the pose thread threw.
   void Finish() {
+    Stop();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void Stop() {
     if (!thread_.joinable()) return;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -274,10 +280,7 @@ class PoseStage {
     }
     not_empty_.notify_one();
     thread_.join();
-    if (error_) std::rethrow_exception(error_);
   }
-
- private:
   static constexpr std::size_t kCapacity = 64;  // frames (a few kB each)
   void Run() {
     while (true) {

@@ -60,6 +60,45 @@ TEST(Synth, SceneFileKeyframesInterpolate) {
   fs::remove_all(dir);
 }
 
+// A video that breaks off while poses are being made on TrackVideo's pose thread: the error
+// names the file and the frame, the poses of the frames before it are all there, and nothing
+// hangs or crashes (the pose thread is joined on the early return).
+TEST(Synth, TruncatedVideoWhilePosingEndsCleanly) {
+  std::string dir = TempDir("cut");
+  std::ofstream(dir + "/scene.yaml") << kScene;
+  auto scene = LoadSynthScene(dir + "/scene.yaml");
+  ASSERT_TRUE(scene.ok());
+  SynthVideoOptions vo;
+  vo.progress = false;
+  ASSERT_TRUE(WriteSynthVideo(*scene, vo, dir + "/clip.avi", dir + "/truth.csv").ok());
+  const auto size = fs::file_size(dir + "/clip.avi");
+  {
+    std::ifstream in(dir + "/clip.avi", std::ios::binary);
+    std::string bytes(size / 2, '\0');  // the AVI index (at the end) goes: 16 frames announced
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(dir + "/cut.avi", std::ios::binary) << bytes;
+  }
+  for (int prefetch : {4, 0}) {
+    auto src = VideoSource::Open(dir + "/cut.avi");
+    ASSERT_TRUE(src.ok()) << src.status().message();
+    TagTrackerOptions to;
+    to.tag_size_by_id_m = {{3, 0.04}, {8, 0.03}};
+    to.camera = scene->camera;
+    to.prefetch_frames = prefetch;
+    std::vector<TagObservation> rows;
+    auto ts = TrackVideo(&*src, to, &rows, false);
+    ASSERT_FALSE(ts.ok()) << "prefetch " << prefetch;
+    EXPECT_EQ(ts.status().code(), util::StatusCode::kIoError) << ts.status().message();
+    EXPECT_NE(ts.status().message().find("cut.avi: frame "), std::string::npos)
+        << ts.status().message();
+    ASSERT_FALSE(rows.empty());
+    EXPECT_LT(rows.size(), 32u);
+    for (const TagObservation& o : rows) EXPECT_TRUE(o.has_pose) << "frame " << o.frame;
+    EXPECT_EQ(rows.size() % 2, 0u) << "both tags of every frame before the break";
+  }
+  fs::remove_all(dir);
+}
+
 // Writes the scene as MJPG (lossy) and PNG frames (lossless), tracks both and
 // compares with the ground truth written beside them.
 TEST(Synth, VideoTracksBackToGroundTruth) {
