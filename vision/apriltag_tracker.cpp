@@ -3,13 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
 #include <exception>
 #include <filesystem>
 #include <iterator>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -19,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fgc/util/atomic_file.h"
+#include "fgc/util/bounded_queue.h"
 #include "fgc/util/csv.h"
 #include "fgc/util/options_check.h"
 #include "fgc/util/progress.h"
@@ -253,17 +251,13 @@ namespace {
 class PoseStage {
  public:
   PoseStage(const AprilTagTracker* tracker, std::vector<TagObservation>* rows)
-      : tracker_(tracker), rows_(rows), thread_([this] { Run(); }) {}
+      : tracker_(tracker), rows_(rows), queue_(kCapacity), thread_([this] { Run(); }) {}
   ~PoseStage() { Stop(); }  // also on an early return or exception: joins, never throws
   PoseStage(const PoseStage&) = delete;
   PoseStage& operator=(const PoseStage&) = delete;
 
   void Push(std::vector<TagObservation> frame_observations) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    not_full_.wait(lock, [this] { return queue_.size() < kCapacity; });
-    queue_.push_back(std::move(frame_observations));
-    lock.unlock();
-    not_empty_.notify_one();
+    queue_.Push(std::move(frame_observations));
   }
   // Waits until every frame pushed is in rows; rethrows what the pose thread threw.
   void Finish() {
@@ -272,27 +266,15 @@ class PoseStage {
   }
 
  private:
+  static constexpr std::size_t kCapacity = 64;  // frames (a few kB each)
   void Stop() {
     if (!thread_.joinable()) return;
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    not_empty_.notify_one();
+    queue_.Close();
     thread_.join();
   }
-  static constexpr std::size_t kCapacity = 64;  // frames (a few kB each)
   void Run() {
-    while (true) {
-      std::vector<TagObservation> obs;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        not_empty_.wait(lock, [this] { return !queue_.empty() || done_; });
-        if (queue_.empty()) return;
-        obs = std::move(queue_.front());
-        queue_.pop_front();
-      }
-      not_full_.notify_one();
+    std::vector<TagObservation> obs;
+    while (queue_.Pop(&obs)) {
       if (error_) continue;  // drain the queue so Push never blocks
       try {
         tracker_->AddPoses(&obs);
@@ -306,12 +288,9 @@ class PoseStage {
 
   const AprilTagTracker* tracker_;
   std::vector<TagObservation>* rows_;  // written by the pose thread only, until Finish
-  std::mutex mutex_;
-  std::condition_variable not_empty_, not_full_;
-  std::deque<std::vector<TagObservation>> queue_;
-  bool done_ = false;
+  util::BoundedQueue<std::vector<TagObservation>> queue_;
   std::exception_ptr error_;  // pose thread only, read after join
-  std::thread thread_;
+  std::thread thread_;        // last: starts after the members it uses
 };
 
 }  // namespace

@@ -5,55 +5,34 @@
 namespace fgc::vision {
 
 FramePrefetcher::FramePrefetcher(VideoSource* source, std::size_t capacity, bool to_grey)
-    : source_(source), capacity_(capacity), to_grey_(to_grey) {
+    : source_(source), to_grey_(to_grey), queue_(capacity) {
   FGC_CHECK(source != nullptr, "FramePrefetcher: source is null");
-  FGC_CHECK(capacity >= 1, "FramePrefetcher: capacity must be >= 1");
   thread_ = std::thread([this] { Decode(); });
 }
 
 FramePrefetcher::~FramePrefetcher() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
-  }
-  not_full_.notify_all();
+  queue_.Close();  // a frame being decoded is finished first, then dropped
   thread_.join();
 }
 
 void FramePrefetcher::Decode() {
-  while (true) {
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      not_full_.wait(lock, [this] { return stop_ || queue_.size() < capacity_; });
-      if (stop_) return;
-    }
+  // Waits for room before decoding: at most `capacity` frames exist ahead of the consumer.
+  while (queue_.WaitForRoom()) {
     Frame f;
-    util::Status s = source_->Read(&f);  // outside the lock: this is the work to overlap
-    const bool ok = s.ok();
-    if (ok && to_grey_) ConvertToGrey(f.image, &f.image);
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (ok) {
-        queue_.push_back(std::move(f));
-      } else {
-        end_ = std::move(s);
-        done_ = true;
-      }
+    util::Status s = source_->Read(&f);  // this is the work to overlap
+    if (!s.ok()) {
+      end_ = std::move(s);
+      queue_.Close();
+      return;
     }
-    not_empty_.notify_one();
-    if (!ok) return;
+    if (to_grey_) ConvertToGrey(f.image, &f.image);
+    if (!queue_.Push(std::move(f))) return;
   }
 }
 
 util::Status FramePrefetcher::Next(Frame* frame) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  not_empty_.wait(lock, [this] { return !queue_.empty() || done_; });
-  if (queue_.empty()) return end_;
-  *frame = std::move(queue_.front());
-  queue_.pop_front();
-  lock.unlock();
-  not_full_.notify_one();
-  return util::Status::Ok();
+  if (queue_.Pop(frame)) return util::Status::Ok();
+  return end_;  // the queue is closed only after end_ is set (or by the destructor)
 }
 
 }  // namespace fgc::vision

@@ -13,12 +13,10 @@
 //     ...
 //   }
 
-#include <condition_variable>
 #include <cstddef>
-#include <deque>
-#include <mutex>
 #include <thread>
 
+#include "fgc/util/bounded_queue.h"
 #include "fgc/util/status.h"
 #include "fgc/vision/video_source.h"
 
@@ -43,13 +41,9 @@ class FramePrefetcher {
   void Decode();
 
   VideoSource* source_;
-  const std::size_t capacity_;
   const bool to_grey_;
-  std::mutex mutex_;
-  std::condition_variable not_empty_, not_full_;
-  std::deque<Frame> queue_;
-  util::Status end_;  // status that ended decoding (valid once done_)
-  bool done_ = false, stop_ = false;
+  util::BoundedQueue<Frame> queue_;
+  util::Status end_;  // status that ended decoding (written before queue_ is closed)
   std::thread thread_;
 };
 

@@ -3,13 +3,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "fgc/util/atomic_file.h"
+#include "fgc/util/bounded_queue.h"
 #include "fgc/util/csv.h"
 #include "fgc/util/heap_tuning.h"
 #include "fgc/util/input_file.h"
@@ -516,3 +520,57 @@ TEST(HeapTuning, RetainFreedHeapMemoryServesLargeBlocksFromTheHeap) {
   EXPECT_GE(during.arena, before.arena + (20u << 20) - (1u << 20)) << "the heap did not grow";
 }
 #endif
+
+namespace fgc::util {
+namespace {
+
+// Items come out in the order they went in, across threads, with never more than `capacity`
+// waiting; Close() ends a consumer after it has drained the queue.
+TEST(BoundedQueue, FifoAcrossThreadsWithinCapacity) {
+  BoundedQueue<int> q(3);
+  std::atomic<int> pushed{0};
+  std::thread producer([&] {
+    for (int i = 0; i < 2000; ++i) {
+      ASSERT_TRUE(q.WaitForRoom());
+      ASSERT_TRUE(q.Push(i));
+      ++pushed;
+    }
+    q.Close();
+  });
+  int expected = 0, item = -1, popped = 0;
+  while (q.Pop(&item)) {
+    EXPECT_EQ(item, expected++);
+    ++popped;
+    EXPECT_LE(pushed.load() - popped, 3);
+  }
+  producer.join();
+  EXPECT_EQ(expected, 2000);
+  EXPECT_FALSE(q.Pop(&item));  // stays ended
+}
+
+TEST(BoundedQueue, CloseWakesBlockedPushAndPop) {
+  BoundedQueue<int> full(1);
+  ASSERT_TRUE(full.Push(1));
+  std::thread pusher([&] { EXPECT_FALSE(full.Push(2)); });  // blocks: full
+  std::thread waiter([&] { EXPECT_FALSE(full.WaitForRoom()); });
+  BoundedQueue<int> empty(1);
+  std::thread popper([&] {
+    int v = 0;
+    EXPECT_FALSE(empty.Pop(&v));  // blocks: empty
+  });
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(20));  // let them block (not a timing check)
+  full.Close();
+  empty.Close();
+  pusher.join();
+  waiter.join();
+  popper.join();
+  int v = 0;
+  EXPECT_TRUE(full.Pop(&v));  // what was in before Close is still handed out
+  EXPECT_EQ(v, 1);
+  EXPECT_FALSE(full.Pop(&v));
+  EXPECT_FALSE(full.Push(3));
+}
+
+}  // namespace
+}  // namespace fgc::util
