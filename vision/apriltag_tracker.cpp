@@ -317,14 +317,12 @@ util::Expected<TrackSummary> TrackVideo(VideoSource* source, const TagTrackerOpt
   std::optional<PoseStage> poses;
   if (prefetch && options.camera) poses.emplace(&tracker, rows);
   Frame f;
-  cv::Mat grey;
   size_t done = 0;
   while (true) {
     s = prefetch ? prefetch->Next(&f) : source->Read(&f);
     if (s.code() == util::StatusCode::kNotFound) break;
     FGC_RETURN_IF_ERROR(s);
-    ConvertToGrey(f.image, &grey);
-    std::vector<TagObservation> obs = tracker.Detect(grey, f.index, f.time_s);
+    std::vector<TagObservation> obs = tracker.Detect(f.image, f.index, f.time_s);  // grey or BGR
     if (obs.empty()) ++sum.frames_without_tags;
     for (const auto& o : obs) ++sum.frames_per_tag[o.detection.id];
     if (poses) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "fgc/util/status.h"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -45,6 +47,7 @@ void SampleProfile(const uint8_t* data, size_t stride, double px, double py, con
 
 void ProfileAreas(const double* prof, size_t nprof, size_t count, double lo, double range,
                   double* areas) {
+  FGC_CHECK(count >= 1 && count <= 4 && nprof >= 2, "ProfileAreas: 1..4 profiles of >= 2 samples");
   double a[4] = {0, 0, 0, 0};
   const double* p[4];
   for (size_t j = 0; j < 4; ++j) p[j] = prof + std::min(j, count - 1) * nprof;
