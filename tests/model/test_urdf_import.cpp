@@ -213,10 +213,10 @@ Eigen::Vector3d RotationVector(const Eigen::Matrix3d& dR) {
   return aa.angle() * aa.axis();
 }
 
-TEST(GeneralChain, AxisJointTurnsAboutItsAxis) {
-  // Rot(axis, q) by hand: a joint about y alone turns a point on x towards -z (right hand).
-  const std::string yaml = R"(format_version: 1
-name: y
+// A rigid one-link leg with one joint (10 N m/rad) and the given chain (YAML list items).
+util::Expected<RobotModel> OneJointRobot(const std::string& chain_items) {
+  return ParseRobotYaml(R"(format_version: 1
+name: one_joint
 mass_kg: 1.0
 legs:
   - name: L
@@ -224,11 +224,16 @@ legs:
     links: [{name: a, length_m: 0.1, k_x_N_per_m: .inf, k_z_N_per_m: .inf}]
     joints: [{name: j, stiffness_Nm_per_rad: 10}]
     chain:
-      - {type: joint, joint: 0, axis: [0, 1, 0]}
+)" + chain_items,
+                        "one_joint.yaml");
+}
+
+TEST(GeneralChain, AxisJointTurnsAboutItsAxis) {
+  // Rot(axis, q) by hand: a joint about y alone turns a point on x towards -z (right hand).
+  auto r = OneJointRobot(R"(      - {type: joint, joint: 0, axis: [0, 1, 0]}
       - {type: transform, xyz_m: [0.1, 0, 0]}
       - {type: deflection, link: 0}
-)";
-  auto r = ParseRobotYaml(yaml, "y.yaml");
+)");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const double q = 0.4;
   const Eigen::Vector3d p = ShoulderFootPosition<double>(r->legs[0], r->bending, &q, nullptr);
@@ -238,21 +243,11 @@ legs:
 }
 
 TEST(GeneralChain, TransformIsTranslationThenRzRyRx) {
-  const std::string yaml = R"(format_version: 1
-name: t
-mass_kg: 1.0
-legs:
-  - name: L
-    body_p_shoulder_m: [0, 0, 0]
-    links: [{name: a, length_m: 0.1, k_x_N_per_m: .inf, k_z_N_per_m: .inf}]
-    joints: [{name: j, stiffness_Nm_per_rad: 10}]
-    chain:
-      - {type: joint, joint: 0}
+  auto r = OneJointRobot(R"(      - {type: joint, joint: 0}
       - {type: transform, xyz_m: [0.1, 0.2, 0.3], rpy_rad: [0, 0, 1.5707963267948966]}
       - {type: transform, xyz_m: [0.5, 0, 0]}
       - {type: deflection, link: 0}
-)";
-  auto r = ParseRobotYaml(yaml, "t.yaml");
+)");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const double q = 0.0;
   // Yaw +90 deg: the second translation's x runs along the shoulder's +y.

@@ -118,6 +118,23 @@ BENCHMARK(BM_TrackerSetupFirst)->Iterations(1)->Unit(benchmark::kMillisecond);
 void BM_TrackerSetup(benchmark::State& state) { BM_TrackerSetupFirst(state); }
 BENCHMARK(BM_TrackerSetup)->Unit(benchmark::kMillisecond);
 
+// The file opened as `fgc track` opens it (grey: the conversion runs in VideoSource::Read).
+util::Expected<VideoSource> OpenGrey(const std::string& path) {
+  VideoSourceOptions so;
+  so.grey = true;
+  return VideoSource::Open(path, so);
+}
+
+// Decodes every frame of `src`, adds the time taken to *seconds and returns the frame count.
+int64_t DecodeAll(VideoSource* src, double* seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Frame f;
+  int64_t n = 0;
+  while (src->Read(&f).ok()) ++n;
+  *seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return n;
+}
+
 std::map<int, double>& DecodeFps() {
   static std::map<int, double> fps;  // by height
   return fps;
@@ -130,14 +147,9 @@ void BM_Decode(benchmark::State& state) {
   int64_t frames = 0;
   double seconds = 0;
   for (auto _ : state) {
-    VideoSourceOptions so;
-    so.grey = true;
-    auto src = VideoSource::Open(path, so);
+    auto src = OpenGrey(path);
     if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
-    const auto t0 = std::chrono::steady_clock::now();
-    Frame f;
-    while (src->Read(&f).ok()) ++frames;
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    frames += DecodeAll(&*src, &seconds);
   }
   const double fps = static_cast<double>(frames) / seconds;
   DecodeFps()[r.height] = fps;
@@ -158,9 +170,7 @@ void Track(benchmark::State& state, int prefetch, int hidden = 0) {
   int64_t frames = 0;
   double seconds = 0;
   for (auto _ : state) {
-    VideoSourceOptions so;
-    so.grey = true;  // as `fgc track` opens it (the conversion on the decoder thread)
-    auto src = VideoSource::Open(path, so);
+    auto src = OpenGrey(path);  // on the decoder thread when prefetching
     if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
     std::vector<TagObservation> rows;
     const auto t0 = std::chrono::steady_clock::now();
@@ -201,18 +211,11 @@ void BM_TrackOverDecode(benchmark::State& state) {
   for (auto _ : state) {
     int64_t n = 0;
     {
-      VideoSourceOptions so;
-      so.grey = true;
-      auto grey = VideoSource::Open(path, so);
+      auto grey = OpenGrey(path);
       if (!grey.ok()) return state.SkipWithError(grey.status().message().c_str());
-      const auto t0 = std::chrono::steady_clock::now();
-      Frame f;
-      while (grey->Read(&f).ok()) ++n;
-      decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      n = DecodeAll(&*grey, &decode_s);
     }  // closed before tracking: an open second decoder slowed tracking by a fifth at 1080p
-    VideoSourceOptions so;
-    so.grey = true;  // as `fgc track`
-    auto src = VideoSource::Open(path, so);
+    auto src = OpenGrey(path);
     if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
     std::vector<TagObservation> rows;
     const auto t0 = std::chrono::steady_clock::now();
@@ -238,9 +241,7 @@ void BM_ProcessDecoded(benchmark::State& state) {
   const Resolution r = ByHeight(state.range(0));
   const std::string path = Video(r);
   if (path.empty()) return state.SkipWithError("could not render the video");
-  VideoSourceOptions so;
-  so.grey = true;
-  auto src = VideoSource::Open(path, so);
+  auto src = OpenGrey(path);
   if (!src.ok()) return state.SkipWithError(src.status().message().c_str());
   std::vector<Frame> frames;
   for (Frame f; src->Read(&f).ok();) frames.push_back(f);
